@@ -1,0 +1,15 @@
+"""crawlerlib: the package behind the course *Teaching a Robot Arm to Crawl*.
+
+>>> from crawlerlib import CrawlerMDP, planning, metrics, agents
+>>> mdp = CrawlerMDP()                       # 36 × 52 buckets, 1872 states, 4 actions
+>>> v_star = planning.max_mean_cycle(mdp)    # Karp's ceiling on velocity
+>>> runs = agents.q_learning(mdp, budget=100_000, seeds=range(8), alpha=0.5, gamma=0.99)
+>>> metrics.max_velocity(runs.rewards)       # one max_v per seed
+"""
+
+from . import _numba  # noqa: F401  (sets numba's cache directory before numba is imported)
+from . import agents, metrics, physics, planning
+from .mdp import CrawlerMDP
+
+__version__ = "0.1.0"
+__all__ = ["CrawlerMDP", "agents", "metrics", "physics", "planning", "__version__"]

@@ -1,0 +1,108 @@
+"""How a tabular agent picks its action, and the bonus it may add to a reward.
+
+The tabular loop draws its ε-greedy action itself (three lines that numba compiles to C speed,
+where a call around them halves the throughput) and calls :func:`directed_action` for the
+others, so every strategy shares the one learning loop. ``level`` is the value of the agent's exploration schedule at this step (ε or τ) and
+``c`` the strategy's constant.
+
+* ``epsilon``    with probability ε a uniformly random action, otherwise greedy
+* ``boltzmann``  P(a) ∝ exp(Q(s,a)/τ)
+* ``count``      ε-greedy; the update adds β/√N(s,a) to the reward (``c`` = β)
+* ``ucb``        argmax Q(s,a) + c·√(ln t / N(s,a)), every untried action first
+
+Greedy ties are broken uniformly at random everywhere. The functions take the whole table
+and a row index rather than a row view, which also keeps the hot loop fast.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit, jit_inline, randint, uniform
+
+STRATEGIES = {"epsilon": 0, "boltzmann": 1, "count": 2, "ucb": 3}
+EPSILON, BOLTZMANN, COUNT, UCB = 0, 1, 2, 3
+
+
+@jit_inline
+def row_max(Q, s):
+    """max_a Q[s, a]."""
+    best = Q[s, 0]
+    for a in range(1, Q.shape[1]):
+        if Q[s, a] > best:
+            best = Q[s, a]
+    return best
+
+
+@jit_inline
+def greedy_action(Q, s, rng):
+    """argmax_a Q[s, a] with ties broken uniformly at random (reservoir sampling)."""
+    best_action, best, ties = 0, Q[s, 0], 1
+    for a in range(1, Q.shape[1]):
+        v = Q[s, a]
+        if v > best:
+            best_action, best, ties = a, v, 1
+        elif v == best:
+            ties += 1
+            if randint(rng, ties) == 0:
+                best_action = a
+    return best_action
+
+
+@jit
+def softmax_action(Q, s, tau, rng):
+    """Sample from P(a) ∝ exp(Q[s, a] / τ), shifted by the row's max for stability."""
+    top = row_max(Q, s)
+    total = 0.0
+    for a in range(Q.shape[1]):
+        total += np.exp((Q[s, a] - top) / tau)
+    u = uniform(rng) * total
+    for a in range(Q.shape[1]):
+        u -= np.exp((Q[s, a] - top) / tau)
+        if u <= 0.0:
+            return a
+    return Q.shape[1] - 1
+
+
+@jit
+def ucb_action(Q, N, s, t, c, rng):
+    """UCB1: an untried action if any (chosen at random), else argmax Q + c·√(ln t / N)."""
+    n_actions = Q.shape[1]
+    untried = 0
+    for a in range(n_actions):
+        if N[s, a] == 0:
+            untried += 1
+    if untried > 0:
+        pick = randint(rng, untried)
+        for a in range(n_actions):
+            if N[s, a] == 0:
+                if pick == 0:
+                    return a
+                pick -= 1
+    log_t = np.log(t)
+    best_action, best, ties = 0, -np.inf, 0
+    for a in range(n_actions):
+        score = Q[s, a] + c * np.sqrt(log_t / N[s, a])
+        if score > best:
+            best_action, best, ties = a, score, 1
+        elif score == best:
+            ties += 1
+            if randint(rng, ties) == 0:
+                best_action = a
+    return best_action
+
+
+@jit
+def directed_action(Q, N, s, t, strategy, level, c, rng):
+    """Boltzmann or UCB1 (kept out of line so the ε-greedy path stays small and fast)."""
+    if strategy == BOLTZMANN:
+        return softmax_action(Q, s, level, rng)
+    return ucb_action(Q, N, s, t + 1, c, rng)
+
+
+@jit_inline
+def reward_bonus(N, s, a, strategy, c):
+    """The count bonus β/√N(s,a) (N already counts this visit); zero for other strategies."""
+    if strategy == COUNT:
+        return c / np.sqrt(N[s, a])
+    return 0.0

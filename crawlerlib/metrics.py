@@ -1,0 +1,121 @@
+"""The numbers every act reports, computed from per-step reward traces.
+
+A trace is the reward of each step of one run, r_1 … r_B; most functions accept one trace
+(shape (B,)) or a population of them (shape (n_runs, B)) and answer per run.
+
+* :func:`max_velocity`: the best trailing ``window``-step mean (the study's "peak", max_v)
+* :func:`mean_velocity`: the mean of the whole trace (mean_v)
+* :func:`percent_of_optimum`: max_v / v* × 100
+* :func:`steps_to_fraction`: the first step whose trailing mean reaches ``fraction`` · v* (t85)
+* :func:`greedy_velocity`: the exact long-run velocity of the greedy policy of a Q-table
+* :func:`summarize`: median, quartiles and a bootstrap CI of the median over seeds
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _validate
+from .planning import limit_cycle
+
+
+def _traces(rewards, window: int | None = None) -> tuple[np.ndarray, bool]:
+    r = np.asarray(rewards, dtype=np.float64)
+    if r.ndim not in (1, 2) or r.shape[-1] == 0:
+        raise ValueError(f"rewards of shape {r.shape} is invalid: expected (B,) or (n_runs, B) with B >= 1")
+    if window is not None and r.shape[-1] < window:
+        raise ValueError(f"window={window} is invalid: it must not exceed the trace length {r.shape[-1]}")
+    return np.atleast_2d(r), r.ndim == 1
+
+
+def trailing_mean(rewards, window: int = 1000) -> np.ndarray:
+    """Trailing ``window``-step mean at every step t ≥ window: shape (n_runs, B − window + 1).
+
+    Column ``c`` is the mean of steps c+1 … c+window (1-indexed), i.e. the velocity at step
+    t = c + window.
+    """
+    window = _validate.positive_int("window", window)
+    r, single = _traces(rewards, window)
+    x = np.concatenate([np.zeros((r.shape[0], 1)), np.cumsum(r, axis=1)], axis=1)
+    out = (x[:, window:] - x[:, :-window]) / window
+    return out[0] if single else out
+
+
+def max_velocity(rewards, window: int = 1000):
+    """max_v: the maximum over t ≥ ``window`` of the trailing ``window``-step mean reward."""
+    m = trailing_mean(rewards, window).max(axis=-1)
+    return float(m) if np.ndim(m) == 0 else m
+
+
+def mean_velocity(rewards):
+    """mean_v: the mean reward per step over the whole trace."""
+    r, single = _traces(rewards)
+    m = r.mean(axis=1)
+    return float(m[0]) if single else m
+
+
+def percent_of_optimum(value, v_star: float):
+    """``value`` as a percentage of the optimum ``v_star`` (> 0)."""
+    v_star = _validate.real("v_star", v_star, low=0.0, low_open=True)
+    return 100.0 * np.asarray(value, dtype=float) / v_star
+
+
+def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: int = 1000):
+    """t85: first step t at which the trailing ``window``-step mean reaches ``fraction · ceiling``.
+
+    Returns an int (or ``None`` where never) for one trace, a list of those for a population.
+    """
+    ceiling = _validate.real("ceiling", ceiling, low=0.0, low_open=True)
+    fraction = _validate.real("fraction", fraction, low=0.0, high=1.0, low_open=True)
+    window = _validate.positive_int("window", window)
+    m = np.atleast_2d(trailing_mean(rewards, window))
+    hit = m >= fraction * ceiling
+    out = [int(np.argmax(row)) + window if row.any() else None for row in hit]
+    return out[0] if np.ndim(rewards) == 1 else out
+
+
+def greedy_velocity(mdp, Q):
+    """greedy_v: exact long-run velocity of the greedy policy of ``Q`` from ``mdp.start``.
+
+    The greedy policy takes the lowest action index on ties (the planning convention), so it
+    is a fixed function of the table; on a deterministic MDP it ends in a cycle whose mean
+    reward is its velocity. ``Q`` may be (n_states, n_actions) or (n_runs, n_states, n_actions).
+    """
+    Q = np.asarray(Q, dtype=float)
+    if Q.ndim not in (2, 3) or Q.shape[-2:] != np.shape(mdp.T):
+        raise ValueError(f"Q of shape {Q.shape} is invalid: expected (n_runs,) + {np.shape(mdp.T)}")
+    values = [limit_cycle(mdp, np.argmax(q, axis=1)).mean_reward for q in np.reshape(Q, (-1,) + Q.shape[-2:])]
+    return values[0] if Q.ndim == 2 else np.array(values)
+
+
+@dataclass(frozen=True)
+class Summary:
+    """Median and spread of one quantity over seeds."""
+
+    median: float
+    q25: float
+    q75: float
+    ci_low: float
+    ci_high: float
+    minimum: float
+    maximum: float
+    n: int
+
+    def __str__(self) -> str:
+        return f"{self.median:.3f} [IQR {self.q25:.3f}–{self.q75:.3f}, n={self.n}]"
+
+
+def summarize(values, confidence: float = 0.95, n_boot: int = 2000, seed: int = 0) -> Summary:
+    """Median, interquartile range and a percentile-bootstrap CI of the median over seeds."""
+    v = np.asarray(values, dtype=float).ravel()
+    if v.size == 0 or not np.isfinite(v).all():
+        raise ValueError(f"values={values!r} is invalid: expected one or more finite numbers")
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
+    n_boot = _validate.positive_int("n_boot", n_boot)
+    rng = np.random.default_rng(seed)
+    medians = np.median(rng.choice(v, size=(n_boot, v.size), replace=True), axis=1)
+    lo, hi = np.quantile(medians, [(1 - confidence) / 2, (1 + confidence) / 2])
+    q25, med, q75 = np.quantile(v, [0.25, 0.5, 0.75])
+    return Summary(float(med), float(q25), float(q75), float(lo), float(hi), float(v.min()), float(v.max()), int(v.size))

@@ -1,0 +1,160 @@
+"""Models rebuilt from experience: random walks, the determinism probe, empirical tables."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _validate, physics
+from .._numba import jit, randint, seed_states
+from ._tables import start_state
+
+
+@dataclass(frozen=True)
+class EmpiricalModel:
+    """Transition tables estimated from observed (s, a, s', r) tuples.
+
+    Attributes
+    ----------
+    T : ndarray of int64 (n_states, n_actions)
+        Most recently observed next state; a self-loop for pairs never tried.
+    R : ndarray (n_states, n_actions)
+        Mean observed reward; 0 for pairs never tried.
+    counts : ndarray of int64
+        How often each pair was tried.
+    start : int or None
+        Start state, if known.
+    """
+
+    T: np.ndarray
+    R: np.ndarray
+    counts: np.ndarray
+    start: int | None = None
+
+    @property
+    def known(self) -> np.ndarray:
+        """Boolean mask of the pairs that were tried at least once."""
+        return self.counts > 0
+
+    def mismatches(self, mdp) -> int:
+        """Number of tried pairs whose next state or reward differs from ``mdp``'s tables."""
+        k = self.known
+        wrong = (self.T[k] != np.asarray(mdp.T)[k]) | ~np.isclose(self.R[k], np.asarray(mdp.R)[k], rtol=0, atol=1e-12)
+        return int(wrong.sum())
+
+
+def empirical_model(states, actions, next_states, rewards, n_states: int, n_actions: int = 4, start=None):
+    """Build an :class:`EmpiricalModel` from arrays of observed transitions."""
+    n_states = _validate.positive_int("n_states", n_states)
+    n_actions = _validate.positive_int("n_actions", n_actions)
+    s, a, s2 = (np.asarray(v, dtype=np.int64) for v in (states, actions, next_states))
+    r = np.asarray(rewards, dtype=np.float64)
+    if not (s.shape == a.shape == s2.shape == r.shape) or s.ndim != 1:
+        raise ValueError("states, actions, next_states and rewards must be 1-D arrays of equal length")
+    for name, v, hi in (("states", s, n_states), ("next_states", s2, n_states), ("actions", a, n_actions)):
+        if v.size and (v.min() < 0 or v.max() >= hi):
+            raise ValueError(f"{name} is invalid: values must lie in [0, {hi - 1}]")
+    pair = s * n_actions + a
+    counts = np.bincount(pair, minlength=n_states * n_actions)
+    reward_sum = np.bincount(pair, weights=r, minlength=n_states * n_actions)
+    T = np.repeat(np.arange(n_states, dtype=np.int64), n_actions)  # untried pairs: self-loops
+    T[pair] = s2  # fancy assignment keeps the last observation of each pair
+    R = np.divide(reward_sum, counts, out=np.zeros(n_states * n_actions), where=counts > 0)
+    shape = (n_states, n_actions)
+    return EmpiricalModel(T.reshape(shape), R.reshape(shape), counts.reshape(shape), start)
+
+
+@jit
+def _walk_buckets(n_arm, n_hand, start, steps, rng):
+    """Uniformly random joint moves on the bucket grid, by index arithmetic alone (no tables)."""
+    states = np.empty(steps, dtype=np.int64)
+    actions = np.empty(steps, dtype=np.int64)
+    next_states = np.empty(steps, dtype=np.int64)
+    s = start
+    for t in range(steps):
+        a = randint(rng, 4)
+        i, j = s // n_hand, s % n_hand
+        if a == 0:
+            i = min(i + 1, n_arm - 1)
+        elif a == 1:
+            i = max(i - 1, 0)
+        elif a == 2:
+            j = min(j + 1, n_hand - 1)
+        else:
+            j = max(j - 1, 0)
+        states[t], actions[t] = s, a
+        s = i * n_hand + j
+        next_states[t] = s
+    return states, actions, next_states
+
+
+def random_walk(mdp, steps: int, seed: int = 0, start=None):
+    """A uniformly random walk, with rewards recomputed from the continuous physics.
+
+    Returns ``(states, actions, next_states, rewards)``. The moves use bucket arithmetic and
+    the rewards :func:`crawlerlib.physics.displacement`, so nothing is read from ``mdp.T`` or
+    ``mdp.R``: the walk is an independent witness of what the tables should say.
+    """
+    steps = _validate.positive_int("steps", steps)
+    seed = _validate.integer("seed", seed, low=0)
+    rng = seed_states([seed])[0]
+    s, a, s2 = _walk_buckets(mdp.n_arm, mdp.n_hand, start_state(mdp, start), steps, rng)
+    (th0, ph0), (th1, ph1) = mdp.angles(s), mdp.angles(s2)
+    r = np.where(s == s2, 0.0, physics.displacement(th0, ph0, th1, ph1))
+    return s, a, s2, r
+
+
+@dataclass(frozen=True)
+class DeterminismReport:
+    """Outcome of :func:`determinism_probe`.
+
+    Attributes
+    ----------
+    steps : int
+        Length of the random walk.
+    pairs_seen, pairs_total : int
+        Distinct (s, a) pairs tried, and how many exist.
+    pairs_repeated : int
+        Pairs tried at least twice: the only ones that can show non-determinism.
+    deterministic_fraction : float
+        Among repeated pairs, the fraction whose every observation gave the same (s', r).
+    table_mismatches : int
+        Tried pairs where the observed (s', r) differs from the MDP's compiled tables.
+    model : EmpiricalModel
+        The tables rebuilt from the walk.
+    """
+
+    steps: int
+    pairs_seen: int
+    pairs_total: int
+    pairs_repeated: int
+    deterministic_fraction: float
+    table_mismatches: int
+    model: EmpiricalModel
+
+
+def determinism_probe(mdp, steps: int = 500_000, seed: int = 0) -> DeterminismReport:
+    """Walk at random and check that each (s, a) always leads to the same (s', r)."""
+    s, a, s2, r = random_walk(mdp, steps, seed)
+    n_pairs = mdp.n_states * mdp.n_actions
+    pair = s * mdp.n_actions + a
+    counts = np.bincount(pair, minlength=n_pairs)
+    consistent = np.ones(n_pairs, dtype=bool)
+    for values in (s2.astype(float), r):
+        lo = np.full(n_pairs, np.inf)
+        hi = np.full(n_pairs, -np.inf)
+        np.minimum.at(lo, pair, values)
+        np.maximum.at(hi, pair, values)
+        consistent &= (lo == hi) | (counts == 0)
+    repeated = counts >= 2
+    model = empirical_model(s, a, s2, r, mdp.n_states, mdp.n_actions, start=mdp.start)
+    return DeterminismReport(
+        steps=steps,
+        pairs_seen=int((counts > 0).sum()),
+        pairs_total=n_pairs,
+        pairs_repeated=int(repeated.sum()),
+        deterministic_fraction=float(consistent[repeated].mean()) if repeated.any() else float("nan"),
+        table_mismatches=model.mismatches(mdp),
+        model=model,
+    )

@@ -1,0 +1,127 @@
+"""Value iteration on a deterministic model, and what follows from its values."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit
+from ._tables import policy_array, tables
+
+
+@dataclass(frozen=True)
+class ValueIterationResult:
+    """Outcome of :func:`value_iteration`.
+
+    Attributes
+    ----------
+    V, Q : ndarray
+        Optimal state values (n_states,) and action values (n_states, n_actions).
+    policy : ndarray of int64
+        Greedy policy, lowest action index on ties.
+    iterations : int
+        Sweeps until the Bellman residual max|V_{k+1} − V_k| fell below ``tol``.
+    residual : float
+        The last sweep's Bellman residual.
+    seconds : float
+        Wall-clock time of the sweeps (excluding compilation).
+    gamma, tol : float
+        The arguments used.
+    """
+
+    V: np.ndarray
+    Q: np.ndarray
+    policy: np.ndarray
+    iterations: int
+    residual: float
+    seconds: float
+    gamma: float
+    tol: float
+
+
+@jit
+def _bellman_sweeps(T, R, gamma, tol, max_iter, V):
+    """Synchronous sweeps V(s) ← max_a [R(s,a) + γ V(T(s,a))] until the residual is below tol."""
+    n_states, n_actions = T.shape
+    V_new = np.empty_like(V)
+    residual = np.inf
+    iterations = 0
+    while iterations < max_iter:
+        residual = 0.0
+        for s in range(n_states):
+            best = R[s, 0] + gamma * V[T[s, 0]]
+            for a in range(1, n_actions):
+                q = R[s, a] + gamma * V[T[s, a]]
+                if q > best:
+                    best = q
+            residual = max(residual, abs(best - V[s]))
+            V_new[s] = best
+        V[:] = V_new
+        iterations += 1
+        if residual < tol:
+            break
+    return iterations, residual
+
+
+def value_iteration(mdp, gamma: float = 0.99, tol: float = 1e-8, max_iter: int = 100_000, V0=None):
+    """Solve the discounted control problem by value iteration.
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP or any object with ``T`` and ``R`` tables
+    gamma : float in [0, 1)
+        Discount factor.
+    tol : float > 0
+        Stop once the Bellman residual max|V_{k+1} − V_k| is below ``tol``.
+    max_iter : int ≥ 1
+        Upper bound on sweeps.
+    V0 : array, optional
+        Warm start (zeros by default).
+
+    Returns
+    -------
+    ValueIterationResult
+    """
+    T, R = tables(mdp)
+    gamma = _validate.gamma(gamma)
+    tol = _validate.real("tol", tol, low=0.0, low_open=True)
+    max_iter = _validate.positive_int("max_iter", max_iter)
+    V = np.zeros(T.shape[0]) if V0 is None else np.array(V0, dtype=np.float64)
+    if V.shape != (T.shape[0],):
+        raise ValueError(f"V0 of shape {V.shape} is invalid: expected ({T.shape[0]},)")
+    _bellman_sweeps(T, R, gamma, tol, 1, V.copy())  # compile (or load from cache) outside the timing
+    started = time.perf_counter()
+    iterations, residual = _bellman_sweeps(T, R, gamma, tol, max_iter, V)
+    seconds = time.perf_counter() - started
+    Q = R + gamma * V[T]
+    return ValueIterationResult(V, Q, _argmax_lowest(Q), int(iterations), float(residual), seconds, gamma, tol)
+
+
+def _argmax_lowest(Q: np.ndarray) -> np.ndarray:
+    # np.argmax returns the first maximum: the lowest action index on ties
+    return np.argmax(Q, axis=1).astype(np.int64)
+
+
+def greedy_policy(mdp, V, gamma: float = 0.99) -> np.ndarray:
+    """Greedy policy π(s) = argmax_a [R(s,a) + γ V(T(s,a))], lowest action index on ties."""
+    T, R = tables(mdp)
+    gamma = _validate.gamma(gamma)
+    V = np.asarray(V, dtype=np.float64)
+    if V.shape != (T.shape[0],):
+        raise ValueError(f"V of shape {V.shape} is invalid: expected ({T.shape[0]},)")
+    return _argmax_lowest(R + gamma * V[T])
+
+
+def policy_values(mdp, policy, gamma: float = 0.99) -> np.ndarray:
+    """Exact discounted values of a fixed policy, by solving (I − γ P_π) V = R_π directly."""
+    T, R = tables(mdp)
+    gamma = _validate.gamma(gamma)
+    n = T.shape[0]
+    policy = policy_array(policy, n, T.shape[1])
+    rows = np.arange(n)
+    P = np.zeros((n, n))
+    np.add.at(P, (rows, T[rows, policy]), 1.0)
+    return np.linalg.solve(np.eye(n) - gamma * P, R[rows, policy])

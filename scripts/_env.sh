@@ -1,0 +1,27 @@
+# Sourced by build.sh, test.sh and bench.sh: create the project's environment if it is missing
+# (or if pyproject.toml changed), install the package with its dev tools and register its
+# Jupyter kernel. Needs only Python >= 3.11 with venv and pip.
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$ROOT"
+VENV=${CRAWLERLIB_VENV:-$ROOT/.venv}
+PY=${PYTHON:-python3}
+if [ ! -x "$VENV/bin/python" ]; then
+  echo ">> creating the environment in $VENV"
+  "$PY" -m venv "$VENV"
+fi
+stamp="$VENV/.crawlerlib-installed"
+want=$(cat pyproject.toml | sha256sum | cut -d' ' -f1)
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+  echo ">> installing crawlerlib and its tools (first run takes a few minutes)"
+  "$VENV/bin/python" -m pip install --quiet --upgrade pip
+  "$VENV/bin/python" -m pip install --quiet -e ".[dev]"
+  "$VENV/bin/python" -m ipykernel install --sys-prefix --name crawlerlib --display-name "Python (crawlerlib)" >/dev/null
+  echo "$want" > "$stamp"
+fi
+export PATH="$VENV/bin:$PATH"
+export MPLBACKEND=Agg
+export PYTHONHASHSEED=0
+export CRAWLERLIB_ROOT="$ROOT"
+export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$ROOT/build/numba-cache}"
+mkdir -p "$ROOT/build" "$NUMBA_CACHE_DIR"
