@@ -1,0 +1,36 @@
+import os
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+from crawlerlib import CrawlerMDP  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def mdp():
+    return CrawlerMDP()
+
+
+@pytest.fixture(scope="session")
+def small_mdp():
+    return CrawlerMDP(n_arm=9, n_hand=13)
+
+
+class TinyMDP:
+    """A hand-made deterministic MDP given by its tables."""
+
+    def __init__(self, T, R, start=0):
+        self.T = np.asarray(T, dtype=np.int64)
+        self.R = np.asarray(R, dtype=np.float64)
+        self.start = start
+        self.n_states, self.n_actions = self.T.shape
+
+
+@pytest.fixture
+def chain():
+    # 0 -a0-> 1 -a0-> 2 -a0-> 0 pays 1 per step on 1->2; action 1 stays put for 0.2
+    T = [[1, 0], [2, 1], [0, 2]]
+    R = [[0.0, 0.2], [1.0, 0.2], [0.0, 0.2]]
+    return TinyMDP(T, R)

@@ -1,0 +1,69 @@
+import numpy as np
+import pytest
+from conftest import TinyMDP
+
+from crawlerlib import metrics
+
+
+def test_max_velocity_finds_the_best_window():
+    r = np.zeros(5000)
+    r[2000:3000] = 1.0
+    assert metrics.max_velocity(r) == 1.0
+    assert metrics.max_velocity(np.stack([r, r / 2])) == pytest.approx([1.0, 0.5])
+    assert metrics.max_velocity(np.arange(10.0), window=2) == 8.5
+
+
+def test_the_first_full_window_counts():
+    r = np.r_[np.ones(1000), np.zeros(1000)]
+    assert metrics.max_velocity(r) == 1.0
+
+
+def test_mean_velocity_and_percent():
+    assert metrics.mean_velocity([1.0, 2.0, 3.0]) == 2.0
+    assert metrics.percent_of_optimum(0.45, 0.9) == pytest.approx(50.0)
+
+
+def test_steps_to_fraction_reports_the_first_step_or_none():
+    r = np.r_[np.zeros(2000), np.ones(3000)]
+    # the trailing mean at step t is (t − 2000) / 1000: it reaches 0.85 at t = 2850
+    assert metrics.steps_to_fraction(r, ceiling=1.0) == 2850
+    assert metrics.steps_to_fraction(np.zeros(3000), ceiling=1.0) is None
+    assert metrics.steps_to_fraction(np.stack([r, np.zeros(5000)]), 1.0) == [2850, None]
+
+
+def test_trailing_mean_is_aligned_with_steps():
+    r = np.arange(1.0, 6.0)  # steps 1..5 pay 1..5
+    assert metrics.trailing_mean(r, window=2).tolist() == [1.5, 2.5, 3.5, 4.5]
+
+
+def test_greedy_velocity_follows_the_table(chain):
+    Q_cycle = np.array([[1.0, 0.0], [1.0, 0.0], [1.0, 0.0]])
+    Q_stay = np.array([[0.0, 1.0], [0.0, 1.0], [0.0, 1.0]])
+    assert metrics.greedy_velocity(chain, Q_cycle) == pytest.approx(1 / 3)
+    assert metrics.greedy_velocity(chain, np.stack([Q_cycle, Q_stay])) == pytest.approx([1 / 3, 0.2])
+
+
+def test_summarize():
+    s = metrics.summarize([1, 2, 3, 4, 5])
+    assert (s.median, s.q25, s.q75, s.n, s.minimum, s.maximum) == (3, 2, 4, 5, 1, 5)
+    assert s.ci_low <= s.median <= s.ci_high
+    assert metrics.summarize([2.0] * 4).ci_low == 2.0
+
+
+def test_metrics_reject_bad_arguments():
+    with pytest.raises(ValueError, match="window"):
+        metrics.max_velocity(np.zeros(10), window=20)
+    with pytest.raises(ValueError, match="window"):
+        metrics.max_velocity(np.zeros(10), window=0)
+    with pytest.raises(ValueError, match="rewards"):
+        metrics.max_velocity(np.zeros((2, 2, 2)))
+    with pytest.raises(ValueError, match="ceiling"):
+        metrics.steps_to_fraction(np.zeros(2000), ceiling=0)
+    with pytest.raises(ValueError, match="fraction"):
+        metrics.steps_to_fraction(np.zeros(2000), ceiling=1, fraction=1.5)
+    with pytest.raises(ValueError, match="v_star"):
+        metrics.percent_of_optimum(0.4, -1)
+    with pytest.raises(ValueError, match="values"):
+        metrics.summarize([])
+    with pytest.raises(ValueError, match="Q"):
+        metrics.greedy_velocity(TinyMDP([[0]], [[0.0]]), np.zeros((2, 2)))

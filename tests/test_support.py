@@ -1,0 +1,58 @@
+import json
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from crawlerlib import claims, drawing, physics
+from crawlerlib.agents.population import run_all
+
+
+def test_drawn_tip_never_goes_below_ground_and_keeps_its_distance(mdp):
+    for s in range(0, mdp.n_states, 7):
+        theta, phi = mdp.angles(s)
+        p = drawing.robot_points(theta, phi, x=10.0)
+        x, y = physics.tip_position(theta, phi)
+        assert p["tip"][1] >= -1e-9
+        assert np.hypot(*(p["tip"] - [10.0, 0.0])) == pytest.approx(np.hypot(x, y))
+        assert (p["tilt"] > 0) == (y < 0)
+
+
+def test_artist_updates_in_place(mdp):
+    fig, ax = plt.subplots()
+    artist = drawing.draw_crawler(ax, mdp)
+    before = np.array(artist.hand.get_xydata())
+    n_lines = len(ax.lines)
+    artist.update(mdp.T[mdp.start, 3], x=5.0)
+    assert len(ax.lines) == n_lines
+    assert not np.allclose(before, artist.hand.get_xydata())
+    plt.close(fig)
+
+
+def test_claim_table_round_trips(tmp_path, monkeypatch):
+    monkeypatch.setenv("CRAWLERLIB_ROOT", str(tmp_path))
+    check = claims.ClaimCheck(act=3, title="First contact")
+    check.add("C3.1", "peak after 30k", "0.38", "0.06", claims.FAILS, note="stuck below the cliff")
+    check.add("C1.2", "R-MAX", "100 %", "—", claims.LATER + " (act 14)")
+    saved = json.loads(check.save().read_text())
+    assert saved["act"] == 3 and [c["claim_id"] for c in saved["claims"]] == ["C3.1", "C1.2"]
+    assert "❌ does not hold" in check.markdown() and "stuck below the cliff" in check.markdown()
+    with pytest.raises(ValueError, match="verdict"):
+        check.add("C0", "x", 1, 1, "fine")
+
+
+def test_within():
+    assert claims.within(0.41, 0.411, 0.01) and not claims.within(0.06, 0.38, 0.2)
+
+
+def test_run_all_runs_everything_and_reraises():
+    done = []
+    run_all(done.append, 5, workers=2)
+    assert sorted(done) == list(range(5))
+
+    def fail(k):
+        if k == 3:
+            raise RuntimeError("run 3 failed")
+
+    with pytest.raises(RuntimeError, match="run 3"):
+        run_all(fail, 5, workers=2)
