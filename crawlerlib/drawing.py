@@ -84,3 +84,38 @@ def draw_crawler(ax, mdp, state=None, x: float = 0.0, view=(-20, 220, -60, 130))
     ax.set_xlim(x + left, x + right)
     ax.set_ylim(bottom, top)
     return artist
+
+
+def animate_gait(mdp, states, positions, title: str = "", interval: int = 80, view_width: float = 260.0):
+    """An animation of the crawler through ``states`` with its body at ``positions``.
+
+    ``positions[k]`` is the body's x before step k (the running sum of the rewards), so frame k
+    shows the robot in ``states[k]`` at ``positions[k]``. The camera follows the body.
+    Returns a ``matplotlib.animation.FuncAnimation``; save it with :func:`crawlerlib.plotting.save_animation`.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+
+    states, positions = np.asarray(states), np.asarray(positions, dtype=float)
+    if states.shape != positions.shape or states.ndim != 1 or len(states) == 0:
+        raise ValueError(f"states {states.shape} and positions {positions.shape} must be equal-length 1-D arrays")
+    fig, ax = plt.subplots(figsize=(6.4, 2.8))
+    artist = CrawlerArtist(ax, mdp, int(states[0]), positions[0])
+    ax.set_ylim(-30, 120)
+    ticks = np.arange(0, positions.max() + view_width, 50)
+    ax.vlines(ticks, -8, 0, color=GROUND_COLOR, lw=1)
+    label = ax.text(0.01, 0.95, "", transform=ax.transAxes, va="top", family="monospace")
+    ax.set_title(title)
+    ax.set_xlabel("x (distance units)")
+    ax.set_yticks([])
+    fig.tight_layout()
+
+    def frame(k):
+        x = positions[k]
+        ax.set_xlim(x - 40, x - 40 + view_width)
+        artist.update(int(states[k]), x)
+        velocity = x / k if k else 0.0
+        label.set_text(f"step {k:4d}   x = {x:6.1f}   x/step = {velocity:.3f}")
+        return (*artist.update(int(states[k]), x), label)
+
+    return FuncAnimation(fig, frame, frames=len(states), interval=interval, blit=False)

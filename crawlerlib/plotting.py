@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib as mpl
+import numpy as np
 import matplotlib.pyplot as plt
 
 from .paths import figures_dir
@@ -59,3 +60,41 @@ def save_animation(animation, name: str, fps: int = 12):
     animation.save(path, writer=PillowWriter(fps=fps))
     plt.close(animation._fig)
     return path
+
+
+def state_grid(mdp, values):
+    """Per-state ``values`` as an (n_arm, n_hand) image."""
+    return np.asarray(values).reshape(mdp.n_arm, mdp.n_hand)
+
+
+def state_heatmap(ax, mdp, values, cmap="viridis", label=None, **kwargs):
+    """Per-state values on the (hand bucket → x, arm bucket → y) grid, with a colour bar."""
+    image = ax.imshow(state_grid(mdp, values), origin="lower", cmap=cmap, aspect="auto", **kwargs)
+    ax.set_xlabel("hand bucket j")
+    ax.set_ylabel("arm bucket i")
+    ax.grid(False)
+    if label is not None:
+        ax.figure.colorbar(image, ax=ax, label=label)
+    return image
+
+
+#: grid direction (Δj, Δi) of each action, for arrows on the state grid
+ACTION_ARROWS = np.array([(0, 1), (0, -1), (1, 0), (-1, 0)], dtype=float)
+
+
+def policy_arrows(ax, mdp, policy, **kwargs):
+    """One arrow per state in the direction its action moves the joints, coloured by action."""
+    i, j = np.divmod(np.arange(mdp.n_states), mdp.n_hand)
+    d = ACTION_ARROWS[np.asarray(policy)]
+    colors = np.array(ACTION_COLORS)[np.asarray(policy)]
+    style = dict(angles="xy", scale_units="xy", scale=1.6, width=0.004) | kwargs
+    return ax.quiver(j, i, d[:, 0], d[:, 1], color=colors, **style)
+
+
+def path_on_grid(ax, mdp, states, closed=True, **kwargs):
+    """Draw a sequence of states (e.g. a limit cycle) as a path on the state grid."""
+    i, j = np.divmod(np.asarray(states), mdp.n_hand)
+    if closed:
+        i, j = np.r_[i, i[:1]], np.r_[j, j[:1]]
+    style = dict(color="white", lw=2.5, marker="o", ms=4) | kwargs
+    return ax.plot(j, i, **style)

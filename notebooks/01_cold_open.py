@@ -1,0 +1,151 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 1 · Cold open
+#
+# A small robot lies on a flat floor: a box with a two-joint arm. It can do four things: raise or
+# lower its arm, raise or lower its hand. Pressed in the right order, those four buttons make it
+# **crawl**. This course asks how an agent can discover that order from nothing but a reward
+# signal, and checks every claim a study of this problem made along the way.
+#
+# **You will learn**
+#
+# * what the crawler is, what its four actions do, and what its reward is;
+# * what the *best possible* crawl looks like (computed exactly, as act 11 explains);
+# * the course's promise: every number in it is measured by the notebook you are reading.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Image, Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, LATER, PARTLY, ClaimCheck
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+
+# %% [markdown]
+# ## The four buttons
+#
+# The robot's state is the pair (arm bucket, hand bucket). Each action moves one joint by one bucket.
+# The reward of a step is **Δx**, how far the body moved forward: positive when the hand, pressed
+# on the ground, drags the body forward; zero when the hand moves through the air; negative if it
+# pushes the body back.
+
+# %%
+state, x = mdp.start, 0.0
+rows = ["| step | button | state (arm, hand) | Δx | position x |", "| ---: | --- | --- | ---: | ---: |"]
+for k, action in enumerate([3, 3, 3, 3, 3, 3, 1, 3, 3, 3, 2, 2], start=1):
+    state, reward = mdp.step(state, action)
+    x += reward
+    rows.append(f"| {k} | {physics.ACTION_NAMES[action]} | {mdp.decode(state)} | {reward:+.3f} | {x:.3f} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# Lowering the hand through the air earns nothing until the tip meets the ground; after that
+# each further "hand down" drags the body forward. Lifting it back would slide the body back by
+# exactly as much: every move is reversible, and the only way forward is a *cycle* that pushes on
+# the ground and recovers through the air.
+
+# %% [markdown]
+# ## The best possible crawl
+#
+# Dynamic programming (act 11) computes the optimal policy π\* exactly. Here it is at work: from
+# the start state it settles within a few steps into a 16-step gait.
+
+# %%
+vi = planning.value_iteration(mdp, gamma=0.99)
+cycle = planning.limit_cycle(mdp, vi.policy)
+v_star = planning.max_mean_cycle(mdp)
+n_frames = len(cycle.transient) + 4 * len(cycle)
+states = [mdp.start]
+for _ in range(n_frames - 1):
+    states.append(int(mdp.T[states[-1], vi.policy[states[-1]]]))
+rewards = planning.rollout(mdp, vi.policy, steps=n_frames)
+positions = np.r_[0.0, np.cumsum(rewards)[:-1]]
+animation = drawing.animate_gait(mdp, states, positions, title="The optimal policy π*: a 16-step rowing gait")
+path = plotting.save_animation(animation, "crawler_optimal.gif", fps=10)
+display(Image(filename=str(path)))
+
+# %%
+display(Markdown(
+    f"The optimal gait moves the body **{v_star:.4f} units per step** on average, the most any policy can "
+    f"sustain (Karp's maximum mean cycle, act 11). Its cycle has {len(cycle)} steps: "
+    f"{int(np.sum(cycle.rewards > 1e-9))} that pull along the ground and {int(np.sum(cycle.rewards <= 1e-9))} that recover."
+))
+
+# %% [markdown]
+# ## The story the study tells, and what we will check
+#
+# The study behind this course throws ever cleverer *model-free* methods at the crawler
+# (tuned Q-learning schedules, Bayesian optimization, population-based training, a deep Q-network,
+# exploration bonuses) and reports that all of them plateau far below the optimum, until
+# *model-based* agents close the gap. Two of its opening claims can be measured right now with the
+# plainest learner, tabular Q-learning (act 3), on the recipe the study ends up preferring
+# (α = 0.5, γ = 0.99, ε from 1 to 0.05 over 60 % of the run), with 10 seeds.
+
+# %%
+SEEDS = range(10)
+runs_100k = agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=0.99)
+runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99)  # ε decays over 600k
+pct_100k = metrics.percent_of_optimum(metrics.max_velocity(runs_100k.rewards), v_star)
+pct_1m = metrics.percent_of_optimum(metrics.max_velocity(runs_1m.rewards), v_star)
+moving = metrics.steps_to_fraction(runs_100k.rewards, v_star, fraction=0.10)
+display(Markdown(
+    f"* After **100,000 steps**, Q-learning peaks at a median **{np.median(pct_100k):.0f} %** of v\\* "
+    f"(range {pct_100k.min():.0f}–{pct_100k.max():.0f} %): the study's plateau.\n"
+    f"* After **1,000,000 steps**, with the same recipe (the ε schedule scaled to the longer run), the median peak is "
+    f"**{np.median(pct_1m):.0f} %** of v\\* (range {pct_1m.min():.0f}–{pct_1m.max():.0f} %).\n"
+    f"* Q-learning first moves at 10 % of v\\* (trailing 1000-step mean) after a median of "
+    f"**{int(np.median(moving)):,} steps**."
+))
+
+# %% [markdown]
+# So the plateau is real at the study's budgets, but it is not a wall: plain ε-greedy Q-learning
+# with ten times the experience and an exploration schedule stretched to match nearly reaches
+# the optimum. That changes the shape of the story. The question is not whether model-free learning
+# *can* find the gait, but **how much experience it needs**. Act 12 measures this carefully, and act 14 compares
+# it with the model-based agents, which need far less.
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=1, title="Cold open")
+plateaus = np.median(pct_1m) < 60
+check.add("C1.1", "every model-free method plateaus at ≈42 % of DP", "≈42 %",
+          f"Q-learning: {np.median(pct_100k):.0f} % at 100k steps, {np.median(pct_1m):.0f} % at 1M (median of 10)",
+          HOLDS if plateaus else FAILS,
+          note="true at the study's budgets; with a 1M-step budget plain Q-learning nearly reaches v* (act 12); "
+               "the other model-free methods are checked in acts 4 to 12")
+check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving", "R-MAX < Q-learning's start",
+          f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)",
+          LATER + " (act 14, where R-MAX runs)")
+check.show()
+
+# %%
+assert abs(v_star - 0.8935) < 5e-4 and len(cycle) == 16
+assert 40 < np.median(pct_100k) < 50                  # the study's plateau, at its budget
+assert np.median(pct_1m) > 90                         # ... is not a wall for tabular Q-learning
+assert all(m is not None for m in moving) and 10_000 < np.median(moving) < 40_000
+assert x > 0                                          # the button demo ends ahead of where it started
+
+# %% [markdown]
+# ## Try it
+#
+# Drive the crawler yourself: call `mdp.step(state, action)` with actions 0 to 3 and keep a running
+# sum of the rewards. Can you find a gait that beats 0.5 units per step? (The *be the crawler* widget
+# in act 2 does this with buttons.)

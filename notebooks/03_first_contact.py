@@ -1,0 +1,199 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 3 · First contact: Q-learning with ε-greedy
+#
+# The textbook answer to an unknown MDP is tabular Q-learning. The agent keeps a table
+# $Q(s, a)$ of how good each action is in each state. After every step it nudges the entry
+# it just used towards what it saw:
+#
+# $$Q(s,a) \leftarrow Q(s,a) + \alpha\,\big[r + \gamma \max_{a'} Q(s',a') - Q(s,a)\big].$$
+#
+# It explores ε-greedily: with probability ε a random action, otherwise the best one by the table
+# (ties broken at random). ε starts at 1 (pure exploration) and decays linearly.
+#
+# **You will learn**
+#
+# * how the Q-table fills in as the agent explores, and how to read a learning curve;
+# * why one training run is not evidence, and how the course reports seeds (median and spread);
+# * how to read the study's first numbers, and the budget they actually belong to.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Image, Markdown, display
+from matplotlib.animation import FuncAnimation
+
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+
+# %% [markdown]
+# ## 1. The study's first run
+#
+# The study's recipe: α = 0.5, γ = 0.95, ε from 1.0 to 0.05 linearly over the first 60 % of
+# training, 30,000 steps. It reports that "after 30,000 environment steps the arm crawls", with a
+# mean velocity of about 0.23 and a peak (best trailing 1000-step mean) of about 0.38. We run the
+# recipe on 10 seeds.
+
+# %%
+RECIPE = dict(alpha=0.5, gamma=0.95)  # ε: 1 → 0.05 over 60 % of the budget, the default
+SEEDS = range(10)
+first = agents.q_learning(mdp, budget=30_000, seeds=SEEDS, **RECIPE)
+peak, mean = metrics.max_velocity(first.rewards), metrics.mean_velocity(first.rewards)
+display(Markdown(
+    f"After 30,000 steps: peak velocity median **{np.median(peak):.3f}** (range {peak.min():.3f}–{peak.max():.3f}), "
+    f"mean velocity median **{np.median(mean):.4f}**. Reported: peak ≈ 0.38, mean ≈ 0.23."
+))
+
+# %% [markdown]
+# The agent **does not crawl** after 30,000 steps: its best 1000-step stretch moves the body
+# well under a tenth of what the optimal gait does, and on average it barely moves. Is something
+# wrong with our agent, or with the claim? A sanity check first: the same code with a longer budget.
+#
+# ## 2. Which budget do the reported numbers belong to?
+#
+# We repeat the recipe (ε always decaying over 60 % of the budget) at six budgets, 10 seeds each.
+# The whole scan is 3.3 million Q-learning steps; it takes well under a second.
+
+# %%
+budgets = [30_000, 40_000, 50_000, 60_000, 80_000, 100_000]
+scan = {B: agents.q_learning(mdp, budget=B, seeds=SEEDS, **RECIPE) for B in budgets}
+scan_peak = {B: metrics.max_velocity(r.rewards) for B, r in scan.items()}
+scan_mean = {B: metrics.mean_velocity(r.rewards) for B, r in scan.items()}
+rows = ["| budget | ε decay | peak: median [IQR] | mean: median | seeds crawling (peak > 0.3) |", "| ---: | ---: | --- | ---: | ---: |"]
+for B in budgets:
+    s = metrics.summarize(scan_peak[B])
+    rows.append(f"| {B:,} | {int(0.6 * B):,} | {s.median:.3f} [{s.q25:.3f}–{s.q75:.3f}] | {np.median(scan_mean[B]):.3f} | "
+                f"{np.sum(scan_peak[B] > 0.3)} / {len(SEEDS)} |")
+display(Markdown("\n".join(rows)))
+
+# %%
+match = scan_peak[100_000], scan_mean[100_000]
+first_crawling = min(B for B in budgets if np.mean(scan_peak[B] > 0.3) > 0.5)
+display(Markdown(
+    f"At **100,000** steps the recipe gives peak {np.median(match[0]):.3f} and mean {np.median(match[1]):.3f}: "
+    f"the study's 0.38 and 0.23. The reported numbers describe a 100k-step run, not a 30k one. Most seeds start "
+    f"crawling only from a budget of {first_crawling:,} (ε decaying over {int(0.6 * first_crawling):,} steps). Below that, "
+    f"the agent stops exploring before it has found a stroke worth repeating. This is the exploration \"cliff\" "
+    f"that act 7 studies; the study places it near a 22,000-step decay."
+))
+
+# %% [markdown]
+# ## 3. Watching the table fill in
+#
+# To see what learning looks like, we record $\max_a Q(s,a)$ for every state every 2,000 steps
+# of one 100k-step run and play it back. The grid is the state space of act 2, hand bucket
+# across and arm bucket up. Early on, only the states the random walk has crossed carry value.
+# Later, value concentrates on the stroke the agent has settled into.
+
+# %%
+movie = agents.q_learning(mdp, budget=100_000, seeds=[0], record_every=2_000, **RECIPE)
+frames = movie.values[0]
+epsilon = movie.config["schedule"]
+fig, ax = plt.subplots(figsize=(6.4, 4.2))
+image = plotting.state_heatmap(ax, mdp, frames[-1], cmap="viridis", label="max_a Q(s, a)", vmin=0, vmax=frames.max())
+title = ax.set_title("")
+
+
+def show(k):
+    image.set_data(plotting.state_grid(mdp, frames[k]))
+    step = (k + 1) * movie.config["record_every"]
+    title.set_text(f"Q-learning, step {step:,}   ε = {epsilon(step):.2f}")
+    return image, title
+
+
+fig.tight_layout()
+path = plotting.save_animation(FuncAnimation(fig, show, frames=len(frames)), "q_evolution.gif", fps=8)
+display(Image(filename=str(path)))
+
+# %% [markdown]
+# ## 4. Learning curves: `first_contact.png`
+#
+# A learning curve plots the trailing 1000-step mean reward, the velocity, against training
+# steps. We draw the median over seeds with its interquartile band, for the 30k run and for the
+# 100k run, with the optimum v\* as a dashed line.
+
+# %%
+def velocity_band(ax, runs, label, color):
+    v = metrics.trailing_mean(runs.rewards, window=1000)
+    t = np.arange(1000, runs.rewards.shape[1] + 1)
+    q25, q50, q75 = np.quantile(v, [0.25, 0.5, 0.75], axis=0)
+    ax.fill_between(t, q25, q75, color=color, alpha=0.25, lw=0)
+    ax.plot(t, q50, color=color, label=label)
+
+
+fig, axes = plt.subplots(1, 2, figsize=(13, 4.2), sharey=True)
+for ax, B, color in [(axes[0], 30_000, "#d62728"), (axes[1], 100_000, "#1f77b4")]:
+    velocity_band(ax, scan[B], f"Q-learning, {B // 1000}k steps (median, IQR of {len(SEEDS)} seeds)", color)
+    plotting.optimum_line(ax, v_star)
+    ax.axhline(0.38, color="gray", ls=":", label="study: peak ≈ 0.38")
+    ax.axvline(0.6 * B, color="k", lw=0.8, alpha=0.5)
+    ax.annotate("ε reaches 0.05", (0.6 * B, 0.55), xytext=(4, 0), textcoords="offset points", fontsize=8)
+    ax.set(xlabel="training step", title=f"Budget {B:,}: α = 0.5, γ = 0.95, ε 1 → 0.05 over 60 %")
+    ax.legend(loc="center left", fontsize=8)
+axes[0].set_ylabel("velocity: trailing 1000-step mean Δx")
+pct_100k = 100 * np.median(scan_peak[100_000]) / v_star
+fig.suptitle(f"First contact: Q-learning does not crawl after 30k steps; after 100k it peaks at {pct_100k:.0f} % of v*", fontweight="bold")
+fig.tight_layout()
+plotting.save(fig, "first_contact.png")
+plt.show()
+
+# %%
+crawling = scan_peak[100_000] > 0.3
+display(Markdown(
+    f"Two more things to read off the right panel. The curve climbs while ε falls and goes flat once ε "
+    f"bottoms out, so part of what looks like learning is the agent simply exploring less. And the seeds that crawl "
+    f"({np.sum(crawling)} of {len(SEEDS)}) all flatten at almost the same height, "
+    f"{scan_peak[100_000][crawling].min():.3f}–{scan_peak[100_000][crawling].max():.3f}, far below the dashed line: "
+    f"they agree on a gait, and it is not the best one. The other {np.sum(~crawling)} never start. Act 11 computes the best "
+    f"gait, and acts 4 to 10 try to push this plateau up."
+))
+
+# %% [markdown]
+# ## 5. The ε/τ explorer
+#
+# How an agent turns Q-values into actions is the heart of exploration. The classroom widget for
+# this (softmax temperature τ against ε-greedy on a state's Q-values) is placed here when the
+# widgets are installed; see `crawlerlib.widgets`.
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=3, title="First contact")
+at_30k = within(np.median(peak), 0.38, 0.15) and within(np.median(mean), 0.23, 0.25)
+at_100k = within(np.median(match[0]), 0.38, 0.05) and within(np.median(match[1]), 0.23, 0.15)
+check.add("C3.1", "after 30,000 steps: mean velocity ≈0.23, peak ≈0.38", "mean 0.23, peak 0.38",
+          f"30k: mean {np.median(mean):.4f}, peak {np.median(peak):.3f}; 100k: mean {np.median(match[1]):.3f}, peak {np.median(match[0]):.3f}",
+          HOLDS if at_30k else FAILS,
+          note="not at 30k (the agent has not started crawling); the reported numbers are what the recipe gives at 100k"
+          if at_100k and not at_30k else "")
+check.show()
+
+# %%
+assert np.median(peak) < 0.15 and np.median(mean) < 0.01      # 30k: not crawling, on every count
+assert at_100k                                                # 100k: the study's 0.38 / 0.23
+assert np.all(scan_peak[100_000] < 0.5 * v_star)              # and far from the optimum
+assert movie.values.shape == (1, 50, mdp.n_states)
+
+# %% [markdown]
+# ## Exercise
+#
+# Keep the budget at 30,000 but change the ε decay (the `eps_decay=` argument of `agents.q_learning`).
+# Is there a decay length at which the agent crawls within 30,000 steps? Act 4 does this sweep properly.

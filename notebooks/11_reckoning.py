@@ -1,0 +1,284 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 11 · The reckoning
+#
+# Ten acts of model-free learning have left the crawler at well under half of what it could do.
+# In this act we stop learning and **compute**. The crawler is a finite, deterministic MDP:
+# 1,872 states, four actions, and every (state, action) pair leads to one next state with one
+# reward. A problem like that is solved exactly by dynamic programming, and its best possible
+# speed is given by a graph algorithm from 1978.
+#
+# **You will learn**
+#
+# * how to check empirically that an environment is deterministic, and rebuild its tables from a
+#   random walk;
+# * value iteration, and why its iteration count says more about the stopping rule than about the problem;
+# * Karp's maximum-mean-cycle algorithm: the exact ceiling v* on long-run velocity, with no discount factor;
+# * why, in a deterministic MDP, every fixed policy ends in a cycle, and what the optimal one looks like;
+# * what "101 % of optimal" really measures.
+
+# %%
+# %matplotlib inline
+import time
+
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, LATER, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets
+
+# %% [markdown]
+# ## 1. Is the crawler really deterministic?
+#
+# The study walked at random for 500,000 steps and checked that every (s, a) it saw twice led to
+# the same (s′, r). We do the same, with one precaution: our walk **does not read the MDP's
+# tables**. It moves the joints by bucket arithmetic and recomputes every reward from the
+# continuous physics, so it is an independent witness of what the tables should contain.
+
+# %%
+probe = planning.determinism_probe(mdp, steps=500_000, seed=11)
+display(Markdown(
+    f"The walk tried **{probe.pairs_seen:,} of {probe.pairs_total:,}** (state, action) pairs; "
+    f"{probe.pairs_repeated:,} of them more than once. Among those, the fraction that always gave "
+    f"the same (s′, r) is **{probe.deterministic_fraction:.3f}**, and the rebuilt tables differ from "
+    f"`CrawlerMDP`'s on **{probe.table_mismatches}** pairs."
+))
+
+# %% [markdown]
+# A fraction of 1.000 is what a pure function of (θ, φ) must give, so the honest reading of
+# this check is narrower than "the world is deterministic". It says that the displacement depends only
+# on the joint buckets, not on the body's position or on history, and that the compiled tables
+# are exactly what the physics says. That is all dynamic programming needs.
+#
+# ## 2. Value iteration
+#
+# Value iteration repeats the Bellman optimality backup
+# $V(s) \leftarrow \max_a \big[R(s,a) + \gamma\, V(T(s,a))\big]$ until the largest change in a
+# sweep (the *Bellman residual*) falls below a tolerance. We run it on the model rebuilt from the
+# walk, as the study did, and on the true tables.
+
+# %%
+GAMMA = 0.99
+vi_walk = planning.value_iteration(probe.model, gamma=GAMMA, tol=1e-8)
+vi = planning.value_iteration(mdp, gamma=GAMMA, tol=1e-8)
+same_values = np.allclose(vi_walk.V, vi.V) and (vi_walk.policy == vi.policy).all()
+display(Markdown(
+    f"Value iteration with γ = {GAMMA} and tolerance 10⁻⁸: **{vi.iterations} sweeps in "
+    f"{vi.seconds * 1000:.1f} ms**. The walk's model gives "
+    f"{'the same values and the same policy' if same_values else 'different values'}."
+))
+
+# %% [markdown]
+# The study reports 833 iterations. The count depends only on γ, on the size of the rewards, and
+# on the tolerance. The residual shrinks by a factor γ per sweep, so each factor of 10 in the
+# tolerance costs about ln 10 / −ln γ ≈ 229 sweeps at γ = 0.99. The study did not state its
+# tolerance, so we scan it and find which one gives 833.
+
+# %%
+tolerances = np.logspace(-1, -10, 19)
+sweeps = np.array([planning.value_iteration(mdp, gamma=GAMMA, tol=t).iterations for t in tolerances])
+tol_833 = tolerances[np.argmin(np.abs(sweeps - 833))]
+fig, ax = plt.subplots(figsize=(6, 3))
+ax.semilogx(tolerances, sweeps, "o-")
+ax.axhline(833, color="gray", ls=":", label="the study's 833")
+ax.invert_xaxis()
+ax.set(xlabel="tolerance on the Bellman residual", ylabel="sweeps to converge", title="Value iteration's work is set by the stopping rule")
+ax.legend()
+plt.show()
+display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**; at 10⁻⁸ it is {vi.iterations}."))
+
+# %% [markdown]
+# ## 3. The ceiling: Karp's maximum mean cycle
+#
+# Follow any fixed policy in a deterministic MDP and you must eventually revisit a state; from
+# then on you go round the same cycle forever. So the best long-run velocity of *any* policy is the
+# largest mean reward of a cycle in the transition graph (one node per state, one edge per
+# action). Karp (1978) computes it exactly in O(V·E) time, with no discount factor involved.
+
+# %%
+started = time.perf_counter()
+v_star = planning.max_mean_cycle(mdp)
+karp_seconds = time.perf_counter() - started
+cycle = planning.limit_cycle(mdp, vi.policy)
+display(Markdown(
+    f"**v\\* = {v_star:.4f}** distance units per step (Karp, {karp_seconds:.2f} s). The greedy policy of value "
+    f"iteration enters a **{len(cycle)}-step limit cycle** after {len(cycle.transient)} steps, and that cycle's "
+    f"mean reward is **{cycle.mean_reward:.4f}**: γ = {GAMMA} already yields a velocity-optimal gait."
+))
+
+# %% [markdown]
+# What does the optimal gait do? Each row below is one step of the cycle.
+
+# %%
+ACTION_NAMES = ["arm up", "arm down", "hand up", "hand down"]
+rows = ["| step | (arm, hand) bucket | action | Δx |", "| ---: | --- | --- | ---: |"]
+for k, (s, a, r) in enumerate(zip(cycle.states, cycle.actions, cycle.rewards)):
+    rows.append(f"| {k + 1} | {mdp.decode(s)} | {ACTION_NAMES[a]} | {r:+.3f} |")
+display(Markdown("\n".join(rows)))
+arm_rows = sorted({int(mdp.decode(s)[0]) for s in cycle.states})
+hand_span = [int(mdp.decode(s)[1]) for s in cycle.states]
+display(Markdown(
+    f"The gait uses arm buckets {arm_rows} and hand buckets {min(hand_span)}–{max(hand_span)}, out of "
+    f"0–{mdp.n_arm - 1} and 0–{mdp.n_hand - 1}. It is a rowing stroke: the hand swings up through the air with "
+    f"the arm raised (Δx = 0), the arm drops to plant the hand, and the hand pulls down along the ground, "
+    f"each step paying about 2 units."
+))
+
+# %% [markdown]
+# ## 4. Comparing with what learning achieved
+#
+# The study's table compares π\*, Karp's ceiling, and the best tabular and DQN runs. We measure π\* the way every
+# learning agent is measured: `max_v`, the best trailing 1000-step mean of a 2,000-step rollout.
+# The tabular rows come from runs this notebook makes: the first recipe (γ = 0.95) and the recipe
+# act 9 finds best (γ = 0.99), each with 10 seeds of 100,000 steps and ε decaying linearly over 60 % of the run.
+
+# %%
+pi_star_rewards = planning.rollout(mdp, vi.policy, steps=2000)
+pi_star_max_v = metrics.max_velocity(pi_star_rewards)
+SEEDS = range(10)
+tabular = {g: agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=g) for g in (0.95, 0.99)}
+tab_max_v = {g: metrics.max_velocity(runs.rewards) for g, runs in tabular.items()}
+best_tabular = max(tab_max_v[0.95].max(), tab_max_v[0.99].max())
+
+rows = ["| approach | max_v | % of v* |", "| --- | ---: | ---: |"]
+for name, value in [("π* from value iteration (simulated, 1000-step window)", pi_star_max_v),
+                    ("Karp's maximum mean cycle v* (exact)", v_star),
+                    ("best tabular Q-learning, γ = 0.95 (10 seeds)", tab_max_v[0.95].max()),
+                    ("best tabular Q-learning, γ = 0.99 (10 seeds)", tab_max_v[0.99].max())]:
+    rows.append(f"| {name} | {value:.3f} | {100 * value / v_star:.1f} % |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# **Why π\* scores above 100 %.** The study has π\* at 0.901 and Karp at 0.894 and calls π\* the 100 %.
+# The exact velocity of π\* *is* Karp's value: its cycle mean equals v\* to machine precision. The excess comes from
+# the metric. A 1000-step window does not hold a whole number of 16-step cycles, so the best
+# window holds every full cycle plus a few extra of the cycle's best steps:
+
+# %%
+full_cycles, extra = divmod(1000, len(cycle))
+best_extra = np.sort(cycle.rewards)[::-1][:extra].sum()
+window_bound = (full_cycles * cycle.rewards.sum() + best_extra) / 1000
+display(Markdown(
+    f"1000 = {full_cycles} × {len(cycle)} + {extra}: the best window holds {full_cycles} full cycles plus "
+    f"{extra} more steps, worth at most the cycle's {extra} best rewards, so it averages at most ({full_cycles} × {cycle.rewards.sum():.3f} + {best_extra:.3f}) / 1000 "
+    f"= **{window_bound:.4f}**; the simulated best window is **{pi_star_max_v:.4f}**. So \"101 %\" in the "
+    f"study's act 14 measures the window's excess over v\\*, not an agent beating the optimum."
+))
+
+# %% [markdown]
+# ## 5. Distance: how long to crawl 500 units?
+
+# %%
+pi_star_steps_500 = planning.steps_to_distance(pi_star_rewards, 500)
+train_steps_500 = planning.steps_to_distance(tabular[0.99].rewards, 500)
+greedy_rewards = np.stack([planning.rollout(mdp, p, steps=20_000) for p in tabular[0.99].policies])
+greedy_steps_500 = planning.steps_to_distance(greedy_rewards, 500)
+reached = [s for s in greedy_steps_500 if s is not None]
+display(Markdown(
+    f"π\\* reaches x = 500 in **{pi_star_steps_500} steps**. During training, the γ = 0.99 Q-learners first reach "
+    f"x = 500 after a median of **{int(np.median(train_steps_500)):,} steps** (range {min(train_steps_500):,}–"
+    f"{max(train_steps_500):,}), {np.median(train_steps_500) / pi_star_steps_500:.0f}× longer. Their final greedy "
+    f"policies, replayed from the start without exploration, reach it on {len(reached)} of {len(greedy_steps_500)} "
+    f"seeds" + (f" (median {int(np.median(reached)):,} steps)." if reached else ".")
+))
+
+# %% [markdown]
+# The other seeds' greedy policies never get there. From the start state they walk into a
+# region the agent visited only while exploring. Every Q-value there is still exactly 0, so
+# the greedy policy (lowest action on ties) stops against a joint limit. What a model-free agent
+# learns is *local to where it ended up*: this is the `greedy_v` metric of the course at work.
+
+# %% [markdown]
+# ## 6. The picture: `optimal_policy.png`
+
+# %%
+fig, axes = plt.subplots(2, 2, figsize=(13, 9))
+ax = axes[0, 0]
+plotting.state_heatmap(ax, mdp, vi.V, label="V*(s), γ = 0.99")
+ax.set_title("Optimal state values V*")
+ax = axes[0, 1]
+plotting.state_heatmap(ax, mdp, mdp.R.max(axis=1), cmap="Greys", label="best one-step Δx")
+plotting.policy_arrows(ax, mdp, vi.policy)
+ax.set_title("Optimal action in every state (blue: arm, red: hand)")
+ax = axes[1, 0]
+plotting.state_heatmap(ax, mdp, vi.V, label="V*(s)")
+plotting.path_on_grid(ax, mdp, cycle.states)
+i0, j0 = mdp.decode(mdp.start)
+ax.plot(j0, i0, "r*", ms=14, label="start state")
+ax.set(title=f"The {len(cycle)}-step limit cycle of π*", xlim=(10, 30), ylim=(12, 24))
+ax.legend(loc="upper left")
+ax = axes[1, 1]
+labels = ["π* (1000-step window)", "Karp v*", "best tabular\nγ = 0.95", "best tabular\nγ = 0.99"]
+values = [pi_star_max_v, v_star, tab_max_v[0.95].max(), tab_max_v[0.99].max()]
+bars = ax.bar(labels, values, color=[plotting.OPTIMUM_COLOR, plotting.OPTIMUM_COLOR, "#1f77b4", "#1f77b4"])
+ax.bar_label(bars, fmt="%.3f")
+plotting.optimum_line(ax, v_star)
+ax.set(ylabel="velocity (distance per step)", title="Ground truth against learning")
+ax.legend(loc="upper right")
+fig.suptitle("Act 11 · The reckoning: the crawler solved exactly", fontsize=14, fontweight="bold")
+fig.tight_layout()
+plotting.save(fig, "optimal_policy.png")
+plt.show()
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=11, title="The reckoning")
+check.add("C11.1", "determinism over 500k random steps", "1.000",
+          f"{probe.deterministic_fraction:.3f} ({probe.pairs_repeated:,} repeated pairs, {probe.table_mismatches} table mismatches)",
+          HOLDS if probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0 else FAILS)
+check.add("C11.2", "value iteration: 833 iterations, 0.87 s", "833 it., 0.87 s",
+          f"{vi.iterations} it. at tol 1e-8 ({vi.seconds * 1000:.1f} ms); 833 ⇔ tol ≈ {tol_833:.0e}",
+          PARTLY if sweeps.min() <= 833 <= sweeps.max() else FAILS,
+          note="833 is reproduced by some tolerance, which the study does not state; the time is the implementation's")
+check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340",
+          "0.901 / 0.894 / 0.379 / 0.340",
+          f"{pi_star_max_v:.3f} / {v_star:.4f} / {tab_max_v[0.95].max():.3f} (γ 0.95), {tab_max_v[0.99].max():.3f} (γ 0.99) / act 10",
+          HOLDS if within(v_star, 0.894, 0.005) and within(pi_star_max_v, 0.901, 0.005) and within(tab_max_v[0.95].max(), 0.379, 0.03) else FAILS,
+          note="π*'s 0.901 is the 1000-step window's excess over v*; DQN is measured in act 10")
+check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,000",
+          f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)",
+          HOLDS if pi_star_steps_500 == 559 and within(np.median(train_steps_500), 22_000, 0.5) else PARTLY)
+check.add("C11.5", "a 16-step limit cycle", "16 steps", f"{len(cycle)} steps, mean {cycle.mean_reward:.4f}",
+          HOLDS if len(cycle) == 16 else FAILS)
+check.show()
+
+# %%
+# What this notebook establishes, asserted so that a regression anywhere fails CI.
+assert mdp.n_states == 1872 and probe.pairs_seen == probe.pairs_total == 7488
+assert probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0
+assert same_values
+assert abs(v_star - 0.8935) < 5e-4                       # the Karp ceiling
+assert abs(cycle.mean_reward - v_star) < 1e-9            # π*'s gait attains it exactly
+assert len(cycle) == 16                                  # the limit cycle
+assert pi_star_steps_500 == 559                          # x = 500
+assert v_star < pi_star_max_v <= window_bound + 1e-12    # the "101 %" is the window's excess
+assert sweeps[np.argmin(np.abs(tolerances - 1e-3))] < 833 < sweeps[np.argmin(np.abs(tolerances - 1e-4))]
+assert (tab_max_v[0.99] < 0.5 * v_star).all()            # 100k-step tabular runs stay below half of v*
+assert abs(tab_max_v[0.95].max() - 0.379) < 0.01
+
+# %% [markdown]
+# ## Exercise
+#
+# 1. Re-run value iteration with γ = 0.9. Is the greedy policy's limit cycle still optimal? (Act 9 draws
+#    the whole curve of velocity against γ.)
+# 2. Use `planning.max_mean_cycle(CrawlerMDP(9, 13))` to find the ceiling at CS188's own resolution, and
+#    compare it with v\* here. Why is a coarser grid *faster* per step?
+# 3. Karp's algorithm needs O(V²) memory. How would you find v\* for a 360 × 520 crawler?
