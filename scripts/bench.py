@@ -1,0 +1,90 @@
+"""Benchmarks (not tests): Q-learning throughput against the C reference loop, planning
+timings, and each notebook's execution time, printed side by side in one run.
+
+    bash scripts/bench.sh              # throughput and planning
+    bash scripts/bench.sh --notebooks  # ... and execute every notebook, timing each
+
+The C loop is ``../shared/bench/limit.sh`` when that folder is there (it is not part of the
+repository); machines here are shared and noisy, so the ratio measured in the same run is the
+number to read, not the absolute speed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from crawlerlib import CrawlerMDP, agents, metrics, planning
+
+ROOT = Path(__file__).resolve().parents[1]
+C_LOOP = ROOT.parent / "shared" / "bench" / "limit.sh"
+
+
+def best_of(n, fn):
+    times = []
+    for _ in range(n):
+        started = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - started)
+    return min(times)
+
+
+def c_loop(steps: int):
+    if not C_LOOP.exists():
+        return None
+    out = subprocess.run(["bash", str(C_LOOP), str(steps)], capture_output=True, text=True, check=True).stdout
+    match = re.search(r"steps_per_second (\d+)\s+max_v ([\d.]+)", out)
+    return float(match.group(1)), float(match.group(2))
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=2_000_000, help="Q-learning steps per run (default 2M)")
+    parser.add_argument("--notebooks", action="store_true", help="also execute and time every notebook")
+    args = parser.parse_args()
+
+    mdp = CrawlerMDP()
+    B = args.steps
+    recipe = dict(alpha=0.5, gamma=0.99)  # the C loop's recipe: ε 1 → 0.05 over 60 %, random ties
+    agents.q_learning(mdp, 1000, seeds=[0], **recipe)  # compile or load the cache
+    one = best_of(3, lambda: agents.q_learning(mdp, B, seeds=[1], **recipe))
+    n_pop = 8
+    pop = best_of(2, lambda: agents.q_learning(mdp, B, seeds=range(n_pop), **recipe))
+    ours_max_v = metrics.max_velocity(agents.q_learning(mdp, B, seeds=[1], **recipe).rewards)[0]
+    reference = c_loop(B)
+
+    print(f"Q-learning, 36×52 crawler, {B:,} steps per run")
+    print(f"  crawlerlib, 1 run            {B / one / 1e6:7.1f} M steps/s   (max_v {ours_max_v:.3f})")
+    print(f"  crawlerlib, {n_pop} runs, all cores {n_pop * B / pop / 1e6:7.1f} M steps/s")
+    if reference:
+        c_sps, c_max_v = reference
+        print(f"  C reference loop, 1 run      {c_sps / 1e6:7.1f} M steps/s   (max_v {c_max_v:.3f})")
+        print(f"  ratio crawlerlib / C, 1 run  {B / one / c_sps:7.2f}   (budget: >= 0.50)")
+    else:
+        print(f"  C reference loop not found at {C_LOOP}: no ratio")
+
+    planning.value_iteration(mdp)
+    planning.max_mean_cycle(CrawlerMDP(9, 13))
+    vi = planning.value_iteration(mdp, gamma=0.99, tol=1e-8)
+    karp = best_of(3, lambda: planning.max_mean_cycle(mdp))
+    probe = best_of(3, lambda: planning.determinism_probe(mdp, 500_000))
+    print("Planning, 36×52 crawler")
+    print(f"  value iteration γ=0.99 tol 1e-8   {vi.iterations} sweeps   {vi.seconds * 1000:7.1f} ms")
+    print(f"  Karp maximum mean cycle           {karp * 1000:7.1f} ms")
+    print(f"  determinism probe, 500k steps     {probe * 1000:7.1f} ms")
+
+    if args.notebooks:
+        print("Notebooks (executed one by one; budget <= 90 s each)")
+        sys.stdout.flush()
+        subprocess.run([sys.executable, str(ROOT / "scripts" / "notebooks.py"), "execute"], check=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
