@@ -74,6 +74,8 @@ class TabularRuns:
         Snapshots of max_a Q(s, a) every ``config['record_every']`` steps (empty unless asked).
     config : dict
         The hyperparameters of the call.
+    model : dict
+        For model-based agents, the learned model of each run (see the agent's docstring).
     """
 
     rewards: np.ndarray
@@ -82,11 +84,23 @@ class TabularRuns:
     seeds: np.ndarray
     values: np.ndarray
     config: dict = field(default_factory=dict)
+    model: dict = field(default_factory=dict)
 
     @property
     def policies(self) -> np.ndarray:
         """Greedy policy of each final Q-table (lowest action index on ties), (n_runs, n_states)."""
         return np.argmax(self.Q, axis=2)
+
+
+def exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon) -> Schedule:
+    """The ε schedule of an ε-greedy agent: ``epsilon`` if given, else linear ε_start → ε_end
+    over ``eps_decay`` steps (default 60 % of the budget)."""
+    if epsilon is None:
+        eps_decay = int(round(0.6 * budget)) if eps_decay is None else eps_decay
+        eps_decay = _validate.positive_int("eps_decay", eps_decay)
+        epsilon = linear(_validate.real("eps_start", eps_start, low=0, high=1),
+                         _validate.real("eps_end", eps_end, low=0, high=1), eps_decay)
+    return make(epsilon, "epsilon").check_range("epsilon", 0.0, 1.0)
 
 
 def q_learning(
@@ -157,12 +171,7 @@ def q_learning(
             raise ValueError(f"tau={tau!r} is invalid: the temperature must stay > 0")
         constant_c = 0.0
     else:
-        if epsilon is None:
-            eps_decay = int(round(0.6 * budget)) if eps_decay is None else eps_decay
-            eps_decay = _validate.positive_int("eps_decay", eps_decay)
-            epsilon = linear(_validate.real("eps_start", eps_start, low=0, high=1),
-                             _validate.real("eps_end", eps_end, low=0, high=1), eps_decay)
-        explore = make(epsilon, "epsilon").check_range("epsilon", 0.0, 1.0)
+        explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
         constant_c = {"count": _validate.real("beta", beta, low=0), "ucb": _validate.real("c", c, low=0)}.get(exploration, 0.0)
     record_every = _validate.integer("record_every", record_every, low=0)
     n_runs, (n_states, n_actions) = len(seeds), T.shape

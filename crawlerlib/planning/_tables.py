@@ -23,7 +23,7 @@ def tables(mdp) -> tuple[np.ndarray, np.ndarray]:
 def start_state(mdp, start) -> int:
     from .. import _validate
 
-    n_states = np.shape(mdp.T)[0]
+    n_states = np.shape(mdp.R)[0]
     if start is None:
         start = getattr(mdp, "start", None)
         if start is None:

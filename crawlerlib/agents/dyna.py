@@ -1,0 +1,112 @@
+"""Dyna-Q and Dyna-Q+ (Sutton 1990; Sutton & Barto 2018, §8.2–8.3), for a population of seeds.
+
+Dyna-Q is Q-learning that also keeps a *model* of what it has seen, ``Model(s, a) = (s', r)``,
+and after every real step replays ``n`` remembered transitions, chosen uniformly among the
+pairs observed so far, as if they were new experience::
+
+    a ← ε-greedy in Q[s];   s', r ← env(s, a)
+    Q[s, a] ← Q[s, a] + α (r + γ max Q[s'] − Q[s, a])          # direct RL
+    Model[s, a] ← (s', r)                                          # model learning
+    repeat n times:                                                # planning
+        (ŝ, â) ← a random previously observed pair;   ŝ', r̂ ← Model[ŝ, â]
+        Q[ŝ, â] ← Q[ŝ, â] + α (r̂ + κ √τ(ŝ, â) + γ max Q[ŝ'] − Q[ŝ, â])
+
+Dyna-Q+ adds the bonus κ√τ, τ being the number of real steps since (ŝ, â) was last tried,
+so pairs not tried for a long time look attractive again; κ = 0 is plain Dyna-Q, and n = 0
+is exactly Q-learning (same seed, same trace).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit, randint, seed_states, uniform
+from ..planning._tables import start_state, tables
+from .exploration import greedy_action, row_max
+from .population import run_all
+from .q_learning import TabularRuns, exploration_schedule
+from .schedules import make, schedule_value
+
+
+@jit
+def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rng, Q, N, rewards,
+               model_next, model_reward, last_tried, seen_pairs):
+    n_actions = Q.shape[1]
+    n_seen = 0
+    s = start
+    for t in range(budget):
+        if uniform(rng) < schedule_value(explore, t):
+            a = randint(rng, n_actions)
+        else:
+            a = greedy_action(Q, s, rng)
+        s_next, r = T[s, a], R[s, a]
+        step_size = schedule_value(alpha, t)
+        Q[s, a] += step_size * (r + gamma * row_max(Q, s_next) - Q[s, a])
+        if N[s, a] == 0:
+            seen_pairs[n_seen] = s * n_actions + a
+            n_seen += 1
+        N[s, a] += 1
+        model_next[s, a], model_reward[s, a], last_tried[s, a] = s_next, r, t
+        for _ in range(n_planning):
+            pair = seen_pairs[randint(rng, n_seen)]
+            ps, pa = pair // n_actions, pair % n_actions
+            bonus = kappa * np.sqrt(t - last_tried[ps, pa]) if kappa > 0.0 else 0.0
+            target = model_reward[ps, pa] + bonus + gamma * row_max(Q, model_next[ps, pa])
+            Q[ps, pa] += step_size * (target - Q[ps, pa])
+        rewards[t] = r
+        s = s_next
+
+
+def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, alpha=0.5, gamma: float = 0.99,
+           eps_start: float = 1.0, eps_end: float = 0.05, eps_decay: int | None = None, epsilon=None,
+           progress: bool = False) -> TabularRuns:
+    """Train one Dyna-Q (``kappa = 0``) or Dyna-Q+ (``kappa > 0``) agent per seed.
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP or any object with ``T``, ``R`` and ``start``
+    budget : int ≥ 1
+        Real environment steps per run.
+    seeds : iterable of distinct non-negative ints
+    n_planning : int ≥ 0
+        Planning updates per real step, replayed from the learned model.
+    kappa : float ≥ 0
+        Dyna-Q+ exploration bonus κ√τ in planning updates.
+    alpha, gamma, eps_start, eps_end, eps_decay, epsilon
+        As in :func:`crawlerlib.agents.q_learning` (ε-greedy only).
+
+    Returns
+    -------
+    TabularRuns
+        ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
+    """
+    T, R = tables(mdp)
+    start = start_state(mdp, None)
+    budget = _validate.positive_int("budget", budget)
+    seeds = _validate.seeds(seeds)
+    n_planning = _validate.integer("n_planning", n_planning, low=0)
+    kappa = _validate.real("kappa", kappa, low=0.0)
+    alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
+    gamma = _validate.gamma(gamma)
+    explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+    n_runs, (n_states, n_actions) = len(seeds), T.shape
+    Q = np.zeros((n_runs, n_states, n_actions))
+    N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
+    rewards = np.empty((n_runs, budget))
+    model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(n_runs, axis=0)
+    model_reward = np.zeros((n_runs, n_states, n_actions))
+    last_tried = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
+    seen = np.zeros((n_runs, n_states * n_actions), dtype=np.int64)
+    rng = seed_states(seeds)
+    alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
+
+    def run(k):
+        dyna_q_run(T, R, start, budget, alpha_a, gamma, explore_a, n_planning, kappa, rng[k], Q[k], N[k],
+                   rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k])
+
+    run_all(run, n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"))
+    config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=budget, n_planning=n_planning, kappa=kappa,
+                  alpha=alpha_s, gamma=gamma, schedule=explore)
+    model = dict(next=model_next, reward=model_reward, known=N > 0)
+    return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)

@@ -1,0 +1,125 @@
+"""Prioritized sweeping (Moore & Atkeson 1993; Sutton & Barto 2018, §8.4), for a population of seeds.
+
+Dyna-Q replays remembered transitions at random. Prioritized sweeping replays them in order of
+how much they would change: it keeps a queue of pairs keyed by the size of their Bellman error
+and, after each update of a state, queues the pairs that *lead into* that state (its
+predecessors in the learned model)::
+
+    a ← ε-greedy in Q[s];   s', r ← env(s, a);   Model[s, a] ← (s', r)
+    P ← |r + γ max Q[s'] − Q[s, a]|;   if P > θ: queue (s, a) with priority P
+    repeat up to n times, while the queue is not empty:
+        (ŝ, â) ← the pair of highest priority;   ŝ', r̂ ← Model[ŝ, â]
+        Q[ŝ, â] ← Q[ŝ, â] + α (r̂ + γ max Q[ŝ'] − Q[ŝ, â])
+        for every (s̄, ā) the model predicts leads to ŝ:
+            P ← |r̄ + γ max Q[ŝ] − Q[s̄, ā]|;   if P > θ: queue (s̄, ā) with priority P
+
+As in Sutton & Barto's box, the real transition is learned through the queue, so n ≥ 1 is
+needed to learn at all. The model stores one outcome per pair: it assumes a deterministic world.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit, randint, seed_states, uniform
+from ..planning._tables import start_state, tables
+from . import _heap
+from .exploration import greedy_action, row_max
+from .population import run_all
+from .q_learning import TabularRuns, exploration_schedule
+from .schedules import make, schedule_value
+
+
+@jit
+def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_planning, theta, rng, Q, N, rewards,
+                             model_next, model_reward, first_predecessor, next_predecessor, prio, item, queued):
+    n_actions = Q.shape[1]
+    size = 0
+    s = start
+    for t in range(budget):
+        if uniform(rng) < schedule_value(explore, t):
+            a = randint(rng, n_actions)
+        else:
+            a = greedy_action(Q, s, rng)
+        s_next, r = T[s, a], R[s, a]
+        pair = s * n_actions + a
+        if N[s, a] == 0:  # a new edge of the model: remember it as a predecessor of s_next
+            next_predecessor[pair] = first_predecessor[s_next]
+            first_predecessor[s_next] = pair
+        N[s, a] += 1
+        model_next[s, a], model_reward[s, a] = s_next, r
+        priority = abs(r + gamma * row_max(Q, s_next) - Q[s, a])
+        if priority > theta:
+            size = _heap.push(prio, item, size, queued, pair, priority)
+        step_size = schedule_value(alpha, t)
+        for _ in range(n_planning):
+            p, size = _heap.pop(prio, item, size, queued)
+            if p < 0:
+                break
+            ps, pa = p // n_actions, p % n_actions
+            Q[ps, pa] += step_size * (model_reward[ps, pa] + gamma * row_max(Q, model_next[ps, pa]) - Q[ps, pa])
+            target = gamma * row_max(Q, ps)
+            q = first_predecessor[ps]
+            while q >= 0:
+                qs, qa = q // n_actions, q % n_actions
+                priority = abs(model_reward[qs, qa] + target - Q[qs, qa])
+                if priority > theta:
+                    size = _heap.push(prio, item, size, queued, q, priority)
+                q = next_predecessor[q]
+        rewards[t] = r
+        s = s_next
+
+
+def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: float = 1e-4, alpha=0.5,
+                         gamma: float = 0.99, eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
+                         epsilon=None, progress: bool = False) -> TabularRuns:
+    """Train one prioritized-sweeping agent per seed.
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP or any object with ``T``, ``R`` and ``start``
+    budget : int ≥ 1
+        Real environment steps per run.
+    seeds : iterable of distinct non-negative ints
+    n_planning : int ≥ 1
+        Queue updates per real step (fewer if the queue empties).
+    theta : float ≥ 0
+        Priority threshold θ: smaller Bellman errors are not queued.
+    alpha, gamma, eps_start, eps_end, eps_decay, epsilon
+        As in :func:`crawlerlib.agents.q_learning` (ε-greedy only).
+
+    Returns
+    -------
+    TabularRuns
+        ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
+    """
+    T, R = tables(mdp)
+    start = start_state(mdp, None)
+    budget = _validate.positive_int("budget", budget)
+    seeds = _validate.seeds(seeds)
+    n_planning = _validate.integer("n_planning", n_planning, low=1)
+    theta = _validate.real("theta", theta, low=0.0)
+    alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
+    gamma = _validate.gamma(gamma)
+    explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+    n_runs, (n_states, n_actions) = len(seeds), T.shape
+    n_pairs = n_states * n_actions
+    Q = np.zeros((n_runs, n_states, n_actions))
+    N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
+    rewards = np.empty((n_runs, budget))
+    model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(n_runs, axis=0)
+    model_reward = np.zeros((n_runs, n_states, n_actions))
+    rng = seed_states(seeds)
+    alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
+
+    def run(k):
+        first, nxt = np.full(n_states, -1, dtype=np.int64), np.full(n_pairs, -1, dtype=np.int64)
+        prioritized_sweeping_run(T, R, start, budget, alpha_a, gamma, explore_a, n_planning, theta, rng[k], Q[k],
+                                 N[k], rewards[k], model_next[k], model_reward[k], first, nxt, *_heap.new_heap(n_pairs))
+
+    run_all(run, n_runs, progress=progress and "prioritized sweeping")
+    config = dict(agent="prioritized_sweeping", budget=budget, n_planning=n_planning, theta=theta, alpha=alpha_s,
+                  gamma=gamma, schedule=explore)
+    model = dict(next=model_next, reward=model_reward, known=N > 0)
+    return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)

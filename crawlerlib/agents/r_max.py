@@ -1,0 +1,195 @@
+"""R-MAX (Brafman & Tennenholtz 2002), for a population of seeds.
+
+R-MAX learns a model and plans in it, and explores by *optimism*: a pair it has tried fewer
+than ``m`` times is "unknown" and is valued as if it paid ``R_max`` forever, V_max =
+R_max / (1 − γ). A pair becomes known after ``m`` visits; its model is then fixed at the
+empirical distribution of those ``m`` next states and their mean reward (so m > 1 is right on
+stochastic MDPs too). After each pair becomes known, ``K`` sweeps of value iteration update the
+values, warm-started from the previous ones::
+
+    V ← V_max everywhere
+    loop:
+        a ← argmax_a Q̂(s, a)  (random ties),   Q̂(s, a) = R̂(s,a) + γ Σ P̂(s'|s,a) V(s')  if known,  V_max if not
+        s', r ← env(s, a);   record (s', r) if (s, a) is still unknown
+        if (s, a) has just become known:  K in-place sweeps  V(x) ← max_a Q̂(x, a)
+
+There is no ε and no schedule: the optimism *is* the exploration.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit, randint, seed_states, uniform
+from ..planning._tables import start_state
+from .population import run_all
+from .q_learning import TabularRuns
+
+
+@jit
+def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
+    if not known[x, a]:
+        return v_max
+    expected = 0.0
+    for k in range(m):
+        expected += V[outcomes[x, a, k]]
+    return reward_mean[x, a] + gamma * expected / m
+
+
+@jit
+def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol):
+    n_states, n_actions = known.shape
+    for _ in range(n_sweeps):
+        residual = 0.0
+        for x in range(n_states):
+            best = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, 0)
+            for a in range(1, n_actions):
+                best = max(best, _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a))
+            residual = max(residual, abs(best - V[x]))
+            V[x] = best
+        if residual < tol:
+            break
+
+
+@jit
+def _sample_next(next_states, cum_probs, s, a, rng):
+    if next_states.shape[2] == 1:
+        return next_states[s, a, 0]
+    u = uniform(rng)
+    for k in range(next_states.shape[2]):
+        if u < cum_probs[s, a, k]:
+            return next_states[s, a, k]
+    return next_states[s, a, next_states.shape[2] - 1]
+
+
+@jit
+def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
+              outcomes, reward_sum, reward_mean, known):
+    n_actions = R.shape[1]
+    v_max = r_max / (1.0 - gamma)
+    scores = np.empty(n_actions)
+    s = start
+    for t in range(budget):
+        for a in range(n_actions):
+            scores[a] = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, s, a)
+        best, ties, a = scores[0], 1, 0
+        for b in range(1, n_actions):
+            if scores[b] > best:
+                best, ties, a = scores[b], 1, b
+            elif scores[b] == best:
+                ties += 1
+                if randint(rng, ties) == 0:
+                    a = b
+        s_next, r = _sample_next(next_states, cum_probs, s, a, rng), R[s, a]
+        if not known[s, a]:
+            outcomes[s, a, N[s, a]] = s_next
+            reward_sum[s, a] += r
+            N[s, a] += 1
+            if N[s, a] == m:
+                known[s, a] = True
+                reward_mean[s, a] = reward_sum[s, a] / m
+                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol)
+        else:
+            N[s, a] += 1
+        rewards[t] = r
+        s = s_next
+
+
+def _environment(mdp):
+    """(next_states, cum_probs, R) with next-state candidates per pair; deterministic MDPs have one."""
+    R = np.ascontiguousarray(mdp.R, dtype=np.float64)
+    P = getattr(mdp, "P", None)
+    if P is None:
+        T = np.ascontiguousarray(mdp.T, dtype=np.int64)
+        if T.shape != R.shape or T.ndim != 2:
+            raise ValueError(f"mdp tables are invalid: T {T.shape} and R {R.shape} must both be (n_states, n_actions)")
+        return T[:, :, None].copy(), np.ones(T.shape + (1,)), R
+    P = np.asarray(P, dtype=np.float64)
+    n_states, n_actions = R.shape
+    if P.shape != (n_states, n_actions, n_states) or (P < 0).any() or not np.allclose(P.sum(axis=2), 1.0):
+        raise ValueError(f"mdp.P of shape {P.shape} is invalid: expected (n_states, n_actions, n_states) probabilities")
+    next_states = np.broadcast_to(np.arange(n_states), P.shape).copy()
+    return next_states, np.cumsum(P, axis=2), R
+
+
+def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int = 20, gamma: float = 0.99,
+          tol: float = 1e-10, progress: bool = False) -> TabularRuns:
+    """Train one R-MAX agent per seed.
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP, or any object with ``R`` and ``start`` and either ``T`` (deterministic)
+        or ``P`` of shape (n_states, n_actions, n_states) (stochastic)
+    budget : int ≥ 1
+        Real environment steps per run.
+    seeds : iterable of distinct non-negative ints
+    r_max : float > 0
+        The optimistic reward R_max; unknown pairs are worth R_max / (1 − γ).
+    m : int ≥ 1
+        Visits after which a pair is known. m = 1 is exact on a deterministic MDP.
+    sweeps : int ≥ 1
+        K, the value-iteration sweeps after each pair becomes known (they stop early below ``tol``).
+    gamma : float in [0, 1)
+
+    Returns
+    -------
+    TabularRuns
+        ``Q`` is the optimistic Q̂ at the end; ``model`` holds each run's ``V``, ``known`` mask,
+        visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward`` (mean of
+        those m rewards). See :func:`learned_transitions` and :func:`model_mismatches`.
+    """
+    next_states, cum_probs, R = _environment(mdp)
+    start = start_state(mdp, None)
+    budget = _validate.positive_int("budget", budget)
+    seeds = _validate.seeds(seeds)
+    r_max_value = _validate.real("r_max", r_max, low=0.0, low_open=True)
+    m = _validate.positive_int("m", m)
+    sweeps = _validate.positive_int("sweeps", sweeps)
+    gamma = _validate.gamma(gamma)
+    tol = _validate.real("tol", tol, low=0.0)
+    n_runs, (n_states, n_actions) = len(seeds), R.shape
+    v_max = r_max_value / (1.0 - gamma)
+    V = np.full((n_runs, n_states), v_max)
+    N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
+    rewards = np.empty((n_runs, budget))
+    outcomes = np.zeros((n_runs, n_states, n_actions, m), dtype=np.int64)
+    reward_sum = np.zeros((n_runs, n_states, n_actions))
+    reward_mean = np.zeros((n_runs, n_states, n_actions))
+    known = np.zeros((n_runs, n_states, n_actions), dtype=np.bool_)
+    rng = seed_states(seeds)
+
+    def run(k):
+        r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
+                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k])
+
+    run_all(run, n_runs, progress=progress and "R-MAX")
+    expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
+    Q = np.where(known, reward_mean + gamma * expected_next, v_max)
+    config = dict(agent="r_max", budget=budget, r_max=r_max_value, m=m, sweeps=sweeps, gamma=gamma)
+    model = dict(V=V, known=known, counts=N, outcomes=outcomes, reward=reward_mean)
+    return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
+
+
+def learned_transitions(runs: TabularRuns, k: int = 0) -> np.ndarray:
+    """Run ``k``'s estimated P̂(s' | s, a), shape (n_states, n_actions, n_states); zero rows where unknown."""
+    outcomes, known = runs.model["outcomes"][k], runs.model["known"][k]
+    n_states, n_actions, m = outcomes.shape
+    P = np.zeros((n_states, n_actions, n_states))
+    s, a = np.nonzero(known)
+    for j in range(m):
+        np.add.at(P, (s, a, outcomes[s, a, j]), 1.0 / m)
+    return P
+
+
+def model_mismatches(runs: TabularRuns, mdp, k: int = 0) -> int:
+    """Known pairs of run ``k`` whose learned next state or reward differs from ``mdp``'s tables.
+
+    For a deterministic ``mdp``: a pair counts if any of its m recorded outcomes differs from
+    ``mdp.T`` or its mean reward differs from ``mdp.R``.
+    """
+    known = runs.model["known"][k]
+    outcomes = runs.model["outcomes"][k]
+    wrong_next = (outcomes != np.asarray(mdp.T)[:, :, None]).any(axis=2)
+    wrong_reward = ~np.isclose(runs.model["reward"][k], np.asarray(mdp.R), rtol=0, atol=1e-12)
+    return int(((wrong_next | wrong_reward) & known).sum())

@@ -1,0 +1,150 @@
+import types
+
+import numpy as np
+import pytest
+from conftest import TinyMDP
+
+from crawlerlib import agents, planning
+from crawlerlib.agents import schedules
+
+
+def test_dyna_q_with_no_planning_is_exactly_q_learning(small_mdp):
+    q = agents.q_learning(small_mdp, 5000, seeds=[3, 8], alpha=0.5, gamma=0.99)
+    d = agents.dyna_q(small_mdp, 5000, seeds=[3, 8], n_planning=0, alpha=0.5, gamma=0.99)
+    assert np.array_equal(q.rewards, d.rewards) and np.array_equal(q.Q, d.Q)
+
+
+def test_dyna_q_model_matches_the_true_tables_where_seen(small_mdp):
+    runs = agents.dyna_q(small_mdp, 3000, seeds=[0, 1], n_planning=5)
+    for k in range(2):
+        known = runs.model["known"][k]
+        assert 0 < known.sum() <= small_mdp.n_states * 4
+        assert (runs.model["next"][k][known] == small_mdp.T[known]).all()
+        assert np.allclose(runs.model["reward"][k][known], small_mdp.R[known])
+
+
+def test_dyna_q_plus_differs_from_dyna_q_and_is_reproducible(small_mdp):
+    plain = agents.dyna_q(small_mdp, 3000, seeds=[0], n_planning=10)
+    plus = agents.dyna_q(small_mdp, 3000, seeds=[0], n_planning=10, kappa=0.01)
+    again = agents.dyna_q(small_mdp, 3000, seeds=[0], n_planning=10, kappa=0.01)
+    assert not np.array_equal(plain.Q, plus.Q) and np.array_equal(plus.rewards, again.rewards)
+    assert plus.config["agent"] == "dyna_q+"
+
+
+def test_planning_makes_dyna_learn_faster_than_q_learning(mdp):
+    from crawlerlib import metrics
+
+    q = metrics.max_velocity(agents.q_learning(mdp, 30_000, seeds=range(4)).rewards)
+    d = metrics.max_velocity(agents.dyna_q(mdp, 30_000, seeds=range(4), n_planning=50).rewards)
+    assert np.median(d) > 2 * np.median(q)
+
+
+def test_prioritized_sweeping_reaches_q_star(chain):
+    runs = agents.prioritized_sweeping(chain, 3000, seeds=range(3), n_planning=20, theta=0.0, alpha=1.0,
+                                       gamma=0.9, epsilon=schedules.constant(1.0))
+    q_star = planning.value_iteration(chain, gamma=0.9, tol=1e-12).Q
+    assert np.allclose(runs.Q, q_star, atol=1e-6)
+
+
+def test_prioritized_sweeping_heap_survives_overflow(small_mdp):
+    # a long run with many pushes exercises the heap's rebuild path
+    runs = agents.prioritized_sweeping(small_mdp, 20_000, seeds=[0], n_planning=200, theta=0.0,
+                                       epsilon=schedules.constant(1.0))
+    vi = planning.value_iteration(small_mdp, gamma=0.99, tol=1e-10)
+    known = runs.model["known"][0]
+    assert known.all() and np.allclose(runs.Q[0], vi.Q, atol=1e-3)
+
+
+def _optimistic_model(runs, r_max, k=0):
+    """The R-MAX optimistic MDP as tables: unknown pairs lead to an extra state paying r_max forever."""
+    known = runs.model["known"][k]
+    n_states, n_actions = known.shape
+    T = np.full((n_states + 1, n_actions), n_states)
+    R = np.full((n_states + 1, n_actions), r_max)
+    T[:n_states][known] = runs.model["outcomes"][k][..., 0][known]
+    R[:n_states][known] = runs.model["reward"][k][known]
+    return TinyMDP(T, R)
+
+
+def test_r_max_values_equal_value_iteration_on_its_optimistic_model(small_mdp):
+    runs = agents.r_max(small_mdp, 300, seeds=[0, 1], r_max=1.0, sweeps=100_000, tol=1e-12)
+    for k in range(2):
+        vi = planning.value_iteration(_optimistic_model(runs, 1.0, k), gamma=0.99, tol=1e-12)
+        assert np.allclose(runs.model["V"][k], vi.V[:-1], atol=1e-8)
+
+
+def test_r_max_learns_the_exact_model_of_what_it_knows(mdp):
+    runs = agents.r_max(mdp, 3000, seeds=[0, 1], m=1)
+    for k in range(2):
+        assert runs.model["known"][k].sum() > 100
+        assert agents.model_mismatches(runs, mdp, k) == 0
+    P = agents.learned_transitions(runs, 0)
+    known = runs.model["known"][0]
+    assert np.allclose(P[known].sum(axis=1), 1.0) and (P[~known] == 0).all()
+
+
+def test_r_max_estimates_stochastic_transitions():
+    # two states; action 0 in state 0 goes to 1 with probability 0.3, else stays
+    P = np.zeros((2, 2, 2))
+    P[0, 0] = [0.7, 0.3]
+    P[0, 1] = [1.0, 0.0]
+    P[1, :] = [0.5, 0.5]
+    model = types.SimpleNamespace(P=P, R=np.array([[0.0, 0.1], [0.2, 0.0]]), start=0)
+    runs = agents.r_max(model, 20_000, seeds=range(4), m=400, r_max=5.0)
+    for k in range(4):
+        assert runs.model["known"][k].all()
+        assert np.allclose(agents.learned_transitions(runs, k), P, atol=0.1)
+
+
+def test_r_max_finds_the_optimum_on_the_crawler(mdp):
+    from crawlerlib import metrics
+
+    v_star = planning.max_mean_cycle(mdp)
+    runs = agents.r_max(mdp, 10_000, seeds=range(2))
+    assert (metrics.max_velocity(runs.rewards) > 0.99 * v_star).all()
+
+
+@pytest.mark.parametrize("agent, kwargs, name", [
+    (agents.dyna_q, dict(n_planning=-1), "n_planning"), (agents.dyna_q, dict(kappa=-0.1), "kappa"),
+    (agents.dyna_q, dict(budget=0), "budget"), (agents.dyna_q, dict(seeds=[]), "seeds"),
+    (agents.dyna_q, dict(alpha=2.0), "alpha"), (agents.prioritized_sweeping, dict(n_planning=0), "n_planning"),
+    (agents.prioritized_sweeping, dict(theta=-1.0), "theta"), (agents.prioritized_sweeping, dict(gamma=1.0), "gamma"),
+    (agents.r_max, dict(r_max=0.0), "r_max"), (agents.r_max, dict(m=0), "m"), (agents.r_max, dict(sweeps=0), "sweeps"),
+    (agents.r_max, dict(gamma=1.0), "gamma"), (agents.r_max, dict(budget=-5), "budget"),
+])
+def test_bad_arguments_raise(small_mdp, agent, kwargs, name):
+    args = dict(mdp=small_mdp, budget=100, seeds=[0]) | kwargs
+    with pytest.raises(ValueError, match=name):
+        agent(**args)
+
+
+def test_r_max_rejects_bad_probabilities():
+    model = types.SimpleNamespace(P=np.full((2, 2, 2), 0.7), R=np.zeros((2, 2)), start=0)
+    with pytest.raises(ValueError, match="mdp.P"):
+        agents.r_max(model, 10, seeds=[0])
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from crawlerlib.agents import _heap  # noqa: E402
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 9), st.floats(0.001, 100.0)), min_size=1, max_size=200))
+def test_heap_pops_live_pairs_by_priority(pushes):
+    prio, item, queued = _heap.new_heap(10)
+    prio, item = prio[:12], item[:12]  # a tiny capacity forces rebuilds
+    size = 0
+    best = {}
+    for pair, priority in pushes:
+        size = _heap.push(prio, item, size, queued, pair, priority)
+        best[pair] = max(best.get(pair, 0.0), priority)
+    popped = []
+    while True:
+        pair, size = _heap.pop(prio, item, size, queued)
+        if pair < 0:
+            break
+        popped.append(pair)
+    assert sorted(popped) == sorted(best)  # every queued pair exactly once
+    assert [best[p] for p in popped] == sorted(best.values(), reverse=True)
