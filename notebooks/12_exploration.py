@@ -1,0 +1,213 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 12 · Closing the gap, or trying to
+#
+# Act 11 showed that the best gait moves at v\* ≈ 0.89 per step, while Q-learning after 100,000
+# steps sits below half of that. The study's diagnosis: ε-greedy exploration is too undirected to find
+# the optimal cycle, and smarter exploration only partly helps. It tries three things: more time,
+# a count bonus, and UCB1.
+#
+# **You will learn**
+#
+# * three ways to explore: ε-greedy, a count bonus β/√N(s,a) added to the reward, and UCB1;
+# * how to test "more time does not help" properly: change the budget *and* the schedule;
+# * why `greedy_v`, the exact velocity of the final greedy policy, separates what an agent
+#   *learned* from what it *did while exploring*.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib.experiments import RECIPE
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+SEEDS = range(10)
+
+# %% [markdown]
+# ## 1. Three exploration strategies
+#
+# All three use the same Q-learning update and the recipe act 9 finds best (α = 0.5, γ = 0.99);
+# they differ in how actions are chosen or rewarded.
+#
+# * **ε-greedy**: with probability ε a random action, else the greedy one; ε falls linearly from
+#   1 to 0.05 over 60 % of the run unless said otherwise.
+# * **Count bonus** (β = 0.5): ε-greedy as above, and the update learns from $r + \beta/\sqrt{N(s,a)}$,
+#   where $N(s,a)$ counts the tries of the pair: rarely tried pairs look better than they are
+#   ("optimism under uncertainty").
+# * **UCB1** (c = 1): always pick $\arg\max_a Q(s,a) + c\sqrt{\ln t / N(s,a)}$, trying every
+#   untried action of a state first. No ε.
+#
+# The study ran each at 100k steps and then with much more time: 1M steps for ε-greedy, 500k for the
+# others. It did not say whether the ε schedule was stretched with the budget. That turns out to be
+# the whole story, so we run both.
+
+# %%
+conditions = {
+    "ε-greedy 100k": dict(budget=100_000),
+    "ε-greedy 1M, decay of the 100k run": dict(budget=1_000_000, eps_decay=60_000),
+    "ε-greedy 1M, decay scaled": dict(budget=1_000_000),
+    "count 100k": dict(budget=100_000, exploration="count", beta=0.5),
+    "count 500k, decay of the 100k run": dict(budget=500_000, eps_decay=60_000, exploration="count", beta=0.5),
+    "count 500k, decay scaled": dict(budget=500_000, exploration="count", beta=0.5),
+    "UCB1 100k": dict(budget=100_000, exploration="ucb", c=1.0),
+    "UCB1 500k": dict(budget=500_000, exploration="ucb", c=1.0),
+}
+runs = {name: agents.q_learning(mdp, seeds=SEEDS, **RECIPE, **kw) for name, kw in conditions.items()}
+max_v = {name: metrics.max_velocity(r.rewards) for name, r in runs.items()}
+greedy_v = {name: metrics.greedy_velocity(mdp, r.Q) for name, r in runs.items()}
+t85 = {name: metrics.steps_to_fraction(r.rewards, v_star) for name, r in runs.items()}
+
+rows = ["| condition | max_v: median [min–max] | % of v* | greedy_v: median | t85 (median) |", "| --- | --- | ---: | ---: | ---: |"]
+for name in conditions:
+    s = metrics.summarize(max_v[name])
+    reached = [t for t in t85[name] if t is not None]
+    t85_text = f"{int(np.median(reached)):,} ({len(reached)}/{len(SEEDS)})" if len(reached) > len(SEEDS) / 2 else "never"
+    rows.append(f"| {name} | {s.median:.3f} [{s.minimum:.3f}–{s.maximum:.3f}] | {100 * s.median / v_star:.0f} % | "
+                f"{np.median(greedy_v[name]):.3f} | {t85_text} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# ## 2. What the table says
+#
+# **More time, same schedule.** With the decay of the 100k run, ten times the budget changes almost
+# nothing. This reproduces the study's "more time does not help": after step 60,000, ε is 0.05 for
+# the remaining 940,000 steps and the agent keeps polishing the gait it has already committed to.
+#
+# **More time, schedule scaled.** Stretch the same linear schedule over the longer run and plain
+# ε-greedy nearly reaches the optimum. Its final greedy policy is the optimal gait *exactly*
+# (greedy_v equals v\*). What limited Q-learning at 100k was the amount of exploration, not the
+# method.
+
+# %%
+scaled, fixed = "ε-greedy 1M, decay scaled", "ε-greedy 1M, decay of the 100k run"
+display(Markdown(
+    f"In numbers: the 1M-step run with the 100k decay peaks at {np.median(max_v[fixed]):.3f}; with the decay scaled "
+    f"it peaks at {np.median(max_v[scaled]):.3f} ({100 * np.median(max_v[scaled]) / v_star:.0f} % of v\\*), and "
+    f"{np.sum(np.isclose(greedy_v[scaled], v_star))} of {len(SEEDS)} final greedy policies run at exactly v\\* = {v_star:.4f}. "
+    f"It pays for that with experience: 85 % of v\\* comes after a median of {int(np.median([t for t in t85[scaled] if t])):,} steps."
+))
+
+# %% [markdown]
+# **The count bonus** at 100k is about as good as ε-greedy at the median, with a wider spread; it
+# does not reproduce the study's 0.475. At 500k the same split appears as for ε-greedy: the bonus
+# alone does not unlock the optimum, a long enough exploration schedule does.
+#
+# **UCB1** never gets going, at either budget. Why? Look at where it spends its steps.
+
+# %%
+def visit_profile(name):
+    visits = runs[name].visits
+    tried = (visits > 0).mean(axis=(1, 2))
+    per_state = visits.sum(axis=2)
+    top = np.sort(per_state, axis=1)[:, ::-1][:, :100].sum(axis=1) / per_state.sum(axis=1)
+    return np.median(tried), np.median(top)
+
+
+ucb_tried, ucb_top = visit_profile("UCB1 100k")
+eps_tried, eps_top = visit_profile("ε-greedy 100k")
+display(Markdown(
+    f"In 100k steps UCB1 tries **{ucb_tried:.0%}** of all pairs (ε-greedy: {eps_tried:.0%}), and its 100 most visited "
+    f"states (5 % of the state space) take **{ucb_top:.0%}** of its steps (ε-greedy: {eps_top:.0%}). UCB1 is trapped near "
+    f"the start. In that flat region every Q-value is close to 0, so the bonus $c\\sqrt{{\\ln t / N}}$ decides every action and "
+    f"sends the agent back to the least-tried pair nearby. ln t keeps growing, so the bonuses of those nearby pairs never "
+    f"fade, and the agent never ventures far enough, or commits long enough, to find a stroke that pays."
+))
+
+# %% [markdown]
+# ## 3. The picture: `compare_exploration.png`
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1.5, 1]))
+ax = axes[0]
+names = list(conditions)
+colors = ["#1f77b4"] * 3 + ["#ff7f0e"] * 3 + ["#8c564b"] * 2
+for k, name in enumerate(names):
+    ax.bar(k, np.median(max_v[name]), color=colors[k], alpha=0.8)
+    ax.plot(np.full(len(SEEDS), k) + np.linspace(-0.25, 0.25, len(SEEDS)), max_v[name], "k.", ms=4)
+plotting.optimum_line(ax, v_star)
+short = [n.replace(", decay of the 100k run", "\n100k decay").replace(", decay scaled", "\nscaled decay") for n in names]
+ax.set_xticks(range(len(names)), short, fontsize=8)
+ax.set(ylabel="max_v (best trailing 1000-step mean)", title="Peak velocity: bars are medians, dots are seeds", ylim=(0, 1.1))
+ax.legend(loc="upper right")
+ax = axes[1]
+for name, color, style in [(fixed, "#1f77b4", "-"), (scaled, "#2ca02c", "-"), ("ε-greedy 100k", "#ff7f0e", ":")]:
+    v = np.median(metrics.trailing_mean(runs[name].rewards, window=1000), axis=0)[::100]
+    ax.plot(np.arange(1000, runs[name].rewards.shape[1] + 1)[::100], v, color=color, ls=style, lw=2, label=name)
+plotting.optimum_line(ax, v_star)
+ax.set_xscale("log")
+ax.set(xlabel="training step (log scale)", ylabel="velocity (median over seeds)", title="More time helps if exploration gets it too")
+ax.legend(loc="upper left", fontsize=8)
+fig.tight_layout()
+plotting.save(fig, "compare_exploration.png")
+plt.show()
+
+# %%
+same_start = np.array_equal(runs["ε-greedy 100k"].rewards, runs[fixed].rewards[:, :100_000])
+display(Markdown(
+    "In the right panel the dotted 100k curve lies exactly on the first part of the 1M run with the 100k decay: "
+    + ("the two are the same runs step for step (same seeds, same schedule up to step 100,000), "
+       "which is what reproducible seeding means." if same_start else "they differ.")
+))
+
+# %% [markdown]
+# ## 4. Exploration on a bandit
+#
+# A multi-armed bandit has one state. It isolates the exploration problem from everything
+# else, which makes it the standard place to build intuition for ε-greedy, UCB and Thompson
+# sampling. The live bandit explorer widget goes here when `crawlerlib.widgets` is installed.
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=12, title="Closing the gap, or trying to")
+eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(max_v[n]) for n in ("ε-greedy 100k", fixed, scaled))
+no_help = eps_1m_scaled < 1.1 * eps_100k
+check.add("C12.1", "ε-greedy 0.411 at 100k, 0.418 at 1M: more time does not help", "0.411 / 0.418",
+          f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay) / {eps_1m_scaled:.3f} (decay scaled)",
+          HOLDS if no_help else PARTLY,
+          note="the numbers reproduce with the 100k run's schedule; scale the schedule with the budget and "
+               "1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*")
+count_100k, count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 100k", "count 500k, decay of the 100k run", "count 500k, decay scaled"))
+check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
+          f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
+          HOLDS if within(count_100k, 0.475, 0.05) and within(count_500k_fixed, 0.486, 0.05) else FAILS,
+          note=f"median of 10 seeds, no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
+               "what helps at 500k is the longer schedule, not the bonus")
+ucb = [np.median(max_v[n]) for n in ("UCB1 100k", "UCB1 500k")]
+check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050", f"{ucb[0]:.3f} / {ucb[1]:.3f}",
+          HOLDS if all(within(u, 0.050, 0.3) for u in ucb) else FAILS)
+check.show()
+
+# %%
+assert abs(eps_100k - 0.411) < 0.01 and abs(eps_1m_fixed - 0.418) < 0.01   # the study's numbers, its schedule
+assert eps_1m_scaled > 0.95 * v_star                                        # ... and what the scaled schedule does
+assert np.sum(np.isclose(greedy_v[scaled], v_star)) >= 8                    # the learned greedy policy is optimal
+assert np.median(greedy_v["ε-greedy 100k"]) < 0.1 * v_star                  # at 100k, greedy from the start goes nowhere
+assert abs(count_100k - eps_100k) < 0.05 and count_500k > 0.95 * v_star
+assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
+assert same_start
+
+# %% [markdown]
+# ## Exercise
+#
+# UCB1's failure depends on c. Rerun it with `c=0.1` and `c=0.01` at 100k steps. Where does it start to
+# crawl, and how does it compare with ε-greedy?
