@@ -55,21 +55,10 @@ def test_prioritized_sweeping_heap_survives_overflow(small_mdp):
     assert known.all() and np.allclose(runs.Q[0], vi.Q, atol=1e-3)
 
 
-def _optimistic_model(runs, r_max, k=0):
-    """The R-MAX optimistic MDP as tables: unknown pairs lead to an extra state paying r_max forever."""
-    known = runs.model["known"][k]
-    n_states, n_actions = known.shape
-    T = np.full((n_states + 1, n_actions), n_states)
-    R = np.full((n_states + 1, n_actions), r_max)
-    T[:n_states][known] = runs.model["outcomes"][k][..., 0][known]
-    R[:n_states][known] = runs.model["reward"][k][known]
-    return TinyMDP(T, R)
-
-
 def test_r_max_values_equal_value_iteration_on_its_optimistic_model(small_mdp):
     runs = agents.r_max(small_mdp, 300, seeds=[0, 1], r_max=1.0, sweeps=100_000, tol=1e-12)
     for k in range(2):
-        vi = planning.value_iteration(_optimistic_model(runs, 1.0, k), gamma=0.99, tol=1e-12)
+        vi = planning.value_iteration(agents.optimistic_model(runs, k), gamma=0.99, tol=1e-12)
         assert np.allclose(runs.model["V"][k], vi.V[:-1], atol=1e-8)
 
 
@@ -148,3 +137,20 @@ def test_heap_pops_live_pairs_by_priority(pushes):
         popped.append(pair)
     assert sorted(popped) == sorted(best)  # every queued pair exactly once
     assert [best[p] for p in popped] == sorted(best.values(), reverse=True)
+
+
+def test_r_max_records_when_pairs_become_known(small_mdp):
+    runs = agents.r_max(small_mdp, 500, seeds=[0], m=2)
+    known_at, known = runs.model["known_at"][0], runs.model["known"][0]
+    assert ((known_at > 0) == known).all() and known_at.max() <= 500
+    # a pair becomes known on its m-th visit, so at least m steps in
+    assert known_at[known].min() >= 2
+    states = runs.model["states"][0]
+    assert states[0] == small_mdp.start and (np.diff(states) != 0).any()
+
+
+def test_optimistic_model_needs_r_max_runs_with_m_1(small_mdp):
+    with pytest.raises(ValueError, match="R-MAX"):
+        agents.optimistic_model(agents.dyna_q(small_mdp, 10, seeds=[0]))
+    with pytest.raises(ValueError, match="m=2"):
+        agents.optimistic_model(agents.r_max(small_mdp, 10, seeds=[0], m=2))

@@ -12,7 +12,7 @@ from . import exploration, schedules
 from .dyna import dyna_q
 from .prioritized import prioritized_sweeping
 from .q_learning import TabularRuns, q_learning
-from .r_max import learned_transitions, model_mismatches, r_max
+from .r_max import learned_transitions, model_mismatches, optimistic_model, r_max
 from .schedules import Schedule
 
 __all__ = [
@@ -22,6 +22,7 @@ __all__ = [
     "exploration",
     "learned_transitions",
     "model_mismatches",
+    "optimistic_model",
     "prioritized_sweeping",
     "q_learning",
     "r_max",

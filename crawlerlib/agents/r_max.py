@@ -65,7 +65,7 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 
 @jit
 def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
-              outcomes, reward_sum, reward_mean, known):
+              outcomes, reward_sum, reward_mean, known, known_at, states):
     n_actions = R.shape[1]
     v_max = r_max / (1.0 - gamma)
     scores = np.empty(n_actions)
@@ -88,11 +88,13 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
             N[s, a] += 1
             if N[s, a] == m:
                 known[s, a] = True
+                known_at[s, a] = t + 1
                 reward_mean[s, a] = reward_sum[s, a] / m
                 _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol)
         else:
             N[s, a] += 1
         rewards[t] = r
+        states[t] = s
         s = s_next
 
 
@@ -136,8 +138,9 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     -------
     TabularRuns
         ``Q`` is the optimistic Q̂ at the end; ``model`` holds each run's ``V``, ``known`` mask,
-        visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward`` (mean of
-        those m rewards). See :func:`learned_transitions` and :func:`model_mismatches`.
+        ``known_at`` (the step after which each pair was known, −1 if never), the ``states``
+        visited, visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward``
+        (mean of those m rewards). See :func:`learned_transitions` and :func:`model_mismatches`.
     """
     next_states, cum_probs, R = _environment(mdp)
     start = start_state(mdp, None)
@@ -157,17 +160,19 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     reward_sum = np.zeros((n_runs, n_states, n_actions))
     reward_mean = np.zeros((n_runs, n_states, n_actions))
     known = np.zeros((n_runs, n_states, n_actions), dtype=np.bool_)
+    known_at = np.full((n_runs, n_states, n_actions), -1, dtype=np.int64)
+    states = np.zeros((n_runs, budget), dtype=np.int64)
     rng = seed_states(seeds)
 
     def run(k):
         r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
-                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k])
+                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k])
 
     run_all(run, n_runs, progress=progress and "R-MAX")
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
     Q = np.where(known, reward_mean + gamma * expected_next, v_max)
     config = dict(agent="r_max", budget=budget, r_max=r_max_value, m=m, sweeps=sweeps, gamma=gamma)
-    model = dict(V=V, known=known, counts=N, outcomes=outcomes, reward=reward_mean)
+    model = dict(V=V, known=known, known_at=known_at, states=states, counts=N, outcomes=outcomes, reward=reward_mean)
     return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
 
 
@@ -193,3 +198,26 @@ def model_mismatches(runs: TabularRuns, mdp, k: int = 0) -> int:
     wrong_next = (outcomes != np.asarray(mdp.T)[:, :, None]).any(axis=2)
     wrong_reward = ~np.isclose(runs.model["reward"][k], np.asarray(mdp.R), rtol=0, atol=1e-12)
     return int(((wrong_next | wrong_reward) & known).sum())
+
+
+def optimistic_model(runs: TabularRuns, k: int = 0):
+    """Run ``k``'s optimistic model as deterministic tables (m = 1 only).
+
+    Known pairs follow the learned model; every unknown pair leads to an extra absorbing state
+    (index ``n_states``) that pays ``r_max`` forever, so value iteration on these tables gives
+    exactly the values R-MAX plans with: an unknown pair is worth r_max / (1 − γ).
+    Returns an :class:`crawlerlib.planning.EmpiricalModel` with ``start`` set.
+    """
+    from ..planning import EmpiricalModel
+
+    if runs.config.get("agent") != "r_max" or runs.config["m"] != 1:
+        raise ValueError(f"runs of agent {runs.config.get('agent')!r} with m={runs.config.get('m')!r} are invalid: "
+                         "expected R-MAX runs with m = 1")
+    known = runs.model["known"][k]
+    n_states, n_actions = known.shape
+    T = np.full((n_states + 1, n_actions), n_states, dtype=np.int64)
+    R = np.full((n_states + 1, n_actions), runs.config["r_max"])
+    T[:n_states][known] = runs.model["outcomes"][k][..., 0][known]
+    R[:n_states][known] = runs.model["reward"][k][known]
+    counts = np.vstack([runs.model["counts"][k], np.zeros((1, n_actions), dtype=np.int64)])
+    return EmpiricalModel(T, R, counts, start=int(runs.model["states"][k][0]))

@@ -1,0 +1,187 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 13 · The model-based pivot
+#
+# Everything so far, from ε-greedy to UCB1, has been **model-free**: the agent never writes down
+# what its actions do. It turns each observed (s, a, r, s′) into one update of a value table and
+# forgets it. The crawler is small and deterministic, so there is an obvious alternative: *remember*
+# every transition, and plan with what you remember.
+#
+# **You will learn**
+#
+# * **Dyna** (Sutton 1990): learn a model while you learn Q, and replay the model between real steps;
+# * **R-MAX** (Brafman & Tennenholtz 2002): plan on an *optimistic* model, in which everything you have
+#   not tried is assumed to pay the maximum, so that planning itself drives exploration;
+# * how R-MAX's knowledge spreads over the crawler's state space in its first steps;
+# * what a PAC bound promises, and what it does not.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+from matplotlib.colors import ListedColormap
+
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+GAMMA = 0.99
+
+# %% [markdown]
+# ## 1. Two ideas
+#
+# **Dyna-Q.** Keep Q-learning exactly as it is. Also store `Model[s, a] = (s′, r)` for every pair you
+# have tried. After each real step, pick n remembered pairs at random and apply the Q-learning
+# update to them as if they had just happened. With n = 50, each real step is worth 51 updates.
+# The agent still explores ε-greedily; the model only makes it learn more from the same
+# experience. (`crawlerlib.agents.dyna_q`; with `kappa > 0` it becomes Dyna-Q+, which also rewards
+# pairs that have not been tried for a long time.)
+#
+# **R-MAX.** Keep a model too, but plan on it completely and let the plan choose the actions:
+#
+# * a pair tried m times is *known*: its model is what was observed (m = 1 suffices when the world is deterministic);
+# * every other pair is assumed to lead to a paradise that pays R_max per step forever, worth
+#   V_max = R_max / (1 − γ);
+# * after each new pair becomes known, a few sweeps of value iteration update the values, and the
+#   agent acts greedily on them.
+#
+# There is no ε and no schedule. An unknown pair looks better than anything known, so the greedy
+# plan *heads for* the nearest unknown pairs that are worth the trip. Once nothing worth the trip
+# is left, the plan is to exploit. (`crawlerlib.agents.r_max`)
+
+# %% [markdown]
+# ## 2. How far ahead does optimism reach?
+#
+# With R_max = 1 and γ = 0.99, an unknown pair is worth 100. The best *known* behaviour, crawling at
+# v\* forever, is worth about v\*/(1 − γ) ≈ 89. An unknown pair k steps away is worth about
+# γ^k · 100, so it beats the optimal crawl only while γ^k · 100 > 89:
+
+# %%
+v_max = 1.0 / (1 - GAMMA)
+horizon = np.log(v_star / 1.0) / np.log(GAMMA)
+display(Markdown(
+    f"V_max = {v_max:.0f}; the optimal crawl is worth {v_star / (1 - GAMMA):.1f}; optimism pulls the agent towards "
+    f"unknown pairs at most **{horizon:.1f} steps** away once it knows how to crawl optimally. With R_max = 1 the agent "
+    f"explores its neighbourhood thoroughly, but it will not cross the state space for a pair that is far away. Act 14 varies R_max."
+))
+
+# %% [markdown]
+# ## 3. Watching R-MAX's knowledge grow: `rmax_frontier.png`
+#
+# We run R-MAX (m = 1, K = 20 sweeps) for 10,000 steps and look at the state grid at six moments.
+# Each state is coloured by how many of its four actions are known: the **frontier** is made of
+# the states where some actions are known and some are not, the edge of what the agent knows.
+# The white line is the agent's last 300 steps.
+
+# %%
+run = agents.r_max(mdp, budget=10_000, seeds=[0], r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
+known_at, trajectory = run.model["known_at"][0], run.model["states"][0]
+moments = [50, 250, 1000, 2500, 5000, 10_000]
+status_cmap = ListedColormap(["#222222", "#f39c12", "#3498db"])  # unvisited, frontier, fully known
+
+fig, axes = plt.subplots(2, 3, figsize=(14, 8), sharex=True, sharey=True)
+frontier_sizes = []
+for ax, t in zip(axes.ravel(), moments):
+    n_known = ((known_at > 0) & (known_at <= t)).sum(axis=1)
+    status = np.where(n_known == 0, 0, np.where(n_known < 4, 1, 2))
+    frontier_sizes.append(int((status == 1).sum()))
+    ax.imshow(plotting.state_grid(mdp, status), origin="lower", cmap=status_cmap, vmin=0, vmax=2, aspect="auto")
+    recent = trajectory[max(0, t - 300):t]
+    i, j = np.divmod(recent, mdp.n_hand)
+    ax.plot(j, i, color="white", lw=0.8, alpha=0.8)
+    velocity = run.rewards[0, max(0, t - 1000):t].mean()
+    ax.set_title(f"step {t:,}: {int((n_known > 0).sum())} states visited, velocity {velocity:.2f}", fontsize=10)
+    ax.grid(False)
+for ax in axes[1]:
+    ax.set_xlabel("hand bucket j")
+for ax in axes[:, 0]:
+    ax.set_ylabel("arm bucket i")
+handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in status_cmap.colors]
+fig.legend(handles, ["never visited", "frontier: some actions known", "all 4 actions known"], loc="lower center", ncol=3)
+fig.suptitle("R-MAX (m = 1, K = 20, R_max = 1): the known set and its optimism frontier", fontweight="bold")
+fig.tight_layout(rect=(0, 0.05, 1, 1))
+plotting.save(fig, "rmax_frontier.png")
+plt.show()
+
+# %%
+known_end = int(run.model["known"][0].sum())
+visited_end = int((run.model["known"][0].sum(axis=1) > 0).sum())
+t85 = metrics.steps_to_fraction(run.rewards[0], v_star)
+idle = metrics.trailing_mean(run.rewards[0], 1000)[[1500, 4000]]
+display(Markdown(
+    f"R-MAX is not a cautious explorer. While nothing it knows pays well, every unknown pair anywhere is worth more than "
+    f"anything known, so it roams: its velocity is {idle[0]:.2f} at step 2,500 and {idle[1]:.2f} at step 5,000, and by "
+    f"the end it has visited **{visited_end:,}** of {mdp.n_states:,} states. It does not wander at random, though: the "
+    f"frontier advances as a front, and each region is finished (all four actions known) before the agent leaves it. "
+    f"Once the pairs of the optimal gait are known, value iteration turns that knowledge into the optimal policy at once, "
+    f"and the agent crawls at v\\*: this run reaches 85 % of v\\* at step **{t85:,}**, knowing **{known_end:,} of "
+    f"{mdp.n_states * 4:,}** pairs. With the gait worth about 89 and optimism reaching only ~{horizon:.0f} steps, the far "
+    f"unknown pairs are no longer worth the trip."
+))
+
+# %% [markdown]
+# ## 4. The PAC claim
+#
+# R-MAX comes with a guarantee. With high probability, all but a polynomial number of its steps are
+# ε-optimal, polynomial in |S|, |A|, 1/ε and 1/(1 − γ). The study turns this into "on our MDP,
+# polynomial means fewer than ten thousand real steps". The guarantee says no such thing. Its
+# simplest ingredient alone already allows far more: every pair may have to become known (|S|·|A|·m
+# discoveries), each within an ε-horizon of $H = \ln\big(R_{max} / (\epsilon(1-\gamma))\big) / (1-\gamma)$ steps,
+# with ε the allowed shortfall per step (here 15 % of v\*, the course's t85 criterion).
+
+# %%
+epsilon = 0.15 * v_star                      # allowed shortfall per step: "within 85 % of optimal"
+H = np.log(1.0 / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
+discovery_bound = mdp.n_states * 4 * 1 * H
+seeds = range(10)
+population = agents.r_max(mdp, budget=10_000, seeds=seeds, r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
+t85_all = metrics.steps_to_fraction(population.rewards, v_star)
+reached = [t for t in t85_all if t is not None]
+display(Markdown(
+    f"|S|·|A|·m × H = {mdp.n_states * 4:,} × {H:.0f} ≈ **{discovery_bound:,.0f} steps** of possible exploration, "
+    f"and the published bounds (with their |S|² and 1/(1 − γ)⁶ factors) are larger still. Measured, over 10 seeds: R-MAX reaches "
+    f"85 % of v\\* on **{len(reached)} of {len(seeds)}** seeds within 10,000 steps, after a median of "
+    f"**{int(np.median(reached)):,}** steps. The bound is honest and very loose. The crawler is easy for R-MAX for reasons "
+    f"the bound does not see: a deterministic world needs one visit per pair, the agent never has to learn most pairs, "
+    f"and moving between frontier states costs only a few steps on a grid this small."
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=13, title="The model-based pivot")
+fast = len(reached) == len(seeds) and max(reached) < 10_000
+check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,000 real steps", "< 10,000 steps",
+          f"t85 median {int(np.median(reached)):,} (max {max(reached):,}, {len(reached)}/{len(seeds)} seeds); bound ≥ {discovery_bound:,.0f}",
+          PARTLY if fast else FAILS,
+          note="R-MAX does need fewer than 10,000 steps here, but the bound allows far more: the speed is measured, not guaranteed")
+check.show()
+
+# %%
+assert fast and np.median(reached) < 10_000
+assert discovery_bound > 100_000                 # the guarantee is much weaker than the measurement
+assert 10 < horizon < 12                         # optimism with R_max = 1 reaches about 11 steps
+assert frontier_sizes[0] > 0 and known_end < mdp.n_states * 4
+assert agents.model_mismatches(run, mdp) == 0    # what it knows, it knows exactly
+
+# %% [markdown]
+# ## Exercise
+#
+# Change `r_max=1.0` to `r_max=3.0` (above the largest one-step reward, about 2.05). How many pairs does R-MAX end up
+# knowing after 10,000 steps, and how much later does it start crawling? Why?

@@ -1,0 +1,315 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 14 · The full arc
+#
+# Every method of the study in one run, each at the budget the study gave it, 10 seeds each: the
+# model-free agents of act 12 at 100,000 real steps, Dyna-Q, Dyna-Q+ and prioritized sweeping at
+# 30,000, and R-MAX at 10,000. All the tabular learners share the recipe act 9 finds best (α = 0.5, γ = 0.99,
+# ε from 1 to 0.05 over 60 % of the run); R-MAX has no ε.
+#
+# **You will learn**
+#
+# * how to compare methods fairly: same seeds, real-step budgets, and the same metrics (max_v, % of v\*, t85);
+# * what planning with a learned model buys in sample efficiency;
+# * what each model-based knob does: Dyna's n, Dyna-Q+'s κ, R-MAX's R_max.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, experiments, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+SEEDS = range(10)
+
+# %%
+methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
+runs = experiments.run_methods(mdp, methods, SEEDS, progress=True)
+results = {s.label: s for s in experiments.summarize_methods(mdp, methods, runs, v_star)}
+
+
+def t85_text(summary):
+    reached = [t for t in summary.t85 if t is not None]
+    if summary.t85_median is None:
+        return f"never ({len(reached)}/{len(summary.t85)} seeds)"
+    return f"{summary.t85_median:,} ({len(reached)}/{len(summary.t85)} seeds)"
+
+
+rows = ["| method | real steps | max_v: median [IQR] | % of v* | t85: median | greedy_v: median |",
+        "| --- | ---: | --- | ---: | --- | ---: |"]
+for s in results.values():
+    q = metrics.summarize(s.max_v)
+    rows.append(f"| {s.label} | {s.budget:,} | {q.median:.3f} [{q.q25:.3f}–{q.q75:.3f}] | {np.median(s.percent):.0f} % | "
+                f"{t85_text(s)} | {np.median(s.greedy_v):.3f} |")
+rows.append(f"| DP optimum (Karp) | — | {v_star:.3f} | 100 % | 559 (π* from the start) | {v_star:.3f} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# t85 is the first step whose trailing 1000-step velocity reaches 85 % of v\*; a median over seeds
+# counts a seed that never gets there as infinitely late. greedy_v is the exact long-run velocity
+# of each agent's final greedy policy, from the start state.
+
+# %% [markdown]
+# ## 1. The headline figure: `full_arc.png`
+
+# %%
+import textwrap
+
+order = list(results)
+colors = {"model-free": "#1f77b4", "model-based": "#d62728"}
+line_colors = dict(zip(order, ["#1f77b4", "#ff7f0e", "#8c564b", "#17becf", "#9467bd", "#bcbd22", "#d62728", "#7f7f7f"]))
+tick_labels = [textwrap.fill(label, 12) for label in order]
+fig, axes = plt.subplots(2, 2, figsize=(15, 10))
+
+ax = axes[0, 0]
+for label in order:
+    v = np.median(metrics.trailing_mean(runs[label].rewards, window=1000), axis=0)
+    t = np.arange(1000, len(v) + 1000)
+    stride = max(1, len(v) // 2000)
+    ax.plot(t[::stride], v[::stride], lw=1.5, label=label, color=line_colors[label],
+            ls="-" if results[label].family == "model-based" else "--")
+plotting.optimum_line(ax, v_star)
+ax.set(xscale="log", xlabel="real environment steps (log scale)", ylabel="velocity (median trailing 1000-step mean)",
+       title="A · Learning curves")
+ax.legend(fontsize=7, loc="upper left")
+
+ax = axes[0, 1]
+for k, label in enumerate(order):
+    s = results[label]
+    ax.bar(k, np.median(s.max_v), color=colors[s.family], alpha=0.75)
+    ax.plot(k + np.linspace(-0.3, 0.3, len(s.max_v)), s.max_v, "k.", ms=4)
+plotting.optimum_line(ax, v_star)
+ax.set_xticks(range(len(order)), tick_labels, fontsize=7)
+ax.set(ylabel="max_v", ylim=(0, 1.1), title="B · Peak velocity (bars: median; dots: seeds)")
+ax.legend(loc="upper left", fontsize=8)
+
+ax = axes[1, 0]
+never = 2e6
+for k, label in enumerate(order):
+    s = results[label]
+    ts = np.array([never if t is None else t for t in s.t85], dtype=float)
+    median = s.t85_median if s.t85_median is not None else never
+    ax.bar(k, median, color=colors[s.family], alpha=0.75 if s.t85_median else 0.15)
+    ax.plot(k + np.linspace(-0.3, 0.3, len(ts)), ts, "k.", ms=4)
+    if s.t85_median is None:
+        ax.text(k, never * 1.15, "never", ha="center", fontsize=8)
+ax.set_yscale("log")
+ax.set_xticks(range(len(order)), tick_labels, fontsize=7)
+ax.set(ylabel="t85: real steps to 85 % of v* (log)", ylim=(1e3, 5e6), title="C · Sample efficiency (dots at the top: never)")
+
+ax = axes[1, 1]
+for label in order:
+    pct = 100 * np.median(metrics.trailing_mean(runs[label].rewards, window=1000), axis=0) / v_star
+    best_so_far = np.maximum.accumulate(pct)
+    t = np.arange(1000, len(pct) + 1000)
+    stride = max(1, len(pct) // 2000)
+    ax.plot(t[::stride], best_so_far[::stride], lw=1.5, label=label, color=line_colors[label],
+            ls="-" if results[label].family == "model-based" else "--")
+ax.axhline(100, color=plotting.OPTIMUM_COLOR, ls="--")
+ax.axhline(85, color="gray", ls=":", label="85 % of v*")
+ax.set(xscale="log", xlabel="real environment steps (log scale)", ylabel="best % of v* so far (median over seeds)",
+       title="D · Percent of optimum against experience")
+ax.legend(fontsize=7, loc="upper left")
+fig.suptitle("The full arc: model-free against model-based on the crawler", fontsize=14, fontweight="bold")
+fig.tight_layout()
+plotting.save(fig, "full_arc.png")
+plt.show()
+
+# %% [markdown]
+# ## 2. Reading the arc
+#
+# The model-free agents at 100k steps stay below half of v\*, except for the long ε-greedy run,
+# which needs a million steps. The model-based agents get close to v\* with a tenth of the experience.
+# But the medians hide something the study's three seeds could not show.
+
+# %%
+def crawling_share(label, threshold=0.8):
+    return np.mean(results[label].max_v > threshold * v_star)
+
+
+dyna, dyna_plus, ps, rmax = (results[m.label] for m in experiments.FULL_ARC[3:7])
+display(Markdown(
+    f"* **Dyna-Q** reaches 80 % of v\\* on **{crawling_share(dyna.label):.0%}** of seeds; the rest stall at "
+    f"{np.sort(dyna.max_v)[:3].round(3).tolist()}. Planning from the model spreads Q-values quickly, but the agent still "
+    f"explores ε-greedily, so some seeds commit to a poor stroke before they have seen the good one, just like Q-learning.\n"
+    f"* **Dyna-Q+** (κ = 1e-3) is *not* better: {crawling_share(dyna_plus.label):.0%} of seeds crawl. Its bonus grows like "
+    f"κ√τ for every pair left alone, and after 30,000 steps that is large enough to keep pulling the agent away from the gait.\n"
+    f"* **Prioritized sweeping** propagates values along predecessors instead of at random and gets to 85 % of v\\* "
+    f"soonest of the three, on {crawling_share(ps.label):.0%} of seeds.\n"
+    f"* **R-MAX** reaches 80 % of v\\* on **{crawling_share(rmax.label):.0%}** of seeds and 85 % after a median of "
+    f"{rmax.t85_median:,} steps. Its worst seed peaks at {rmax.max_v.min():.3f}: R_max = 1 makes optimism short-sighted "
+    f"(act 13), so a run can settle for a gait that is almost optimal."
+))
+
+# %% [markdown]
+# ## 3. R-MAX's model against the true one
+#
+# R-MAX with m = 1 records, for every pair it tries, the next state and reward of its first visit.
+# Compare that with the tables `CrawlerMDP` was compiled from:
+
+# %%
+rmax_runs = runs[rmax.label]
+mismatches = [agents.model_mismatches(rmax_runs, mdp, k) for k in range(len(SEEDS))]
+known_pairs = rmax_runs.model["known"].sum(axis=(1, 2))
+display(Markdown(
+    f"Across {len(SEEDS)} seeds R-MAX knows between {known_pairs.min():,} and {known_pairs.max():,} of the "
+    f"{mdp.n_states * 4:,} pairs after 10,000 steps, and its model disagrees with the true tables on "
+    f"**{sum(mismatches)}** of them. It learned exactly the world that act 11's dynamic programming was given."
+))
+
+# %% [markdown]
+# ## 4. What each knob does
+#
+# **R-MAX's R_max.** Optimism is only as strong as R_max. Below the largest real reward it can be
+# fooled into settling early; above it, R-MAX must try everything it can reach before it trusts a
+# plan.
+
+# %%
+r_max_values = [0.25, 0.5, 1.0, 1.5, 2.1, 4.0]
+sweep = {r: agents.r_max(mdp, 10_000, seeds=range(5), r_max=r, m=1, sweeps=20) for r in r_max_values}
+rows = ["| R_max | max_v: median [min–max] | t85 (seeds reaching) | pairs known (median) |", "| ---: | --- | --- | ---: |"]
+for r, result in sweep.items():
+    mv = metrics.max_velocity(result.rewards)
+    t = metrics.steps_to_fraction(result.rewards, v_star)
+    reached = [x for x in t if x is not None]
+    rows.append(f"| {r:g} | {np.median(mv):.3f} [{mv.min():.3f}–{mv.max():.3f}] | "
+                f"{(f'{int(np.median(reached)):,}' if reached else 'never')} ({len(reached)}/5) | {int(np.median(result.model['known'].sum(axis=(1, 2)))):,} |")
+display(Markdown("\n".join(rows) + f"\n\nThe largest one-step reward of the crawler is {mdp.R.max():.3f}."))
+
+# %% [markdown]
+# Two ways to fail, on either side of R_max = 1. Too little optimism (R_max ≤ 0.5): the known
+# world soon looks better than any unknown pair, and R-MAX settles on the first decent stroke. Too
+# much (R_max ≥ 1.5): R-MAX learns almost every pair, as the theory wants, yet still does not crawl.
+# The model is not the problem. The *planning* is. R-MAX starts from V = R_max/(1 − γ) everywhere and
+# runs K = 20 sweeps only when a pair becomes known, and each sweep can shrink an over-estimate by at
+# most a factor γ = 0.99. Starting from 400 (R_max = 4), 20 sweeps per discovery do not bring the
+# values down to the ≈ 89 the optimal gait is worth, and after the last discovery no sweeps run at
+# all. We check this directly: take each run's final learned model, measure the Bellman residual of
+# the values R-MAX acted on, and then solve the same model to convergence.
+
+# %%
+rows = ["| R_max | Bellman residual of R-MAX's final V | velocity of the converged plan on its model (median) |", "| ---: | ---: | ---: |"]
+converged, residual = {}, {}
+for r, result in sweep.items():
+    residuals, velocities = [], []
+    for k in range(5):
+        model = agents.optimistic_model(result, k)
+        V = np.r_[result.model["V"][k], r / (1 - 0.99)]
+        residuals.append(np.abs((model.R + 0.99 * V[model.T]).max(axis=1) - V).max())
+        plan = planning.value_iteration(model, gamma=0.99, tol=1e-8).policy
+        cycle = planning.limit_cycle(model, plan, start=int(result.model["states"][k][-1]))
+        velocities.append(cycle.mean_reward if cycle.states.max() < mdp.n_states else float("nan"))
+    converged[r], residual[r] = np.nanmedian(velocities), np.median(residuals)
+    rows.append(f"| {r:g} | {residual[r]:.3g} | {converged[r]:.3f} |")
+display(Markdown("\n".join(rows)))
+
+# %%
+display(Markdown(
+    f"With R_max ≥ 1.5 the values R-MAX acted on are far from consistent with its own model: median Bellman residuals of "
+    f"{min(residual[r] for r in (1.5, 2.1, 4.0)):.1f}–{max(residual[r] for r in (1.5, 2.1, 4.0)):.1f}, against "
+    f"{residual[1.0]:.2f} at R_max = 1 and one-step rewards of at most {mdp.R.max():.2f}. "
+    f"Solved to convergence, the same learned model yields a gait at {converged[4.0]:.3f} (R_max = 4) against v\\* = {v_star:.3f}: "
+    f"the agent had learned the world and simply had not finished thinking about it. R_max = 1 works with K = 20 because "
+    f"V_max = 100 is already close to what the optimal gait is worth. So R-MAX does have exploration hyperparameters: "
+    f"R_max, and the planning effort K that must match it."
+))
+
+# %% [markdown]
+# **Dyna's n.** The number of planning updates per real step: n = 0 is Q-learning. And Dyna-Q+'s
+# κ, the weight of the staleness bonus.
+
+# %%
+n_values = [0, 5, 10, 25, 50, 100]
+dyna_sweep = {n: metrics.max_velocity(agents.dyna_q(mdp, 30_000, seeds=SEEDS, n_planning=n, **experiments.RECIPE).rewards)
+              for n in n_values}
+kappa_values = [0.0, 1e-4, 1e-3, 1e-2]
+kappa_sweep = {k: metrics.max_velocity(agents.dyna_q(mdp, 30_000, seeds=SEEDS, n_planning=50, kappa=k,
+                                                     **experiments.RECIPE).rewards) for k in kappa_values}
+fig, axes = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
+for ax, sweep_values, xlabel in [(axes[0], dyna_sweep, "planning updates per real step n"),
+                                 (axes[1], kappa_sweep, "Dyna-Q+ bonus κ (n = 50)")]:
+    keys = list(sweep_values)
+    ax.boxplot([sweep_values[k] for k in keys], tick_labels=[f"{k:g}" for k in keys])
+    plotting.optimum_line(ax, v_star)
+    ax.set(xlabel=xlabel, ylabel="max_v over 10 seeds (30k real steps)")
+    ax.legend(loc="lower right", fontsize=8)
+axes[0].set_title("Dyna-Q: more planning per step")
+axes[1].set_title("Dyna-Q+: a bigger staleness bonus")
+fig.tight_layout()
+plt.show()
+
+# %%
+display(Markdown(
+    f"Without planning (n = 0) the median peak after 30k steps is {np.median(dyna_sweep[0]):.3f}; with n = 50 it is "
+    f"{np.median(dyna_sweep[50]):.3f}, with n = 100 {np.median(dyna_sweep[100]):.3f}. The staleness bonus hurts as it grows: "
+    f"median {np.median(kappa_sweep[0.0]):.3f} at κ = 0, {np.median(kappa_sweep[1e-3]):.3f} at κ = 1e-3, "
+    f"{np.median(kappa_sweep[1e-2]):.3f} at κ = 1e-2. The crawler never changes, so a bonus for pairs that *might have* changed "
+    f"is pure distraction here. Dyna-Q+ was designed for changing environments (Sutton & Barto's shortcut maze)."
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+def verdict(max_v_ok, t85_ok):
+    return HOLDS if max_v_ok and t85_ok else PARTLY if max_v_ok or t85_ok else FAILS
+
+
+check = ClaimCheck(act=14, title="The full arc")
+for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C14.2", dyna_plus, 0.868, 23_323)]:
+    median_v = np.median(s.max_v)
+    check.add(claim_id, f"{s.label}: max_v {reported_v}, t85 {reported_t:,}", f"{reported_v} / {reported_t:,}",
+              f"{median_v:.3f} / {t85_text(s)}",
+              verdict(within(median_v, reported_v, 0.05), s.t85_median is not None and within(s.t85_median, reported_t, 0.25)),
+              note=f"10 seeds, bimodal: {crawling_share(s.label):.0%} reach 80 % of v*")
+rmax_every_seed = bool(np.all(rmax.max_v > 0.995 * 0.901))
+check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7,595",
+          f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax.max_v > 0.995 * 0.901)}/{len(SEEDS)} seeds ≥ 0.897 / {rmax.t85_median:,}",
+          verdict(rmax_every_seed, within(rmax.t85_median, 7_595, 0.25)),
+          note="0.901 is the 1000-step window's excess over v* = 0.8935 (act 11), not more than optimal")
+check.add("C14.4", "zero model mismatches", "0", f"{sum(mismatches)} over {len(SEEDS)} seeds", HOLDS if sum(mismatches) == 0 else FAILS)
+eps = results[experiments.FULL_ARC[0].label]
+long_eps = results[experiments.LONG_EPSILON_GREEDY.label]
+check.add("C14.5", "ε-greedy never reaches 85 %", "never",
+          f"100k: {t85_text(eps)}; 1M, decay scaled: {t85_text(long_eps)}",
+          HOLDS if eps.t85_median is None and long_eps.t85_median is None else PARTLY,
+          note="true at 100k steps; with 1M steps and the schedule scaled it gets there")
+check.show()
+
+# %%
+assert sum(mismatches) == 0
+assert np.median(rmax.max_v) > v_star and rmax.t85_median < 10_000                  # R-MAX: optimal and fast
+assert np.sum(rmax.max_v > 0.99 * v_star) >= 8
+assert eps.t85_median is None and long_eps.t85_median is not None                    # ε-greedy: only with 1M steps
+assert long_eps.t85_median > 20 * rmax.t85_median                                    # ... and at 20× R-MAX's cost
+assert np.median(dyna.max_v) > 1.5 * np.median(eps.max_v)                            # planning beats Q-learning...
+assert np.median(dyna_sweep[50]) > 2 * np.median(dyna_sweep[0])                      # ... because of the planning
+assert np.median(kappa_sweep[1e-2]) < np.median(kappa_sweep[0.0])                    # the staleness bonus hurts here
+assert ps.t85_median is not None and ps.t85_median < dyna.t85_median                  # priorities beat random replay
+r_low, r_high = (np.median(metrics.max_velocity(sweep[r].rewards)) for r in (0.25, 4.0))
+assert r_low < 0.9 * v_star                                                          # too little optimism settles early
+assert r_high < 0.5 * v_star and converged[4.0] > 0.99 * v_star                      # too much: right model, unfinished plan
+assert residual[4.0] > 10 * residual[1.0]
+
+# %% [markdown]
+# ## Exercise
+#
+# Prioritized sweeping has a threshold θ below which Bellman errors are not queued (`theta=`). Try
+# θ = 0.1 and θ = 1e-6 with n = 10. Which one spends its planning budget better?
