@@ -1,0 +1,159 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 15 · Synthesis
+#
+# What did fifteen acts of experiments establish? This notebook draws the course's ladder, every
+# method against the optimum. It then gathers every claim check of every act into one table,
+# regenerated each time the course is built.
+#
+# **You will learn**
+#
+# * to read a comparison of methods against a *known* ceiling, and what "% of optimal" means;
+# * which of the study's lessons survived re-measurement, and which changed shape.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, claims, experiments, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+SEEDS = range(10)
+
+# %% [markdown]
+# ## 1. The ladder: `ladder.png`
+#
+# The same line-up as act 14, with the same seeds, so the numbers are the same: every agent is
+# a deterministic function of its seed.
+
+# %%
+methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
+runs = experiments.run_methods(mdp, methods, SEEDS)
+results = experiments.summarize_methods(mdp, methods, runs, v_star)
+pi_star_window = metrics.max_velocity(planning.rollout(mdp, planning.value_iteration(mdp).policy, steps=2000))
+
+order = sorted(results, key=lambda s: np.median(s.percent))
+fig, ax = plt.subplots(figsize=(11, 5.5))
+for k, s in enumerate(order):
+    pct = np.median(s.percent)
+    ax.barh(k, pct, color="#d62728" if s.family == "model-based" else "#1f77b4", alpha=0.8)
+    ax.plot(s.percent, k + np.linspace(-0.25, 0.25, len(s.percent)), "k.", ms=3)
+    text = f"{pct:.0f} %  ({s.budget:,} steps)"
+    if pct > 30:
+        ax.text(2, k, text, va="center", fontsize=9, color="white", fontweight="bold")
+    else:
+        ax.text(s.percent.max() + 2, k, text, va="center", fontsize=9)
+ax.axvline(100, color=plotting.OPTIMUM_COLOR, ls="--", lw=2, label=f"v* = {v_star:.4f} (Karp): 100 %")
+ax.axvline(100 * pi_star_window / v_star, color=plotting.OPTIMUM_COLOR, ls=":", lw=1.5,
+           label=f"π*'s best 1000-step window: {100 * pi_star_window / v_star:.1f} %")
+ax.set_yticks(range(len(order)), [s.label for s in order])
+ax.set(xlabel="max_v as % of v* (bars: median of 10 seeds; dots: seeds)", xlim=(0, 125),
+       title="The ladder: every method of the course against the optimum")
+ax.legend(loc="lower right")
+fig.tight_layout()
+plotting.save(fig, "ladder.png")
+plt.show()
+
+# %% [markdown]
+# **What the 100 % is.** The dashed line is v\*, the best long-run velocity of any policy, computed
+# exactly by Karp's algorithm. max_v is the best 1000-step stretch of a run, and a 1000-step window
+# can hold a little more than its share of the optimal cycle's paying steps. The optimal policy
+# itself scores just above 100 % by this measure (the dotted line), and so does R-MAX. Nothing beats
+# the optimum; the window is generous to whoever runs the optimal gait.
+
+# %% [markdown]
+# ## 2. The lessons, re-measured
+#
+# The study drew six lessons. Here is what the course's experiments say about each.
+
+# %%
+by_label = {s.label: s for s in results}
+eps, count, dyna, rmax = (by_label[m.label] for m in (experiments.FULL_ARC[0], experiments.FULL_ARC[1],
+                                                       experiments.FULL_ARC[3], experiments.FULL_ARC[6]))
+long_eps = by_label[experiments.LONG_EPSILON_GREEDY.label]
+display(Markdown(f"""
+1. **Model-free against model-based is the axis that matters, at a fixed budget of experience.** At 30k real steps Dyna-Q's
+   median is {np.median(dyna.percent):.0f} % of v\\*; ε-greedy at 100k is {np.median(eps.percent):.0f} %. But model-free is not
+   *capped*: ε-greedy with a million steps and a schedule to match reaches {np.median(long_eps.percent):.0f} %. The gap
+   the study found is a gap in **sample efficiency**: R-MAX gets to 85 % of v\\* after a median of {rmax.t85_median:,} steps,
+   ε-greedy after {long_eps.t85_median:,}, {long_eps.t85_median / rmax.t85_median:.0f}× more.
+2. **Optimism under uncertainty is a principled way to explore**, and it works here: R-MAX finds the optimal gait on
+   {np.sum(rmax.max_v > 0.99 * v_star)} of {len(SEEDS)} seeds. It is not free of tuning, though: act 14 shows R_max and the
+   planning effort K deciding between success and failure.
+3. **Tuning within the wrong algorithm class is wasted work.** The course's evidence is more nuanced. Acts 3 and 12 show
+   the model-free plateau moving with the length of the exploration schedule, so tuning *can* matter enormously for a
+   model-free agent. What tuning did not do is close the gap in sample efficiency.
+4. **When you can learn the model, learn the model.** R-MAX's learned model matches the true tables exactly (act 14), and
+   planning on it is what makes it fast.
+5. **Reproducibility needs many seeds.** With 10 seeds Dyna-Q, Dyna-Q+ and prioritized sweeping turn out to be
+   *bimodal*, and three seeds would have hidden it. Every number in this course is a median over seeds, with its spread.
+6. **Old papers still solve problems.** Karp (1978), Sutton (1990), Moore & Atkeson (1993), Brafman & Tennenholtz (2002):
+   every exact answer and every efficient agent in this course comes from them.
+"""))
+
+# %% [markdown]
+# ## 3. Claim check
+
+# %%
+check = ClaimCheck(act=15, title="Synthesis")
+ladder = [np.median(s.percent) for s in (eps, count, dyna, rmax)]
+reported = [46, 53, 97, 101]
+check.add("C15.1", "the ladder 46 % → 53 % → 97 % → 101 %", "46 / 53 / 97 / 101 %",
+          " / ".join(f"{p:.0f}" for p in ladder) + " %",
+          HOLDS if all(abs(p - r) <= 3 for p, r in zip(ladder, reported)) else
+          PARTLY if ladder == sorted(ladder) and abs(ladder[0] - 46) <= 3 and abs(ladder[3] - 101) <= 3 else FAILS,
+          note="ε-greedy and R-MAX match; the count bonus does not beat ε-greedy at the median; "
+               "Dyna-Q is bimodal over 10 seeds")
+sensitive = agents.r_max(mdp, 10_000, seeds=range(5), r_max=4.0)
+rmax_high = np.median(metrics.max_velocity(sensitive.rewards))
+check.add("C15.2", "R-MAX needs no exploration hyperparameter", "none",
+          f"R_max = 1: median {np.median(rmax.max_v):.3f}; R_max = 4: median {rmax_high:.3f} (10k steps, K = 20)",
+          HOLDS if within(rmax_high, np.median(rmax.max_v), 0.05) else FAILS,
+          note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)")
+check.show()
+
+# %%
+assert np.median(rmax.percent) > 100 and pi_star_window > v_star           # the ">100 %" is the window's generosity
+assert abs(np.median(eps.percent) - 46) < 2
+assert long_eps.t85_median > 20 * rmax.t85_median                           # the gap is sample efficiency
+assert rmax_high < 0.5 * v_star                                             # R_max is a knob
+
+# %% [markdown]
+# ## 4. Every claim of the course
+#
+# Each act records its claim checks when it runs; this table is rebuilt from that registry
+# (`build/claims/registry.json`) every time the course is built.
+
+# %%
+display(Markdown(claims.registry_table()))
+counts = claims.verdict_counts()
+display(Markdown(
+    "**Tally:** " + ", ".join(f"{n} {verdict}" for verdict, n in sorted(counts.items(), key=lambda kv: -kv[1]))
+    + f" ({sum(counts.values())} claims recorded)."
+))
+
+# %% [markdown]
+# ## Closing
+#
+# The robot arm crawls at v\*, and we can prove nothing crawls faster. The course found the same broad
+# arc as the study: a model-based agent closes, with ten thousand steps, a gap that model-free learning
+# needed a hundred times more experience to close. The course also found that the gap was never a wall,
+# that a few of the study's numbers belong to budgets it did not state, and that "no hyperparameters"
+# is too strong a word for R-MAX. Each of these findings is a cell you can re-run.
