@@ -157,6 +157,19 @@ display(Markdown(
 # for model-free learners.
 
 # %% [markdown]
+# ## 4. Be the crawler
+#
+# Before any algorithm, try it yourself. The four buttons move the joints; the readout shows the
+# last step's Δx, the position and the average velocity. Can you find a gait that beats 0.5 per
+# step? "Play optimal" runs one cycle of the optimal policy from wherever you are.
+
+# %%
+from crawlerlib import widgets
+
+crawler = widgets.BeTheCrawler(mdp)
+crawler.show()
+
+# %% [markdown]
 # ## Claim check
 
 # %%

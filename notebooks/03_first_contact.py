@@ -168,9 +168,18 @@ display(Markdown(
 # %% [markdown]
 # ## 5. The ε/τ explorer
 #
-# How an agent turns Q-values into actions is the heart of exploration. The classroom widget for
-# this (softmax temperature τ against ε-greedy on a state's Q-values) is placed here when the
-# widgets are installed; see `crawlerlib.widgets`.
+# How an agent turns Q-values into actions is the heart of exploration. ε-greedy puts (1 − ε) on
+# the best action and spreads ε evenly. Softmax (Boltzmann) puts mass $\propto e^{Q(a)/\tau}$ on
+# every action: a low temperature τ makes it greedy, a high one uniform, and in between it prefers
+# good actions *in proportion to how good they are*. The entropy, normalised by ln n, measures how
+# random each policy is (0: deterministic, 1: uniform). Pick a state of the trained agent above and
+# move the sliders.
+
+# %%
+from crawlerlib import widgets
+
+explorer = widgets.EpsilonTauExplorer(Q=movie.Q[0], mdp=mdp)
+explorer.show()
 
 # %% [markdown]
 # ## Claim check
@@ -191,6 +200,7 @@ assert np.median(peak) < 0.15 and np.median(mean) < 0.01      # 30k: not crawlin
 assert at_100k                                                # 100k: the study's 0.38 / 0.23
 assert np.all(scan_peak[100_000] < 0.5 * v_star)              # and far from the optimum
 assert movie.values.shape == (1, 50, mdp.n_states)
+assert np.isclose(explorer.softmax.sum(), 1.0) and 0 <= explorer.entropy["softmax"] <= 1
 
 # %% [markdown]
 # ## Exercise

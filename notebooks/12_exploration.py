@@ -172,7 +172,33 @@ display(Markdown(
 #
 # A multi-armed bandit has one state. It isolates the exploration problem from everything
 # else, which makes it the standard place to build intuition for ε-greedy, UCB and Thompson
-# sampling. The live bandit explorer widget goes here when `crawlerlib.widgets` is installed.
+# sampling. The testbed below has ten arms (the best with mean 1.0, the others uniform in [0, 1),
+# Gaussian noise of σ = 1). Regret is what the arms chosen cost against always pulling the best.
+# Watch which curves bend (learning) and which stay straight (a fixed fraction of mistakes forever).
+# Thompson sampling uses a Gaussian posterior with known noise σ = 1 and prior N(0, 1) per arm.
+
+# %%
+from crawlerlib import widgets
+
+bandit = widgets.BanditExplorer(seed=0, horizon=1000, runs=100)
+bandit.show()
+
+# %% [markdown]
+# On this arm set the best arms are close (look at the testbed panel), so after 1,000 pulls the
+# three strategies are still similar. The difference appears later. Here is the same testbed over
+# 5,000 pulls, with the slope of each regret curve over the second half.
+
+# %%
+from crawlerlib.widgets import bandits
+
+long_regret = {s: bandits.cumulative_regret(bandit.means, s, horizon=5000, runs=100, epsilon=0.1, c=1.0)
+               for s in bandits.STRATEGIES}
+late_slope = {s: (curve[-1] - curve[2500]) / 2500 for s, curve in long_regret.items()}
+display(Markdown(
+    "Regret per pull over pulls 2,500–5,000: " + ", ".join(f"{n} **{v:.3f}**" for n, v in late_slope.items())
+    + ". ε-greedy keeps paying for its fixed ε = 0.1 on every pull; UCB (c = 1) and Thompson sampling have "
+    "largely stopped exploring the bad arms."
+))
 
 # %% [markdown]
 # ## Claim check
@@ -205,6 +231,7 @@ assert np.median(greedy_v["ε-greedy 100k"]) < 0.1 * v_star                  # a
 assert abs(count_100k - eps_100k) < 0.05 and count_500k > 0.95 * v_star
 assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
 assert same_start
+assert late_slope["Thompson"] < late_slope["ε-greedy"] and late_slope["UCB"] < late_slope["ε-greedy"]
 
 # %% [markdown]
 # ## Exercise

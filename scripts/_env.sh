@@ -14,9 +14,13 @@ stamp="$VENV/.crawlerlib-installed"
 want=$(cat pyproject.toml | sha256sum | cut -d' ' -f1)
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo ">> installing crawlerlib and its tools (first run takes a few minutes)"
-  # (grep drops pip's warnings about index folders that some machines configure but lack)
-  "$VENV/bin/python" -m pip install --quiet --upgrade pip 2>&1 | { grep -v "is ignored: it is neither" || true; }
-  "$VENV/bin/python" -m pip install --quiet -e ".[dev]" 2>&1 | { grep -v "is ignored: it is neither" || true; }
+  mkdir -p "$ROOT/build"
+  log="$ROOT/build/install.log"
+  if ! { "$VENV/bin/python" -m pip install --upgrade pip && "$VENV/bin/python" -m pip install -e ".[dev]"; } >"$log" 2>&1; then
+    grep -v "is ignored: it is neither" "$log" | tail -40
+    echo "!! installation failed; the full log is $log" >&2
+    exit 1
+  fi
   "$VENV/bin/python" -m ipykernel install --sys-prefix --name crawlerlib --display-name "Python (crawlerlib)" >/dev/null
   echo "$want" > "$stamp"
 fi

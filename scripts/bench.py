@@ -79,6 +79,22 @@ def main() -> int:
     print(f"  Karp maximum mean cycle           {karp * 1000:7.1f} ms")
     print(f"  determinism probe, 500k steps     {probe * 1000:7.1f} ms")
 
+    print("Widgets (one control change → recomputed and redrawn; budget < 200 ms)")
+    from crawlerlib import widgets
+
+    def interaction(name, control_changes):
+        best = min(best_of(1, change) for change in control_changes)
+        print(f"  {name:<36} {best * 1000:7.0f} ms")
+
+    explorer, bandit = widgets.EpsilonTauExplorer(), widgets.BanditExplorer()
+    crawler, schedule = widgets.BeTheCrawler(mdp), widgets.ScheduleExplorer(mdp)
+    interaction("ε/τ explorer: move τ", [lambda v=v: setattr(explorer.tau, "value", v) for v in (0.01, 0.1, 1.0)])
+    interaction("ε/τ explorer: move ε", [lambda v=v: setattr(explorer.epsilon, "value", v) for v in (0.2, 0.5, 0.9)])
+    interaction("bandit explorer: move c", [lambda v=v: setattr(bandit.c, "value", v) for v in (0.5, 1.5, 2.5)])
+    interaction("bandit explorer: new arm set", [bandit.new_arms.click] * 3)
+    interaction("be the crawler: press a button", [lambda: crawler.buttons[3].click()] * 3)
+    interaction("schedule explorer: move ε decay", [lambda v=v: setattr(schedule.decay, "value", v) for v in (20_000, 40_000, 60_000)])
+
     if args.notebooks:
         print("Notebooks (executed one by one; budget <= 90 s each)")
         sys.stdout.flush()

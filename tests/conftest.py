@@ -6,6 +6,7 @@ import pytest
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 from crawlerlib import CrawlerMDP  # noqa: E402
+from helpers import TinyMDP  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -16,16 +17,6 @@ def mdp():
 @pytest.fixture(scope="session")
 def small_mdp():
     return CrawlerMDP(n_arm=9, n_hand=13)
-
-
-class TinyMDP:
-    """A hand-made deterministic MDP given by its tables."""
-
-    def __init__(self, T, R, start=0):
-        self.T = np.asarray(T, dtype=np.int64)
-        self.R = np.asarray(R, dtype=np.float64)
-        self.start = start
-        self.n_states, self.n_actions = self.T.shape
 
 
 @pytest.fixture

@@ -3,7 +3,7 @@ import types
 
 import numpy as np
 import pytest
-from conftest import TinyMDP
+from helpers import TinyMDP
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

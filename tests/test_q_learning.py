@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from conftest import TinyMDP
+from helpers import TinyMDP
 
 from crawlerlib import agents, planning
 from crawlerlib.agents import schedules
