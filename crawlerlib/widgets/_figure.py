@@ -24,7 +24,7 @@ class FigureImage:
     render is one Agg draw plus a fast PNG encode (well under 100 ms for these sizes).
     """
 
-    def __init__(self, figsize=(8, 3), dpi=90):
+    def __init__(self, figsize=(8, 3), dpi=80):
         self.figure = Figure(figsize=figsize, dpi=dpi)
         self.canvas = FigureCanvasAgg(self.figure)
         self.image = w.Image(format="png")

@@ -17,6 +17,7 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit, randint, seed_states, uniform
+from ..agents.population import run_all
 
 STRATEGIES = ("ε-greedy", "UCB", "Thompson")
 
@@ -92,6 +93,5 @@ def cumulative_regret(means, strategy: str, horizon: int = 1000, runs: int = 100
     code = STRATEGIES.index(strategy)
     rng = seed_states(np.arange(runs) + 1_000 * _validate.integer("seed", seed, low=0))
     regret = np.zeros((runs, horizon))
-    for k in range(runs):
-        _run(means, code, param, horizon, rng[k], regret[k])
+    run_all(lambda k: _run(means, code, param, horizon, rng[k], regret[k]), runs)
     return regret.mean(axis=0)

@@ -107,6 +107,7 @@ class BanditExplorer(Shows):
         self.lines = {s: self.ax_regret.plot([], [], color=color)[0]
                       for s, color in zip(bandits.STRATEGIES, ["#1f77b4", "#ff7f0e", "#2ca02c"])}
         self.ax_regret.set(xlabel="pull t", ylabel="cumulative regret (mean of runs)")
+        self.legend = self.ax_regret.legend(list(self.lines.values()), list(self.lines), fontsize=8, loc="upper left")
         self.arm_bars = self.ax_arms.bar(np.arange(10), np.zeros(10))
         self.ax_arms.set(xlabel="arm", ylabel="true mean", title="the testbed", ylim=(0, 1.05))
         self.view.freeze_layout()
@@ -124,15 +125,15 @@ class BanditExplorer(Shows):
                                                     epsilon=self.epsilon.value, c=self.c.value, seed=self.seed)
                        for s in bandits.STRATEGIES}
         t = np.arange(1, self.horizon.value + 1)
-        for name, line in self.lines.items():
+        labels = {"ε-greedy": f"ε-greedy (ε = {self.epsilon.value:.2f})", "UCB": f"UCB (c = {self.c.value:.1f})",
+                  "Thompson": "Thompson (Gaussian)"}
+        for (name, line), text in zip(self.lines.items(), self.legend.get_texts()):
             line.set_data(t, self.regret[name])
-            line.set_label({"ε-greedy": f"ε-greedy (ε = {self.epsilon.value:.2f})",
-                            "UCB": f"UCB (c = {self.c.value:.1f})"}.get(name, "Thompson (Gaussian)"))
+            text.set_text(labels[name])
         ax = self.ax_regret
         ax.set_xlim(0, self.horizon.value)
         ax.set_ylim(0, 1.05 * max(curve[-1] for curve in self.regret.values()) + 1e-9)
         ax.set_title(f"arm set {self.seed}, {self.runs.value} runs", fontsize=10)
-        ax.legend(fontsize=8, loc="upper left")
         for bar, mean in zip(self.arm_bars, self.means):
             bar.set_height(mean)
             bar.set_color("#2ca02c" if mean == self.means.max() else "#aaaaaa")
