@@ -103,3 +103,16 @@ def test_bad_schedules_raise():
         schedules.linear(1.0, 0.0, 0)
     with pytest.raises(ValueError, match="exponential"):
         schedules.exponential(1.0, 0.0, 10)
+
+
+def test_reward_window_changes_learning_not_the_recorded_rewards(small_mdp):
+    plain = agents.q_learning(small_mdp, 5000, seeds=[0], reward_window=1)
+    shaped = agents.q_learning(small_mdp, 5000, seeds=[0], reward_window=20)
+    assert not np.allclose(plain.Q, shaped.Q)
+    assert np.isin(shaped.rewards, small_mdp.R).all()  # what is recorded is still the true Δx
+
+
+def test_reward_window_of_one_is_plain_q_learning(small_mdp):
+    a = agents.q_learning(small_mdp, 3000, seeds=[2])
+    b = agents.q_learning(small_mdp, 3000, seeds=[2], reward_window=1)
+    assert np.array_equal(a.Q, b.Q)

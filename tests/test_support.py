@@ -70,3 +70,13 @@ def test_run_all_runs_everything_and_reraises():
 
     with pytest.raises(RuntimeError, match="run 3"):
         run_all(fail, 5, workers=2)
+
+
+def test_map_processes_matches_a_plain_loop(small_mdp):
+    from crawlerlib.agents import q_learning
+    from crawlerlib.agents.population import map_processes
+
+    calls = [dict(mdp=small_mdp, budget=2000, seeds=[k]) for k in range(3)]
+    parallel = map_processes(q_learning, calls, workers=2)
+    serial = [q_learning(**c) for c in calls]
+    assert all(np.array_equal(p.rewards, s.rewards) for p, s in zip(parallel, serial))

@@ -5,10 +5,12 @@
   exploration (:mod:`.exploration`) and any ε/α schedule (:mod:`.schedules`);
 * :func:`dyna_q`: Dyna-Q, and Dyna-Q+ with ``kappa > 0`` (:mod:`.dyna`);
 * :func:`prioritized_sweeping` (:mod:`.prioritized`);
-* :func:`r_max`: R-MAX (:mod:`.r_max`).
+* :func:`r_max`: R-MAX (:mod:`.r_max`);
+* :func:`dqn`: a deep Q-network in NumPy (:mod:`.dqn`).
 """
 
 from . import exploration, schedules
+from .dqn import dqn
 from .dyna import dyna_q
 from .prioritized import prioritized_sweeping
 from .q_learning import TabularRuns, q_learning
@@ -18,6 +20,7 @@ from .schedules import Schedule
 __all__ = [
     "Schedule",
     "TabularRuns",
+    "dqn",
     "dyna_q",
     "exploration",
     "learned_transitions",

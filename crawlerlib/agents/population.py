@@ -56,3 +56,21 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
     finally:
         if bar is not None:
             bar.close()
+
+
+def map_processes(function, calls: list[dict], workers: int | None = None) -> list:
+    """``[function(**kwargs) for kwargs in calls]``, one call per process, on all cores.
+
+    For agents whose loop is NumPy rather than numba (the DQN), threads cannot run in parallel;
+    processes can. Each call is independent and seeded, so the results are the same as running
+    them one after the other. Workers are spawned (safe inside a Jupyter kernel).
+    """
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    workers = min(len(calls), workers or default_workers())
+    if workers <= 1:
+        return [function(**kwargs) for kwargs in calls]
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = [pool.submit(function, **kwargs) for kwargs in calls]
+        return [f.result() for f in futures]

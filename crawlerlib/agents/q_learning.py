@@ -26,13 +26,16 @@ from .schedules import Schedule, linear, make, schedule_value
 
 
 @jit
-def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng, Q, N, rewards, values, every):
+def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng, Q, N, rewards, values, every,
+                   recent):
     """One agent's whole training run; writes ``Q``, visit counts ``N`` and per-step ``rewards``.
 
     ``alpha`` and ``explore`` are encoded schedules; if ``every`` > 0 the state values
-    max_a Q(s, a) are copied into ``values`` every ``every`` steps.
+    max_a Q(s, a) are copied into ``values`` every ``every`` steps. If ``recent`` holds w > 1
+    slots, the update learns from the mean reward of the last w steps (reward shaping).
     """
     n_actions = Q.shape[1]
+    window, recent_sum = recent.shape[0], 0.0
     s = start
     snapshot, next_snapshot = 0, every if every > 0 else budget + 1  # a counter: no modulo per step
     for t in range(budget):
@@ -46,7 +49,12 @@ def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng,
             a = directed_action(Q, N, s, t, strategy, level, c, rng)  # Boltzmann, UCB1
         s_next, r = T[s, a], R[s, a]
         N[s, a] += 1
-        target = r + reward_bonus(N, s, a, strategy, c) + gamma * row_max(Q, s_next)
+        learned = r
+        if window > 1:  # shaped reward: the mean Δx of the last `window` steps
+            recent_sum += r - recent[t % window]
+            recent[t % window] = r
+            learned = recent_sum / min(t + 1, window)
+        target = learned + reward_bonus(N, s, a, strategy, c) + gamma * row_max(Q, s_next)
         Q[s, a] += schedule_value(alpha, t) * (target - Q[s, a])
         rewards[t] = r
         s = s_next
@@ -118,6 +126,7 @@ def q_learning(
     beta: float = 0.5,
     c: float = 1.0,
     record_every: int = 0,
+    reward_window: int = 1,
     progress: bool = False,
 ) -> TabularRuns:
     """Train one tabular Q-learner per seed on ``mdp`` and return every run's rewards.
@@ -147,6 +156,9 @@ def q_learning(
         Constants of ``count`` and ``ucb``.
     record_every : int ≥ 0
         If positive, keep max_a Q(s, a) every ``record_every`` steps (for animations).
+    reward_window : int ≥ 1
+        Learn from the mean Δx of the last ``reward_window`` steps instead of Δx (reward
+        shaping); ``rewards`` always records the true Δx.
     progress : bool
         Show a progress bar over the runs.
 
@@ -174,6 +186,7 @@ def q_learning(
         explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
         constant_c = {"count": _validate.real("beta", beta, low=0), "ucb": _validate.real("c", c, low=0)}.get(exploration, 0.0)
     record_every = _validate.integer("record_every", record_every, low=0)
+    reward_window = _validate.positive_int("reward_window", reward_window)
     n_runs, (n_states, n_actions) = len(seeds), T.shape
     Q = np.zeros((n_runs, n_states, n_actions))
     N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
@@ -184,9 +197,9 @@ def q_learning(
 
     def run(k):
         q_learning_run(T, R, start, budget, alpha_a, gamma, explore_a, strategy, constant_c, rng[k],
-                       Q[k], N[k], rewards[k], values[k], record_every)
+                       Q[k], N[k], rewards[k], values[k], record_every, np.zeros(reward_window))
 
     run_all(run, n_runs, progress=progress and "Q-learning")
     config = dict(agent="q_learning", budget=budget, alpha=alpha_s, gamma=gamma, exploration=exploration,
-                  schedule=explore, constant=constant_c, record_every=record_every)
+                  schedule=explore, constant=constant_c, record_every=record_every, reward_window=reward_window)
     return TabularRuns(rewards, Q, N, seeds, values, config)

@@ -1,0 +1,252 @@
+"""A deep Q-network in NumPy (Mnih et al. 2015), small enough to read in one sitting.
+
+Every array carries a leading *seed* axis, so a population of independent networks trains in
+one loop with batched matrix products. The pieces:
+
+* :class:`MLP`: a multilayer perceptron with ReLU hidden layers; ``forward`` keeps what
+  ``backward`` needs, and ``backward`` is the chain rule written out layer by layer;
+* :class:`Adam`: the Adam optimizer (Kingma & Ba 2015) on a list of parameter arrays;
+* :class:`ReplayBuffer`: a ring buffer of transitions, sampled uniformly;
+* :func:`dqn`: the training loop, with a target network synced every ``target_sync`` steps::
+
+      a ← ε-greedy in Q(φ(s); θ)            s', r ← env(s, a);   store (s, a, r, s')
+      every train_every steps:  sample a batch (s_j, a_j, r_j, s'_j)
+          y_j = r_j + γ max_a' Q(φ(s'_j); θ⁻)          (θ⁻: the target network)
+          θ ← Adam step on  mean_j  huber(Q(φ(s_j), a_j; θ) − y_j)
+      every target_sync steps:  θ⁻ ← θ
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate
+from ..planning._tables import start_state, tables
+from .q_learning import TabularRuns, exploration_schedule
+
+FEATURES = ("angles", "one_hot")
+
+
+def state_features(mdp, kind: str = "angles") -> np.ndarray:
+    """Feature vector φ(s) of every state: (n_states, d).
+
+    ``angles``: the arm and hand bucket positions scaled to [−1, 1] (d = 2), the case where
+    generalisation between neighbouring states could help. ``one_hot``: d = n_states, a
+    lookup table in disguise.
+    """
+    n_states = np.shape(mdp.R)[0]
+    if kind == "one_hot":
+        return np.eye(n_states)
+    if kind != "angles":
+        raise ValueError(f"features={kind!r} is invalid: expected one of {FEATURES}")
+    n_arm, n_hand = getattr(mdp, "n_arm", None), getattr(mdp, "n_hand", None)
+    if n_arm is None:
+        raise ValueError("features='angles' needs an MDP with n_arm and n_hand (a CrawlerMDP)")
+    i, j = np.divmod(np.arange(n_states), n_hand)
+    return np.column_stack([2 * i / (n_arm - 1) - 1, 2 * j / (n_hand - 1) - 1])
+
+
+class MLP:
+    """A population of MLPs: ``params`` = [W1, b1, W2, b2, …], W of shape (n_nets, fan_in, fan_out)."""
+
+    def __init__(self, sizes, rngs, dtype=np.float64):
+        self.sizes = tuple(int(n) for n in sizes)
+        if len(self.sizes) < 2 or min(self.sizes) < 1:
+            raise ValueError(f"sizes={sizes!r} is invalid: expected at least an input and an output size, all >= 1")
+        self.params = []
+        for fan_in, fan_out in zip(self.sizes[:-1], self.sizes[1:]):
+            scale = np.sqrt(2.0 / fan_in)  # He initialisation for ReLU layers
+            self.params.append(np.stack([rng.normal(0.0, scale, (fan_in, fan_out)) for rng in rngs]).astype(dtype))
+            self.params.append(np.zeros((len(rngs), fan_out), dtype=dtype))
+
+    def forward(self, x):
+        """Outputs (n_nets, batch, out) for inputs (n_nets, batch, in), and the cache for backward."""
+        cache = [x]
+        h = x
+        n_layers = len(self.params) // 2
+        for k in range(n_layers):
+            W, b = self.params[2 * k], self.params[2 * k + 1]
+            z = h @ W + b[:, None, :]
+            h = np.maximum(z, 0.0) if k < n_layers - 1 else z
+            cache.append(z)
+        return h, cache
+
+    def backward(self, cache, d_out):
+        """Gradients of the loss w.r.t. every parameter, given dL/d(output) of shape (n_nets, batch, out)."""
+        grads = [None] * len(self.params)
+        n_layers = len(self.params) // 2
+        delta = d_out
+        for k in reversed(range(n_layers)):
+            z_in = cache[k]  # the input of layer k: x itself, or the pre-activation of layer k − 1
+            h_in = z_in if k == 0 else np.maximum(z_in, 0.0)
+            grads[2 * k] = np.swapaxes(h_in, 1, 2) @ delta  # dL/dW = h_inᵀ δ
+            grads[2 * k + 1] = delta.sum(axis=1)              # dL/db = Σ_batch δ
+            if k > 0:
+                delta = (delta @ np.swapaxes(self.params[2 * k], 1, 2)) * (z_in > 0)  # back through W and ReLU
+        return grads
+
+    def copy_params(self):
+        return [p.copy() for p in self.params]
+
+
+class Adam:
+    """Adam: m ← β1 m + (1−β1) g;  v ← β2 v + (1−β2) g²;  θ ← θ − lr · m̂ / (√v̂ + ε)."""
+
+    def __init__(self, params, lr: float = 1e-3, beta1: float = 0.9, beta2: float = 0.999, eps: float = 1e-8):
+        self.lr = _validate.real("lr", lr, low=0.0, low_open=True)
+        self.beta1, self.beta2, self.eps = beta1, beta2, eps
+        self.m = [np.zeros_like(p) for p in params]
+        self.v = [np.zeros_like(p) for p in params]
+        self.t = 0
+
+    def step(self, params, grads) -> None:
+        self.t += 1
+        # the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ), folded into one step size
+        correction = np.sqrt(1 - self.beta2 ** self.t) / (1 - self.beta1 ** self.t)
+        eps = self.eps * np.sqrt(1 - self.beta2 ** self.t)
+        for p, g, m, v in zip(params, grads, self.m, self.v):
+            m *= self.beta1
+            m += (1 - self.beta1) * g
+            v *= self.beta2
+            v += (1 - self.beta2) * np.square(g)
+            p -= (self.lr * correction) * m / (np.sqrt(v) + eps)
+
+
+class ReplayBuffer:
+    """One ring buffer of (s, a, r, s') per network; when full, a new transition replaces the oldest."""
+
+    def __init__(self, n_nets: int, capacity: int):
+        self.capacity = _validate.positive_int("capacity", capacity)
+        self.states = np.zeros((n_nets, capacity), dtype=np.int64)
+        self.actions = np.zeros((n_nets, capacity), dtype=np.int64)
+        self.rewards = np.zeros((n_nets, capacity))
+        self.next_states = np.zeros((n_nets, capacity), dtype=np.int64)
+        self.size, self.position = 0, 0
+
+    def add(self, s, a, r, s_next) -> None:
+        k = self.position
+        self.states[:, k], self.actions[:, k], self.rewards[:, k], self.next_states[:, k] = s, a, r, s_next
+        self.position = (k + 1) % self.capacity
+        self.size = min(self.size + 1, self.capacity)
+
+    def sample(self, uniforms):
+        """Indices drawn uniformly from the stored transitions, given uniforms in [0, 1) of shape
+        (n_nets, batch) (each network's own random numbers), and the transitions at them."""
+        idx = (uniforms * self.size).astype(np.int64)
+        rows = np.arange(idx.shape[0])[:, None]
+        return idx, (self.states[rows, idx], self.actions[rows, idx], self.rewards[rows, idx], self.next_states[rows, idx])
+
+
+def _random_block(rng, steps, n_actions, batch, train_every):
+    """One network's random numbers for ``steps`` steps: ε draws, random actions, tie-break
+    noise, and the uniforms of the minibatches of the gradient steps in the block."""
+    return (rng.random(steps), rng.integers(0, n_actions, steps), rng.random((steps, n_actions)),
+            rng.random((steps // train_every + 1, batch)))
+
+
+def _huber_grad(delta, kind):
+    return np.clip(delta, -1.0, 1.0) if kind == "huber" else delta
+
+
+def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: float = 1e-3, batch: int = 32,
+        buffer: int = 50_000, target_sync: int = 1_000, train_every: int = 4, warmup: int = 1_000,
+        gamma: float = 0.99, loss: str = "huber", eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
+        epsilon=None, reward_window: int = 1, dtype=np.float32) -> TabularRuns:
+    """Train one DQN per seed on ``mdp``; returns per-step rewards and each network's final Q-table.
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP (or any MDP with tables; ``features='one_hot'`` then)
+    budget : int ≥ 1
+        Environment steps per run.
+    seeds : iterable of distinct non-negative ints
+    hidden : tuple of ints
+        Hidden layer widths (ReLU).
+    features : {'angles', 'one_hot'}
+        State representation, see :func:`state_features`.
+    lr, batch, buffer, target_sync, train_every, warmup
+        Adam step size, minibatch size, replay capacity, target-network sync period, steps per
+        gradient step, and transitions collected before training starts.
+    gamma : float in [0, 1)
+    loss : {'huber', 'mse'}
+    eps_start, eps_end, eps_decay, epsilon
+        The ε schedule, as for :func:`crawlerlib.agents.q_learning`.
+    reward_window : int ≥ 1
+        Train on the mean Δx of the last ``reward_window`` steps instead of Δx (reward shaping);
+        the returned ``rewards`` are always the true Δx.
+    dtype : numpy dtype
+        Precision of the networks (float32 by default, for speed; the tests check the
+        gradients in float64).
+
+    Returns
+    -------
+    TabularRuns
+        ``Q`` is every network's Q(φ(s), ·) over all states at the end; ``config['sync_steps']``
+        lists the steps at which the target network was synced.
+    """
+    T, R = tables(mdp)
+    start = start_state(mdp, None)
+    budget = _validate.positive_int("budget", budget)
+    seeds = _validate.seeds(seeds)
+    hidden = tuple(_validate.positive_int("hidden", h) for h in hidden)
+    lr = _validate.real("lr", lr, low=0.0, low_open=True)
+    batch = _validate.positive_int("batch", batch)
+    buffer = _validate.positive_int("buffer", buffer)
+    target_sync = _validate.positive_int("target_sync", target_sync)
+    train_every = _validate.positive_int("train_every", train_every)
+    warmup = _validate.integer("warmup", warmup, low=1)
+    gamma = _validate.gamma(gamma)
+    reward_window = _validate.positive_int("reward_window", reward_window)
+    if loss not in ("huber", "mse"):
+        raise ValueError(f"loss={loss!r} is invalid: expected 'huber' or 'mse'")
+    explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+    phi = state_features(mdp, features).astype(dtype)
+
+    n, (n_states, n_actions) = len(seeds), T.shape
+    rngs = [np.random.default_rng(np.random.SeedSequence(int(seed))) for seed in seeds]
+    net = MLP((phi.shape[1], *hidden, n_actions), rngs, dtype=dtype)
+    target = net.copy_params()
+    adam = Adam(net.params, lr=lr)
+    memory = ReplayBuffer(n, buffer)
+    s = np.full(n, start)
+    rewards = np.empty((n, budget))
+    recent = np.zeros((n, reward_window))
+    sync_steps = []
+    epsilons = explore(np.arange(budget))
+    block = 4096  # each network draws its own random numbers, a block of steps at a time
+    for t in range(budget):
+        if t % block == 0:
+            draws = [_random_block(rng, block, n_actions, batch, train_every) for rng in rngs]
+            explore_u, random_a, tie_noise, batch_u = (np.stack(parts) for parts in zip(*draws))
+        k = t % block
+        q, _ = net.forward(phi[s][:, None, :])
+        q = q[:, 0]
+        greedy = np.argmax((q == q.max(axis=1, keepdims=True)) * (1.0 + tie_noise[:, k]), axis=1)  # random ties
+        a = np.where(explore_u[:, k] < epsilons[t], random_a[:, k], greedy)
+        s_next, r = T[s, a], R[s, a]
+        rewards[:, t] = r
+        recent[:, t % reward_window] = r
+        shaped = recent.sum(axis=1) / min(t + 1, reward_window)
+        memory.add(s, a, shaped, s_next)
+        s = s_next
+        if memory.size >= warmup and t % train_every == 0:
+            _, (bs, ba, br, bs2) = memory.sample(batch_u[:, k // train_every])
+            target_net = MLP.__new__(MLP)
+            target_net.params = target
+            q_next, _ = target_net.forward(phi[bs2])
+            y = (br + gamma * q_next.max(axis=2)).astype(dtype)
+            q_all, cache = net.forward(phi[bs])
+            chosen = np.take_along_axis(q_all, ba[:, :, None], axis=2)[:, :, 0]
+            d_out = np.zeros_like(q_all)
+            np.put_along_axis(d_out, ba[:, :, None], (_huber_grad(chosen - y, loss) / batch)[:, :, None], axis=2)
+            adam.step(net.params, net.backward(cache, d_out))
+        if (t + 1) % target_sync == 0:
+            target = net.copy_params()
+            sync_steps.append(t + 1)
+    q_table, _ = net.forward(np.broadcast_to(phi, (n, *phi.shape)))
+    config = dict(agent="dqn", budget=budget, hidden=hidden, features=features, lr=lr, batch=batch, buffer=buffer,
+                  target_sync=target_sync, train_every=train_every, warmup=warmup, gamma=gamma, loss=loss,
+                  schedule=explore, reward_window=reward_window, sync_steps=sync_steps)
+    visits = np.zeros((n, n_states, n_actions), dtype=np.int64)
+    return TabularRuns(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,
+                       dict(target=target, params=net.params))

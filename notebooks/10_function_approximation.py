@@ -1,0 +1,207 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 10 · The function approximation experiment
+#
+# A Q-table treats every state as unrelated to every other. A **deep Q-network** replaces the table
+# with a neural network $Q(\phi(s), a; \theta)$ of the state's features, here just the two joint
+# angles. What the network learns about one posture then carries over to its neighbours. The study
+# reports that this *hurts*: tabular Q-learning reaches about 0.41 on every seed, the DQN 0.41 only
+# sometimes and about 0.07 mostly. It then tries reward shaping. We re-run both.
+#
+# **You will learn**
+#
+# * the parts of a DQN (an MLP, experience replay, a target network, Adam) and how to check a backward pass;
+# * how to compare a tabular and a neural agent fairly: same recipe, same budget, several seeds;
+# * what smoothing the reward does to each learner.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib.agents.population import map_processes
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib.experiments import RECIPE
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+BUDGET = 100_000
+
+# %% [markdown]
+# ## 1. The network
+#
+# `crawlerlib.agents.dqn` is about 150 lines of NumPy. The network maps the two normalised angles
+# (arm and hand bucket, scaled to [−1, 1]) through two ReLU layers of 32 units to four Q-values.
+# Training follows Mnih et al. (2015):
+#
+# * the agent acts ε-greedily with the same linear schedule as the tabular agent (1 → 0.05 over 60 % of the run);
+# * every transition goes into a **replay buffer** (50,000 transitions); every 4 steps a minibatch of 32 is sampled;
+# * the regression target is $r + \gamma \max_{a'} Q(\phi(s'), a'; \theta^-)$ with a **target network** θ⁻ copied from θ every 1,000 steps;
+# * the loss is the Huber loss on the TD error, minimised with **Adam** (learning rate 10⁻³).
+#
+# The test suite checks the backward pass against finite differences (relative error below 10⁻⁶ in
+# float64), one Adam step against the formula, the buffer's overwriting, the target network's sync
+# steps, and that the DQN recovers Q\* on a small MDP.
+
+# %% [markdown]
+# ## 2. Tabular against DQN, same recipe
+#
+# Both at 100,000 steps, γ = 0.99, the same ε schedule: tabular with 10 seeds, the DQN with 7. The two DQN
+# configurations run in parallel processes, one per core.
+
+# %%
+DQN = dict(mdp=mdp, budget=BUDGET, seeds=range(7), hidden=(32, 32), gamma=0.99)
+tabular = {w: agents.q_learning(mdp, budget=BUDGET, seeds=range(10), reward_window=w, **RECIPE) for w in (1, 10, 50, 200)}
+deep = dict(zip((1, 50), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (1, 50)])))
+tab_v = {w: metrics.max_velocity(r.rewards) for w, r in tabular.items()}
+dqn_v = {w: metrics.max_velocity(r.rewards) for w, r in deep.items()}
+tab_greedy = metrics.greedy_velocity(mdp, tabular[1].Q)
+dqn_greedy = metrics.greedy_velocity(mdp, deep[1].Q.astype(float))
+
+rows = ["| agent | max_v per seed | median | greedy_v median |", "| --- | --- | ---: | ---: |"]
+rows.append(f"| tabular Q-learning | {', '.join(f'{v:.3f}' for v in tab_v[1])} | {np.median(tab_v[1]):.3f} | {np.median(tab_greedy):.3f} |")
+rows.append(f"| DQN (angles, 32-32) | {', '.join(f'{v:.3f}' for v in dqn_v[1])} | {np.median(dqn_v[1]):.3f} | {np.median(dqn_greedy):.3f} |")
+display(Markdown("\n".join(rows)))
+
+# %%
+def curves(ax, runs, color, label):
+    v = metrics.trailing_mean(runs.rewards, window=1000)[:, ::200]
+    t = np.arange(1000, runs.rewards.shape[1] + 1)[::200]
+    for k, row in enumerate(v):
+        ax.plot(t, row, color=color, lw=0.8, alpha=0.6, label=label if k == 0 else None)
+    plotting.optimum_line(ax, v_star)
+    ax.set(xlabel="training step", ylabel="velocity (trailing 1000-step mean)", ylim=(-0.02, 1.0))
+    ax.legend(loc="upper left", fontsize=8)
+
+
+fig, axes = plt.subplots(2, 2, figsize=(13, 8))
+curves(axes[0, 0], tabular[1], "#1f77b4", "tabular, one line per seed")
+axes[0, 0].set_title("A · Tabular Q-learning")
+curves(axes[0, 1], deep[1], "#9467bd", "DQN, one line per seed")
+axes[0, 1].set_title("B · DQN on the joint angles")
+for ax, values, title in [(axes[1, 0], (tab_v[1], dqn_v[1]), "C · Peak velocity max_v"),
+                          (axes[1, 1], (tab_greedy, dqn_greedy), "D · Final greedy policy's exact velocity greedy_v")]:
+    ax.boxplot(values, tick_labels=["tabular", "DQN"])
+    for k, v in enumerate(values):
+        ax.plot(np.full(len(v), k + 1) + np.linspace(-0.1, 0.1, len(v)), v, "k.", ms=5)
+    plotting.optimum_line(ax, v_star)
+    ax.set(title=title, ylabel="velocity", ylim=(-0.02, 1.0))
+    ax.legend(loc="upper right", fontsize=8)
+fig.suptitle("Tabular Q-learning against a NumPy DQN, same recipe, 100k steps", fontweight="bold")
+fig.tight_layout()
+plotting.save(fig, "compare_tabular_vs_dqn.png")
+plt.show()
+
+# %%
+dqn_better = np.median(dqn_v[1]) > np.median(tab_v[1])
+display(Markdown(
+    f"The DQN's median peak is **{np.median(dqn_v[1]):.3f}** against tabular's **{np.median(tab_v[1]):.3f}**, with "
+    f"{np.sum(dqn_v[1] > np.max(tab_v[1]))} of 7 DQN seeds above the *best* tabular seed and its worst seed at "
+    f"{dqn_v[1].min():.3f}. On this problem the network **helps**. Our reading, which the exercise below lets you test: "
+    f"the good stroke is a smooth path in (θ, φ), so a network that learns it in one region of the angle plane is already "
+    f"partly right next door, while the table must visit every cell. The price is variance: the DQN's seeds spread over "
+    f"{dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the tabular ones over {tab_v[1].min():.3f}–{tab_v[1].max():.3f}."
+))
+
+# %% [markdown]
+# ## 3. Reward shaping: learning from a rolling mean
+#
+# The crawler's reward is sparse in time: eight steps of 0 and then eight steps of about 2 in the
+# optimal gait. The study tried training on the *mean* Δx of the last w steps instead, so that
+# credit is spread over the steps that set up a stroke. The reported rewards stay the true Δx.
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
+for ax, (name, values) in zip(axes, [("tabular", tab_v), ("DQN", dqn_v)]):
+    ax.boxplot([values[1], values[50]], tick_labels=["raw Δx", "50-step rolling mean"])
+    for k, w in enumerate((1, 50)):
+        ax.plot(np.full(len(values[w]), k + 1) + np.linspace(-0.1, 0.1, len(values[w])), values[w], "k.", ms=5)
+    plotting.optimum_line(ax, v_star)
+    ax.set(title=f"{name}: training on raw or smoothed reward", ylabel="max_v (true Δx)", ylim=(-0.02, 1.0))
+    ax.legend(loc="upper right", fontsize=8)
+fig.tight_layout()
+plotting.save(fig, "compare_reward_shaping.png")
+plt.show()
+
+# %% [markdown]
+# ## 4. The smoothing window, swept
+#
+# The remaining two DQN windows run in parallel again.
+
+# %%
+deep.update(zip((10, 200), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (10, 200)])))
+dqn_v = {w: metrics.max_velocity(deep[w].rewards) for w in sorted(deep)}
+windows = sorted(tab_v)
+fig, ax = plt.subplots(figsize=(7, 4))
+for name, values, color in [("tabular (10 seeds)", tab_v, "#1f77b4"), ("DQN (7 seeds)", dqn_v, "#9467bd")]:
+    q25, q50, q75 = np.array([np.quantile(values[w], [0.25, 0.5, 0.75]) for w in windows]).T
+    ax.plot(windows, q50, "o-", color=color, label=name)
+    ax.fill_between(windows, q25, q75, color=color, alpha=0.2)
+plotting.optimum_line(ax, v_star)
+ax.set(xscale="log", xlabel="smoothing window w (steps, log scale)", ylabel="max_v: median and IQR", ylim=(-0.02, 1.0),
+       title="Training on the mean Δx of the last w steps")
+ax.set_xticks(windows, [str(w) for w in windows])
+ax.legend(loc="upper right")
+fig.tight_layout()
+plotting.save(fig, "smoothing_window_sweep.png")
+plt.show()
+
+# %%
+display(Markdown(
+    "Median max_v by window: " + "; ".join(
+        f"w = {w}: tabular {np.median(tab_v[w]):.3f}, DQN {np.median(dqn_v[w]):.3f}" for w in windows)
+    + ". Smoothing hurts both, and the DQN much more. Our reading: the rolling mean keeps paying for a stroke long "
+    "after it happened, so it blurs *which* action earned the reward and credits whatever came next. Discounting "
+    "already does the useful part, valuing the eight unpaid recovery moves for the stroke that follows them."
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=10, title="The function approximation experiment")
+tab_ok = within(np.median(tab_v[1]), 0.41, 0.05) and tab_v[1].min() > 0.38
+dqn_as_reported = np.mean(dqn_v[1] < 0.15) > 0.5
+check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 mostly", "0.41 / 0.41 sometimes, 0.07 mostly",
+          f"tabular {np.median(tab_v[1]):.3f} (min {tab_v[1].min():.3f}); DQN median {np.median(dqn_v[1]):.3f}, "
+          f"{np.sum(dqn_v[1] < 0.15)}/7 seeds below 0.15",
+          HOLDS if tab_ok and dqn_as_reported else PARTLY if tab_ok else FAILS,
+          note="the tabular half holds; this DQN (angles, 32-32, Huber, Adam) beats tabular at the median")
+helps_tab = np.median(tab_v[50]) > np.median(tab_v[1])
+hurts_dqn_little = np.median(dqn_v[50]) < np.median(dqn_v[1]) and np.median(dqn_v[50]) > 0.8 * np.median(dqn_v[1])
+check.add("C10.2", "50-step smoothing helps tabular a little, hurts DQN a little; all ≈0.4", "tabular ↑, DQN ↓, ≈0.4",
+          f"tabular {np.median(tab_v[1]):.3f} → {np.median(tab_v[50]):.3f}; DQN {np.median(dqn_v[1]):.3f} → {np.median(dqn_v[50]):.3f}",
+          HOLDS if helps_tab and hurts_dqn_little else FAILS,
+          note="smoothing lowers both; for the DQN it is a collapse")
+check.add("C11.3b", "best DQN (any of 7 seeds) 0.340 (from act 11's table)", "0.340", f"{dqn_v[1].max():.3f}",
+          HOLDS if within(dqn_v[1].max(), 0.340, 0.1) else FAILS, note="this course's DQN does better than the study's")
+check.show()
+
+# %%
+assert tab_ok                                                   # tabular: ≈0.41, every seed
+assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
+assert dqn_v[1].max() > 0.6 and np.std(dqn_v[1]) > 5 * np.std(tab_v[1])  # ...with far more spread
+assert np.median(tab_v[50]) < np.median(tab_v[1])                # smoothing hurts tabular
+assert np.median(dqn_v[50]) < 0.5 * np.median(dqn_v[1])          # and collapses the DQN
+assert all(np.median(tab_v[w]) >= np.median(tab_v[w2]) for w, w2 in zip(windows, windows[1:]))  # monotone in w
+
+# %% [markdown]
+# ## Exercise
+#
+# Switch the DQN to one-hot features (`features="one_hot"`): a network that cannot generalise across states.
+# Is it closer to the tabular agent or to the angle DQN? What does that say about *why* the angle DQN is better?

@@ -1,0 +1,121 @@
+import numpy as np
+import pytest
+from helpers import TinyMDP
+
+from crawlerlib import planning
+from crawlerlib.agents import dqn as dqn_module
+from crawlerlib.agents.dqn import MLP, Adam, ReplayBuffer, dqn, state_features
+
+
+def _loss(net, x, targets):
+    out, _ = net.forward(x)
+    return 0.5 * np.sum((out - targets) ** 2)
+
+
+def test_backward_matches_finite_differences():
+    rngs = [np.random.default_rng(k) for k in range(2)]
+    net = MLP((3, 5, 4, 2), rngs)
+    for p in net.params[1::2]:
+        p += rngs[0].normal(size=p.shape)  # non-zero biases so every ReLU is away from its kink
+    x = rngs[1].normal(size=(2, 6, 3))
+    targets = rngs[1].normal(size=(2, 6, 2))
+    out, cache = net.forward(x)
+    grads = net.backward(cache, out - targets)
+    h = 1e-6
+    for p, g in zip(net.params, grads):
+        numeric = np.zeros_like(p)
+        for idx in np.ndindex(p.shape):
+            old = p[idx]
+            p[idx] = old + h
+            up = _loss(net, x, targets)
+            p[idx] = old - h
+            down = _loss(net, x, targets)
+            p[idx] = old
+            numeric[idx] = (up - down) / (2 * h)
+        rel = np.abs(numeric - g) / np.maximum(1e-8, np.abs(numeric) + np.abs(g))
+        assert rel.max() < 1e-6
+
+
+def test_one_adam_step_by_hand():
+    p = [np.array([[1.0, -2.0]])]
+    g = [np.array([[0.5, 0.1]])]
+    adam = Adam(p, lr=0.01, beta1=0.9, beta2=0.999, eps=1e-8)
+    adam.step(p, g)
+    m = 0.1 * g[0]
+    v = 0.001 * g[0] ** 2
+    m_hat, v_hat = m / (1 - 0.9), v / (1 - 0.999)
+    expected = np.array([[1.0, -2.0]]) - 0.01 * m_hat / (np.sqrt(v_hat) + 1e-8)
+    assert np.allclose(p[0], expected, rtol=0, atol=1e-12)
+
+
+def test_replay_buffer_samples_stored_transitions_and_overwrites_the_oldest():
+    buf = ReplayBuffer(n_nets=2, capacity=3)
+    for t in range(5):  # transitions 0..4; the buffer keeps 2, 3, 4
+        buf.add(np.array([t, 10 + t]), np.array([t % 2, 1]), np.array([float(t), 0.0]), np.array([t + 1, 11 + t]))
+    assert buf.size == 3 and sorted(buf.states[0]) == [2, 3, 4]
+    idx, (s, a, r, s2) = buf.sample(np.random.default_rng(0).random((2, 100)))
+    assert set(s[0]) <= {2, 3, 4} and set(s[1]) <= {12, 13, 14}
+    assert (s2[0] == s[0] + 1).all() and (r[0] == s[0]).all()
+
+
+def test_target_network_changes_only_at_sync_steps(chain, monkeypatch):
+    snapshots = []
+    original = MLP.copy_params
+
+    def spy(self):
+        params = original(self)
+        snapshots.append(params)
+        return params
+
+    monkeypatch.setattr(MLP, "copy_params", spy)
+    runs = dqn(chain, 1000, seeds=[0], hidden=(8,), features="one_hot", target_sync=300, warmup=50, batch=8)
+    assert runs.config["sync_steps"] == [300, 600, 900]
+    assert len(snapshots) == 1 + 3  # the initial copy, then one per sync
+    final_target = runs.model["target"]
+    assert all(np.array_equal(a, b) for a, b in zip(final_target, snapshots[-1]))
+
+
+def test_dqn_learns_a_small_mdp_with_known_q_star(chain):
+    runs = dqn(chain, 6000, seeds=[0, 1], hidden=(16,), features="one_hot", lr=5e-3, gamma=0.9, target_sync=200,
+               warmup=100, batch=32, loss="mse", dtype=np.float64)
+    q_star = planning.value_iteration(chain, gamma=0.9, tol=1e-12).Q
+    for k in range(2):
+        assert (np.argmax(runs.Q[k], axis=1) == np.argmax(q_star, axis=1)).all()
+        assert np.allclose(runs.Q[k], q_star, rtol=0.1, atol=0.1)
+
+
+def test_dqn_is_reproducible_by_seed(small_mdp):
+    a = dqn(small_mdp, 1500, seeds=[3, 4], hidden=(8,), warmup=100)
+    b = dqn(small_mdp, 1500, seeds=[3, 4], hidden=(8,), warmup=100)
+    alone = dqn(small_mdp, 1500, seeds=[4], hidden=(8,), warmup=100)
+    assert np.array_equal(a.rewards, b.rewards) and not np.array_equal(a.rewards[0], a.rewards[1])
+    assert np.array_equal(a.rewards[1], alone.rewards[0])
+
+
+def test_features():
+    from crawlerlib import CrawlerMDP
+
+    phi = state_features(CrawlerMDP(9, 13))
+    assert phi.shape == (117, 2) and phi.min() == -1 and phi.max() == 1
+    assert state_features(CrawlerMDP(9, 13), "one_hot").shape == (117, 117)
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(budget=0), "budget"), (dict(seeds=[]), "seeds"), (dict(lr=0), "lr"), (dict(batch=0), "batch"),
+    (dict(target_sync=0), "target_sync"), (dict(gamma=1.0), "gamma"), (dict(loss="l1"), "loss"),
+    (dict(features="pixels"), "features"), (dict(hidden=(0,)), "hidden"), (dict(reward_window=0), "reward_window"),
+])
+def test_bad_arguments_raise(small_mdp, kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        dqn(**(dict(mdp=small_mdp, budget=10, seeds=[0]) | kwargs))
+
+
+def test_angle_features_need_a_crawler():
+    with pytest.raises(ValueError, match="angles"):
+        state_features(TinyMDP([[0, 0]], [[0.0, 0.0]]))
+
+
+def test_mlp_rejects_bad_sizes():
+    with pytest.raises(ValueError, match="sizes"):
+        MLP((3,), [np.random.default_rng(0)])
+    assert dqn_module.FEATURES == ("angles", "one_hot")
