@@ -1,0 +1,54 @@
+"""An evolutionary band loop: sample a band of values, keep the best, contract the band around them.
+
+Each generation samples ``population`` values log-uniformly inside the current band, scores them
+(higher is better), keeps the top ``keep`` fraction, and makes the next band span the survivors
+(widened by ``margin`` on a log scale so it can still move). The trajectory records every band,
+sample, score and survivor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _validate
+
+
+@dataclass
+class BandTrajectory:
+    bands: list = field(default_factory=list)      # (low, high) per generation
+    samples: list = field(default_factory=list)    # values tried per generation
+    scores: list = field(default_factory=list)
+    survivors: list = field(default_factory=list)
+
+    @property
+    def centre(self) -> np.ndarray:
+        """Geometric centre of each generation's band."""
+        return np.array([np.sqrt(lo * hi) for lo, hi in self.bands])
+
+
+def evolve_band(score, low: float, high: float, population: int = 10, generations: int = 5, keep: float = 0.3,
+                margin: float = 0.15, seed: int = 0) -> BandTrajectory:
+    """Run the band loop. ``score(values) -> scores`` evaluates an array of values at once."""
+    low = _validate.real("low", low, low=0.0, low_open=True)
+    high = _validate.real("high", high, low=0.0, low_open=True)
+    if low >= high:
+        raise ValueError(f"low={low!r}, high={high!r} are invalid: expected low < high")
+    population = _validate.integer("population", population, low=2)
+    generations = _validate.positive_int("generations", generations)
+    keep = _validate.real("keep", keep, low=0.0, high=1.0, low_open=True)
+    rng = np.random.default_rng(seed)
+    out = BandTrajectory()
+    for _ in range(generations):
+        values = np.exp(rng.uniform(np.log(low), np.log(high), population))
+        scores = np.asarray(score(values), dtype=float)
+        best = values[np.argsort(scores)[::-1][: max(1, int(round(keep * population)))]]
+        out.bands.append((low, high))
+        out.samples.append(values)
+        out.scores.append(scores)
+        out.survivors.append(best)
+        span = np.log(best.max()) - np.log(best.min())
+        widen = margin * max(span, np.log(high) - np.log(low))
+        low, high = float(np.exp(np.log(best.min()) - widen)), float(np.exp(np.log(best.max()) + widen))
+    return out

@@ -1,0 +1,128 @@
+"""Sweeps: a list of configurations, each trained on the same seeds, summarised per run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _validate, agents, metrics
+
+METRICS = ("max_v", "mean_v", "greedy_v")
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Per-run results of a sweep: arrays of shape (n_configs, n_seeds).
+
+    Attributes
+    ----------
+    configs : list of dict
+        The keyword arguments of each configuration.
+    seeds : ndarray
+    max_v, mean_v, greedy_v : ndarray
+    t85 : ndarray of float
+        Steps to 85 % of ``v_star`` (NaN where never, or if no ``v_star`` was given).
+    """
+
+    configs: list
+    seeds: np.ndarray
+    max_v: np.ndarray
+    mean_v: np.ndarray
+    greedy_v: np.ndarray
+    t85: np.ndarray
+
+    def values(self, metric: str) -> np.ndarray:
+        if metric not in METRICS + ("t85",):
+            raise ValueError(f"metric={metric!r} is invalid: expected one of {METRICS + ('t85',)}")
+        return getattr(self, metric)
+
+    def rows(self) -> list[dict]:
+        """Tidy rows: one dict per (configuration, seed)."""
+        return [dict(config, seed=int(seed), max_v=self.max_v[i, j], mean_v=self.mean_v[i, j],
+                     greedy_v=self.greedy_v[i, j], t85=self.t85[i, j])
+                for i, config in enumerate(self.configs) for j, seed in enumerate(self.seeds)]
+
+    def column(self, key: str) -> np.ndarray:
+        """The value of configuration key ``key`` for every configuration."""
+        return np.array([config[key] for config in self.configs])
+
+
+def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None = None, progress: bool = True) -> SweepResult:
+    """Train ``agent`` with every configuration in ``configs`` on every seed.
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP
+    configs : list of dict
+        Keyword arguments for the agent, each including ``budget``.
+    seeds : iterable of ints
+        The same seeds for every configuration (common random numbers sharpen comparisons).
+    agent : str
+        A function name in :mod:`crawlerlib.agents`.
+    v_star : float, optional
+        The optimum, for t85.
+    progress : bool
+        Show a progress bar over configurations.
+    """
+    configs = list(configs)
+    if not configs:
+        raise ValueError("configs=[] is invalid: expected at least one configuration")
+    if agent not in agents.__all__:
+        raise ValueError(f"agent={agent!r} is invalid: expected one of {sorted(agents.__all__)}")
+    seeds = _validate.seeds(seeds)
+    train = getattr(agents, agent)
+    shape = (len(configs), len(seeds))
+    out = {name: np.full(shape, np.nan) for name in METRICS + ("t85",)}
+    iterator = configs
+    if progress:
+        from tqdm.auto import tqdm
+
+        iterator = tqdm(configs, desc="sweep", unit="config", leave=False)
+    for i, config in enumerate(iterator):
+        runs = train(mdp, seeds=seeds, **config)
+        out["max_v"][i] = metrics.max_velocity(runs.rewards)
+        out["mean_v"][i] = metrics.mean_velocity(runs.rewards)
+        out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
+        if v_star is not None and runs.rewards.shape[1] >= 1000:
+            out["t85"][i] = [np.nan if t is None else t for t in metrics.steps_to_fraction(runs.rewards, v_star)]
+    return SweepResult(configs, seeds, **out)
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """The best configuration of a noisy sweep, with its uncertainty.
+
+    Attributes
+    ----------
+    index : int
+        Index of the configuration with the best seed-averaged metric.
+    value : float
+        Its seed-averaged metric.
+    ci : tuple
+        Bootstrap interval (over seeds) of the best configuration's *key*, e.g. its decay.
+    p_best : ndarray
+        For every configuration, the fraction of bootstrap resamples in which it was best.
+    """
+
+    index: int
+    value: float
+    ci: tuple
+    p_best: np.ndarray
+
+
+def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0,
+                confidence: float = 0.9) -> Optimum:
+    """The configuration with the best mean over seeds, not the single luckiest run, and how sure
+    we are: seeds are resampled with replacement and the argmax recomputed ``n_boot`` times."""
+    values = result.values(metric)
+    n_boot = _validate.positive_int("n_boot", n_boot)
+    means = np.nanmean(values, axis=1)
+    index = int(np.nanargmax(means))
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
+    winners = np.array([np.nanargmax(np.nanmean(values[:, p], axis=1)) for p in picks])
+    keys = result.column(key).astype(float)
+    lo, hi = np.quantile(keys[winners], [(1 - confidence) / 2, (1 + confidence) / 2])
+    p_best = np.bincount(winners, minlength=len(result.configs)) / n_boot
+    return Optimum(index, float(means[index]), (float(lo), float(hi)), p_best)

@@ -1,0 +1,83 @@
+import numpy as np
+import pytest
+
+from crawlerlib import hpo, metrics
+from crawlerlib.agents import q_learning
+from crawlerlib.hpo.sweeps import SweepResult
+
+
+def test_power_law_fit_recovers_known_parameters():
+    rng = np.random.default_rng(0)
+    B = np.array([1e4, 3e4, 1e5, 3e5, 1e6])
+    y = 645 * B ** 0.39
+    fit = hpo.fit_power_law(B, y)
+    assert fit.a == pytest.approx(645, rel=1e-6) and fit.b == pytest.approx(0.39, rel=1e-6)
+    replicates = y * np.exp(rng.normal(0, 0.05, (300, len(B))))
+    noisy = hpo.fit_power_law(B, y, replicates)
+    assert noisy.b_ci[0] < 0.39 < noisy.b_ci[1]
+
+
+def test_saturation_fit_recovers_known_parameters():
+    B = np.array([1e4, 2.5e4, 5e4, 1e5, 2.5e5])
+    y = 42_000 * B / (B + 30_000)
+    fit = hpo.fit_saturation(B, y)
+    assert fit.t_inf == pytest.approx(42_000, rel=1e-4) and fit.k == pytest.approx(30_000, rel=1e-4)
+    assert fit(1e9) == pytest.approx(42_000, rel=1e-3)
+
+
+def test_fits_reject_bad_input():
+    with pytest.raises(ValueError, match="budgets"):
+        hpo.fit_power_law([1.0], [2.0])
+    with pytest.raises(ValueError, match="> 0"):
+        hpo.fit_saturation([1.0, 2.0], [0.0, 1.0])
+
+
+def _result(values):
+    values = np.asarray(values, dtype=float)
+    configs = [dict(budget=100, eps_decay=d) for d in (10, 20, 30)]
+    nan = np.full(values.shape, np.nan)
+    return SweepResult(configs, np.arange(values.shape[1]), values, values, nan, nan)
+
+
+def test_best_config_uses_the_seed_average_not_the_luckiest_run():
+    # config 0 has the single best run, config 1 the best mean
+    result = _result([[0.0, 0.0, 0.0, 8.0], [2.0, 2.0, 2.0, 2.5], [1.0, 1.0, 1.0, 1.0]])
+    best = hpo.best_config(result, key="eps_decay", metric="mean_v")
+    assert best.index == 1 and best.value == pytest.approx(2.125)
+    assert best.p_best.sum() == pytest.approx(1.0) and best.p_best[1] > 0.5
+    assert best.ci[0] <= 20 <= best.ci[1]
+
+
+def test_sweep_matches_direct_runs(small_mdp):
+    configs = [dict(budget=3000, eps_decay=d) for d in (500, 2000)]
+    result = hpo.sweep(small_mdp, configs, seeds=[0, 1], progress=False, v_star=1.0)
+    direct = q_learning(small_mdp, budget=3000, seeds=[0, 1], eps_decay=2000)
+    assert np.allclose(result.max_v[1], metrics.max_velocity(direct.rewards))
+    assert result.max_v.shape == (2, 2) and len(result.rows()) == 4
+    assert result.column("eps_decay").tolist() == [500, 2000]
+
+
+def test_sweep_rejects_bad_input(small_mdp):
+    with pytest.raises(ValueError, match="configs"):
+        hpo.sweep(small_mdp, [], seeds=[0])
+    with pytest.raises(ValueError, match="agent"):
+        hpo.sweep(small_mdp, [dict(budget=10)], seeds=[0], agent="sarsa")
+    with pytest.raises(ValueError, match="budget"):
+        hpo.sweep(small_mdp, [dict(budget=-1)], seeds=[0], progress=False)
+    with pytest.raises(ValueError, match="metric"):
+        _result([[1.0]]).values("reward")
+
+
+def test_band_contracts_around_the_optimum():
+    trajectory = hpo.evolve_band(lambda x: -np.abs(np.log(x) - np.log(3e4)), 1e3, 1e6, population=12, generations=5)
+    widths = [np.log(hi) - np.log(lo) for lo, hi in trajectory.bands]
+    assert widths[-1] < widths[0] / 3
+    assert trajectory.centre[-1] == pytest.approx(3e4, rel=0.5)
+    assert len(trajectory.samples) == 5 and all(len(s) == 12 for s in trajectory.samples)
+
+
+def test_band_rejects_bad_bounds():
+    with pytest.raises(ValueError, match="low < high"):
+        hpo.evolve_band(lambda x: x, 10.0, 5.0)
+    with pytest.raises(ValueError, match="population"):
+        hpo.evolve_band(lambda x: x, 1.0, 5.0, population=1)
