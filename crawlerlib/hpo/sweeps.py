@@ -111,17 +111,22 @@ class Optimum:
     p_best: np.ndarray
 
 
+def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0) -> np.ndarray:
+    """Index of the best configuration in each of ``n_boot`` resamples of the seeds (with replacement)."""
+    values = result.values(metric)
+    n_boot = _validate.positive_int("n_boot", n_boot)
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
+    return np.array([np.nanargmax(np.nanmean(values[:, p], axis=1)) for p in picks])
+
+
 def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0,
                 confidence: float = 0.9) -> Optimum:
     """The configuration with the best mean over seeds, not the single luckiest run, and how sure
     we are: seeds are resampled with replacement and the argmax recomputed ``n_boot`` times."""
-    values = result.values(metric)
-    n_boot = _validate.positive_int("n_boot", n_boot)
-    means = np.nanmean(values, axis=1)
+    means = np.nanmean(result.values(metric), axis=1)
     index = int(np.nanargmax(means))
-    rng = np.random.default_rng(seed)
-    picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
-    winners = np.array([np.nanargmax(np.nanmean(values[:, p], axis=1)) for p in picks])
+    winners = bootstrap_winners(result, metric, n_boot, seed)
     keys = result.column(key).astype(float)
     lo, hi = np.quantile(keys[winners], [(1 - confidence) / 2, (1 + confidence) / 2])
     p_best = np.bincount(winners, minlength=len(result.configs)) / n_boot

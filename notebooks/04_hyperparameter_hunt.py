@@ -1,0 +1,173 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 4 · The hyperparameter hunt
+#
+# Act 3 showed that the length of the ε schedule decides whether Q-learning crawls at all. The
+# study's next move is the obvious one: sweep it. It varies the decay length at a 50,000-step budget
+# and reports an inverted U with its optimum near 26,000 steps. It then repeats the sweep at other
+# budgets and finds the optimum scaling like decay\* ≈ 0.6·B.
+#
+# **You will learn**
+#
+# * how to run a sweep properly: every configuration on the same seeds, the optimum of the
+#   *seed-averaged* objective, and a bootstrap for how sure we are of it;
+# * why a sweep's grid must reach past its optimum before the optimum means anything;
+# * how to read an optimum's scaling with the budget.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, hpo, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe, acts 3 to 8
+SEEDS = range(10)
+
+# %% [markdown]
+# ## 1. The study's sweep at 50,000 steps
+#
+# The objective is the mean velocity over the whole run (the distance crawled divided by the
+# budget, the study's "cumulative reward"); we also keep the peak max_v. The study's grid is
+# {500, 2k, 5k, 15k, 30k, 60k}; we add points beyond it, because an optimum at the edge of a grid
+# is not an optimum.
+
+# %%
+study_grid = [500, 2_000, 5_000, 15_000, 30_000, 60_000]
+grid = sorted(study_grid + [22_000, 40_000, 50_000, 75_000, 100_000, 150_000])
+sweep_50k = hpo.sweep(mdp, [dict(budget=50_000, eps_decay=d, **RECIPE) for d in grid], SEEDS, v_star=v_star)
+best_50k = hpo.best_config(sweep_50k, key="eps_decay", metric="mean_v")
+in_study_grid = [grid.index(d) for d in study_grid]
+best_study = in_study_grid[int(np.argmax(sweep_50k.mean_v[in_study_grid].mean(axis=1)))]
+
+rows = ["| ε decay | mean_v (mean of 10) | max_v (median) | seeds crawling (max_v > 0.3) |", "| ---: | ---: | ---: | ---: |"]
+for k, d in enumerate(grid):
+    mark = " ★" if k == best_50k.index else ""
+    rows.append(f"| {d:,}{mark} | {sweep_50k.mean_v[k].mean():.4f} | {np.median(sweep_50k.max_v[k]):.3f} | "
+                f"{np.sum(sweep_50k.max_v[k] > 0.3)} / {len(SEEDS)} |")
+display(Markdown("\n".join(rows)))
+display(Markdown(
+    f"On the study's own grid the best decay is **{grid[best_study]:,}**, its largest value. On the wider grid the "
+    f"seed-averaged optimum is **{grid[best_50k.index]:,}** steps (90 % bootstrap interval over seeds "
+    f"{best_50k.ci[0]:,.0f}–{best_50k.ci[1]:,.0f}), longer than the budget itself: at 50,000 steps this recipe does "
+    f"best when ε never reaches its floor."
+))
+
+# %%
+fig, ax = plt.subplots(figsize=(8, 4.5))
+for j in range(len(SEEDS)):
+    ax.plot(grid, sweep_50k.mean_v[:, j], ".", color="#1f77b4", alpha=0.35, ms=6)
+ax.plot(grid, sweep_50k.mean_v.mean(axis=1), "o-", color="#1f77b4", label="mean over 10 seeds (dots: seeds)")
+ax.axvline(grid[best_50k.index], color="#d62728", ls="--", label=f"optimum {grid[best_50k.index]:,}")
+ax.axvspan(*best_50k.ci, color="#d62728", alpha=0.1, label="90 % bootstrap interval")
+ax.axvline(26_000, color="gray", ls=":", label="study: optimum ≈ 26,000")
+ax.axvline(50_000, color="k", lw=0.8, alpha=0.5)
+ax.annotate("decay = budget", (50_000, ax.get_ylim()[1] * 0.9), xytext=(4, 0), textcoords="offset points", fontsize=8)
+ax.set(xscale="log", xlabel="ε decay length (steps, log scale)", ylabel="mean velocity over the run (distance / step)",
+       title="Budget 50,000: α = 0.5, γ = 0.95, ε 1 → 0.05 linearly")
+ax.legend(fontsize=8, loc="upper left")
+fig.tight_layout()
+plotting.save(fig, "schedule_sweep.png")
+plt.show()
+
+# %% [markdown]
+# ## 2. Does the optimum scale with the budget?
+#
+# We repeat the sweep at 30k, 60k and 120k steps, on a grid of decays proportional to each budget
+# (from 0.1·B to 3·B), and bootstrap the optimum over seeds.
+
+# %%
+budgets = [30_000, 50_000, 60_000, 120_000]
+fractions = np.array([0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0])
+scaling = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(f * B), **RECIPE) for f in fractions], SEEDS, progress=False)
+           for B in budgets}
+optima = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in scaling.items()}
+decay_star = np.array([fractions[optima[B].index] * B for B in budgets])
+replicates = np.array([fractions[hpo.bootstrap_winners(scaling[B], n_boot=500, seed=1)] * B for B in budgets]).T
+k_fit = np.sum(np.array(budgets) * decay_star) / np.sum(np.array(budgets) ** 2)  # least squares through the origin
+k_boot = replicates @ np.array(budgets) / np.sum(np.array(budgets) ** 2)
+k_ci = np.quantile(k_boot, [0.05, 0.95])
+rows = ["| budget B | decay* | decay*/B | 90 % interval of decay*/B |", "| ---: | ---: | ---: | --- |"]
+for B, d in zip(budgets, decay_star):
+    lo, hi = optima[B].ci
+    rows.append(f"| {B:,} | {d:,.0f} | {d / B:.2f} | {lo / B:.2f}–{hi / B:.2f} |")
+display(Markdown("\n".join(rows) + f"\n\nFit decay* = k·B: **k = {k_fit:.2f}** (90 % bootstrap interval {k_ci[0]:.2f}–{k_ci[1]:.2f})."))
+
+# %%
+fig, ax = plt.subplots(figsize=(6.5, 4.5))
+lo = [optima[B].ci[0] for B in budgets]
+hi = [optima[B].ci[1] for B in budgets]
+ax.errorbar(budgets, decay_star, yerr=[decay_star - lo, np.array(hi) - decay_star], fmt="o", capsize=4,
+            label="seed-averaged optimum, 90 % bootstrap interval")
+Bs = np.geomspace(2e4, 2e5, 50)
+ax.plot(Bs, k_fit * Bs, color="#d62728", label=f"fit: decay* = {k_fit:.2f}·B")
+ax.plot(Bs, 0.6 * Bs, color="gray", ls=":", label="study: decay* ≈ 0.6·B")
+ax.plot(Bs, Bs, color="k", lw=0.6, alpha=0.5, label="decay = budget")
+ax.set(xscale="log", yscale="log", xlabel="training budget B (steps)", ylabel="optimal ε decay (steps)",
+       title="How the optimal decay scales with the budget")
+ax.legend(fontsize=8)
+fig.tight_layout()
+plotting.save(fig, "optimum_scaling.png")
+plt.show()
+
+# %% [markdown]
+# ## 3. What the hunt found
+
+# %%
+ratios = decay_star / np.array(budgets)
+display(Markdown(
+    f"There is an inverted U, as the study says: too short a schedule never finds the stroke, too long a one explores "
+    f"when it should exploit. But the optimum is not a fixed fraction of the budget. From {budgets[0]:,} to {budgets[-1]:,} "
+    f"steps, decay\* stays between {decay_star.min():,.0f} and {decay_star.max():,.0f} while decay\*/B falls from "
+    f"{ratios[0]:.2f} to {ratios[-1]:.2f}. A straight line through the origin still fits a k ({k_fit:.2f}), because the "
+    f"largest budget dominates a least-squares fit, but the law it stands for does not describe the data. What the "
+    f"data suggest is an optimum that *saturates*: a fixed amount of exploration this recipe needs, whatever the budget. "
+    f"Act 8 fits that properly."
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=4, title="The hyperparameter hunt")
+u_shape = best_50k.index not in (0, len(grid) - 1)
+check.add("C4.1", "an inverted U with its optimum ≈26k at a 50k budget", "inverted U, ≈26,000",
+          f"inverted U, optimum {grid[best_50k.index]:,} (90 % CI {best_50k.ci[0]:,.0f}–{best_50k.ci[1]:,.0f})",
+          HOLDS if u_shape and within(grid[best_50k.index], 26_000, 0.3) else PARTLY if u_shape else FAILS,
+          note="the U is there; its top is at the budget or beyond, not at half of it")
+linear = ratios.max() / ratios.min() < 1.5
+check.add("C4.2", "decay* ≈ 0.6·B", "k ≈ 0.6",
+          f"fitted k = {k_fit:.2f} (90 % CI {k_ci[0]:.2f}–{k_ci[1]:.2f}), but decay*/B runs {ratios[0]:.2f} → {ratios[-1]:.2f}",
+          HOLDS if k_ci[0] <= 0.6 <= k_ci[1] and linear else PARTLY if k_ci[0] <= 0.6 <= k_ci[1] else FAILS,
+          note="the number matches; the linear law does not: the optimum saturates (act 8)")
+check.show()
+
+# %%
+assert u_shape                                                      # an inverted U, with both sides in the grid
+assert grid[best_50k.index] >= 40_000                               # the optimum is near or beyond the budget
+assert sweep_50k.mean_v[grid.index(5_000)].mean() < 0.01            # short schedules never crawl
+assert ratios.max() / ratios.min() > 3                               # decay*/B is far from constant...
+assert decay_star.max() / decay_star.min() < 1.6                     # ...because decay* itself barely moves
+
+# %% [markdown]
+# ## Exercise
+#
+# Repeat the 50k sweep with the objective `metric="max_v"` in `hpo.best_config`. Does the optimal decay move? Which
+# objective would you report, and why?
