@@ -1,0 +1,137 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 7 · The schedule cliff
+#
+# A six-point grid hides the shape of a landscape. The study samples the ε decay densely, 50 agents
+# at fixed α = 0.5 and γ = 0.95 with a 50,000-step budget, and reports a **cliff**: stuck below a decay of
+# about 22,000 (mean velocity ≈ 0.002), crawling above it (≈ 0.08). An evolutionary loop that
+# contracts a band of decays around its best survivors then converges near 30,000.
+#
+# **You will learn**
+#
+# * to locate a sharp transition in a noisy landscape, with seeds;
+# * how a simple evolutionary search behaves on such a landscape;
+# * to watch the cliff live, with the schedule explorer.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, hpo, metrics, planning, plotting, widgets
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+RECIPE = dict(alpha=0.5, gamma=0.95)
+BUDGET = 50_000
+
+# %% [markdown]
+# ## 1. Fifty decays, five seeds each
+
+# %%
+decays = np.unique(np.geomspace(2_000, 150_000, 50).astype(int))
+gradient = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays], seeds=range(5))
+mean_v = gradient.mean_v
+crawling = (mean_v > 0.02).mean(axis=1)  # fraction of seeds that moved at all
+cliff = decays[np.argmax(crawling >= 0.5)] if (crawling >= 0.5).any() else None
+below, above = mean_v[decays < (cliff or np.inf)], mean_v[(decays >= (cliff or np.inf)) & (decays <= 1.5 * (cliff or 0))]
+
+fig, ax = plt.subplots(figsize=(9, 4.5))
+points = ax.scatter(np.repeat(decays, 5), mean_v.ravel(), c=np.log10(np.repeat(decays, 5)), cmap="viridis", s=14, alpha=0.6)
+ax.plot(decays, mean_v.mean(axis=1), color="k", lw=1, label="mean of 5 seeds")
+if cliff:
+    ax.axvline(cliff, color="#d62728", ls="--", label=f"cliff: half the seeds move from decay {cliff:,}")
+ax.axvline(22_000, color="gray", ls=":", label="study: cliff ≈ 22,000")
+ax.axvline(BUDGET, color="k", lw=0.6, alpha=0.5, label="decay = budget")
+fig.colorbar(points, ax=ax, label="log10 ε decay")
+ax.set(xscale="log", xlabel="ε decay length (steps, log scale)", ylabel="mean velocity over the run",
+       title=f"50 decays × 5 seeds at a {BUDGET:,}-step budget (α = 0.5, γ = 0.95)")
+ax.legend(fontsize=8, loc="upper left")
+fig.tight_layout()
+plotting.save(fig, "gradient_sweep.png")
+plt.show()
+
+# %%
+display(Markdown(
+    f"Below decay {cliff:,} the agents are stuck: mean velocity **{np.mean(below):.4f}** (median {np.median(below):.4f}). "
+    f"From there to 1.5× that decay they move: mean velocity **{np.mean(above):.3f}**. The transition is sharp, a cliff "
+    f"as the study says, but it sits at **{cliff:,}**, not 22,000, beyond the budget itself: with this recipe, ε must "
+    f"still be exploring when training ends."
+))
+
+# %% [markdown]
+# ## 2. The evolutionary band loop
+#
+# Ten decays are sampled log-uniformly in a band, each scored by its mean velocity over 5 seeds; the best three
+# survive, and the next band spans them (widened a little so it can still move). Five generations.
+
+# %%
+def score(values):
+    result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(v), **RECIPE) for v in values], seeds=range(5), progress=False)
+    return result.mean_v.mean(axis=1)
+
+
+trajectory = hpo.evolve_band(score, low=2_000, high=150_000, population=10, generations=5, keep=0.3, seed=7)
+fig, ax = plt.subplots(figsize=(8, 4.5))
+for g, ((lo, hi), values, scores) in enumerate(zip(trajectory.bands, trajectory.samples, trajectory.scores)):
+    ax.plot([g, g], [lo, hi], color="#cccccc", lw=10, solid_capstyle="butt", zorder=1)
+    ax.scatter(np.full(len(values), g), values, c=scores, cmap="viridis", vmin=0, vmax=max(map(max, trajectory.scores)),
+               s=40, zorder=2, edgecolor="k", lw=0.3)
+ax.plot(range(len(trajectory.bands)), trajectory.centre, "r.-", label="band centre (geometric)")
+ax.axhline(30_000, color="gray", ls=":", label="study: converges ≈ 30,000")
+ax.set(yscale="log", xlabel="generation", ylabel="ε decay (log scale)", xticks=range(len(trajectory.bands)),
+       title="Evolutionary band loop: grey = band, dots = samples coloured by mean velocity")
+ax.legend(fontsize=8)
+fig.tight_layout()
+plotting.save(fig, "gradient_sweep_trajectory.png")
+plt.show()
+final = trajectory.centre[-1]
+display(Markdown(f"After five generations the band is {trajectory.bands[-1][0]:,.0f}–{trajectory.bands[-1][1]:,.0f}, "
+                 f"centred at **{final:,.0f}**."))
+
+# %% [markdown]
+# ## 3. Watch the cliff live
+#
+# The schedule explorer trains five Q-learners with the decay and budget you choose and redraws their median
+# learning curve. Move the decay across the cliff and watch the curve fall off it.
+
+# %%
+explorer = widgets.ScheduleExplorer(mdp, seeds=range(5), alpha=0.5, gamma=0.95)
+explorer.show()
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=7, title="The schedule cliff")
+levels_match = np.mean(below) < 0.01 and within(np.mean(above), 0.08, 0.5)
+check.add("C7.1", "stuck below ≈22k (mean v ≈0.002), crawling above (≈0.08): a cliff", "22,000; 0.002 / 0.08",
+          f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above",
+          HOLDS if within(cliff, 22_000, 0.2) else PARTLY if levels_match else FAILS,
+          note="a sharp cliff with the reported levels on either side, but at a much longer decay"
+          if levels_match and not within(cliff, 22_000, 0.2) else "")
+check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000", f"{final:,.0f}",
+          HOLDS if within(final, 30_000, 0.25) else FAILS,
+          note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")
+check.show()
+
+# %%
+assert cliff is not None and cliff > 30_000                     # a cliff, well above the study's 22k
+assert np.mean(below) < 0.01 and np.mean(above) > 0.05          # stuck below, crawling above
+assert trajectory.bands[-1][1] / trajectory.bands[-1][0] < (150_000 / 2_000) / 3  # the band contracted
+assert final > cliff * 0.8                                       # ... onto the crawling side
