@@ -1,0 +1,144 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 8 · Scaling laws
+#
+# Act 4 suggested that the optimal ε decay stops growing with the budget. The study runs the decay
+# gradient at five budgets from 10k to 250k steps and fits two laws: a power law decay\* ≈ 645·B^0.39,
+# and a saturation model with an asymptote T∞ ≈ 42,000, "the most exploration the task will benefit
+# from".
+#
+# **You will learn**
+#
+# * how to fit a scaling law to noisy optima, and put honest error bars on its parameters (a bootstrap over seeds);
+# * the difference between a power law and a saturating law, and how to tell them apart with data;
+# * when an optimum is not defined at all.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, hpo, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+RECIPE = dict(alpha=0.5, gamma=0.95)
+SEEDS = range(10)
+
+# %% [markdown]
+# ## 1. The gradient at five budgets
+#
+# The same 20 decays, from 1,000 to 400,000 steps, at every budget, with 10 seeds: 5 × 20 × 10 = 1,000 training runs.
+
+# %%
+budgets = [10_000, 25_000, 50_000, 100_000, 250_000]
+decays = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))
+sweeps = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(d), **RECIPE) for d in decays], SEEDS, progress=False)
+          for B in budgets}
+best = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in sweeps.items()}
+defined = {B: best[B].value > 0.02 for B in budgets}  # did anything crawl at this budget? (v* ≈ 0.89)
+
+rows = ["| budget | best mean v | decay* | 90 % interval | decay*/B | optimum defined? |", "| ---: | ---: | ---: | --- | ---: | --- |"]
+for B in budgets:
+    d = decays[best[B].index]
+    rows.append(f"| {B:,} | {best[B].value:.4f} | {d:,} | {best[B].ci[0]:,.0f}–{best[B].ci[1]:,.0f} | {d / B:.2f} | "
+                f"{'yes' if defined[B] else 'no: nothing crawls'} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# ## 2. Two laws, fitted with a bootstrap
+#
+# We fit both laws to the budgets where the optimum is defined, and repeat the fits on 500
+# bootstrap resamples of the seeds to get 90 % intervals for every parameter.
+
+# %%
+fit_budgets = np.array([B for B in budgets if defined[B]])
+decay_star = np.array([decays[best[B].index] for B in fit_budgets], dtype=float)
+replicates = np.array([decays[hpo.bootstrap_winners(sweeps[B], n_boot=500, seed=2)] for B in fit_budgets], dtype=float).T
+power = hpo.fit_power_law(fit_budgets, decay_star, replicates)
+saturation = hpo.fit_saturation(fit_budgets, decay_star, replicates)
+display(Markdown(
+    f"* power law: decay\\* = **{power.a:,.0f} · B^{power.b:.2f}** (exponent 90 % CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})\n"
+    f"* saturation: decay\\* = T∞·B/(B + K) with **T∞ = {saturation.t_inf:,.0f}** (90 % CI "
+    f"{saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f}), K = {saturation.k:,.0f}"
+))
+
+# %%
+fig, ax = plt.subplots(figsize=(8, 5))
+lo = np.array([best[B].ci[0] for B in fit_budgets])
+hi = np.array([best[B].ci[1] for B in fit_budgets])
+ax.errorbar(fit_budgets, decay_star, yerr=[decay_star - lo, hi - decay_star], fmt="o", capsize=4, color="k",
+            label="seed-averaged optimum, 90 % bootstrap interval")
+for B in budgets:
+    if not defined[B]:
+        ax.axvline(B, color="gray", ls=":", lw=1)
+        ax.annotate(f"B = {B:,}:\nnothing crawls", (B, decays[-1]), fontsize=8, ha="center", va="top")
+Bs = np.geomspace(8e3, 4e5, 100)
+ax.plot(Bs, power(Bs), color="#1f77b4", label=f"power law {power.a:,.0f}·B^{power.b:.2f}")
+ax.plot(Bs, saturation(Bs), color="#d62728", label=f"saturation, T∞ = {saturation.t_inf:,.0f}")
+ax.plot(Bs, 645 * Bs ** 0.39, color="#1f77b4", ls=":", label="study: 645·B^0.39")
+ax.axhline(42_000, color="#d62728", ls=":", label="study: T∞ ≈ 42,000")
+ax.plot(Bs, Bs, color="k", lw=0.6, alpha=0.4, label="decay = budget")
+ax.set(xscale="log", yscale="log", xlabel="training budget B (steps)", ylabel="optimal ε decay (steps)",
+       title="Scaling of the optimal exploration schedule (α = 0.5, γ = 0.95)")
+ax.legend(fontsize=8, loc="upper left")
+fig.tight_layout()
+plotting.save(fig, "scaling_result.png")
+plt.show()
+
+# %% [markdown]
+# ## 3. Reading the fits
+
+# %%
+ratios = {int(B): d / B for B, d in zip(fit_budgets, decay_star)}
+
+
+def rms(law):
+    return float(np.sqrt(np.mean((np.log(law(fit_budgets)) - np.log(decay_star)) ** 2)))
+
+
+display(Markdown(
+    "decay\\*/B by budget: " + ", ".join(f"{B:,}: **{r:.2f}**" for B, r in ratios.items()) + ". "
+    + (f"At {budgets[0]:,} steps nothing crawls, whatever the schedule, so the study's \"decay\\*/B > 1 at 10k\" "
+       "is the argmax of noise. " if not defined[budgets[0]] else "")
+    + f"Over the budgets where learning happens, the optimum grows much more slowly than the budget. The fits' "
+    f"root-mean-square errors in log space are {rms(power):.2f} (power law) and {rms(saturation):.2f} (saturation); "
+    f"the bootstrap intervals show how little {len(fit_budgets)} noisy optima pin down a law's parameters."
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=8, title="Scaling laws")
+check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39", f"{power.a:,.0f}·B^{power.b:.2f} (exponent CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})",
+          HOLDS if within(power.b, 0.39, 0.25) else PARTLY if power.b_ci[0] <= 0.39 <= power.b_ci[1] else FAILS,
+          note="sub-linear, yes; the exponent's interval is wide enough to include 0.39, but the estimate is "
+               f"{power.b:.2f}" if not within(power.b, 0.39, 0.25) else "")
+check.add("C8.2", "T∞ ≈ 42,000", "42,000", f"{saturation.t_inf:,.0f} (CI {saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f})",
+          HOLDS if saturation.t_inf_ci[0] <= 42_000 <= saturation.t_inf_ci[1] else FAILS)
+reported = {10_000: "> 1", 50_000: 0.85, 250_000: 0.34}
+measured = ", ".join(f"{B // 1000}k: {ratios[B]:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
+ok = [B in ratios and (ratios[B] > 1 if B == 10_000 else within(ratios[B], reported[B], 0.2)) for B in reported]
+check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", measured,
+          HOLDS if all(ok) else PARTLY if any(ok) else FAILS)
+check.show()
+
+# %%
+assert sum(defined.values()) >= 3                                   # enough budgets to fit a law
+assert power.b < 0.8                                                 # sub-linear, as the study says
+assert decay_star[-1] / fit_budgets[-1] < decay_star[0] / fit_budgets[0]  # decay*/B falls with the budget
