@@ -1,0 +1,182 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 9 · The recipe twist
+#
+# Is the optimal amount of exploration a property of the *task*, or of the *recipe*? The study moves
+# one axis at a time. Lower α needs far more exploration (decay\* from 31k at α = 0.5 to 232k at α = 0.05).
+# Below γ = 0.95 "the task cannot be learned", and γ = 0.99 beats γ = 0.95 (0.412 against 0.377) at the
+# cost of more exploration. Its conclusion: T∞ belongs to the recipe, not the task.
+#
+# **You will learn**
+#
+# * to sweep a schedule along two other axes, at a budget large enough for the slowest setting;
+# * what the discount factor does to the *optimal policy itself*, computed exactly by value iteration for every γ;
+# * to separate "the learner failed" from "the objective asked for something else".
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, hpo, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+BUDGET = 300_000          # long enough for the slowest learner (α = 0.05)
+SEEDS = range(6)
+decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
+
+
+def axis_sweep(name, values, base):
+    """For each value of the axis: the sweep over decays, and its seed-averaged optimum."""
+    out = {}
+    for v in values:
+        result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **(base | {name: v})) for d in decays], SEEDS,
+                           progress=False)
+        out[v] = (result, hpo.best_config(result, key="eps_decay", metric="mean_v"))
+    return out
+
+
+def table(name, results, reported):
+    rows = [f"| {name} | decay* | 90 % interval | best mean v | best max_v (median) | study's decay* |", "| ---: | ---: | --- | ---: | ---: | ---: |"]
+    for v, (result, best) in results.items():
+        rows.append(f"| {v} | {decays[best.index]:,} | {best.ci[0]:,.0f}–{best.ci[1]:,.0f} | {best.value:.3f} | "
+                    f"{np.median(result.max_v[best.index]):.3f} | {reported.get(v, '—')} |")
+    return "\n".join(rows)
+
+
+# %% [markdown]
+# ## 1. The α axis (γ = 0.95)
+
+# %%
+alphas = [0.05, 0.15, 0.3, 0.5, 0.8]
+alpha_axis = axis_sweep("alpha", alphas, dict(gamma=0.95))
+display(Markdown(table("α", alpha_axis, {0.05: "232,000", 0.15: "112,000", 0.3: "77,000", 0.5: "31,000", 0.8: "31,000"})))
+
+# %%
+def axis_figure(results, label, filename, title):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(results)))
+    for (v, (result, best)), color in zip(results.items(), colors):
+        ax.plot(decays, result.mean_v.mean(axis=1), "o-", color=color, ms=4, label=f"{label} = {v}")
+        ax.plot(decays[best.index], best.value, "*", color=color, ms=14, mec="k")
+    ax.axvline(BUDGET, color="k", lw=0.6, alpha=0.5)
+    ax.set(xscale="log", xlabel="ε decay length (steps, log scale)", ylabel=f"mean velocity over {BUDGET:,} steps",
+           title=title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    plotting.save(fig, filename)
+    plt.show()
+
+
+axis_figure(alpha_axis, "α", "axis_sweep_alpha.png", "The α axis: stars mark each curve's optimal decay")
+
+# %% [markdown]
+# ## 2. The γ axis (α = 0.5)
+
+# %%
+gammas = [0.8, 0.85, 0.9, 0.95, 0.99]
+gamma_axis = axis_sweep("gamma", gammas, dict(alpha=0.5))
+display(Markdown(table("γ", gamma_axis, {0.95: "31,000", 0.99: "77,000"})))
+axis_figure(gamma_axis, "γ", "axis_sweep_gamma.png", "The γ axis: stars mark each curve's optimal decay")
+
+# %% [markdown]
+# ## 3. What does γ ask for? The exact answer
+#
+# A learner with discount γ is trying to find the *γ-optimal* policy. Whether that policy crawls fast is
+# a property of the MDP and γ alone, and value iteration computes it exactly. For a fine grid of γ we solve
+# the crawler, follow the greedy policy from the start state into its limit cycle, and record the cycle's velocity.
+
+# %%
+gamma_grid = np.r_[np.linspace(0.5, 0.9, 17), np.linspace(0.91, 0.995, 18)]
+ceiling = []
+for g in gamma_grid:
+    policy = planning.value_iteration(mdp, gamma=float(g), tol=1e-9).policy
+    ceiling.append(planning.limit_cycle(mdp, policy).mean_reward)
+ceiling = np.array(ceiling)
+first_optimal = gamma_grid[np.argmax(np.isclose(ceiling, v_star))] if np.isclose(ceiling, v_star).any() else None
+
+fig, ax = plt.subplots(figsize=(8, 4.5))
+ax.plot(gamma_grid, ceiling, "o-", ms=3, color="k", label="exact velocity of the γ-optimal policy (value iteration)")
+plotting.optimum_line(ax, v_star)
+learned = [np.median(gamma_axis[g][0].max_v[gamma_axis[g][1].index]) for g in gammas]
+ax.plot(gammas, learned, "s", color="#1f77b4", ms=8, label="Q-learning at its best decay (median max_v)")
+ax.set(xlabel="discount factor γ", ylabel="velocity (distance / step)", ylim=(-0.03, 1.0),
+       title="How fast is the best policy for each γ?")
+ax.legend(fontsize=8, loc="upper left")
+fig.tight_layout()
+plotting.save(fig, "gamma_ceiling.png")
+plt.show()
+
+# %%
+at = {g: float(np.interp(g, gamma_grid, ceiling)) for g in gammas}
+display(Markdown(
+    "Velocity of the γ-optimal policy from the start: " + ", ".join(f"γ = {g}: **{at[g]:.3f}**" for g in gammas) + ". "
+    + (f"From γ ≈ {first_optimal:.3f} on, the γ-optimal policy is the velocity-optimal gait. " if first_optimal else "")
+    + "Where the ceiling is low, no learner could do better with that γ, however well it learned: the low score is what the objective "
+    "asks for, not a failure of credit assignment. A discounted agent with a short horizon *prefers* a gait that pays soon "
+    "to the faster gait whose recovery moves pay nothing for eight steps."
+))
+
+# %%
+display(Markdown(
+    f"**The γ = 0.95 plateau, explained.** Acts 3, 4 and 11 saw Q-learning with γ = 0.95 flatten at max_v ≈ "
+    f"{learned[3]:.3f}. The γ = 0.95-optimal policy runs at exactly {at[0.95]:.3f}. Those agents did not get stuck: they "
+    f"found the best policy *for the objective they were given*. The gap to v\* = {v_star:.3f} at γ = 0.95 is the "
+    f"discount's doing. Only from γ ≈ {first_optimal:.3f} does the objective ask for the optimal gait, and the remaining "
+    f"gap at γ = 0.99 ({learned[4]:.3f} against {at[0.99]:.3f}) is what exploration has to close."
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=9, title="The recipe twist")
+alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
+reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
+decreasing = all(alpha_star[a] >= alpha_star[b] for a, b in zip(alphas, alphas[1:]))
+close = [within(alpha_star[a], reported_alpha[a], 0.5) for a in alphas]
+check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",
+          " / ".join(f"{alpha_star[a] / 1000:.0f}k" for a in alphas),
+          HOLDS if all(close) else PARTLY if decreasing or sum(close) >= 2 else FAILS,
+          note=("lower α needs more exploration, as reported" if decreasing else "the trend with α is not monotone here")
+          + f"; {sum(close)}/5 values within 50 % of the study's")
+low_gamma_learned = max(learned[:3])
+check.add("C9.2", "below γ = 0.95 the task cannot be learned (credit assignment)", "cannot be learned",
+          f"Q-learning peaks {', '.join(f'{x:.3f}' for x in learned[:3])} at γ 0.8/0.85/0.9; "
+          f"the γ-optimal policies there run at {', '.join(f'{at[g]:.3f}' for g in gammas[:3])}",
+          PARTLY if low_gamma_learned < 0.2 else FAILS,
+          note="the low scores are real, but the cause is the objective: even a perfect learner with that γ would not crawl fast")
+s95, s99 = gamma_axis[0.95], gamma_axis[0.99]
+v95, v99 = np.median(s95[0].max_v[s95[1].index]), np.median(s99[0].max_v[s99[1].index])
+d95, d99 = decays[s95[1].index], decays[s99[1].index]
+check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more exploration", "0.412 vs 0.377; more decay",
+          f"{v99:.3f} vs {v95:.3f} (max_v at each γ's best decay); decay* {d99:,} vs {d95:,}",
+          HOLDS if v99 > v95 and d99 >= d95 else PARTLY if v99 > v95 else FAILS)
+spread = max(max(alpha_star.values()) / min(alpha_star.values()),
+             max(decays[gamma_axis[g][1].index] for g in gammas[3:]) / min(decays[gamma_axis[g][1].index] for g in gammas[3:]))
+check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
+          f"decay* varies {spread:.1f}× across α and γ at a fixed budget", HOLDS if spread >= 2 else FAILS)
+check.show()
+
+# %%
+assert ceiling[-1] == ceiling[-1] and np.isclose(ceiling[-1], v_star)   # high γ: the γ-optimal policy is the optimal gait
+assert at[0.8] < 0.5 * v_star                                           # low γ: the objective itself asks for a slow gait
+assert spread >= 2                                                      # the optimal schedule depends on the recipe
+assert v99 > v95                                                        # γ = 0.99 beats 0.95
+assert abs(learned[3] - at[0.95]) < 0.02                                # the γ = 0.95 plateau is the γ = 0.95 optimum
