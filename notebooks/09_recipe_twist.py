@@ -128,7 +128,8 @@ at = {g: float(np.interp(g, gamma_grid, ceiling)) for g in gammas}
 display(Markdown(
     "Velocity of the γ-optimal policy from the start: " + ", ".join(f"γ = {g}: **{at[g]:.3f}**" for g in gammas) + ". "
     + (f"From γ ≈ {first_optimal:.3f} on, the γ-optimal policy is the velocity-optimal gait. " if first_optimal else "")
-    + "Where the ceiling is low, no learner could do better with that γ, however well it learned: the low score is what the objective "
+    + "(The squares at low γ sit a little above the curve because max_v also counts what the agent did while exploring.) "
+    "Where the ceiling is low, no learner could do better with that γ, however well it learned: the low score is what the objective "
     "asks for, not a failure of credit assignment. A discounted agent with a short horizon *prefers* a gait that pays soon "
     "to the faster gait whose recovery moves pay nothing for eight steps."
 ))

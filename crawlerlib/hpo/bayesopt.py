@@ -1,0 +1,200 @@
+"""Bayesian optimization in NumPy/SciPy: a Gaussian-process surrogate and Expected Improvement.
+
+* :class:`GaussianProcess`: Matérn-5/2 kernel with one length scale per dimension (ARD), a signal
+  variance and a noise variance, fitted by maximising the log marginal likelihood (analytic
+  gradient, L-BFGS-B, several restarts). Inputs live in the unit cube; outputs are standardised.
+* :func:`expected_improvement`: EI(x) = (μ − f⁺ − ξ) Φ(z) + σ φ(z), z = (μ − f⁺ − ξ)/σ, for maximisation.
+* :func:`latin_hypercube`: n points, exactly one in each of the n strata of every dimension.
+* :func:`bayes_opt`: the loop. A Latin-hypercube start, then for each iteration: fit the GP, maximise
+  EI over random candidates and local perturbations of the best points, evaluate. Dimensions that
+  are scales (α, decay lengths) are searched on a log scale.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import cho_factor, cho_solve
+from scipy.optimize import minimize
+from scipy.stats import norm
+
+from .. import _validate
+
+SQRT5 = np.sqrt(5.0)
+
+
+def matern52(X1, X2, length_scales, variance):
+    """k(x, x') = σ² (1 + √5 r + 5r²/3) exp(−√5 r), r² = Σ_d ((x_d − x'_d)/ℓ_d)²."""
+    diff = (X1[:, None, :] - X2[None, :, :]) / length_scales
+    r = np.sqrt(np.sum(diff ** 2, axis=2))
+    return variance * (1 + SQRT5 * r + 5 * r ** 2 / 3) * np.exp(-SQRT5 * r)
+
+
+@dataclass
+class GaussianProcess:
+    """A GP regression model on inputs in [0, 1]^d (see the module docstring)."""
+
+    length_scales: np.ndarray = None
+    variance: float = 1.0
+    noise: float = 1e-2
+    X: np.ndarray = field(default=None, repr=False)
+    y_mean: float = 0.0
+    y_std: float = 1.0
+
+    def fit(self, X, y, restarts: int = 4, seed: int = 0, optimize: bool = True):
+        X, y = np.atleast_2d(np.asarray(X, dtype=float)), np.asarray(y, dtype=float)
+        if X.shape[0] != y.shape[0] or X.shape[0] < 1:
+            raise ValueError(f"X of shape {X.shape} and y of shape {y.shape} are invalid: expected n ≥ 1 matching rows")
+        self.X = X
+        self.y_mean, self.y_std = float(y.mean()), float(y.std()) or 1.0
+        self.z = (y - self.y_mean) / self.y_std
+        d = X.shape[1]
+        if self.length_scales is None:
+            self.length_scales = np.full(d, 0.3)
+        if optimize:
+            rng = np.random.default_rng(seed)
+            starts = [self._theta()] + [np.r_[rng.uniform(np.log(0.05), np.log(2.0), d), rng.uniform(-1, 1),
+                                              rng.uniform(np.log(1e-4), np.log(0.5))] for _ in range(restarts)]
+            bounds = [(np.log(1e-3), np.log(20.0))] * d + [(np.log(1e-2), np.log(20.0)), (np.log(1e-6), np.log(2.0))]
+            best = min((minimize(self._nll, t, jac=True, method="L-BFGS-B", bounds=bounds) for t in starts),
+                       key=lambda r: r.fun)
+            self._set(best.x)
+        self._factor()
+        return self
+
+    def _theta(self):
+        return np.r_[np.log(self.length_scales), np.log(self.variance), np.log(self.noise)]
+
+    def _set(self, theta):
+        d = self.X.shape[1]
+        self.length_scales, self.variance, self.noise = np.exp(theta[:d]), float(np.exp(theta[d])), float(np.exp(theta[d + 1]))
+
+    def _nll(self, theta):
+        """Negative log marginal likelihood of the standardised outputs, and its gradient."""
+        d, n = self.X.shape[1], self.X.shape[0]
+        ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
+        diff2 = ((self.X[:, None, :] - self.X[None, :, :]) / ell) ** 2
+        r = np.sqrt(diff2.sum(axis=2))
+        expo = np.exp(-SQRT5 * r)
+        K_signal = var * (1 + SQRT5 * r + 5 * r ** 2 / 3) * expo
+        K = K_signal + (noise + 1e-9) * np.eye(n)
+        try:
+            factor = cho_factor(K, lower=True)
+        except np.linalg.LinAlgError:
+            return 1e10, np.zeros_like(theta)
+        alpha = cho_solve(factor, self.z)
+        nll = 0.5 * self.z @ alpha + np.sum(np.log(np.diag(factor[0]))) + 0.5 * n * np.log(2 * np.pi)
+        W = np.outer(alpha, alpha) - cho_solve(factor, np.eye(n))  # dNLL/dθ = −½ tr(W ∂K/∂θ)
+        common = var * (5.0 / 3.0) * (1 + SQRT5 * r) * expo       # ∂k/∂log ℓ_d = common · (Δ_d/ℓ_d)²
+        grad = np.empty_like(theta)
+        for j in range(d):
+            grad[j] = -0.5 * np.sum(W * common * diff2[:, :, j])
+        grad[d] = -0.5 * np.sum(W * K_signal)
+        grad[d + 1] = -0.5 * np.trace(W) * noise
+        return float(nll), grad
+
+    def _factor(self):
+        K = matern52(self.X, self.X, self.length_scales, self.variance) + (self.noise + 1e-9) * np.eye(len(self.X))
+        self._chol = cho_factor(K, lower=True)
+        self._alpha = cho_solve(self._chol, self.z)
+
+    def predict(self, Xs):
+        """Posterior mean and variance of the latent function at ``Xs`` (in the original y units)."""
+        Xs = np.atleast_2d(np.asarray(Xs, dtype=float))
+        Ks = matern52(Xs, self.X, self.length_scales, self.variance)
+        mean = Ks @ self._alpha
+        v = cho_solve(self._chol, Ks.T)
+        var = np.maximum(self.variance - np.sum(Ks * v.T, axis=1), 1e-12)
+        return self.y_mean + self.y_std * mean, var * self.y_std ** 2
+
+
+def expected_improvement(mean, variance, best: float, xi: float = 0.0):
+    """EI of maximisation at posterior ``mean``/``variance`` against the incumbent ``best``."""
+    sigma = np.sqrt(np.maximum(variance, 1e-18))
+    improvement = np.asarray(mean) - best - xi
+    z = improvement / sigma
+    return improvement * norm.cdf(z) + sigma * norm.pdf(z)
+
+
+def latin_hypercube(n: int, d: int, seed: int = 0) -> np.ndarray:
+    """n points in [0, 1]^d with exactly one point in each of the n equal strata of every dimension."""
+    n, d = _validate.positive_int("n", n), _validate.positive_int("d", d)
+    rng = np.random.default_rng(seed)
+    return np.column_stack([(rng.permutation(n) + rng.uniform(size=n)) / n for _ in range(d)])
+
+
+@dataclass
+class Space:
+    """A box of named parameters; ``log`` marks dimensions searched on a log scale."""
+
+    names: list
+    low: np.ndarray
+    high: np.ndarray
+    log: np.ndarray
+
+    @classmethod
+    def of(cls, bounds: dict, log=()):
+        names = list(bounds)
+        low = np.array([bounds[k][0] for k in names], dtype=float)
+        high = np.array([bounds[k][1] for k in names], dtype=float)
+        for k, lo, hi in zip(names, low, high):
+            if not lo < hi:
+                raise ValueError(f"bounds[{k!r}]=({lo}, {hi}) is invalid: expected low < high")
+            if k in log and lo <= 0:
+                raise ValueError(f"bounds[{k!r}]=({lo}, {hi}) is invalid: a log-scaled dimension needs low > 0")
+        return cls(names, low, high, np.array([k in log for k in names]))
+
+    def to_params(self, u):
+        """Unit-cube points → parameter values (rows)."""
+        u = np.atleast_2d(u)
+        lo = np.where(self.log, np.log(np.where(self.log, self.low, 1.0)), self.low)
+        hi = np.where(self.log, np.log(np.where(self.log, self.high, 1.0)), self.high)
+        x = lo + u * (hi - lo)
+        return np.where(self.log, np.exp(x), x)
+
+
+@dataclass
+class BayesOptResult:
+    space: Space
+    U: np.ndarray          # evaluated points in the unit cube, in order
+    y: np.ndarray          # their objective values
+    gps: list              # the GP fitted before each iteration's choice (for plots)
+    n_init: int
+
+    @property
+    def params(self) -> np.ndarray:
+        return self.space.to_params(self.U)
+
+    @property
+    def best(self) -> dict:
+        k = int(np.argmax(self.y))
+        return dict(zip(self.space.names, self.params[k]), value=float(self.y[k]), index=k)
+
+
+def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 30, seed: int = 0,
+              n_candidates: int = 3000, restarts: int = 3, keep_gps: bool = False) -> BayesOptResult:
+    """Maximise ``objective(params: dict) -> float`` over the box ``bounds`` (name → (low, high))."""
+    space = Space.of(bounds, log)
+    n_init = _validate.positive_int("n_init", n_init)
+    n_iter = _validate.integer("n_iter", n_iter, low=0)
+    rng = np.random.default_rng(seed)
+    d = len(space.names)
+    U = latin_hypercube(n_init, d, seed)
+    y = np.array([objective(dict(zip(space.names, p))) for p in space.to_params(U)], dtype=float)
+    gps = []
+    gp = GaussianProcess()
+    for it in range(n_iter):
+        gp = GaussianProcess(length_scales=gp.length_scales, variance=gp.variance, noise=gp.noise)
+        gp.fit(U, y, restarts=restarts, seed=seed + it)
+        if keep_gps:
+            gps.append(gp)
+        top = U[np.argsort(y)[::-1][:5]]
+        local = np.clip(top[rng.integers(0, len(top), n_candidates // 3)] + rng.normal(0, 0.05, (n_candidates // 3, d)), 0, 1)
+        candidates = np.vstack([rng.uniform(size=(n_candidates, d)), local])
+        mean, var = gp.predict(candidates)
+        best_mean = gp.predict(U)[0].max()  # the incumbent by the model's mean: robust to noise
+        u = candidates[np.argmax(expected_improvement(mean, var, best_mean))]
+        U = np.vstack([U, u])
+        y = np.append(y, objective(dict(zip(space.names, space.to_params(u)[0]))))
+    return BayesOptResult(space, U, y, gps, n_init)

@@ -1,0 +1,230 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 5 · Bayesian optimization
+#
+# Instead of a grid, let a model choose where to look. **Bayesian optimization** fits a Gaussian
+# process (GP) to the results so far and picks the next configuration by **Expected Improvement**,
+# balancing "probably good" (high posterior mean) against "possibly great" (high posterior variance).
+# The study runs it over (α, ε decay) and then over seven schedule parameters. It reports that EI homes in
+# where the sweep pointed; that the 7-D search prefers a *rising* learning rate; that this mostly washes
+# out with more seeds; and that BO's best (≈0.34) is no better than the sweep's (0.38).
+#
+# **You will learn**
+#
+# * a GP surrogate with a Matérn-5/2 kernel whose length scales are fitted by maximum marginal likelihood;
+# * Expected Improvement and a Latin-hypercube start;
+# * why a noisy objective makes "the best evaluation so far" an optimistic estimate, and how re-evaluation corrects it.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Image, Markdown, display
+from matplotlib.animation import FuncAnimation
+
+from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting
+from crawlerlib.agents import schedules
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib.hpo.bayesopt import expected_improvement
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+BUDGET = 50_000
+BO_SEEDS = range(3)      # each evaluation: the mean max_v of 3 seeds, as noisy as a real search
+CHECK_SEEDS = range(100, 120)  # re-evaluation: 20 fresh seeds
+
+
+def max_v(seeds, **config):
+    return metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds, **config).rewards)
+
+
+# %% [markdown]
+# ## 1. Two dimensions: (α, ε decay), γ = 0.95
+#
+# Both dimensions are scales, so both are searched on a log scale: α ∈ [0.05, 1], decay ∈ [1,000, 200,000].
+# Ten Latin-hypercube points, then 30 EI steps.
+
+# %%
+bo2 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, alpha=p["alpha"], gamma=0.95, eps_decay=int(p["decay"])).mean(),
+                    {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}, log=("alpha", "decay"),
+                    n_init=10, n_iter=30, seed=5, keep_gps=True)
+best2 = bo2.best
+display(Markdown(f"Best evaluation: α = {best2['alpha']:.2f}, decay = {best2['decay']:,.0f}, mean max_v of 3 seeds "
+                 f"**{best2['value']:.3f}** (evaluation {best2['index'] + 1} of {len(bo2.y)})."))
+
+# %%
+grid_u = np.linspace(0, 1, 40)
+G0, G1 = np.meshgrid(grid_u, grid_u)
+grid = np.column_stack([G0.ravel(), G1.ravel()])
+grid_params = bo2.space.to_params(grid)
+frames = [0, 5, 10, 15, 20, 25, 29]
+fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
+extent = (np.log10(0.05), 0, 3, np.log10(2e5))
+
+
+def show_frame(i):
+    it = frames[i]
+    gp = bo2.gps[it]
+    n_seen = bo2.n_init + it
+    mean, var = gp.predict(grid)
+    ei = expected_improvement(mean, var, gp.predict(bo2.U[:n_seen])[0].max())
+    seen = np.log10(bo2.params[:n_seen])
+    for ax, values, title, cmap in [(axes[0], mean, "GP posterior mean of max_v", "viridis"),
+                                    (axes[1], ei, "Expected Improvement", "magma")]:
+        ax.clear()
+        ax.imshow(values.reshape(40, 40), origin="lower", extent=extent, aspect="auto", cmap=cmap)
+        ax.plot(seen[:, 0], seen[:, 1], "w.", ms=6)
+        ax.plot(*np.log10(bo2.params[n_seen]), "r*", ms=14)
+        ax.set(xlabel="log10 α", ylabel="log10 ε decay", title=f"{title}, after {n_seen} evaluations")
+    return []
+
+
+fig.tight_layout()
+path = plotting.save_animation(FuncAnimation(fig, show_frame, frames=len(frames)), "bo_evolution.gif", fps=1)
+display(Image(filename=str(path)))
+
+# %% [markdown]
+# Red star: the point EI picks next; white dots: evaluations so far. Does EI end up where the sweep points?
+# We run the sweep along the decay axis at α = 0.5 (act 4's recipe), with fresh seeds.
+
+# %%
+sweep_decays = np.unique(np.geomspace(5_000, 200_000, 12).astype(int))
+sweep = hpo.sweep(mdp, [dict(budget=BUDGET, alpha=0.5, gamma=0.95, eps_decay=int(d)) for d in sweep_decays],
+                  CHECK_SEEDS, progress=False)
+sweep_best = hpo.best_config(sweep, key="eps_decay", metric="max_v")
+sweep_decay = sweep_decays[sweep_best.index]
+late = bo2.params[-10:, 1]
+near = np.mean((late > sweep_decay / 2) & (late < sweep_decay * 2))
+display(Markdown(
+    f"The sweep's best decay is **{sweep_decay:,}** (mean max_v {sweep_best.value:.3f} over 20 seeds). Of EI's last 10 "
+    f"choices, **{near:.0%}** lie within a factor 2 of it (their median decay: {np.median(late):,.0f})."
+))
+
+# %% [markdown]
+# ## 2. Seven dimensions: the shape of the schedule
+#
+# Now the search covers the whole recipe: a linear α schedule (start, end, length), γ, and a linear
+# ε schedule (start, end, length). Fifteen Latin-hypercube points, then 45 EI steps.
+
+# %%
+bounds7 = {"alpha_start": (0.05, 1.0), "alpha_end": (0.05, 1.0), "alpha_decay": (1_000, 100_000), "gamma": (0.8, 0.995),
+           "eps_start": (0.5, 1.0), "eps_end": (0.0, 0.2), "eps_decay": (1_000, 200_000)}
+
+
+def recipe(p):
+    return dict(alpha=schedules.linear(p["alpha_start"], p["alpha_end"], int(p["alpha_decay"])), gamma=p["gamma"],
+                epsilon=schedules.linear(p["eps_start"], p["eps_end"], int(p["eps_decay"])))
+
+
+bo7 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, **recipe(p)).mean(), bounds7,
+                    log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45, seed=11)
+params7 = bo7.params
+top = np.argsort(bo7.y)[::-1][:10]
+rising = np.mean(params7[top, 1] > params7[top, 0])
+best7 = bo7.best
+display(Markdown(
+    f"Best evaluation: {', '.join(f'{k} = {best7[k]:.3g}' for k in bounds7)}; mean max_v of 3 seeds **{best7['value']:.3f}**. "
+    f"Among the 10 best evaluations, **{rising:.0%}** have a *rising* α (α_end > α_start)."
+))
+
+# %%
+fig, axes = plt.subplots(2, 4, figsize=(15, 6.5))
+for ax, (k, name) in zip(axes.ravel(), enumerate(bounds7)):
+    sc = ax.scatter(np.arange(len(bo7.y)), params7[:, k], c=bo7.y, cmap="viridis", s=18)
+    ax.axvline(bo7.n_init - 0.5, color="gray", ls=":")
+    ax.set(title=name, xlabel="evaluation", yscale="log" if name in ("alpha_start", "alpha_end", "alpha_decay", "eps_decay") else "linear")
+ax = axes[1, 3]
+ax.scatter(params7[:, 0], params7[:, 1], c=bo7.y, cmap="viridis", s=18)
+ax.plot([0.05, 1], [0.05, 1], "k--", lw=0.8)
+ax.plot(params7[top, 0], params7[top, 1], "o", mfc="none", mec="r", ms=9, label="10 best")
+ax.set(xscale="log", yscale="log", xlabel="α start", ylabel="α end", title="above the line: rising α")
+ax.legend(fontsize=8)
+fig.colorbar(sc, ax=axes, label="mean max_v (3 seeds)", shrink=0.8)
+fig.suptitle("7-D Bayesian optimization of the Q-learning recipe (dotted line: end of the Latin-hypercube start)", fontweight="bold")
+plotting.save(fig, "bo_7d.png")
+plt.show()
+
+# %% [markdown]
+# ## 3. Re-evaluating with more seeds
+#
+# Each BO evaluation averages only 3 seeds, so "the best of 60 evaluations" is partly the luckiest of
+# 60. We re-run the 7-D winner on 20 fresh seeds, and alongside it the same recipe with α held
+# *constant* (at its start and at its end value), and the sweep's best configuration.
+
+# %%
+winner = {k: best7[k] for k in bounds7}
+flat_start = winner | {"alpha_end": winner["alpha_start"]}
+flat_end = winner | {"alpha_start": winner["alpha_end"]}
+check_runs = {"7-D BO winner": max_v(CHECK_SEEDS, **recipe(winner)),
+              "same, α constant at its start": max_v(CHECK_SEEDS, **recipe(flat_start)),
+              "same, α constant at its end": max_v(CHECK_SEEDS, **recipe(flat_end)),
+              "2-D BO winner": max_v(CHECK_SEEDS, alpha=best2["alpha"], gamma=0.95, eps_decay=int(best2["decay"])),
+              f"sweep's best (α 0.5, decay {sweep_decay:,})": sweep.max_v[sweep_best.index]}
+rows = ["| configuration | mean max_v, 20 fresh seeds | ± s.e. |", "| --- | ---: | ---: |"]
+for name, v in check_runs.items():
+    rows.append(f"| {name} | {v.mean():.3f} | {v.std(ddof=1) / np.sqrt(len(v)):.3f} |")
+display(Markdown("\n".join(rows)))
+
+# %%
+w = check_runs["7-D BO winner"]
+flat_best = max(check_runs["same, α constant at its start"].mean(), check_runs["same, α constant at its end"].mean())
+se = w.std(ddof=1) / np.sqrt(len(w))
+optimism = best7["value"] - w.mean()
+sweep_value = check_runs[f"sweep's best (α 0.5, decay {sweep_decay:,})"].mean()
+two_d = check_runs["2-D BO winner"].mean()
+rising_helps = w.mean() > flat_best + 2 * se
+display(Markdown(
+    f"The winner's 3-seed score was {best7['value']:.3f}; on 20 fresh seeds it scores **{w.mean():.3f}** "
+    f"({abs(optimism):.3f} {'lower' if optimism > 0 else 'higher'}), the winner's curse of a noisy search. The same recipe with α "
+    f"held constant at its *end* value scores {check_runs['same, α constant at its end'].mean():.3f}, and at its start value "
+    f"{check_runs['same, α constant at its start'].mean():.3f}. "
+    + ("The rising schedule is no advantage: what the search was reaching for is a high learning rate, and α "
+       "constant at the high end does as well or better. "
+       if not rising_helps else "The rising schedule does help here. ")
+    + f"For comparison, the 2-D winner (α = {best2['alpha']:.2f}) scores {two_d:.3f} and the sweep's best (α = 0.5) {sweep_value:.3f}: "
+    f"the sweep never varied α, and α = 0.5 is not this recipe's best learning rate at 50,000 steps."
+))
+
+# %% [markdown]
+# BO is also model-free, in a different sense: the GP models the *hyperparameter landscape*, not the
+# crawler. We are using a model where one is optional, and not learning one of the world, where it would
+# have helped most (acts 13 and 14).
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=5, title="Bayesian optimization")
+check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
+          f"{near:.0%} of EI's last 10 choices within ×2 of the sweep's best decay {sweep_decay:,}",
+          HOLDS if near >= 0.6 else PARTLY if near >= 0.3 else FAILS)
+check.add("C5.2", "the 7-D BO prefers a rising α", "rising α", f"{rising:.0%} of the 10 best have α_end > α_start",
+          HOLDS if rising >= 0.7 else PARTLY if rising > 0.5 else FAILS)
+check.add("C5.3", "with more seeds the rising-α effect mostly washes out", "washes out",
+          f"rising α {w.mean():.3f} vs best constant α {flat_best:.3f} (s.e. {se:.3f}), 20 fresh seeds",
+          HOLDS if not rising_helps else FAILS,
+          note="more than washes out: a constant high α does better" if flat_best > w.mean() + 2 * se else "")
+check.add("C5.4", "BO's best ≈0.34, not better than the sweep's 0.38", "0.34 vs 0.38",
+          f"7-D {w.mean():.3f}, 2-D {two_d:.3f} vs sweep {sweep_value:.3f} (20 fresh seeds each)",
+          HOLDS if w.mean() <= sweep_value + 2 * se else FAILS,
+          note="the 7-D search does no better than the sweep; the 2-D one does, by varying α, which the sweep held at 0.5")
+check.show()
+
+# %%
+assert len(bo2.y) == 40 and len(bo7.y) == 60
+assert optimism > -0.05                                  # the search's best is not an underestimate
+assert np.isfinite(w).all() and w.mean() > 0
+assert not rising_helps                                  # the rising α is no real advantage
+assert two_d > sweep_value                               # BO in 2-D beats the α = 0.5 sweep by moving α

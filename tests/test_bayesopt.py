@@ -1,0 +1,91 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from crawlerlib.hpo import GaussianProcess, bayes_opt, expected_improvement, latin_hypercube
+
+
+def test_gp_posterior_matches_scikit_learn_for_a_fixed_kernel():
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import ConstantKernel, Matern
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(size=(15, 2))
+    y = np.sin(6 * X[:, 0]) + X[:, 1] ** 2
+    ell, variance, noise = np.array([0.3, 0.7]), 1.7, 1e-3
+    gp = GaussianProcess(length_scales=ell, variance=variance, noise=noise)
+    gp.fit(X, y, optimize=False)
+    # sklearn on the same standardised targets, with the same kernel and noise (alpha)
+    z = (y - y.mean()) / y.std()
+    kernel = ConstantKernel(variance, "fixed") * Matern(length_scale=ell, length_scale_bounds="fixed", nu=2.5)
+    reference = GaussianProcessRegressor(kernel, alpha=noise + 1e-9, optimizer=None, normalize_y=False).fit(X, z)
+    Xs = rng.uniform(size=(20, 2))
+    mean, var = gp.predict(Xs)
+    ref_mean, ref_std = reference.predict(Xs, return_std=True)
+    assert np.allclose(mean, y.mean() + y.std() * ref_mean, atol=1e-8)
+    assert np.allclose(var, (y.std() * ref_std) ** 2, rtol=1e-6, atol=1e-10)
+
+
+def test_marginal_likelihood_gradient_matches_finite_differences():
+    rng = np.random.default_rng(1)
+    X = rng.uniform(size=(12, 3))
+    gp = GaussianProcess().fit(X, rng.normal(size=12), optimize=False)
+    theta = np.log(np.r_[0.4, 0.2, 0.9, 1.3, 0.05])
+    _, grad = gp._nll(theta)
+    h = 1e-6
+    numeric = [(gp._nll(theta + h * e)[0] - gp._nll(theta - h * e)[0]) / (2 * h) for e in np.eye(len(theta))]
+    assert np.allclose(grad, numeric, rtol=1e-5, atol=1e-7)
+
+
+def test_fitting_raises_the_marginal_likelihood():
+    rng = np.random.default_rng(2)
+    X = rng.uniform(size=(25, 2))
+    y = np.sin(8 * X[:, 0]) + 0.05 * rng.normal(size=25)
+    fixed = GaussianProcess(length_scales=np.array([2.0, 2.0])).fit(X, y, optimize=False)
+    fitted = GaussianProcess().fit(X, y)
+    assert fitted._nll(fitted._theta())[0] < fixed._nll(fixed._theta())[0]
+    assert fitted.length_scales[0] < fitted.length_scales[1]  # x0 matters, x1 does not
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.floats(-2, 2), st.floats(0.01, 4), st.floats(-2, 2))
+def test_expected_improvement_agrees_with_monte_carlo(mean, variance, best):
+    samples = np.random.default_rng(0).normal(mean, np.sqrt(variance), 400_000)
+    mc = np.maximum(samples - best, 0).mean()
+    assert expected_improvement(mean, variance, best) == pytest.approx(mc, rel=0.02, abs=2e-3)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(1, 40), st.integers(1, 7), st.integers(0, 1000))
+def test_latin_hypercube_has_one_point_per_stratum(n, d, seed):
+    U = latin_hypercube(n, d, seed)
+    assert U.shape == (n, d) and ((U >= 0) & (U < 1)).all()
+    for column in U.T:
+        assert sorted(np.floor(column * n).astype(int)) == list(range(n))
+
+
+def branin(x1, x2):
+    a, b, c, r, s, t = 1, 5.1 / (4 * np.pi ** 2), 5 / np.pi, 6, 10, 1 / (8 * np.pi)
+    return a * (x2 - b * x1 ** 2 + c * x1 - r) ** 2 + s * (1 - t) * np.cos(x1) + s
+
+
+def test_bayes_opt_finds_the_branin_minimum_within_40_evaluations():
+    result = bayes_opt(lambda p: -branin(p["x1"], p["x2"]), {"x1": (-5, 10), "x2": (0, 15)}, n_init=10, n_iter=30, seed=0)
+    assert len(result.y) == 40
+    assert -result.best["value"] < 0.397887 + 0.1  # the global minimum is 0.397887
+
+
+def test_log_dimensions_are_searched_on_a_log_scale():
+    result = bayes_opt(lambda p: -abs(np.log10(p["decay"]) - 4), {"decay": (1e2, 1e6)}, log=("decay",), n_init=5, n_iter=5)
+    assert ((result.params[:, 0] >= 1e2) & (result.params[:, 0] <= 1e6)).all()
+    assert result.best["decay"] == pytest.approx(1e4, rel=0.5)
+
+
+def test_bad_bounds_raise():
+    with pytest.raises(ValueError, match="low < high"):
+        bayes_opt(lambda p: 0.0, {"x": (1.0, 1.0)})
+    with pytest.raises(ValueError, match="log-scaled"):
+        bayes_opt(lambda p: 0.0, {"x": (0.0, 1.0)}, log=("x",))
+    with pytest.raises(ValueError, match="n_init"):
+        bayes_opt(lambda p: 0.0, {"x": (0.0, 1.0)}, n_init=0)
