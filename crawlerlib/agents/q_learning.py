@@ -28,7 +28,8 @@ from .schedules import Schedule, linear, make, schedule_value
 @jit
 def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng, Q, N, rewards, values, every,
                    recent):
-    """One agent's whole training run; writes ``Q``, visit counts ``N`` and per-step ``rewards``.
+    """One agent's training run; writes ``Q``, visit counts ``N`` and per-step ``rewards``, and
+    returns the state it ends in (so a run can be continued in segments, as PBT does).
 
     ``alpha`` and ``explore`` are encoded schedules; if ``every`` > 0 the state values
     max_a Q(s, a) are copied into ``values`` every ``every`` steps. If ``recent`` holds w > 1
@@ -62,6 +63,7 @@ def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng,
             for x in range(Q.shape[0]):
                 values[snapshot, x] = row_max(Q, x)
             snapshot, next_snapshot = snapshot + 1, next_snapshot + every
+    return s
 
 
 @dataclass(frozen=True)

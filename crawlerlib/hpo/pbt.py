@@ -1,0 +1,116 @@
+"""Population-based training (Jaderberg et al. 2017) of tabular Q-learners.
+
+A population of members trains in segments of ``interval`` steps. After each segment the members
+are ranked by their velocity over that segment; each member of the bottom quarter is replaced by
+a randomly chosen member of the top quarter (*exploit*), whose hyperparameters are then perturbed
+(*explore*: each multiplied by 0.8 or 1.25; γ through 1 − γ). Every member keeps its own
+environment state (its robot's posture), whatever it copies. Variants:
+
+* ``baseline``: exploit copies the winner's Q-table and visit counts *and* its hyperparameters;
+* ``pure``: exploit copies the hyperparameters only: the loser keeps what it learned;
+* ``multi``: like ``pure``, but each member is ``sub_agents`` independent learners sharing one set
+  of hyperparameters, ranked by their mean (less seed noise in the tournament);
+* ``long``: like ``pure``, with the budget multiplied by ``long_factor``.
+
+Hyperparameters per member: α, γ, and a constant ε per segment (PBT itself shapes the schedule).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _validate
+from .._numba import seed_states
+from ..agents.population import run_all
+from ..agents.q_learning import q_learning_run
+from ..agents.schedules import constant
+from ..planning._tables import start_state, tables
+
+VARIANTS = ("baseline", "pure", "multi", "long")
+BOUNDS = {"alpha": (0.01, 1.0), "gamma": (0.8, 0.999), "epsilon": (0.01, 1.0)}
+
+
+@dataclass
+class PBTResult:
+    """A PBT run. ``velocity[m, k]``: member m's mean reward over segment k (its sub-agents' mean).
+
+    ``hyper[k]``: every member's hyperparameters during segment k. ``lineage``: one dict per exploit
+    event (step, loser, winner, hyperparameters before and after, whether the Q-table was copied).
+    ``rewards``: every (sub-)agent's per-step rewards, shape (members, sub_agents, budget).
+    """
+
+    variant: str
+    velocity: np.ndarray
+    hyper: list
+    lineage: list = field(default_factory=list)
+    rewards: np.ndarray = None
+    interval: int = 0
+
+
+def _perturb(h, rng):
+    out = {}
+    for k, v in h.items():
+        factor = 1.25 if rng.random() < 0.5 else 0.8
+        lo, hi = BOUNDS[k]
+        out[k] = float(np.clip(1 - (1 - v) * factor, lo, hi)) if k == "gamma" else float(np.clip(v * factor, lo, hi))
+    return out
+
+
+def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, interval: int = 5_000, seed: int = 0,
+        sub_agents: int = 3, long_factor: int = 3, quantile: float = 0.25) -> PBTResult:
+    """Run population-based training; see the module docstring for the variants."""
+    if variant not in VARIANTS:
+        raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
+    T, R = tables(mdp)
+    start = start_state(mdp, None)
+    members = _validate.integer("members", members, low=4)
+    budget = _validate.positive_int("budget", budget) * (long_factor if variant == "long" else 1)
+    interval = _validate.positive_int("interval", interval)
+    if interval > budget:
+        raise ValueError(f"interval={interval} is invalid: it must not exceed the budget {budget}")
+    quantile = _validate.real("quantile", quantile, low=0.0, high=0.5, low_open=True)
+    subs = _validate.positive_int("sub_agents", sub_agents) if variant == "multi" else 1
+    rng = np.random.default_rng(seed)
+    n_states, n_actions = T.shape
+    n = members * subs
+    Q = np.zeros((n, n_states, n_actions))
+    N = np.zeros((n, n_states, n_actions), dtype=np.int64)
+    state = np.full(n, start, dtype=np.int64)
+    streams = seed_states(np.arange(n) + 10_000 * seed)
+    n_segments = budget // interval
+    rewards = np.zeros((n, n_segments * interval))
+    hyper = [{"alpha": float(np.exp(rng.uniform(np.log(0.05), np.log(1.0)))),
+              "gamma": float(1 - np.exp(rng.uniform(np.log(0.002), np.log(0.1)))),
+              "epsilon": float(np.exp(rng.uniform(np.log(0.02), np.log(1.0))))} for _ in range(members)]
+    result = PBTResult(variant, np.zeros((members, n_segments)), [], [], None, interval)
+    empty = np.zeros((0, n_states))
+    for k in range(n_segments):
+        result.hyper.append([dict(h) for h in hyper])
+        lo = k * interval
+
+        def segment(j):
+            h = hyper[j // subs]
+            state[j] = q_learning_run(T, R, state[j], interval, constant(h["alpha"]).as_array(), h["gamma"],
+                                      constant(h["epsilon"]).as_array(), 0, 0.0, streams[j], Q[j], N[j],
+                                      rewards[j, lo:lo + interval], empty, 0, np.zeros(1))
+
+        run_all(segment, n)
+        result.velocity[:, k] = rewards[:, lo:lo + interval].mean(axis=1).reshape(members, subs).mean(axis=1)
+        if k == n_segments - 1:
+            break
+        order = np.argsort(result.velocity[:, k])
+        n_swap = max(1, int(round(quantile * members)))
+        for loser in order[:n_swap]:
+            winner = int(rng.choice(order[-n_swap:]))
+            before = dict(hyper[loser])
+            hyper[loser] = _perturb(hyper[winner], rng)
+            copied = variant == "baseline"
+            if copied:  # the winner's table, in the loser's body: its own state is kept
+                Q[loser * subs:(loser + 1) * subs] = Q[winner * subs:(winner + 1) * subs]
+                N[loser * subs:(loser + 1) * subs] = N[winner * subs:(winner + 1) * subs]
+            result.lineage.append(dict(step=(k + 1) * interval, loser=int(loser), winner=winner, before=before,
+                                       after=dict(hyper[loser]), copied_q=copied))
+    result.rewards = rewards.reshape(members, subs, -1)
+    return result

@@ -1,0 +1,174 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown]
+# # Act 6 · Population-based training
+#
+# Maybe a single agent is the wrong unit. **Population-based training** (PBT) trains sixteen agents at
+# once. Every so often the worst quarter copies the best quarter, then perturbs what it copied; the
+# hyperparameters thus evolve *during* training. The study found that the standard recipe, which copies
+# the Q-table too, hands the loser a policy tuned for another robot's posture. "PBT-Pure" copies
+# only hyperparameters and beats it about 5×. Multi-seed PBT (each member three sub-agents) has the
+# tightest spread. And the best any variant reaches is still about 0.38.
+#
+# **You will learn**
+#
+# * PBT's exploit/explore loop, and what exactly gets copied;
+# * why a Q-table is only meaningful together with the state the agent is in;
+# * to compare search methods by their distribution over repeated runs, not by one run.
+
+# %%
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, hpo, metrics, planning, plotting
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+
+plotting.use_course_style()
+mdp = CrawlerMDP()
+v_star = planning.max_mean_cycle(mdp)
+REPEATS = range(10)   # ten independent PBT runs per variant
+SETTINGS = dict(members=16, budget=100_000, interval=5_000)
+
+# %% [markdown]
+# ## 1. Four variants, ten runs each
+#
+# Each member starts with random α ∈ [0.05, 1], γ ∈ [0.9, 0.998] and a constant ε ∈ [0.02, 1] (log-uniform).
+# After every 5,000-step segment the bottom 4 copy a random member of the top 4, and each copied
+# hyperparameter is multiplied by 0.8 or 1.25 (γ through 1 − γ). Every member keeps its own robot:
+# its own posture in the world, whatever it copies.
+
+# %%
+variants = {"baseline": "Baseline (copy Q + hyperparameters)", "pure": "Pure (hyperparameters only)",
+            "multi": "Multi-seed (3 sub-agents per member)", "long": "Long (3× the budget)"}
+runs = {v: [hpo.pbt(mdp, v, seed=s, **SETTINGS) for s in REPEATS] for v in variants}
+
+
+def best_max_v(result):
+    return metrics.max_velocity(result.rewards.reshape(-1, result.rewards.shape[-1])).max()
+
+
+def final_best(result):
+    return result.velocity[:, -1].max()
+
+
+best = {v: np.array([best_max_v(r) for r in rs]) for v, rs in runs.items()}
+final = {v: np.array([final_best(r) for r in rs]) for v, rs in runs.items()}
+rows = ["| variant | best max_v per run: median [min–max] | runs above 0.3 | final best member: median | IQR over runs |",
+        "| --- | --- | ---: | ---: | ---: |"]
+for v, name in variants.items():
+    q25, q75 = np.quantile(final[v], [0.25, 0.75])
+    rows.append(f"| {name} | {np.median(best[v]):.3f} [{best[v].min():.3f}–{best[v].max():.3f}] | {np.sum(best[v] > 0.3)} / 10 | "
+                f"{np.median(final[v]):.3f} | {q75 - q25:.3f} |")
+display(Markdown("\n".join(rows)))
+
+# %% [markdown]
+# ## 2. The lineage of one run: `pbt_lineage.png`
+#
+# One line per member; each dot is the velocity it reached in a segment; each arrow is an exploit step, from the
+# winner copied to the loser replaced.
+
+# %%
+example = max(runs["pure"], key=final_best)
+fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1.4, 1]))
+ax = axes[0]
+segments = np.arange(1, example.velocity.shape[1] + 1) * example.interval
+colors = plt.cm.tab20(np.linspace(0, 1, example.velocity.shape[0]))
+for m, color in enumerate(colors):
+    ax.plot(segments, example.velocity[m], "o-", ms=3, lw=1, color=color)
+for e in example.lineage:
+    k = e["step"] // example.interval - 1
+    ax.annotate("", (e["step"] + example.interval * 0.95, example.velocity[e["loser"], k + 1]),
+                (e["step"], example.velocity[e["winner"], k]), arrowprops=dict(arrowstyle="->", color="gray", lw=0.5, alpha=0.5))
+plotting.optimum_line(ax, v_star)
+ax.set(xlabel="training step", ylabel="member velocity over the segment", title="PBT-Pure: 16 lineages (arrows: exploit copies)")
+ax.legend(loc="upper left", fontsize=8)
+ax = axes[1]
+for m, color in enumerate(colors):
+    ax.plot(segments, [h[m]["gamma"] for h in example.hyper], color=color, lw=1)
+ax.set(xlabel="training step", ylabel="γ", title="The discount factor, as the population evolves it")
+fig.tight_layout()
+plotting.save(fig, "pbt_lineage.png")
+plt.show()
+
+# %%
+winners = example.velocity[:, -1] > 0.3
+final_gammas = np.array([h["gamma"] for h in example.hyper[-1]])
+display(Markdown(
+    f"In this run {np.sum(winners)} of 16 members end above 0.3. Their final γ: "
+    f"{', '.join(f'{g:.3f}' for g in np.sort(final_gammas[winners]))}"
+    + (f"; the others' median γ is {np.median(final_gammas[~winners]):.3f}." if (~winners).any() else ".")
+    + " By the end the population has converged on γ values high enough for the fast gait to be what the objective asks "
+    "for (act 9: from about 0.975); whether a member crawls then depends on what it learned, not on its γ."
+))
+
+# %% [markdown]
+# ## 3. The comparison: `pbt_comparison.png`
+
+# %%
+fig, axes = plt.subplots(1, 4, figsize=(16, 4), sharey=True)
+for ax, (v, name) in zip(axes, variants.items()):
+    for r in runs[v]:
+        steps = np.arange(1, r.velocity.shape[1] + 1) * r.interval
+        ax.plot(steps, r.velocity.max(axis=0), lw=1, alpha=0.7)
+    plotting.optimum_line(ax, v_star)
+    ax.axhline(0.38, color="gray", ls=":", label="study: ≈ 0.38 at best")
+    ax.set(title=name, xlabel="training step", ylim=(-0.02, 1.0))
+    ax.text(0.97, 0.05, f"median best max_v {np.median(best[v]):.3f}", transform=ax.transAxes, ha="right", fontsize=8)
+axes[0].set_ylabel("best member's segment velocity (one line per PBT run)")
+axes[0].legend(loc="upper left", fontsize=7)
+fig.suptitle("Four PBT variants, ten runs each", fontweight="bold")
+fig.tight_layout()
+plotting.save(fig, "pbt_comparison.png")
+plt.show()
+
+# %%
+ratio = np.median(best["pure"]) / np.median(best["baseline"])
+iqr = {v: np.subtract(*np.quantile(final[v], [0.75, 0.25])) for v in variants}
+tightest = min(iqr, key=iqr.get)
+top_median = max(best, key=lambda v: np.median(best[v]))
+best_any = max(b.max() for b in best.values())
+display(Markdown(
+    f"Pure against Baseline, median best max_v: {np.median(best['pure']):.3f} against {np.median(best['baseline']):.3f} "
+    f"(ratio {ratio:.1f}). Spread of the final best member over runs (IQR): "
+    + ", ".join(f"{variants[v].split(' (')[0]} {iqr[v]:.3f}" for v in variants)
+    + f". The best any run reached is **{best_any:.3f}**, {100 * best_any / v_star:.0f} % of v\\*, but most runs of every "
+    f"variant never start crawling: PBT on this problem is a lottery over runs. The smallest spread belongs to "
+    f"{variants[tightest].split(' (')[0]}, and a small spread of *failures* is nothing to want. The best median belongs to "
+    f"{variants[top_median].split(' (')[0]} ({np.median(best[top_median]):.3f})"
+    + (", plausibly because its 48 learners are three times as many chances to stumble on the gait." if top_median == "multi" else ".")
+))
+
+# %% [markdown]
+# ## Claim check
+
+# %%
+check = ClaimCheck(act=6, title="Population-based training")
+check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×", f"ratio of medians {ratio:.2f} (best max_v, 10 runs each)",
+          HOLDS if within(ratio, 5, 0.4) else PARTLY if ratio > 1.2 else FAILS)
+check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed", f"tightest: {variants[tightest]} (IQR {iqr[tightest]:.3f})",
+          HOLDS if tightest == "multi" else FAILS,
+          note="" if tightest == "multi" else f"{variants[tightest].split(' (')[0]} is tightest by failing consistently"
+                                               + ("; Multi-seed has the best median" if top_median == "multi" else ""))
+check.add("C6.3", "still ≈0.38 at best", "≈0.38", f"best run {best_any:.3f}; medians {', '.join(f'{np.median(b):.2f}' for b in best.values())}",
+          HOLDS if within(best_any, 0.38, 0.2) else PARTLY if max(np.median(b) for b in best.values()) < 0.45 else FAILS,
+          note="typical runs stay low; the lucky ones that evolve γ upward go well past 0.38")
+check.show()
+
+# %%
+assert all(len(r) == 10 for r in runs.values())
+assert all(not e["copied_q"] for r in runs["pure"] for e in r.lineage)         # Pure never copies a Q-table
+assert all(e["copied_q"] for r in runs["baseline"] for e in r.lineage)         # Baseline always does
+assert best_any > 0.38                                                          # some runs beat the study's ceiling
