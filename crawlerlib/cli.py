@@ -1,9 +1,26 @@
-"""The ``crawler`` command line: ``crawler solve`` prints the dynamic-programming facts."""
+"""The ``crawler`` command line.
+
+* ``crawler solve``: the dynamic-programming facts (v*, the limit cycle, steps to a distance);
+* ``crawler train AGENT``: train an agent over several seeds and print max_v, % of v*, t85;
+* ``crawler course``: build the course (executes every notebook, writes figures/).
+"""
 
 from __future__ import annotations
 
 import argparse
+import subprocess
 import sys
+from pathlib import Path
+
+AGENTS = {"q-learning": "q_learning", "dyna-q": "dyna_q", "prioritized-sweeping": "prioritized_sweeping",
+          "r-max": "r_max", "dqn": "dqn"}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error message and exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 def _solve(args) -> int:
@@ -22,15 +39,89 @@ def _solve(args) -> int:
     return 0
 
 
+def _train(args) -> int:
+    import numpy as np
+
+    from . import CrawlerMDP, agents, metrics, planning
+
+    mdp = CrawlerMDP(n_arm=args.n_arm, n_hand=args.n_hand)
+    v_star = planning.max_mean_cycle(mdp)
+    name = AGENTS[args.agent]
+    options = dict(budget=args.budget, seeds=range(args.seeds), gamma=args.gamma)
+    if name in ("q_learning", "dyna_q", "prioritized_sweeping"):
+        options |= dict(alpha=args.alpha, progress=True)
+        if args.eps_decay is not None:
+            options["eps_decay"] = args.eps_decay
+    if name == "q_learning":
+        options |= dict(exploration=args.exploration, beta=args.beta, c=args.c)
+    if name in ("dyna_q", "prioritized_sweeping"):
+        options["n_planning"] = args.n_planning
+    if name == "dyna_q":
+        options["kappa"] = args.kappa
+    if name == "r_max":
+        options |= dict(r_max=args.r_max, m=args.m, sweeps=args.sweeps, progress=True)
+    runs = getattr(agents, name)(mdp, **options)
+    max_v = metrics.max_velocity(runs.rewards) if args.budget >= 1000 else np.full(args.seeds, np.nan)
+    t85 = metrics.steps_to_fraction(runs.rewards, v_star) if args.budget >= 1000 else [None] * args.seeds
+    print(f"{args.agent} on the {mdp.n_arm} x {mdp.n_hand} crawler, {args.budget:,} steps, v* = {v_star:.4f}")
+    print(f"{'seed':>6} {'max_v':>8} {'% of v*':>8} {'t85':>9}")
+    for seed, v, t in zip(runs.seeds, max_v, t85):
+        print(f"{seed:>6} {v:>8.3f} {100 * v / v_star:>7.1f}% {t if t is not None else 'never':>9}")
+    print(f"{'median':>6} {np.median(max_v):>8.3f} {100 * np.median(max_v) / v_star:>7.1f}%")
+    return 0
+
+
+def _course(args) -> int:
+    root = Path(__file__).resolve().parents[1]
+    script = root / "scripts" / "build.sh"
+    if not script.exists():
+        print(f"crawler: error: {script} not found; run `crawler course` from a clone of the course", file=sys.stderr)
+        return 2
+    return subprocess.call(["bash", str(script)])
+
+
+def _positive(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text} is not a positive integer")
+    return value
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="crawler", description="The CS188 crawler, solved and learned.")
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="crawler", description="The CS188 crawler, solved and learned.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def resolution(p):
+        p.add_argument("--n-arm", type=int, default=36, help="arm buckets (default 36)")
+        p.add_argument("--n-hand", type=int, default=52, help="hand buckets (default 52)")
+
     solve = sub.add_parser("solve", help="print v*, the optimal limit cycle and the steps to a distance")
-    solve.add_argument("--n-arm", type=int, default=36, help="arm buckets (default 36)")
-    solve.add_argument("--n-hand", type=int, default=52, help="hand buckets (default 52)")
+    resolution(solve)
     solve.add_argument("--gamma", type=float, default=0.99, help="discount for value iteration (default 0.99)")
     solve.add_argument("--distance", type=float, default=500.0, help="distance to reach (default 500)")
     solve.set_defaults(run=_solve)
+
+    train = sub.add_parser("train", help="train an agent over several seeds and print max_v, %% of v*, t85")
+    train.add_argument("agent", choices=sorted(AGENTS), help="the agent")
+    resolution(train)
+    train.add_argument("--budget", type=_positive, default=100_000, help="environment steps per seed (default 100000)")
+    train.add_argument("--seeds", type=_positive, default=5, help="number of seeds, 0..N-1 (default 5)")
+    train.add_argument("--alpha", type=float, default=0.5, help="learning rate (default 0.5)")
+    train.add_argument("--gamma", type=float, default=0.99, help="discount (default 0.99)")
+    train.add_argument("--eps-decay", type=_positive, default=None, help="ε decay length (default 60%% of the budget)")
+    train.add_argument("--exploration", choices=["epsilon", "count", "ucb"], default="epsilon", help="Q-learning exploration")
+    train.add_argument("--beta", type=float, default=0.5, help="count bonus β (default 0.5)")
+    train.add_argument("--c", type=float, default=1.0, help="UCB1 constant (default 1)")
+    train.add_argument("--n-planning", type=int, default=50, help="Dyna / prioritized sweeping updates per step (default 50)")
+    train.add_argument("--kappa", type=float, default=0.0, help="Dyna-Q+ bonus κ (default 0)")
+    train.add_argument("--r-max", type=float, default=1.0, help="R-MAX optimistic reward (default 1)")
+    train.add_argument("--m", type=_positive, default=1, help="R-MAX visits to know a pair (default 1)")
+    train.add_argument("--sweeps", type=_positive, default=20, help="R-MAX value-iteration sweeps (default 20)")
+    train.set_defaults(run=_train)
+
+    course = sub.add_parser("course", help="build the course: execute every notebook and write figures/")
+    course.set_defaults(run=_course)
+
     args = parser.parse_args(argv)
     try:
         return args.run(args)

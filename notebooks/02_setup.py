@@ -170,6 +170,28 @@ crawler = widgets.BeTheCrawler(mdp)
 crawler.show()
 
 # %% [markdown]
+# ## 5. The crawler in other libraries
+#
+# `crawlerlib` registers the crawler with Gymnasium, the standard interface of RL libraries, as
+# `crawlerlib/Crawler-v0` (36 × 52) and `crawlerlib/CrawlerCS188-v0` (9 × 13): observations are state
+# indices, the angles are in `info`, the reward is Δx, and episodes are cut at 1,000 steps. It steps the
+# same tables as `CrawlerMDP`, so anything trained with another library is measured on the same problem.
+
+# %%
+import gymnasium
+
+import crawlerlib.gym_env  # noqa: F401  (registers the environments)
+
+env = gymnasium.make("crawlerlib/Crawler-v0")
+observation, info = env.reset(seed=0)
+total = 0.0
+for action in [3, 3, 3, 3, 3, 3, 1, 3, 3, 3]:
+    observation, reward, terminated, truncated, info = env.step(action)
+    total += reward
+display(Markdown(f"Ten steps through Gymnasium: state {observation}, joint angles θ = {info['theta']:.3f}, "
+                 f"φ = {info['phi']:.3f}, body at x = {info['x']:.3f} (the sum of the rewards, {total:.3f})."))
+
+# %% [markdown]
 # ## Claim check
 
 # %%
@@ -187,6 +209,7 @@ check.show()
 # %%
 assert mdp.n_states == 1872 and mdp.n_actions == 4 and mdp.n_states * mdp.n_actions == 7488
 assert CrawlerMDP(9, 13).n_states == 117
+assert abs(total - info["x"]) < 1e-12
 assert 0.6 < zero_share < 0.7 and 0.25 < big_share < 0.35          # flat for two thirds, a broad band elsewhere
 assert np.mean(best_step[~on_ground] > 0) < 0.05                  # tip in the air: almost never a paying move
 assert corner_distance > 0.4                                       # the optimal gait is not in a corner

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# Build the course: set up the environment, execute every notebook (writing figures/ and
-# build/claims/), and keep the executed notebooks in build/executed/.
+# Build the course: set up the environment, execute every notebook (writing figures/ and the
+# claims registry), regenerate the README's course map and results, and build the static site.
 source "$(dirname "$0")/_env.sh"
 echo ">> executing the notebooks"
 python scripts/notebooks.py execute "$@"
-echo ">> figures in figures/, executed notebooks in build/executed/"
+echo ">> README: course map and results"
+python scripts/site.py readme
+echo ">> static site"
+python scripts/site.py build
+echo ">> figures in figures/, executed notebooks in build/executed/, site in build/site/_build/html/index.html"

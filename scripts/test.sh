@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Run every test: unit and property tests, every notebook under nbval, and the real-browser
-# tests (JupyterLab + headless Chromium, started and stopped by the tests themselves).
+# Run every test: unit and property tests, every notebook under nbval, then the course built as
+# a user builds it (executed notebooks, static site) and the real-browser tests on JupyterLab
+# and on the site (headless Chromium; the tests start and stop their own servers).
 source "$(dirname "$0")/_env.sh"
 
 if ! command -v chromium >/dev/null 2>&1; then
@@ -13,11 +14,16 @@ if ! command -v chromium >/dev/null 2>&1; then
   fi
 fi
 
+started=$(date +%s)
 echo ">> unit and property tests"
 python -m pytest tests -q -p no:cacheprovider
 echo ">> notebooks (nbval)"
 python scripts/notebooks.py convert >/dev/null
 python -m pytest --nbval-lax --nbval-kernel-name crawlerlib --nbval-cell-timeout 600 \
   -p no:cacheprovider -q build/notebooks
+echo ">> building the course (executed notebooks with timings, static site)"
+python scripts/notebooks.py execute
+python scripts/site.py build
 echo ">> browser tests (screenshots in build/artifacts/)"
 python -m pytest tests/browser -q -p no:cacheprovider
+echo ">> all tests passed in $(( $(date +%s) - started )) s"

@@ -3,8 +3,7 @@ import pytest
 from helpers import TinyMDP
 
 from crawlerlib import planning
-from crawlerlib.agents import dqn as dqn_module
-from crawlerlib.agents.dqn import MLP, Adam, ReplayBuffer, dqn, state_features
+from crawlerlib.agents.dqn import FEATURES, MLP, Adam, ReplayBuffer, dqn, state_features
 
 
 def _loss(net, x, targets):
@@ -118,4 +117,4 @@ def test_angle_features_need_a_crawler():
 def test_mlp_rejects_bad_sizes():
     with pytest.raises(ValueError, match="sizes"):
         MLP((3,), [np.random.default_rng(0)])
-    assert dqn_module.FEATURES == ("angles", "one_hot")
+    assert FEATURES == ("angles", "one_hot")

@@ -147,4 +147,5 @@ def test_show_offers_the_widget_and_a_static_fallback(monkeypatch):
     monkeypatch.setattr("IPython.display.display", lambda obj, raw=False: shown.append((obj, raw)))
     widgets.EpsilonTauExplorer().show()
     bundle, raw = shown[0]
-    assert raw and {"application/vnd.jupyter.widget-view+json", "image/png", "text/plain"} <= set(bundle)
+    assert raw and {"application/vnd.jupyter.widget-view+json", "image/png", "text/html", "text/plain"} <= set(bundle)
+    assert "live widget" in bundle["text/html"] and bundle["image/png"] in bundle["text/html"]

@@ -56,7 +56,11 @@ class Shows:
 
         from IPython.display import display
 
+        png = base64.b64encode(self.view.image.value).decode("ascii")
         bundle = self.widget._repr_mimebundle_()
-        bundle["image/png"] = base64.b64encode(self.view.image.value).decode("ascii")
+        bundle["image/png"] = png
+        bundle["text/html"] = (f'<figure class="widget-snapshot"><img alt="{type(self).__name__}" src="data:image/png;base64,{png}"/>'
+                               "<figcaption><em>A static snapshot of a live widget: run this notebook in Jupyter to move "
+                               "its controls.</em></figcaption></figure>")
         bundle["text/plain"] = f"{type(self).__name__}: a live widget; open this notebook in Jupyter to use it."
         display(bundle, raw=True)
