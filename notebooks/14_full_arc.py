@@ -291,10 +291,18 @@ check.add("C14.5", "ε-greedy never reaches 85 %", "never",
           f"100k: {t85_text(eps)}; 1M, decay scaled: {t85_text(long_eps)}",
           HOLDS if eps.t85_median is None and long_eps.t85_median is None else PARTLY,
           note="true at 100k steps; with 1M steps and the schedule scaled it gets there")
+rmax_full = [t for t in metrics.steps_to_fraction(runs[rmax.label].rewards, v_star, fraction=0.99) if t is not None]
+q_moving = [t for t in metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0.10) if t is not None]
+faster = len(rmax_full) > len(SEEDS) / 2 and np.median(rmax_full) < np.median(q_moving)
+check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving (from act 1)",
+          "R-MAX < Q-learning's start",
+          f"R-MAX reaches 99 % of v* after {int(np.median(rmax_full)):,} steps ({len(rmax_full)}/{len(SEEDS)} seeds); "
+          f"ε-greedy first reaches 10 % of v* after {int(np.median(q_moving)):,} (medians)",
+          HOLDS if faster else FAILS)
 check.show()
 
 # %%
-assert sum(mismatches) == 0
+assert sum(mismatches) == 0 and faster
 assert np.median(rmax.max_v) > v_star and rmax.t85_median < 10_000                  # R-MAX: optimal and fast
 assert np.sum(rmax.max_v > 0.99 * v_star) >= 8
 assert eps.t85_median is None and long_eps.t85_median is not None                    # ε-greedy: only with 1M steps
