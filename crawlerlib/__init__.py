@@ -7,8 +7,13 @@
 >>> metrics.max_velocity(runs.rewards)       # one max_v per seed
 """
 
-from . import _numba  # noqa: F401  (sets numba's cache directory before numba is imported)
-from . import agents, metrics, physics, planning
+from . import (
+    _numba,  # noqa: F401  (sets numba's cache directory before numba is imported)
+    agents,
+    metrics,
+    physics,
+    planning,
+)
 from .mdp import CrawlerMDP
 
 __version__ = "0.1.0"

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import matplotlib as mpl
-import numpy as np
 import matplotlib.pyplot as plt
+import numpy as np
 
 from .paths import figures_dir
 

@@ -18,8 +18,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 from crawlerlib import CrawlerMDP, agents, metrics, planning
 
 ROOT = Path(__file__).resolve().parents[1]

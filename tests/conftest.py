@@ -1,12 +1,12 @@
 import os
 
-import numpy as np
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from crawlerlib import CrawlerMDP  # noqa: E402
 from helpers import TinyMDP  # noqa: E402
+
+from crawlerlib import CrawlerMDP  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -44,7 +44,7 @@ def test_seeded_reset_reproduces_trajectories():
 def test_time_limit_truncates_episodes():
     env = gymnasium.make("crawlerlib/CrawlerCS188-v0")
     env.reset(seed=0)
-    for t in range(1000):
+    for _ in range(1000):
         *_, terminated, truncated, _ = env.step(0)
     assert truncated and not terminated
 

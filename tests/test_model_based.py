@@ -2,7 +2,6 @@ import types
 
 import numpy as np
 import pytest
-from helpers import TinyMDP
 
 from crawlerlib import agents, planning
 from crawlerlib.agents import schedules

@@ -21,12 +21,11 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint, seed_states, uniform
-from ..planning._tables import start_state, tables
+from .._numba import jit, randint, uniform
 from .exploration import greedy_action, row_max
 from .population import run_all
-from .q_learning import TabularRuns, exploration_schedule
-from .schedules import make, schedule_value
+from .q_learning import Population, TabularRuns, exploration_schedule
+from .schedules import schedule_value
 
 
 @jit
@@ -81,24 +80,16 @@ def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, al
     TabularRuns
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
-    T, R = tables(mdp)
-    start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
-    seeds = _validate.seeds(seeds)
+    pop = Population.create(mdp, budget, seeds, alpha, gamma)
+    T, R, start, budget, seeds, alpha_s, gamma = pop.T, pop.R, pop.start, pop.budget, pop.seeds, pop.alpha, pop.gamma
     n_planning = _validate.integer("n_planning", n_planning, low=0)
     kappa = _validate.real("kappa", kappa, low=0.0)
-    alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
-    gamma = _validate.gamma(gamma)
     explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
-    n_runs, (n_states, n_actions) = len(seeds), T.shape
-    Q = np.zeros((n_runs, n_states, n_actions))
-    N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
-    rewards = np.empty((n_runs, budget))
-    model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(n_runs, axis=0)
-    model_reward = np.zeros((n_runs, n_states, n_actions))
-    last_tried = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
-    seen = np.zeros((n_runs, n_states * n_actions), dtype=np.int64)
-    rng = seed_states(seeds)
+    Q, N, rewards, rng = pop.Q, pop.N, pop.rewards, pop.rng
+    n_runs, n_states = len(seeds), T.shape[0]
+    model_next, model_reward = pop.empty_model()
+    last_tried = np.zeros_like(N)
+    seen = np.zeros((n_runs, N[0].size), dtype=np.int64)
     alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
 
     def run(k):

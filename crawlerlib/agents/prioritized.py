@@ -22,13 +22,12 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint, seed_states, uniform
-from ..planning._tables import start_state, tables
+from .._numba import jit, randint, uniform
 from . import _heap
 from .exploration import greedy_action, row_max
 from .population import run_all
-from .q_learning import TabularRuns, exploration_schedule
-from .schedules import make, schedule_value
+from .q_learning import Population, TabularRuns, exploration_schedule
+from .schedules import schedule_value
 
 
 @jit
@@ -94,23 +93,15 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
     TabularRuns
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
-    T, R = tables(mdp)
-    start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
-    seeds = _validate.seeds(seeds)
+    pop = Population.create(mdp, budget, seeds, alpha, gamma)
+    T, R, start, budget, seeds, alpha_s, gamma = pop.T, pop.R, pop.start, pop.budget, pop.seeds, pop.alpha, pop.gamma
     n_planning = _validate.integer("n_planning", n_planning, low=1)
     theta = _validate.real("theta", theta, low=0.0)
-    alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
-    gamma = _validate.gamma(gamma)
     explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+    Q, N, rewards, rng = pop.Q, pop.N, pop.rewards, pop.rng
     n_runs, (n_states, n_actions) = len(seeds), T.shape
     n_pairs = n_states * n_actions
-    Q = np.zeros((n_runs, n_states, n_actions))
-    N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
-    rewards = np.empty((n_runs, budget))
-    model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(n_runs, axis=0)
-    model_reward = np.zeros((n_runs, n_states, n_actions))
-    rng = seed_states(seeds)
+    model_next, model_reward = pop.empty_model()
     alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
 
     def run(k):

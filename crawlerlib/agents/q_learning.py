@@ -102,6 +102,42 @@ class TabularRuns:
         return np.argmax(self.Q, axis=2)
 
 
+@dataclass
+class Population:
+    """What every tabular agent sets up: checked tables and arguments, and one row per run of the
+    Q-table, visit counts, reward trace and random generator."""
+
+    T: np.ndarray
+    R: np.ndarray
+    start: int
+    budget: int
+    seeds: np.ndarray
+    alpha: Schedule
+    gamma: float
+    Q: np.ndarray
+    N: np.ndarray
+    rewards: np.ndarray
+    rng: np.ndarray
+
+    @classmethod
+    def create(cls, mdp, budget, seeds, alpha, gamma) -> Population:
+        T, R = tables(mdp)
+        start = start_state(mdp, None)
+        budget = _validate.positive_int("budget", budget)
+        seeds = _validate.seeds(seeds)
+        alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
+        gamma = _validate.gamma(gamma)
+        shape = (len(seeds),) + T.shape
+        return cls(T, R, start, budget, seeds, alpha_s, gamma, np.zeros(shape), np.zeros(shape, dtype=np.int64),
+                   np.empty((len(seeds), budget)), seed_states(seeds))
+
+    def empty_model(self):
+        """A learned model per run: every pair a self-loop with reward 0 until it is tried."""
+        n_runs, (n_states, n_actions) = len(self.seeds), self.T.shape
+        model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(n_runs, axis=0)
+        return model_next, np.zeros((n_runs, n_states, n_actions))
+
+
 def exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon) -> Schedule:
     """The ε schedule of an ε-greedy agent: ``epsilon`` if given, else linear ε_start → ε_end
     over ``eps_decay`` steps (default 60 % of the budget)."""
@@ -168,12 +204,8 @@ def q_learning(
     -------
     TabularRuns
     """
-    T, R = tables(mdp)
-    start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
-    seeds = _validate.seeds(seeds)
-    alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
-    gamma = _validate.gamma(gamma)
+    pop = Population.create(mdp, budget, seeds, alpha, gamma)
+    T, R, start, budget, seeds, alpha_s, gamma = pop.T, pop.R, pop.start, pop.budget, pop.seeds, pop.alpha, pop.gamma
     if exploration not in _exploration.STRATEGIES:
         raise ValueError(f"exploration={exploration!r} is invalid: expected one of {sorted(_exploration.STRATEGIES)}")
     strategy = _exploration.STRATEGIES[exploration]
@@ -189,12 +221,9 @@ def q_learning(
         constant_c = {"count": _validate.real("beta", beta, low=0), "ucb": _validate.real("c", c, low=0)}.get(exploration, 0.0)
     record_every = _validate.integer("record_every", record_every, low=0)
     reward_window = _validate.positive_int("reward_window", reward_window)
-    n_runs, (n_states, n_actions) = len(seeds), T.shape
-    Q = np.zeros((n_runs, n_states, n_actions))
-    N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
-    rewards = np.empty((n_runs, budget))
+    n_runs, n_states = len(seeds), T.shape[0]
+    Q, N, rewards, rng = pop.Q, pop.N, pop.rewards, pop.rng
     values = np.zeros((n_runs, budget // record_every if record_every else 0, n_states))
-    rng = seed_states(seeds)
     alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
 
     def run(k):

@@ -51,7 +51,7 @@ class Schedule:
         out = np.array([schedule_value(self.as_array(), int(x)) for x in t.ravel()]).reshape(t.shape)
         return out[()] if out.ndim == 0 else out
 
-    def check_range(self, name: str, low: float, high: float, *, low_open=False) -> "Schedule":
+    def check_range(self, name: str, low: float, high: float, *, low_open=False) -> Schedule:
         """Raise ``ValueError`` unless both ends lie in [low, high] (or (low, high])."""
         for end_name, v in (("start", self.start), ("end", self.end)):
             if v > high or v < low or (low_open and v == low):

@@ -4,8 +4,8 @@ optimum of a noisy sweep, scaling-law fits with bootstrap intervals, and an evol
 
 from .bayesopt import BayesOptResult, GaussianProcess, bayes_opt, expected_improvement, latin_hypercube
 from .evolution import BandTrajectory, evolve_band
-from .pbt import PBTResult, pbt
 from .fits import PowerLaw, Saturation, fit_power_law, fit_saturation
+from .pbt import PBTResult, pbt
 from .sweeps import Optimum, SweepResult, best_config, bootstrap_winners, sweep
 
 __all__ = ["BandTrajectory", "BayesOptResult", "GaussianProcess", "bayes_opt", "expected_improvement", "latin_hypercube", "Optimum", "PowerLaw", "Saturation", "SweepResult", "best_config", "bootstrap_winners", "evolve_band",

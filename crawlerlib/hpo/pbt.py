@@ -90,7 +90,7 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
         result.hyper.append([dict(h) for h in hyper])
         lo = k * interval
 
-        def segment(j):
+        def segment(j, lo=lo):
             h = hyper[j // subs]
             state[j] = q_learning_run(T, R, state[j], interval, constant(h["alpha"]).as_array(), h["gamma"],
                                       constant(h["epsilon"]).as_array(), 0, 0.0, streams[j], Q[j], N[j],

@@ -60,7 +60,7 @@ def jupyter_lab(tmp_path):
         except OSError:
             if time.time() > deadline or server.poll() is not None:
                 server.kill()
-                raise RuntimeError("JupyterLab did not start: " + (tmp_path / "jupyter.log").read_text()[-2000:])
+                raise RuntimeError("JupyterLab did not start: " + (tmp_path / "jupyter.log").read_text()[-2000:]) from None
             time.sleep(0.5)
     try:
         yield base, token, tmp_path

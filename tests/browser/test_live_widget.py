@@ -1,7 +1,6 @@
 """Act 3 in a real browser: run it in JupyterLab, move the τ slider, see the output change."""
 
 import time
-
 from pathlib import Path
 
 import jupytext
