@@ -77,6 +77,9 @@ def _course(args) -> int:
     if not script.exists():
         print(f"crawler: error: {script} not found; run `crawler course` from a clone of the course", file=sys.stderr)
         return 2
+    if args.dry_run:
+        print(f"would run: bash {script}")
+        return 0
     return subprocess.call(["bash", str(script)])
 
 
@@ -120,6 +123,7 @@ def main(argv=None) -> int:
     train.set_defaults(run=_train)
 
     course = sub.add_parser("course", help="build the course: execute every notebook and write figures/")
+    course.add_argument("--dry-run", action="store_true", help="print the build command instead of running it")
     course.set_defaults(run=_course)
 
     args = parser.parse_args(argv)

@@ -40,6 +40,11 @@ def test_bad_input_gives_one_line_and_a_non_zero_exit(args, message):
     assert len(out.stderr.strip().splitlines()) == 1 and message in out.stderr
 
 
+def test_course_runs_the_build_script():
+    out = crawler("course", "--dry-run")
+    assert out.returncode == 0 and out.stdout.startswith("would run: bash ") and out.stdout.strip().endswith("scripts/build.sh")
+
+
 def test_every_command_has_help():
     for args in (["--help"], ["solve", "--help"], ["train", "--help"], ["course", "--help"]):
         out = crawler(*args)
