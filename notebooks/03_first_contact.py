@@ -69,7 +69,6 @@ display(Markdown(
 # ## 2. Which budget do the reported numbers belong to?
 #
 # We repeat the recipe (ε always decaying over 60 % of the budget) at six budgets, 10 seeds each.
-# The whole scan is 3.3 million Q-learning steps; it takes well under a second.
 
 # %%
 budgets = [30_000, 40_000, 50_000, 60_000, 80_000, 100_000]

@@ -67,9 +67,10 @@ GAMMA = 0.99
 # %% [markdown]
 # ## 2. How far ahead does optimism reach?
 #
-# With R_max = 1 and γ = 0.99, an unknown pair is worth 100. The best *known* behaviour, crawling at
-# v\* forever, is worth about v\*/(1 − γ) ≈ 89. An unknown pair k steps away is worth about
-# γ^k · 100, so it beats the optimal crawl only while γ^k · 100 > 89:
+# An unknown pair is worth V_max = R_max/(1 − γ). The best *known* behaviour, crawling at v\*
+# forever, is worth about v\*/(1 − γ). An unknown pair k steps away is worth about γ^k · V_max, so
+# once the agent knows the optimal gait, optimism pulls it only towards unknown pairs with
+# γ^k · R_max > v\*, that is k < ln(v\*/R_max)/ln γ:
 
 # %%
 v_max = 1.0 / (1 - GAMMA)
@@ -183,5 +184,5 @@ assert agents.model_mismatches(run, mdp) == 0    # what it knows, it knows exact
 # %% [markdown]
 # ## Exercise
 #
-# Change `r_max=1.0` to `r_max=3.0` (above the largest one-step reward, about 2.05). How many pairs does R-MAX end up
+# Change `r_max=1.0` to `r_max=3.0` (above the largest one-step reward, which act 14 prints). How many pairs does R-MAX end up
 # knowing after 10,000 steps, and how much later does it start crawling? Why?

@@ -199,8 +199,8 @@ display(Markdown("\n".join(rows) + f"\n\nThe largest one-step reward of the craw
 # much (R_max ≥ 1.5): R-MAX learns almost every pair, as the theory wants, yet still does not crawl.
 # The model is not the problem. The *planning* is. R-MAX starts from V = R_max/(1 − γ) everywhere and
 # runs K = 20 sweeps only when a pair becomes known, and each sweep can shrink an over-estimate by at
-# most a factor γ = 0.99. Starting from 400 (R_max = 4), 20 sweeps per discovery do not bring the
-# values down to the ≈ 89 the optimal gait is worth, and after the last discovery no sweeps run at
+# most a factor γ = 0.99. Starting from 4/(1 − 0.99) = 400 (R_max = 4), 20 sweeps per discovery do
+# not bring the values down to v\*/(1 − γ), what the optimal gait is worth, and after the last discovery no sweeps run at
 # all. We check this directly: take each run's final learned model, measure the Bellman residual of
 # the values R-MAX acted on, and then solve the same model to convergence.
 
@@ -227,7 +227,7 @@ display(Markdown(
     f"{residual[1.0]:.2f} at R_max = 1 and one-step rewards of at most {mdp.R.max():.2f}. "
     f"Solved to convergence, the same learned model yields a gait at {converged[4.0]:.3f} (R_max = 4) against v\\* = {v_star:.3f}: "
     f"the agent had learned the world and simply had not finished thinking about it. R_max = 1 works with K = 20 because "
-    f"V_max = 100 is already close to what the optimal gait is worth. So R-MAX does have exploration hyperparameters: "
+    f"V_max = {1.0 / (1 - 0.99):.0f} is already close to what the optimal gait is worth, {v_star / (1 - 0.99):.1f}. So R-MAX does have exploration hyperparameters: "
     f"R_max, and the planning effort K that must match it."
 ))
 
