@@ -14,8 +14,9 @@
 # %% [markdown]
 # # Act 11 · The reckoning
 #
-# Ten acts of model-free learning have left the crawler at well under half of what it could do.
-# In this act we stop learning and **compute**. The crawler is a finite, deterministic MDP:
+# The study's ten acts of model-free learning left the crawler, at the budgets it used, far below
+# what it could do; acts 9, 10 and 12 of this course found where that gap comes from. In this act we stop
+# learning and **compute**. The crawler is a finite, deterministic MDP:
 # 1,872 states, four actions, and every (state, action) pair leads to one next state with one
 # reward. A problem like that is solved exactly by dynamic programming, and its best possible
 # speed is given by a graph algorithm from 1978.

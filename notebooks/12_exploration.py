@@ -14,8 +14,8 @@
 # %% [markdown]
 # # Act 12 · Closing the gap, or trying to
 #
-# Act 11 showed that the best gait moves at v\* ≈ 0.89 per step, while Q-learning after 100,000
-# steps sits below half of that. The study's diagnosis: ε-greedy exploration is too undirected to find
+# Act 11 computed the best gait's velocity v\* exactly, and Q-learning after 100,000 steps sits
+# below half of it. The study's diagnosis: ε-greedy exploration is too undirected to find
 # the optimal cycle, and smarter exploration only partly helps. It tries three things: more time,
 # a count bonus, and UCB1.
 #
