@@ -140,7 +140,7 @@ display(Markdown(
 ))
 
 # %%
-fig, axes = plt.subplots(2, 4, figsize=(15, 6.5))
+fig, axes = plt.subplots(2, 4, figsize=(15, 7), layout="constrained")
 for ax, (k, name) in zip(axes.ravel(), enumerate(bounds7)):
     sc = ax.scatter(np.arange(len(bo7.y)), params7[:, k], c=bo7.y, cmap="viridis", s=18)
     ax.axvline(bo7.n_init - 0.5, color="gray", ls=":")

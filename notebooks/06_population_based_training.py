@@ -126,6 +126,7 @@ for ax, (v, name) in zip(axes, variants.items()):
     plotting.optimum_line(ax, v_star)
     ax.axhline(0.38, color="gray", ls=":", label="study: ≈ 0.38 at best")
     ax.set(title=name, xlabel="training step", ylim=(-0.02, 1.0))
+    ax.xaxis.set_major_formatter(plt.FuncFormatter(lambda x, _: f"{x / 1000:.0f}k"))
     ax.text(0.97, 0.05, f"median best max_v {np.median(best[v]):.3f}", transform=ax.transAxes, ha="right", fontsize=8)
 axes[0].set_ylabel("best member's segment velocity (one line per PBT run)")
 axes[0].legend(loc="upper left", fontsize=7)

@@ -86,7 +86,7 @@ ax.errorbar(fit_budgets, decay_star, yerr=[decay_star - lo, hi - decay_star], fm
 for B in budgets:
     if not defined[B]:
         ax.axvline(B, color="gray", ls=":", lw=1)
-        ax.annotate(f"B = {B:,}:\nnothing crawls", (B, decays[-1]), fontsize=8, ha="center", va="top")
+        ax.annotate(f"B = {B:,}:\nnothing crawls", (B * 1.08, 1.2e4), fontsize=8, ha="left", va="bottom")
 Bs = np.geomspace(8e3, 4e5, 100)
 ax.plot(Bs, power(Bs), color="#1f77b4", label=f"power law {power.a:,.0f}·B^{power.b:.2f}")
 ax.plot(Bs, saturation(Bs), color="#d62728", label=f"saturation, T∞ = {saturation.t_inf:,.0f}")
@@ -95,7 +95,7 @@ ax.axhline(42_000, color="#d62728", ls=":", label="study: T∞ ≈ 42,000")
 ax.plot(Bs, Bs, color="k", lw=0.6, alpha=0.4, label="decay = budget")
 ax.set(xscale="log", yscale="log", xlabel="training budget B (steps)", ylabel="optimal ε decay (steps)",
        title="Scaling of the optimal exploration schedule (α = 0.5, γ = 0.95)")
-ax.legend(fontsize=8, loc="upper left")
+ax.legend(fontsize=8, loc="lower right")
 fig.tight_layout()
 plotting.save(fig, "scaling_result.png")
 plt.show()
