@@ -3,7 +3,7 @@
 # claims registry), regenerate the README's course map and results, and build the static site.
 source "$(dirname "$0")/_env.sh"
 echo ">> executing the notebooks"
-python scripts/notebooks.py execute "$@"
+python scripts/notebooks.py execute "$@" 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> README: course map and results"
 python scripts/site.py readme
 echo ">> static site"

@@ -22,7 +22,7 @@ python scripts/notebooks.py convert >/dev/null
 python -m pytest --nbval-lax --nbval-kernel-name crawlerlib --nbval-cell-timeout 600 \
   -p no:cacheprovider -q build/notebooks
 echo ">> building the course (executed notebooks with timings, static site)"
-python scripts/notebooks.py execute
+python scripts/notebooks.py execute 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 python scripts/site.py build
 echo ">> browser tests (screenshots in build/artifacts/)"
 python -m pytest tests/browser -q -p no:cacheprovider
