@@ -9,15 +9,6 @@ import numpy as np
 from .paths import figures_dir
 
 OPTIMUM_COLOR = "#2ca02c"
-METHOD_COLORS = {
-    "optimal": OPTIMUM_COLOR,
-    "q_learning": "#1f77b4",
-    "dqn": "#9467bd",
-    "count": "#ff7f0e",
-    "ucb": "#8c564b",
-    "dyna_q": "#17becf",
-    "r_max": "#d62728",
-}
 ACTION_COLORS = ("#1f77b4", "#aec7e8", "#d62728", "#ff9896")  # arm up/down, hand up/down
 
 

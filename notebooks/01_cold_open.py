@@ -64,7 +64,7 @@ display(Markdown("\n".join(rows)))
 # ## The best possible crawl
 #
 # Dynamic programming (act 11) computes the optimal policy π\* exactly. Here it is at work: from
-# the start state it settles within a few steps into a 16-step gait.
+# the start state it settles within a few steps into a short repeating gait.
 
 # %%
 vi = planning.value_iteration(mdp, gamma=0.99)
@@ -76,7 +76,7 @@ for _ in range(n_frames - 1):
     states.append(int(mdp.T[states[-1], vi.policy[states[-1]]]))
 rewards = planning.rollout(mdp, vi.policy, steps=n_frames)
 positions = np.r_[0.0, np.cumsum(rewards)[:-1]]
-animation = drawing.animate_gait(mdp, states, positions, title="The optimal policy π*: a 16-step rowing gait")
+animation = drawing.animate_gait(mdp, states, positions, title=f"The optimal policy π*: a {len(cycle)}-step rowing gait")
 path = plotting.save_animation(animation, "crawler_optimal.gif", fps=10)
 display(Image(filename=str(path)))
 

@@ -148,13 +148,15 @@ display(Markdown(
     f"It rides along the *top edge* of the dome, planting the hand just where the tip touches down."
 ))
 
-# %% [markdown]
-# So where does the difficulty come from, if the good gait is near the start? A random walk finds
-# reward easily. The hard part is finding *the particular 16-step rhythm*: eight moves that earn
-# nothing (lifting the hand through the air) followed by eight that pay. A learner with γ < 1 has
-# to value those eight unpaid moves for the sake of what follows, and the many locally good
-# strokes inside the dome compete with the best one, at its edge. Acts 3 to 12 show how hard that is
-# for model-free learners.
+# %%
+paying = int(np.sum(cycle.rewards > 1e-9))
+display(Markdown(
+    f"So where does the difficulty come from, if the good gait is near the start? A random walk finds reward easily. "
+    f"The hard part is finding *the particular {len(cycle)}-step rhythm*: {len(cycle) - paying} moves that earn nothing "
+    f"(lifting the hand through the air) and {paying} that pay. A learner with γ < 1 has to value those unpaid moves "
+    f"for the sake of what follows, and the many locally good strokes inside the dome compete with the best one, at its edge. "
+    f"Acts 3 to 12 show how hard that is for model-free learners."
+))
 
 # %% [markdown]
 # ## 4. Be the crawler

@@ -131,7 +131,7 @@ display(Markdown(
     + "(The squares at low γ sit a little above the curve because max_v also counts what the agent did while exploring.) "
     "Where the ceiling is low, no learner could do better with that γ, however well it learned: the low score is what the objective "
     "asks for, not a failure of credit assignment. A discounted agent with a short horizon *prefers* a gait that pays soon "
-    "to the faster gait whose recovery moves pay nothing for eight steps."
+    "to the faster gait, whose recovery moves pay nothing for several steps in a row."
 ))
 
 # %%

@@ -121,8 +121,8 @@ display(Markdown(
 # %% [markdown]
 # ## 3. Reward shaping: learning from a rolling mean
 #
-# The crawler's reward is sparse in time: eight steps of 0 and then eight steps of about 2 in the
-# optimal gait. The study tried training on the *mean* Δx of the last w steps instead, so that
+# The crawler's reward is sparse in time: in the optimal gait (act 11) a run of steps that pay
+# nothing is followed by a run of steps that pay well. The study tried training on the *mean* Δx of the last w steps instead, so that
 # credit is spread over the steps that set up a stroke. The reported rewards stay the true Δx.
 
 # %%
@@ -167,7 +167,7 @@ display(Markdown(
         f"w = {w}: tabular {np.median(tab_v[w]):.3f}, DQN {np.median(dqn_v[w]):.3f}" for w in windows)
     + ". Smoothing hurts both, and the DQN much more. Our reading: the rolling mean keeps paying for a stroke long "
     "after it happened, so it blurs *which* action earned the reward and credits whatever came next. Discounting "
-    "already does the useful part, valuing the eight unpaid recovery moves for the stroke that follows them."
+    "already does the useful part, valuing the unpaid recovery moves for the stroke that follows them."
 ))
 
 # %% [markdown]

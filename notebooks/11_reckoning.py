@@ -138,7 +138,7 @@ display(Markdown(
     f"The gait uses arm buckets {arm_rows} and hand buckets {min(hand_span)}–{max(hand_span)}, out of "
     f"0–{mdp.n_arm - 1} and 0–{mdp.n_hand - 1}. It is a rowing stroke: the hand swings up through the air with "
     f"the arm raised (Δx = 0), the arm drops to plant the hand, and the hand pulls down along the ground, "
-    f"each step paying about 2 units."
+    f"each step paying {cycle.rewards[cycle.rewards > 1e-9].min():.2f}–{cycle.rewards.max():.2f} units."
 ))
 
 # %% [markdown]
@@ -168,7 +168,7 @@ display(Markdown("\n".join(rows)))
 # %% [markdown]
 # **Why π\* scores above 100 %.** The study has π\* at 0.901 and Karp at 0.894 and calls π\* the 100 %.
 # The exact velocity of π\* *is* Karp's value: its cycle mean equals v\* to machine precision. The excess comes from
-# the metric. A 1000-step window does not hold a whole number of 16-step cycles, so the best
+# the metric. A 1000-step window does not hold a whole number of cycles, so the best
 # window holds every full cycle plus a few extra of the cycle's best steps:
 
 # %%

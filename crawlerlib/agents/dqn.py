@@ -205,7 +205,8 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     n, (n_states, n_actions) = len(seeds), T.shape
     rngs = [np.random.default_rng(np.random.SeedSequence(int(seed))) for seed in seeds]
     net = MLP((phi.shape[1], *hidden, n_actions), rngs, dtype=dtype)
-    target = net.copy_params()
+    target_net = MLP.__new__(MLP)  # the same architecture; its parameters θ⁻ are replaced at every sync
+    target_net.params = net.copy_params()
     adam = Adam(net.params, lr=lr)
     memory = ReplayBuffer(n, buffer)
     s = np.full(n, start)
@@ -231,8 +232,6 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
         s = s_next
         if memory.size >= warmup and t % train_every == 0:
             _, (bs, ba, br, bs2) = memory.sample(batch_u[:, k // train_every])
-            target_net = MLP.__new__(MLP)
-            target_net.params = target
             q_next, _ = target_net.forward(phi[bs2])
             y = (br + gamma * q_next.max(axis=2)).astype(dtype)
             q_all, cache = net.forward(phi[bs])
@@ -241,7 +240,7 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
             np.put_along_axis(d_out, ba[:, :, None], (_huber_grad(chosen - y, loss) / batch)[:, :, None], axis=2)
             adam.step(net.params, net.backward(cache, d_out))
         if (t + 1) % target_sync == 0:
-            target = net.copy_params()
+            target_net.params = net.copy_params()
             sync_steps.append(t + 1)
     q_table, _ = net.forward(np.broadcast_to(phi, (n, *phi.shape)))
     config = dict(agent="dqn", budget=budget, hidden=hidden, features=features, lr=lr, batch=batch, buffer=buffer,
@@ -249,4 +248,4 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
                   schedule=explore, reward_window=reward_window, sync_steps=sync_steps)
     visits = np.zeros((n, n_states, n_actions), dtype=np.int64)
     return TabularRuns(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,
-                       dict(target=target, params=net.params))
+                       dict(target=target_net.params, params=net.params))

@@ -67,25 +67,22 @@ def _saturation(B, y):
     return float(np.exp(fit.x[0])), float(np.exp(fit.x[1]))
 
 
+def _fit(law, estimate, B, y, replicates, confidence):
+    """The law's parameters fitted to ``y``, with percentile intervals over the bootstrap replicates."""
+    B, y = _check(B, y)
+    point = estimate(B, y)
+    if replicates is None:
+        return law(*point)
+    _, replicates = _check(B, np.asarray(replicates))
+    intervals = _interval(np.array([estimate(B, r) for r in replicates]), confidence)
+    return law(*point, *(tuple(ci) for ci in intervals))
+
+
 def fit_power_law(B, y, replicates=None, confidence: float = 0.9) -> PowerLaw:
     """Fit y = a·B^b; ``replicates`` (n_boot, len(B)) gives bootstrap intervals."""
-    B, y = _check(B, y)
-    a, b = _power(B, y)
-    if replicates is None:
-        return PowerLaw(a, b)
-    _, replicates = _check(B, np.asarray(replicates))
-    samples = np.array([_power(B, r) for r in replicates])
-    a_ci, b_ci = _interval(samples, confidence)
-    return PowerLaw(a, b, tuple(a_ci), tuple(b_ci))
+    return _fit(PowerLaw, _power, B, y, replicates, confidence)
 
 
 def fit_saturation(B, y, replicates=None, confidence: float = 0.9) -> Saturation:
     """Fit y = T∞·B/(B + K); ``replicates`` (n_boot, len(B)) gives bootstrap intervals."""
-    B, y = _check(B, y)
-    t_inf, k = _saturation(B, y)
-    if replicates is None:
-        return Saturation(t_inf, k)
-    _, replicates = _check(B, np.asarray(replicates))
-    samples = np.array([_saturation(B, r) for r in replicates])
-    t_ci, k_ci = _interval(samples, confidence)
-    return Saturation(t_inf, k, tuple(t_ci), tuple(k_ci))
+    return _fit(Saturation, _saturation, B, y, replicates, confidence)
