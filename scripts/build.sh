@@ -2,8 +2,8 @@
 # Build the course: set up the environment, execute every notebook (writing figures/ and the
 # claims registry), regenerate the README's course map and results, and build the static site.
 source "$(dirname "$0")/_env.sh"
-echo ">> executing the notebooks"
-python scripts/notebooks.py execute "$@" 2>&1 | { grep -v "Kernel is running over TCP" || true; }
+echo ">> executing the notebooks (under nbval, so a failing cell fails the build)"
+python scripts/notebooks.py run "$@" 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> README: course map and results"
 python scripts/site.py readme
 echo ">> static site"

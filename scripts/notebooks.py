@@ -1,22 +1,24 @@
-"""Convert the jupytext sources to .ipynb under build/, optionally executing them.
+"""Convert the jupytext sources to .ipynb under build/, and execute them once, under nbval.
 
-    python scripts/notebooks.py convert   # build/notebooks/*.ipynb, unexecuted (for nbval)
-    python scripts/notebooks.py execute   # build/executed/*.ipynb, executed, with timings
+    python scripts/notebooks.py convert          # build/notebooks/*.ipynb, unexecuted
+    python scripts/notebooks.py run [NAME ...]   # nbval over them (or those whose name contains NAME)
+
+``run`` is both the notebooks' test and the course's execution: nbval executes every cell and
+fails on any error, and the ``nbval_record`` plugin writes the executed notebooks, with per-cell
+timings, to ``build/executed/`` for the static site and the benchmark.
 """
 
 from __future__ import annotations
 
-import json
+import os
 import sys
-import time
 from pathlib import Path
 
 import jupytext
 import nbformat
-from nbconvert.preprocessors import ExecutePreprocessor
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
+SOURCES = sorted((ROOT / "notebooks").glob("[0-9A][0-9]_*.py"))
 KERNEL = "crawlerlib"
 
 
@@ -32,19 +34,18 @@ def convert(out_dir: Path) -> list[Path]:
     return paths
 
 
-def execute(out_dir: Path, only: list[str]) -> dict[str, float]:
-    timings = {}
-    for path in convert(out_dir):
-        if only and not any(key in path.stem for key in only):
-            continue
-        nb = nbformat.read(path, as_version=4)
-        started = time.perf_counter()
-        ExecutePreprocessor(timeout=900, kernel_name=KERNEL).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
-        timings[path.stem] = time.perf_counter() - started
-        nbformat.write(nb, path)
-        print(f"  {path.stem:<32} {timings[path.stem]:6.1f} s", flush=True)
-    (out_dir / "timings.json").write_text(json.dumps(timings, indent=2))
-    return timings
+def run(only: list[str]) -> int:
+    paths = [p for p in convert(ROOT / "build" / "notebooks") if not only or any(key in p.stem for key in only)]
+    if not paths:
+        sys.exit(f"no notebook matches {only}")
+    import nbval_record  # beside this script; passed in-process, not on PYTHONPATH (scripts/site.py would shadow site)
+    import pytest
+
+    os.chdir(ROOT)
+    args = ["--nbval-lax", "--nbval-kernel-name", KERNEL, "--nbval-cell-timeout", "600", "-p", "no:cacheprovider", "-q",
+            "-W", "ignore::pytest.PytestAssertRewriteWarning",
+            "--rootdir", str(ROOT / "build"), *map(str, paths)]
+    return int(pytest.main(args, plugins=[nbval_record]))
 
 
 if __name__ == "__main__":
@@ -52,7 +53,7 @@ if __name__ == "__main__":
     if command == "convert":
         for p in convert(ROOT / "build" / "notebooks"):
             print(p.relative_to(ROOT))
-    elif command == "execute":
-        execute(ROOT / "build" / "executed", rest)
+    elif command == "run":
+        sys.exit(run(rest))
     else:
-        sys.exit(f"unknown command {command!r}: expected convert or execute")
+        sys.exit(f"unknown command {command!r}: expected convert or run")

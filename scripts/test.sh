@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Run every test: unit and property tests, every notebook under nbval, then the course built as
-# a user builds it (executed notebooks, static site) and the real-browser tests on JupyterLab
-# and on the site (headless Chromium; the tests start and stop their own servers).
+# Run every test: the linter, unit and property tests, every notebook under nbval (executed once:
+# the same run writes the executed notebooks the site is built from), the static site, and the
+# real-browser tests on JupyterLab and on the site (headless Chromium; the tests start and stop
+# their own servers).
 source "$(dirname "$0")/_env.sh"
 
 if ! command -v chromium >/dev/null 2>&1; then
@@ -15,14 +16,13 @@ if ! command -v chromium >/dev/null 2>&1; then
 fi
 
 started=$(date +%s)
+echo ">> lint (ruff)"
+ruff check --quiet .
 echo ">> unit and property tests"
 python -m pytest tests -q -p no:cacheprovider
-echo ">> notebooks (nbval)"
-python scripts/notebooks.py convert >/dev/null
-python -m pytest --nbval-lax --nbval-kernel-name crawlerlib --nbval-cell-timeout 600 \
-  -p no:cacheprovider -q build/notebooks
-echo ">> building the course (executed notebooks with timings, static site)"
-python scripts/notebooks.py execute 2>&1 | { grep -v "Kernel is running over TCP" || true; }
+echo ">> notebooks (nbval; executed once, kept in build/executed/ with cell timings)"
+python scripts/notebooks.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
+echo ">> static site"
 python scripts/site.py build
 echo ">> browser tests (screenshots in build/artifacts/)"
 python -m pytest tests/browser -q -p no:cacheprovider

@@ -8,5 +8,8 @@ from .fits import PowerLaw, Saturation, fit_power_law, fit_saturation
 from .pbt import PBTResult, pbt
 from .sweeps import Optimum, SweepResult, best_config, bootstrap_winners, sweep
 
-__all__ = ["BandTrajectory", "BayesOptResult", "GaussianProcess", "bayes_opt", "expected_improvement", "latin_hypercube", "Optimum", "PowerLaw", "Saturation", "SweepResult", "best_config", "bootstrap_winners", "evolve_band",
-           "fit_power_law", "fit_saturation", "PBTResult", "pbt", "sweep"]
+__all__ = [
+    "BandTrajectory", "BayesOptResult", "GaussianProcess", "Optimum", "PBTResult", "PowerLaw", "Saturation", "SweepResult",
+    "bayes_opt", "best_config", "bootstrap_winners", "evolve_band", "expected_improvement", "fit_power_law",
+    "fit_saturation", "latin_hypercube", "pbt", "sweep",
+]

@@ -1,0 +1,72 @@
+"""A pytest plugin that keeps what nbval executed, so every notebook runs once per test command.
+
+nbval runs each code cell in a kernel and collects its outputs (``IPyNbCell.test_outputs``), but
+throws them away. This plugin puts them back into the notebook, times every cell, and at the end
+of the session writes
+
+* ``build/executed/<notebook>.ipynb``: the executed notebook (what the static site is built from);
+* ``build/executed/timings.json``: seconds per notebook;
+* ``build/executed/cell_timings.json``: seconds per code cell, with the cell's first line.
+
+Load it with ``-p nbval_record`` (``scripts/`` on ``PYTHONPATH``); ``scripts/notebooks.py test``
+does. A notebook any of whose cells failed is still written, with the error output.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+
+OUT = Path(__file__).resolve().parents[1] / "build" / "executed"
+
+_files: dict = {}  # IPyNbFile -> [(cell, seconds), ...] in execution order
+
+
+def _is_nbval_cell(item) -> bool:
+    return type(item).__name__ == "IPyNbCell" and hasattr(item, "cell")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    if not _is_nbval_cell(item):
+        yield
+        return
+    started = time.perf_counter()
+    yield
+    seconds = time.perf_counter() - started
+    entry = _files.setdefault(item.parent, [])
+    cell = item.cell
+    outputs = []
+    count = len(entry) + 1
+    for out in item.test_outputs or []:
+        out = nbformat.from_dict(dict(out))
+        if out.output_type == "execute_result":
+            out.execution_count = count
+        if out.output_type in ("display_data", "execute_result"):
+            out.setdefault("metadata", {})
+        outputs.append(out)
+    cell.outputs = outputs
+    cell.execution_count = count
+    entry.append((cell, seconds))
+
+
+def pytest_sessionfinish(session):
+    if not _files:
+        return
+    OUT.mkdir(parents=True, exist_ok=True)
+    timings, cells = {}, {}
+    for nb_file, entry in _files.items():
+        stem = Path(str(nb_file.fspath)).stem
+        nbformat.write(nb_file.nb, OUT / f"{stem}.ipynb")
+        timings[stem] = round(sum(s for _, s in entry), 3)
+        cells[stem] = [{"cell": i, "seconds": round(s, 3), "first_line": (c.source.strip().splitlines() or [""])[0][:80]}
+                       for i, (c, s) in enumerate(entry)]
+    # a run of some notebooks keeps the others' earlier timings
+    for name, new in (("timings.json", timings), ("cell_timings.json", cells)):
+        path = OUT / name
+        old = json.loads(path.read_text()) if path.exists() else {}
+        path.write_text(json.dumps(dict(sorted((old | new).items())), indent=2))
