@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -27,12 +28,11 @@
 
 # %%
 # %matplotlib inline
-import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, LATER, PARTLY, ClaimCheck
+from crawlerlib.claims import FAILS, HOLDS, LATER, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()

@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -37,7 +38,7 @@ from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib.claims import FAILS, HOLDS, ClaimCheck, within
 
 plotting.use_course_style()
 mdp = CrawlerMDP()

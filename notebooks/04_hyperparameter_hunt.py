@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -135,7 +136,7 @@ ratios = decay_star / np.array(budgets)
 display(Markdown(
     f"There is an inverted U, as the study says: too short a schedule never finds the stroke, too long a one explores "
     f"when it should exploit. But the optimum is not a fixed fraction of the budget. From {budgets[0]:,} to {budgets[-1]:,} "
-    f"steps, decay\* stays between {decay_star.min():,.0f} and {decay_star.max():,.0f} while decay\*/B falls from "
+    rf"steps, decay\* stays between {decay_star.min():,.0f} and {decay_star.max():,.0f} while decay\*/B falls from "
     f"{ratios[0]:.2f} to {ratios[-1]:.2f}. A straight line through the origin still fits a k ({k_fit:.2f}), because the "
     f"largest budget dominates a least-squares fit, but the law it stands for does not describe the data. What the "
     f"data suggest is an optimum that *saturates*: a fixed amount of exploration this recipe needs, whatever the budget. "

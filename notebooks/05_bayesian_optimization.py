@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -36,7 +37,7 @@ from matplotlib.animation import FuncAnimation
 
 from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting
 from crawlerlib.agents import schedules
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
 from crawlerlib.hpo.bayesopt import expected_improvement
 
 plotting.use_course_style()

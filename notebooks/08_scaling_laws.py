@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -31,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting
+from crawlerlib import CrawlerMDP, hpo, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()

@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -138,7 +139,7 @@ display(Markdown(
 display(Markdown(
     f"**The γ = 0.95 plateau, explained.** Acts 3, 4 and 11 saw Q-learning with γ = 0.95 flatten at max_v ≈ "
     f"{learned[3]:.3f}. The γ = 0.95-optimal policy runs at exactly {at[0.95]:.3f}. Those agents did not get stuck: they "
-    f"found the best policy *for the objective they were given*. The gap to v\* = {v_star:.3f} at γ = 0.95 is the "
+    rf"found the best policy *for the objective they were given*. The gap to v\* = {v_star:.3f} at γ = 0.95 is the "
     f"discount's doing. Only from γ ≈ {first_optimal:.3f} does the objective ask for the optimal gait, and the remaining "
     f"gap at γ = 0.99 ({learned[4]:.3f} against {at[0.99]:.3f}) is what exploration has to close."
 ))

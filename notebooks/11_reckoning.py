@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -39,7 +40,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, LATER, PARTLY, ClaimCheck, within
+from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
 mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets

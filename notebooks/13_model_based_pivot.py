@@ -2,6 +2,7 @@
 # jupyter:
 #   jupytext:
 #     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
 #     text_representation:
 #       extension: .py
 #       format_name: percent
@@ -35,7 +36,7 @@ from IPython.display import Markdown, display
 from matplotlib.colors import ListedColormap
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
+from crawlerlib.claims import FAILS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()

@@ -24,6 +24,17 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   "$VENV/bin/python" -m ipykernel install --sys-prefix --name crawlerlib --display-name "Python (crawlerlib)" >/dev/null
   echo "$want" > "$stamp"
 fi
+# The environment's JupyterLab opens the course's .py notebooks as notebooks on double-click
+# (jupytext's viewer as the default for Python files), instead of as plain scripts.
+lab_settings="$VENV/share/jupyter/lab/settings"
+mkdir -p "$lab_settings"
+cat > "$lab_settings/overrides.json" <<'JSON'
+{
+  "@jupyterlab/docmanager-extension:plugin": {
+    "defaultViewers": {"python": "Jupytext Notebook"}
+  }
+}
+JSON
 export PATH="$VENV/bin:$PATH"
 export MPLBACKEND=Agg
 export PYTHONHASHSEED=0

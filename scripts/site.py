@@ -7,6 +7,12 @@ The site is a Jupyter Book (Sphinx): a home page with the course map, one page p
 executed notebook, with its figures and claim tables), and a page with every claim of the course.
 It builds with no network: no execution, no remote inventories, MathJax served from the site
 itself (sphinx-mathjax-offline), and widgets shown as their static snapshots.
+
+Two settings matter for what a reader sees. Widget views are removed from the render priority
+(``None``), so each widget's display falls back to the snapshot it carries (``text/html``: the
+figure and a note that it is live in Jupyter). Markdown displayed by code cells (the claim tables,
+computed prose) is parsed as MyST, so its tables and ``$…$`` math render as on the notebook's own
+markdown cells.
 """
 
 from __future__ import annotations
@@ -34,6 +40,7 @@ only_build_toc_files: true
 execute:
   execute_notebooks: "off"
 html:
+  favicon: favicon.png
   use_repository_button: false
   use_issues_button: false
   use_edit_page_button: false
@@ -47,13 +54,18 @@ launch_buttons:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline
+  local_extensions:
+    course_site: _ext
   config:
     intersphinx_mapping: {}
     nb_ipywidgets_js: {}
     nb_mime_priority_overrides:
-      - ["html", "application/vnd.jupyter.widget-view+json", -1]
-      - ["html", "application/vnd.jupyter.widget-state+json", -1]
+      - ["html", "application/vnd.jupyter.widget-view+json", null]
+      - ["html", "application/vnd.jupyter.widget-state+json", null]
+    nb_render_markdown_format: myst
     html_show_copyright: false
+    html_context:
+      default_mode: light
     html_theme_options:
       navigation_with_keys: true
       use_download_button: false
@@ -69,6 +81,40 @@ def course_map(link) -> str:
     return "\n".join(rows)
 
 
+# A Sphinx extension of the site's own. sphinx-thebe adds its inline configuration script after the
+# HTML builder has started, so Sphinx lists it twice on every page and the browser reports
+# "Identifier 'THEBE_JS_URL' has already been declared". Each page keeps one copy of each script.
+SITE_EXTENSION = '''\
+def _unique_scripts(app, pagename, templatename, context, doctree):
+    seen, scripts = set(), []
+    for script in context.get("script_files", []):
+        # the copies differ only in an empty filename: None once, "" the other time
+        key = (getattr(script, "filename", None) or "", repr(sorted(getattr(script, "attributes", {}).items())))
+        if key not in seen:
+            seen.add(key)
+            scripts.append(script)
+    # in place: the list is the builder's, and later handlers (MathJax) still add to it
+    context["script_files"][:] = scripts
+
+
+def setup(app):
+    app.connect("html-page-context", _unique_scripts, priority=100)  # before any handler that returns a template
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
+'''
+
+
+def favicon(path: Path) -> None:
+    """A 32 × 32 icon of the crawler (body, arm, hand), drawn here rather than shipped as a binary."""
+    from PIL import Image, ImageDraw
+
+    icon = Image.new("RGBA", (32, 32), (0, 0, 0, 0))
+    pen = ImageDraw.Draw(icon)
+    pen.rectangle((2, 16, 16, 28), fill=(31, 119, 180, 255))
+    pen.line((16, 18, 25, 9), fill=(214, 39, 40, 255), width=3)
+    pen.line((25, 9, 30, 27), fill=(44, 160, 44, 255), width=3)
+    icon.save(path)
+
+
 def build() -> None:
     missing = [a.notebook for a in ACTS if not (EXECUTED / f"{a.notebook}.ipynb").exists()]
     if missing:
@@ -77,6 +123,9 @@ def build() -> None:
     SOURCE.mkdir(parents=True)
     (SOURCE / "_config.yml").write_text(CONFIG)
     shutil.copytree(ROOT / "figures", SOURCE / "figures")
+    favicon(SOURCE / "favicon.png")
+    (SOURCE / "_ext").mkdir()
+    (SOURCE / "_ext" / "course_site.py").write_text(SITE_EXTENSION)
     for act in ACTS:
         shutil.copy(EXECUTED / f"{act.notebook}.ipynb", SOURCE / f"{act.notebook}.ipynb")
     home = ["# Teaching a Robot Arm to Crawl", "",

@@ -39,15 +39,14 @@ def browser():
         browser.close()
 
 
-@pytest.fixture
-def jupyter_lab(tmp_path):
-    """A JupyterLab server on 127.0.0.1 serving ``tmp_path``; yields (base_url, token, folder)."""
+def _start_lab(root: Path, logs: Path, project_root: Path):
+    """Start JupyterLab on 127.0.0.1 serving ``root``; returns (process, base_url, token, log file)."""
     port, token = _free_port(), secrets.token_hex(16)
-    env = dict(os.environ, MPLBACKEND="Agg", CRAWLERLIB_ROOT=str(ROOT), JUPYTER_CONFIG_DIR=str(tmp_path / ".jupyter"))
-    log = open(tmp_path / "jupyter.log", "w")
+    env = dict(os.environ, MPLBACKEND="Agg", CRAWLERLIB_ROOT=str(project_root), JUPYTER_CONFIG_DIR=str(logs / ".jupyter"))
+    log = open(logs / "jupyter.log", "w")
     server = subprocess.Popen(
         [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
-         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={tmp_path}", "--ServerApp.open_browser=False",
+         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}", "--ServerApp.open_browser=False",
          "--LabApp.news_url=", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
         + (["--allow-root"] if os.geteuid() == 0 else []),
         stdout=log, stderr=subprocess.STDOUT, env=env)
@@ -56,18 +55,43 @@ def jupyter_lab(tmp_path):
     while True:
         try:
             urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2)
-            break
+            return server, base, token, log
         except OSError:
             if time.time() > deadline or server.poll() is not None:
                 server.kill()
-                raise RuntimeError("JupyterLab did not start: " + (tmp_path / "jupyter.log").read_text()[-2000:]) from None
+                raise RuntimeError("JupyterLab did not start: " + (logs / "jupyter.log").read_text()[-2000:]) from None
             time.sleep(0.5)
+
+
+def _stop_lab(server, log) -> None:
+    server.terminate()
+    try:
+        server.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        server.kill()
+    log.close()
+
+
+@pytest.fixture
+def jupyter_lab(tmp_path):
+    """A JupyterLab server on 127.0.0.1 serving ``tmp_path``; yields (base_url, token, folder)."""
+    server, base, token, log = _start_lab(tmp_path, tmp_path, ROOT)
     try:
         yield base, token, tmp_path
     finally:
-        server.terminate()
-        try:
-            server.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            server.kill()
-        log.close()
+        _stop_lab(server, log)
+
+
+@pytest.fixture
+def jupyter_lab_on_clone(tmp_path):
+    """JupyterLab on a fresh ``git clone`` of the course's committed state (what a student has);
+    yields (base_url, token, clone). Outputs the notebooks write (figures, build/) go to the clone."""
+    clone = tmp_path / "course"
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    server, base, token, log = _start_lab(clone, logs, clone)
+    try:
+        yield base, token, clone
+    finally:
+        _stop_lab(server, log)

@@ -1,24 +1,53 @@
-"""The built static site in a real browser: course map, act pages with their figures, no outside requests."""
+"""The built static site in a real browser, page by page, as a reader sees it.
+
+For every page of the site: no console error, no request leaving localhost, every image loaded,
+every cell output non-empty (a widget shows its snapshot), every claim table an HTML table, and
+no raw TeX or pipe-table text left in what the reader sees. Screenshots go to build/artifacts/.
+"""
 
 import functools
 import http.server
+import re
 import socketserver
 import threading
 from pathlib import Path
 
 import pytest
 
+from crawlerlib.course import ACTS
+
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "build" / "site" / "_build" / "html"
 ARTIFACTS = ROOT / "build" / "artifacts"
+PAGES = ["index", *(act.notebook for act in ACTS), "claims"]
+WIDGET_ACTS = ("03_first_contact", "07_schedule_cliff", "12_exploration")
+RAW_TEX = re.compile(r"\$[^$\n]{1,200}\$|\\(frac|sqrt|alpha|gamma|max|sum)\b")
+
+READ_PAGE = """() => {
+  const outputs = Array.from(document.querySelectorAll('.cell_output')).map(o =>
+      [o.innerText.trim().length, o.querySelectorAll('img, table, svg, mjx-container').length]);
+  const images = Array.from(document.images).map(i => [i.getAttribute('src') || '', i.complete && i.naturalWidth > 0]);
+  const main = (document.querySelector('main') || document.body).cloneNode(true);
+  main.querySelectorAll('.cell_input, pre, code, script, style').forEach(e => e.remove());  // code is not prose
+  document.body.appendChild(main);  // innerText needs a rendered element
+  const text = main.innerText;
+  main.remove();
+  return {outputs, images, text, tables: document.querySelectorAll('main table').length,
+          claimTables: Array.from(document.querySelectorAll('main table')).filter(t => /verdict/.test(t.innerText)).length,
+          snapshots: document.querySelectorAll('figure.widget-snapshot img').length,
+          math: document.querySelectorAll('mjx-container').length};
+}"""
 
 
-@pytest.fixture
+@pytest.fixture(scope="module")
 def site_url():
     if not (SITE / "index.html").exists():
         pytest.skip(f"no site at {SITE} (scripts/build.sh builds it)")
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(SITE))
-    handler.log_message = lambda *args: None
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    handler = functools.partial(Quiet, directory=str(SITE))
     with socketserver.TCPServer(("127.0.0.1", 0), handler) as server:
         thread = threading.Thread(target=server.serve_forever, daemon=True)
         thread.start()
@@ -26,41 +55,56 @@ def site_url():
         server.shutdown()
 
 
-def _loaded_images(page):
-    return page.evaluate("Array.from(document.images).map(i => [i.getAttribute('src') || '', i.complete && i.naturalWidth > 0])")
-
-
-def test_home_page_act_pages_and_claims(browser, site_url):
+def _open(browser, url):
     page = browser.new_page(viewport={"width": 1300, "height": 1000})
-    requests = []
-    page.on("request", lambda request: requests.append(request.url))
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-
-    page.goto(f"{site_url}/index.html")
+    problems = {"requests": [], "errors": []}
+    page.on("request", lambda request: problems["requests"].append(request.url))
+    page.on("console", lambda msg: problems["errors"].append(msg.text) if msg.type == "error" else None)
+    page.on("pageerror", lambda error: problems["errors"].append(str(error)))
+    response = page.goto(url)
+    assert response is not None and response.ok, f"{url} answered {response and response.status}"
     page.wait_for_load_state("networkidle")
-    rows = page.locator("table tbody tr")
-    assert rows.count() == 15, "the course map lists every act"
-    assert "Teaching a Robot Arm to Crawl" in page.title()
-    images = _loaded_images(page)
-    assert len(images) >= 15 and all(ok for _, ok in images), [src for src, ok in images if not ok]
-    page.screenshot(path=str(ARTIFACTS / "site_home.png"))
+    if page.locator("main .math, main .MathJax_Preview, main mjx-container").count():
+        page.wait_for_selector("mjx-container", state="attached", timeout=20_000)  # MathJax, served by the site itself
+        page.wait_for_timeout(300)
+    return page, problems
 
+
+@pytest.mark.parametrize("name", PAGES)
+def test_every_page_reads_cleanly(browser, site_url, name):
+    page, problems = _open(browser, f"{site_url}/{name}.html")
+    seen = page.evaluate(READ_PAGE)
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / f"site_{name}.png"), full_page=False)
+
+    assert not problems["errors"], f"console errors on {name}: {problems['errors'][:3]}"
+    outside = [u for u in problems["requests"] if not u.startswith((site_url, "data:", "blob:", "about:"))]
+    assert not outside, f"requests left localhost: {outside[:5]}"
+    assert all(ok for _, ok in seen["images"]), [src[:80] for src, ok in seen["images"] if not ok]
+    empty = [i for i, (chars, media) in enumerate(seen["outputs"]) if chars == 0 and media == 0]
+    assert not empty, f"{name}: cell outputs {empty} show nothing"
+    assert not RAW_TEX.findall(seen["text"]), f"{name}: raw TeX in the page: {RAW_TEX.findall(seen['text'])[:3]}"
+    assert "| --- |" not in seen["text"], f"{name}: a table printed as pipe text"
+    if name in WIDGET_ACTS:
+        assert seen["snapshots"] >= 1, f"{name}: the widget's snapshot is missing"
+    if name == "index":
+        assert page.locator("table tbody tr").count() == len(ACTS), "the course map lists every act"
+        assert "Teaching a Robot Arm to Crawl" in page.title()
+    elif name == "claims":
+        assert page.locator("table tbody tr").count() >= 40
+    else:
+        assert seen["claimTables"] >= 1, f"{name}: the claim check is not an HTML table"
+        assert len(seen["images"]) >= 1
+    page.close()
+
+
+def test_navigation_between_acts(browser, site_url):
+    page, _ = _open(browser, f"{site_url}/index.html")
     page.locator("table tbody tr").nth(10).locator("a").first.click()  # act 11
     page.wait_for_load_state("networkidle")
     assert "reckoning" in page.url
-    assert page.get_by_text("C11.5").count() >= 1, "the act page shows its claim table"
-    figures = [(src, ok) for src, ok in _loaded_images(page) if src.startswith("data:") or "_images" in src]
-    assert figures and all(ok for _, ok in figures)
     assert page.locator("a.right-next").count() == 1 and page.locator("a.left-prev").count() == 1
-    page.screenshot(path=str(ARTIFACTS / "site_act11.png"), full_page=False)
-
-    page.locator("a.left-prev").click()  # act 10 … then straight to act 3 for its math
-    page.goto(f"{site_url}/03_first_contact.html")
-    page.wait_for_selector("mjx-container", timeout=20_000)  # MathJax, served by the site itself, rendered the formula
-
-    page.goto(f"{site_url}/claims.html")
-    assert page.locator("table tbody tr").count() >= 40
-
-    outside = [u for u in requests if not u.startswith((site_url, "data:", "blob:", "about:"))]
-    assert not outside, f"requests left localhost: {outside[:5]}"
+    page.locator("a.left-prev").click()
+    page.wait_for_load_state("networkidle")
+    assert "function_approximation" in page.url
     page.close()
