@@ -11,34 +11,57 @@ from __future__ import annotations
 
 import os
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 
-def _ensure_cache_dir() -> None:
-    # numba caches next to the source when it can write there; for a read-only install it
-    # needs somewhere else, and NUMBA_CACHE_DIR must be set before numba is first imported.
-    if "NUMBA_CACHE_DIR" in os.environ:
-        return
-    package_dir = Path(__file__).resolve().parent
-    if not os.access(package_dir, os.W_OK):
-        cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "crawlerlib-numba"
-        try:
-            cache.mkdir(parents=True, exist_ok=True)
-        except OSError:
-            cache = Path(tempfile.gettempdir()) / "crawlerlib-numba"
-            cache.mkdir(parents=True, exist_ok=True)
-        os.environ["NUMBA_CACHE_DIR"] = str(cache)
+def _writable(folder: Path) -> bool:
+    """Whether ``folder`` exists or can be made, and a file can be written in it."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder):
+            pass
+        return True
+    except OSError:
+        return False
 
 
-_ensure_cache_dir()
+def _cache_setting() -> bool:
+    """Choose where numba caches compiled kernels; False means no cache (compile at each start).
+
+    numba caches next to the source when it can write there. For a read-only install it needs
+    a per-user folder, set through NUMBA_CACHE_DIR before numba is first imported. A folder is
+    used only after a test write succeeds; if none can be written, the kernels still run,
+    uncached, and one warning says so. (A shared temporary folder is never used: another user
+    could plant compiled code there.)
+    """
+    chosen = os.environ.get("NUMBA_CACHE_DIR")
+    if chosen:
+        if _writable(Path(chosen)):
+            return True
+        reason = f"NUMBA_CACHE_DIR={chosen!r} cannot be written"
+    else:
+        if _writable(Path(__file__).resolve().parent / "__pycache__"):
+            return True
+        per_user = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "crawlerlib-numba"
+        if _writable(per_user):
+            os.environ["NUMBA_CACHE_DIR"] = str(per_user)
+            return True
+        reason = f"neither the package folder nor {per_user} can be written"
+    warnings.warn(f"crawlerlib: {reason}; numba kernels run without a compile cache (each start compiles them)",
+                  RuntimeWarning, stacklevel=3)
+    return False
+
+
+CACHE = _cache_setting()
 
 import numba  # noqa: E402  (must follow the cache set-up)
 
-jit = numba.njit(cache=True, nogil=True)
+jit = numba.njit(cache=CACHE, nogil=True)
 #: for the small helpers of the hot loops: inlined into the caller at numba's IR level
-jit_inline = numba.njit(cache=True, nogil=True, inline="always")
+jit_inline = numba.njit(cache=CACHE, nogil=True, inline="always")
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)

@@ -8,12 +8,18 @@
 from __future__ import annotations
 
 import argparse
+import inspect
 import subprocess
 import sys
 from pathlib import Path
 
-AGENTS = {"q-learning": "q_learning", "dyna-q": "dyna_q", "prioritized-sweeping": "prioritized_sweeping",
-          "r-max": "r_max", "dqn": "dqn"}
+from .agents import REGISTRY
+from .metrics import WINDOW
+
+#: the command line's agent names: the registry's, with dashes
+AGENTS = {name.replace("_", "-"): name for name in REGISTRY}
+#: command-line options passed to an agent when its function takes a parameter of that name
+AGENT_OPTIONS = ("alpha", "gamma", "eps_decay", "exploration", "beta", "c", "n_planning", "kappa", "r_max", "m", "sweeps")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -46,23 +52,13 @@ def _train(args) -> int:
 
     mdp = CrawlerMDP(n_arm=args.n_arm, n_hand=args.n_hand)
     v_star = planning.max_mean_cycle(mdp)
-    name = AGENTS[args.agent]
-    options = dict(budget=args.budget, seeds=range(args.seeds), gamma=args.gamma)
-    if name in ("q_learning", "dyna_q", "prioritized_sweeping"):
-        options |= dict(alpha=args.alpha, progress=True)
-        if args.eps_decay is not None:
-            options["eps_decay"] = args.eps_decay
-    if name == "q_learning":
-        options |= dict(exploration=args.exploration, beta=args.beta, c=args.c)
-    if name in ("dyna_q", "prioritized_sweeping"):
-        options["n_planning"] = args.n_planning
-    if name == "dyna_q":
-        options["kappa"] = args.kappa
-    if name == "r_max":
-        options |= dict(r_max=args.r_max, m=args.m, sweeps=args.sweeps, progress=True)
-    runs = getattr(agents, name)(mdp, **options)
-    max_v = metrics.max_velocity(runs.rewards) if args.budget >= 1000 else np.full(args.seeds, np.nan)
-    t85 = metrics.steps_to_fraction(runs.rewards, v_star) if args.budget >= 1000 else [None] * args.seeds
+    train = agents.get(AGENTS[args.agent])
+    accepted = inspect.signature(train).parameters
+    options = {key: getattr(args, key) for key in AGENT_OPTIONS if key in accepted and getattr(args, key) is not None}
+    runs = train(mdp, budget=args.budget, seeds=range(args.seeds), progress=True, **options)
+    long_enough = args.budget >= WINDOW
+    max_v = metrics.max_velocity(runs.rewards) if long_enough else np.full(args.seeds, np.nan)
+    t85 = metrics.steps_to_fraction(runs.rewards, v_star) if long_enough else [None] * args.seeds
     print(f"{args.agent} on the {mdp.n_arm} x {mdp.n_hand} crawler, {args.budget:,} steps, v* = {v_star:.4f}")
     print(f"{'seed':>6} {'max_v':>8} {'% of v*':>8} {'t85':>9}")
     for seed, v, t in zip(runs.seeds, max_v, t85):
@@ -84,7 +80,10 @@ def _course(args) -> int:
 
 
 def _positive(text):
-    value = int(text)
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive integer") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"{text} is not a positive integer")
     return value
@@ -129,9 +128,15 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.run(args)
+    except KeyboardInterrupt:
+        print("crawler: interrupted", file=sys.stderr)
+        return 130
     except ValueError as error:
         print(f"crawler: error: {error}", file=sys.stderr)
         return 2
+    except Exception as error:  # never a traceback: one line, naming what failed
+        print(f"crawler: error: {type(error).__name__}: {error}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

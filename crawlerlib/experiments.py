@@ -26,7 +26,7 @@ class Method:
     family: str = "model-free"
 
     def run(self, mdp, seeds, progress: bool = False):
-        return getattr(agents, self.agent)(mdp, budget=self.budget, seeds=seeds, progress=progress, **self.kwargs)
+        return agents.get(self.agent)(mdp, budget=self.budget, seeds=seeds, progress=progress, **self.kwargs)
 
 
 #: the recipe act 9 finds best, used by every tabular learner of acts 10, 12 and 14

@@ -1,5 +1,6 @@
 """The crawler as a Gymnasium environment, so other RL libraries can train on it.
 
+After ``import crawlerlib`` (or ``gymnasium.register_envs(crawlerlib)``),
 ``gymnasium.make("crawlerlib/Crawler-v0")`` (36 × 52, the study's resolution) or
 ``"crawlerlib/CrawlerCS188-v0"`` (9 × 13). Observations are state indices (``Discrete``), with the
 joint angles and the body's position in ``info``; actions are the four joint moves; the reward is
@@ -49,14 +50,23 @@ class CrawlerEnv(gymnasium.Env):
         return {"theta": float(theta), "phi": float(phi), "x": self.x, "buckets": self.mdp.decode(self.state)}
 
     def reset(self, *, seed=None, options=None):
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+            raise ValueError(f"seed={seed!r} is invalid: expected None or a non-negative integer")
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"options={options!r} is invalid: expected None or a dict")
+        unknown = set(options or {}) - {"random_start"}
+        if unknown:
+            raise ValueError(f"options={options!r} is invalid: the only option is 'random_start'")
+        random_start = (options or {}).get("random_start", False)
+        if not isinstance(random_start, (bool, np.bool_)):
+            raise ValueError(f"options['random_start']={random_start!r} is invalid: expected True or False")
         super().reset(seed=seed)
-        random_start = bool((options or {}).get("random_start", False))
         self.state = int(self.np_random.integers(self.mdp.n_states)) if random_start else self.mdp.start
         self.x = 0.0
         return self.state, self._info()
 
     def step(self, action):
-        if not self.action_space.contains(action):
+        if isinstance(action, (bool, np.bool_)) or not self.action_space.contains(action):
             raise ValueError(f"action={action!r} is invalid: expected an integer in 0..3")
         reward = float(self.mdp.R[self.state, int(action)])
         self.state = int(self.mdp.T[self.state, int(action)])
@@ -85,7 +95,7 @@ class CrawlerEnv(gymnasium.Env):
 
 
 def register_envs() -> None:
-    """Register the crawler's environments with Gymnasium (also run through the plugin entry point)."""
+    """Register the crawler's environments with Gymnasium (run by ``import crawlerlib``)."""
     for env_id, (n_arm, n_hand) in ENV_IDS.items():
         if env_id not in gymnasium.registry:
             gymnasium.register(env_id, entry_point="crawlerlib.gym_env:CrawlerEnv",

@@ -20,6 +20,9 @@ import numpy as np
 from . import _validate
 from .planning import limit_cycle
 
+#: the window of every trailing mean the course reports (max_v, t85, learning curves): 1,000 steps
+WINDOW = 1000
+
 
 def _traces(rewards, window: int | None = None) -> tuple[np.ndarray, bool]:
     r = np.asarray(rewards, dtype=np.float64)
@@ -30,7 +33,7 @@ def _traces(rewards, window: int | None = None) -> tuple[np.ndarray, bool]:
     return np.atleast_2d(r), r.ndim == 1
 
 
-def trailing_mean(rewards, window: int = 1000) -> np.ndarray:
+def trailing_mean(rewards, window: int = WINDOW) -> np.ndarray:
     """Trailing ``window``-step mean at every step t ≥ window: shape (n_runs, B − window + 1).
 
     Column ``c`` is the mean of steps c+1 … c+window (1-indexed), i.e. the velocity at step
@@ -43,7 +46,7 @@ def trailing_mean(rewards, window: int = 1000) -> np.ndarray:
     return out[0] if single else out
 
 
-def max_velocity(rewards, window: int = 1000):
+def max_velocity(rewards, window: int = WINDOW):
     """max_v: the maximum over t ≥ ``window`` of the trailing ``window``-step mean reward."""
     m = trailing_mean(rewards, window).max(axis=-1)
     return float(m) if np.ndim(m) == 0 else m
@@ -62,7 +65,7 @@ def percent_of_optimum(value, v_star: float):
     return 100.0 * np.asarray(value, dtype=float) / v_star
 
 
-def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: int = 1000):
+def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: int = WINDOW):
     """t85: first step t at which the trailing ``window``-step mean reaches ``fraction · ceiling``.
 
     Returns an int (or ``None`` where never) for one trace, a list of those for a population.

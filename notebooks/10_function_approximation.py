@@ -34,7 +34,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
-from crawlerlib.agents.population import map_processes
+from crawlerlib.agents import map_processes
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 from crawlerlib.experiments import RECIPE
 

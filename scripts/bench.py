@@ -63,7 +63,7 @@ def main() -> int:
     if reference:
         c_sps, c_max_v = reference
         print(f"  C reference loop, 1 run      {c_sps / 1e6:7.1f} M steps/s   (max_v {c_max_v:.3f})")
-        print(f"  ratio crawlerlib / C, 1 run  {B / one / c_sps:7.2f}   (budget: >= 0.50)")
+        print(f"  ratio crawlerlib / C, 1 run  {B / one / c_sps:7.2f}   (budget: >= 0.90)")
     else:
         print(f"  C reference loop not found at {C_LOOP}: no ratio")
 
@@ -77,7 +77,7 @@ def main() -> int:
     print(f"  Karp maximum mean cycle           {karp * 1000:7.1f} ms")
     print(f"  determinism probe, 500k steps     {probe * 1000:7.1f} ms")
 
-    print("Widgets (one control change → recomputed and redrawn; budget < 200 ms)")
+    print("Widgets (one control change → recomputed and redrawn; budget < 100 ms)")
     from crawlerlib import widgets
 
     def interaction(name, control_changes):

@@ -3,7 +3,7 @@ import pytest
 from helpers import TinyMDP
 
 from crawlerlib import planning
-from crawlerlib.agents.dqn import FEATURES, MLP, Adam, ReplayBuffer, dqn, state_features
+from crawlerlib.agents.deep_q import FEATURES, MLP, Adam, ReplayBuffer, dqn, state_features
 
 
 def _loss(net, x, targets):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from crawlerlib import claims, drawing, physics
-from crawlerlib.agents.population import run_all
+from crawlerlib.agents._parallel import run_all
 
 
 def test_drawn_tip_never_goes_below_ground_and_keeps_its_distance(mdp):
@@ -73,8 +73,7 @@ def test_run_all_runs_everything_and_reraises():
 
 
 def test_map_processes_matches_a_plain_loop(small_mdp):
-    from crawlerlib.agents import q_learning
-    from crawlerlib.agents.population import map_processes
+    from crawlerlib.agents import map_processes, q_learning
 
     calls = [dict(mdp=small_mdp, budget=2000, seeds=[k]) for k in range(3)]
     parallel = map_processes(q_learning, calls, workers=2)

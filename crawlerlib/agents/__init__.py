@@ -2,28 +2,54 @@
 :class:`TabularRuns` (per-step rewards of every run, final tables, visit counts, the model).
 
 * :func:`q_learning`: tabular Q-learning with ε-greedy, Boltzmann, count-bonus or UCB1
-  exploration (:mod:`.exploration`) and any ε/α schedule (:mod:`.schedules`);
+  exploration (:mod:`.exploration`) and any ε/α schedule (:mod:`.schedules`); module :mod:`.qlearning`;
 * :func:`dyna_q`: Dyna-Q, and Dyna-Q+ with ``kappa > 0`` (:mod:`.dyna`);
 * :func:`prioritized_sweeping` (:mod:`.prioritized`);
-* :func:`r_max`: R-MAX (:mod:`.r_max`);
-* :func:`dqn`: a deep Q-network in NumPy (:mod:`.dqn`).
+* :func:`r_max`: R-MAX (:mod:`.rmax`);
+* :func:`dqn`: a deep Q-network in NumPy (:mod:`.deep_q`).
+
+Every agent has the one signature ``agent(mdp, budget, seeds, *, progress=False, **hyperparameters)``,
+and :data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
+and the course's line-ups (:mod:`crawlerlib.experiments`) all look agents up there.
 """
 
 from . import exploration, schedules
-from .dqn import dqn
+from ._core import TabularRuns
+from ._parallel import map_processes
+from .deep_q import dqn
 from .dyna import dyna_q
 from .prioritized import prioritized_sweeping
-from .q_learning import TabularRuns, q_learning
-from .r_max import learned_transitions, model_mismatches, optimistic_model, r_max
+from .qlearning import q_learning
+from .rmax import learned_transitions, model_mismatches, optimistic_model, r_max
 from .schedules import Schedule
 
+#: every agent by name (the one list of them)
+REGISTRY = {
+    "q_learning": q_learning,
+    "dyna_q": dyna_q,
+    "prioritized_sweeping": prioritized_sweeping,
+    "r_max": r_max,
+    "dqn": dqn,
+}
+
+
+def get(name):
+    """The agent function called ``name`` (a key of :data:`REGISTRY`)."""
+    if not isinstance(name, str) or name not in REGISTRY:
+        raise ValueError(f"agent={name!r} is invalid: expected one of {sorted(REGISTRY)}")
+    return REGISTRY[name]
+
+
 __all__ = [
+    "REGISTRY",
     "Schedule",
     "TabularRuns",
     "dqn",
     "dyna_q",
     "exploration",
+    "get",
     "learned_transitions",
+    "map_processes",
     "model_mismatches",
     "optimistic_model",
     "prioritized_sweeping",

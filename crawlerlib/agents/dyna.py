@@ -21,24 +21,22 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint, uniform
-from .exploration import greedy_action, row_max
-from .population import run_all
-from .q_learning import Population, TabularRuns, exploration_schedule
+from .._numba import jit, randint
+from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, row_max
+from ._parallel import CHECK_MASK, run_all
 from .schedules import schedule_value
 
 
 @jit
 def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rng, Q, N, rewards,
-               model_next, model_reward, last_tried, seen_pairs):
+               model_next, model_reward, last_tried, seen_pairs, stop):
     n_actions = Q.shape[1]
     n_seen = 0
     s = start
     for t in range(budget):
-        if uniform(rng) < schedule_value(explore, t):
-            a = randint(rng, n_actions)
-        else:
-            a = greedy_action(Q, s, rng)
+        if stop[0] != 0:  # one load a step: cheap beside the n planning updates
+            return
+        a = randint(rng, n_actions) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
         s_next, r = T[s, a], R[s, a]
         step_size = schedule_value(alpha, t)
         Q[s, a] += step_size * (r + gamma * row_max(Q, s_next) - Q[s, a])
@@ -47,7 +45,9 @@ def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rn
             n_seen += 1
         N[s, a] += 1
         model_next[s, a], model_reward[s, a], last_tried[s, a] = s_next, r, t
-        for _ in range(n_planning):
+        for i in range(n_planning):
+            if (i & CHECK_MASK) == CHECK_MASK and stop[0] != 0:
+                return
             pair = seen_pairs[randint(rng, n_seen)]
             ps, pa = pair // n_actions, pair % n_actions
             bonus = kappa * np.sqrt(t - last_tried[ps, pa]) if kappa > 0.0 else 0.0
@@ -81,23 +81,19 @@ def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, al
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
     pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    T, R, start, budget, seeds, alpha_s, gamma = pop.T, pop.R, pop.start, pop.budget, pop.seeds, pop.alpha, pop.gamma
     n_planning = _validate.integer("n_planning", n_planning, low=0)
     kappa = _validate.real("kappa", kappa, low=0.0)
-    explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
-    Q, N, rewards, rng = pop.Q, pop.N, pop.rewards, pop.rng
-    n_runs, n_states = len(seeds), T.shape[0]
+    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
     model_next, model_reward = pop.empty_model()
-    last_tried = np.zeros_like(N)
-    seen = np.zeros((n_runs, N[0].size), dtype=np.int64)
-    alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
+    last_tried = np.zeros_like(pop.N)
+    seen = np.zeros((pop.n_runs, pop.N[0].size), dtype=np.int64)
+    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
 
     def run(k):
-        dyna_q_run(T, R, start, budget, alpha_a, gamma, explore_a, n_planning, kappa, rng[k], Q[k], N[k],
-                   rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k])
+        dyna_q_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, n_planning, kappa, pop.rng[k],
+                   pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k], pop.stop)
 
-    run_all(run, n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"))
-    config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=budget, n_planning=n_planning, kappa=kappa,
-                  alpha=alpha_s, gamma=gamma, schedule=explore)
-    model = dict(next=model_next, reward=model_reward, known=N > 0)
-    return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
+    run_all(run, pop.n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
+    config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=pop.budget, n_planning=n_planning, kappa=kappa,
+                  alpha=pop.alpha, gamma=pop.gamma, schedule=explore)
+    return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

@@ -1,9 +1,9 @@
 """How a tabular agent picks its action, and the bonus it may add to a reward.
 
-The tabular loop draws its ε-greedy action itself (three lines that numba compiles to C speed,
-where a call around them halves the throughput) and calls :func:`directed_action` for the
-others, so every strategy shares the one learning loop. ``level`` is the value of the agent's exploration schedule at this step (ε or τ) and
-``c`` the strategy's constant.
+The tabular loop draws its ε-greedy action with the inlined helper of :mod:`._core` (a call to
+an out-of-line function there halves the throughput) and calls :func:`directed_action` for the
+others, so every strategy shares the one learning loop. ``level`` is the value of the agent's
+exploration schedule at this step (ε or τ) and ``c`` the strategy's constant.
 
 * ``epsilon``    with probability ε a uniformly random action, otherwise greedy
 * ``boltzmann``  P(a) ∝ exp(Q(s,a)/τ)
@@ -19,34 +19,10 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, jit_inline, randint, uniform
+from ._core import greedy_action, row_max
 
 STRATEGIES = {"epsilon": 0, "boltzmann": 1, "count": 2, "ucb": 3}
 EPSILON, BOLTZMANN, COUNT, UCB = 0, 1, 2, 3
-
-
-@jit_inline
-def row_max(Q, s):
-    """max_a Q[s, a]."""
-    best = Q[s, 0]
-    for a in range(1, Q.shape[1]):
-        if Q[s, a] > best:
-            best = Q[s, a]
-    return best
-
-
-@jit_inline
-def greedy_action(Q, s, rng):
-    """argmax_a Q[s, a] with ties broken uniformly at random (reservoir sampling)."""
-    best_action, best, ties = 0, Q[s, 0], 1
-    for a in range(1, Q.shape[1]):
-        v = Q[s, a]
-        if v > best:
-            best_action, best, ties = a, v, 1
-        elif v == best:
-            ties += 1
-            if randint(rng, ties) == 0:
-                best_action = a
-    return best_action
 
 
 @jit
@@ -65,8 +41,11 @@ def softmax_action(Q, s, tau, rng):
 
 
 @jit
-def ucb_action(Q, N, s, t, c, rng):
-    """UCB1: an untried action if any (chosen at random), else argmax Q + c·√(ln t / N)."""
+def ucb_action(Q, N, s, t, c, rng, scores):
+    """UCB1: an untried action if any (chosen at random), else argmax Q + c·√(ln t / N).
+
+    ``scores`` is a (1, n_actions) scratch row, so the argmax shares the agents' tie rule.
+    """
     n_actions = Q.shape[1]
     untried = 0
     for a in range(n_actions):
@@ -80,24 +59,17 @@ def ucb_action(Q, N, s, t, c, rng):
                     return a
                 pick -= 1
     log_t = np.log(t)
-    best_action, best, ties = 0, -np.inf, 0
     for a in range(n_actions):
-        score = Q[s, a] + c * np.sqrt(log_t / N[s, a])
-        if score > best:
-            best_action, best, ties = a, score, 1
-        elif score == best:
-            ties += 1
-            if randint(rng, ties) == 0:
-                best_action = a
-    return best_action
+        scores[0, a] = Q[s, a] + c * np.sqrt(log_t / N[s, a])
+    return greedy_action(scores, 0, rng)
 
 
 @jit
-def directed_action(Q, N, s, t, strategy, level, c, rng):
+def directed_action(Q, N, s, t, strategy, level, c, rng, scores):
     """Boltzmann or UCB1 (kept out of line so the ε-greedy path stays small and fast)."""
     if strategy == BOLTZMANN:
         return softmax_action(Q, s, level, rng)
-    return ucb_action(Q, N, s, t + 1, c, rng)
+    return ucb_action(Q, N, s, t + 1, c, rng, scores)
 
 
 @jit_inline

@@ -22,25 +22,23 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint, uniform
+from .._numba import jit, randint
 from . import _heap
-from .exploration import greedy_action, row_max
-from .population import run_all
-from .q_learning import Population, TabularRuns, exploration_schedule
+from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, row_max
+from ._parallel import CHECK_MASK, run_all
 from .schedules import schedule_value
 
 
 @jit
 def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_planning, theta, rng, Q, N, rewards,
-                             model_next, model_reward, first_predecessor, next_predecessor, prio, item, queued):
+                             model_next, model_reward, first_predecessor, next_predecessor, prio, item, queued, stop):
     n_actions = Q.shape[1]
     size = 0
     s = start
     for t in range(budget):
-        if uniform(rng) < schedule_value(explore, t):
-            a = randint(rng, n_actions)
-        else:
-            a = greedy_action(Q, s, rng)
+        if stop[0] != 0:
+            return
+        a = randint(rng, n_actions) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
         s_next, r = T[s, a], R[s, a]
         pair = s * n_actions + a
         if N[s, a] == 0:  # a new edge of the model: remember it as a predecessor of s_next
@@ -52,7 +50,9 @@ def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_plann
         if priority > theta:
             size = _heap.push(prio, item, size, queued, pair, priority)
         step_size = schedule_value(alpha, t)
-        for _ in range(n_planning):
+        for i in range(n_planning):
+            if (i & CHECK_MASK) == CHECK_MASK and stop[0] != 0:
+                return
             p, size = _heap.pop(prio, item, size, queued)
             if p < 0:
                 break
@@ -94,23 +94,21 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
     pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    T, R, start, budget, seeds, alpha_s, gamma = pop.T, pop.R, pop.start, pop.budget, pop.seeds, pop.alpha, pop.gamma
     n_planning = _validate.integer("n_planning", n_planning, low=1)
     theta = _validate.real("theta", theta, low=0.0)
-    explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
-    Q, N, rewards, rng = pop.Q, pop.N, pop.rewards, pop.rng
-    n_runs, (n_states, n_actions) = len(seeds), T.shape
-    n_pairs = n_states * n_actions
+    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
+    n_states = pop.T.shape[0]
+    n_pairs = pop.T.size
     model_next, model_reward = pop.empty_model()
-    alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
+    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
 
     def run(k):
         first, nxt = np.full(n_states, -1, dtype=np.int64), np.full(n_pairs, -1, dtype=np.int64)
-        prioritized_sweeping_run(T, R, start, budget, alpha_a, gamma, explore_a, n_planning, theta, rng[k], Q[k],
-                                 N[k], rewards[k], model_next[k], model_reward[k], first, nxt, *_heap.new_heap(n_pairs))
+        prioritized_sweeping_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, n_planning, theta,
+                                 pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], first, nxt,
+                                 *_heap.new_heap(n_pairs), pop.stop)
 
-    run_all(run, n_runs, progress=progress and "prioritized sweeping")
-    config = dict(agent="prioritized_sweeping", budget=budget, n_planning=n_planning, theta=theta, alpha=alpha_s,
-                  gamma=gamma, schedule=explore)
-    model = dict(next=model_next, reward=model_reward, known=N > 0)
-    return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
+    run_all(run, pop.n_runs, progress=progress and "prioritized sweeping", stop=pop.stop)
+    config = dict(agent="prioritized_sweeping", budget=pop.budget, n_planning=n_planning, theta=theta, alpha=pop.alpha,
+                  gamma=pop.gamma, schedule=explore)
+    return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

@@ -19,7 +19,7 @@ from scipy.linalg import cho_factor, cho_solve
 from scipy.optimize import minimize
 from scipy.stats import norm
 
-from .. import _validate
+from .. import _seeding, _validate
 
 SQRT5 = np.sqrt(5.0)
 
@@ -178,15 +178,17 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
     space = Space.of(bounds, log)
     n_init = _validate.positive_int("n_init", n_init)
     n_iter = _validate.integer("n_iter", n_iter, low=0)
-    rng = np.random.default_rng(seed)
+    design_seed, candidate_stream, fit_stream = _seeding.spawn(seed, 3)  # one stream per use, never shared
+    rng = np.random.default_rng(candidate_stream)
+    fit_seeds = fit_stream.generate_state(max(n_iter, 1), dtype=np.uint32)  # the GP fit of iteration it
     d = len(space.names)
-    U = latin_hypercube(n_init, d, seed)
+    U = latin_hypercube(n_init, d, int(design_seed.generate_state(1, dtype=np.uint32)[0]))
     y = np.array([objective(dict(zip(space.names, p))) for p in space.to_params(U)], dtype=float)
     gps = []
     gp = GaussianProcess()
     for it in range(n_iter):
         gp = GaussianProcess(length_scales=gp.length_scales, variance=gp.variance, noise=gp.noise)
-        gp.fit(U, y, restarts=restarts, seed=seed + it)
+        gp.fit(U, y, restarts=restarts, seed=int(fit_seeds[it]))
         if keep_gps:
             gps.append(gp)
         top = U[np.argsort(y)[::-1][:5]]

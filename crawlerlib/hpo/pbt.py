@@ -21,11 +21,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _validate
-from .._numba import seed_states
-from ..agents.population import run_all
-from ..agents.q_learning import q_learning_run
-from ..agents.schedules import constant
+from .. import _seeding, _validate
+from ..agents._parallel import new_stop_flag, run_all
+from ..agents.qlearning import q_learning_segment
 from ..planning._tables import start_state, tables
 
 VARIANTS = ("baseline", "pure", "multi", "long")
@@ -61,42 +59,47 @@ def _perturb(h, rng):
 def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, interval: int = 5_000, seed: int = 0,
         sub_agents: int = 3, long_factor: int = 3, quantile: float = 0.25) -> PBTResult:
     """Run population-based training; see the module docstring for the variants."""
-    if variant not in VARIANTS:
+    if not isinstance(variant, str) or variant not in VARIANTS:
         raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
     T, R = tables(mdp)
     start = start_state(mdp, None)
     members = _validate.integer("members", members, low=4)
+    long_factor = _validate.positive_int("long_factor", long_factor)
     budget = _validate.positive_int("budget", budget) * (long_factor if variant == "long" else 1)
     interval = _validate.positive_int("interval", interval)
     if interval > budget:
         raise ValueError(f"interval={interval} is invalid: it must not exceed the budget {budget}")
     quantile = _validate.real("quantile", quantile, low=0.0, high=0.5, low_open=True)
     subs = _validate.positive_int("sub_agents", sub_agents) if variant == "multi" else 1
-    rng = np.random.default_rng(seed)
     n_states, n_actions = T.shape
     n = members * subs
+    from ..agents._core import check_memory
+
+    check_memory(n * (budget * 8.0 + T.size * 16.0), f"budget={budget} with members={members} and sub_agents={subs}")
+    tournament, *member_streams = _seeding.spawn(seed, n + 1)  # one stream for PBT's choices, one per learner
+    rng = np.random.default_rng(tournament)
     Q = np.zeros((n, n_states, n_actions))
     N = np.zeros((n, n_states, n_actions), dtype=np.int64)
     state = np.full(n, start, dtype=np.int64)
-    streams = seed_states(np.arange(n) + 10_000 * seed)
+    streams = _seeding.kernel_states(member_streams)
+    stop = new_stop_flag()
     n_segments = budget // interval
     rewards = np.zeros((n, n_segments * interval))
     hyper = [{"alpha": float(np.exp(rng.uniform(np.log(0.05), np.log(1.0)))),
               "gamma": float(1 - np.exp(rng.uniform(np.log(0.002), np.log(0.1)))),
               "epsilon": float(np.exp(rng.uniform(np.log(0.02), np.log(1.0))))} for _ in range(members)]
     result = PBTResult(variant, np.zeros((members, n_segments)), [], [], None, interval)
-    empty = np.zeros((0, n_states))
     for k in range(n_segments):
         result.hyper.append([dict(h) for h in hyper])
         lo = k * interval
 
         def segment(j, lo=lo):
             h = hyper[j // subs]
-            state[j] = q_learning_run(T, R, state[j], interval, constant(h["alpha"]).as_array(), h["gamma"],
-                                      constant(h["epsilon"]).as_array(), 0, 0.0, streams[j], Q[j], N[j],
-                                      rewards[j, lo:lo + interval], empty, 0, np.zeros(1))
+            state[j] = q_learning_segment(T, R, state[j], interval, alpha=h["alpha"], gamma=h["gamma"],
+                                          epsilon=h["epsilon"], rng=streams[j], Q=Q[j], N=N[j],
+                                          rewards=rewards[j, lo:lo + interval], stop=stop)
 
-        run_all(segment, n)
+        run_all(segment, n, stop=stop)
         result.velocity[:, k] = rewards[:, lo:lo + interval].mean(axis=1).reshape(members, subs).mean(axis=1)
         if k == n_segments - 1:
             break

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,19 +60,32 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
     seeds : iterable of ints
         The same seeds for every configuration (common random numbers sharpen comparisons).
     agent : str
-        A function name in :mod:`crawlerlib.agents`.
+        A name in :data:`crawlerlib.agents.REGISTRY`.
     v_star : float, optional
         The optimum, for t85.
     progress : bool
         Show a progress bar over configurations.
     """
-    configs = list(configs)
+    train = agents.get(agent)
+    if isinstance(configs, dict) or isinstance(configs, str):
+        raise ValueError(f"configs={configs!r} is invalid: expected a list of dicts of keyword arguments")
+    try:
+        configs = list(configs)
+    except TypeError:
+        raise ValueError(f"configs={configs!r} is invalid: expected a list of dicts of keyword arguments") from None
     if not configs:
         raise ValueError("configs=[] is invalid: expected at least one configuration")
-    if agent not in agents.__all__:
-        raise ValueError(f"agent={agent!r} is invalid: expected one of {sorted(agents.__all__)}")
+    for config in configs:
+        if not isinstance(config, dict) or "budget" not in config:
+            raise ValueError(f"configs entry {config!r} is invalid: expected a dict of keyword arguments with a 'budget'")
+        unknown = set(config) - set(inspect.signature(train).parameters) - {"budget"}
+        if unknown:
+            raise ValueError(f"configs entry {config!r} is invalid: {agent} takes no {sorted(unknown)}")
+        if _validate.positive_int("budget", config["budget"]) < metrics.WINDOW:
+            raise ValueError(f"budget={config['budget']} is invalid: a sweep's metrics need at least {metrics.WINDOW} steps")
     seeds = _validate.seeds(seeds)
-    train = getattr(agents, agent)
+    if v_star is not None:
+        v_star = _validate.real("v_star", v_star, low=0.0, low_open=True)
     shape = (len(configs), len(seeds))
     out = {name: np.full(shape, np.nan) for name in METRICS + ("t85",)}
     iterator = configs
@@ -84,7 +98,7 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         out["max_v"][i] = metrics.max_velocity(runs.rewards)
         out["mean_v"][i] = metrics.mean_velocity(runs.rewards)
         out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
-        if v_star is not None and runs.rewards.shape[1] >= 1000:
+        if v_star is not None:
             out["t85"][i] = [np.nan if t is None else t for t in metrics.steps_to_fraction(runs.rewards, v_star)]
     return SweepResult(configs, seeds, **out)
 

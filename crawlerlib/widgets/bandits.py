@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
-from .._numba import jit, randint, seed_states, uniform
-from ..agents.population import run_all
+from .. import _seeding, _validate
+from .._numba import jit, randint, uniform
+from ..agents._core import greedy_action
+from ..agents._parallel import run_all
 
 STRATEGIES = ("ε-greedy", "UCB", "Thompson")
 
@@ -46,31 +47,21 @@ def _run(means, strategy, param, horizon, rng, regret):
     sums = np.zeros(n_arms)
     best = means.max()
     total = 0.0
+    scores = np.empty((1, n_arms))  # each strategy scores the arms; the argmax breaks ties at random
     for t in range(horizon):
-        if strategy == 0:  # ε-greedy
-            if uniform(rng) < param:
-                a = randint(rng, n_arms)
-            else:
-                a, top = 0, -np.inf
-                for b in range(n_arms):
-                    est = sums[b] / counts[b] if counts[b] > 0 else 0.0
-                    if est > top:
-                        a, top = b, est
-        elif strategy == 1:  # UCB1
-            if t < n_arms:
-                a = t
-            else:
-                a, top = 0, -np.inf
-                for b in range(n_arms):
-                    score = sums[b] / counts[b] + param * np.sqrt(np.log(t) / counts[b])
-                    if score > top:
-                        a, top = b, score
-        else:  # Thompson, Gaussian posterior
-            a, top = 0, -np.inf
+        if strategy == 0 and uniform(rng) < param:  # ε-greedy: explore
+            a = randint(rng, n_arms)
+        elif strategy == 1 and t < n_arms:  # UCB1: every arm once first
+            a = t
+        else:
             for b in range(n_arms):
-                sample = sums[b] / (counts[b] + 1.0) + _normal(rng) / np.sqrt(counts[b] + 1.0)
-                if sample > top:
-                    a, top = b, sample
+                if strategy == 0:  # ε-greedy: exploit the sample means
+                    scores[0, b] = sums[b] / counts[b] if counts[b] > 0 else 0.0
+                elif strategy == 1:  # UCB1
+                    scores[0, b] = sums[b] / counts[b] + param * np.sqrt(np.log(t) / counts[b])
+                else:  # Thompson, Gaussian posterior
+                    scores[0, b] = sums[b] / (counts[b] + 1.0) + _normal(rng) / np.sqrt(counts[b] + 1.0)
+            a = greedy_action(scores, 0, rng)
         reward = means[a] + _normal(rng)
         counts[a] += 1.0
         sums[a] += reward
@@ -91,7 +82,7 @@ def cumulative_regret(means, strategy: str, horizon: int = 1000, runs: int = 100
     param = {"ε-greedy": _validate.real("epsilon", epsilon, low=0.0, high=1.0),
              "UCB": _validate.real("c", c, low=0.0), "Thompson": 0.0}[strategy]
     code = STRATEGIES.index(strategy)
-    rng = seed_states(np.arange(runs) + 1_000 * _validate.integer("seed", seed, low=0))
+    rng = _seeding.kernel_states(_seeding.spawn(seed, runs))
     regret = np.zeros((runs, horizon))
     run_all(lambda k: _run(means, code, param, horizon, rng[k], regret[k]), runs)
     return regret.mean(axis=0)

@@ -199,8 +199,8 @@ class BeTheCrawler(Shows):
 def schedule_curve(mdp, budget: int, eps_decay: int, seeds=range(5), alpha: float = 0.5, gamma: float = 0.95):
     """Q-learning with a linear ε schedule: (steps, median trailing-1000 velocity, max_v per seed)."""
     runs = agents.q_learning(mdp, budget=budget, seeds=seeds, alpha=alpha, gamma=gamma, eps_decay=eps_decay)
-    velocity = metrics.trailing_mean(runs.rewards, window=1000)
-    return np.arange(1000, budget + 1), np.median(velocity, axis=0), metrics.max_velocity(runs.rewards)
+    velocity = metrics.trailing_mean(runs.rewards, window=metrics.WINDOW)
+    return np.arange(metrics.WINDOW, budget + 1), np.median(velocity, axis=0), metrics.max_velocity(runs.rewards)
 
 
 class ScheduleExplorer(Shows):
@@ -220,7 +220,7 @@ class ScheduleExplorer(Shows):
         (self.line,) = self.ax.plot([], [], color="#1f77b4", label=f"median of {len(self.seeds)} seeds")
         self.ax.axhline(self.v_star, color="#2ca02c", ls="--", label=f"v* = {self.v_star:.3f}")
         self.decay_line = self.ax.axvline(0, color="k", lw=0.8, alpha=0.6, label="ε reaches 0.05")
-        self.ax.set(ylim=(-0.02, 1.0), xlabel="training step", ylabel="velocity (trailing 1000)")
+        self.ax.set(ylim=(-0.02, 1.0), xlabel="training step", ylabel=f"velocity (trailing {metrics.WINDOW})")
         self.ax.legend(loc="upper left", fontsize=8)
         self.view.freeze_layout()
         self.widget = w.VBox([w.HBox([self.budget, self.decay]), self.summary, self.view.image])

@@ -21,10 +21,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint, seed_states, uniform
-from ..planning._tables import start_state
-from .population import run_all
-from .q_learning import TabularRuns
+from .._numba import jit, seed_states, uniform
+from ..planning._tables import start_state, tables
+from ._core import TabularRuns, check_memory, greedy_action
+from ._parallel import CHECK_MASK, new_stop_flag, run_all
 
 
 @jit
@@ -38,9 +38,11 @@ def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
 
 
 @jit
-def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol):
+def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop):
     n_states, n_actions = known.shape
     for _ in range(n_sweeps):
+        if stop[0] != 0:
+            return
         residual = 0.0
         for x in range(n_states):
             best = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, 0)
@@ -65,22 +67,17 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 
 @jit
 def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
-              outcomes, reward_sum, reward_mean, known, known_at, states):
+              outcomes, reward_sum, reward_mean, known, known_at, states, stop):
     n_actions = R.shape[1]
     v_max = r_max / (1.0 - gamma)
-    scores = np.empty(n_actions)
+    scores = np.empty((1, n_actions))
     s = start
     for t in range(budget):
+        if (t & CHECK_MASK) == 0 and stop[0] != 0:
+            return
         for a in range(n_actions):
-            scores[a] = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, s, a)
-        best, ties, a = scores[0], 1, 0
-        for b in range(1, n_actions):
-            if scores[b] > best:
-                best, ties, a = scores[b], 1, b
-            elif scores[b] == best:
-                ties += 1
-                if randint(rng, ties) == 0:
-                    a = b
+            scores[0, a] = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, s, a)
+        a = greedy_action(scores, 0, rng)  # the agents' tie rule: uniform among the best
         s_next, r = _sample_next(next_states, cum_probs, s, a, rng), R[s, a]
         if not known[s, a]:
             outcomes[s, a, N[s, a]] = s_next
@@ -90,7 +87,7 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
                 known[s, a] = True
                 known_at[s, a] = t + 1
                 reward_mean[s, a] = reward_sum[s, a] / m
-                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol)
+                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop)
         else:
             N[s, a] += 1
         rewards[t] = r
@@ -100,12 +97,12 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
 
 def _environment(mdp):
     """(next_states, cum_probs, R) with next-state candidates per pair; deterministic MDPs have one."""
-    R = np.ascontiguousarray(mdp.R, dtype=np.float64)
+    R = np.ascontiguousarray(getattr(mdp, "R", None), dtype=np.float64)
+    if R.ndim != 2 or not np.isfinite(R).all():
+        raise ValueError(f"mdp.R of shape {R.shape} is invalid: expected a finite (n_states, n_actions) table")
     P = getattr(mdp, "P", None)
     if P is None:
-        T = np.ascontiguousarray(mdp.T, dtype=np.int64)
-        if T.shape != R.shape or T.ndim != 2:
-            raise ValueError(f"mdp tables are invalid: T {T.shape} and R {R.shape} must both be (n_states, n_actions)")
+        T, R = tables(mdp)  # checks shapes and that every next state is a state
         return T[:, :, None].copy(), np.ones(T.shape + (1,)), R
     P = np.asarray(P, dtype=np.float64)
     n_states, n_actions = R.shape
@@ -152,6 +149,7 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     gamma = _validate.gamma(gamma)
     tol = _validate.real("tol", tol, low=0.0)
     n_runs, (n_states, n_actions) = len(seeds), R.shape
+    check_memory(n_runs * (budget * 16.0 + n_states * n_actions * (40.0 + 8 * m)), f"budget={budget} with {n_runs} seeds and m={m}")
     v_max = r_max_value / (1.0 - gamma)
     V = np.full((n_runs, n_states), v_max)
     N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
@@ -162,13 +160,13 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     known = np.zeros((n_runs, n_states, n_actions), dtype=np.bool_)
     known_at = np.full((n_runs, n_states, n_actions), -1, dtype=np.int64)
     states = np.zeros((n_runs, budget), dtype=np.int64)
-    rng = seed_states(seeds)
+    rng, stop = seed_states(seeds), new_stop_flag()
 
     def run(k):
         r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
-                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k])
+                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop)
 
-    run_all(run, n_runs, progress=progress and "R-MAX")
+    run_all(run, n_runs, progress=progress and "R-MAX", stop=stop)
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
     Q = np.where(known, reward_mean + gamma * expected_next, v_max)
     config = dict(agent="r_max", budget=budget, r_max=r_max_value, m=m, sweeps=sweeps, gamma=gamma)

@@ -1,14 +1,30 @@
-"""Run a population of independent training runs on all cores.
+"""Run a population of independent training runs on all cores, and stop them on Ctrl-C.
 
 The jitted runs release the GIL (``nogil=True``), so a plain thread pool runs them truly in
 parallel. Each run writes only its own slices and advances only its own generator, so the
 results are identical whatever the number of workers or the order the runs finish in.
+
+Interrupting: a jitted loop cannot see Python's ``KeyboardInterrupt``, so the runs always train
+in worker threads while the main thread waits in short slices. On Ctrl-C (or Jupyter's
+Interrupt) it raises the run's *stop flag*, a one-element array every kernel reads every few
+thousand steps (and inside its planning loops), waits for the kernels to return, and re-raises
+``KeyboardInterrupt``: the kernel stays alive and stops within a fraction of a second.
 """
 
 from __future__ import annotations
 
 import os
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+import numpy as np
+
+#: kernels look at the stop flag when ``t & CHECK_MASK == 0``: every 4,096 steps
+CHECK_MASK = 4095
+
+
+def new_stop_flag() -> np.ndarray:
+    """The flag a population's kernels poll: element 0 becomes 1 when they must return."""
+    return np.zeros(1, dtype=np.int64)
 
 
 def default_workers() -> int:
@@ -22,7 +38,7 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | str = False) -> None:
+def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | str = False, stop=None) -> None:
     """Call ``run_one(k)`` for ``k`` in ``range(n_runs)`` on a pool of threads.
 
     Parameters
@@ -34,6 +50,8 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
         Threads to use (default :func:`default_workers`).
     progress : bool or str
         Show a progress bar over runs (a string is used as its label).
+    stop : ndarray, optional
+        The stop flag the runs' kernels poll (:func:`new_stop_flag`); raised on Ctrl-C.
     """
     workers = min(n_runs, workers or default_workers())
     bar = None
@@ -41,19 +59,23 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
         from tqdm.auto import tqdm
 
         bar = tqdm(total=n_runs, desc=progress if isinstance(progress, str) else "runs", unit="run", leave=False)
+    pool = ThreadPoolExecutor(max_workers=workers)
+    pending = {pool.submit(run_one, k) for k in range(n_runs)}
     try:
-        if workers == 1:
-            for k in range(n_runs):
-                run_one(k)
-                if bar is not None:
-                    bar.update()
-            return
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            for future in [pool.submit(run_one, k) for k in range(n_runs)]:
+        while pending:
+            done, pending = wait(pending, timeout=0.05, return_when=FIRST_COMPLETED)
+            for future in done:
                 future.result()  # re-raises a run's exception here
                 if bar is not None:
                     bar.update()
+    except BaseException:
+        if stop is not None:
+            stop[0] = 1
+        for future in pending:
+            future.cancel()
+        raise
     finally:
+        pool.shutdown(wait=True)  # after a stop, the kernels return within one check interval
         if bar is not None:
             bar.close()
 
@@ -71,6 +93,14 @@ def map_processes(function, calls: list[dict], workers: int | None = None) -> li
     workers = min(len(calls), workers or default_workers())
     if workers <= 1:
         return [function(**kwargs) for kwargs in calls]
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    try:
         futures = [pool.submit(function, **kwargs) for kwargs in calls]
-        return [f.result() for f in futures]
+        results = [f.result() for f in futures]
+    except BaseException:  # Ctrl-C reaches only this process: end the workers rather than wait for them
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+    return results

@@ -12,42 +12,40 @@ The loop, for every run of the population::
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint, seed_states, uniform
-from ..planning._tables import start_state, tables
+from .._numba import jit, randint
 from . import exploration as _exploration
-from .exploration import COUNT, EPSILON, directed_action, greedy_action, reward_bonus, row_max
-from .population import run_all
-from .schedules import Schedule, linear, make, schedule_value
+from ._core import Population, TabularRuns, check_memory, exploration_schedule, explores, greedy_action, row_max
+from ._parallel import CHECK_MASK, new_stop_flag, run_all
+from .exploration import COUNT, EPSILON, directed_action, reward_bonus
+from .schedules import Schedule, constant, make, schedule_value
 
 
 @jit
 def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng, Q, N, rewards, values, every,
-                   recent):
+                   recent, stop):
     """One agent's training run; writes ``Q``, visit counts ``N`` and per-step ``rewards``, and
     returns the state it ends in (so a run can be continued in segments, as PBT does).
 
     ``alpha`` and ``explore`` are encoded schedules; if ``every`` > 0 the state values
     max_a Q(s, a) are copied into ``values`` every ``every`` steps. If ``recent`` holds w > 1
-    slots, the update learns from the mean reward of the last w steps (reward shaping).
+    slots, the update learns from the mean reward of the last w steps (reward shaping). The
+    run returns early when ``stop[0]`` is set (Ctrl-C; see :mod:`._parallel`).
     """
-    n_actions = Q.shape[1]
     window, recent_sum = recent.shape[0], 0.0
+    scores = np.empty((1, Q.shape[1]))  # scratch row for UCB1's argmax
     s = start
     snapshot, next_snapshot = 0, every if every > 0 else budget + 1  # a counter: no modulo per step
     for t in range(budget):
+        if (t & CHECK_MASK) == 0 and stop[0] != 0:
+            return s
         level = schedule_value(explore, t)  # ε, or τ for Boltzmann
         if strategy == EPSILON or strategy == COUNT:
-            if uniform(rng) < level:
-                a = randint(rng, n_actions)  # explore
-            else:
-                a = greedy_action(Q, s, rng)  # exploit, ties at random
+            a = randint(rng, Q.shape[1]) if explores(rng, level) else greedy_action(Q, s, rng)  # random ties
         else:
-            a = directed_action(Q, N, s, t, strategy, level, c, rng)  # Boltzmann, UCB1
+            a = directed_action(Q, N, s, t, strategy, level, c, rng, scores)  # Boltzmann, UCB1
         s_next, r = T[s, a], R[s, a]
         N[s, a] += 1
         learned = r
@@ -66,87 +64,18 @@ def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng,
     return s
 
 
-@dataclass(frozen=True)
-class TabularRuns:
-    """A population of tabular training runs.
+def q_learning_segment(T, R, state: int, steps: int, *, alpha: float, gamma: float, epsilon: float, rng, Q, N,
+                       rewards, stop=None) -> int:
+    """Continue one ε-greedy Q-learning run for ``steps`` steps with constant α, γ and ε.
 
-    Attributes
-    ----------
-    rewards : ndarray (n_runs, budget)
-        Reward of every step of every run.
-    Q : ndarray (n_runs, n_states, n_actions)
-        Final Q-tables.
-    visits : ndarray of int64 (n_runs, n_states, n_actions)
-        How often each run tried each pair.
-    seeds : ndarray of int64
-        The seed of each run, in order.
-    values : ndarray (n_runs, n_snapshots, n_states)
-        Snapshots of max_a Q(s, a) every ``config['record_every']`` steps (empty unless asked).
-    config : dict
-        The hyperparameters of the call.
-    model : dict
-        For model-based agents, the learned model of each run (see the agent's docstring).
+    For PBT, which trains members in segments and changes their hyperparameters in between:
+    ``rng`` is the run's generator row, ``Q`` and ``N`` its tables (updated in place), ``rewards``
+    its (steps,) slice of the reward trace. Returns the state the run ends in.
     """
-
-    rewards: np.ndarray
-    Q: np.ndarray
-    visits: np.ndarray
-    seeds: np.ndarray
-    values: np.ndarray
-    config: dict = field(default_factory=dict)
-    model: dict = field(default_factory=dict)
-
-    @property
-    def policies(self) -> np.ndarray:
-        """Greedy policy of each final Q-table (lowest action index on ties), (n_runs, n_states)."""
-        return np.argmax(self.Q, axis=2)
-
-
-@dataclass
-class Population:
-    """What every tabular agent sets up: checked tables and arguments, and one row per run of the
-    Q-table, visit counts, reward trace and random generator."""
-
-    T: np.ndarray
-    R: np.ndarray
-    start: int
-    budget: int
-    seeds: np.ndarray
-    alpha: Schedule
-    gamma: float
-    Q: np.ndarray
-    N: np.ndarray
-    rewards: np.ndarray
-    rng: np.ndarray
-
-    @classmethod
-    def create(cls, mdp, budget, seeds, alpha, gamma) -> Population:
-        T, R = tables(mdp)
-        start = start_state(mdp, None)
-        budget = _validate.positive_int("budget", budget)
-        seeds = _validate.seeds(seeds)
-        alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
-        gamma = _validate.gamma(gamma)
-        shape = (len(seeds),) + T.shape
-        return cls(T, R, start, budget, seeds, alpha_s, gamma, np.zeros(shape), np.zeros(shape, dtype=np.int64),
-                   np.empty((len(seeds), budget)), seed_states(seeds))
-
-    def empty_model(self):
-        """A learned model per run: every pair a self-loop with reward 0 until it is tried."""
-        n_runs, (n_states, n_actions) = len(self.seeds), self.T.shape
-        model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(n_runs, axis=0)
-        return model_next, np.zeros((n_runs, n_states, n_actions))
-
-
-def exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon) -> Schedule:
-    """The ε schedule of an ε-greedy agent: ``epsilon`` if given, else linear ε_start → ε_end
-    over ``eps_decay`` steps (default 60 % of the budget)."""
-    if epsilon is None:
-        eps_decay = int(round(0.6 * budget)) if eps_decay is None else eps_decay
-        eps_decay = _validate.positive_int("eps_decay", eps_decay)
-        epsilon = linear(_validate.real("eps_start", eps_start, low=0, high=1),
-                         _validate.real("eps_end", eps_end, low=0, high=1), eps_decay)
-    return make(epsilon, "epsilon").check_range("epsilon", 0.0, 1.0)
+    empty = np.zeros((0, T.shape[0]))
+    return int(q_learning_run(T, R, state, steps, constant(alpha).as_array(), gamma, constant(epsilon).as_array(),
+                              EPSILON, 0.0, rng, Q, N, rewards, empty, 0, np.zeros(1),
+                              new_stop_flag() if stop is None else stop))
 
 
 def q_learning(
@@ -205,8 +134,7 @@ def q_learning(
     TabularRuns
     """
     pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    T, R, start, budget, seeds, alpha_s, gamma = pop.T, pop.R, pop.start, pop.budget, pop.seeds, pop.alpha, pop.gamma
-    if exploration not in _exploration.STRATEGIES:
+    if not isinstance(exploration, str) or exploration not in _exploration.STRATEGIES:
         raise ValueError(f"exploration={exploration!r} is invalid: expected one of {sorted(_exploration.STRATEGIES)}")
     strategy = _exploration.STRATEGIES[exploration]
     if exploration == "boltzmann":
@@ -217,20 +145,21 @@ def q_learning(
             raise ValueError(f"tau={tau!r} is invalid: the temperature must stay > 0")
         constant_c = 0.0
     else:
-        explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+        explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
         constant_c = {"count": _validate.real("beta", beta, low=0), "ucb": _validate.real("c", c, low=0)}.get(exploration, 0.0)
     record_every = _validate.integer("record_every", record_every, low=0)
-    reward_window = _validate.positive_int("reward_window", reward_window)
-    n_runs, n_states = len(seeds), T.shape[0]
-    Q, N, rewards, rng = pop.Q, pop.N, pop.rewards, pop.rng
-    values = np.zeros((n_runs, budget // record_every if record_every else 0, n_states))
-    alpha_a, explore_a = alpha_s.as_array(), explore.as_array()
+    reward_window = _validate.integer("reward_window", reward_window, low=1, high=pop.budget)
+    n_snapshots = pop.budget // record_every if record_every else 0
+    check_memory(pop.n_runs * n_snapshots * pop.T.shape[0] * 8.0, f"record_every={record_every} with budget={pop.budget}")
+    values = np.zeros((pop.n_runs, n_snapshots, pop.T.shape[0]))
+    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
 
     def run(k):
-        q_learning_run(T, R, start, budget, alpha_a, gamma, explore_a, strategy, constant_c, rng[k],
-                       Q[k], N[k], rewards[k], values[k], record_every, np.zeros(reward_window))
+        q_learning_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, strategy, constant_c,
+                       pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(reward_window),
+                       pop.stop)
 
-    run_all(run, n_runs, progress=progress and "Q-learning")
-    config = dict(agent="q_learning", budget=budget, alpha=alpha_s, gamma=gamma, exploration=exploration,
+    run_all(run, pop.n_runs, progress=progress and "Q-learning", stop=pop.stop)
+    config = dict(agent="q_learning", budget=pop.budget, alpha=pop.alpha, gamma=pop.gamma, exploration=exploration,
                   schedule=explore, constant=constant_c, record_every=record_every, reward_window=reward_window)
-    return TabularRuns(rewards, Q, N, seeds, values, config)
+    return pop.result(config, values=values)

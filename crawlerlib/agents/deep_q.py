@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import _validate
 from ..planning._tables import start_state, tables
-from .q_learning import TabularRuns, exploration_schedule
+from ._core import TabularRuns, check_memory, exploration_schedule
 
 FEATURES = ("angles", "one_hot")
 
@@ -151,7 +151,7 @@ def _huber_grad(delta, kind):
 def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: float = 1e-3, batch: int = 32,
         buffer: int = 50_000, target_sync: int = 1_000, train_every: int = 4, warmup: int = 1_000,
         gamma: float = 0.99, loss: str = "huber", eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
-        epsilon=None, reward_window: int = 1, dtype=np.float32) -> TabularRuns:
+        epsilon=None, reward_window: int = 1, dtype=np.float32, progress: bool = False) -> TabularRuns:
     """Train one DQN per seed on ``mdp``; returns per-step rewards and each network's final Q-table.
 
     Parameters
@@ -177,6 +177,8 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     dtype : numpy dtype
         Precision of the networks (float32 by default, for speed; the tests check the
         gradients in float64).
+    progress : bool
+        Show a progress bar over the steps.
 
     Returns
     -------
@@ -200,9 +202,11 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     if loss not in ("huber", "mse"):
         raise ValueError(f"loss={loss!r} is invalid: expected 'huber' or 'mse'")
     explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+    n, (n_states, n_actions) = len(seeds), T.shape
+    check_memory(n * (budget * 8.0 + min(buffer, budget) * 32.0 + (n_states * n_states * 8.0 if features == "one_hot" else 0)),
+                 f"budget={budget} with {n} seeds and buffer={buffer}")
     phi = state_features(mdp, features).astype(dtype)
 
-    n, (n_states, n_actions) = len(seeds), T.shape
     rngs = [np.random.default_rng(np.random.SeedSequence(int(seed))) for seed in seeds]
     net = MLP((phi.shape[1], *hidden, n_actions), rngs, dtype=dtype)
     target_net = MLP.__new__(MLP)  # the same architecture; its parameters θ⁻ are replaced at every sync
@@ -215,8 +219,15 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     sync_steps = []
     epsilons = explore(np.arange(budget))
     block = 4096  # each network draws its own random numbers, a block of steps at a time
-    for t in range(budget):
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=budget, desc="DQN", unit="step", unit_scale=True, leave=False)
+    for t in range(budget):  # a Python loop: Ctrl-C interrupts it between any two steps
         if t % block == 0:
+            if bar is not None:
+                bar.update(min(block, budget - t))
             draws = [_random_block(rng, block, n_actions, batch, train_every) for rng in rngs]
             explore_u, random_a, tie_noise, batch_u = (np.stack(parts) for parts in zip(*draws))
         k = t % block
@@ -242,6 +253,8 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
         if (t + 1) % target_sync == 0:
             target_net.params = net.copy_params()
             sync_steps.append(t + 1)
+    if bar is not None:
+        bar.close()
     q_table, _ = net.forward(np.broadcast_to(phi, (n, *phi.shape)))
     config = dict(agent="dqn", budget=budget, hidden=hidden, features=features, lr=lr, batch=batch, buffer=buffer,
                   target_sync=target_sync, train_every=train_every, warmup=warmup, gamma=gamma, loss=loss,

@@ -1,0 +1,171 @@
+"""What every tabular agent shares: the population of runs it trains, the result it returns, the
+ε schedule, and the small pieces of every learning loop (max of a row, the greedy action with
+random ties, the ε-greedy coin).
+
+The loop helpers are inlined into each agent's kernel at numba's IR level
+(``inline="always"``), so writing them once costs nothing in speed: the benchmark's
+crawlerlib / C ratio is the same as with the lines written out in each loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit_inline, randint, seed_states, uniform
+from ..planning._tables import start_state, tables
+from ._parallel import new_stop_flag
+from .schedules import Schedule, linear, make
+
+
+@jit_inline
+def row_max(Q, s):
+    """max_a Q[s, a]."""
+    best = Q[s, 0]
+    for a in range(1, Q.shape[1]):
+        if Q[s, a] > best:
+            best = Q[s, a]
+    return best
+
+
+@jit_inline
+def greedy_action(Q, s, rng):
+    """argmax_a Q[s, a] with ties broken uniformly at random (reservoir sampling).
+
+    The one tie rule of every agent: R-MAX and UCB1 call it on a one-row table of their scores.
+    """
+    best_action, best, ties = 0, Q[s, 0], 1
+    for a in range(1, Q.shape[1]):
+        v = Q[s, a]
+        if v > best:
+            best_action, best, ties = a, v, 1
+        elif v == best:
+            ties += 1
+            if randint(rng, ties) == 0:
+                best_action = a
+    return best_action
+
+
+@jit_inline
+def explores(rng, epsilon):
+    """The ε-greedy coin: True, with probability ε, when the agent should take a random action.
+
+    Every ε-greedy kernel chooses its action in one line with the two helpers::
+
+        a = randint(rng, n_actions) if explores(rng, eps) else greedy_action(Q, s, rng)
+
+    (A single helper taking the table and returning the action would be tidier, but numba
+    inlines a helper that passes the table on to another inlined helper into a loop that runs
+    at half the speed: measured, 37 against 81 M steps/s.)
+    """
+    return uniform(rng) < epsilon
+
+
+@dataclass(frozen=True)
+class TabularRuns:
+    """A population of training runs.
+
+    Attributes
+    ----------
+    rewards : ndarray (n_runs, budget)
+        Reward of every step of every run.
+    Q : ndarray (n_runs, n_states, n_actions)
+        Final Q-tables.
+    visits : ndarray of int64 (n_runs, n_states, n_actions)
+        How often each run tried each pair.
+    seeds : ndarray of int64
+        The seed of each run, in order.
+    values : ndarray (n_runs, n_snapshots, n_states)
+        Snapshots of max_a Q(s, a) every ``config['record_every']`` steps (empty unless asked).
+    config : dict
+        The hyperparameters of the call.
+    model : dict
+        For model-based agents, the learned model of each run (see the agent's docstring).
+    """
+
+    rewards: np.ndarray
+    Q: np.ndarray
+    visits: np.ndarray
+    seeds: np.ndarray
+    values: np.ndarray
+    config: dict = field(default_factory=dict)
+    model: dict = field(default_factory=dict)
+
+    @property
+    def policies(self) -> np.ndarray:
+        """Greedy policy of each final Q-table (lowest action index on ties), (n_runs, n_states)."""
+        return np.argmax(self.Q, axis=2)
+
+
+#: the most memory one call may ask for its per-run arrays before it is refused (a ValueError
+#: naming the argument), well under what this course's machines hold
+MAX_BYTES = 8 * 2**30
+
+
+def check_memory(n_bytes: float, what: str) -> None:
+    """Refuse, before allocating, arrays that would not fit: ``what`` names the arguments to blame."""
+    if n_bytes > MAX_BYTES:
+        raise ValueError(f"{what} is invalid: it needs about {n_bytes / 2**30:.1f} GiB of memory "
+                         f"(at most {MAX_BYTES / 2**30:.0f} GiB is allowed)")
+
+
+@dataclass
+class Population:
+    """What every tabular agent sets up: checked tables and arguments, and one row per run of the
+    Q-table, visit counts, reward trace and random generator."""
+
+    T: np.ndarray
+    R: np.ndarray
+    start: int
+    budget: int
+    seeds: np.ndarray
+    alpha: Schedule
+    gamma: float
+    Q: np.ndarray
+    N: np.ndarray
+    rewards: np.ndarray
+    rng: np.ndarray
+    stop: np.ndarray
+
+    @classmethod
+    def create(cls, mdp, budget, seeds, alpha, gamma, extra_bytes_per_step: int = 0) -> Population:
+        T, R = tables(mdp)
+        start = start_state(mdp, None)
+        budget = _validate.positive_int("budget", budget)
+        seeds = _validate.seeds(seeds)
+        alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
+        gamma = _validate.gamma(gamma)
+        n = len(seeds)
+        check_memory(n * (budget * (8 + extra_bytes_per_step) + T.size * 24), f"budget={budget} with {n} seeds")
+        shape = (n,) + T.shape
+        return cls(T, R, start, budget, seeds, alpha_s, gamma, np.zeros(shape), np.zeros(shape, dtype=np.int64),
+                   np.empty((n, budget)), seed_states(seeds), new_stop_flag())
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.seeds)
+
+    def empty_model(self):
+        """A learned model per run: every pair a self-loop with reward 0 until it is tried."""
+        n_states, n_actions = self.T.shape
+        model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(self.n_runs, axis=0)
+        return model_next, np.zeros((self.n_runs, n_states, n_actions))
+
+    def result(self, config: dict, model: dict | None = None, values: np.ndarray | None = None) -> TabularRuns:
+        """The :class:`TabularRuns` of this population, once its runs have trained."""
+        if values is None:
+            values = np.zeros((self.n_runs, 0, self.T.shape[0]))
+        return TabularRuns(self.rewards, self.Q, self.N, self.seeds, values, config, model or {})
+
+
+def exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon) -> Schedule:
+    """The ε schedule of an ε-greedy agent: ``epsilon`` if given, else linear ε_start → ε_end
+    over ``eps_decay`` steps (default 60 % of the budget)."""
+    if epsilon is None:
+        eps_decay = int(round(0.6 * budget)) if eps_decay is None else eps_decay
+        eps_decay = _validate.positive_int("eps_decay", eps_decay)
+        epsilon = linear(_validate.real("eps_start", eps_start, low=0, high=1),
+                         _validate.real("eps_end", eps_end, low=0, high=1), eps_decay)
+    return make(epsilon, "epsilon").check_range("epsilon", 0.0, 1.0)
