@@ -49,8 +49,9 @@ class CrawlerMDP:
     n_actions = 4
 
     def __post_init__(self):
-        n_arm = _validate.integer("n_arm", self.n_arm, low=2)
-        n_hand = _validate.integer("n_hand", self.n_hand, low=2)
+        n_arm = _validate.integer("n_arm", self.n_arm, low=2, high=physics.MAX_BUCKETS)
+        n_hand = _validate.integer("n_hand", self.n_hand, low=2, high=physics.MAX_BUCKETS)
+        _validate.memory(n_arm * n_hand * 4 * 64.0, f"n_arm={n_arm} with n_hand={n_hand}")
         T, R = _compile_tables(n_arm, n_hand)
         T.flags.writeable = False
         R.flags.writeable = False

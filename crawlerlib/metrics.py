@@ -19,14 +19,15 @@ import numpy as np
 
 from . import _validate
 from .planning import limit_cycle
+from .planning._tables import tables
 
 #: the window of every trailing mean the course reports (max_v, t85, learning curves): 1,000 steps
 WINDOW = 1000
 
 
 def _traces(rewards, window: int | None = None) -> tuple[np.ndarray, bool]:
-    r = np.asarray(rewards, dtype=np.float64)
-    if r.ndim not in (1, 2) or r.shape[-1] == 0:
+    r = _validate.float_array("rewards", rewards, ndim=(1, 2))
+    if r.shape[-1] == 0 or r.size == 0:
         raise ValueError(f"rewards of shape {r.shape} is invalid: expected (B,) or (n_runs, B) with B >= 1")
     if window is not None and r.shape[-1] < window:
         raise ValueError(f"window={window} is invalid: it must not exceed the trace length {r.shape[-1]}")
@@ -62,7 +63,7 @@ def mean_velocity(rewards):
 def percent_of_optimum(value, v_star: float):
     """``value`` as a percentage of the optimum ``v_star`` (> 0)."""
     v_star = _validate.real("v_star", v_star, low=0.0, low_open=True)
-    return 100.0 * np.asarray(value, dtype=float) / v_star
+    return 100.0 * _validate.float_array("value", value) / v_star
 
 
 def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: int = WINDOW):
@@ -86,9 +87,10 @@ def greedy_velocity(mdp, Q):
     is a fixed function of the table; on a deterministic MDP it ends in a cycle whose mean
     reward is its velocity. ``Q`` may be (n_states, n_actions) or (n_runs, n_states, n_actions).
     """
-    Q = np.asarray(Q, dtype=float)
-    if Q.ndim not in (2, 3) or Q.shape[-2:] != np.shape(mdp.T):
-        raise ValueError(f"Q of shape {Q.shape} is invalid: expected (n_runs,) + {np.shape(mdp.T)}")
+    T, _ = tables(mdp)
+    Q = _validate.float_array("Q", Q, ndim=(2, 3))
+    if Q.shape[-2:] != T.shape:
+        raise ValueError(f"Q of shape {Q.shape} is invalid: expected {T.shape} or (n_runs,) + {T.shape}")
     values = [limit_cycle(mdp, np.argmax(q, axis=1)).mean_reward for q in np.reshape(Q, (-1,) + Q.shape[-2:])]
     return values[0] if Q.ndim == 2 else np.array(values)
 
@@ -112,12 +114,11 @@ class Summary:
 
 def summarize(values, confidence: float = 0.95, n_boot: int = 2000, seed: int = 0) -> Summary:
     """Median, interquartile range and a percentile-bootstrap CI of the median over seeds."""
-    v = np.asarray(values, dtype=float).ravel()
-    if v.size == 0 or not np.isfinite(v).all():
-        raise ValueError(f"values={values!r} is invalid: expected one or more finite numbers")
+    v = _validate.float_array("values", values, min_size=1).ravel()
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
     n_boot = _validate.positive_int("n_boot", n_boot)
-    rng = np.random.default_rng(seed)
+    _validate.memory(n_boot * v.size * 16.0, f"n_boot={n_boot} with {v.size} values")
+    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     medians = np.median(rng.choice(v, size=(n_boot, v.size), replace=True), axis=1)
     lo, hi = np.quantile(medians, [(1 - confidence) / 2, (1 + confidence) / 2])
     q25, med, q75 = np.quantile(v, [0.25, 0.5, 0.75])

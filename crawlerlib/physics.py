@@ -26,6 +26,8 @@ ARM_RANGE = (-np.pi / 6, np.pi / 6)
 HAND_RANGE = (-5 * np.pi / 6, 0.0)
 
 ARM_UP, ARM_DOWN, HAND_UP, HAND_DOWN = 0, 1, 2, 3
+#: the finest resolution of one joint (the study uses 36 and 52; 10,000 is already far beyond use)
+MAX_BUCKETS = 10_000
 ACTION_NAMES = ("arm up", "arm down", "hand up", "hand down")
 #: (Δi, Δj) of each action on the (arm bucket, hand bucket) grid
 ACTION_DELTAS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1)], dtype=np.int64)
@@ -35,19 +37,19 @@ INVERSE_ACTION = np.array([ARM_DOWN, ARM_UP, HAND_DOWN, HAND_UP], dtype=np.int64
 
 def arm_angles(n_arm: int) -> np.ndarray:
     """The ``n_arm`` evenly spaced arm angles θ_i, both ends of [−π/6, π/6] included."""
-    n_arm = _validate.integer("n_arm", n_arm, low=2)
+    n_arm = _validate.integer("n_arm", n_arm, low=2, high=MAX_BUCKETS)
     return np.linspace(*ARM_RANGE, n_arm)
 
 
 def hand_angles(n_hand: int) -> np.ndarray:
     """The ``n_hand`` evenly spaced hand angles φ_j, both ends of [−5π/6, 0] included."""
-    n_hand = _validate.integer("n_hand", n_hand, low=2)
+    n_hand = _validate.integer("n_hand", n_hand, low=2, high=MAX_BUCKETS)
     return np.linspace(*HAND_RANGE, n_hand)
 
 
 def tip_position(theta, phi):
     """Position (x, y) of the hand's tip relative to the body's ground corner."""
-    theta, phi = np.asarray(theta, dtype=float), np.asarray(phi, dtype=float)
+    theta, phi = _validate.float_array("theta", theta), _validate.float_array("phi", phi)
     x = ARM_LENGTH * np.cos(theta) + HAND_LENGTH * np.cos(phi) + BODY_WIDTH
     y = ARM_LENGTH * np.sin(theta) + HAND_LENGTH * np.sin(phi) + BODY_HEIGHT
     return x, y
@@ -66,8 +68,15 @@ def displacement(theta0, phi0, theta1, phi1):
 
     Works elementwise on arrays; returns a float or an array of the broadcast shape.
     """
-    x0, y0 = tip_position(theta0, phi0)
-    x1, y1 = tip_position(theta1, phi1)
+    angles = [_validate.float_array(name, v) for name, v in
+              (("theta0", theta0), ("phi0", phi0), ("theta1", theta1), ("phi1", phi1))]
+    try:
+        np.broadcast_shapes(*(a.shape for a in angles))
+    except ValueError:
+        raise ValueError(f"the angles' shapes {[a.shape for a in angles]} are invalid: they must broadcast together "
+                         "(theta0, phi0, theta1, phi1)") from None
+    x0, y0 = tip_position(angles[0], angles[1])
+    x1, y1 = tip_position(angles[2], angles[3])
     d0, d1 = np.hypot(x0, y0), np.hypot(x1, y1)
     with np.errstate(divide="ignore", invalid="ignore"):
         # where the straight segment between the two tips crosses the ground line y = 0,

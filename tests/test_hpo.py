@@ -26,7 +26,7 @@ def test_saturation_fit_recovers_known_parameters():
 
 
 def test_fits_reject_bad_input():
-    with pytest.raises(ValueError, match="budgets"):
+    with pytest.raises(ValueError, match="at least 2 budgets"):
         hpo.fit_power_law([1.0], [2.0])
     with pytest.raises(ValueError, match="> 0"):
         hpo.fit_saturation([1.0, 2.0], [0.0, 1.0])

@@ -33,11 +33,11 @@ REGISTRY = {
 }
 
 
-def get(name):
-    """The agent function called ``name`` (a key of :data:`REGISTRY`)."""
-    if not isinstance(name, str) or name not in REGISTRY:
-        raise ValueError(f"agent={name!r} is invalid: expected one of {sorted(REGISTRY)}")
-    return REGISTRY[name]
+def get(agent):
+    """The agent function called ``agent`` (a key of :data:`REGISTRY`)."""
+    if not isinstance(agent, str) or agent not in REGISTRY:
+        raise ValueError(f"agent={agent!r} is invalid: expected one of {sorted(REGISTRY)}")
+    return REGISTRY[agent]
 
 
 __all__ = [

@@ -99,16 +99,7 @@ class TabularRuns:
         return np.argmax(self.Q, axis=2)
 
 
-#: the most memory one call may ask for its per-run arrays before it is refused (a ValueError
-#: naming the argument), well under what this course's machines hold
-MAX_BYTES = 8 * 2**30
-
-
-def check_memory(n_bytes: float, what: str) -> None:
-    """Refuse, before allocating, arrays that would not fit: ``what`` names the arguments to blame."""
-    if n_bytes > MAX_BYTES:
-        raise ValueError(f"{what} is invalid: it needs about {n_bytes / 2**30:.1f} GiB of memory "
-                         f"(at most {MAX_BYTES / 2**30:.0f} GiB is allowed)")
+check_memory = _validate.memory
 
 
 @dataclass

@@ -18,6 +18,8 @@ one loop with batched matrix products. The pieces:
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from .. import _validate
@@ -190,21 +192,27 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     start = start_state(mdp, None)
     budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
-    hidden = tuple(_validate.positive_int("hidden", h) for h in hidden)
+    if isinstance(hidden, (numbers.Number, str)) or hidden is None:
+        raise ValueError(f"hidden={hidden!r} is invalid: expected a tuple of layer widths, e.g. (32, 32)")
+    hidden = tuple(_validate.integer("hidden", h, low=1, high=4096) for h in hidden)
+    features = _validate.choice("features", features, FEATURES)
     lr = _validate.real("lr", lr, low=0.0, low_open=True)
-    batch = _validate.positive_int("batch", batch)
     buffer = _validate.positive_int("buffer", buffer)
+    batch = _validate.integer("batch", batch, low=1, high=min(buffer, 50_000))
     target_sync = _validate.positive_int("target_sync", target_sync)
     train_every = _validate.positive_int("train_every", train_every)
     warmup = _validate.integer("warmup", warmup, low=1)
     gamma = _validate.gamma(gamma)
-    reward_window = _validate.positive_int("reward_window", reward_window)
-    if loss not in ("huber", "mse"):
-        raise ValueError(f"loss={loss!r} is invalid: expected 'huber' or 'mse'")
+    reward_window = _validate.integer("reward_window", reward_window, low=1, high=budget)
+    loss = _validate.choice("loss", loss, ("huber", "mse"))
+    progress = _validate.flag("progress", progress)
     explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
     n, (n_states, n_actions) = len(seeds), T.shape
-    check_memory(n * (budget * 8.0 + min(buffer, budget) * 32.0 + (n_states * n_states * 8.0 if features == "one_hot" else 0)),
-                 f"budget={budget} with {n} seeds and buffer={buffer}")
+    capacity = min(buffer, budget)  # never holds more than the run's transitions: the same samples, less memory
+    widest = max((n_states if features == "one_hot" else 2, *hidden, n_actions))
+    check_memory(n * (budget * 16.0 + capacity * 32.0 + 4096 * batch * 8.0 / train_every + 4 * batch * widest * 8.0)
+                 + (n_states * n_states * 8.0 if features == "one_hot" else 0),
+                 f"budget={budget} with {n} seeds, buffer and batch={batch}")
     phi = state_features(mdp, features).astype(dtype)
 
     rngs = [np.random.default_rng(np.random.SeedSequence(int(seed))) for seed in seeds]
@@ -212,7 +220,7 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     target_net = MLP.__new__(MLP)  # the same architecture; its parameters θ⁻ are replaced at every sync
     target_net.params = net.copy_params()
     adam = Adam(net.params, lr=lr)
-    memory = ReplayBuffer(n, buffer)
+    memory = ReplayBuffer(n, capacity)
     s = np.full(n, start)
     rewards = np.empty((n, budget))
     recent = np.zeros((n, reward_window))

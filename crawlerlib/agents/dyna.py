@@ -93,7 +93,7 @@ def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, al
         dyna_q_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, n_planning, kappa, pop.rng[k],
                    pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k], pop.stop)
 
-    run_all(run, pop.n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
+    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
     config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=pop.budget, n_planning=n_planning, kappa=kappa,
                   alpha=pop.alpha, gamma=pop.gamma, schedule=explore)
     return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

@@ -108,7 +108,7 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
                                  pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], first, nxt,
                                  *_heap.new_heap(n_pairs), pop.stop)
 
-    run_all(run, pop.n_runs, progress=progress and "prioritized sweeping", stop=pop.stop)
+    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "prioritized sweeping", stop=pop.stop)
     config = dict(agent="prioritized_sweeping", budget=pop.budget, n_planning=n_planning, theta=theta, alpha=pop.alpha,
                   gamma=pop.gamma, schedule=explore)
     return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

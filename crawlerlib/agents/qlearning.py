@@ -159,7 +159,7 @@ def q_learning(
                        pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(reward_window),
                        pop.stop)
 
-    run_all(run, pop.n_runs, progress=progress and "Q-learning", stop=pop.stop)
+    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "Q-learning", stop=pop.stop)
     config = dict(agent="q_learning", budget=pop.budget, alpha=pop.alpha, gamma=pop.gamma, exploration=exploration,
                   schedule=explore, constant=constant_c, record_every=record_every, reward_window=reward_window)
     return pop.result(config, values=values)

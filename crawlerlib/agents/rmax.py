@@ -166,7 +166,7 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
         r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
                   rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop)
 
-    run_all(run, n_runs, progress=progress and "R-MAX", stop=stop)
+    run_all(run, n_runs, progress=_validate.flag("progress", progress) and "R-MAX", stop=stop)
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
     Q = np.where(known, reward_mean + gamma * expected_next, v_max)
     config = dict(agent="r_max", budget=budget, r_max=r_max_value, m=m, sweeps=sweeps, gamma=gamma)

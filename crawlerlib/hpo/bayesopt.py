@@ -111,8 +111,16 @@ class GaussianProcess:
 
 def expected_improvement(mean, variance, best: float, xi: float = 0.0):
     """EI of maximisation at posterior ``mean``/``variance`` against the incumbent ``best``."""
+    mean = _validate.float_array("mean", mean)
+    variance = _validate.float_array("variance", variance)
+    if mean.shape != variance.shape:
+        raise ValueError(f"variance of shape {variance.shape} is invalid: expected the shape of mean, {mean.shape}")
+    if (variance < 0).any():
+        raise ValueError("variance is invalid: a variance cannot be negative")
+    best = _validate.real("best", best)
+    xi = _validate.real("xi", xi, low=0.0)
     sigma = np.sqrt(np.maximum(variance, 1e-18))
-    improvement = np.asarray(mean) - best - xi
+    improvement = mean - best - xi
     z = improvement / sigma
     return improvement * norm.cdf(z) + sigma * norm.pdf(z)
 
@@ -120,7 +128,8 @@ def expected_improvement(mean, variance, best: float, xi: float = 0.0):
 def latin_hypercube(n: int, d: int, seed: int = 0) -> np.ndarray:
     """n points in [0, 1]^d with exactly one point in each of the n equal strata of every dimension."""
     n, d = _validate.positive_int("n", n), _validate.positive_int("d", d)
-    rng = np.random.default_rng(seed)
+    _validate.memory(n * d * 24.0, f"n={n} with d={d}")
+    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     return np.column_stack([(rng.permutation(n) + rng.uniform(size=n)) / n for _ in range(d)])
 
 
@@ -135,7 +144,17 @@ class Space:
 
     @classmethod
     def of(cls, bounds: dict, log=()):
+        if not isinstance(bounds, dict) or not bounds:
+            raise ValueError(f"bounds={bounds!r} is invalid: expected a dict name → (low, high) with at least one entry")
+        if isinstance(log, str) or not isinstance(log, (tuple, list, set, frozenset)) or set(log) - set(bounds):
+            raise ValueError(f"log={log!r} is invalid: expected a tuple of names among {list(bounds)}")
         names = list(bounds)
+        for k in names:
+            box = bounds[k]
+            if not isinstance(box, (tuple, list)) or len(box) != 2:
+                raise ValueError(f"bounds[{k!r}]={box!r} is invalid: expected a pair (low, high)")
+            for end in box:
+                _validate.real(f"bounds[{k!r}]", end)
         low = np.array([bounds[k][0] for k in names], dtype=float)
         high = np.array([bounds[k][1] for k in names], dtype=float)
         for k, lo, hi in zip(names, low, high):
@@ -175,9 +194,15 @@ class BayesOptResult:
 def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 30, seed: int = 0,
               n_candidates: int = 3000, restarts: int = 3, keep_gps: bool = False) -> BayesOptResult:
     """Maximise ``objective(params: dict) -> float`` over the box ``bounds`` (name → (low, high))."""
+    if not callable(objective):
+        raise ValueError(f"objective={objective!r} is invalid: expected a function of a dict of parameters")
     space = Space.of(bounds, log)
-    n_init = _validate.positive_int("n_init", n_init)
-    n_iter = _validate.integer("n_iter", n_iter, low=0)
+    # the GP's cost grows as the cube of the points evaluated: a few hundred is what BO is for
+    n_init = _validate.integer("n_init", n_init, low=1, high=1000)
+    n_iter = _validate.integer("n_iter", n_iter, low=0, high=1000)
+    n_candidates = _validate.integer("n_candidates", n_candidates, low=1, high=10**6)
+    restarts = _validate.integer("restarts", restarts, low=1, high=100)
+    keep_gps = _validate.flag("keep_gps", keep_gps)
     design_seed, candidate_stream, fit_stream = _seeding.spawn(seed, 3)  # one stream per use, never shared
     rng = np.random.default_rng(candidate_stream)
     fit_seeds = fit_stream.generate_state(max(n_iter, 1), dtype=np.uint32)  # the GP fit of iteration it

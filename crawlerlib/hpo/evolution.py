@@ -31,14 +31,17 @@ class BandTrajectory:
 def evolve_band(score, low: float, high: float, population: int = 10, generations: int = 5, keep: float = 0.3,
                 margin: float = 0.15, seed: int = 0) -> BandTrajectory:
     """Run the band loop. ``score(values) -> scores`` evaluates an array of values at once."""
+    if not callable(score):
+        raise ValueError(f"score={score!r} is invalid: expected a function of an array of values")
     low = _validate.real("low", low, low=0.0, low_open=True)
     high = _validate.real("high", high, low=0.0, low_open=True)
     if low >= high:
         raise ValueError(f"low={low!r}, high={high!r} are invalid: expected low < high")
-    population = _validate.integer("population", population, low=2)
-    generations = _validate.positive_int("generations", generations)
+    population = _validate.integer("population", population, low=2, high=100_000)
+    generations = _validate.integer("generations", generations, low=1, high=10_000)
     keep = _validate.real("keep", keep, low=0.0, high=1.0, low_open=True)
-    rng = np.random.default_rng(seed)
+    margin = _validate.real("margin", margin, low=0.0)
+    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     out = BandTrajectory()
     for _ in range(generations):
         values = np.exp(rng.uniform(np.log(low), np.log(high), population))

@@ -15,14 +15,19 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from .. import _validate
 
-def _check(B, y):
-    B, y = np.asarray(B, dtype=float), np.asarray(y, dtype=float)
-    if B.ndim != 1 or B.shape != y.shape[-1:] or len(B) < 2:
-        raise ValueError(f"budgets of shape {B.shape} and values of shape {y.shape} are invalid: "
-                         "expected at least 2 budgets and matching values")
-    if (B <= 0).any() or (y <= 0).any():
-        raise ValueError("budgets and values must all be > 0 for a fit in log space")
+
+def _check(B, y, y_name="y"):
+    B = _validate.float_array("B", B, ndim=1)
+    y = _validate.float_array(y_name, y, ndim=(1, 2))
+    if B.shape != y.shape[-1:] or len(B) < 2:
+        raise ValueError(f"B of shape {B.shape} and {y_name} of shape {y.shape} are invalid: "
+                         "expected at least 2 budgets and a value for each")
+    if (B <= 0).any():
+        raise ValueError("B is invalid: budgets must all be > 0 for a fit in log space")
+    if (y <= 0).any():
+        raise ValueError(f"{y_name} is invalid: values must all be > 0 for a fit in log space")
     return B, y
 
 
@@ -70,10 +75,11 @@ def _saturation(B, y):
 def _fit(law, estimate, B, y, replicates, confidence):
     """The law's parameters fitted to ``y``, with percentile intervals over the bootstrap replicates."""
     B, y = _check(B, y)
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
     point = estimate(B, y)
     if replicates is None:
         return law(*point)
-    _, replicates = _check(B, np.asarray(replicates))
+    _, replicates = _check(B, replicates, "replicates")
     intervals = _interval(np.array([estimate(B, r) for r in replicates]), confidence)
     return law(*point, *(tuple(ci) for ci in intervals))
 

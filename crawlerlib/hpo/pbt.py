@@ -63,14 +63,15 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
         raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
     T, R = tables(mdp)
     start = start_state(mdp, None)
-    members = _validate.integer("members", members, low=4)
-    long_factor = _validate.positive_int("long_factor", long_factor)
+    members = _validate.integer("members", members, low=4, high=10_000)
+    long_factor = _validate.integer("long_factor", long_factor, low=1, high=1000)
     budget = _validate.positive_int("budget", budget) * (long_factor if variant == "long" else 1)
     interval = _validate.positive_int("interval", interval)
     if interval > budget:
         raise ValueError(f"interval={interval} is invalid: it must not exceed the budget {budget}")
     quantile = _validate.real("quantile", quantile, low=0.0, high=0.5, low_open=True)
-    subs = _validate.positive_int("sub_agents", sub_agents) if variant == "multi" else 1
+    subs = _validate.integer("sub_agents", sub_agents, low=1, high=1000)
+    subs = subs if variant == "multi" else 1
     n_states, n_actions = T.shape
     n = members * subs
     from ..agents._core import check_memory

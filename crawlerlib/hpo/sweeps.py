@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate, agents, metrics
+from ..planning._tables import start_state, tables
 
 METRICS = ("max_v", "mean_v", "greedy_v")
 
@@ -49,7 +50,8 @@ class SweepResult:
         return np.array([config[key] for config in self.configs])
 
 
-def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None = None, progress: bool = True) -> SweepResult:
+def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None = None,
+          progress: bool = True) -> SweepResult:
     """Train ``agent`` with every configuration in ``configs`` on every seed.
 
     Parameters
@@ -66,7 +68,10 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
     progress : bool
         Show a progress bar over configurations.
     """
+    if not isinstance(agent, str) or agent not in agents.REGISTRY:
+        raise ValueError(f"agent={agent!r} is invalid: expected one of {sorted(agents.REGISTRY)}")
     train = agents.get(agent)
+    progress = _validate.flag("progress", progress)
     if isinstance(configs, dict) or isinstance(configs, str):
         raise ValueError(f"configs={configs!r} is invalid: expected a list of dicts of keyword arguments")
     try:
@@ -81,8 +86,11 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         unknown = set(config) - set(inspect.signature(train).parameters) - {"budget"}
         if unknown:
             raise ValueError(f"configs entry {config!r} is invalid: {agent} takes no {sorted(unknown)}")
-        if _validate.positive_int("budget", config["budget"]) < metrics.WINDOW:
-            raise ValueError(f"budget={config['budget']} is invalid: a sweep's metrics need at least {metrics.WINDOW} steps")
+        budget = config["budget"]
+        if isinstance(budget, bool) or not isinstance(budget, int) or budget < metrics.WINDOW:
+            raise ValueError(f"configs entry {config!r} is invalid: its budget must be an integer >= {metrics.WINDOW} "
+                             "(a sweep's metrics need that many steps)")
+    tables(mdp), start_state(mdp, None)
     seeds = _validate.seeds(seeds)
     if v_star is not None:
         v_star = _validate.real("v_star", v_star, low=0.0, low_open=True)
@@ -94,7 +102,10 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
 
         iterator = tqdm(configs, desc="sweep", unit="config", leave=False)
     for i, config in enumerate(iterator):
-        runs = train(mdp, seeds=seeds, **config)
+        try:
+            runs = train(mdp, seeds=seeds, **config)
+        except ValueError as error:  # the tables and seeds were checked above: the configuration is at fault
+            raise ValueError(f"configs[{i}] is invalid: {error}") from None
         out["max_v"][i] = metrics.max_velocity(runs.rewards)
         out["mean_v"][i] = metrics.mean_velocity(runs.rewards)
         out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
@@ -127,9 +138,12 @@ class Optimum:
 
 def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0) -> np.ndarray:
     """Index of the best configuration in each of ``n_boot`` resamples of the seeds (with replacement)."""
+    if not isinstance(result, SweepResult):
+        raise ValueError(f"result={result!r} is invalid: expected a SweepResult (from hpo.sweep)")
     values = result.values(metric)
     n_boot = _validate.positive_int("n_boot", n_boot)
-    rng = np.random.default_rng(seed)
+    _validate.memory(n_boot * values.shape[1] * 8.0, f"n_boot={n_boot}")
+    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
     return np.array([np.nanargmax(np.nanmean(values[:, p], axis=1)) for p in picks])
 
@@ -138,6 +152,11 @@ def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: i
                 confidence: float = 0.9) -> Optimum:
     """The configuration with the best mean over seeds, not the single luckiest run, and how sure
     we are: seeds are resampled with replacement and the argmax recomputed ``n_boot`` times."""
+    if not isinstance(result, SweepResult):
+        raise ValueError(f"result={result!r} is invalid: expected a SweepResult (from hpo.sweep)")
+    if not isinstance(key, str) or any(key not in config for config in result.configs):
+        raise ValueError(f"key={key!r} is invalid: expected a configuration key, one of {sorted(result.configs[0])}")
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
     means = np.nanmean(result.values(metric), axis=1)
     index = int(np.nanargmax(means))
     winners = bootstrap_winners(result, metric, n_boot, seed)

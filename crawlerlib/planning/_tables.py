@@ -11,13 +11,18 @@ def tables(mdp) -> tuple[np.ndarray, np.ndarray]:
         T, R = mdp.T, mdp.R
     except AttributeError:
         raise ValueError(f"mdp={mdp!r} is invalid: expected an object with T and R tables (e.g. CrawlerMDP)") from None
-    T = np.ascontiguousarray(T, dtype=np.int64)
-    R = np.ascontiguousarray(R, dtype=np.float64)
-    if T.ndim != 2 or T.shape != R.shape or T.shape[0] < 1:
+    T, R = np.asarray(T), np.asarray(R)
+    if not np.issubdtype(T.dtype, np.integer) or isinstance(T.flat[0] if T.size else 0, (bool, np.bool_)):
+        raise ValueError(f"mdp.T of dtype {T.dtype} is invalid: expected integer next states")
+    if not np.issubdtype(R.dtype, np.number) or np.issubdtype(R.dtype, np.complexfloating):
+        raise ValueError(f"mdp.R of dtype {R.dtype} is invalid: expected real rewards")
+    if T.ndim != 2 or T.shape != R.shape or T.shape[0] < 1 or T.shape[1] < 1:
         raise ValueError(f"mdp tables are invalid: T {T.shape} and R {R.shape} must both be (n_states, n_actions)")
     if T.min() < 0 or T.max() >= T.shape[0]:
         raise ValueError(f"mdp.T is invalid: next states must lie in [0, {T.shape[0] - 1}]")
-    return T, R
+    if not np.isfinite(R).all():
+        raise ValueError("mdp.R is invalid: every reward must be a finite number")
+    return np.ascontiguousarray(T, dtype=np.int64), np.ascontiguousarray(R, dtype=np.float64)
 
 
 def start_state(mdp, start) -> int:
@@ -32,9 +37,9 @@ def start_state(mdp, start) -> int:
 
 
 def policy_array(policy, n_states: int, n_actions: int) -> np.ndarray:
-    p = np.asarray(policy)
-    if p.shape != (n_states,) or not np.issubdtype(p.dtype, np.integer):
+    from .. import _validate
+
+    p = _validate.int_array("policy", policy, low=0, high=n_actions - 1)
+    if p.shape != (n_states,):
         raise ValueError(f"policy of shape {p.shape} is invalid: expected {n_states} integer actions")
-    if p.min() < 0 or p.max() >= n_actions:
-        raise ValueError(f"policy is invalid: actions must lie in [0, {n_actions - 1}]")
-    return p.astype(np.int64)
+    return p

@@ -75,6 +75,7 @@ def rollout(mdp, policy, steps: int = 2000, start=None) -> np.ndarray:
     T, R = tables(mdp)
     policy = policy_array(policy, *T.shape)
     steps = _validate.positive_int("steps", steps)
+    _validate.memory(steps * 8.0, f"steps={steps}")
     return _rollout(T, R, policy, start_state(mdp, start), steps)
 
 
@@ -84,8 +85,8 @@ def steps_to_distance(rewards, distance: float):
     ``rewards`` may be one trace (returns an int or None) or (n_runs, B) (returns a list).
     """
     distance = _validate.real("distance", distance, low=0.0, low_open=True)
-    r = np.asarray(rewards, dtype=float)
-    if r.ndim not in (1, 2) or r.shape[-1] == 0:
+    r = _validate.float_array("rewards", rewards, ndim=(1, 2), min_size=1)
+    if r.shape[-1] == 0:
         raise ValueError(f"rewards of shape {r.shape} is invalid: expected (B,) or (n_runs, B) with B >= 1")
     x = np.cumsum(np.atleast_2d(r), axis=1)
     reached = x >= distance

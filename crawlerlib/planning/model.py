@@ -47,14 +47,17 @@ class EmpiricalModel:
 def empirical_model(states, actions, next_states, rewards, n_states: int, n_actions: int = 4, start=None):
     """Build an :class:`EmpiricalModel` from arrays of observed transitions."""
     n_states = _validate.positive_int("n_states", n_states)
-    n_actions = _validate.positive_int("n_actions", n_actions)
-    s, a, s2 = (np.asarray(v, dtype=np.int64) for v in (states, actions, next_states))
-    r = np.asarray(rewards, dtype=np.float64)
-    if not (s.shape == a.shape == s2.shape == r.shape) or s.ndim != 1:
-        raise ValueError("states, actions, next_states and rewards must be 1-D arrays of equal length")
-    for name, v, hi in (("states", s, n_states), ("next_states", s2, n_states), ("actions", a, n_actions)):
-        if v.size and (v.min() < 0 or v.max() >= hi):
-            raise ValueError(f"{name} is invalid: values must lie in [0, {hi - 1}]")
+    n_actions = _validate.integer("n_actions", n_actions, low=1, high=1_000)
+    _validate.memory(n_states * n_actions * 40.0, f"n_states={n_states} with n_actions={n_actions}")
+    s = _validate.int_array("states", states, low=0, high=n_states - 1)
+    a = _validate.int_array("actions", actions, low=0, high=n_actions - 1)
+    s2 = _validate.int_array("next_states", next_states, low=0, high=n_states - 1)
+    r = _validate.float_array("rewards", rewards, ndim=1)
+    if not (s.shape == a.shape == s2.shape == r.shape):
+        raise ValueError(f"states, actions, next_states and rewards of lengths {len(s)}, {len(a)}, {len(s2)}, {len(r)} "
+                         "are invalid: expected 1-D arrays of equal length")
+    if start is not None:
+        start = _validate.state(start, n_states, "start")
     pair = s * n_actions + a
     counts = np.bincount(pair, minlength=n_states * n_actions)
     reward_sum = np.bincount(pair, weights=r, minlength=n_states * n_actions)
@@ -96,7 +99,11 @@ def random_walk(mdp, steps: int, seed: int = 0, start=None):
     the rewards :func:`crawlerlib.physics.displacement`, so nothing is read from ``mdp.T`` or
     ``mdp.R``: the walk is an independent witness of what the tables should say.
     """
+    for attribute in ("n_arm", "n_hand", "angles", "n_states"):
+        if not hasattr(mdp, attribute):
+            raise ValueError(f"mdp={mdp!r} is invalid: a random walk needs a CrawlerMDP (its joint geometry)")
     steps = _validate.positive_int("steps", steps)
+    _validate.memory(steps * 40.0, f"steps={steps}")
     seed = _validate.integer("seed", seed, low=0)
     rng = seed_states([seed])[0]
     s, a, s2 = _walk_buckets(mdp.n_arm, mdp.n_hand, start_state(mdp, start), steps, rng)

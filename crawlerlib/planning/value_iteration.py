@@ -89,9 +89,7 @@ def value_iteration(mdp, gamma: float = 0.99, tol: float = 1e-8, max_iter: int =
     gamma = _validate.gamma(gamma)
     tol = _validate.real("tol", tol, low=0.0, low_open=True)
     max_iter = _validate.positive_int("max_iter", max_iter)
-    V = np.zeros(T.shape[0]) if V0 is None else np.array(V0, dtype=np.float64)
-    if V.shape != (T.shape[0],):
-        raise ValueError(f"V0 of shape {V.shape} is invalid: expected ({T.shape[0]},)")
+    V = np.zeros(T.shape[0]) if V0 is None else _validate.float_array("V0", V0, shape=(T.shape[0],)).copy()
     _bellman_sweeps(T, R, gamma, tol, 1, V.copy())  # compile (or load from cache) outside the timing
     started = time.perf_counter()
     iterations, residual = _bellman_sweeps(T, R, gamma, tol, max_iter, V)
@@ -109,9 +107,7 @@ def greedy_policy(mdp, V, gamma: float = 0.99) -> np.ndarray:
     """Greedy policy π(s) = argmax_a [R(s,a) + γ V(T(s,a))], lowest action index on ties."""
     T, R = tables(mdp)
     gamma = _validate.gamma(gamma)
-    V = np.asarray(V, dtype=np.float64)
-    if V.shape != (T.shape[0],):
-        raise ValueError(f"V of shape {V.shape} is invalid: expected ({T.shape[0]},)")
+    V = _validate.float_array("V", V, shape=(T.shape[0],))
     return _argmax_lowest(R + gamma * V[T])
 
 
@@ -121,6 +117,7 @@ def policy_values(mdp, policy, gamma: float = 0.99) -> np.ndarray:
     gamma = _validate.gamma(gamma)
     n = T.shape[0]
     policy = policy_array(policy, n, T.shape[1])
+    _validate.memory(2.0 * n * n * 8, f"mdp with {n} states (a dense linear solve)")
     rows = np.arange(n)
     P = np.zeros((n, n))
     np.add.at(P, (rows, T[rows, policy]), 1.0)

@@ -72,13 +72,13 @@ def _run(means, strategy, param, horizon, rng, regret):
 def cumulative_regret(means, strategy: str, horizon: int = 1000, runs: int = 100, epsilon: float = 0.1,
                       c: float = 2.0, seed: int = 0) -> np.ndarray:
     """Mean cumulative pseudo-regret over ``runs`` runs of ``strategy``; shape (horizon,)."""
-    means = np.asarray(means, dtype=float)
-    if means.ndim != 1 or means.size < 2:
+    means = _validate.float_array("means", means, ndim=1)
+    if means.size < 2:
         raise ValueError(f"means of shape {means.shape} is invalid: expected at least 2 arm means")
-    if strategy not in STRATEGIES:
-        raise ValueError(f"strategy={strategy!r} is invalid: expected one of {STRATEGIES}")
+    strategy = _validate.choice("strategy", strategy, STRATEGIES)
     horizon = _validate.positive_int("horizon", horizon)
     runs = _validate.positive_int("runs", runs)
+    _validate.memory(runs * horizon * 8.0, f"runs={runs} with horizon={horizon}")
     param = {"ε-greedy": _validate.real("epsilon", epsilon, low=0.0, high=1.0),
              "UCB": _validate.real("c", c, low=0.0), "Thompson": 0.0}[strategy]
     code = STRATEGIES.index(strategy)

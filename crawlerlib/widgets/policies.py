@@ -8,8 +8,8 @@ from .. import _validate
 
 
 def _q(q) -> np.ndarray:
-    q = np.asarray(q, dtype=float)
-    if q.ndim != 1 or q.size < 2 or not np.isfinite(q).all():
+    q = _validate.float_array("q", q, ndim=1)
+    if q.size < 2:
         raise ValueError(f"q={q!r} is invalid: expected a 1-D array of at least 2 finite Q-values")
     return q
 

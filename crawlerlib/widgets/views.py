@@ -8,8 +8,9 @@ from __future__ import annotations
 import ipywidgets as w
 import numpy as np
 
-from .. import agents, metrics, physics, planning
+from .. import _validate, agents, metrics, physics, planning
 from ..drawing import CrawlerArtist
+from ..mdp import CrawlerMDP
 from . import bandits, policies
 from ._figure import FigureImage, Shows
 
@@ -29,6 +30,14 @@ class EpsilonTauExplorer(Shows):
     """
 
     def __init__(self, q=None, Q=None, mdp=None, tau: float = 0.3, epsilon: float = 0.1):
+        tau = _validate.real("tau", tau, low=1e-3, high=100.0)  # the slider's range
+        epsilon = _validate.real("epsilon", epsilon, low=0.0, high=1.0)
+        if Q is not None:
+            if not isinstance(mdp, CrawlerMDP):
+                raise ValueError(f"mdp={mdp!r} is invalid: a Q-table needs its CrawlerMDP, to name the states")
+            Q = _validate.float_array("Q", Q, shape=mdp.T.shape)
+        elif q is not None:
+            q = policies._q(q)
         self.Q, self.mdp = Q, mdp
         self.tau = w.FloatLogSlider(value=tau, base=10, min=-3, max=2, step=0.05, description="τ (softmax)",
                                     readout_format=".3g", continuous_update=True)
@@ -90,12 +99,14 @@ class BanditExplorer(Shows):
     """
 
     def __init__(self, seed: int = 0, horizon: int = 1000, runs: int = 100):
-        self.seed = seed
+        self.seed = _validate.integer("seed", seed, low=0)
+        horizon = _validate.integer("horizon", horizon, low=1, high=5000)  # the sliders' ranges
+        runs = _validate.integer("runs", runs, low=1, high=500)
         style = dict(continuous_update=False)
         self.epsilon = w.FloatSlider(value=0.1, min=0, max=0.5, step=0.01, description="ε", **style)
         self.c = w.FloatSlider(value=1.0, min=0, max=5, step=0.1, description="UCB c", **style)
-        self.horizon = w.IntSlider(value=horizon, min=100, max=5000, step=100, description="horizon", **style)
-        self.runs = w.IntSlider(value=runs, min=10, max=500, step=10, description="runs", **style)
+        self.horizon = w.IntSlider(value=horizon, min=min(100, horizon), max=5000, step=100, description="horizon", **style)
+        self.runs = w.IntSlider(value=runs, min=min(10, runs), max=500, step=10, description="runs", **style)
         self.new_arms = w.Button(description="new arm set", icon="refresh")
         self.new_arms.on_click(self._new_arms)
         for control in (self.epsilon, self.c, self.horizon, self.runs):
@@ -144,6 +155,8 @@ class BeTheCrawler(Shows):
     """Drive the crawler with its four buttons, or let the optimal policy play a cycle."""
 
     def __init__(self, mdp):
+        if not isinstance(mdp, CrawlerMDP):
+            raise ValueError(f"mdp={mdp!r} is invalid: expected a CrawlerMDP (the widget draws its arm)")
         self.mdp = mdp
         self.policy = planning.value_iteration(mdp, gamma=0.99).policy
         self.buttons = []
@@ -198,6 +211,8 @@ class BeTheCrawler(Shows):
 
 def schedule_curve(mdp, budget: int, eps_decay: int, seeds=range(5), alpha: float = 0.5, gamma: float = 0.95):
     """Q-learning with a linear ε schedule: (steps, median trailing-1000 velocity, max_v per seed)."""
+    if _validate.positive_int("budget", budget) < metrics.WINDOW:
+        raise ValueError(f"budget={budget} is invalid: a learning curve needs at least {metrics.WINDOW} steps")
     runs = agents.q_learning(mdp, budget=budget, seeds=seeds, alpha=alpha, gamma=gamma, eps_decay=eps_decay)
     velocity = metrics.trailing_mean(runs.rewards, window=metrics.WINDOW)
     return np.arange(metrics.WINDOW, budget + 1), np.median(velocity, axis=0), metrics.max_velocity(runs.rewards)

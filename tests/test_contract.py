@@ -1,0 +1,255 @@
+"""The API contract, tried as a careless user would: every public function answers a bad argument
+with a ``ValueError`` that names it, never another exception, a crash, a hang or a result.
+
+For each public function the table below gives a valid call and, for each argument, what is
+wrong with it: hypothesis draws wrong types, NaN and infinities, negative, zero and huge values,
+out-of-range indices and malformed tables, and every draw must raise ``ValueError`` naming the
+argument (or, for a table, the table).
+"""
+
+from __future__ import annotations
+
+import signal
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from crawlerlib import CrawlerMDP, agents, hpo, metrics, physics, planning, widgets
+from crawlerlib.agents import schedules
+
+SMALL = CrawlerMDP(3, 3)
+HUGE = 10**13
+
+
+class Tables:
+    """An MDP-like object with arbitrary tables (for malformed-table draws)."""
+
+    def __init__(self, T, R, start=0):
+        self.T, self.R, self.start = T, R, start
+
+    def __repr__(self):
+        return f"Tables(T={np.shape(self.T)}, R={np.shape(self.R)})"
+
+
+n, m = SMALL.n_states, SMALL.n_actions
+#: malformed tables: every function that reads an MDP refuses these
+BAD_TABLES = st.sampled_from([
+    None, "crawler", 3, object(),
+    Tables(np.full((n, m), n), SMALL.R),            # next state outside the states
+    Tables(np.full((n, m), -1), SMALL.R),
+    Tables(SMALL.T, np.full((n, m), np.nan)),       # NaN rewards
+    Tables(SMALL.T, np.full((n, m), np.inf)),
+    Tables(SMALL.T[:, :2], SMALL.R),                # shapes disagree
+    Tables(SMALL.T.astype(float) + 0.5, SMALL.R),   # fractional next states
+    Tables(SMALL.T.astype(bool), SMALL.R),
+    Tables(np.zeros((0, 4), dtype=int), np.zeros((0, 4))),
+])
+#: ... and those that start somewhere also refuse a start outside the states
+BAD_MDPS = st.one_of(BAD_TABLES, st.sampled_from([Tables(SMALL.T, SMALL.R, start=n), Tables(SMALL.T, SMALL.R, start=-1),
+                                                  Tables(SMALL.T, SMALL.R, start=True), Tables(SMALL.T, SMALL.R, start=0.5)]))
+NOT_NUMBERS = st.sampled_from([None, "1", [1], {}, True, False, object()])
+NON_FINITE = st.sampled_from([np.nan, np.inf, -np.inf])
+
+
+def bad_int(low=1, high=None):
+    """Not an integer in [low, high]: wrong types, floats, bools, out of range."""
+    options = [NOT_NUMBERS, NON_FINITE, st.floats(-1e6, 1e6).filter(lambda x: x != int(x)),
+               st.integers(max_value=low - 1)]
+    if high is not None:
+        options.append(st.integers(min_value=high + 1))
+    return st.one_of(options)
+
+
+def bad_real(low=None, high=None, low_open=False, high_open=False):
+    options = [NOT_NUMBERS, NON_FINITE]
+    if low is not None:
+        options.append(st.floats(max_value=low, exclude_max=not low_open, allow_nan=False, allow_infinity=False,
+                                 min_value=low - 1e6))
+    if high is not None:
+        options.append(st.floats(min_value=high, exclude_min=not high_open, allow_nan=False, allow_infinity=False,
+                                 max_value=high + 1e6))
+    return st.one_of(options)
+
+
+BAD_SEEDS = st.sampled_from([5, True, [], [-1], [0, True], [1, 1], [0.5], [[0]], "ab", None, [np.nan], [HUGE * HUGE]])
+BAD_GAMMA = bad_real(0.0, 1.0, high_open=True)
+BAD_ALPHA = bad_real(0.0, 1.0, low_open=True)
+BAD_PROB = bad_real(0.0, 1.0)
+BAD_TRACE = st.sampled_from([None, "r", [], [[]], np.zeros((2, 2, 2)), np.full(2000, np.nan), np.array(["a"] * 2000),
+                             np.full(2000, np.inf), object()])
+BAD_POLICY = st.sampled_from([None, "p", np.zeros(n + 1, dtype=int), np.full(n, 4), np.full(n, -1), np.full(n, 0.5),
+                              np.zeros((n, 2), dtype=int), [True] * n])
+BAD_Q = st.sampled_from([None, "Q", np.zeros((n, m + 1)), np.full((n, m), np.nan), np.zeros((2, 2, 2, 2)), np.zeros(n)])
+BAD_V = st.sampled_from([None, "V", np.zeros(n + 1), np.full(n, np.nan), np.full(n, np.inf), np.zeros((n, 2))])
+BAD_BOOL = st.sampled_from([None, "yes", 1, 0, 2.0, [True]])
+
+
+def _tiny_sweep():
+    return hpo.sweep(SMALL, [dict(budget=1000, eps_decay=500)], seeds=[0, 1], progress=False)
+
+
+AGENT_COMMON = dict(mdp=BAD_MDPS, budget=st.one_of(bad_int(1), st.just(HUGE)), seeds=BAD_SEEDS)
+TABULAR = dict(AGENT_COMMON, alpha=BAD_ALPHA, gamma=BAD_GAMMA, eps_start=BAD_PROB, eps_end=BAD_PROB,
+               eps_decay=bad_int(1), progress=BAD_BOOL)
+
+#: (function, a valid call, {argument: strategy of bad values})
+CASES = [
+    (agents.q_learning, dict(mdp=SMALL, budget=50, seeds=[0]),
+     dict(TABULAR, exploration=st.sampled_from(["greedy", None, 3, "EPSILON"]), beta=bad_real(0.0), c=bad_real(0.0),
+          record_every=st.one_of(bad_int(0), st.just(True)), reward_window=st.one_of(bad_int(1), st.just(10**9)),
+          epsilon=st.sampled_from(["0.1", [0.1], np.nan, 2.0, -0.5]))),
+    (agents.dyna_q, dict(mdp=SMALL, budget=50, seeds=[0]),
+     dict(TABULAR, n_planning=bad_int(0), kappa=bad_real(0.0))),
+    (agents.prioritized_sweeping, dict(mdp=SMALL, budget=50, seeds=[0]),
+     dict(TABULAR, n_planning=bad_int(1), theta=bad_real(0.0))),
+    (agents.r_max, dict(mdp=SMALL, budget=50, seeds=[0]),
+     dict(AGENT_COMMON, r_max=bad_real(0.0, low_open=True), m=st.one_of(bad_int(1), st.just(HUGE)),
+          sweeps=bad_int(1), gamma=BAD_GAMMA, tol=bad_real(0.0), progress=BAD_BOOL)),
+    (agents.dqn, dict(mdp=SMALL, budget=50, seeds=[0], hidden=(4,), warmup=10),
+     dict(AGENT_COMMON, hidden=st.sampled_from([(0,), (-1,), ("a",), 4, None, (True,), (HUGE,)]),
+          features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True), batch=bad_int(1, 50_000),
+          buffer=bad_int(1), target_sync=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
+          gamma=BAD_GAMMA, loss=st.sampled_from(["l1", None]), reward_window=bad_int(1), progress=BAD_BOOL)),
+    (agents.get, dict(agent="q_learning"), dict(agent=st.sampled_from(["schedules", "exploration", "Q", None, 1]))),
+    (planning.value_iteration, dict(mdp=SMALL),
+     dict(mdp=BAD_TABLES, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1), V0=BAD_V)),
+    (planning.max_mean_cycle, dict(mdp=SMALL), dict(mdp=BAD_TABLES)),
+    (planning.greedy_policy, dict(mdp=SMALL, V=np.zeros(n)), dict(mdp=BAD_TABLES, V=BAD_V, gamma=BAD_GAMMA)),
+    (planning.policy_values, dict(mdp=SMALL, policy=np.zeros(n, dtype=int)),
+     dict(mdp=BAD_TABLES, policy=BAD_POLICY, gamma=BAD_GAMMA)),
+    (planning.limit_cycle, dict(mdp=SMALL, policy=np.zeros(n, dtype=int)),
+     dict(mdp=BAD_MDPS, policy=BAD_POLICY, start=bad_int(0, n - 1))),
+    (planning.rollout, dict(mdp=SMALL, policy=np.zeros(n, dtype=int), steps=10),
+     dict(mdp=BAD_MDPS, policy=BAD_POLICY, steps=st.one_of(bad_int(1), st.just(HUGE)), start=bad_int(0, n - 1))),
+    (planning.steps_to_distance, dict(rewards=np.ones(10), distance=5.0),
+     dict(rewards=BAD_TRACE, distance=bad_real(0.0, low_open=True))),
+    (planning.random_walk, dict(mdp=SMALL, steps=10),
+     dict(mdp=BAD_MDPS, steps=st.one_of(bad_int(1), st.just(HUGE)), seed=bad_int(0), start=bad_int(0, n - 1))),
+    (planning.determinism_probe, dict(mdp=SMALL, steps=10),
+     dict(mdp=BAD_MDPS, steps=st.one_of(bad_int(1), st.just(HUGE)), seed=bad_int(0))),
+    (planning.empirical_model, dict(states=[0], actions=[0], next_states=[1], rewards=[0.0], n_states=n),
+     dict(states=st.sampled_from([[0.5], [-1], [n], None, "s", [0, 1]]), actions=st.sampled_from([[4], [-1], [0.5], None]),
+          next_states=st.sampled_from([[n], [1.5], None]), rewards=st.sampled_from([[np.nan], ["a"], None, [np.inf]]),
+          n_states=st.one_of(bad_int(1), st.just(HUGE)), n_actions=bad_int(1, 10**6), start=bad_int(0, n - 1))),
+    (metrics.trailing_mean, dict(rewards=np.ones(20), window=5), dict(rewards=BAD_TRACE, window=st.one_of(bad_int(1), st.just(21)))),
+    (metrics.max_velocity, dict(rewards=np.ones(20), window=5), dict(rewards=BAD_TRACE, window=bad_int(1))),
+    (metrics.mean_velocity, dict(rewards=np.ones(20)), dict(rewards=BAD_TRACE)),
+    (metrics.percent_of_optimum, dict(value=0.5, v_star=1.0),
+     dict(value=st.sampled_from([None, "a", np.nan, [np.inf], object()]), v_star=bad_real(0.0, low_open=True))),
+    (metrics.steps_to_fraction, dict(rewards=np.ones(20), ceiling=1.0, window=5),
+     dict(rewards=BAD_TRACE, ceiling=bad_real(0.0, low_open=True), fraction=bad_real(0.0, 1.0, low_open=True),
+          window=bad_int(1))),
+    (metrics.greedy_velocity, dict(mdp=SMALL, Q=np.zeros((n, m))), dict(mdp=BAD_TABLES, Q=BAD_Q)),
+    (metrics.summarize, dict(values=[1.0, 2.0]),
+     dict(values=st.sampled_from([[], None, "ab", [np.nan], [[1.0], [2.0, 3.0]]]),
+          confidence=bad_real(0.0, 1.0, low_open=True, high_open=True), n_boot=st.one_of(bad_int(1), st.just(HUGE)),
+          seed=bad_int(0))),
+    (physics.arm_angles, dict(n_arm=5), dict(n_arm=st.one_of(bad_int(2), st.just(HUGE)))),
+    (physics.hand_angles, dict(n_hand=5), dict(n_hand=st.one_of(bad_int(2), st.just(HUGE)))),
+    (physics.tip_position, dict(theta=0.0, phi=-1.0),
+     dict(theta=st.sampled_from([None, "a", np.nan]), phi=st.sampled_from([None, "a", np.inf]))),
+    (physics.displacement, dict(theta0=0.0, phi0=-1.0, theta1=0.0, phi1=-1.2),
+     dict(theta0=st.sampled_from([None, "a", np.nan]), phi1=st.sampled_from([None, np.inf, [[1.0, 2.0], [3.0]], "x"]))),
+    (CrawlerMDP, dict(n_arm=3, n_hand=3),
+     dict(n_arm=st.one_of(bad_int(2), st.just(10**6)), n_hand=st.one_of(bad_int(2), st.just(10**6)))),
+    (schedules.linear, dict(start=1.0, end=0.1, length=10),
+     dict(start=bad_real(), end=bad_real(), length=bad_int(1))),
+    (hpo.sweep, dict(mdp=SMALL, configs=[dict(budget=1000)], seeds=[0], progress=False),
+     dict(mdp=BAD_MDPS, configs=st.sampled_from([[], None, {}, "a", [dict()], [dict(budget=10)], [dict(budget=1000, foo=1)],
+                                                 [dict(budget=1000, alpha=2.0)], [3]]),
+          seeds=BAD_SEEDS, agent=st.sampled_from(["schedules", "exploration", None, 3, "Q"]),
+          v_star=bad_real(0.0, low_open=True), progress=BAD_BOOL)),
+    (hpo.best_config, dict(result=None, key="eps_decay"),
+     dict(key=st.sampled_from(["nope", None, 3]), metric=st.sampled_from(["nope", None]), n_boot=bad_int(1),
+          seed=bad_int(0), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True))),
+    (hpo.bootstrap_winners, dict(result=None), dict(result=st.sampled_from([None, "r", 3]), metric=st.sampled_from(["x", None]),
+                                                    n_boot=st.one_of(bad_int(1), st.just(HUGE)), seed=bad_int(0))),
+    (hpo.pbt, dict(mdp=SMALL, members=4, budget=100, interval=50),
+     dict(mdp=BAD_MDPS, variant=st.sampled_from(["best", None, 1]), members=bad_int(4, 10_000),
+          budget=st.one_of(bad_int(1), st.just(HUGE)), interval=bad_int(1), seed=bad_int(0),
+          sub_agents=bad_int(1, 1000), long_factor=bad_int(1, 1000), quantile=bad_real(0.0, 0.5, low_open=True))),
+    (hpo.bayes_opt, dict(objective=lambda p: -p["x"] ** 2, bounds={"x": (-1.0, 1.0)}, n_init=3, n_iter=1, n_candidates=10),
+     dict(objective=st.sampled_from([None, 3, "f"]),
+          bounds=st.sampled_from([None, {}, {"x": (1.0, -1.0)}, {"x": (0.0, np.nan)}, {"x": 3}, {"x": ("a", "b")}, [1, 2]]),
+          log=st.sampled_from([("y",), 3, None]), n_init=bad_int(1, 10_000), n_iter=bad_int(0, 10_000), seed=bad_int(0),
+          n_candidates=bad_int(1, 10**7), restarts=bad_int(1, 1000), keep_gps=BAD_BOOL)),
+    (hpo.latin_hypercube, dict(n=4, d=2), dict(n=st.one_of(bad_int(1), st.just(HUGE)), d=st.one_of(bad_int(1), st.just(HUGE)),
+                                               seed=bad_int(0))),
+    (hpo.expected_improvement, dict(mean=np.zeros(3), variance=np.ones(3), best=0.0),
+     dict(mean=st.sampled_from([None, "m", np.full(3, np.nan)]), variance=st.sampled_from([np.full(3, -1.0), None, np.ones(4)]),
+          best=bad_real(), xi=bad_real(0.0))),
+    (hpo.fit_power_law, dict(B=[1e4, 2e4, 4e4], y=[1e3, 1.5e3, 2e3]),
+     dict(B=st.sampled_from([None, [1e4], [1e4, 2e4], [-1.0, 2.0, 3.0], [np.nan, 1.0, 2.0], "abc"]),
+          y=st.sampled_from([None, [1.0, 2.0], [0.0, 1.0, 2.0], [np.inf, 1.0, 2.0]]),
+          confidence=bad_real(0.0, 1.0, low_open=True, high_open=True))),
+    (hpo.fit_saturation, dict(B=[1e4, 2e4, 4e4], y=[1e3, 1.5e3, 2e3]),
+     dict(B=st.sampled_from([None, [1e4], [-1.0, 2.0, 3.0], "abc"]), y=st.sampled_from([None, [1.0, 2.0], [np.nan, 1.0, 2.0]]),
+          confidence=bad_real(0.0, 1.0, low_open=True, high_open=True))),
+    (hpo.evolve_band, dict(score=lambda x: -abs(x - 5), low=1.0, high=10.0, population=4, generations=1),
+     dict(score=st.sampled_from([None, 3]), low=bad_real(), high=bad_real(),
+          population=bad_int(2, 100_000), generations=bad_int(1, 10_000), keep=bad_real(0.0, 1.0, low_open=True),
+          margin=bad_real(0.0), seed=bad_int(0))),
+    (widgets.EpsilonTauExplorer, dict(q=[1.0, 2.0, 3.0]),
+     dict(q=st.sampled_from([[], [np.nan, 1.0], "abc", [[1.0]], [1.0]]), tau=bad_real(0.0, low_open=True), epsilon=BAD_PROB)),
+    (widgets.BanditExplorer, dict(horizon=50, runs=2),
+     dict(seed=bad_int(0), horizon=bad_int(1, 10**6), runs=bad_int(1, 10**5))),
+    (widgets.BeTheCrawler, dict(mdp=SMALL), dict(mdp=BAD_MDPS)),
+    (widgets.schedule_curve, dict(mdp=SMALL, budget=2000, eps_decay=1000),
+     dict(mdp=BAD_MDPS, budget=st.one_of(bad_int(1000), st.just(HUGE)), eps_decay=bad_int(1), seeds=BAD_SEEDS,
+          alpha=BAD_ALPHA, gamma=BAD_GAMMA)),
+    (widgets.bandits.cumulative_regret, dict(means=[0.1, 0.9], strategy="UCB", horizon=10, runs=2),
+     dict(means=st.sampled_from([[1.0], None, [np.nan, 1.0], "ab"]), strategy=st.sampled_from(["ucb", None]),
+          horizon=st.one_of(bad_int(1), st.just(HUGE)), runs=st.one_of(bad_int(1), st.just(HUGE)),
+          epsilon=BAD_PROB, c=bad_real(0.0), seed=bad_int(0))),
+]
+
+#: arguments for which None is a valid value (a default to compute), so no bad draw may be None
+NONE_IS_VALID = {"eps_decay", "start", "V0", "epsilon", "v_star"}
+PAIRS = [(f, valid, arg, strategy.filter(lambda v: v is not None) if arg in NONE_IS_VALID else strategy)
+         for f, valid, bad in CASES for arg, strategy in bad.items()]
+
+
+class TookTooLong(Exception):
+    pass
+
+
+def _alarm(signum, frame):
+    raise TookTooLong("a bad argument was not refused within 10 s: it started a computation")
+
+
+@pytest.fixture(scope="module")
+def a_sweep():
+    return _tiny_sweep()
+
+
+@pytest.mark.parametrize("function, valid, arg, strategy", PAIRS,
+                         ids=[f"{getattr(f, '__name__', f)}-{arg}" for f, _, arg, _ in PAIRS])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_a_bad_argument_raises_value_error_naming_it(a_sweep, function, valid, arg, strategy, data):
+    value = data.draw(strategy, label=arg)
+    call = dict(valid)
+    if "result" in call:
+        call["result"] = a_sweep
+    call[arg] = value
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.alarm(10)
+    try:
+        with pytest.raises(ValueError) as error:
+            function(**call)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    message = str(error.value)
+    named = arg if arg != "mdp" else ("mdp", "start", "T", "R", "table")
+    assert any(word in message for word in np.atleast_1d(named)), f"{function.__name__}({arg}={value!r}): {message}"
+
+
+@pytest.mark.parametrize("function, valid", [(f, v) for f, v, _ in CASES], ids=[getattr(f, "__name__", str(f)) for f, _, _ in CASES])
+def test_the_valid_call_of_the_table_works(a_sweep, function, valid):
+    call = dict(valid)
+    if "result" in call:
+        call["result"] = a_sweep
+    function(**call)

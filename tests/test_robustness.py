@@ -1,0 +1,164 @@
+"""Regression tests for inputs that once crashed, hung or misled, and for Ctrl-C.
+
+Each case here was found probing the API as a careless user would (see also test_contract.py):
+a segfault, runs that ignored Ctrl-C, NaN accepted as a warm start, a bool taken as a seed,
+tracebacks from the command line, Gymnasium options read as truthy strings.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import gymnasium
+import numpy as np
+import pytest
+
+import crawlerlib
+from crawlerlib import CrawlerMDP, agents, planning
+from crawlerlib.gym_env import CrawlerEnv
+
+
+class Tables:
+    def __init__(self, T, R, start=0):
+        self.T, self.R, self.start = T, R, start
+
+
+@pytest.fixture(scope="module")
+def small():
+    return CrawlerMDP(9, 13)
+
+
+def test_r_max_refuses_next_states_outside_the_table_instead_of_crashing(small):
+    T = np.array(small.T)
+    T[0, 0] = small.n_states + 5  # once a segfault: the kernel indexed past the end
+    with pytest.raises(ValueError, match="next states must lie in"):
+        agents.r_max(Tables(T, small.R), budget=100, seeds=[0])
+
+
+def test_value_iteration_refuses_a_nan_warm_start(small):
+    with pytest.raises(ValueError, match="V0"):  # once "converged" in one sweep to NaN
+        planning.value_iteration(small, V0=np.full(small.n_states, np.nan))
+
+
+def test_empirical_model_refuses_fractional_states_and_a_start_outside(small):
+    with pytest.raises(ValueError, match="states"):  # once truncated 0.5 to 0
+        planning.empirical_model([0.5], [0], [1], [0.0], n_states=small.n_states)
+    with pytest.raises(ValueError, match="start"):
+        planning.empirical_model([0], [0], [1], [0.0], n_states=small.n_states, start=small.n_states)
+
+
+def test_a_bool_is_not_a_seed(small):
+    with pytest.raises(ValueError, match="seeds"):  # once taken as seeds 0 and 1
+        agents.q_learning(small, 100, seeds=[0, True])
+
+
+@pytest.mark.parametrize("call", [
+    lambda m: agents.q_learning(m, budget=10**12, seeds=[0]),
+    lambda m: agents.q_learning(m, budget=10**7, seeds=range(5), record_every=1),
+    lambda m: agents.r_max(m, budget=10**11, seeds=[0]),
+    lambda m: agents.dqn(m, budget=10**11, seeds=[0]),
+    lambda m: planning.rollout(m, np.zeros(m.n_states, dtype=int), steps=10**12),
+    lambda m: CrawlerMDP(10_000, 10_000),
+])
+def test_sizes_beyond_memory_are_refused_before_allocating(small, call):
+    with pytest.raises(ValueError, match="GiB|invalid"):  # once a MemoryError, or the machine swapping
+        call(small)
+
+
+def _crawler(*args):
+    return subprocess.run([sys.executable, "-m", "crawlerlib.cli", *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args", [
+    ["train", "q-learning", "--budget", str(10**12)],
+    ["train", "q-learning", "--seeds", str(10**9)],
+    ["train", "r-max", "--m", str(10**12), "--budget", "1000"],
+    ["solve", "--n-arm", str(10**7)],
+    ["solve", "--n-arm", "1"],
+    ["train", "q-learning", "--alpha", "nan"],
+    ["train", "q-learning", "--budget", "abc"],
+])
+def test_the_command_line_answers_in_one_line_never_a_traceback(args):
+    out = _crawler(*args)
+    assert out.returncode != 0
+    assert "Traceback" not in out.stderr, out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1, out.stderr
+
+
+def test_import_crawlerlib_registers_the_gymnasium_environments():
+    gymnasium.register_envs(crawlerlib)  # the Gymnasium 1.x idiom works too
+    env = gymnasium.make("crawlerlib/Crawler-v0")
+    observation, _ = env.reset(seed=0)
+    assert observation == CrawlerMDP().start
+    env.close()
+
+
+def test_gym_options_and_actions_are_checked_not_coerced():
+    env = CrawlerEnv(9, 13)
+    with pytest.raises(ValueError, match="random_start"):  # once "false" counted as True
+        env.reset(options={"random_start": "false"})
+    with pytest.raises(ValueError, match="option"):
+        env.reset(options={"random_strat": True})
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action"):  # once True was action 1
+        env.step(True)
+
+
+# --- Ctrl-C ---------------------------------------------------------------------------------------
+
+LONG_RUNS = {
+    "q_learning": "agents.q_learning(mdp, budget=200_000_000, seeds=[0], exploration='boltzmann', tau=0.5)",
+    "dyna_q": "agents.dyna_q(mdp, budget=100_000, seeds=[0, 1], n_planning=1_000_000)",
+    "r_max": "agents.r_max(mdp, budget=100_000, seeds=[0], sweeps=10_000_000, tol=0.0)",
+    "dqn": "agents.dqn(mdp, budget=10_000_000, seeds=[0, 1])",
+    "sweep": "hpo.sweep(mdp, [dict(budget=50_000_000, exploration='boltzmann', tau=0.5)] * 4, seeds=[0, 1], progress=False)",
+}
+
+
+@pytest.mark.parametrize("name", sorted(LONG_RUNS))
+def test_ctrl_c_stops_a_long_run_within_two_seconds(name):
+    script = textwrap.dedent(f"""
+        import sys
+        from crawlerlib import CrawlerMDP, agents, hpo
+        mdp = CrawlerMDP()
+        agents.q_learning(mdp, budget=2000, seeds=[0], exploration='boltzmann', tau=0.5)   # compile first
+        agents.dyna_q(mdp, budget=10, seeds=[0]); agents.r_max(mdp, budget=10, seeds=[0])
+        print("started", flush=True)
+        {LONG_RUNS[name]}
+        print("finished", flush=True)
+    """)
+    process = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert process.stdout.readline().strip() == "started"
+        time.sleep(1.0)  # well inside the long run
+        assert process.poll() is None, "the run ended before it could be interrupted"
+        sent = time.perf_counter()
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=10)
+        waited = time.perf_counter() - sent
+    finally:
+        if process.poll() is None:
+            process.kill()
+    stderr = process.stderr.read()
+    assert "KeyboardInterrupt" in stderr, stderr[-2000:]
+    assert waited < 2.0, f"{name} took {waited:.2f} s to stop after Ctrl-C"
+
+
+def test_ctrl_c_on_the_command_line_exits_130_with_one_line():
+    process = subprocess.Popen([sys.executable, "-m", "crawlerlib.cli", "train", "dyna-q", "--budget", "10000000",
+                                "--n-planning", "1000", "--seeds", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(6.0)  # imports and compiles, then trains
+        assert process.poll() is None
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=10)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    stderr = process.stderr.read()
+    assert process.returncode == 130, stderr
+    assert "Traceback" not in stderr and stderr.strip().splitlines()[-1] == "crawler: interrupted"
