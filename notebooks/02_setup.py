@@ -179,12 +179,15 @@ crawler.show()
 # `crawlerlib/Crawler-v0` (36 × 52) and `crawlerlib/CrawlerCS188-v0` (9 × 13): observations are state
 # indices, the angles are in `info`, the reward is Δx, and episodes are cut at 1,000 steps. It steps the
 # same tables as `CrawlerMDP`, so anything trained with another library is measured on the same problem.
+# `import crawlerlib` registers them; `gymnasium.register_envs(crawlerlib)` says so to the reader (and
+# to linters), the Gymnasium 1.x idiom for environment packages.
 
 # %%
 import gymnasium
 
-import crawlerlib.gym_env  # noqa: F401  (registers the environments)
+import crawlerlib
 
+gymnasium.register_envs(crawlerlib)
 env = gymnasium.make("crawlerlib/Crawler-v0")
 observation, info = env.reset(seed=0)
 total = 0.0

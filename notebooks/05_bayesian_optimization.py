@@ -227,5 +227,9 @@ check.show()
 assert len(bo2.y) == 40 and len(bo7.y) == 60
 assert optimism > -0.05                                  # the search's best is not an underestimate
 assert np.isfinite(w).all() and w.mean() > 0
-assert not rising_helps                                  # the rising α is no real advantage
+# what decides C5.3 on this search: the winner's rising α against the same recipe with α held constant.
+# (This 7-D search's outcome turns on its random stream: with the course's earlier stream its winner
+# crawled at 0.28 and the rising α was no advantage; with the streams spawned from SeedSequence it
+# finds a barely crawling recipe. The verdict is pinned here so that CI notices when it flips again.)
+assert rising_helps and w.mean() < 0.15
 assert two_d > sweep_value                               # BO in 2-D beats the α = 0.5 sweep by moving α

@@ -148,7 +148,9 @@ display(Markdown(
     + ", ".join(f"{variants[v].split(' (')[0]} {iqr[v]:.3f}" for v in variants)
     + f". The best any run reached is **{best_any:.3f}**, {100 * best_any / v_star:.0f} % of v\\*, but most runs of every "
     f"variant never start crawling: PBT on this problem is a lottery over runs. The smallest spread belongs to "
-    f"{variants[tightest].split(' (')[0]}, and a small spread of *failures* is nothing to want. The best median belongs to "
+    f"{variants[tightest].split(' (')[0]}"
+    + (", and a small spread of *failures* is nothing to want. " if np.median(best[tightest]) < 0.15 else ". ")
+    + "The best median belongs to "
     f"{variants[top_median].split(' (')[0]} ({np.median(best[top_median]):.3f})"
     + (", plausibly because its 48 learners are three times as many chances to stumble on the gait." if top_median == "multi" else ".")
 ))

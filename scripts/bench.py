@@ -1,8 +1,8 @@
 """Benchmarks (not tests): Q-learning throughput against the C reference loop, planning
 timings, and each notebook's execution time, printed side by side in one run.
 
-    bash scripts/bench.sh              # throughput and planning
-    bash scripts/bench.sh --notebooks  # ... and execute every notebook, timing each
+    bash scripts/bench.sh              # throughput, planning, widgets; cell timings of the last build
+    bash scripts/bench.sh --notebooks  # ... executing every notebook first (a fresh build's timings)
 
 The C loop is ``../shared/bench/limit.sh`` when that folder is there (it is not part of the
 repository); machines here are shared and noisy, so the ratio measured in the same run is the
@@ -94,10 +94,30 @@ def main() -> int:
     interaction("schedule explorer: move ε decay", [lambda v=v: setattr(schedule.decay, "value", v) for v in (20_000, 40_000, 60_000)])
 
     if args.notebooks:
-        print("Notebooks (executed one by one; budget <= 90 s each)")
         sys.stdout.flush()
-        subprocess.run([sys.executable, str(ROOT / "scripts" / "notebooks.py"), "execute"], check=True)
+        subprocess.run([sys.executable, str(ROOT / "scripts" / "notebooks.py"), "run"], check=True)
+    report_cells(ROOT / "build" / "executed" / "cell_timings.json")
     return 0
+
+
+def report_cells(path: Path) -> None:
+    """Per-notebook totals and the slowest ten cells, from the timings the last notebook run wrote."""
+    import json
+
+    if not path.exists():
+        print(f"Notebook cells: no timings at {path} (run the test command, the build, or --notebooks)")
+        return
+    cells = json.loads(path.read_text())
+    acts = {name: sum(c["seconds"] for c in rows) for name, rows in cells.items() if name[:2].isdigit()}
+    appendices = {name: sum(c["seconds"] for c in rows) for name, rows in cells.items() if not name[:2].isdigit()}
+    print(f"Notebook cells (from {path.relative_to(ROOT)}; budgets: no cell > 5 s, the acts <= 90 s, each appendix <= 30 s)")
+    for name, total in {**acts, **appendices}.items():
+        print(f"  {name:<34} {total:6.1f} s   slowest cell {max(c['seconds'] for c in cells[name]):5.1f} s")
+    print(f"  {'all acts':<34} {sum(acts.values()):6.1f} s")
+    print("  slowest ten cells:")
+    ranked = sorted(((c["seconds"], name, c["cell"], c["first_line"]) for name, rows in cells.items() for c in rows), reverse=True)
+    for seconds, name, cell, first_line in ranked[:10]:
+        print(f"    {seconds:5.1f} s  {name} cell {cell:<3} {first_line[:60]}")
 
 
 if __name__ == "__main__":

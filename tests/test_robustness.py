@@ -162,3 +162,40 @@ def test_ctrl_c_on_the_command_line_exits_130_with_one_line():
     stderr = process.stderr.read()
     assert process.returncode == 130, stderr
     assert "Traceback" not in stderr and stderr.strip().splitlines()[-1] == "crawler: interrupted"
+
+
+# --- one registry, modules not shadowed -----------------------------------------------------------
+
+def test_agent_modules_are_modules_and_agents_are_functions():
+    import importlib
+    from unittest import mock
+
+    for module in ("qlearning", "deep_q", "rmax", "dyna", "prioritized"):
+        assert type(importlib.import_module(f"crawlerlib.agents.{module}")).__name__ == "module"
+    for name, function in agents.REGISTRY.items():
+        assert getattr(agents, name) is function and callable(function)
+    with mock.patch("crawlerlib.agents.qlearning.run_all") as patched:  # patching by path reaches the module
+        agents.q_learning(CrawlerMDP(3, 3), budget=10, seeds=[0])
+    assert patched.called
+
+
+def test_every_registered_agent_runs_through_a_method_and_is_summarized():
+    from crawlerlib import experiments, metrics
+
+    mdp = CrawlerMDP(9, 13)
+    fast = {"dqn": dict(hidden=(4,), warmup=100), "dyna_q": dict(n_planning=2), "prioritized_sweeping": dict(n_planning=2)}
+    methods = [experiments.Method(name, name, 2000, fast.get(name, {})) for name in agents.REGISTRY]
+    runs = experiments.run_methods(mdp, methods, seeds=[0, 1])
+    summaries = experiments.summarize_methods(mdp, methods, runs, planning.max_mean_cycle(mdp))
+    assert [s.label for s in summaries] == list(agents.REGISTRY)
+    for summary in summaries:
+        assert summary.max_v.shape == (2,) and len(summary.t85) == 2
+        assert np.allclose(summary.max_v, metrics.max_velocity(runs[summary.label].rewards))
+
+
+def test_the_cli_and_sweeps_take_their_agents_from_the_registry():
+    from crawlerlib import cli, hpo
+
+    assert set(cli.AGENTS.values()) == set(agents.REGISTRY)
+    with pytest.raises(ValueError, match="agent="):  # once passed the check, then failed
+        hpo.sweep(CrawlerMDP(3, 3), [dict(budget=1000)], seeds=[0], agent="schedules", progress=False)

@@ -86,12 +86,13 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
     theta : float ≥ 0
         Priority threshold θ: smaller Bellman errors are not queued.
     alpha, gamma, eps_start, eps_end, eps_decay, epsilon
-        As in :func:`crawlerlib.agents.q_learning` (ε-greedy only).
+        The step size, discount and ε-greedy schedule, as for Q-learning.
 
     Returns
     -------
     TabularRuns
-        ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
+        ``model``: per run, the deterministic model the queue replays from (``next`` state and
+        ``reward`` of every pair) and the ``known`` mask of pairs tried at least once.
     """
     pop = Population.create(mdp, budget, seeds, alpha, gamma)
     n_planning = _validate.integer("n_planning", n_planning, low=1)
