@@ -199,3 +199,13 @@ def test_the_cli_and_sweeps_take_their_agents_from_the_registry():
     assert set(cli.AGENTS.values()) == set(agents.REGISTRY)
     with pytest.raises(ValueError, match="agent="):  # once passed the check, then failed
         hpo.sweep(CrawlerMDP(3, 3), [dict(budget=1000)], seeds=[0], agent="schedules", progress=False)
+
+
+def test_an_unwritable_numba_cache_means_no_cache_and_one_warning_not_a_failed_import(tmp_path):
+    script = ("import warnings, crawlerlib._numba as n; from crawlerlib import CrawlerMDP, agents; "
+              "r = agents.q_learning(CrawlerMDP(3, 3), budget=10, seeds=[0]); print('cache', n.CACHE, r.rewards.shape)")
+    env = {**__import__("os").environ, "NUMBA_CACHE_DIR": "/dev/null/cache"}  # under a file: cannot be made
+    out = subprocess.run([sys.executable, "-W", "always", "-c", script], capture_output=True, text=True, env=env, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert "cache False (1, 10)" in out.stdout
+    assert out.stderr.count("without a compile cache") == 1, out.stderr
