@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 1 · Cold open
 #
 # A small robot lies on a flat floor: a box with a two-joint arm. It can do four things: raise or
@@ -26,7 +26,7 @@
 # * what the *best possible* crawl looks like (computed exactly, as act 11 explains);
 # * the course's promise: every number in it is measured by the notebook you are reading.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import numpy as np
 from IPython.display import Image, Markdown, display
@@ -37,7 +37,7 @@ from crawlerlib.claims import FAILS, HOLDS, LATER, ClaimCheck
 plotting.use_course_style()
 mdp = CrawlerMDP()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## The four buttons
 #
 # The robot's state is the pair (arm bucket, hand bucket). Each action moves one joint by one bucket.
@@ -45,7 +45,7 @@ mdp = CrawlerMDP()
 # on the ground, drags the body forward; zero when the hand moves through the air; negative if it
 # pushes the body back.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 state, x = mdp.start, 0.0
 rows = ["| step | button | state (arm, hand) | Δx | position x |", "| ---: | --- | --- | ---: | ---: |"]
 for k, action in enumerate([3, 3, 3, 3, 3, 3, 1, 3, 3, 3, 2, 2], start=1):
@@ -54,19 +54,19 @@ for k, action in enumerate([3, 3, 3, 3, 3, 3, 1, 3, 3, 3, 2, 2], start=1):
     rows.append(f"| {k} | {physics.ACTION_NAMES[action]} | {mdp.decode(state)} | {reward:+.3f} | {x:.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # Lowering the hand through the air earns nothing until the tip meets the ground; after that
 # each further "hand down" drags the body forward. Lifting it back would slide the body back by
 # exactly as much: every move is reversible, and the only way forward is a *cycle* that pushes on
 # the ground and recovers through the air.
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## The best possible crawl
 #
 # Dynamic programming (act 11) computes the optimal policy π\* exactly. Here it is at work: from
 # the start state it settles within a few steps into a short repeating gait.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 vi = planning.value_iteration(mdp, gamma=0.99)
 cycle = planning.limit_cycle(mdp, vi.policy)
 v_star = planning.max_mean_cycle(mdp)
@@ -80,14 +80,14 @@ animation = drawing.animate_gait(mdp, states, positions, title=f"The optimal pol
 path = plotting.save_animation(animation, "crawler_optimal.gif", fps=10)
 display(Image(filename=str(path)))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     f"The optimal gait moves the body **{v_star:.4f} units per step** on average, the most any policy can "
     f"sustain (Karp's maximum mean cycle, act 11). Its cycle has {len(cycle)} steps: "
     f"{int(np.sum(cycle.rewards > 1e-9))} that pull along the ground and {int(np.sum(cycle.rewards <= 1e-9))} that recover."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## The story the study tells, and what we will check
 #
 # The study behind this course throws ever cleverer *model-free* methods at the crawler
@@ -97,7 +97,7 @@ display(Markdown(
 # plainest learner, tabular Q-learning (act 3), on the recipe the study ends up preferring
 # (α = 0.5, γ = 0.99, ε from 1 to 0.05 over 60 % of the run), with 10 seeds.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 SEEDS = range(10)
 runs_100k = agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=0.99)
 runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99)  # ε decays over 600k
@@ -113,17 +113,17 @@ display(Markdown(
     f"**{int(np.median(moving)):,} steps**."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # So the plateau is real at the study's budgets, but it is not a wall: plain ε-greedy Q-learning
 # with ten times the experience and an exploration schedule stretched to match nearly reaches
 # the optimum. That changes the shape of the story. The question is not whether model-free learning
 # *can* find the gait, but **how much experience it needs**. Act 12 measures this carefully, and act 14 compares
 # it with the model-based agents, which need far less.
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=1, title="Cold open")
 plateaus = np.median(pct_1m) < 60
 check.add("C1.1", "every model-free method plateaus at ≈42 % of DP", "≈42 %",
@@ -136,14 +136,14 @@ check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to s
           LATER + " (act 14, where R-MAX runs)")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert abs(v_star - 0.8935) < 5e-4 and len(cycle) == 16
 assert 40 < np.median(pct_100k) < 50                  # the study's plateau, at its budget
 assert np.median(pct_1m) > 90                         # ... is not a wall for tabular Q-learning
 assert all(m is not None for m in moving) and 10_000 < np.median(moving) < 40_000
 assert x > 0                                          # the button demo ends ahead of where it started
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Try it
 #
 # Drive the crawler yourself: call `mdp.step(state, action)` with actions 0 to 3 and keep a running

@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 2 · The setup
 #
 # Before any learning, we look closely at the problem: the robot's geometry, how its joint
@@ -24,7 +24,7 @@
 # * the physics that turns a joint move into forward motion, the reward;
 # * how reward is spread over the state space, and why that shape makes exploration hard or easy.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -36,7 +36,7 @@ from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
 plotting.use_course_style()
 mdp = CrawlerMDP()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The robot
 #
 # A rectangular body (80 wide, 40 high) carries a two-joint arm on its front top corner: an *arm*
@@ -50,7 +50,7 @@ mdp = CrawlerMDP()
 # exactly that change. The specification's four cases (tip in the air, coming down, on the ground,
 # lifting off) are written out in `crawlerlib.physics.displacement`.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def labelled_robot(ax, state):
     theta, phi = mdp.angles(state)
     p = drawing.robot_points(theta, phi)
@@ -85,7 +85,7 @@ fig.tight_layout()
 plotting.save(fig, "env_diagram.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. States, actions, and the table
 #
 # Each joint range is cut into evenly spaced buckets, both ends included: 36 for the arm and 52 for
@@ -93,20 +93,20 @@ plt.show()
 # or down), and a move past the end of a range leaves the state unchanged with reward 0.
 # `CrawlerMDP` compiles all of this into two arrays, `T[s, a]` (next state) and `R[s, a]` (Δx).
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     f"`CrawlerMDP()` has **{mdp.n_states:,} states** and **{mdp.n_actions} actions**, so "
     f"**{mdp.n_states * mdp.n_actions:,} (state, action) pairs**; `T` and `R` have shape {mdp.T.shape}. "
     f"CS188's own default, `CrawlerMDP(9, 13)`, has {CrawlerMDP(9, 13).n_states} states."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Where is the reward?
 #
 # From each state, what is the best Δx a single move can earn? The map below answers it for all
 # 1,872 states. The white path is the optimal gait that act 11 computes exactly.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 best_step = mdp.R.max(axis=1)
 theta, phi = mdp.angles(np.arange(mdp.n_states))
 tip_x, tip_y = physics.tip_position(theta, phi)
@@ -130,7 +130,7 @@ fig.tight_layout()
 plotting.save(fig, "state_reward_map.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 zero_share = np.mean(best_step <= 1e-12)
 big_share = np.mean(best_step > 1.0)
 ground_share = np.mean(on_ground)
@@ -149,7 +149,7 @@ display(Markdown(
     f"It rides along the *top edge* of the dome, planting the hand just where the tip touches down."
 ))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 paying = int(np.sum(cycle.rewards > 1e-9))
 display(Markdown(
     f"So where does the difficulty come from, if the good gait is near the start? A random walk finds reward easily. "
@@ -159,20 +159,20 @@ display(Markdown(
     f"Acts 3 to 12 show how hard that is for model-free learners."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. Be the crawler
 #
 # Before any algorithm, try it yourself. The four buttons move the joints; the readout shows the
 # last step's Δx, the position and the average velocity. Can you find a gait that beats 0.5 per
 # step? "Play optimal" runs one cycle of the optimal policy from wherever you are.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 from crawlerlib import widgets
 
 crawler = widgets.BeTheCrawler(mdp)
 crawler.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 5. The crawler in other libraries
 #
 # `crawlerlib` registers the crawler with Gymnasium, the standard interface of RL libraries, as
@@ -182,7 +182,7 @@ crawler.show()
 # `import crawlerlib` registers them; `gymnasium.register_envs(crawlerlib)` says so to the reader (and
 # to linters), the Gymnasium 1.x idiom for environment packages.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 import gymnasium
 
 import crawlerlib
@@ -197,10 +197,10 @@ for action in [3, 3, 3, 3, 3, 3, 1, 3, 3, 3]:
 display(Markdown(f"Ten steps through Gymnasium: state {observation}, joint angles θ = {info['theta']:.3f}, "
                  f"φ = {info['phi']:.3f}, body at x = {info['x']:.3f} (the sum of the rewards, {total:.3f})."))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=2, title="The setup")
 check.add("C2.1", "1,872 states, 4 actions, 7,488 pairs", "1,872 / 4 / 7,488",
           f"{mdp.n_states:,} / {mdp.n_actions} / {mdp.n_states * mdp.n_actions:,}",
@@ -212,7 +212,7 @@ check.add("C2.2", "reward ≈0 almost everywhere, a thin high-reward path in one
           note="mostly flat, yes; but the reward fills a broad band and the optimal gait sits mid-grid near the start")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert mdp.n_states == 1872 and mdp.n_actions == 4 and mdp.n_states * mdp.n_actions == 7488
 assert CrawlerMDP(9, 13).n_states == 117
 assert abs(total - info["x"]) < 1e-12
@@ -220,7 +220,7 @@ assert 0.6 < zero_share < 0.7 and 0.25 < big_share < 0.35          # flat for tw
 assert np.mean(best_step[~on_ground] > 0) < 0.05                  # tip in the air: almost never a paying move
 assert corner_distance > 0.4                                       # the optimal gait is not in a corner
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # Draw the same map for `CrawlerMDP(9, 13)`. Is the shape of the reward the same at CS188's resolution?

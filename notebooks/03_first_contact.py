@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 3 · First contact: Q-learning with ε-greedy
 #
 # The textbook answer to an unknown MDP is tabular Q-learning. The agent keeps a table
@@ -30,7 +30,7 @@
 # * why one training run is not evidence, and how the course reports seeds (median and spread);
 # * how to read the study's first numbers, and the budget they actually belong to.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -44,7 +44,7 @@ plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's first run
 #
 # The study's recipe: α = 0.5, γ = 0.95, ε from 1.0 to 0.05 linearly over the first 60 % of
@@ -52,7 +52,7 @@ v_star = planning.max_mean_cycle(mdp)
 # mean velocity of about 0.23 and a peak (best trailing 1000-step mean) of about 0.38. We run the
 # recipe on 10 seeds.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 RECIPE = dict(alpha=0.5, gamma=0.95)  # ε: 1 → 0.05 over 60 % of the budget, the default
 SEEDS = range(10)
 first = agents.q_learning(mdp, budget=30_000, seeds=SEEDS, **RECIPE)
@@ -62,7 +62,7 @@ display(Markdown(
     f"mean velocity median **{np.median(mean):.4f}**. Reported: peak ≈ 0.38, mean ≈ 0.23."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # The agent **does not crawl** after 30,000 steps: its best 1000-step stretch moves the body
 # well under a tenth of what the optimal gait does, and on average it barely moves. Is something
 # wrong with our agent, or with the claim? A sanity check first: the same code with a longer budget.
@@ -71,7 +71,7 @@ display(Markdown(
 #
 # We repeat the recipe (ε always decaying over 60 % of the budget) at six budgets, 10 seeds each.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 budgets = [30_000, 40_000, 50_000, 60_000, 80_000, 100_000]
 scan = {B: agents.q_learning(mdp, budget=B, seeds=SEEDS, **RECIPE) for B in budgets}
 scan_peak = {B: metrics.max_velocity(r.rewards) for B, r in scan.items()}
@@ -83,7 +83,7 @@ for B in budgets:
                 f"{np.sum(scan_peak[B] > 0.3)} / {len(SEEDS)} |")
 display(Markdown("\n".join(rows)))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 match = scan_peak[100_000], scan_mean[100_000]
 first_crawling = min(B for B in budgets if np.mean(scan_peak[B] > 0.3) > 0.5)
 display(Markdown(
@@ -94,7 +94,7 @@ display(Markdown(
     f"that act 7 studies; the study places it near a 22,000-step decay."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Watching the table fill in
 #
 # To see what learning looks like, we record $\max_a Q(s,a)$ for every state every 2,000 steps
@@ -102,7 +102,7 @@ display(Markdown(
 # across and arm bucket up. Early on, only the states the random walk has crossed carry value.
 # Later, value concentrates on the stroke the agent has settled into.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 movie = agents.q_learning(mdp, budget=100_000, seeds=[0], record_every=2_000, **RECIPE)
 frames = movie.values[0]
 epsilon = movie.config["schedule"]
@@ -122,14 +122,14 @@ fig.tight_layout()
 path = plotting.save_animation(FuncAnimation(fig, show, frames=len(frames)), "q_evolution.gif", fps=8)
 display(Image(filename=str(path)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. Learning curves: `first_contact.png`
 #
 # A learning curve plots the trailing 1000-step mean reward, the velocity, against training
 # steps. We draw the median over seeds with its interquartile band, for the 30k run and for the
 # 100k run, with the optimum v\* as a dashed line.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def velocity_band(ax, runs, label, color):
     v = metrics.trailing_mean(runs.rewards, window=1000)
     t = np.arange(1000, runs.rewards.shape[1] + 1)
@@ -154,7 +154,7 @@ fig.tight_layout()
 plotting.save(fig, "first_contact.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 crawling = scan_peak[100_000] > 0.3
 display(Markdown(
     f"Two more things to read off the right panel. The curve climbs while ε falls and goes flat once ε "
@@ -165,7 +165,7 @@ display(Markdown(
     f"gait, and acts 4 to 10 try to push this plateau up."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 5. The ε/τ explorer
 #
 # How an agent turns Q-values into actions is the heart of exploration. ε-greedy puts (1 − ε) on
@@ -175,16 +175,16 @@ display(Markdown(
 # random each policy is (0: deterministic, 1: uniform). Pick a state of the trained agent above and
 # move the sliders.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 from crawlerlib import widgets
 
 explorer = widgets.EpsilonTauExplorer(Q=movie.Q[0], mdp=mdp)
 explorer.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=3, title="First contact")
 at_30k = within(np.median(peak), 0.38, 0.15) and within(np.median(mean), 0.23, 0.25)
 at_100k = within(np.median(match[0]), 0.38, 0.05) and within(np.median(match[1]), 0.23, 0.15)
@@ -195,14 +195,14 @@ check.add("C3.1", "after 30,000 steps: mean velocity ≈0.23, peak ≈0.38", "me
           if at_100k and not at_30k else "")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert np.median(peak) < 0.15 and np.median(mean) < 0.01      # 30k: not crawling, on every count
 assert at_100k                                                # 100k: the study's 0.38 / 0.23
 assert np.all(scan_peak[100_000] < 0.5 * v_star)              # and far from the optimum
 assert movie.values.shape == (1, 50, mdp.n_states)
 assert np.isclose(explorer.softmax.sum(), 1.0) and 0 <= explorer.entropy["softmax"] <= 1
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # Keep the budget at 30,000 but change the ε decay (the `eps_decay=` argument of `agents.q_learning`).

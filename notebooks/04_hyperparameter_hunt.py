@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 4 · The hyperparameter hunt
 #
 # Act 3 showed that the length of the ε schedule decides whether Q-learning crawls at all. The
@@ -27,7 +27,7 @@
 # * why a sweep's grid must reach past its optimum before the optimum means anything;
 # * how to read an optimum's scaling with the budget.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -42,7 +42,7 @@ v_star = planning.max_mean_cycle(mdp)
 RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe, acts 3 to 8
 SEEDS = range(10)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's sweep at 50,000 steps
 #
 # The objective is the mean velocity over the whole run (the distance crawled divided by the
@@ -50,7 +50,7 @@ SEEDS = range(10)
 # {500, 2k, 5k, 15k, 30k, 60k}; we add points beyond it, because an optimum at the edge of a grid
 # is not an optimum.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 study_grid = [500, 2_000, 5_000, 15_000, 30_000, 60_000]
 grid = sorted(study_grid + [22_000, 40_000, 50_000, 75_000, 100_000, 150_000])
 sweep_50k = hpo.sweep(mdp, [dict(budget=50_000, eps_decay=d, **RECIPE) for d in grid], SEEDS, v_star=v_star)
@@ -71,7 +71,7 @@ display(Markdown(
     f"best when ε never reaches its floor."
 ))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, ax = plt.subplots(figsize=(8, 4.5))
 for j in range(len(SEEDS)):
     ax.plot(grid, sweep_50k.mean_v[:, j], ".", color="#1f77b4", alpha=0.35, ms=6)
@@ -88,13 +88,13 @@ fig.tight_layout()
 plotting.save(fig, "schedule_sweep.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Does the optimum scale with the budget?
 #
 # We repeat the sweep at 30k, 60k and 120k steps, on a grid of decays proportional to each budget
 # (from 0.1·B to 3·B), and bootstrap the optimum over seeds.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 budgets = [30_000, 50_000, 60_000, 120_000]
 fractions = np.array([0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0])
 scaling = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(f * B), **RECIPE) for f in fractions], SEEDS, progress=False)
@@ -111,7 +111,7 @@ for B, d in zip(budgets, decay_star):
     rows.append(f"| {B:,} | {d:,.0f} | {d / B:.2f} | {lo / B:.2f}–{hi / B:.2f} |")
 display(Markdown("\n".join(rows) + f"\n\nFit decay* = k·B: **k = {k_fit:.2f}** (90 % bootstrap interval {k_ci[0]:.2f}–{k_ci[1]:.2f})."))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, ax = plt.subplots(figsize=(6.5, 4.5))
 lo = [optima[B].ci[0] for B in budgets]
 hi = [optima[B].ci[1] for B in budgets]
@@ -128,10 +128,10 @@ fig.tight_layout()
 plotting.save(fig, "optimum_scaling.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. What the hunt found
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 ratios = decay_star / np.array(budgets)
 display(Markdown(
     f"There is an inverted U, as the study says: too short a schedule never finds the stroke, too long a one explores "
@@ -143,10 +143,10 @@ display(Markdown(
     f"Act 8 fits that properly."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=4, title="The hyperparameter hunt")
 u_shape = best_50k.index not in (0, len(grid) - 1)
 check.add("C4.1", "an inverted U with its optimum ≈26k at a 50k budget", "inverted U, ≈26,000",
@@ -160,14 +160,14 @@ check.add("C4.2", "decay* ≈ 0.6·B", "k ≈ 0.6",
           note="the number matches; the linear law does not: the optimum saturates (act 8)")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert u_shape                                                      # an inverted U, with both sides in the grid
 assert grid[best_50k.index] >= 40_000                               # the optimum is near or beyond the budget
 assert sweep_50k.mean_v[grid.index(5_000)].mean() < 0.01            # short schedules never crawl
 assert ratios.max() / ratios.min() > 3                               # decay*/B is far from constant...
 assert decay_star.max() / decay_star.min() < 1.6                     # ...because decay* itself barely moves
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # Repeat the 50k sweep with the objective `metric="max_v"` in `hpo.best_config`. Does the optimal decay move? Which

@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 5 · Bayesian optimization
 #
 # Instead of a grid, let a model choose where to look. **Bayesian optimization** fits a Gaussian
@@ -28,7 +28,7 @@
 # * Expected Improvement and a Latin-hypercube start;
 # * why a noisy objective makes "the best evaluation so far" an optimistic estimate, and how re-evaluation corrects it.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -51,13 +51,13 @@ def max_v(seeds, **config):
     return metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds, **config).rewards)
 
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Two dimensions: (α, ε decay), γ = 0.95
 #
 # Both dimensions are scales, so both are searched on a log scale: α ∈ [0.05, 1], decay ∈ [1,000, 200,000].
 # Ten Latin-hypercube points, then 30 EI steps.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 bo2 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, alpha=p["alpha"], gamma=0.95, eps_decay=int(p["decay"])).mean(),
                     {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}, log=("alpha", "decay"),
                     n_init=10, n_iter=30, seed=5, keep_gps=True)
@@ -65,7 +65,7 @@ best2 = bo2.best
 display(Markdown(f"Best evaluation: α = {best2['alpha']:.2f}, decay = {best2['decay']:,.0f}, mean max_v of 3 seeds "
                  f"**{best2['value']:.3f}** (evaluation {best2['index'] + 1} of {len(bo2.y)})."))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 grid_u = np.linspace(0, 1, 40)
 G0, G1 = np.meshgrid(grid_u, grid_u)
 grid = np.column_stack([G0.ravel(), G1.ravel()])
@@ -96,11 +96,11 @@ fig.tight_layout()
 path = plotting.save_animation(FuncAnimation(fig, show_frame, frames=len(frames)), "bo_evolution.gif", fps=1)
 display(Image(filename=str(path)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # Red star: the point EI picks next; white dots: evaluations so far. Does EI end up where the sweep points?
 # We run the sweep along the decay axis at α = 0.5 (act 4's recipe), with fresh seeds.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 sweep_decays = np.unique(np.geomspace(5_000, 200_000, 12).astype(int))
 sweep = hpo.sweep(mdp, [dict(budget=BUDGET, alpha=0.5, gamma=0.95, eps_decay=int(d)) for d in sweep_decays],
                   CHECK_SEEDS, progress=False)
@@ -113,13 +113,13 @@ display(Markdown(
     f"choices, **{near:.0%}** lie within a factor 2 of it (their median decay: {np.median(late):,.0f})."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Seven dimensions: the shape of the schedule
 #
 # Now the search covers the whole recipe: a linear α schedule (start, end, length), γ, and a linear
 # ε schedule (start, end, length). Fifteen Latin-hypercube points, then 45 EI steps.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 bounds7 = {"alpha_start": (0.05, 1.0), "alpha_end": (0.05, 1.0), "alpha_decay": (1_000, 100_000), "gamma": (0.8, 0.995),
            "eps_start": (0.5, 1.0), "eps_end": (0.0, 0.2), "eps_decay": (1_000, 200_000)}
 
@@ -140,7 +140,7 @@ display(Markdown(
     f"Among the 10 best evaluations, **{rising:.0%}** have a *rising* α (α_end > α_start)."
 ))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, axes = plt.subplots(2, 4, figsize=(15, 7), layout="constrained")
 for ax, (k, name) in zip(axes.ravel(), enumerate(bounds7)):
     sc = ax.scatter(np.arange(len(bo7.y)), params7[:, k], c=bo7.y, cmap="viridis", s=18)
@@ -157,14 +157,14 @@ fig.suptitle("7-D Bayesian optimization of the Q-learning recipe (dotted line: e
 plotting.save(fig, "bo_7d.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Re-evaluating with more seeds
 #
 # Each BO evaluation averages only 3 seeds, so "the best of 60 evaluations" is partly the luckiest of
 # 60. We re-run the 7-D winner on 20 fresh seeds, and alongside it the same recipe with α held
 # *constant* (at its start and at its end value), and the sweep's best configuration.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 winner = {k: best7[k] for k in bounds7}
 flat_start = winner | {"alpha_end": winner["alpha_start"]}
 flat_end = winner | {"alpha_start": winner["alpha_end"]}
@@ -178,7 +178,7 @@ for name, v in check_runs.items():
     rows.append(f"| {name} | {v.mean():.3f} | {v.std(ddof=1) / np.sqrt(len(v)):.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 w = check_runs["7-D BO winner"]
 flat_best = max(check_runs["same, α constant at its start"].mean(), check_runs["same, α constant at its end"].mean())
 se = w.std(ddof=1) / np.sqrt(len(w))
@@ -198,15 +198,15 @@ display(Markdown(
     f"the sweep never varied α, and α = 0.5 is not this recipe's best learning rate at 50,000 steps."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # BO is also model-free, in a different sense: the GP models the *hyperparameter landscape*, not the
 # crawler. We are using a model where one is optional, and not learning one of the world, where it would
 # have helped most (acts 13 and 14).
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=5, title="Bayesian optimization")
 check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
           f"{near:.0%} of EI's last 10 choices within ×2 of the sweep's best decay {sweep_decay:,}",
@@ -223,7 +223,7 @@ check.add("C5.4", "BO's best ≈0.34, not better than the sweep's 0.38", "0.34 v
           note="the 7-D search does no better than the sweep; the 2-D one does, by varying α, which the sweep held at 0.5")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert len(bo2.y) == 40 and len(bo7.y) == 60
 assert optimism > -0.05                                  # the search's best is not an underestimate
 assert np.isfinite(w).all() and w.mean() > 0

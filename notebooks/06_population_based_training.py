@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 6 · Population-based training
 #
 # Maybe a single agent is the wrong unit. **Population-based training** (PBT) trains sixteen agents at
@@ -28,7 +28,7 @@
 # * why a Q-table is only meaningful together with the state the agent is in;
 # * to compare search methods by their distribution over repeated runs, not by one run.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -43,7 +43,7 @@ v_star = planning.max_mean_cycle(mdp)
 REPEATS = range(10)   # ten independent PBT runs per variant
 SETTINGS = dict(members=16, budget=100_000, interval=5_000)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Four variants, ten runs each
 #
 # Each member starts with random α ∈ [0.05, 1], γ ∈ [0.9, 0.998] and a constant ε ∈ [0.02, 1] (log-uniform).
@@ -51,7 +51,7 @@ SETTINGS = dict(members=16, budget=100_000, interval=5_000)
 # hyperparameter is multiplied by 0.8 or 1.25 (γ through 1 − γ). Every member keeps its own robot:
 # its own posture in the world, whatever it copies.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 variants = {"baseline": "Baseline (copy Q + hyperparameters)", "pure": "Pure (hyperparameters only)",
             "multi": "Multi-seed (3 sub-agents per member)", "long": "Long (3× the budget)"}
 runs = {v: [hpo.pbt(mdp, v, seed=s, **SETTINGS) for s in REPEATS] for v in variants}
@@ -75,13 +75,13 @@ for v, name in variants.items():
                 f"{np.median(final[v]):.3f} | {q75 - q25:.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The lineage of one run: `pbt_lineage.png`
 #
 # One line per member; each dot is the velocity it reached in a segment; each arrow is an exploit step, from the
 # winner copied to the loser replaced.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 example = max(runs["pure"], key=final_best)
 fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1.4, 1]))
 ax = axes[0]
@@ -104,7 +104,7 @@ fig.tight_layout()
 plotting.save(fig, "pbt_lineage.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 winners = example.velocity[:, -1] > 0.3
 final_gammas = np.array([h["gamma"] for h in example.hyper[-1]])
 display(Markdown(
@@ -115,10 +115,10 @@ display(Markdown(
     "for (act 9: from about 0.975); whether a member crawls then depends on what it learned, not on its γ."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. The comparison: `pbt_comparison.png`
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, axes = plt.subplots(1, 4, figsize=(16, 4), sharey=True)
 for ax, (v, name) in zip(axes, variants.items()):
     for r in runs[v]:
@@ -136,7 +136,7 @@ fig.tight_layout()
 plotting.save(fig, "pbt_comparison.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 ratio = np.median(best["pure"]) / np.median(best["baseline"])
 iqr = {v: np.subtract(*np.quantile(final[v], [0.75, 0.25])) for v in variants}
 tightest = min(iqr, key=iqr.get)
@@ -155,10 +155,10 @@ display(Markdown(
     + (", plausibly because its 48 learners are three times as many chances to stumble on the gait." if top_median == "multi" else ".")
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=6, title="Population-based training")
 check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×", f"ratio of medians {ratio:.2f} (best max_v, 10 runs each)",
           HOLDS if within(ratio, 5, 0.4) else PARTLY if ratio > 1.2 else FAILS)
@@ -171,7 +171,7 @@ check.add("C6.3", "still ≈0.38 at best", "≈0.38", f"best run {best_any:.3f};
           note="typical runs stay low; the lucky ones that evolve γ upward go well past 0.38")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert all(len(r) == 10 for r in runs.values())
 assert all(not e["copied_q"] for r in runs["pure"] for e in r.lineage)         # Pure never copies a Q-table
 assert all(e["copied_q"] for r in runs["baseline"] for e in r.lineage)         # Baseline always does

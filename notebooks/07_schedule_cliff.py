@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 7 · The schedule cliff
 #
 # A six-point grid hides the shape of a landscape. The study samples the ε decay densely, 50 agents
@@ -26,7 +26,7 @@
 # * how a simple evolutionary search behaves on such a landscape;
 # * to watch the cliff live, with the schedule explorer.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -41,10 +41,10 @@ v_star = planning.max_mean_cycle(mdp)
 RECIPE = dict(alpha=0.5, gamma=0.95)
 BUDGET = 50_000
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Fifty decays, five seeds each
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 decays = np.unique(np.geomspace(2_000, 150_000, 50).astype(int))
 gradient = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays], seeds=range(5))
 mean_v = gradient.mean_v
@@ -67,7 +67,7 @@ fig.tight_layout()
 plotting.save(fig, "gradient_sweep.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     f"Below decay {cliff:,} the agents are stuck: mean velocity **{np.mean(below):.4f}** (median {np.median(below):.4f}). "
     f"From there to 1.5× that decay they move: mean velocity **{np.mean(above):.3f}**. The transition is sharp, a cliff "
@@ -75,13 +75,13 @@ display(Markdown(
     f"still be exploring when training ends."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The evolutionary band loop
 #
 # Ten decays are sampled log-uniformly in a band, each scored by its mean velocity over 5 seeds; the best three
 # survive, and the next band spans them (widened a little so it can still move). Five generations.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def score(values):
     result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(v), **RECIPE) for v in values], seeds=range(5), progress=False)
     return result.mean_v.mean(axis=1)
@@ -105,20 +105,20 @@ final = trajectory.centre[-1]
 display(Markdown(f"After five generations the band is {trajectory.bands[-1][0]:,.0f}–{trajectory.bands[-1][1]:,.0f}, "
                  f"centred at **{final:,.0f}**."))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Watch the cliff live
 #
 # The schedule explorer trains five Q-learners with the decay and budget you choose and redraws their median
 # learning curve. Move the decay across the cliff and watch the curve fall off it.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 explorer = widgets.ScheduleExplorer(mdp, seeds=range(5), alpha=0.5, gamma=0.95)
 explorer.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=7, title="The schedule cliff")
 levels_match = np.mean(below) < 0.01 and within(np.mean(above), 0.08, 0.5)
 check.add("C7.1", "stuck below ≈22k (mean v ≈0.002), crawling above (≈0.08): a cliff", "22,000; 0.002 / 0.08",
@@ -131,7 +131,7 @@ check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000", f"{f
           note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert cliff is not None and cliff > 30_000                     # a cliff, well above the study's 22k
 assert np.mean(below) < 0.01 and np.mean(above) > 0.05          # stuck below, crawling above
 assert trajectory.bands[-1][1] / trajectory.bands[-1][0] < (150_000 / 2_000) / 3  # the band contracted

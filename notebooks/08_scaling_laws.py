@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 8 · Scaling laws
 #
 # Act 4 suggested that the optimal ε decay stops growing with the budget. The study runs the decay
@@ -26,7 +26,7 @@
 # * the difference between a power law and a saturating law, and how to tell them apart with data;
 # * when an optimum is not defined at all.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -40,12 +40,12 @@ mdp = CrawlerMDP()
 RECIPE = dict(alpha=0.5, gamma=0.95)
 SEEDS = range(10)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The gradient at five budgets
 #
 # The same 20 decays, from 1,000 to 400,000 steps, at every budget, with 10 seeds: 5 × 20 × 10 = 1,000 training runs.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 budgets = [10_000, 25_000, 50_000, 100_000, 250_000]
 decays = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))
 sweeps = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(d), **RECIPE) for d in decays], SEEDS, progress=False)
@@ -60,13 +60,13 @@ for B in budgets:
                 f"{'yes' if defined[B] else 'no: nothing crawls'} |")
 display(Markdown("\n".join(rows)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Two laws, fitted with a bootstrap
 #
 # We fit both laws to the budgets where the optimum is defined, and repeat the fits on 500
 # bootstrap resamples of the seeds to get 90 % intervals for every parameter.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fit_budgets = np.array([B for B in budgets if defined[B]])
 decay_star = np.array([decays[best[B].index] for B in fit_budgets], dtype=float)
 replicates = np.array([decays[hpo.bootstrap_winners(sweeps[B], n_boot=500, seed=2)] for B in fit_budgets], dtype=float).T
@@ -78,7 +78,7 @@ display(Markdown(
     f"{saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f}), K = {saturation.k:,.0f}"
 ))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, ax = plt.subplots(figsize=(8, 5))
 lo = np.array([best[B].ci[0] for B in fit_budgets])
 hi = np.array([best[B].ci[1] for B in fit_budgets])
@@ -101,10 +101,10 @@ fig.tight_layout()
 plotting.save(fig, "scaling_result.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Reading the fits
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 ratios = {int(B): d / B for B, d in zip(fit_budgets, decay_star)}
 
 
@@ -121,10 +121,10 @@ display(Markdown(
     f"the bootstrap intervals show how little {len(fit_budgets)} noisy optima pin down a law's parameters."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=8, title="Scaling laws")
 check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39", f"{power.a:,.0f}·B^{power.b:.2f} (exponent CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})",
           HOLDS if within(power.b, 0.39, 0.25) else PARTLY if power.b_ci[0] <= 0.39 <= power.b_ci[1] else FAILS,
@@ -139,7 +139,7 @@ check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 /
           HOLDS if all(ok) else PARTLY if any(ok) else FAILS)
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert sum(defined.values()) >= 3                                   # enough budgets to fit a law
 assert power.b < 0.8                                                 # sub-linear, as the study says
 assert decay_star[-1] / fit_budgets[-1] < decay_star[0] / fit_budgets[0]  # decay*/B falls with the budget

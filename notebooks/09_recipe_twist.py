@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 9 · The recipe twist
 #
 # Is the optimal amount of exploration a property of the *task*, or of the *recipe*? The study moves
@@ -26,7 +26,7 @@
 # * what the discount factor does to the *optimal policy itself*, computed exactly by value iteration for every γ;
 # * to separate "the learner failed" from "the objective asked for something else".
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -61,15 +61,15 @@ def table(name, results, reported):
     return "\n".join(rows)
 
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The α axis (γ = 0.95)
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 alphas = [0.05, 0.15, 0.3, 0.5, 0.8]
 alpha_axis = axis_sweep("alpha", alphas, dict(gamma=0.95))
 display(Markdown(table("α", alpha_axis, {0.05: "232,000", 0.15: "112,000", 0.3: "77,000", 0.5: "31,000", 0.8: "31,000"})))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def axis_figure(results, label, filename, title):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(results)))
@@ -87,23 +87,23 @@ def axis_figure(results, label, filename, title):
 
 axis_figure(alpha_axis, "α", "axis_sweep_alpha.png", "The α axis: stars mark each curve's optimal decay")
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The γ axis (α = 0.5)
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 gammas = [0.8, 0.85, 0.9, 0.95, 0.99]
 gamma_axis = axis_sweep("gamma", gammas, dict(alpha=0.5))
 display(Markdown(table("γ", gamma_axis, {0.95: "31,000", 0.99: "77,000"})))
 axis_figure(gamma_axis, "γ", "axis_sweep_gamma.png", "The γ axis: stars mark each curve's optimal decay")
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. What does γ ask for? The exact answer
 #
 # A learner with discount γ is trying to find the *γ-optimal* policy. Whether that policy crawls fast is
 # a property of the MDP and γ alone, and value iteration computes it exactly. For a fine grid of γ we solve
 # the crawler, follow the greedy policy from the start state into its limit cycle, and record the cycle's velocity.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 gamma_grid = np.r_[np.linspace(0.5, 0.9, 17), np.linspace(0.91, 0.995, 18)]
 ceiling = []
 for g in gamma_grid:
@@ -124,7 +124,7 @@ fig.tight_layout()
 plotting.save(fig, "gamma_ceiling.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 at = {g: float(np.interp(g, gamma_grid, ceiling)) for g in gammas}
 display(Markdown(
     "Velocity of the γ-optimal policy from the start: " + ", ".join(f"γ = {g}: **{at[g]:.3f}**" for g in gammas) + ". "
@@ -135,7 +135,7 @@ display(Markdown(
     "to the faster gait, whose recovery moves pay nothing for several steps in a row."
 ))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     f"**The γ = 0.95 plateau, explained.** Acts 3, 4 and 11 saw Q-learning with γ = 0.95 flatten at max_v ≈ "
     f"{learned[3]:.3f}. The γ = 0.95-optimal policy runs at exactly {at[0.95]:.3f}. Those agents did not get stuck: they "
@@ -144,10 +144,10 @@ display(Markdown(
     f"gap at γ = 0.99 ({learned[4]:.3f} against {at[0.99]:.3f}) is what exploration has to close."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=9, title="The recipe twist")
 alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
@@ -176,7 +176,7 @@ check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
           f"decay* varies {spread:.1f}× across α and γ at a fixed budget", HOLDS if spread >= 2 else FAILS)
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert ceiling[-1] == ceiling[-1] and np.isclose(ceiling[-1], v_star)   # high γ: the γ-optimal policy is the optimal gait
 assert at[0.8] < 0.5 * v_star                                           # low γ: the objective itself asks for a slow gait
 assert spread >= 2                                                      # the optimal schedule depends on the recipe

@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 10 · The function approximation experiment
 #
 # A Q-table treats every state as unrelated to every other. A **deep Q-network** replaces the table
@@ -27,7 +27,7 @@
 # * how to compare a tabular and a neural agent fairly: same recipe, same budget, several seeds;
 # * what smoothing the reward does to each learner.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -43,7 +43,7 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 BUDGET = 100_000
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The network
 #
 # `crawlerlib.agents.dqn` is about 150 lines of NumPy. The network maps the two normalised angles
@@ -59,13 +59,13 @@ BUDGET = 100_000
 # float64), one Adam step against the formula, the buffer's overwriting, the target network's sync
 # steps, and that the DQN recovers Q\* on a small MDP.
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Tabular against DQN, same recipe
 #
 # Both at 100,000 steps, γ = 0.99, the same ε schedule: tabular with 10 seeds, the DQN with 7. The two DQN
 # configurations run in parallel processes, one per core.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 DQN = dict(mdp=mdp, budget=BUDGET, seeds=range(7), hidden=(32, 32), gamma=0.99)
 tabular = {w: agents.q_learning(mdp, budget=BUDGET, seeds=range(10), reward_window=w, **RECIPE) for w in (1, 10, 50, 200)}
 deep = dict(zip((1, 50), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (1, 50)])))
@@ -79,7 +79,7 @@ rows.append(f"| tabular Q-learning | {', '.join(f'{v:.3f}' for v in tab_v[1])} |
 rows.append(f"| DQN (angles, 32-32) | {', '.join(f'{v:.3f}' for v in dqn_v[1])} | {np.median(dqn_v[1]):.3f} | {np.median(dqn_greedy):.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def curves(ax, runs, color, label):
     v = metrics.trailing_mean(runs.rewards, window=1000)[:, ::200]
     t = np.arange(1000, runs.rewards.shape[1] + 1)[::200]
@@ -108,7 +108,7 @@ fig.tight_layout()
 plotting.save(fig, "compare_tabular_vs_dqn.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 dqn_better = np.median(dqn_v[1]) > np.median(tab_v[1])
 display(Markdown(
     f"The DQN's median peak is **{np.median(dqn_v[1]):.3f}** against tabular's **{np.median(tab_v[1]):.3f}**, with "
@@ -119,14 +119,14 @@ display(Markdown(
     f"{dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the tabular ones over {tab_v[1].min():.3f}–{tab_v[1].max():.3f}."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Reward shaping: learning from a rolling mean
 #
 # The crawler's reward is sparse in time: in the optimal gait (act 11) a run of steps that pay
 # nothing is followed by a run of steps that pay well. The study tried training on the *mean* Δx of the last w steps instead, so that
 # credit is spread over the steps that set up a stroke. The reported rewards stay the true Δx.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, axes = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
 for ax, (name, values) in zip(axes, [("tabular", tab_v), ("DQN", dqn_v)]):
     ax.boxplot([values[1], values[50]], tick_labels=["raw Δx", "50-step rolling mean"])
@@ -139,12 +139,12 @@ fig.tight_layout()
 plotting.save(fig, "compare_reward_shaping.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. The smoothing window, swept
 #
 # The remaining two DQN windows run in parallel again.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 deep.update(zip((10, 200), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (10, 200)])))
 dqn_v = {w: metrics.max_velocity(deep[w].rewards) for w in sorted(deep)}
 windows = sorted(tab_v)
@@ -162,7 +162,7 @@ fig.tight_layout()
 plotting.save(fig, "smoothing_window_sweep.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     "Median max_v by window: " + "; ".join(
         f"w = {w}: tabular {np.median(tab_v[w]):.3f}, DQN {np.median(dqn_v[w]):.3f}" for w in windows)
@@ -171,10 +171,10 @@ display(Markdown(
     "already does the useful part, valuing the unpaid recovery moves for the stroke that follows them."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=10, title="The function approximation experiment")
 tab_ok = within(np.median(tab_v[1]), 0.41, 0.05) and tab_v[1].min() > 0.38
 dqn_as_reported = np.mean(dqn_v[1] < 0.15) > 0.5
@@ -193,7 +193,7 @@ check.add("C11.3b", "best DQN (any of 7 seeds) 0.340 (from act 11's table)", "0.
           HOLDS if within(dqn_v[1].max(), 0.340, 0.1) else FAILS, note="this course's DQN does better than the study's")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert tab_ok                                                   # tabular: ≈0.41, every seed
 assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
 assert dqn_v[1].max() > 0.6 and np.std(dqn_v[1]) > 5 * np.std(tab_v[1])  # ...with far more spread
@@ -201,7 +201,7 @@ assert np.median(tab_v[50]) < np.median(tab_v[1])                # smoothing hur
 assert np.median(dqn_v[50]) < 0.5 * np.median(dqn_v[1])          # and collapses the DQN
 assert all(np.median(tab_v[w]) >= np.median(tab_v[w2]) for w, w2 in zip(windows, windows[1:]))  # monotone in w
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # Switch the DQN to one-hot features (`features="one_hot"`): a network that cannot generalise across states.

@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 11 · The reckoning
 #
 # The study's ten acts of model-free learning left the crawler, at the budgets it used, far below
@@ -31,7 +31,7 @@
 # * why, in a deterministic MDP, every fixed policy ends in a cycle, and what the optimal one looks like;
 # * what "101 % of optimal" really measures.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import time
 
@@ -45,7 +45,7 @@ from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 plotting.use_course_style()
 mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Is the crawler really deterministic?
 #
 # The study walked at random for 500,000 steps and checked that every (s, a) it saw twice led to
@@ -53,7 +53,7 @@ mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets
 # tables**. It moves the joints by bucket arithmetic and recomputes every reward from the
 # continuous physics, so it is an independent witness of what the tables should contain.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 probe = planning.determinism_probe(mdp, steps=500_000, seed=11)
 display(Markdown(
     f"The walk tried **{probe.pairs_seen:,} of {probe.pairs_total:,}** (state, action) pairs; "
@@ -62,7 +62,7 @@ display(Markdown(
     f"`CrawlerMDP`'s on **{probe.table_mismatches}** pairs."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # A fraction of 1.000 is what a pure function of (θ, φ) must give, so the honest reading of
 # this check is narrower than "the world is deterministic". It says that the displacement depends only
 # on the joint buckets, not on the body's position or on history, and that the compiled tables
@@ -75,7 +75,7 @@ display(Markdown(
 # sweep (the *Bellman residual*) falls below a tolerance. We run it on the model rebuilt from the
 # walk, as the study did, and on the true tables.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 GAMMA = 0.99
 vi_walk = planning.value_iteration(probe.model, gamma=GAMMA, tol=1e-8)
 vi = planning.value_iteration(mdp, gamma=GAMMA, tol=1e-8)
@@ -86,13 +86,13 @@ display(Markdown(
     f"{'the same values and the same policy' if same_values else 'different values'}."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # The study reports 833 iterations. The count depends only on γ, on the size of the rewards, and
 # on the tolerance. The residual shrinks by a factor γ per sweep, so each factor of 10 in the
 # tolerance costs about ln 10 / −ln γ ≈ 229 sweeps at γ = 0.99. The study did not state its
 # tolerance, so we scan it and find which one gives 833.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 tolerances = np.logspace(-1, -10, 19)
 sweeps = np.array([planning.value_iteration(mdp, gamma=GAMMA, tol=t).iterations for t in tolerances])
 tol_833 = tolerances[np.argmin(np.abs(sweeps - 833))]
@@ -105,7 +105,7 @@ ax.legend()
 plt.show()
 display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**; at 10⁻⁸ it is {vi.iterations}."))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. The ceiling: Karp's maximum mean cycle
 #
 # Follow any fixed policy in a deterministic MDP and you must eventually revisit a state; from
@@ -113,7 +113,7 @@ display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**;
 # largest mean reward of a cycle in the transition graph (one node per state, one edge per
 # action). Karp (1978) computes it exactly in O(V·E) time, with no discount factor involved.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 started = time.perf_counter()
 v_star = planning.max_mean_cycle(mdp)
 karp_seconds = time.perf_counter() - started
@@ -124,10 +124,10 @@ display(Markdown(
     f"mean reward is **{cycle.mean_reward:.4f}**: γ = {GAMMA} already yields a velocity-optimal gait."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # What does the optimal gait do? Each row below is one step of the cycle.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 ACTION_NAMES = ["arm up", "arm down", "hand up", "hand down"]
 rows = ["| step | (arm, hand) bucket | action | Δx |", "| ---: | --- | --- | ---: |"]
 for k, (s, a, r) in enumerate(zip(cycle.states, cycle.actions, cycle.rewards)):
@@ -142,7 +142,7 @@ display(Markdown(
     f"each step paying {cycle.rewards[cycle.rewards > 1e-9].min():.2f}–{cycle.rewards.max():.2f} units."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. Comparing with what learning achieved
 #
 # The study's table compares π\*, Karp's ceiling, and the best tabular and DQN runs. We measure π\* the way every
@@ -150,7 +150,7 @@ display(Markdown(
 # The tabular rows come from runs this notebook makes: the first recipe (γ = 0.95) and the recipe
 # act 9 finds best (γ = 0.99), each with 10 seeds of 100,000 steps and ε decaying linearly over 60 % of the run.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 pi_star_rewards = planning.rollout(mdp, vi.policy, steps=2000)
 pi_star_max_v = metrics.max_velocity(pi_star_rewards)
 SEEDS = range(10)
@@ -166,13 +166,13 @@ for name, value in [("π* from value iteration (simulated, 1000-step window)", p
     rows.append(f"| {name} | {value:.3f} | {100 * value / v_star:.1f} % |")
 display(Markdown("\n".join(rows)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **Why π\* scores above 100 %.** The study has π\* at 0.901 and Karp at 0.894 and calls π\* the 100 %.
 # The exact velocity of π\* *is* Karp's value: its cycle mean equals v\* to machine precision. The excess comes from
 # the metric. A 1000-step window does not hold a whole number of cycles, so the best
 # window holds every full cycle plus a few extra of the cycle's best steps:
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 full_cycles, extra = divmod(1000, len(cycle))
 best_extra = np.sort(cycle.rewards)[::-1][:extra].sum()
 window_bound = (full_cycles * cycle.rewards.sum() + best_extra) / 1000
@@ -183,10 +183,10 @@ display(Markdown(
     f"study's act 14 measures the window's excess over v\\*, not an agent beating the optimum."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 5. Distance: how long to crawl 500 units?
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 pi_star_steps_500 = planning.steps_to_distance(pi_star_rewards, 500)
 train_steps_500 = planning.steps_to_distance(tabular[0.99].rewards, 500)
 greedy_rewards = np.stack([planning.rollout(mdp, p, steps=20_000) for p in tabular[0.99].policies])
@@ -200,16 +200,16 @@ display(Markdown(
     f"seeds" + (f" (median {int(np.median(reached)):,} steps)." if reached else ".")
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # The other seeds' greedy policies never get there. From the start state they walk into a
 # region the agent visited only while exploring. Every Q-value there is still exactly 0, so
 # the greedy policy (lowest action on ties) stops against a joint limit. What a model-free agent
 # learns is *local to where it ended up*: this is the `greedy_v` metric of the course at work.
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 6. The picture: `optimal_policy.png`
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, axes = plt.subplots(2, 2, figsize=(13, 9))
 ax = axes[0, 0]
 plotting.state_heatmap(ax, mdp, vi.V, label="V*(s), γ = 0.99")
@@ -238,16 +238,17 @@ fig.tight_layout()
 plotting.save(fig, "optimal_policy.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=11, title="The reckoning")
 check.add("C11.1", "determinism over 500k random steps", "1.000",
           f"{probe.deterministic_fraction:.3f} ({probe.pairs_repeated:,} repeated pairs, {probe.table_mismatches} table mismatches)",
           HOLDS if probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0 else FAILS)
 check.add("C11.2", "value iteration: 833 iterations, 0.87 s", "833 it., 0.87 s",
-          f"{vi.iterations} it. at tol 1e-8 ({vi.seconds * 1000:.1f} ms); 833 ⇔ tol ≈ {tol_833:.0e}",
+          # no timing in the registry: it changes from run to run, and the README's copy of this table is checked
+          f"{vi.iterations} it. at tol 1e-8, in {'under' if vi.seconds < 0.87 else 'over'} 0.87 s; 833 ⇔ tol ≈ {tol_833:.0e}",
           PARTLY if sweeps.min() <= 833 <= sweeps.max() else FAILS,
           note="833 is reproduced by some tolerance, which the study does not state; the time is the implementation's")
 check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340",
@@ -262,7 +263,7 @@ check.add("C11.5", "a 16-step limit cycle", "16 steps", f"{len(cycle)} steps, me
           HOLDS if len(cycle) == 16 else FAILS)
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # What this notebook establishes, asserted so that a regression anywhere fails CI.
 assert mdp.n_states == 1872 and probe.pairs_seen == probe.pairs_total == 7488
 assert probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0
@@ -276,7 +277,7 @@ assert sweeps[np.argmin(np.abs(tolerances - 1e-3))] < 833 < sweeps[np.argmin(np.
 assert (tab_max_v[0.99] < 0.5 * v_star).all()            # 100k-step tabular runs stay below half of v*
 assert abs(tab_max_v[0.95].max() - 0.379) < 0.01
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # 1. Re-run value iteration with γ = 0.9. Is the greedy policy's limit cycle still optimal? (Act 9 draws

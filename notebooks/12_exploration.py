@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 12 · Closing the gap, or trying to
 #
 # Act 11 computed the best gait's velocity v\* exactly, and Q-learning after 100,000 steps sits
@@ -27,7 +27,7 @@
 # * why `greedy_v`, the exact velocity of the final greedy policy, separates what an agent
 #   *learned* from what it *did while exploring*.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -42,7 +42,7 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 SEEDS = range(10)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Three exploration strategies
 #
 # All three use the same Q-learning update and the recipe act 9 finds best (α = 0.5, γ = 0.99);
@@ -60,7 +60,7 @@ SEEDS = range(10)
 # others. It did not say whether the ε schedule was stretched with the budget. That turns out to be
 # the whole story, so we run both.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 conditions = {
     "ε-greedy 100k": dict(budget=100_000),
     "ε-greedy 1M, decay of the 100k run": dict(budget=1_000_000, eps_decay=60_000),
@@ -85,7 +85,7 @@ for name in conditions:
                 f"{np.median(greedy_v[name]):.3f} | {t85_text} |")
 display(Markdown("\n".join(rows)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. What the table says
 #
 # **More time, same schedule.** With the decay of the 100k run, ten times the budget changes almost
@@ -97,7 +97,7 @@ display(Markdown("\n".join(rows)))
 # (greedy_v equals v\*). What limited Q-learning at 100k was the amount of exploration, not the
 # method.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 scaled, fixed = "ε-greedy 1M, decay scaled", "ε-greedy 1M, decay of the 100k run"
 display(Markdown(
     f"In numbers: the 1M-step run with the 100k decay peaks at {np.median(max_v[fixed]):.3f}; with the decay scaled "
@@ -106,14 +106,14 @@ display(Markdown(
     f"It pays for that with experience: 85 % of v\\* comes after a median of {int(np.median([t for t in t85[scaled] if t])):,} steps."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **The count bonus** at 100k is about as good as ε-greedy at the median, with a wider spread; it
 # does not reproduce the study's 0.475. At 500k the same split appears as for ε-greedy: the bonus
 # alone does not unlock the optimum, a long enough exploration schedule does.
 #
 # **UCB1** never gets going, at either budget. Why? Look at where it spends its steps.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def visit_profile(name):
     visits = runs[name].visits
     tried = (visits > 0).mean(axis=(1, 2))
@@ -132,10 +132,10 @@ display(Markdown(
     f"fade, and the agent never ventures far enough, or commits long enough, to find a stroke that pays."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. The picture: `compare_exploration.png`
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1.5, 1]))
 ax = axes[0]
 names = list(conditions)
@@ -160,7 +160,7 @@ fig.tight_layout()
 plotting.save(fig, "compare_exploration.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 same_start = np.array_equal(runs["ε-greedy 100k"].rewards, runs[fixed].rewards[:, :100_000])
 display(Markdown(
     "In the right panel the dotted 100k curve lies exactly on the first part of the 1M run with the 100k decay: "
@@ -168,7 +168,7 @@ display(Markdown(
        "which is what reproducible seeding means." if same_start else "they differ.")
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. Exploration on a bandit
 #
 # A multi-armed bandit has one state. It isolates the exploration problem from everything
@@ -178,18 +178,18 @@ display(Markdown(
 # Watch which curves bend (learning) and which stay straight (a fixed fraction of mistakes forever).
 # Thompson sampling uses a Gaussian posterior with known noise σ = 1 and prior N(0, 1) per arm.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 from crawlerlib import widgets
 
 bandit = widgets.BanditExplorer(seed=0, horizon=1000, runs=100)
 bandit.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # On this arm set the best arms are close (look at the testbed panel), so after 1,000 pulls the
 # three strategies are still similar. The difference appears later. Here is the same testbed over
 # 5,000 pulls, with the slope of each regret curve over the second half.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 from crawlerlib.widgets import bandits
 
 long_regret = {s: bandits.cumulative_regret(bandit.means, s, horizon=5000, runs=100, epsilon=0.1, c=1.0)
@@ -201,10 +201,10 @@ display(Markdown(
     "largely stopped exploring the bad arms."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=12, title="Closing the gap, or trying to")
 eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(max_v[n]) for n in ("ε-greedy 100k", fixed, scaled))
 no_help = eps_1m_scaled < 1.1 * eps_100k
@@ -224,7 +224,7 @@ check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050", f"{ucb[0]:
           HOLDS if all(within(u, 0.050, 0.3) for u in ucb) else FAILS)
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert abs(eps_100k - 0.411) < 0.01 and abs(eps_1m_fixed - 0.418) < 0.01   # the study's numbers, its schedule
 assert eps_1m_scaled > 0.95 * v_star                                        # ... and what the scaled schedule does
 assert np.sum(np.isclose(greedy_v[scaled], v_star)) >= 8                    # the learned greedy policy is optimal
@@ -234,7 +234,7 @@ assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
 assert same_start
 assert late_slope["Thompson"] < late_slope["ε-greedy"] and late_slope["UCB"] < late_slope["ε-greedy"]
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # UCB1's failure depends on c. Rerun it with `c=0.1` and `c=0.01` at 100k steps. Where does it start to

@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 13 · The model-based pivot
 #
 # Everything so far, from ε-greedy to UCB1, has been **model-free**: the agent never writes down
@@ -28,7 +28,7 @@
 # * how R-MAX's knowledge spreads over the crawler's state space in its first steps;
 # * what a PAC bound promises, and what it does not.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -43,7 +43,7 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 GAMMA = 0.99
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Two ideas
 #
 # **Dyna-Q.** Keep Q-learning exactly as it is. Also store `Model[s, a] = (s′, r)` for every pair you
@@ -65,7 +65,7 @@ GAMMA = 0.99
 # plan *heads for* the nearest unknown pairs that are worth the trip. Once nothing worth the trip
 # is left, the plan is to exploit. (`crawlerlib.agents.r_max`)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. How far ahead does optimism reach?
 #
 # An unknown pair is worth V_max = R_max/(1 − γ). The best *known* behaviour, crawling at v\*
@@ -73,7 +73,7 @@ GAMMA = 0.99
 # once the agent knows the optimal gait, optimism pulls it only towards unknown pairs with
 # γ^k · R_max > v\*, that is k < ln(v\*/R_max)/ln γ:
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 v_max = 1.0 / (1 - GAMMA)
 horizon = np.log(v_star / 1.0) / np.log(GAMMA)
 display(Markdown(
@@ -82,7 +82,7 @@ display(Markdown(
     f"explores its neighbourhood thoroughly, but it will not cross the state space for a pair that is far away. Act 14 varies R_max."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Watching R-MAX's knowledge grow: `rmax_frontier.png`
 #
 # We run R-MAX (m = 1, K = 20 sweeps) for 10,000 steps and look at the state grid at six moments.
@@ -90,7 +90,7 @@ display(Markdown(
 # the states where some actions are known and some are not, the edge of what the agent knows.
 # The white line is the agent's last 300 steps.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 run = agents.r_max(mdp, budget=10_000, seeds=[0], r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
 known_at, trajectory = run.model["known_at"][0], run.model["states"][0]
 moments = [50, 250, 1000, 2500, 5000, 10_000]
@@ -120,7 +120,7 @@ fig.tight_layout(rect=(0, 0.05, 1, 1))
 plotting.save(fig, "rmax_frontier.png")
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 known_end = int(run.model["known"][0].sum())
 visited_end = int((run.model["known"][0].sum(axis=1) > 0).sum())
 t85 = metrics.steps_to_fraction(run.rewards[0], v_star)
@@ -136,7 +136,7 @@ display(Markdown(
     f"unknown pairs are no longer worth the trip."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. The PAC claim
 #
 # R-MAX comes with a guarantee. With high probability, all but a polynomial number of its steps are
@@ -146,7 +146,7 @@ display(Markdown(
 # discoveries), each within an ε-horizon of $H = \ln\big(R_{max} / (\epsilon(1-\gamma))\big) / (1-\gamma)$ steps,
 # with ε the allowed shortfall per step (here 15 % of v\*, the course's t85 criterion).
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 epsilon = 0.15 * v_star                      # allowed shortfall per step: "within 85 % of optimal"
 H = np.log(1.0 / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
 discovery_bound = mdp.n_states * 4 * 1 * H
@@ -163,10 +163,10 @@ display(Markdown(
     f"and moving between frontier states costs only a few steps on a grid this small."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=13, title="The model-based pivot")
 fast = len(reached) == len(seeds) and max(reached) < 10_000
 check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,000 real steps", "< 10,000 steps",
@@ -175,14 +175,14 @@ check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,00
           note="R-MAX does need fewer than 10,000 steps here, but the bound allows far more: the speed is measured, not guaranteed")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert fast and np.median(reached) < 10_000
 assert discovery_bound > 100_000                 # the guarantee is much weaker than the measurement
 assert 10 < horizon < 12                         # optimism with R_max = 1 reaches about 11 steps
 assert frontier_sizes[0] > 0 and known_end < mdp.n_states * 4
 assert agents.model_mismatches(run, mdp) == 0    # what it knows, it knows exactly
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # Change `r_max=1.0` to `r_max=3.0` (above the largest one-step reward, which act 14 prints). How many pairs does R-MAX end up

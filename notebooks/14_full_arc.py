@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 14 · The full arc
 #
 # Every method of the study in one run, each at the budget the study gave it, 10 seeds each: the
@@ -26,7 +26,7 @@
 # * what planning with a learned model buys in sample efficiency;
 # * what each model-based knob does: Dyna's n, Dyna-Q+'s κ, R-MAX's R_max.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -40,7 +40,7 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 SEEDS = range(10)
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
 runs = experiments.run_methods(mdp, methods, SEEDS, progress=True)
 results = {s.label: s for s in experiments.summarize_methods(mdp, methods, runs, v_star)}
@@ -62,15 +62,15 @@ for s in results.values():
 rows.append(f"| DP optimum (Karp) | — | {v_star:.3f} | 100 % | 559 (π* from the start) | {v_star:.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # t85 is the first step whose trailing 1000-step velocity reaches 85 % of v\*; a median over seeds
 # counts a seed that never gets there as infinitely late. greedy_v is the exact long-run velocity
 # of each agent's final greedy policy, from the start state.
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The headline figure: `full_arc.png`
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 import textwrap
 
 order = list(results)
@@ -133,14 +133,14 @@ fig.tight_layout()
 plotting.save(fig, "full_arc.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Reading the arc
 #
 # The model-free agents at 100k steps stay below half of v\*, except for the long ε-greedy run,
 # which needs a million steps. The model-based agents get close to v\* with a tenth of the experience.
 # But the medians hide something the study's three seeds could not show.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def crawling_share(label, threshold=0.8):
     return np.mean(results[label].max_v > threshold * v_star)
 
@@ -159,13 +159,13 @@ display(Markdown(
     f"(act 13), so a run can settle for a gait that is almost optimal."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. R-MAX's model against the true one
 #
 # R-MAX with m = 1 records, for every pair it tries, the next state and reward of its first visit.
 # Compare that with the tables `CrawlerMDP` was compiled from:
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 rmax_runs = runs[rmax.label]
 mismatches = [agents.model_mismatches(rmax_runs, mdp, k) for k in range(len(SEEDS))]
 known_pairs = rmax_runs.model["known"].sum(axis=(1, 2))
@@ -175,14 +175,14 @@ display(Markdown(
     f"**{sum(mismatches)}** of them. It learned exactly the world that act 11's dynamic programming was given."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. What each knob does
 #
 # **R-MAX's R_max.** Optimism is only as strong as R_max. Below the largest real reward it can be
 # fooled into settling early; above it, R-MAX must try everything it can reach before it trusts a
 # plan.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 r_max_values = [0.25, 0.5, 1.0, 1.5, 2.1, 4.0]
 sweep = {r: agents.r_max(mdp, 10_000, seeds=range(5), r_max=r, m=1, sweeps=20) for r in r_max_values}
 rows = ["| R_max | max_v: median [min–max] | t85 (seeds reaching) | pairs known (median) |", "| ---: | --- | --- | ---: |"]
@@ -194,7 +194,7 @@ for r, result in sweep.items():
                 f"{(f'{int(np.median(reached)):,}' if reached else 'never')} ({len(reached)}/5) | {int(np.median(result.model['known'].sum(axis=(1, 2)))):,} |")
 display(Markdown("\n".join(rows) + f"\n\nThe largest one-step reward of the crawler is {mdp.R.max():.3f}."))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # Two ways to fail, on either side of R_max = 1. Too little optimism (R_max ≤ 0.5): the known
 # world soon looks better than any unknown pair, and R-MAX settles on the first decent stroke. Too
 # much (R_max ≥ 1.5): R-MAX learns almost every pair, as the theory wants, yet still does not crawl.
@@ -205,7 +205,7 @@ display(Markdown("\n".join(rows) + f"\n\nThe largest one-step reward of the craw
 # all. We check this directly: take each run's final learned model, measure the Bellman residual of
 # the values R-MAX acted on, and then solve the same model to convergence.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 rows = ["| R_max | Bellman residual of R-MAX's final V | velocity of the converged plan on its model (median) |", "| ---: | ---: | ---: |"]
 converged, residual = {}, {}
 for r, result in sweep.items():
@@ -221,7 +221,7 @@ for r, result in sweep.items():
     rows.append(f"| {r:g} | {residual[r]:.3g} | {converged[r]:.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     f"With R_max ≥ 1.5 the values R-MAX acted on are far from consistent with its own model: median Bellman residuals of "
     f"{min(residual[r] for r in (1.5, 2.1, 4.0)):.1f}–{max(residual[r] for r in (1.5, 2.1, 4.0)):.1f}, against "
@@ -232,11 +232,11 @@ display(Markdown(
     f"R_max, and the planning effort K that must match it."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **Dyna's n.** The number of planning updates per real step: n = 0 is Q-learning. And Dyna-Q+'s
 # κ, the weight of the staleness bonus.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 n_values = [0, 5, 10, 25, 50, 100]
 dyna_sweep = {n: metrics.max_velocity(agents.dyna_q(mdp, 30_000, seeds=SEEDS, n_planning=n, **experiments.RECIPE).rewards)
               for n in n_values}
@@ -256,7 +256,7 @@ axes[1].set_title("Dyna-Q+: a bigger staleness bonus")
 fig.tight_layout()
 plt.show()
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
     f"Without planning (n = 0) the median peak after 30k steps is {np.median(dyna_sweep[0]):.3f}; with n = 50 it is "
     f"{np.median(dyna_sweep[50]):.3f}, with n = 100 {np.median(dyna_sweep[100]):.3f}. The staleness bonus hurts as it grows: "
@@ -265,10 +265,10 @@ display(Markdown(
     f"is pure distraction here. Dyna-Q+ was designed for changing environments (Sutton & Barto's shortcut maze)."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 def verdict(max_v_ok, t85_ok):
     return HOLDS if max_v_ok and t85_ok else PARTLY if max_v_ok or t85_ok else FAILS
 
@@ -302,7 +302,7 @@ check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to s
           HOLDS if faster else FAILS)
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert sum(mismatches) == 0 and faster
 assert np.median(rmax.max_v) > v_star and rmax.t85_median < 10_000                  # R-MAX: optimal and fast
 assert np.sum(rmax.max_v > 0.99 * v_star) >= 8
@@ -317,7 +317,7 @@ assert r_low < 0.9 * v_star                                                     
 assert r_high < 0.5 * v_star and converged[4.0] > 0.99 * v_star                      # too much: right model, unfinished plan
 assert residual[4.0] > 10 * residual[1.0]
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
 # Prioritized sweeping has a threshold θ below which Bellman errors are not queued (`theta=`). Try

@@ -12,7 +12,7 @@
 #     name: crawlerlib
 # ---
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 15 · Synthesis
 #
 # What did fifteen acts of experiments establish? This notebook draws the course's ladder, every
@@ -24,7 +24,7 @@
 # * to read a comparison of methods against a *known* ceiling, and what "% of optimal" means;
 # * which of the study's lessons survived re-measurement, and which changed shape.
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
 import numpy as np
@@ -38,13 +38,13 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 SEEDS = range(10)
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The ladder: `ladder.png`
 #
 # The same line-up as act 14, with the same seeds, so the numbers are the same: every agent is
 # a deterministic function of its seed.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
 runs = experiments.run_methods(mdp, methods, SEEDS)
 results = experiments.summarize_methods(mdp, methods, runs, v_star)
@@ -72,19 +72,19 @@ fig.tight_layout()
 plotting.save(fig, "ladder.png")
 plt.show()
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **What the 100 % is.** The dashed line is v\*, the best long-run velocity of any policy, computed
 # exactly by Karp's algorithm. max_v is the best 1000-step stretch of a run, and a 1000-step window
 # can hold a little more than its share of the optimal cycle's paying steps. The optimal policy
 # itself scores just above 100 % by this measure (the dotted line), and so does R-MAX. Nothing beats
 # the optimum; the window is generous to whoever runs the optimal gait.
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The lessons, re-measured
 #
 # The study drew six lessons. Here is what the course's experiments say about each.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 by_label = {s.label: s for s in results}
 eps, count, dyna, rmax = (by_label[m.label] for m in (experiments.FULL_ARC[0], experiments.FULL_ARC[1],
                                                        experiments.FULL_ARC[3], experiments.FULL_ARC[6]))
@@ -109,10 +109,10 @@ display(Markdown(f"""
    every exact answer and every efficient agent in this course comes from them.
 """))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Claim check
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=15, title="Synthesis")
 ladder = [np.median(s.percent) for s in (eps, count, dyna, rmax)]
 reported = [46, 53, 97, 101]
@@ -130,19 +130,19 @@ check.add("C15.2", "R-MAX needs no exploration hyperparameter", "none",
           note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)")
 check.show()
 
-# %%
+# %% slideshow={"slide_type": "skip"}
 assert np.median(rmax.percent) > 100 and pi_star_window > v_star           # the ">100 %" is the window's generosity
 assert abs(np.median(eps.percent) - 46) < 2
 assert long_eps.t85_median > 20 * rmax.t85_median                           # the gap is sample efficiency
 assert rmax_high < 0.5 * v_star                                             # R_max is a knob
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. Every claim of the course
 #
 # Each act records its claim checks when it runs; this table is rebuilt from that registry
 # (`build/claims/registry.json`) every time the course is built.
 
-# %%
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(claims.registry_table()))
 counts = claims.verdict_counts()
 display(Markdown(
@@ -150,7 +150,7 @@ display(Markdown(
     + f" ({sum(counts.values())} claims recorded)."
 ))
 
-# %% [markdown]
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## Closing
 #
 # The robot arm crawls at v\*, and we can prove nothing crawls faster. The course found the same broad

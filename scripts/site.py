@@ -1,7 +1,8 @@
 """Build the static site of the course, and regenerate the README's generated sections.
 
     python scripts/site.py build    # build/site/ from the executed notebooks in build/executed/
-    python scripts/site.py readme   # rewrite README.md's course map and results from the course and the registry
+    python scripts/site.py readme   # rewrite README.md's course map and results, and INSTRUCTORS.md
+    python scripts/site.py check    # fail if README.md's generated sections or INSTRUCTORS.md are stale
 
 The site is a Jupyter Book (Sphinx): a home page with the course map, one page per act (the
 executed notebook, with its figures and claim tables), and a page with every claim of the course.
@@ -73,6 +74,80 @@ sphinx:
 """
 
 
+GUIDE_INTRO = """\
+Each act is a 50-minute session. Before class, open the act (double-click the `.py` in JupyterLab) and
+run **Kernel → Restart Kernel and Run All Cells**; then present it as slides with **Alt+R** (RISE:
+the title and each section open a slide; set-up and assertion cells are skipped). Re-run any cell
+live with Ctrl+Enter. A typical session: 5 minutes on the last act's recap, 30 on the sections
+below (running the live cells as you go), 10 on the discussion question, 5 on the exercise.
+
+The widgets are live in the notebook view. In the RISE slide view of jupyterlab-rise 0.43 they
+show their static snapshot instead (an upstream incompatibility with ipywidgets 8), so drive each
+widget moment from the notebook tab, next to the slides.
+"""
+
+
+def _live_cells(act, timings):
+    """(section, first line, seconds) of each code cell the slides show, in order."""
+    import jupytext
+
+    cells = jupytext.read(ROOT / "notebooks" / f"{act.notebook}.py").cells
+    section, code_index, out = act.title, 0, []
+    for cell in cells:
+        if cell.cell_type == "markdown" and cell.source.lstrip().startswith("## "):
+            section = cell.source.lstrip()[3:].splitlines()[0].strip()
+        if cell.cell_type != "code":
+            continue
+        kind = cell.metadata.get("slideshow", {}).get("slide_type")
+        seconds = timings[code_index]["seconds"] if timings and code_index < len(timings) else None
+        code_index += 1
+        if kind != "skip":
+            first = next((line for line in cell.source.splitlines() if line.strip() and not line.startswith("#")), "")
+            out.append((section, first.strip()[:70], seconds))
+    return out
+
+
+def _how_to_run(seconds) -> str:
+    if seconds is None:
+        return ""
+    if seconds <= 2:
+        return "live"
+    if seconds <= 5:
+        return "live (progress bar)"
+    return "show the Run All result; re-run only if time allows"
+
+
+def instructors_guide(with_timings: bool) -> str:
+    """The instructor's guide, from the course registry; with measured cell times from the last run."""
+    import json
+
+    path = EXECUTED / "cell_timings.json"
+    timings = json.loads(path.read_text()) if with_timings and path.exists() else {}
+    lines = ["# The instructor's guide", "", GUIDE_INTRO]
+    if with_timings:
+        lines += ["Times are those the build measured on its machine (2 cores) for each cell, in this build.", ""]
+    else:
+        lines += ["The cell times are on the course site's copy of this guide, measured by each build "
+                  "(`bash scripts/build.sh`), and printed by `bash scripts/bench.sh`.", ""]
+    for act in ACTS:
+        lines += [f"## Act {act.number} · {act.title}", "", f"*{act.lesson}.* Notebook `notebooks/{act.notebook}.py`.", ""]
+        cells = _live_cells(act, timings.get(act.notebook))
+        if with_timings:
+            total = sum(t for _, _, t in cells if t is not None)
+            lines += [f"**Live cells** ({len(cells)}, {total:.1f} s of computing in all):", "",
+                      "| section | cell | measured | how to run it |", "| --- | --- | ---: | --- |"]
+            lines += [f"| {sec} | `{first}` | {'' if t is None else f'{t:.1f} s'} | {_how_to_run(t)} |" for sec, first, t in cells]
+        else:
+            lines += [f"**Live cells** ({len(cells)}):", "", "| section | cell |", "| --- | --- |"]
+            lines += [f"| {sec} | `{first}` |" for sec, first, _ in cells]
+        lines.append("")
+        for moment in act.widgets:
+            lines += [f"**Widget moment: {moment.widget}.** Ask first: *{moment.predict}* Then move the controls. "
+                      f"What the room should see: {moment.observe}", ""]
+        lines += [f"**Discussion.** {act.discussion}", "", f"**Assign.** {act.exercise}", ""]
+    return "\n".join(lines).rstrip() + "\n"
+
+
 def course_map(link) -> str:
     rows = ["| act | notebook | key figure | lesson |", "| --- | --- | --- | --- |"]
     for act in ACTS:
@@ -133,13 +208,16 @@ def build() -> None:
             "follows is re-run as an experiment: each act shows the reported number beside the measured one, and a verdict.",
             "", "![The optimal gait](figures/crawler_optimal.gif)", "", "## The course map", "",
             course_map(lambda act: f"{act.notebook}.ipynb"), "",
-            "The [table of every claim](claims.md) gathers the verdicts of all fifteen acts. The widgets are live when the "
+            "The [table of every claim](claims.md) gathers the verdicts of all fifteen acts; the "
+            "[instructor's guide](instructors.md) plans a 50-minute session for each. The widgets are live when the "
             "notebooks run in Jupyter; here they appear as static snapshots."]
     (SOURCE / "index.md").write_text("\n".join(home) + "\n")
+    (SOURCE / "instructors.md").write_text(instructors_guide(with_timings=True))
     (SOURCE / "claims.md").write_text("# Every claim of the course\n\nRebuilt from the notebooks' claim checks "
                                       "(`build/claims/registry.json`) each time the course is built.\n\n"
                                       + claims.registry_table() + "\n")
-    toc = ["format: jb-book", "root: index", "chapters:"] + [f"- file: {a.notebook}" for a in ACTS] + ["- file: claims"]
+    toc = (["format: jb-book", "root: index", "chapters:"] + [f"- file: {a.notebook}" for a in ACTS]
+           + ["- file: claims", "- file: instructors"])
     (SOURCE / "_toc.yml").write_text("\n".join(toc) + "\n")
     shutil.rmtree(OUT, ignore_errors=True)
     subprocess.run([str(Path(sys.executable).with_name("jupyter-book")), "build", str(SOURCE), "--path-output", str(OUT), "--quiet"],
@@ -147,27 +225,54 @@ def build() -> None:
     print(f"site: {OUT / '_build' / 'html' / 'index.html'}")
 
 
-def readme() -> None:
-    path = ROOT / "README.md"
-    text = path.read_text()
+def readme_text() -> str:
+    """README.md with its generated sections (course map, results) rendered from the course and the registry."""
+    text = (ROOT / "README.md").read_text()
     counts = claims.verdict_counts()
     rows = claims.all_claims()
     results = [f"{len(rows)} claims of the study, re-measured by the notebooks: "
-               + ", ".join(f"**{n} {verdict}**" for verdict, n in sorted(counts.items(), key=lambda kv: -kv[1])) + ".",
+               + ", ".join(f"**{n} {verdict}**" for verdict, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))) + ".",
                "", "| act | claim | reported | measured | verdict |", "| --- | --- | --- | --- | --- |"]
     for r in rows:
         results.append(f"| {r['act']} | {r['claim_id']} {r['claim']} | {r['reported']} | {r['measured']} | {r['verdict']} |")
     results.append("")
     results.append("This section is generated by `python scripts/site.py readme` from `build/claims/registry.json`; "
-                   "the site's claims page is built from the same file.")
+                   "the site's claims page is built from the same file, and the test command fails when this "
+                   "section differs from what the run's registry renders.")
     for marker, body in (("course-map", course_map(lambda act: f"notebooks/{act.notebook}.py")), ("results", "\n".join(results))):
         start, end = f"<!-- {marker}:start -->", f"<!-- {marker}:end -->"
         head, rest = text.split(start)
         _, tail = rest.split(end)
         text = f"{head}{start}\n{body}\n{end}{tail}"
-    path.write_text(text)
-    print("README.md: course map and results regenerated")
+    return text
+
+
+GENERATED = {"README.md": readme_text, "INSTRUCTORS.md": lambda: instructors_guide(with_timings=False)}
+
+
+def readme() -> None:
+    for name, render in GENERATED.items():
+        (ROOT / name).write_text(render())
+        print(f"{name}: regenerated")
+
+
+def check() -> None:
+    """Exit non-zero if a committed generated file differs from what this run renders."""
+    import difflib
+
+    stale = []
+    for name, render in GENERATED.items():
+        committed, fresh = (ROOT / name).read_text(), render()
+        if committed != fresh:
+            stale.append(name)
+            diff = difflib.unified_diff(committed.splitlines(), fresh.splitlines(), f"{name} (committed)", f"{name} (this run)",
+                                        lineterm="", n=0)
+            print("\n".join(list(diff)[:40]))
+    if stale:
+        sys.exit(f"site: {', '.join(stale)} differ from what this run renders: run `python scripts/site.py readme` "
+                 "(or `bash scripts/build.sh`) and commit the result")
+    print("site: README.md and INSTRUCTORS.md match this run")
 
 
 if __name__ == "__main__":
-    {"build": build, "readme": readme}[(sys.argv[1:] or ["build"])[0]]()
+    {"build": build, "readme": readme, "check": check}[(sys.argv[1:] or ["build"])[0]]()

@@ -1,0 +1,65 @@
+"""Give every cell of every notebook its reveal.js slide type, for presenting with RISE.
+
+    python scripts/slides.py          # rewrite the slide metadata of notebooks/*.py (from build/executed/)
+
+The rules, so that each act presents as a talk of 12–30 slides with its widgets live:
+
+* the title and each ``##`` section open a new slide; other markdown cells a sub-slide;
+* a code cell that shows something (a figure, a table, a widget, computed prose) gets a
+  sub-slide of its own, so the output has the screen;
+* a code cell that shows nothing (set-up, definitions, saving), and every assertion cell, is
+  skipped: present after **Run All**, as the instructor's guide says.
+
+Whether a cell shows something is read from its outputs in the last build (``build/executed/``),
+so run the notebooks first. ``tests/test_slides.py`` checks the result on the committed sources.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import jupytext
+import nbformat
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def is_assertions(cell) -> bool:
+    lines = [line.strip() for line in cell.source.splitlines() if line.strip() and not line.strip().startswith("#")]
+    return bool(lines) and all(line.startswith("assert") or line.startswith(("and ", "or ", ")")) for line in lines)
+
+
+def slide_type(cell, executed, first: bool) -> str:
+    if cell.cell_type == "markdown":
+        heading = cell.source.lstrip()
+        return "slide" if first or heading.startswith("## ") or heading.startswith("# ") else "subslide"
+    if is_assertions(cell) or not (executed is not None and executed.get("outputs")):
+        return "skip"
+    return "subslide"
+
+
+def apply(source: Path) -> dict:
+    notebook = jupytext.read(source)
+    executed_path = ROOT / "build" / "executed" / f"{source.stem}.ipynb"
+    if not executed_path.exists():
+        sys.exit(f"slides: {executed_path} is missing; run the notebooks first (scripts/notebooks.py run)")
+    executed = [c for c in nbformat.read(executed_path, as_version=4).cells if c.cell_type == "code"]
+    code_index, counts = 0, {}
+    for k, cell in enumerate(notebook.cells):
+        match = None
+        if cell.cell_type == "code":
+            match = executed[code_index] if code_index < len(executed) else None
+            code_index += 1
+        kind = slide_type(cell, match, first=k == 0)
+        cell.metadata["slideshow"] = {"slide_type": kind}
+        counts[kind] = counts.get(kind, 0) + 1
+    config = jupytext.config.load_jupytext_config(str(source.parent))
+    jupytext.write(notebook, source, fmt="py:percent", config=config)
+    return counts
+
+
+if __name__ == "__main__":
+    for path in sorted((ROOT / "notebooks").glob("*.py")):
+        counts = apply(path)
+        print(f"{path.stem:<32} slides {counts.get('slide', 0) + counts.get('subslide', 0):3d}   {counts}")
