@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "build" / "site" / "_build" / "html"
 ARTIFACTS = ROOT / "build" / "artifacts"
 PAGES = ["index", *(act.notebook for act in ACTS), "claims"]
-WIDGET_ACTS = ("03_first_contact", "07_schedule_cliff", "12_exploration")
+WIDGET_ACTS = [act.notebook for act in ACTS if act.widgets]  # the course registry lists every widget moment
 RAW_TEX = re.compile(r"\$[^$\n]{1,200}\$|\\(frac|sqrt|alpha|gamma|max|sum)\b")
 
 READ_PAGE = """() => {
