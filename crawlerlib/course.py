@@ -40,7 +40,8 @@ ACTS = (
     Act(2, "The setup", "02_setup", ("env_diagram.png", "state_reward_map.png"), "a robot becomes a finite MDP; where reward lives",
         discussion="Almost every state pays nothing for its best single move. Why does that make exploration, "
                    "not learning, the hard part of this problem?",
-        exercise="The act's exercise: the reward map at CS188's 9 × 13 resolution.",
+        exercise="Exercise 2.1 (checked): the displacement from its four cases; then the act's open question, the "
+                 "reward map at CS188's 9 × 13 resolution.",
         widgets=(WidgetMoment("Be the crawler", "Which button, pressed with the hand on the ground, drags the body "
                               "forward? Which one in the air does nothing?",
                               "Δx is positive only while the tip pushes on the ground; in the air every move pays 0."),)),
@@ -48,7 +49,8 @@ ACTS = (
         "Q-learning, learning curves, seeds, and a budget the study did not state",
         discussion="Ten seeds of the same recipe: most crawl at one speed, some never start. Which number would you "
                    "report, and what does a single run tell you?",
-        exercise="The act's exercise: is there an ε decay with which Q-learning crawls within 30,000 steps?",
+        exercise="Exercises 3.1 and 3.2 (checked): the Q-learning update, and ε-greedy as a distribution with "
+                 "random ties; then the open question, an ε decay that crawls within 30,000 steps.",
         widgets=(WidgetMoment("ε/τ explorer", "As τ → 0, what happens to the softmax policy's entropy? And at "
                               "τ = 100?", "τ → 0 is greedy (entropy 0); a large τ is uniform (entropy 1). ε-greedy "
                               "never goes below ε/n per action."),)),
@@ -93,7 +95,8 @@ ACTS = (
         "determinism, value iteration, Karp's ceiling v*, the 16-step limit cycle",
         discussion="Value iteration needs the tables; the probe shows they can be learned exactly from a random walk. "
                    "What then is left for model-free learning to be good at here?",
-        exercise="The act's exercise: value iteration at γ = 0.9, and Karp's ceiling at 9 × 13."),
+        exercise="Exercise 11.1 (checked): value iteration in NumPy; then value iteration at γ = 0.9, and Karp's "
+                 "ceiling at 9 × 13."),
     Act(12, "Closing the gap, or trying to", "12_exploration", ("compare_exploration.png",),
         "ε-greedy, count bonus, UCB1: more time helps only if exploration gets it too",
         discussion="Ten times the budget with the same ε decay does nothing; with the decay scaled it nearly reaches "
@@ -110,7 +113,7 @@ ACTS = (
     Act(14, "The full arc", "14_full_arc", ("full_arc.png",),
         "every method at its budget; R-MAX's exact model; what R_max, n and κ do",
         discussion="Dyna-Q is bimodal over seeds. Which summary of ten runs would mislead, and which would not?",
-        exercise="The act's exercise: prioritized sweeping's threshold θ."),
+        exercise="Exercise 14.1 (checked): t85 of a trace; then prioritized sweeping's threshold θ."),
     Act(15, "Synthesis", "15_synthesis", ("ladder.png",), "the ladder against v*, and every claim of the course in one table",
         discussion="Which of the study's claims did the course overturn, and which experiment would you run next?",
         exercise="Pick one claim marked 'does not hold' and design the control that would settle it."),

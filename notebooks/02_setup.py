@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, drawing, physics, planning, plotting
+from crawlerlib import CrawlerMDP, drawing, exercises, physics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
@@ -196,6 +196,46 @@ for action in [3, 3, 3, 3, 3, 3, 1, 3, 3, 3]:
     total += reward
 display(Markdown(f"Ten steps through Gymnasium: state {observation}, joint angles θ = {info['theta']:.3f}, "
                  f"φ = {info['phi']:.3f}, body at x = {info['x']:.3f} (the sum of the rewards, {total:.3f})."))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises
+#
+# **Exercise 2.1: the displacement, from its four cases.** The reward of a move is how far the body
+# slides forward. With the tip of the hand at (x0, y0) before and (x1, y1) after, and d = √(x² + y²)
+# its distance from the body's ground corner:
+#
+# | tip | condition | Δ |
+# | --- | --- | --- |
+# | on the ground throughout | y1 < 0 and y0 ≤ 0 | d0 − d1 |
+# | comes down | y1 < 0 and y0 > 0 | x_c − d1, with x_c = x0 − y0 (x1 − x0)/(y1 − y0) |
+# | in the air throughout | y1 ≥ 0 and y0 ≥ 0 | 0 |
+# | lifts off | y1 ≥ 0 and y0 < 0 | d0 − x_c, with x_c = x1 − y1 (x0 − x1)/(y0 − y1) |
+#
+# Write `my_displacement` for one move (use `physics.tip_position` for the tips). The check tries
+# 400 random moves and names the case you got wrong.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def my_displacement(theta0, phi0, theta1, phi1):
+    """Δx of the body for one joint move from (θ0, φ0) to (θ1, φ1)."""
+    # BEGIN SOLUTION
+    x0, y0 = physics.tip_position(theta0, phi0)
+    x1, y1 = physics.tip_position(theta1, phi1)
+    d0, d1 = float(np.hypot(x0, y0)), float(np.hypot(x1, y1))
+    if y1 < 0 and y0 <= 0:  # pushing along the ground
+        return d0 - d1
+    if y1 < 0:  # the tip comes down: it lands where the segment crosses y = 0
+        return float(x0 - y0 * (x1 - x0) / (y1 - y0)) - d1
+    if y0 >= 0:  # in the air: nothing moves the body
+        return 0.0
+    return d0 - float(x1 - y1 * (x0 - x1) / (y0 - y1))  # the tip lifts off
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("2.1", my_displacement)
+# exercises.hint("2.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("2.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -37,7 +37,7 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
 
-from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, ClaimCheck, within
 
 plotting.use_course_style()
@@ -180,6 +180,51 @@ from crawlerlib import widgets
 
 explorer = widgets.EpsilonTauExplorer(Q=movie.Q[0], mdp=mdp)
 explorer.show()
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises
+#
+# **Exercise 3.1: the update.** Write the Q-learning update of one transition (s, a, r, s′): move
+# Q(s, a) a fraction α of the way to the target r + γ max over a′ of Q(s′, a′), and return the table.
+# The check tries random tables and recognises the usual slips (a lost γ, the wrong state in the max).
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def q_update(Q, s, a, r, s_next, alpha, gamma):
+    """Q after one Q-learning update of the pair (s, a)."""
+    # BEGIN SOLUTION
+    target = r + gamma * Q[s_next].max()
+    Q[s, a] += alpha * (target - Q[s, a])
+    return Q
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("3.1", q_update)
+# exercises.hint("3.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("3.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 3.2: ε-greedy, as a distribution.** Return the probability of each action under ε-greedy
+# for Q-values `q`: every action gets ε/n, and the greedy share 1 − ε is split equally among the
+# actions tied for the maximum, because the course's agents break ties at random. (The ε/τ explorer
+# above draws exactly this.)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def epsilon_greedy_probabilities(q, epsilon):
+    """P(a) under ε-greedy with uniformly random tie-breaking."""
+    # BEGIN SOLUTION
+    q = np.asarray(q, dtype=float)
+    greedy = q == q.max()
+    return epsilon / q.size + (1 - epsilon) * greedy / greedy.sum()
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("3.2", epsilon_greedy_probabilities)
+# exercises.hint("3.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("3.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -39,7 +39,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -237,6 +237,33 @@ fig.suptitle("Act 11 · The reckoning: the crawler solved exactly", fontsize=14,
 fig.tight_layout()
 plotting.save(fig, "optimal_policy.png")
 plt.show()
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises
+#
+# **Exercise 11.1: value iteration, in a few lines of NumPy.** Given the tables `T` (next state) and
+# `R` (reward), both (n_states, 4), start from V = 0 and repeat V ← max over a of R + γ V[T] until the
+# largest change is below `tol`. Return V. The check compares it with the library on the 9 × 13
+# crawler at γ = 0.9.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def my_value_iteration(T, R, gamma, tol):
+    """The optimal discounted values V* of the deterministic MDP (T, R)."""
+    # BEGIN SOLUTION
+    V = np.zeros(T.shape[0])
+    while True:
+        V_new = (R + gamma * V[T]).max(axis=1)
+        if np.abs(V_new - V).max() < tol:
+            return V_new
+        V = V_new
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("11.1", my_value_iteration)
+# exercises.hint("11.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("11.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, experiments, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, experiments, metrics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -264,6 +264,30 @@ display(Markdown(
     f"{np.median(kappa_sweep[1e-2]):.3f} at κ = 1e-2. The crawler never changes, so a bonus for pairs that *might have* changed "
     f"is pure distraction here. Dyna-Q+ was designed for changing environments (Sutton & Barto's shortcut maze)."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises
+#
+# **Exercise 14.1: t85.** The full arc ranks methods by t85, the first step t at which the trailing
+# 1000-step mean reward reaches 85 % of v*. Write it for one trace: return that step (counting steps
+# from 1, so the first window ends at t = 1000), or `None` if the trace never gets there.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def my_t85(rewards, v_star):
+    """First step at which the trailing 1000-step mean reaches 0.85 · v*, or None."""
+    # BEGIN SOLUTION
+    window = 1000
+    sums = np.convolve(rewards, np.ones(window), mode="valid")  # sums[c] covers steps c+1 … c+window
+    hit = np.flatnonzero(sums / window >= 0.85 * v_star)
+    return int(hit[0]) + window if hit.size else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("14.1", my_t85)
+# exercises.hint("14.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("14.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

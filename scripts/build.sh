@@ -4,6 +4,8 @@
 source "$(dirname "$0")/_env.sh"
 echo ">> executing the notebooks (under nbval, so a failing cell fails the build)"
 python scripts/notebooks.py run "$@" 2>&1 | { grep -v "Kernel is running over TCP" || true; }
+echo ">> the student edition (build/student/)"
+python scripts/student.py build
 echo ">> README: course map and results"
 python scripts/site.py readme
 echo ">> static site"

@@ -22,6 +22,8 @@ echo ">> unit and property tests"
 python -m pytest tests -q -p no:cacheprovider
 echo ">> notebooks (nbval; executed once, kept in build/executed/ with cell timings)"
 python scripts/notebooks.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
+echo ">> the student edition (solutions stripped) executes, and every check reports 'not yet'"
+python scripts/student.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> generated files (README.md results, INSTRUCTORS.md) match this run"
 python scripts/site.py check
 echo ">> static site"

@@ -15,11 +15,13 @@ from pathlib import Path
 import pytest
 
 from crawlerlib.course import ACTS
+from crawlerlib.exercises import EXERCISES
 
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "build" / "site" / "_build" / "html"
 ARTIFACTS = ROOT / "build" / "artifacts"
 PAGES = ["index", *(act.notebook for act in ACTS), "claims"]
+EXERCISE_ACTS = [act.notebook for act in ACTS if str(act.number) in {e.split(".")[0] for e in EXERCISES}]
 WIDGET_ACTS = [act.notebook for act in ACTS if act.widgets]  # the course registry lists every widget moment
 RAW_TEX = re.compile(r"\$[^$\n]{1,200}\$|\\(frac|sqrt|alpha|gamma|max|sum)\b")
 
@@ -35,6 +37,9 @@ READ_PAGE = """() => {
   return {outputs, images, text, tables: document.querySelectorAll('main table').length,
           claimTables: Array.from(document.querySelectorAll('main table')).filter(t => /verdict/.test(t.innerText)).length,
           snapshots: document.querySelectorAll('figure.widget-snapshot img').length,
+          solutions: document.querySelectorAll('.tag_exercise').length,
+          solutionsOpen: Array.from(document.querySelectorAll('.tag_exercise')).filter(c =>
+              c.querySelector('details[open]') || !c.querySelector('details')).length,
           math: document.querySelectorAll('mjx-container').length};
 }"""
 
@@ -85,6 +90,9 @@ def test_every_page_reads_cleanly(browser, site_url, name):
     assert not empty, f"{name}: cell outputs {empty} show nothing"
     assert not RAW_TEX.findall(seen["text"]), f"{name}: raw TeX in the page: {RAW_TEX.findall(seen['text'])[:3]}"
     assert "| --- |" not in seen["text"], f"{name}: a table printed as pipe text"
+    if name in EXERCISE_ACTS:
+        assert seen["solutions"] >= 1, f"{name}: its exercises are missing"
+        assert seen["solutionsOpen"] == 0, f"{name}: a solution is shown open; it must be collapsed until asked for"
     if name in WIDGET_ACTS:
         assert seen["snapshots"] >= 1, f"{name}: the widget's snapshot is missing"
     if name == "index":

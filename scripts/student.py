@@ -1,0 +1,90 @@
+"""The student edition: every notebook with its solutions replaced by stubs, checks intact.
+
+    python scripts/student.py build   # build/student/*.ipynb
+    python scripts/student.py run     # ... and execute them: every check must report ✗ ("not yet")
+
+The notebooks in git are the instructor edition (the nbgrader convention of section 6 of the spec):
+
+* a cell tagged ``exercise`` holds the solution between ``# BEGIN SOLUTION`` and ``# END SOLUTION``;
+  the student edition replaces that region with ``...`` at the region's indentation, so the
+  scaffold (a function's signature and docstring) stays and the function returns None;
+* a cell tagged ``check`` calls :func:`crawlerlib.exercises.check`, which reports and never raises;
+* a cell tagged ``instructor`` (the assertion that the solution passes) is left out.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+import jupytext
+import nbformat
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "build" / "student"
+KERNEL = "crawlerlib"
+REGION = re.compile(r"^([ \t]*)# BEGIN SOLUTION\n.*?^[ \t]*# END SOLUTION[ \t]*$", re.M | re.S)
+
+
+def strip_solutions(source: str) -> str:
+    """``source`` with every solution region replaced by ``...`` at the region's indentation."""
+    stripped = REGION.sub(lambda m: f"{m.group(1)}...  # your code here", source)
+    if "BEGIN SOLUTION" in stripped or "END SOLUTION" in stripped:
+        raise ValueError("unbalanced solution markers:\n" + source)
+    return stripped
+
+
+def student_notebook(source: Path):
+    notebook = jupytext.read(source)
+    cells = []
+    for cell in notebook.cells:
+        tags = cell.metadata.get("tags", [])
+        if "instructor" in tags:
+            continue
+        if "exercise" in tags:
+            cell.source = strip_solutions(cell.source)
+        cells.append(cell)
+    notebook.cells = cells
+    notebook.metadata["kernelspec"] = {"name": KERNEL, "display_name": "Python (crawlerlib)", "language": "python"}
+    return notebook
+
+
+def build() -> list[Path]:
+    OUT.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for source in sorted((ROOT / "notebooks").glob("*.py")):
+        path = OUT / f"{source.stem}.ipynb"
+        nbformat.write(student_notebook(source), path)
+        paths.append(path)
+    return paths
+
+
+def run(paths: list[Path]) -> int:
+    """Execute the student notebooks; each check cell must print a first line starting with ✗."""
+    from nbconvert.preprocessors import ExecutePreprocessor
+
+    failures = []
+    for path in paths:
+        nb = nbformat.read(path, as_version=4)
+        ExecutePreprocessor(timeout=900, kernel_name=KERNEL).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
+        for cell in nb.cells:
+            if "check" in cell.metadata.get("tags", []):
+                text = "".join(o.get("text", "") for o in cell.get("outputs", []) if o.get("output_type") == "stream")
+                first = text.strip().splitlines()[0] if text.strip() else ""
+                if not first.startswith("✗"):
+                    failures.append(f"{path.name}: a check did not report ✗: {first!r}")
+        print(f"  {path.stem:<32} executed", flush=True)
+    for failure in failures:
+        print(failure, file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    command = (sys.argv[1:] or ["build"])[0]
+    built = build()
+    print(f"student edition: {len(built)} notebooks in {OUT.relative_to(ROOT)}")
+    if command == "run":
+        sys.exit(run(built))
+    elif command != "build":
+        sys.exit(f"unknown command {command!r}: expected build or run")

@@ -1,0 +1,146 @@
+"""The exercises' checks can be trusted: for every exercise, the instructor edition's solution
+passes, the student edition's stub fails with "not yet", and a typical mistake fails with its
+diagnosis. The student edition holds no solution code.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+from pathlib import Path
+
+import jupytext
+import numpy as np
+import pytest
+
+from crawlerlib import exercises, physics
+
+ROOT = Path(__file__).resolve().parents[1]
+CHECK = re.compile(r'exercises\.check\("([\d.]+)",\s*(\w+)\)')
+
+
+def _student_module():
+    spec = importlib.util.spec_from_file_location("student", ROOT / "scripts" / "student.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _exercise_cells():
+    """{exercise id: (solution source, function name, notebook)} read from the notebooks' tagged cells."""
+    found = {}
+    for source in sorted((ROOT / "notebooks").glob("*.py")):
+        cells = jupytext.read(source).cells
+        for k, cell in enumerate(cells):
+            if "check" in cell.metadata.get("tags", []):
+                exercise, name = CHECK.search(cell.source).groups()
+                solution = next(c for c in reversed(cells[:k]) if "exercise" in c.metadata.get("tags", []))
+                found[exercise] = (solution.source, name, source.stem)
+    return found
+
+
+CELLS = _exercise_cells()
+
+
+def _function(source: str, name: str):
+    namespace = {"np": np, "physics": physics}
+    exec(compile(source, f"<exercise {name}>", "exec"), namespace)
+    return namespace[name]
+
+
+def test_every_registered_exercise_is_in_a_notebook_and_tagged():
+    assert set(CELLS) == set(exercises.EXERCISES)
+    for solution, _, _ in CELLS.values():
+        assert "# BEGIN SOLUTION" in solution and "# END SOLUTION" in solution
+
+
+@pytest.mark.parametrize("exercise", sorted(CELLS))
+def test_the_solution_passes_and_the_stub_does_not(exercise, capsys):
+    solution, name, _ = CELLS[exercise]
+    assert exercises.check(exercise, _function(solution, name)).passed
+    assert capsys.readouterr().out.startswith("✓")
+    stub = _function(_student_module().strip_solutions(solution), name)
+    result = exercises.check(exercise, stub)
+    assert not result.passed and "not yet" in result.message
+    assert capsys.readouterr().out.startswith("✗")
+
+
+def _wrong_displacement(theta0, phi0, theta1, phi1):  # forgets the lift-off case
+    x0, y0 = physics.tip_position(theta0, phi0)
+    x1, y1 = physics.tip_position(theta1, phi1)
+    if y1 < 0 and y0 <= 0:
+        return float(np.hypot(x0, y0) - np.hypot(x1, y1))
+    if y1 < 0:
+        return float(x0 - y0 * (x1 - x0) / (y1 - y0) - np.hypot(x1, y1))
+    return 0.0
+
+
+def _no_gamma(Q, s, a, r, s_next, alpha, gamma):
+    Q[s, a] += alpha * (r + Q[s_next].max() - Q[s, a])
+    return Q
+
+
+def _lowest_index(q, epsilon):
+    q = np.asarray(q, dtype=float)
+    return epsilon / q.size + (1 - epsilon) * (np.arange(q.size) == np.argmax(q))
+
+
+def _returns_q(T, R, gamma, tol):
+    V = np.zeros(T.shape[0])
+    for _ in range(10_000):
+        V_new = (R + gamma * V[T]).max(axis=1)
+        if np.abs(V_new - V).max() < tol:
+            break
+        V = V_new
+    return R + gamma * V[T]
+
+
+def _window_start(rewards, v_star):
+    sums = np.convolve(rewards, np.ones(1000), mode="valid")
+    hit = np.flatnonzero(sums / 1000 >= 0.85 * v_star)
+    return int(hit[0]) if hit.size else None
+
+
+MISTAKES = {
+    "2.1": (_wrong_displacement, "lifting off"),
+    "3.1": (_no_gamma, "γ is missing"),
+    "3.2": (_lowest_index, "ties must share"),
+    "11.1": (_returns_q, "you returned Q"),
+    "14.1": (_window_start, "where the window *starts*"),
+}
+
+
+@pytest.mark.parametrize("exercise", sorted(MISTAKES))
+def test_a_typical_mistake_is_named(exercise):
+    answer, diagnosis = MISTAKES[exercise]
+    result = exercises.check(exercise, answer)
+    assert not result.passed and diagnosis in result.message, result.message
+
+
+@pytest.mark.parametrize("answer", [None, 3, "text", lambda *a: 1 / 0])
+def test_a_check_reports_and_never_raises(answer):
+    for exercise in exercises.EXERCISES:
+        result = exercises.check(exercise, answer)
+        assert not result.passed and result.message.startswith("✗")
+
+
+def test_hints_are_there_on_request_and_unknown_ids_are_refused(capsys):
+    for exercise in exercises.EXERCISES:
+        assert exercises.hint(exercise).startswith(f"Hint for exercise {exercise}")
+    with pytest.raises(ValueError, match="exercise="):
+        exercises.check("99.9", None)
+
+
+def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
+    student = _student_module()
+    for source in sorted((ROOT / "notebooks").glob("*.py")):
+        notebook = student.student_notebook(source)
+        text = "\n".join(cell.source for cell in notebook.cells)
+        assert "BEGIN SOLUTION" not in text and "END SOLUTION" not in text
+        assert not any("instructor" in cell.metadata.get("tags", []) for cell in notebook.cells)
+    for solution, _, _ in CELLS.values():
+        body = re.search(r"# BEGIN SOLUTION\n(.*?)# END SOLUTION", solution, re.S).group(1)
+        for line in (line.strip() for line in body.splitlines()):
+            if len(line) > 25:  # a distinctive solution line must not survive anywhere
+                assert all(line not in "\n".join(c.source for c in student.student_notebook(p).cells)
+                           for p in (ROOT / "notebooks").glob("*.py")), line
