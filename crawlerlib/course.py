@@ -84,7 +84,8 @@ ACTS = (
         "what γ asks for, computed exactly: the γ = 0.95 plateau explained",
         discussion="With γ = 0.95 the optimal policy of the objective is not the fastest gait. Is the plateau of acts "
                    "3–8 a failure of learning or of the objective?",
-        exercise="Compute the γ-optimal policy's velocity at γ = 0.97 and 0.98: where does it reach v*?"),
+        exercise="Exercises 9.1 and 9.2 (checked): the discounted value of a repeated gait, and which of two gaits "
+                 "γ prefers; then the γ-optimal policy's velocity at γ = 0.97 and 0.98."),
     Act(10, "Function approximation", "10_function_approximation",
         ("compare_tabular_vs_dqn.png", "compare_reward_shaping.png", "smoothing_window_sweep.png"),
         "a NumPy DQN against tabular Q-learning; reward shaping",
@@ -101,7 +102,8 @@ ACTS = (
         "ε-greedy, count bonus, UCB1: more time helps only if exploration gets it too",
         discussion="Ten times the budget with the same ε decay does nothing; with the decay scaled it nearly reaches "
                    "v*. What does that say about 'more time does not help'?",
-        exercise="The act's exercise: UCB1 with c = 0.1 and c = 0.01.",
+        exercise="Exercises 12.1 and 12.2 (checked): UCB1's choice and the count-bonus target; then UCB1 with "
+                 "c = 0.1 and c = 0.01 on the crawler.",
         widgets=(WidgetMoment("Bandit explorer", "Which strategy has the lowest regret after 1,000 pulls? What happens "
                               "to UCB's regret as c → 0?", "UCB and Thompson grow logarithmically; ε-greedy linearly; "
                               "with c → 0 UCB turns greedy and can lock onto a bad arm."),)),

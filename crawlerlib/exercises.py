@@ -212,6 +212,96 @@ def _check_t85(answer):
     return True, "t85 right on 3 traces, 'never' included"
 
 
+# --- act 9: what γ prefers -------------------------------------------------------------------------
+
+def _gait_value(rewards, gamma):
+    rewards = np.asarray(rewards, dtype=float)
+    return float(np.sum(gamma ** np.arange(len(rewards)) * rewards) / (1 - gamma ** len(rewards)))
+
+
+GAITS = {"a short gait, paid at once": [2.0, 0.0], "a long gait, paid late": [0.0, 0.0, 0.0, 0.0, 0.0, 5.0],
+         "an even gait": [0.4, 0.4, 0.4], "a gait with a backward step": [1.5, -0.5, 0.0, 0.6]}
+
+
+def _check_gait_value(answer):
+    for name, rewards in GAITS.items():
+        for gamma in (0.5, 0.9, 0.95, 0.99):
+            truth = _gait_value(rewards, gamma)
+            got = _call(answer, list(rewards), gamma)
+            if _close(got, truth, 1e-6 * max(1.0, abs(truth))):
+                continue
+            lap = float(np.sum(gamma ** np.arange(len(rewards)) * np.asarray(rewards)))
+            flat = float(np.mean(rewards) / (1 - gamma))
+            if _close(got, lap, 1e-6 * max(1.0, abs(lap))):
+                return False, f"{name}, γ = {gamma}: you summed one lap ({lap:.4f}); the gait repeats forever ({truth:.4f})"
+            if _close(got, flat, 1e-6 * max(1.0, abs(flat))):
+                return False, (f"{name}, γ = {gamma}: you used the mean reward / (1 − γ) = {flat:.4f}: under discounting "
+                               f"the order of the rewards matters ({truth:.4f})")
+            return False, f"{name}, γ = {gamma}: expected {truth:.4f}, got {float(got):.4f}"
+    return True, "V of a repeated gait, Σ γ^k r_k over one lap / (1 − γ^L), right for 4 gaits at 4 discounts"
+
+
+#: gait a pays soon but averages less; gait b averages more but pays late: γ decides between them
+EARLY, LATE = [1.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0, 6.0]
+
+
+def _check_preferred_gait(answer):
+    short, long_ = EARLY, LATE
+    for gamma in (0.5, 0.8, 0.9, 0.95, 0.99):
+        truth = "a" if _gait_value(short, gamma) >= _gait_value(long_, gamma) else "b"
+        got = _call(answer, list(short), list(long_), gamma)
+        if got == truth:
+            continue
+        by_average = "a" if np.mean(short) >= np.mean(long_) else "b"
+        if got == by_average:
+            return False, (f"at γ = {gamma} you chose by the average reward per step (what Karp's v* ranks); "
+                           "the discounted objective can prefer the other gait")
+        return False, f"at γ = {gamma}: expected {truth!r}, got {got!r}"
+    return True, "the preferred gait is right at 5 discounts: low γ prefers the reward that comes soon, high γ the faster gait"
+
+
+# --- act 12: UCB1 and the count bonus ------------------------------------------------------------
+
+def _check_ucb1(answer):
+    cases = [(np.array([0.5, 0.2, 0.9]), np.array([3, 0, 5]), 8, 1.0),
+             (np.array([0.5, 0.2, 0.9]), np.array([3, 2, 5]), 10, 1.0),
+             (np.array([0.1, 0.6, 0.3, 0.2]), np.array([10, 40, 2, 8]), 60, 2.0),
+             (np.array([1.0, 1.0]), np.array([4, 4]), 8, 0.0),
+             (np.array([0.0, 1.0]), np.array([1, 10]), 100, 1.0)]  # ln t and log10 t choose differently here
+    for q, n, t, c in cases:
+        got = _call(answer, q.copy(), n.copy(), t, c)
+        untried = np.flatnonzero(n == 0)
+        if untried.size:
+            if got in untried:
+                continue
+            return False, f"q = {q.tolist()}, N = {n.tolist()}: an untried action ({untried.tolist()}) must come first"
+        score = q + c * np.sqrt(np.log(t) / n)
+        best = np.flatnonzero(np.isclose(score, score.max()))
+        if got in best:
+            continue
+        log10 = q + c * np.sqrt(np.log10(t) / n)
+        if got in np.flatnonzero(np.isclose(log10, log10.max())):
+            return False, f"q = {q.tolist()}, N = {n.tolist()}, t = {t}: UCB1's bonus uses the natural log, ln t"
+        return False, f"q = {q.tolist()}, N = {n.tolist()}, t = {t}, c = {c}: expected one of {best.tolist()}, got {got}"
+    return True, "UCB1's choice right on 4 cases: untried first, then argmax Q + c·√(ln t / N)"
+
+
+def _check_count_bonus(answer):
+    rng = np.random.default_rng(12)
+    for _ in range(10):
+        r, n, beta, gamma, nxt = float(rng.normal()), int(rng.integers(1, 50)), float(rng.uniform(0.1, 1)), 0.99, float(rng.normal())
+        truth = r + beta / np.sqrt(n) + gamma * nxt
+        got = _call(answer, r, n, beta, gamma, nxt)
+        if _close(got, truth):
+            continue
+        if _close(got, r + beta / n + gamma * nxt):
+            return False, f"N = {n}: the bonus is β/√N, not β/N (it must shrink slowly, like a confidence interval)"
+        if _close(got, r + gamma * nxt):
+            return False, "the bonus is missing from the target"
+        return False, f"expected r + β/√N + γ·max Q(s′) = {truth:.4f}, got {float(got):.4f}"
+    return True, "the count-bonus target r + β/√N(s,a) + γ max Q(s′, ·) is right on 10 cases"
+
+
 EXERCISES = {e.id: e for e in (
     Exercise("2.1", "the four cases of the displacement", _check_displacement,
              "Compute the tip before and after with physics.tip_position, then d = √(x² + y²). Decide the case from the "
@@ -221,9 +311,17 @@ EXERCISES = {e.id: e for e in (
              "and return the table."),
     Exercise("3.2", "ε-greedy probabilities with random ties", _check_epsilon_greedy,
              "Every action gets ε/n. The remaining 1 − ε is shared equally by the actions whose Q equals the maximum."),
+    Exercise("9.1", "the discounted value of a repeated gait", _check_gait_value,
+             "Repeating a lap of L rewards forever: the laps' values form a geometric series with ratio γ^L."),
+    Exercise("9.2", "which gait γ prefers", _check_preferred_gait,
+             "Use your gait_value from 9.1 on both gaits and compare; return 'a' or 'b'."),
     Exercise("11.1", "value iteration", _check_value_iteration,
              "Start from V = 0. Repeat V ← max over a of (R + γ V[T]) until the largest change is below tol. "
              "R + γ V[T] is an (n_states, 4) array: NumPy indexing does the whole sweep at once."),
+    Exercise("12.1", "UCB1's choice", _check_ucb1,
+             "First any action with N = 0. Otherwise the argmax of q + c·√(ln t / N), with the natural log."),
+    Exercise("12.2", "the count-bonus target", _check_count_bonus,
+             "The bonus β/√N(s, a) is added to the reward inside the target: r + bonus + γ · max Q(s′, ·)."),
     Exercise("14.1", "t85 of a trace", _check_t85,
              "The trailing mean at step t covers steps t − 999 … t. np.convolve or a cumulative sum gives all of them; "
              "return the first t where it reaches 0.85 · v*, or None."),

@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting
+from crawlerlib import CrawlerMDP, exercises, hpo, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -143,6 +143,49 @@ display(Markdown(
     f"discount's doing. Only from γ ≈ {first_optimal:.3f} does the objective ask for the optimal gait, and the remaining "
     f"gap at γ = 0.99 ({learned[4]:.3f} against {at[0.99]:.3f}) is what exploration has to close."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises
+#
+# **Exercise 9.1: the value of a gait under discounting.** A gait is a lap of L rewards r_0 … r_{L−1}
+# repeated forever. Write `gait_value(rewards, gamma)`, the discounted return of following it from
+# the start of a lap, Σ_k γ^k r_(k mod L). (A closed form exists: the laps form a geometric series.)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def gait_value(rewards, gamma):
+    """Discounted return of repeating the lap ``rewards`` forever, from the start of a lap."""
+    # BEGIN SOLUTION
+    rewards = np.asarray(rewards, dtype=float)
+    one_lap = np.sum(gamma ** np.arange(len(rewards)) * rewards)
+    return float(one_lap / (1 - gamma ** len(rewards)))
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("9.1", gait_value)
+# exercises.hint("9.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("9.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 9.2: which gait does γ prefer?** Gait a pays 1 at once and then nothing, a lap of 2
+# steps (0.5 per step); gait b waits 5 steps for a reward of 6, a lap of 6 (1 per step, twice as
+# fast). Write `preferred(a, b, gamma)` returning `"a"` or `"b"`, the gait with the higher discounted
+# value. The check tries γ from 0.5 to 0.99: this act's story in miniature, γ decides, not speed alone.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def preferred(a, b, gamma):
+    """'a' or 'b': the gait the discounted objective prefers at this γ."""
+    # BEGIN SOLUTION
+    return "a" if gait_value(a, gamma) >= gait_value(b, gamma) else "b"
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("9.2", preferred)
+# exercises.hint("9.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("9.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 from crawlerlib.experiments import RECIPE
 
@@ -200,6 +200,49 @@ display(Markdown(
     + ". ε-greedy keeps paying for its fixed ε = 0.1 on every pull; UCB (c = 1) and Thompson sampling have "
     "largely stopped exploring the bad arms."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises
+#
+# **Exercise 12.1: UCB1's choice.** Given the value estimates `q`, the visit counts `n` and the step
+# `t`, return UCB1's action: any action never tried first, otherwise the argmax of
+# q + c·√(ln t / n).
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def ucb1_action(q, n, t, c):
+    """UCB1: an untried action if there is one, else argmax q + c·sqrt(ln t / n)."""
+    # BEGIN SOLUTION
+    untried = np.flatnonzero(n == 0)
+    if untried.size:
+        return int(untried[0])
+    return int(np.argmax(q + c * np.sqrt(np.log(t) / n)))
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("12.1", ucb1_action)
+# exercises.hint("12.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("12.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 12.2: the count bonus.** The count-bonus agent of this act learns from a reward with a
+# bonus for rarely tried pairs. Write the target of its update: `r` plus β/√N(s, a) plus γ times the
+# best next value.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def count_bonus_target(r, n, beta, gamma, next_best):
+    """The count-bonus Q-learning target of one transition."""
+    # BEGIN SOLUTION
+    return r + beta / np.sqrt(n) + gamma * next_best
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("12.2", count_bonus_target)
+# exercises.hint("12.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("12.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -27,24 +27,27 @@ def _student_module():
 
 
 def _exercise_cells():
-    """{exercise id: (solution source, function name, notebook)} read from the notebooks' tagged cells."""
+    """{exercise id: (solution source, function name, earlier solutions of its notebook)} from the tagged cells.
+
+    A later exercise may use an earlier one's function (9.2 uses 9.1's), as in the notebook."""
     found = {}
     for source in sorted((ROOT / "notebooks").glob("*.py")):
-        cells = jupytext.read(source).cells
+        cells, earlier = jupytext.read(source).cells, []
         for k, cell in enumerate(cells):
             if "check" in cell.metadata.get("tags", []):
                 exercise, name = CHECK.search(cell.source).groups()
                 solution = next(c for c in reversed(cells[:k]) if "exercise" in c.metadata.get("tags", []))
-                found[exercise] = (solution.source, name, source.stem)
+                found[exercise] = (solution.source, name, "\n\n".join(earlier))
+                earlier.append(solution.source)
     return found
 
 
 CELLS = _exercise_cells()
 
 
-def _function(source: str, name: str):
+def _function(source: str, name: str, earlier: str = ""):
     namespace = {"np": np, "physics": physics}
-    exec(compile(source, f"<exercise {name}>", "exec"), namespace)
+    exec(compile(earlier + "\n\n" + source, f"<exercise {name}>", "exec"), namespace)
     return namespace[name]
 
 
@@ -56,10 +59,10 @@ def test_every_registered_exercise_is_in_a_notebook_and_tagged():
 
 @pytest.mark.parametrize("exercise", sorted(CELLS))
 def test_the_solution_passes_and_the_stub_does_not(exercise, capsys):
-    solution, name, _ = CELLS[exercise]
-    assert exercises.check(exercise, _function(solution, name)).passed
+    solution, name, earlier = CELLS[exercise]
+    assert exercises.check(exercise, _function(solution, name, earlier)).passed
     assert capsys.readouterr().out.startswith("✓")
-    stub = _function(_student_module().strip_solutions(solution), name)
+    stub = _function(_student_module().strip_solutions(solution), name, earlier)
     result = exercises.check(exercise, stub)
     assert not result.passed and "not yet" in result.message
     assert capsys.readouterr().out.startswith("✗")
@@ -101,11 +104,32 @@ def _window_start(rewards, v_star):
     return int(hit[0]) if hit.size else None
 
 
+def _one_lap(rewards, gamma):
+    return float(np.sum(gamma ** np.arange(len(rewards)) * np.asarray(rewards, dtype=float)))
+
+
+def _by_average(a, b, gamma):
+    return "a" if np.mean(a) >= np.mean(b) else "b"
+
+
+def _ucb_log10(q, n, t, c):
+    untried = np.flatnonzero(n == 0)
+    return int(untried[0]) if untried.size else int(np.argmax(q + c * np.sqrt(np.log10(t) / n)))
+
+
+def _bonus_over_n(r, n, beta, gamma, next_best):
+    return r + beta / n + gamma * next_best
+
+
 MISTAKES = {
     "2.1": (_wrong_displacement, "lifting off"),
     "3.1": (_no_gamma, "γ is missing"),
     "3.2": (_lowest_index, "ties must share"),
+    "9.1": (_one_lap, "you summed one lap"),
+    "9.2": (_by_average, "average reward per step"),
     "11.1": (_returns_q, "you returned Q"),
+    "12.1": (_ucb_log10, "natural log"),
+    "12.2": (_bonus_over_n, "not β/N"),
     "14.1": (_window_start, "where the window *starts*"),
 }
 
