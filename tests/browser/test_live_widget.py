@@ -47,12 +47,24 @@ def test_double_click_run_move_tau_save_leaves_the_checkout_clean(browser, jupyt
 
     slider = page.locator(".widget-slider", has_text="τ (softmax)")
     slider.wait_for(timeout=240_000)
+    # wait until every cell has run (no prompt shows "[*]"): outputs rendering below would move the slider
+    deadline = time.time() + 240
+    while page.locator(".jp-InputPrompt", has_text="[*]").count() and time.time() < deadline:
+        time.sleep(0.5)
     image = page.locator(".jupyter-widgets img, .widget-image").first
     image.wait_for(timeout=60_000)
     slider.scroll_into_view_if_needed()
+    time.sleep(1)  # let the layout settle after scrolling
     before, readout_before = image.get_attribute("src"), slider.locator(".widget-readout").inner_text()
-    _drag(page, slider.locator(".noUi-handle"), 120)
-    deadline = time.time() + 30
+    for attempt in range(3):  # a drag that starts while the page still moves can miss the handle: try again
+        _drag(page, slider.locator(".noUi-handle"), 120 - 40 * attempt)
+        deadline = time.time() + 3
+        while slider.locator(".widget-readout").inner_text() == readout_before and time.time() < deadline:
+            time.sleep(0.2)
+        if slider.locator(".widget-readout").inner_text() != readout_before:
+            break
+        slider.scroll_into_view_if_needed()
+    deadline = time.time() + 30  # the kernel recomputes and sends the new picture
     while image.get_attribute("src") == before and time.time() < deadline:
         time.sleep(0.25)
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
@@ -60,10 +72,6 @@ def test_double_click_run_move_tau_save_leaves_the_checkout_clean(browser, jupyt
     assert slider.locator(".widget-readout").inner_text() != readout_before
     assert image.get_attribute("src") != before, "moving τ did not redraw the explorer"
 
-    # wait until every cell has run (no cell shows the busy prompt "[*]"), then save
-    deadline = time.time() + 240
-    while page.locator(".jp-InputPrompt", has_text="[*]").count() and time.time() < deadline:
-        time.sleep(0.5)
     page.locator(".jp-Notebook").first.click()
     page.keyboard.press("Control+s")
     paired = clone / "notebooks" / "03_first_contact.ipynb"
