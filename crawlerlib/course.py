@@ -58,7 +58,8 @@ ACTS = (
         "sweeps done right: same seeds, seed-averaged optima, bootstrap intervals",
         discussion="The best configuration of one noisy sweep is partly the luckiest. How does resampling seeds "
                    "tell you how sure you are of an optimum?",
-        exercise="The act's exercise: the optimum by max_v instead of mean_v, and which objective to report."),
+        exercise="Exercise 4.1 (checked): a seed-averaged optimum; then the optimum by max_v instead of mean_v, "
+                 "and which objective to report."),
     Act(5, "Bayesian optimization", "05_bayesian_optimization", ("bo_evolution.gif", "bo_7d.png"),
         "a GP surrogate and Expected Improvement; the winner's curse of noisy searches",
         discussion="Each evaluation averages 3 seeds. Why does the best of 60 such evaluations overstate its own "
@@ -79,7 +80,8 @@ ACTS = (
     Act(8, "Scaling laws", "08_scaling_laws", ("scaling_result.png",), "power law against saturation, with honest error bars",
         discussion="Five budgets and a confidence interval on an exponent: when is a fitted law evidence, and when is "
                    "it a curve through noise?",
-        exercise="Fit the power law to the first four budgets only, and compare its prediction for 250k with the data."),
+        exercise="Exercise 8.1 (checked): a power-law fit by hand; then fit the first four budgets only and compare "
+                 "its prediction for 250k with the data."),
     Act(9, "The recipe twist", "09_recipe_twist", ("axis_sweep_alpha.png", "axis_sweep_gamma.png", "gamma_ceiling.png"),
         "what γ asks for, computed exactly: the γ = 0.95 plateau explained",
         discussion="With γ = 0.95 the optimal policy of the objective is not the fastest gait. Is the plateau of acts "
@@ -91,7 +93,7 @@ ACTS = (
         "a NumPy DQN against tabular Q-learning; reward shaping",
         discussion="The DQN replays each transition many times; tabular Q-learning uses it once. What would you have "
                    "to control for before crediting the DQN's win to generalisation?",
-        exercise="The act's exercise: the DQN on one-hot features."),
+        exercise="Exercise 10.1 (checked): the TD targets of a batch; then the DQN on one-hot features."),
     Act(11, "The reckoning", "11_reckoning", ("optimal_policy.png",),
         "determinism, value iteration, Karp's ceiling v*, the 16-step limit cycle",
         discussion="Value iteration needs the tables; the probe shows they can be learned exactly from a random walk. "
@@ -111,7 +113,7 @@ ACTS = (
         "Dyna and R-MAX; optimism as exploration; what a PAC bound promises",
         discussion="R-MAX's bound holds for R_max at the largest reward; the course's R-MAX uses a smaller one. "
                    "What does the guarantee then still promise?",
-        exercise="The act's exercise: R-MAX with r_max = 3."),
+        exercise="Exercise 13.1 (checked): R-MAX's optimistic value of a pair; then R-MAX with r_max = 3."),
     Act(14, "The full arc", "14_full_arc", ("full_arc.png",),
         "every method at its budget; R-MAX's exact model; what R_max, n and κ do",
         discussion="Dyna-Q is bimodal over seeds. Which summary of ten runs would mislead, and which would not?",

@@ -302,6 +302,87 @@ def _check_count_bonus(answer):
     return True, "the count-bonus target r + β/√N(s,a) + γ max Q(s′, ·) is right on 10 cases"
 
 
+# --- act 4: a seed-averaged optimum ---------------------------------------------------------------
+
+#: decay × seed scores where the luckiest single run and the best average disagree
+SWEEP_DECAYS = [5_000, 15_000, 30_000, 60_000]
+SWEEP_SCORES = np.array([[0.01, 0.02, 0.01, 0.02, 0.00],
+                         [0.05, 0.80, 0.02, 0.03, 0.04],   # one lucky seed
+                         [0.30, 0.35, 0.32, 0.36, 0.31],   # the best on average
+                         [0.20, 0.25, 0.22, 0.30, 0.28]])
+
+
+def _check_best_decay(answer):
+    truth = SWEEP_DECAYS[int(np.argmax(SWEEP_SCORES.mean(axis=1)))]
+    got = _call(answer, list(SWEEP_DECAYS), SWEEP_SCORES.copy())
+    if got == truth:
+        return True, f"the seed-averaged optimum is decay {truth:,}: the lucky single run at 15,000 does not fool it"
+    if got == SWEEP_DECAYS[int(np.argmax(SWEEP_SCORES.max(axis=1)))]:
+        return False, "you picked the configuration of the single best run: average over seeds first, then take the argmax"
+    if got in range(len(SWEEP_DECAYS)):
+        return False, f"you returned an index ({got}); return the decay itself"
+    return False, f"expected decay {truth:,}, got {got!r}"
+
+
+# --- act 8: a power-law fit -----------------------------------------------------------------------
+
+def _check_power_law(answer):
+    B = np.array([10_000, 25_000, 50_000, 100_000, 250_000], dtype=float)
+    y = 645 * B ** 0.39 * np.array([1.05, 0.97, 1.02, 0.96, 1.01])
+    b, log_a = np.polyfit(np.log(B), np.log(y), 1)
+    truth = (float(np.exp(log_a)), float(b))
+    got = _call(answer, B.copy(), y.copy())
+    try:
+        a_got, b_got = (float(v) for v in got)
+    except (TypeError, ValueError):
+        return False, f"expected a pair (a, b), got {got!r}"
+    if np.isclose(a_got, truth[0], rtol=1e-6) and np.isclose(b_got, truth[1], rtol=1e-6):
+        return True, f"a = {truth[0]:.1f}, b = {truth[1]:.3f}: a least-squares line in log-log space"
+    if np.isclose(a_got, truth[1], rtol=1e-6) and np.isclose(b_got, truth[0], rtol=1e-6):
+        return False, "a and b are swapped: y = a·B^b, and the slope in log-log space is b"
+    if np.isclose(a_got, log_a, rtol=1e-6):
+        return False, f"you returned log a ({log_a:.3f}); a is its exponential, {truth[0]:.1f}"
+    return False, f"expected (a, b) ≈ ({truth[0]:.1f}, {truth[1]:.3f}), got ({a_got:.4g}, {b_got:.4g}); fit log y = log a + b log B"
+
+
+# --- act 10: the DQN's TD targets -----------------------------------------------------------------
+
+def _check_td_targets(answer):
+    rng = np.random.default_rng(10)
+    rewards, q_next, gamma = rng.normal(size=8), rng.normal(size=(8, 4)), 0.99
+    truth = rewards + gamma * q_next.max(axis=1)
+    got = np.asarray(_call(answer, rewards.copy(), q_next.copy(), gamma), dtype=float)
+    if got.shape != truth.shape:
+        return False, f"expected one target per transition, shape {truth.shape}; got {got.shape} (max over the actions, axis 1)"
+    if _close(got, truth):
+        return True, "y_j = r_j + γ max_a Q⁻(s′_j, a) for the 8 transitions of the batch"
+    if _close(got, rewards + q_next.max(axis=1)):
+        return False, "γ is missing from the targets"
+    if _close(got, rewards + gamma * q_next.mean(axis=1)):
+        return False, "you averaged over the next actions; Q-learning's target takes the max"
+    return False, f"expected {np.round(truth, 3).tolist()}, got {np.round(got, 3).tolist()}"
+
+
+# --- act 13: R-MAX's optimism -----------------------------------------------------------------------
+
+def _check_optimistic_q(answer):
+    rng = np.random.default_rng(13)
+    V = rng.normal(size=5)
+    for known, r_hat, s_next in ((True, 0.3, 2), (False, 0.0, 0), (True, -0.1, 4), (False, 0.7, 1)):
+        for r_max, gamma in ((1.0, 0.99), (2.1, 0.9)):
+            truth = r_hat + gamma * V[s_next] if known else r_max / (1 - gamma)
+            got = _call(answer, known, r_hat, s_next, V.copy(), r_max, gamma)
+            if _close(got, truth):
+                continue
+            if not known and _close(got, r_max):
+                return False, ("an unknown pair is worth R_max *forever*: R_max / (1 − γ), the value of "
+                               "collecting R_max at every step, not R_max once")
+            if not known and _close(got, 0.0):
+                return False, "an unknown pair must look as good as possible (that is the optimism), not worthless"
+            return False, f"known={known}, R̂={r_hat}, γ={gamma}: expected {truth:.4f}, got {float(got):.4f}"
+    return True, "Q̂ right for known pairs (R̂ + γ V(ŝ′)) and unknown ones (R_max / (1 − γ))"
+
+
 EXERCISES = {e.id: e for e in (
     Exercise("2.1", "the four cases of the displacement", _check_displacement,
              "Compute the tip before and after with physics.tip_position, then d = √(x² + y²). Decide the case from the "
@@ -311,10 +392,16 @@ EXERCISES = {e.id: e for e in (
              "and return the table."),
     Exercise("3.2", "ε-greedy probabilities with random ties", _check_epsilon_greedy,
              "Every action gets ε/n. The remaining 1 − ε is shared equally by the actions whose Q equals the maximum."),
+    Exercise("4.1", "a seed-averaged optimum", _check_best_decay,
+             "Average each row (one configuration) over its seeds, then take the configuration with the best mean."),
+    Exercise("8.1", "a power-law fit", _check_power_law,
+             "Take logs: log y = log a + b log B is a straight line. np.polyfit(log B, log y, 1) gives (b, log a)."),
     Exercise("9.1", "the discounted value of a repeated gait", _check_gait_value,
              "Repeating a lap of L rewards forever: the laps' values form a geometric series with ratio γ^L."),
     Exercise("9.2", "which gait γ prefers", _check_preferred_gait,
              "Use your gait_value from 9.1 on both gaits and compare; return 'a' or 'b'."),
+    Exercise("10.1", "the TD targets of a batch", _check_td_targets,
+             "One target per transition: its reward plus γ times the largest of its next state's Q-values (axis 1)."),
     Exercise("11.1", "value iteration", _check_value_iteration,
              "Start from V = 0. Repeat V ← max over a of (R + γ V[T]) until the largest change is below tol. "
              "R + γ V[T] is an (n_states, 4) array: NumPy indexing does the whole sweep at once."),
@@ -322,6 +409,8 @@ EXERCISES = {e.id: e for e in (
              "First any action with N = 0. Otherwise the argmax of q + c·√(ln t / N), with the natural log."),
     Exercise("12.2", "the count-bonus target", _check_count_bonus,
              "The bonus β/√N(s, a) is added to the reward inside the target: r + bonus + γ · max Q(s′, ·)."),
+    Exercise("13.1", "R-MAX's optimistic value of a pair", _check_optimistic_q,
+             "A known pair is valued by its model, R̂ + γ V(ŝ′). An unknown one as if it paid R_max at every step forever."),
     Exercise("14.1", "t85 of a trace", _check_t85,
              "The trailing mean at step t covers steps t − 999 … t. np.convolve or a cumulative sum gives all of them; "
              "return the first t where it reaches 0.85 · v*, or None."),

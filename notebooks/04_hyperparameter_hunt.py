@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting
+from crawlerlib import CrawlerMDP, exercises, hpo, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -142,6 +142,27 @@ display(Markdown(
     f"data suggest is an optimum that *saturates*: a fixed amount of exploration this recipe needs, whatever the budget. "
     f"Act 8 fits that properly."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 4.1: an optimum you can trust.** `scores[i, j]` is the max_v of configuration i (ε decay
+# `decays[i]`) on seed j. Return the decay with the best *seed-averaged* score, the rule this act's
+# sweeps follow. The check's sweep has one lucky seed, to see whether it fools you.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def best_decay(decays, scores):
+    """The decay whose mean score over seeds is highest."""
+    # BEGIN SOLUTION
+    return decays[int(np.argmax(np.asarray(scores).mean(axis=1)))]
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("4.1", best_decay)
+# exercises.hint("4.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("4.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

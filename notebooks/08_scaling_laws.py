@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, plotting
+from crawlerlib import CrawlerMDP, exercises, hpo, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -120,6 +120,28 @@ display(Markdown(
     f"root-mean-square errors in log space are {rms(power):.2f} (power law) and {rms(saturation):.2f} (saturation); "
     f"the bootstrap intervals show how little {len(fit_budgets)} noisy optima pin down a law's parameters."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 8.1: a power law, by hand.** Fit y = a·B^b to budgets `B` and optimal decays `y` by least
+# squares in log-log space, and return `(a, b)`. (`hpo.fit_power_law` does this and bootstraps it; here
+# the point is to see that a power law is a straight line on log axes.)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def power_law(B, y):
+    """(a, b) of the least-squares fit of log y = log a + b log B."""
+    # BEGIN SOLUTION
+    b, log_a = np.polyfit(np.log(B), np.log(y), 1)
+    return float(np.exp(log_a)), float(b)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("8.1", power_law)
+# exercises.hint("8.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("8.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
 from crawlerlib.agents import map_processes
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 from crawlerlib.experiments import RECIPE
@@ -170,6 +170,27 @@ display(Markdown(
     "after it happened, so it blurs *which* action earned the reward and credits whatever came next. Discounting "
     "already does the useful part, valuing the unpaid recovery moves for the stroke that follows them."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 10.1: the targets the DQN regresses on.** For a replayed batch, `rewards[j]` is the reward
+# of transition j and `q_next[j]` the target network's Q-values of its next state (one per action).
+# Return the TD targets y_j = r_j + γ max_a Q⁻(s′_j, a), one per transition.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def td_targets(rewards, q_next, gamma):
+    """The DQN's regression targets for one batch."""
+    # BEGIN SOLUTION
+    return rewards + gamma * q_next.max(axis=1)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("10.1", td_targets)
+# exercises.hint("10.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("10.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -35,7 +35,7 @@ import numpy as np
 from IPython.display import Markdown, display
 from matplotlib.colors import ListedColormap
 
-from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
 from crawlerlib.claims import FAILS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
@@ -162,6 +162,29 @@ display(Markdown(
     f"the bound does not see: a deterministic world needs one visit per pair, the agent never has to learn most pairs, "
     f"and moving between frontier states costs only a few steps on a grid this small."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 13.1: R-MAX's optimism.** Write the value R-MAX plans with for one pair: if it is known,
+# its model's reward `r_hat` plus γ times the value `V[s_next]` of the state the model predicts; if it
+# is unknown, the value of collecting `r_max` at every step forever.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def optimistic_q(known, r_hat, s_next, V, r_max, gamma):
+    """R-MAX's Q̂(s, a): the model's value if (s, a) is known, the optimistic bound if not."""
+    # BEGIN SOLUTION
+    if known:
+        return r_hat + gamma * V[s_next]
+    return r_max / (1 - gamma)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("13.1", optimistic_q)
+# exercises.hint("13.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("13.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

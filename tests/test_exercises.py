@@ -121,11 +121,32 @@ def _bonus_over_n(r, n, beta, gamma, next_best):
     return r + beta / n + gamma * next_best
 
 
+def _luckiest_run(decays, scores):
+    return decays[int(np.argmax(np.asarray(scores).max(axis=1)))]
+
+
+def _linear_fit(B, y):
+    b, a = np.polyfit(np.log(B), np.log(y), 1)
+    return float(b), float(np.exp(a))  # swapped
+
+
+def _td_mean(rewards, q_next, gamma):
+    return rewards + gamma * q_next.mean(axis=1)
+
+
+def _optimism_once(known, r_hat, s_next, V, r_max, gamma):
+    return r_hat + gamma * V[s_next] if known else r_max
+
+
 MISTAKES = {
     "2.1": (_wrong_displacement, "lifting off"),
     "3.1": (_no_gamma, "γ is missing"),
     "3.2": (_lowest_index, "ties must share"),
+    "4.1": (_luckiest_run, "single best run"),
+    "8.1": (_linear_fit, "swapped"),
     "9.1": (_one_lap, "you summed one lap"),
+    "10.1": (_td_mean, "takes the max"),
+    "13.1": (_optimism_once, "forever"),
     "9.2": (_by_average, "average reward per step"),
     "11.1": (_returns_q, "you returned Q"),
     "12.1": (_ucb_log10, "natural log"),
