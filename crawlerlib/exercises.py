@@ -383,10 +383,237 @@ def _check_optimistic_q(answer):
     return True, "Q̂ right for known pairs (R̂ + γ V(ŝ′)) and unknown ones (R_max / (1 − γ))"
 
 
+# --- act 1: distance --------------------------------------------------------------------------------
+
+def _check_steps_to(answer):
+    rng = np.random.default_rng(1)
+    cases = ((np.full(100, 0.5), 10.0), (rng.uniform(0, 1, 500), 120.0), (np.full(50, 0.1), 100.0),
+             (np.array([1.0, -0.5, 1.0, 1.0]), 2.0))
+    answers = [_call(answer, rewards.copy(), distance, allow_none=True) for rewards, distance in cases]  # None: never
+    if all(got is None for got in answers):
+        raise _Wrong(NOT_YET)
+    for (rewards, distance), got in zip(cases, answers):
+        truth = planning.steps_to_distance(rewards, distance)
+        if got == truth:
+            continue
+        if truth is not None and got == truth - 1:
+            return False, f"off by one: the body first reaches x = {distance} after step {truth} (steps count from 1), got {got}"
+        if truth is None:
+            return False, f"this trace never reaches x = {distance}: expected None, got {got}"
+        return False, f"expected {truth} steps to reach x = {distance}, got {got}"
+    return True, "the steps to a distance are right on 4 traces, 'never' and a backward step included"
+
+
+# --- act 5: Expected Improvement ----------------------------------------------------------------------
+
+def _check_ei(answer):
+    from scipy.stats import norm
+
+    for mean, std, best in ((0.5, 0.2, 0.4), (0.3, 0.1, 0.4), (0.2, 0.5, 0.25), (0.9, 0.05, 0.4), (0.4, 0.3, 0.4)):
+        z = (mean - best) / std
+        truth = (mean - best) * norm.cdf(z) + std * norm.pdf(z)
+        got = _call(answer, mean, std, best)
+        if _close(got, truth, 1e-9):
+            continue
+        if _close(got, (mean - best) * norm.cdf(z), 1e-9):
+            return False, (f"μ = {mean}, σ = {std}: the σ·φ(z) term is missing, so a point below the incumbent but very "
+                           "uncertain gets no credit for what it might turn out to be")
+        if _close(got, norm.cdf(z), 1e-9):
+            return False, "that is the probability of improvement, Φ(z); EI weighs it by how much is gained"
+        zv = (mean - best) / std ** 2
+        if _close(got, (mean - best) * norm.cdf(zv) + std ** 2 * norm.pdf(zv), 1e-9):
+            return False, "you used the variance where the standard deviation σ belongs"
+        return False, f"μ = {mean}, σ = {std}, best = {best}: expected EI = {truth:.5f}, got {float(got):.5f}"
+    return True, "EI = (μ − best)·Φ(z) + σ·φ(z) right at 5 points, z = (μ − best)/σ"
+
+
+# --- act 6: PBT's truncation selection ------------------------------------------------------------------
+
+def _check_truncation(answer):
+    scores = np.array([0.30, 0.05, 0.70, 0.12, 0.44, 0.01, 0.66, 0.20])
+    order = np.argsort(scores)
+    truth = (set(order[:2].tolist()), set(order[-2:].tolist()))
+    got = _call(answer, scores.copy(), 0.25)
+    try:
+        losers, winners = (set(int(i) for i in part) for part in got)
+    except (TypeError, ValueError):
+        return False, f"expected a pair (losers, winners) of index lists, got {got!r}"
+    if (losers, winners) == truth:
+        return True, "the bottom quarter (members 5 and 1) is replaced from the top quarter (members 6 and 2)"
+    if (winners, losers) == truth:
+        return False, "losers and winners are swapped: the bottom quarter copies from the top, not the other way round"
+    return False, f"expected losers {sorted(truth[0])} and winners {sorted(truth[1])}, got {sorted(losers)} and {sorted(winners)}"
+
+
+# --- act 7: the cliff ---------------------------------------------------------------------------------
+
+def _check_cliff(answer):
+    decays = np.array([10_000, 20_000, 30_000, 40_000, 50_000, 60_000, 70_000])
+    cases = ((np.array([0.0, 0.0, 0.01, 0.02, 0.31, 0.35, 0.36]), 0.15), (np.array([0.0, 0.2, 0.3, 0.3, 0.3, 0.3, 0.3]), 0.15),
+             (np.zeros(7), 0.15))
+    answers = [_call(answer, decays.copy(), v.copy(), threshold, allow_none=True) for v, threshold in cases]  # None: no cliff
+    if all(got is None for got in answers):
+        raise _Wrong(NOT_YET)
+    for (velocity, threshold), got in zip(cases, answers):
+        above = np.flatnonzero(velocity >= threshold)
+        truth = int(decays[above[0]]) if above.size else None
+        if got == truth:
+            continue
+        if truth is not None and got == above[0]:
+            return False, f"you returned the index {got}; return the decay, {truth:,}"
+        if truth is not None and above[0] > 0 and got == int(decays[above[0] - 1]):
+            return False, f"that is the last decay *below* the cliff; the cliff is the first one at or above it, {truth:,}"
+        return False, f"expected {truth}, got {got}"
+    return True, "the cliff is found on 3 sweeps, one with no cliff at all"
+
+
+# --- act 15: the ladder -------------------------------------------------------------------------------
+
+def _check_ladder(answer):
+    percents = {"ε-greedy": 46.0, "count bonus": 47.0, "Dyna-Q": 91.0, "R-MAX": 101.0, "UCB1": 5.0}
+    truth = sorted(percents, key=percents.get, reverse=True)
+    got = _call(answer, dict(percents))
+    got = list(got)
+    if got == truth:
+        return True, "the ladder, best first: " + " > ".join(truth)
+    if got == truth[::-1]:
+        return False, "the ladder is upside down: rank by % of v*, highest first"
+    return False, f"expected {truth}, got {got}"
+
+
+# --- act 2: the state index -------------------------------------------------------------------------
+
+def _check_encode(answer):
+    for n_arm, n_hand in ((36, 52), (9, 13), (5, 3)):
+        mdp = CrawlerMDP(n_arm, n_hand)
+        for i, j in ((0, 0), (n_arm - 1, n_hand - 1), (n_arm // 2, n_hand // 2), (1, 2 % n_hand)):
+            truth = mdp.encode(i, j)
+            got = _call(answer, i, j, n_arm, n_hand)
+            if got == truth:
+                continue
+            if got == j * n_arm + i:
+                return False, f"({i}, {j}) on {n_arm} × {n_hand}: you ran the arm fastest; the spec runs the hand fastest, s = i·n_hand + j"
+            return False, f"({i}, {j}) on {n_arm} × {n_hand}: expected state {truth}, got {got}"
+    return True, "s = i·n_hand + j right at both resolutions and the corners"
+
+
+# --- act 6: PBT's perturbation of γ -------------------------------------------------------------------
+
+def _check_perturb_gamma(answer):
+    for gamma, factor in ((0.95, 1.25), (0.99, 0.8), (0.9, 1.25), (0.999, 1.25)):
+        truth = 1 - (1 - gamma) * factor
+        got = _call(answer, gamma, factor)
+        if _close(got, truth, 1e-12):
+            continue
+        if _close(got, gamma * factor, 1e-12):
+            return False, (f"γ = {gamma} × {factor} = {gamma * factor:.4f}: multiplying γ itself can push it past 1; "
+                           "PBT perturbs the horizon, 1 − γ")
+        return False, f"γ = {gamma}, factor {factor}: expected {truth:.5f}, got {float(got):.5f}"
+    return True, "γ is perturbed through its horizon, 1 − (1 − γ)·factor, so it stays below 1"
+
+
+# --- act 8: the saturation law -----------------------------------------------------------------------
+
+def _check_saturation(answer):
+    for B, t_inf, k in ((10_000, 42_000, 30_000), (250_000, 42_000, 30_000), (1e9, 50_000, 10_000)):
+        truth = t_inf * B / (B + k)
+        got = _call(answer, B, t_inf, k)
+        if _close(got, truth, 1e-6 * truth):
+            continue
+        if _close(got, t_inf * k / (B + k), 1e-6 * truth):
+            return False, "B and K are swapped in the numerator: decay* = T∞·B/(B + K) grows with B towards T∞"
+        return False, f"B = {B:,}: expected {truth:,.0f}, got {float(got):,.0f}"
+    return True, "decay*(B) = T∞·B/(B + K): proportional to B when B ≪ K, T∞ when B ≫ K"
+
+
+# --- act 10: the Huber loss -----------------------------------------------------------------------
+
+def _check_huber_grad(answer):
+    delta = np.array([-3.0, -1.0, -0.4, 0.0, 0.2, 0.99, 1.5, 10.0])
+    truth = np.clip(delta, -1.0, 1.0)
+    got = np.asarray(_call(answer, delta.copy()), dtype=float)
+    if got.shape == delta.shape and _close(got, truth):
+        return True, "the Huber loss's gradient is the error clipped to [−1, 1]: large errors cannot blow up a step"
+    if got.shape == delta.shape and _close(got, delta):
+        return False, "that is the squared error's gradient (the error itself); Huber clips it at ±1"
+    if got.shape == delta.shape and _close(got, np.where(np.abs(delta) <= 1, 0.5 * delta ** 2, np.abs(delta) - 0.5)):
+        return False, "you returned the loss itself; the exercise asks for its gradient with respect to the error"
+    return False, f"expected {truth.tolist()}, got {got.tolist()}"
+
+
+# --- act 11: Karp's recurrence -----------------------------------------------------------------------
+
+def _random_graphs():
+    rng = np.random.default_rng(11)
+    for n in (3, 5, 7):
+        yield rng.integers(0, n, (n, 2)), rng.normal(size=(n, 2))
+
+
+def _check_karp(answer):
+    for T, R in _random_graphs():
+        class Tables:
+            pass
+
+        tables = Tables()
+        tables.T, tables.R = T, R
+        truth = planning.max_mean_cycle(tables)
+        got = _call(answer, T.copy(), R.copy())
+        if _close(got, truth, 1e-9):
+            continue
+        if _close(got, R.max(), 1e-9):
+            return False, "that is the best single reward, not the best cycle's mean: a reward counts only if the walk can repeat it"
+        return False, f"on a random {T.shape[0]}-state graph: expected v* = {truth:.5f}, got {float(got):.5f}"
+    return True, "Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 3 random graphs"
+
+
+# --- act 13: one Dyna planning update -----------------------------------------------------------------
+
+def _check_dyna_step(answer):
+    rng = np.random.default_rng(13)
+    for _ in range(10):
+        Q, nxt, rew = rng.normal(size=(5, 4)), rng.integers(0, 5, (5, 4)), rng.normal(size=(5, 4))
+        s, a, alpha, gamma = int(rng.integers(5)), int(rng.integers(4)), 0.5, 0.99
+        truth = Q[s, a] + alpha * (rew[s, a] + gamma * Q[nxt[s, a]].max() - Q[s, a])
+        got = np.asarray(_call(answer, Q.copy(), nxt.copy(), rew.copy(), s, a, alpha, gamma), dtype=float)
+        value = float(got[s, a]) if got.ndim == 2 else float(got)
+        if _close(value, truth):
+            continue
+        if _close(value, Q[s, a] + alpha * (rew[s, a] + gamma * Q[s].max() - Q[s, a])):
+            return False, "the max is over the *model's* next state, model_next[s, a], not over s itself"
+        return False, f"expected Q(s, a) = {truth:.4f} after the planning update, got {value:.4f}"
+    return True, "a planning update is a Q-learning update on a transition replayed from the model"
+
+
+# --- act 14: a median with "never" ---------------------------------------------------------------------
+
+def _check_median_t85(answer):
+    cases = ([8000, None, 9000], [8000, None, None], [5000, 6000, 7000, None], [None, None])
+    answers = [_call(answer, list(values), allow_none=True) for values in cases]  # None: the median run never gets there
+    if all(got is None for got in answers):
+        raise _Wrong(NOT_YET)
+    for values, got in zip(cases, answers):
+        steps = np.array([np.inf if v is None else v for v in values], dtype=float)
+        median = np.median(steps)
+        truth = None if not np.isfinite(median) else float(median)
+        if (got is None and truth is None) or (got is not None and truth is not None and _close(got, truth)):
+            continue
+        kept = [v for v in values if v is not None]
+        if kept and got is not None and _close(got, np.median(kept)):
+            return False, (f"for {values} you dropped the runs that never got there: a 'never' is a very late "
+                           "time, not a missing one, or the median flatters the method")
+        return False, f"for {values}: expected {truth}, got {got}"
+    return True, "'never' counts as infinitely late: the median is None when most runs never reach 85 %"
+
+
 EXERCISES = {e.id: e for e in (
+    Exercise("1.1", "steps to a distance", _check_steps_to,
+             "Keep a running sum of the rewards (np.cumsum) and return the first step, counting from 1, where it reaches the "
+             "distance; None if it never does."),
     Exercise("2.1", "the four cases of the displacement", _check_displacement,
              "Compute the tip before and after with physics.tip_position, then d = √(x² + y²). Decide the case from the "
              "signs of y0 and y1 as in the table above; the crossing point x_c comes from the end that is in the air."),
+    Exercise("2.2", "the state index", _check_encode,
+             "The arm bucket i changes slowest: each i covers n_hand consecutive states."),
     Exercise("3.1", "the Q-learning update", _check_q_update,
              "The target is r + γ · max over a' of Q[s_next, a']. Move Q[s, a] a fraction α of the way towards it, "
              "and return the table."),
@@ -394,23 +621,44 @@ EXERCISES = {e.id: e for e in (
              "Every action gets ε/n. The remaining 1 − ε is shared equally by the actions whose Q equals the maximum."),
     Exercise("4.1", "a seed-averaged optimum", _check_best_decay,
              "Average each row (one configuration) over its seeds, then take the configuration with the best mean."),
+    Exercise("5.1", "Expected Improvement at a point", _check_ei,
+             "With z = (μ − best)/σ: EI = (μ − best)·Φ(z) + σ·φ(z). scipy.stats.norm has cdf (Φ) and pdf (φ)."),
+    Exercise("6.1", "PBT's truncation selection", _check_truncation,
+             "Sort the members by score. With n members and quantile q, the n·q lowest are losers and the n·q highest winners."),
+    Exercise("6.2", "PBT's perturbation of γ", _check_perturb_gamma,
+             "Perturb the horizon 1 − γ by the factor, then turn it back into a discount."),
+    Exercise("7.1", "locating the cliff", _check_cliff,
+             "The first decay, in increasing order, whose velocity reaches the threshold; None if none does."),
     Exercise("8.1", "a power-law fit", _check_power_law,
              "Take logs: log y = log a + b log B is a straight line. np.polyfit(log B, log y, 1) gives (b, log a)."),
+    Exercise("8.2", "the saturation law", _check_saturation,
+             "T∞·B/(B + K): what happens when B is much smaller than K, and when it is much larger?"),
     Exercise("9.1", "the discounted value of a repeated gait", _check_gait_value,
              "Repeating a lap of L rewards forever: the laps' values form a geometric series with ratio γ^L."),
     Exercise("9.2", "which gait γ prefers", _check_preferred_gait,
              "Use your gait_value from 9.1 on both gaits and compare; return 'a' or 'b'."),
     Exercise("10.1", "the TD targets of a batch", _check_td_targets,
              "One target per transition: its reward plus γ times the largest of its next state's Q-values (axis 1)."),
+    Exercise("10.2", "the Huber loss's gradient", _check_huber_grad,
+             "d/dδ of ½δ² is δ; of |δ| − ½ it is sign(δ). Huber switches at |δ| = 1: np.clip."),
     Exercise("11.1", "value iteration", _check_value_iteration,
              "Start from V = 0. Repeat V ← max over a of (R + γ V[T]) until the largest change is below tol. "
              "R + γ V[T] is an (n_states, 4) array: NumPy indexing does the whole sweep at once."),
+    Exercise("11.2", "Karp's recurrence", _check_karp,
+             "D_0 = 0; D_k(v) = max over edges u → v of D_{k−1}(u) + r. Then v* = max over v of min over k < n of "
+             "(D_n(v) − D_k(v)) / (n − k), skipping −∞ entries."),
     Exercise("12.1", "UCB1's choice", _check_ucb1,
              "First any action with N = 0. Otherwise the argmax of q + c·√(ln t / N), with the natural log."),
     Exercise("12.2", "the count-bonus target", _check_count_bonus,
              "The bonus β/√N(s, a) is added to the reward inside the target: r + bonus + γ · max Q(s′, ·)."),
     Exercise("13.1", "R-MAX's optimistic value of a pair", _check_optimistic_q,
              "A known pair is valued by its model, R̂ + γ V(ŝ′). An unknown one as if it paid R_max at every step forever."),
+    Exercise("13.2", "one Dyna planning update", _check_dyna_step,
+             "Read (ŝ′, r̂) from the model for the pair, then do the Q-learning update of exercise 3.1 with them."),
+    Exercise("14.2", "a median with 'never'", _check_median_t85,
+             "Replace None by infinity, take the median, and turn an infinite median back into None."),
+    Exercise("15.1", "ranking the ladder", _check_ladder,
+             "sorted() with key=percents.get and reverse=True."),
     Exercise("14.1", "t85 of a trace", _check_t85,
              "The trailing mean at step t covers steps t − 999 … t. np.convolve or a cumulative sum gives all of them; "
              "return the first t where it reaches 0.85 · v*, or None."),

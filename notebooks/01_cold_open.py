@@ -31,7 +31,7 @@
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, drawing, exercises, metrics, physics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, LATER, ClaimCheck
 
 plotting.use_course_style()
@@ -119,6 +119,29 @@ display(Markdown(
 # the optimum. That changes the shape of the story. The question is not whether model-free learning
 # *can* find the gait, but **how much experience it needs**. Act 12 measures this carefully, and act 14 compares
 # it with the model-based agents, which need far less.
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 1.1: how long to get somewhere.** The body's position after t steps is the sum of the
+# first t rewards. Write `steps_to(rewards, distance)`: the number of steps after which the body
+# first reaches `distance`, or `None` if it never does. (Act 11 uses this to compare the optimal
+# gait with the learners.)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def steps_to(rewards, distance):
+    """Steps (counting from 1) until the running sum of ``rewards`` first reaches ``distance``, or None."""
+    # BEGIN SOLUTION
+    reached = np.flatnonzero(np.cumsum(rewards) >= distance)
+    return int(reached[0]) + 1 if reached.size else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("1.1", steps_to)
+# exercises.hint("1.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("1.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

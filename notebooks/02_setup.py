@@ -237,6 +237,25 @@ exercises.check("2.1", my_displacement)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("2.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 2.2: from buckets to a state.** The course numbers the state of arm bucket i and hand
+# bucket j as one integer, the row of the tables `T` and `R`. Write `encode(i, j, n_arm, n_hand)` as the
+# specification does (section 2 above): the hand bucket runs fastest.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def encode(i, j, n_arm, n_hand):
+    """The state index of arm bucket i and hand bucket j."""
+    # BEGIN SOLUTION
+    return i * n_hand + j
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("2.2", encode)
+# exercises.hint("2.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("2.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 

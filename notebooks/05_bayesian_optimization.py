@@ -35,7 +35,7 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
 
-from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting
+from crawlerlib import CrawlerMDP, agents, exercises, hpo, metrics, plotting
 from crawlerlib.agents import schedules
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
 from crawlerlib.hpo.bayesopt import expected_improvement
@@ -202,6 +202,31 @@ display(Markdown(
 # BO is also model-free, in a different sense: the GP models the *hyperparameter landscape*, not the
 # crawler. We are using a model where one is optional, and not learning one of the world, where it would
 # have helped most (acts 13 and 14).
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 5.1: Expected Improvement.** At a candidate point the GP's posterior has mean μ and
+# standard deviation σ; the incumbent is `best`. Write EI for maximisation,
+# (μ − best)·Φ(z) + σ·φ(z) with z = (μ − best)/σ, the quantity this act's BO maximises to pick the
+# next point.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def expected_improvement_at(mean, std, best):
+    """EI of a Gaussian posterior N(mean, std²) over the incumbent ``best`` (maximisation)."""
+    # BEGIN SOLUTION
+    from scipy.stats import norm
+
+    z = (mean - best) / std
+    return (mean - best) * norm.cdf(z) + std * norm.pdf(z)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("5.1", expected_improvement_at)
+# exercises.hint("5.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("5.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -34,7 +34,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, exercises, hpo, metrics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -154,6 +154,48 @@ display(Markdown(
     f"{variants[top_median].split(' (')[0]} ({np.median(best[top_median]):.3f})"
     + (", plausibly because its 48 learners are three times as many chances to stumble on the gait." if top_median == "multi" else ".")
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 6.1: who copies whom.** After a segment, PBT ranks the members by score; the bottom
+# `quantile` of them (the losers) each copy a member of the top `quantile` (the winners). Return the
+# two lists of member indices, `(losers, winners)`.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def truncation(scores, quantile):
+    """(losers, winners): the bottom and top ``quantile`` of the members by score."""
+    # BEGIN SOLUTION
+    order = np.argsort(scores)
+    k = max(1, int(round(quantile * len(scores))))
+    return order[:k].tolist(), order[-k:].tolist()
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("6.1", truncation)
+# exercises.hint("6.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("6.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 6.2: perturbing γ.** PBT's explore step multiplies each hyperparameter by 0.8 or 1.25.
+# Multiplying γ = 0.95 by 1.25 would give 1.19, not a discount. Write `perturb_gamma(gamma, factor)` the
+# way this act's PBT does it: perturb the horizon 1 − γ, then turn it back into a discount.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def perturb_gamma(gamma, factor):
+    """γ perturbed through its horizon: 1 − (1 − γ)·factor."""
+    # BEGIN SOLUTION
+    return 1 - (1 - gamma) * factor
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("6.2", perturb_gamma)
+# exercises.hint("6.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("6.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

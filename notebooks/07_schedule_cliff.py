@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting, widgets
+from crawlerlib import CrawlerMDP, exercises, hpo, planning, plotting, widgets
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -114,6 +114,28 @@ display(Markdown(f"After five generations the band is {trajectory.bands[-1][0]:,
 # %% slideshow={"slide_type": "subslide"}
 explorer = widgets.ScheduleExplorer(mdp, seeds=range(5), alpha=0.5, gamma=0.95)
 explorer.show()
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 7.1: where is the cliff?** Given ε decays in increasing order and the median velocity
+# each reached, return the first decay whose velocity reaches `threshold`, the edge this act's
+# gradient sweep finds, or `None` if none does.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def first_above(decays, velocity, threshold):
+    """The first decay (in increasing order) whose velocity reaches ``threshold``, or None."""
+    # BEGIN SOLUTION
+    above = np.flatnonzero(np.asarray(velocity) >= threshold)
+    return int(decays[above[0]]) if above.size else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("7.1", first_above)
+# exercises.hint("7.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("7.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -143,6 +143,24 @@ exercises.check("8.1", power_law)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("8.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 8.2: the saturation law.** The alternative to a power law is an optimum that saturates:
+# decay\*(B) = T∞·B/(B + K). Write it, and look at what it does for B ≪ K and for B ≫ K.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def saturation_law(B, t_inf, k):
+    """The saturating optimum T∞·B/(B + K)."""
+    # BEGIN SOLUTION
+    return t_inf * B / (B + k)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("8.2", saturation_law)
+# exercises.hint("8.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("8.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 

@@ -192,6 +192,25 @@ exercises.check("10.1", td_targets)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("10.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 10.2: why Huber.** The DQN minimises the Huber loss of its TD errors δ: ½δ² for |δ| ≤ 1,
+# |δ| − ½ beyond. Write its gradient with respect to δ, elementwise. (This is `_huber_grad` in
+# `crawlerlib.agents.deep_q`, what makes one wild target unable to wreck a step.)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def huber_grad(delta):
+    """d Huber(δ) / dδ, elementwise."""
+    # BEGIN SOLUTION
+    return np.clip(delta, -1.0, 1.0)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("10.2", huber_grad)
+# exercises.hint("10.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("10.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 

@@ -265,6 +265,37 @@ exercises.check("11.1", my_value_iteration)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("11.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 11.2: Karp's recurrence.** v\* is the best mean reward of any cycle of the transition graph.
+# Karp computes D_k(v), the largest total reward of a k-step walk ending in v (D_0 = 0), then
+# v\* = max over v of min over k < n of (D_n(v) − D_k(v))/(n − k). Write `karp(T, R)` for tables with n
+# states; the check compares it with `planning.max_mean_cycle` on random graphs.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def karp(T, R):
+    """The maximum mean reward of a cycle of the deterministic graph (T, R)."""
+    # BEGIN SOLUTION
+    n = T.shape[0]
+    D = np.full((n + 1, n), -np.inf)
+    D[0] = 0.0
+    for k in range(1, n + 1):
+        for u in range(n):
+            for a in range(T.shape[1]):
+                D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
+    best = -np.inf
+    for v in range(n):
+        if np.isfinite(D[n, v]):
+            best = max(best, min((D[n, v] - D[k, v]) / (n - k) for k in range(n) if np.isfinite(D[k, v])))
+    return best
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("11.2", karp)
+# exercises.hint("11.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("11.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 

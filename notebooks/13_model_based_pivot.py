@@ -186,6 +186,27 @@ exercises.check("13.1", optimistic_q)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("13.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 13.2: one Dyna planning step.** Dyna-Q replays a remembered pair (s, a) from its model:
+# `model_next[s, a]` and `model_reward[s, a]` are what it saw there. Apply the Q-learning update to that
+# replayed transition and return Q.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def dyna_planning_update(Q, model_next, model_reward, s, a, alpha, gamma):
+    """Q after one planning update of (s, a) from the learned model."""
+    # BEGIN SOLUTION
+    target = model_reward[s, a] + gamma * Q[model_next[s, a]].max()
+    Q[s, a] += alpha * (target - Q[s, a])
+    return Q
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("13.2", dyna_planning_update)
+# exercises.hint("13.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("13.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 

@@ -289,6 +289,27 @@ exercises.check("14.1", my_t85)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("14.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 14.2: a median with "never".** Some runs never reach 85 % of v\*, and their t85 is `None`.
+# Write the median t85 the line-up reports: a "never" counts as infinitely late, and the median is `None`
+# when most runs never get there.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def median_t85(values):
+    """Median of t85 values (None = never), None if the median run never reaches 85 %."""
+    # BEGIN SOLUTION
+    steps = np.array([np.inf if v is None else v for v in values], dtype=float)
+    median = np.median(steps)
+    return float(median) if np.isfinite(median) else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("14.2", median_t85)
+# exercises.hint("14.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("14.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 

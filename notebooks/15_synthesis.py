@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, experiments, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting
 from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
 
 plotting.use_course_style()
@@ -149,6 +149,26 @@ display(Markdown(
     "**Tally:** " + ", ".join(f"{n} {verdict}" for verdict, n in sorted(counts.items(), key=lambda kv: -kv[1]))
     + f" ({sum(counts.values())} claims recorded)."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 15.1: the ladder.** `percents` maps each method to its median % of v\*. Return the
+# method names ranked best first, the order of this act's ladder.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def ranked(percents):
+    """Method names, highest % of v* first."""
+    # BEGIN SOLUTION
+    return sorted(percents, key=percents.get, reverse=True)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("15.1", ranked)
+# exercises.hint("15.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("15.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Closing

@@ -138,8 +138,76 @@ def _optimism_once(known, r_hat, s_next, V, r_max, gamma):
     return r_hat + gamma * V[s_next] if known else r_max
 
 
+def _index_not_count(rewards, distance):
+    reached = np.flatnonzero(np.cumsum(rewards) >= distance)
+    return int(reached[0]) if reached.size else None
+
+
+def _no_sigma_term(mean, std, best):
+    from scipy.stats import norm
+
+    return (mean - best) * norm.cdf((mean - best) / std)
+
+
+def _swapped_roles(scores, quantile):
+    order = np.argsort(scores)[::-1]
+    k = max(1, int(round(quantile * len(scores))))
+    return order[:k].tolist(), order[-k:].tolist()
+
+
+def _cliff_index(decays, velocity, threshold):
+    above = np.flatnonzero(np.asarray(velocity) >= threshold)
+    return int(above[0]) if above.size else None
+
+
+def _upside_down(percents):
+    return sorted(percents, key=percents.get)
+
+
+def _arm_fastest(i, j, n_arm, n_hand):
+    return j * n_arm + i
+
+
+def _gamma_times(gamma, factor):
+    return gamma * factor
+
+
+def _saturation_swapped(B, t_inf, k):
+    return t_inf * k / (B + k)
+
+
+def _mse_grad(delta):
+    return np.asarray(delta, dtype=float)
+
+
+def _best_reward(T, R):
+    return float(np.max(R))
+
+
+def _dyna_wrong_state(Q, model_next, model_reward, s, a, alpha, gamma):
+    Q[s, a] += alpha * (model_reward[s, a] + gamma * Q[s].max() - Q[s, a])
+    return Q
+
+
+def _median_dropping_never(values):
+    kept = [v for v in values if v is not None]
+    return float(np.median(kept)) if kept else None
+
+
 MISTAKES = {
+    "1.1": (_index_not_count, "off by one"),
     "2.1": (_wrong_displacement, "lifting off"),
+    "2.2": (_arm_fastest, "the hand fastest"),
+    "6.2": (_gamma_times, "past 1"),
+    "8.2": (_saturation_swapped, "swapped"),
+    "10.2": (_mse_grad, "squared error"),
+    "11.2": (_best_reward, "best single reward"),
+    "13.2": (_dyna_wrong_state, "model's"),
+    "14.2": (_median_dropping_never, "dropped the runs"),
+    "5.1": (_no_sigma_term, "σ·φ(z) term is missing"),
+    "6.1": (_swapped_roles, "swapped"),
+    "7.1": (_cliff_index, "you returned the index"),
+    "15.1": (_upside_down, "upside down"),
     "3.1": (_no_gamma, "γ is missing"),
     "3.2": (_lowest_index, "ties must share"),
     "4.1": (_luckiest_run, "single best run"),
