@@ -68,11 +68,10 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
     progress : bool
         Show a progress bar over configurations.
     """
-    if not isinstance(agent, str) or agent not in agents.REGISTRY:
-        raise ValueError(f"agent={agent!r} is invalid: expected one of {sorted(agents.REGISTRY)}")
-    train = agents.get(agent)
+    train = agents.get(agent)  # refuses a name outside the registry, naming agent=
+    accepted = set(inspect.signature(train).parameters)
     progress = _validate.flag("progress", progress)
-    if isinstance(configs, dict) or isinstance(configs, str):
+    if isinstance(configs, (dict, str)):
         raise ValueError(f"configs={configs!r} is invalid: expected a list of dicts of keyword arguments")
     try:
         configs = list(configs)
@@ -83,7 +82,7 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
     for config in configs:
         if not isinstance(config, dict) or "budget" not in config:
             raise ValueError(f"configs entry {config!r} is invalid: expected a dict of keyword arguments with a 'budget'")
-        unknown = set(config) - set(inspect.signature(train).parameters) - {"budget"}
+        unknown = set(config) - accepted - {"budget"}
         if unknown:
             raise ValueError(f"configs entry {config!r} is invalid: {agent} takes no {sorted(unknown)}")
         budget = config["budget"]

@@ -12,7 +12,7 @@ def tables(mdp) -> tuple[np.ndarray, np.ndarray]:
     except AttributeError:
         raise ValueError(f"mdp={mdp!r} is invalid: expected an object with T and R tables (e.g. CrawlerMDP)") from None
     T, R = np.asarray(T), np.asarray(R)
-    if not np.issubdtype(T.dtype, np.integer) or isinstance(T.flat[0] if T.size else 0, (bool, np.bool_)):
+    if not np.issubdtype(T.dtype, np.integer):  # bool is not an integer dtype: a boolean table is refused too
         raise ValueError(f"mdp.T of dtype {T.dtype} is invalid: expected integer next states")
     if not np.issubdtype(R.dtype, np.number) or np.issubdtype(R.dtype, np.complexfloating):
         raise ValueError(f"mdp.R of dtype {R.dtype} is invalid: expected real rewards")
