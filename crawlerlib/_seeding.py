@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate
+from .paths import seed_base
 
 
 def root(seed, name: str = "seed") -> np.random.SeedSequence:
@@ -34,3 +35,20 @@ def kernel_states(sequences) -> np.ndarray:
     for k, sequence in enumerate(sequences):
         states[k, 0] = sequence.generate_state(1, dtype=np.uint64)[0]
     return states
+
+
+def seeds(n: int, start: int = 0) -> range:
+    """The course's seeds ``start … start + n − 1``, shifted by the seed base of the run.
+
+    Every notebook takes its seeds from here, so that one setting (``CRAWLERLIB_SEED_BASE``)
+    re-runs the whole course on a disjoint set and shows which verdicts depend on the seeds.
+    """
+    n = _validate.positive_int("n", n)
+    start = _validate.integer("start", start, low=0)
+    base = seed_base()
+    return range(base + start, base + start + n)
+
+
+def seed(k: int = 0) -> int:
+    """The course's ``k``-th seed, shifted like :func:`seeds` (for a search's or a figure's own stream)."""
+    return seeds(1, k)[0]

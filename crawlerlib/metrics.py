@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate
-from .planning import limit_cycle
-from .planning._tables import tables
+from .planning._tables import start_state, tables
+from .planning.chains import tied_greedy_velocity
 
 #: the window of every trailing mean the course reports (max_v, t85, learning curves): 1,000 steps
 WINDOW = 1000
@@ -81,17 +81,20 @@ def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: i
 
 
 def greedy_velocity(mdp, Q):
-    """greedy_v: exact long-run velocity of the greedy policy of ``Q`` from ``mdp.start``.
+    """greedy_v: exact long-run velocity from ``mdp.start`` of the greedy policy of ``Q``.
 
-    The greedy policy takes the lowest action index on ties (the planning convention), so it
-    is a fixed function of the table; on a deterministic MDP it ends in a cycle whose mean
-    reward is its velocity. ``Q`` may be (n_states, n_actions) or (n_runs, n_states, n_actions).
+    The policy breaks ties as every agent of the course does, uniformly at random among the
+    maximal actions, so it is a Markov chain over states; greedy_v is the probability of
+    reaching each of its closed classes times the class's mean reward (exact and seed-free,
+    see :mod:`crawlerlib.planning.chains`). With no ties it is the mean reward of the one
+    cycle the policy falls into. ``Q`` may be (n_states, n_actions) or (n_runs, n_states, n_actions).
     """
-    T, _ = tables(mdp)
+    T, R = tables(mdp)
     Q = _validate.float_array("Q", Q, ndim=(2, 3))
     if Q.shape[-2:] != T.shape:
         raise ValueError(f"Q of shape {Q.shape} is invalid: expected {T.shape} or (n_runs,) + {T.shape}")
-    values = [limit_cycle(mdp, np.argmax(q, axis=1)).mean_reward for q in np.reshape(Q, (-1,) + Q.shape[-2:])]
+    start = start_state(mdp, None)
+    values = [tied_greedy_velocity(T, R, q, start) for q in np.reshape(Q, (-1,) + Q.shape[-2:])]
     return values[0] if Q.ndim == 2 else np.array(values)
 
 

@@ -19,13 +19,46 @@ def project_root() -> Path:
     return here
 
 
+#: the environment variable that moves every seed of the course to a second, disjoint set
+SEED_BASE_VARIABLE = "CRAWLERLIB_SEED_BASE"
+
+
+def seed_base() -> int:
+    """The offset added to every seed the notebooks use (0 unless ``CRAWLERLIB_SEED_BASE`` is set).
+
+    ``scripts/notebooks.py run --seed-base N`` re-runs the course on seeds N, N+1, … to test
+    whether its verdicts depend on the particular seeds; its figures and claims then go to
+    ``build/seeds-N/`` so the committed figures are never overwritten.
+    """
+    raw = os.environ.get(SEED_BASE_VARIABLE, "0")
+    try:
+        base = int(raw)
+    except ValueError:
+        base = -1
+    if base < 0:
+        raise ValueError(f"{SEED_BASE_VARIABLE}={raw!r} is invalid: expected a non-negative integer")
+    return base
+
+
+def _outputs() -> Path:
+    base = seed_base()
+    return project_root() if base == 0 else project_root() / "build" / f"seeds-{base}"
+
+
 def figures_dir() -> Path:
-    path = project_root() / "figures"
+    path = _outputs() / "figures"
     path.mkdir(parents=True, exist_ok=True)
     return path
 
 
 def build_dir(*parts: str) -> Path:
     path = project_root().joinpath("build", *parts)
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def results_dir(*parts: str) -> Path:
+    """Like :func:`build_dir`, for results that depend on the seeds (``build/seeds-N/…`` off the main set)."""
+    path = (project_root() / "build" if seed_base() == 0 else _outputs()).joinpath(*parts)
     path.mkdir(parents=True, exist_ok=True)
     return path

@@ -31,8 +31,8 @@
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, drawing, exercises, metrics, physics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, LATER, ClaimCheck
+from crawlerlib import CrawlerMDP, agents, claims, drawing, exercises, metrics, physics, planning, plotting, seeds
+from crawlerlib.claims import PARTLY, ClaimCheck, settled_in
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -98,7 +98,7 @@ display(Markdown(
 # (α = 0.5, γ = 0.99, ε from 1 to 0.05 over 60 % of the run), with 10 seeds.
 
 # %% slideshow={"slide_type": "subslide"}
-SEEDS = range(10)
+SEEDS = seeds(10)
 runs_100k = agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=0.99)
 runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99)  # ε decays over 600k
 pct_100k = metrics.percent_of_optimum(metrics.max_velocity(runs_100k.rewards), v_star)
@@ -148,18 +148,22 @@ assert exercises.last("1.1").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=1, title="Cold open")
-plateaus = np.median(pct_1m) < 60
+SETUP = ("tabular Q-learning, α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 % of the budget (the recipe of act 9; the "
+         "study names no budget for this headline, so 100k steps is the course's choice), 10 seeds, median with a "
+         "90 % bootstrap interval")
 check.add("C1.1", "every model-free method plateaus at ≈42 % of DP", "≈42 %",
-          f"Q-learning: {np.median(pct_100k):.0f} % at 100k steps, {np.median(pct_1m):.0f} % at 1M (median of 10)",
-          HOLDS if plateaus else FAILS,
-          note="true at the study's budgets; with a 1M-step budget plain Q-learning nearly reaches v* (act 12); "
-               "the other model-free methods are checked in acts 4 to 12")
-check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving", "R-MAX < Q-learning's start",
-          f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)",
-          LATER + " (act 14, where R-MAX runs)")
+          [claims.near("% of v* at 100k", pct_100k, 42, tol=5),
+           claims.at_most("gain from 10× the budget (1M)", pct_1m - pct_100k, 10,
+                          "≤ 10 points, for a plateau")],
+          setup=SETUP + "; 1M steps with ε decaying over 600k",
+          measured=f"Q-learning: {np.median(pct_100k):.0f} % at 100k steps, {np.median(pct_1m):.0f} % at 1M (medians of 10)",
+          note="Q-learning alone is measured here; the other model-free methods are checked in acts 4 to 12")
+check.settled("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving", "R-MAX < Q-learning's start", 14,
+              measured=f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C1.1": PARTLY, "C1.2": settled_in(14)})  # the level reproduces, the plateau does not
 assert abs(v_star - 0.8935) < 5e-4 and len(cycle) == 16
 assert 40 < np.median(pct_100k) < 50                  # the study's plateau, at its budget
 assert np.median(pct_1m) > 90                         # ... is not a wall for tabular Q-learning

@@ -30,8 +30,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, drawing, exercises, physics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
+from crawlerlib import CrawlerMDP, claims, drawing, exercises, physics, planning, plotting
+from crawlerlib.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -261,17 +261,21 @@ assert exercises.last("2.2").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=2, title="The setup")
-check.add("C2.1", "1,872 states, 4 actions, 7,488 pairs", "1,872 / 4 / 7,488",
-          f"{mdp.n_states:,} / {mdp.n_actions} / {mdp.n_states * mdp.n_actions:,}",
-          HOLDS if (mdp.n_states, mdp.n_actions) == (1872, 4) else FAILS)
-thin_path_in_a_corner = big_share < 0.05 and corner_distance < 0.25
+check.by_construction("C2.1", "1,872 states, 4 actions, 7,488 pairs", "1,872 / 4 / 7,488",
+                      f"{mdp.n_states:,} / {mdp.n_actions} / {mdp.n_states * mdp.n_actions:,}",
+                      holds=(mdp.n_states, mdp.n_actions) == (1872, 4), setup="CrawlerMDP() (36 × 52 buckets)")
 check.add("C2.2", "reward ≈0 almost everywhere, a thin high-reward path in one corner", "≈0 almost everywhere; thin path, one corner",
-          f"{zero_share:.0%} of states earn nothing; {big_share:.0%} can earn > 1; gait {corner_distance:.2f} from a corner",
-          HOLDS if thin_path_in_a_corner and zero_share > 0.9 else PARTLY if zero_share > 0.5 else FAILS,
-          note="mostly flat, yes; but the reward fills a broad band and the optimal gait sits mid-grid near the start")
+          [claims.at_least("share of states where no move pays", zero_share, 0.9, "≥ 90 % (almost everywhere)"),
+           claims.at_most("share of states that can earn > 1", big_share, 0.05, "≤ 5 % (a thin path)"),
+           claims.at_most("optimal gait's distance from the nearest corner", corner_distance, 0.25,
+                          "≤ 0.25 of the grid (in a corner)")],
+          setup="every state of CrawlerMDP(), exact; the thresholds for 'almost everywhere', 'thin' and 'corner' are the course's",
+          note="mostly flat, yes (two thirds of the states); but the reward fills a broad band and the optimal gait "
+               "sits mid-grid near the start")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C2.1": BY_CONSTRUCTION, "C2.2": FAILS})
 assert mdp.n_states == 1872 and mdp.n_actions == 4 and mdp.n_states * mdp.n_actions == 7488
 assert CrawlerMDP(9, 13).n_states == 117
 assert abs(total - info["x"]) < 1e-12

@@ -37,8 +37,8 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
 
-from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, ClaimCheck, within
+from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib.claims import FAILS, ClaimCheck, within
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -54,7 +54,7 @@ v_star = planning.max_mean_cycle(mdp)
 
 # %% slideshow={"slide_type": "subslide"}
 RECIPE = dict(alpha=0.5, gamma=0.95)  # ε: 1 → 0.05 over 60 % of the budget, the default
-SEEDS = range(10)
+SEEDS = seeds(10)
 first = agents.q_learning(mdp, budget=30_000, seeds=SEEDS, **RECIPE)
 peak, mean = metrics.max_velocity(first.rewards), metrics.mean_velocity(first.rewards)
 display(Markdown(
@@ -103,7 +103,7 @@ display(Markdown(
 # Later, value concentrates on the stroke the agent has settled into.
 
 # %% slideshow={"slide_type": "subslide"}
-movie = agents.q_learning(mdp, budget=100_000, seeds=[0], record_every=2_000, **RECIPE)
+movie = agents.q_learning(mdp, budget=100_000, seeds=seeds(1), record_every=2_000, **RECIPE)
 frames = movie.values[0]
 epsilon = movie.config["schedule"]
 fig, ax = plt.subplots(figsize=(6.4, 4.2))
@@ -231,16 +231,19 @@ assert exercises.last("3.2").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=3, title="First contact")
-at_30k = within(np.median(peak), 0.38, 0.15) and within(np.median(mean), 0.23, 0.25)
 at_100k = within(np.median(match[0]), 0.38, 0.05) and within(np.median(match[1]), 0.23, 0.15)
 check.add("C3.1", "after 30,000 steps: mean velocity ≈0.23, peak ≈0.38", "mean 0.23, peak 0.38",
-          f"30k: mean {np.median(mean):.4f}, peak {np.median(peak):.3f}; 100k: mean {np.median(match[1]):.3f}, peak {np.median(match[0]):.3f}",
-          HOLDS if at_30k else FAILS,
+          [claims.near("peak at 30k", peak, 0.38, rel=0.15), claims.near("mean at 30k", mean, 0.23, rel=0.25)],
+          setup="α = 0.5, γ = 0.95, ε 1 → 0.05 over 60 % of the budget (the study's first recipe; the ε schedule "
+                "is the course's reading of it), 30,000 steps, 10 seeds",
+          measured=f"30k: mean {np.median(mean):.4f}, peak {np.median(peak):.3f}; "
+                   f"100k: mean {np.median(match[1]):.3f}, peak {np.median(match[0]):.3f} (medians)",
           note="not at 30k (the agent has not started crawling); the reported numbers are what the recipe gives at 100k"
-          if at_100k and not at_30k else "")
+          if at_100k else "")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C3.1": FAILS})
 assert np.median(peak) < 0.15 and np.median(mean) < 0.01      # 30k: not crawling, on every count
 assert at_100k                                                # 100k: the study's 0.38 / 0.23
 assert np.all(scan_peak[100_000] < 0.5 * v_star)              # and far from the optimum

@@ -33,14 +33,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, exercises, hpo, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
+from crawlerlib.claims import FAILS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe, acts 3 to 8
-SEEDS = range(10)
+SEEDS = seeds(10)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's sweep at 50,000 steps
@@ -169,19 +169,29 @@ assert exercises.last("4.1").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=4, title="The hyperparameter hunt")
+SETUP = "α = 0.5, γ = 0.95, linear ε 1 → 0.05, objective mean_v, 10 seeds; the study's grid widened by the course"
 u_shape = best_50k.index not in (0, len(grid) - 1)
 check.add("C4.1", "an inverted U with its optimum ≈26k at a 50k budget", "inverted U, ≈26,000",
-          f"inverted U, optimum {grid[best_50k.index]:,} (90 % CI {best_50k.ci[0]:,.0f}–{best_50k.ci[1]:,.0f})",
-          HOLDS if u_shape and within(grid[best_50k.index], 26_000, 0.3) else PARTLY if u_shape else FAILS,
-          note="the U is there; its top is at the budget or beyond, not at half of it")
-linear = ratios.max() / ratios.min() < 1.5
+          [claims.between("optimum's place in the grid (0 = first)", best_50k.index, 1, len(grid) - 2,
+                          "inside the grid, not at an edge (an inverted U)"),
+           claims.near("optimal decay", (grid[best_50k.index], *best_50k.ci), 26_000, rel=0.3)],
+          setup=SETUP + "; budget 50,000; interval: 90 % bootstrap over seeds",
+          note="the top of the U is near the budget, not at half of it")
+ratio_spread = replicates / np.array(budgets)
+ratio_spread = ratio_spread.max(axis=1) / ratio_spread.min(axis=1)
 check.add("C4.2", "decay* ≈ 0.6·B", "k ≈ 0.6",
-          f"fitted k = {k_fit:.2f} (90 % CI {k_ci[0]:.2f}–{k_ci[1]:.2f}), but decay*/B runs {ratios[0]:.2f} → {ratios[-1]:.2f}",
-          HOLDS if k_ci[0] <= 0.6 <= k_ci[1] and linear else PARTLY if k_ci[0] <= 0.6 <= k_ci[1] else FAILS,
-          note="the number matches; the linear law does not: the optimum saturates (act 8)")
+          claims.at_most("spread of decay*/B over budgets (max / min)",
+                         (ratios.max() / ratios.min(), *np.quantile(ratio_spread, [0.05, 0.95])), 1.5,
+                         "≤ 1.5 (a proportional law: decay*/B the same at every budget)"),
+          setup=SETUP + "; budgets 30k, 50k, 60k, 120k; interval: 90 % bootstrap over seeds",
+          measured=f"decay*/B runs {ratios[0]:.2f} → {ratios[-1]:.2f}; a forced fit gives k = {k_fit:.2f} "
+                   f"(90 % CI {k_ci[0]:.2f}–{k_ci[1]:.2f})",
+          note="a fitted k can land near 0.6, but the proportional law does not describe the optima: "
+               "decay* barely moves with the budget, it saturates (act 8)")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C4.1": PARTLY, "C4.2": FAILS})
 assert u_shape                                                      # an inverted U, with both sides in the grid
 assert grid[best_50k.index] >= 40_000                               # the optimum is near or beyond the budget
 assert sweep_50k.mean_v[grid.index(5_000)].mean() < 0.01            # short schedules never crawl

@@ -35,16 +35,16 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
 
-from crawlerlib import CrawlerMDP, agents, exercises, hpo, metrics, plotting
+from crawlerlib import CrawlerMDP, agents, claims, exercises, hpo, metrics, plotting, seed, seeds
 from crawlerlib.agents import schedules
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck
+from crawlerlib.claims import ClaimCheck
 from crawlerlib.hpo.bayesopt import expected_improvement
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 BUDGET = 50_000
-BO_SEEDS = range(3)      # each evaluation: the mean max_v of 3 seeds, as noisy as a real search
-CHECK_SEEDS = range(100, 120)  # re-evaluation: 20 fresh seeds
+BO_SEEDS = seeds(3)     # each evaluation: the mean max_v of 3 seeds, as noisy as a real search
+CHECK_SEEDS = seeds(20, start=100)  # re-evaluation: 20 fresh seeds
 
 
 def max_v(seeds, **config):
@@ -60,7 +60,7 @@ def max_v(seeds, **config):
 # %% slideshow={"slide_type": "subslide"}
 bo2 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, alpha=p["alpha"], gamma=0.95, eps_decay=int(p["decay"])).mean(),
                     {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}, log=("alpha", "decay"),
-                    n_init=10, n_iter=30, seed=5, keep_gps=True)
+                    n_init=10, n_iter=30, seed=seed(5), keep_gps=True)
 best2 = bo2.best
 display(Markdown(f"Best evaluation: α = {best2['alpha']:.2f}, decay = {best2['decay']:,.0f}, mean max_v of 3 seeds "
                  f"**{best2['value']:.3f}** (evaluation {best2['index'] + 1} of {len(bo2.y)})."))
@@ -130,7 +130,7 @@ def recipe(p):
 
 
 bo7 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, **recipe(p)).mean(), bounds7,
-                    log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45, seed=11)
+                    log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45, seed=seed(11))
 params7 = bo7.params
 top = np.argsort(bo7.y)[::-1][:10]
 rising = np.mean(params7[top, 1] > params7[top, 0])
@@ -193,7 +193,9 @@ display(Markdown(
     f"{check_runs['same, α constant at its start'].mean():.3f}. "
     + ("The rising schedule is no advantage: what the search was reaching for is a high learning rate, and α "
        "constant at the high end does as well or better. "
-       if not rising_helps else "The rising schedule does help here. ")
+       if not rising_helps else
+       f"The rising schedule is ahead, but by {w.mean() - flat_best:.3f}, next to nothing: on fresh seeds the effect "
+       f"mostly washes out" + (", and the winner itself barely crawls. " if w.mean() < 0.15 else ". "))
     + f"For comparison, the 2-D winner (α = {best2['alpha']:.2f}) scores {two_d:.3f} and the sweep's best (α = 0.5) {sweep_value:.3f}: "
     f"the sweep never varied α, and α = 0.5 is not this recipe's best learning rate at 50,000 steps."
 ))
@@ -233,28 +235,38 @@ assert exercises.last("5.1").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=5, title="Bayesian optimization")
+SETUP = ("budget 50,000 steps; each BO evaluation the mean max_v of 3 seeds; re-evaluation on 20 fresh seeds "
+         "(all three the course's choices: the study states none); intervals: 90 % bootstrap")
+mean_ci = lambda v: claims.bootstrap_interval(v, np.mean)  # noqa: E731
+late_near = (late > sweep_decay / 2) & (late < sweep_decay * 2)
 check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
-          f"{near:.0%} of EI's last 10 choices within ×2 of the sweep's best decay {sweep_decay:,}",
-          HOLDS if near >= 0.6 else PARTLY if near >= 0.3 else FAILS)
-check.add("C5.2", "the 7-D BO prefers a rising α", "rising α", f"{rising:.0%} of the 10 best have α_end > α_start",
-          HOLDS if rising >= 0.7 else PARTLY if rising > 0.5 else FAILS)
+          claims.at_least("share of EI's last 10 choices within ×2 of the sweep's best decay", mean_ci(late_near), 0.5,
+                          "≥ 50 % (most of them)"),
+          setup=SETUP + f"; 2-D search (α, ε decay), γ = 0.95; the sweep's best decay {sweep_decay:,}")
+check.add("C5.2", "the 7-D BO prefers a rising α", "rising α",
+          claims.at_least("share of the 10 best evaluations with α_end > α_start",
+                          mean_ci(params7[top, 1] > params7[top, 0]), 0.6, "≥ 60 % (a clear majority)"),
+          setup=SETUP + "; 7-D search over the α and ε schedules and γ")
+flat_runs = max((check_runs["same, α constant at its start"], check_runs["same, α constant at its end"]), key=np.mean)
 check.add("C5.3", "with more seeds the rising-α effect mostly washes out", "washes out",
-          f"rising α {w.mean():.3f} vs best constant α {flat_best:.3f} (s.e. {se:.3f}), 20 fresh seeds",
-          HOLDS if not rising_helps else FAILS,
-          note="more than washes out: a constant high α does better" if flat_best > w.mean() + 2 * se else "")
+          claims.at_most("winner − the same recipe with α constant (better end), per fresh seed", mean_ci(w - flat_runs), 0.02,
+                         "≤ 0.02 (no material advantage left)"),
+          setup=SETUP, measured=f"rising α {w.mean():.3f} vs best constant α {flat_best:.3f}, 20 fresh seeds")
+sweep_runs = check_runs[f"sweep's best (α 0.5, decay {sweep_decay:,})"]
+best_bo = max((w, check_runs["2-D BO winner"]), key=np.mean)
 check.add("C5.4", "BO's best ≈0.34, not better than the sweep's 0.38", "0.34 vs 0.38",
-          f"7-D {w.mean():.3f}, 2-D {two_d:.3f} vs sweep {sweep_value:.3f} (20 fresh seeds each)",
-          HOLDS if w.mean() <= sweep_value + 2 * se else FAILS,
-          note="the 7-D search does no better than the sweep; the 2-D one does, by varying α, which the sweep held at 0.5")
+          [claims.near("7-D BO winner", mean_ci(w), 0.34, rel=0.2),
+           claims.at_most("best BO winner − sweep's best, per fresh seed", mean_ci(best_bo - sweep_runs), 0.0,
+                          "≤ 0 (not better than the sweep)")],
+          setup=SETUP, measured=f"7-D {w.mean():.3f}, 2-D {two_d:.3f} vs sweep {sweep_value:.3f} (20 fresh seeds each)",
+          note="the 2-D search beats the sweep by varying α, which the sweep held at 0.5")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 assert len(bo2.y) == 40 and len(bo7.y) == 60
 assert optimism > -0.05                                  # the search's best is not an underestimate
 assert np.isfinite(w).all() and w.mean() > 0
-# what decides C5.3 on this search: the winner's rising α against the same recipe with α held constant.
-# (This 7-D search's outcome turns on its random stream: with the course's earlier stream its winner
-# crawled at 0.28 and the rising α was no advantage; with the streams spawned from SeedSequence it
-# finds a barely crawling recipe. The verdict is pinned here so that CI notices when it flips again.)
-assert rising_helps and w.mean() < 0.15
+# This 7-D search's outcome turns on its random stream (with an earlier stream its winner crawled at
+# 0.28 and the rising α was no advantage); the verdicts are pinned so that CI notices when they flip.
+check.expect({"C5.1": "holds", "C5.2": "holds", "C5.3": "holds", "C5.4": "does not hold"})
 assert two_d > sweep_value                               # BO in 2-D beats the α = 0.5 sweep by moving α

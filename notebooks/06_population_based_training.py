@@ -25,7 +25,8 @@
 # **You will learn**
 #
 # * PBT's exploit/explore loop, and what exactly gets copied;
-# * why a Q-table is only meaningful together with the state the agent is in;
+# * why copying a Q-table between members is sound here (Q is indexed by state, and every member faces
+#   the same MDP), whatever the study feared;
 # * to compare search methods by their distribution over repeated runs, not by one run.
 
 # %% slideshow={"slide_type": "skip"}
@@ -34,13 +35,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, exercises, hpo, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, claims, exercises, hpo, metrics, planning, plotting, seeds
+from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
-REPEATS = range(10)   # ten independent PBT runs per variant
+REPEATS = seeds(10)  # ten independent PBT runs per variant
 SETTINGS = dict(members=16, budget=100_000, interval=5_000)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -144,7 +145,8 @@ top_median = max(best, key=lambda v: np.median(best[v]))
 best_any = max(b.max() for b in best.values())
 display(Markdown(
     f"Pure against Baseline, median best max_v: {np.median(best['pure']):.3f} against {np.median(best['baseline']):.3f} "
-    f"(ratio {ratio:.1f}). Spread of the final best member over runs (IQR): "
+    f"(ratio {ratio:.1f}"
+    + ("; copying the Q-table is no handicap, see below" if ratio < 1.5 else "") + "). Spread of the final best member over runs (IQR): "
     + ", ".join(f"{variants[v].split(' (')[0]} {iqr[v]:.3f}" for v in variants)
     + f". The best any run reached is **{best_any:.3f}**, {100 * best_any / v_star:.0f} % of v\\*, but most runs of every "
     f"variant never start crawling: PBT on this problem is a lottery over runs. The smallest spread belongs to "
@@ -154,6 +156,13 @@ display(Markdown(
     f"{variants[top_median].split(' (')[0]} ({np.median(best[top_median]):.3f})"
     + (", plausibly because its 48 learners are three times as many chances to stumble on the gait." if top_median == "multi" else ".")
 ))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Is a copied Q-table meaningless?** The study's premise was that a Q-table copied from another
+# member is "tuned for another robot's posture". But Q(s, a) is indexed by the state: it says what
+# action a is worth *in posture s*, whatever posture the copying robot happens to be in now. All
+# members face the same MDP, so a winner's table is as valid for the loser as for the winner; the
+# loser simply continues from its own state with better estimates for every state.
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
@@ -202,18 +211,37 @@ assert exercises.last("6.2").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=6, title="Population-based training")
-check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×", f"ratio of medians {ratio:.2f} (best max_v, 10 runs each)",
-          HOLDS if within(ratio, 5, 0.4) else PARTLY if ratio > 1.2 else FAILS)
-check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed", f"tightest: {variants[tightest]} (IQR {iqr[tightest]:.3f})",
-          HOLDS if tightest == "multi" else FAILS,
+SETUP = ("16 members, 100,000 steps, a segment of 5,000 steps, bottom 4 copy the top 4, perturbation ×0.8 or ×1.25 "
+         "(the course's reading of the study's PBT), 10 independent PBT runs per variant; 90 % bootstrap over runs")
+
+
+def iqr_of(v):
+    return np.subtract(*np.quantile(v, [0.75, 0.25]))
+
+
+others = [v for v in variants if v != "multi"]
+check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×",
+          claims.near("ratio of medians Pure / Baseline (best max_v per run)",
+                      claims.bootstrap_groups([best["pure"], best["baseline"]], lambda a, b: np.median(a) / np.median(b)),
+                      5, rel=0.4),
+          setup=SETUP)
+check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed",
+          claims.at_most("IQR of Multi-seed − smallest IQR of the others (final best member)",
+                         claims.bootstrap_groups([final["multi"]] + [final[v] for v in others],
+                                                 lambda m, *rest: iqr_of(m) - min(iqr_of(r) for r in rest)), 0.0,
+                         "≤ 0 (Multi-seed the tightest)"),
+          setup=SETUP, measured=f"tightest: {variants[tightest]} (IQR {iqr[tightest]:.3f})",
           note="" if tightest == "multi" else f"{variants[tightest].split(' (')[0]} is tightest by failing consistently"
                                                + ("; Multi-seed has the best median" if top_median == "multi" else ""))
-check.add("C6.3", "still ≈0.38 at best", "≈0.38", f"best run {best_any:.3f}; medians {', '.join(f'{np.median(b):.2f}' for b in best.values())}",
-          HOLDS if within(best_any, 0.38, 0.2) else PARTLY if max(np.median(b) for b in best.values()) < 0.45 else FAILS,
-          note="typical runs stay low; the lucky ones that evolve γ upward go well past 0.38")
+check.add("C6.3", "still ≈0.38 at best", "≈0.38",
+          [claims.near("best run of all 40", best_any, 0.38, rel=0.2),
+           claims.near(f"median of the best variant ({variants[top_median].split(' (')[0]})", best[top_median], 0.38, rel=0.2)],
+          setup=SETUP, measured=f"best run {best_any:.3f}; medians {', '.join(f'{np.median(b):.2f}' for b in best.values())}",
+          note="the lucky runs that evolve γ upward go well past 0.38")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C6.1": "does not hold", "C6.2": "inconclusive", "C6.3": "does not hold"})
 assert all(len(r) == 10 for r in runs.values())
 assert all(not e["copied_q"] for r in runs["pure"] for e in r.lineage)         # Pure never copies a Q-table
 assert all(e["copied_q"] for r in runs["baseline"] for e in r.lineage)         # Baseline always does

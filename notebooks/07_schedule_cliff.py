@@ -16,9 +16,11 @@
 # # Act 7 · The schedule cliff
 #
 # A six-point grid hides the shape of a landscape. The study samples the ε decay densely, 50 agents
-# at fixed α = 0.5 and γ = 0.95 with a 50,000-step budget, and reports a **cliff**: stuck below a decay of
+# at fixed α and γ, and reports a **cliff**: stuck below a decay of
 # about 22,000 (mean velocity ≈ 0.002), crawling above it (≈ 0.08). An evolutionary loop that
-# contracts a band of decays around its best survivors then converges near 30,000.
+# contracts a band of decays around its best survivors then converges near 30,000. The study does not
+# say which α, γ or budget; the course uses its first recipe (α = 0.5, γ = 0.95) and a 50,000-step
+# budget, the budget of its sweeps in act 4.
 #
 # **You will learn**
 #
@@ -32,8 +34,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, exercises, hpo, planning, plotting, widgets
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seed, seeds, widgets
+from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -46,7 +48,7 @@ BUDGET = 50_000
 
 # %% slideshow={"slide_type": "subslide"}
 decays = np.unique(np.geomspace(2_000, 150_000, 50).astype(int))
-gradient = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays], seeds=range(5))
+gradient = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays], seeds=seeds(5))
 mean_v = gradient.mean_v
 crawling = (mean_v > 0.02).mean(axis=1)  # fraction of seeds that moved at all
 cliff = decays[np.argmax(crawling >= 0.5)] if (crawling >= 0.5).any() else None
@@ -83,11 +85,11 @@ display(Markdown(
 
 # %% slideshow={"slide_type": "subslide"}
 def score(values):
-    result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(v), **RECIPE) for v in values], seeds=range(5), progress=False)
+    result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(v), **RECIPE) for v in values], seeds=seeds(5), progress=False)
     return result.mean_v.mean(axis=1)
 
 
-trajectory = hpo.evolve_band(score, low=2_000, high=150_000, population=10, generations=5, keep=0.3, seed=7)
+trajectory = hpo.evolve_band(score, low=2_000, high=150_000, population=10, generations=5, keep=0.3, seed=seed(7))
 fig, ax = plt.subplots(figsize=(8, 4.5))
 for g, ((lo, hi), values, scores) in enumerate(zip(trajectory.bands, trajectory.samples, trajectory.scores)):
     ax.plot([g, g], [lo, hi], color="#cccccc", lw=10, solid_capstyle="butt", zorder=1)
@@ -112,7 +114,7 @@ display(Markdown(f"After five generations the band is {trajectory.bands[-1][0]:,
 # learning curve. Move the decay across the cliff and watch the curve fall off it.
 
 # %% slideshow={"slide_type": "subslide"}
-explorer = widgets.ScheduleExplorer(mdp, seeds=range(5), alpha=0.5, gamma=0.95)
+explorer = widgets.ScheduleExplorer(mdp, seeds=seeds(5), alpha=0.5, gamma=0.95)
 explorer.show()
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -142,18 +144,32 @@ assert exercises.last("7.1").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=7, title="The schedule cliff")
-levels_match = np.mean(below) < 0.01 and within(np.mean(above), 0.08, 0.5)
+SETUP = "α = 0.5, γ = 0.95, budget 50,000, 50 decays × 5 seeds (α, γ and the budget are the course's choices)"
+
+
+def cliff_of(columns):
+    moving = (mean_v[:, columns] > 0.02).mean(axis=1) >= 0.5
+    return decays[np.argmax(moving)] if moving.any() else decays[-1]
+
+
+rng = np.random.default_rng(0)
+cliff_boot = [cliff_of(rng.integers(0, mean_v.shape[1], mean_v.shape[1])) for _ in range(500)]
 check.add("C7.1", "stuck below ≈22k (mean v ≈0.002), crawling above (≈0.08): a cliff", "22,000; 0.002 / 0.08",
-          f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above",
-          HOLDS if within(cliff, 22_000, 0.2) else PARTLY if levels_match else FAILS,
-          note="a sharp cliff with the reported levels on either side, but at a much longer decay"
-          if levels_match and not within(cliff, 22_000, 0.2) else "")
-check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000", f"{final:,.0f}",
-          HOLDS if within(final, 30_000, 0.25) else FAILS,
+          [claims.near("cliff", (cliff, *np.quantile(cliff_boot, [0.05, 0.95])), 22_000, rel=0.2),
+           claims.at_most("mean v below the cliff", claims.bootstrap_interval(below.ravel(), np.mean), 0.01,
+                          "≤ 0.01 (stuck)"),
+           claims.near("mean v above (up to 1.5× the cliff)", claims.bootstrap_interval(above.ravel(), np.mean), 0.08,
+                       rel=0.5)],
+          setup=SETUP + "; cliff: the first decay where half the seeds move (mean v > 0.02); 90 % bootstrap over seeds",
+          measured=f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above")
+check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000",
+          claims.near("final band centre", final, 30_000, rel=0.25),
+          setup=SETUP + "; one run of the loop: 10 decays per generation, 5 seeds each, keep 3, 5 generations",
           note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C7.1": "partly holds", "C7.2": "does not hold"})
 assert cliff is not None and cliff > 30_000                     # a cliff, well above the study's 22k
 assert np.mean(below) < 0.01 and np.mean(above) > 0.05          # stuck below, crawling above
 assert trajectory.bands[-1][1] / trajectory.bands[-1][0] < (150_000 / 2_000) / 3  # the band contracted

@@ -32,13 +32,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, exercises, hpo, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, claims, exercises, hpo, plotting, seed, seeds
+from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 RECIPE = dict(alpha=0.5, gamma=0.95)
-SEEDS = range(10)
+SEEDS = seeds(10)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The gradient at five budgets
@@ -69,7 +69,7 @@ display(Markdown("\n".join(rows)))
 # %% slideshow={"slide_type": "subslide"}
 fit_budgets = np.array([B for B in budgets if defined[B]])
 decay_star = np.array([decays[best[B].index] for B in fit_budgets], dtype=float)
-replicates = np.array([decays[hpo.bootstrap_winners(sweeps[B], n_boot=500, seed=2)] for B in fit_budgets], dtype=float).T
+replicates = np.array([decays[hpo.bootstrap_winners(sweeps[B], n_boot=500, seed=seed(2))] for B in fit_budgets], dtype=float).T
 power = hpo.fit_power_law(fit_budgets, decay_star, replicates)
 saturation = hpo.fit_saturation(fit_budgets, decay_star, replicates)
 display(Markdown(
@@ -166,20 +166,29 @@ assert exercises.last("8.2").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=8, title="Scaling laws")
-check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39", f"{power.a:,.0f}·B^{power.b:.2f} (exponent CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})",
-          HOLDS if within(power.b, 0.39, 0.25) else PARTLY if power.b_ci[0] <= 0.39 <= power.b_ci[1] else FAILS,
-          note="sub-linear, yes; the exponent's interval is wide enough to include 0.39, but the estimate is "
-               f"{power.b:.2f}" if not within(power.b, 0.39, 0.25) else "")
-check.add("C8.2", "T∞ ≈ 42,000", "42,000", f"{saturation.t_inf:,.0f} (CI {saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f})",
-          HOLDS if saturation.t_inf_ci[0] <= 42_000 <= saturation.t_inf_ci[1] else FAILS)
+SETUP = (f"α = 0.5, γ = 0.95, 20 decays × {len(SEEDS)} seeds at budgets " + ", ".join(f"{B // 1000}k" for B in budgets) +
+         "; objective mean_v; fitted on the budgets where something crawls; 90 % bootstrap over seeds")
+check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39",
+          claims.near("exponent b", (power.b, *power.b_ci), 0.39, rel=0.25),
+          setup=SETUP, measured=f"{power.a:,.0f}·B^{power.b:.2f} (exponent CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})",
+          note="the prefactor trades off against the exponent, so the exponent alone is tested")
+check.add("C8.2", "T∞ ≈ 42,000", "42,000",
+          claims.near("T∞", (saturation.t_inf, *saturation.t_inf_ci), 42_000, rel=0.25),
+          setup=SETUP, measured=f"{saturation.t_inf:,.0f} (CI {saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f})")
 reported = {10_000: "> 1", 50_000: 0.85, 250_000: 0.34}
 measured = ", ".join(f"{B // 1000}k: {ratios[B]:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
-ok = [B in ratios and (ratios[B] > 1 if B == 10_000 else within(ratios[B], reported[B], 0.2)) for B in reported]
-check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", measured,
-          HOLDS if all(ok) else PARTLY if any(ok) else FAILS)
+ratio_parts = [(claims.at_least if B == 10_000 else claims.near)(
+                   f"decay*/B at {B // 1000}k", (ratios[B], best[B].ci[0] / B, best[B].ci[1] / B),
+                   *((1.0,) if B == 10_000 else (reported[B],)), **({} if B == 10_000 else dict(rel=0.2)))
+               for B in reported if B in ratios]
+undefined = [f"{B // 1000}k" for B in reported if B not in ratios]
+check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", ratio_parts,
+          setup=SETUP, measured=measured,
+          note=f"at {', '.join(undefined)} nothing crawls, so decay* is undefined there" if undefined else "")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C8.1": "inconclusive", "C8.2": "does not hold", "C8.3": "inconclusive"})
 assert sum(defined.values()) >= 3                                   # enough budgets to fit a law
 assert power.b < 0.8                                                 # sub-linear, as the study says
 assert decay_star[-1] / fit_budgets[-1] < decay_star[0] / fit_budgets[0]  # decay*/B falls with the budget

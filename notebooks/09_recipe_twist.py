@@ -32,14 +32,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, exercises, hpo, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
+from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 BUDGET = 300_000          # long enough for the slowest learner (α = 0.05)
-SEEDS = range(6)
+SEEDS = seeds(6)
 decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
 
 
@@ -192,36 +192,56 @@ assert exercises.last("9.2").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=9, title="The recipe twist")
+SETUP = (f"budget {BUDGET:,} (the course's choice, long enough for α = 0.05), 14 decays × {len(SEEDS)} seeds per value, "
+         "objective mean_v; 90 % bootstrap over seeds")
 alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
-decreasing = all(alpha_star[a] >= alpha_star[b] for a, b in zip(alphas, alphas[1:]))
-close = [within(alpha_star[a], reported_alpha[a], 0.5) for a in alphas]
 check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",
-          " / ".join(f"{alpha_star[a] / 1000:.0f}k" for a in alphas),
-          HOLDS if all(close) else PARTLY if decreasing or sum(close) >= 2 else FAILS,
-          note=("lower α needs more exploration, as reported" if decreasing else "the trend with α is not monotone here")
-          + f"; {sum(close)}/5 values within 50 % of the study's")
-low_gamma_learned = max(learned[:3])
+          [claims.near(f"decay* at α = {a}", (alpha_star[a], *alpha_axis[a][1].ci), reported_alpha[a], rel=0.5)
+           for a in alphas],
+          setup=SETUP + "; γ = 0.95", measured=" / ".join(f"{alpha_star[a] / 1000:.0f}k" for a in alphas))
+low = max(gammas[:3], key=lambda g: learned[gammas.index(g)])
 check.add("C9.2", "below γ = 0.95 the task cannot be learned (credit assignment)", "cannot be learned",
-          f"Q-learning peaks {', '.join(f'{x:.3f}' for x in learned[:3])} at γ 0.8/0.85/0.9; "
-          f"the γ-optimal policies there run at {', '.join(f'{at[g]:.3f}' for g in gammas[:3])}",
-          PARTLY if low_gamma_learned < 0.2 else FAILS,
+          [claims.at_most(f"best Q-learning peak below 0.95 (γ = {low})", gamma_axis[low][0].max_v[gamma_axis[low][1].index],
+                          0.2, "≤ 0.2 (not learned)"),
+           claims.at_least("fastest γ-optimal policy below 0.95 (exact)", max(at[g] for g in gammas[:3]), 0.5 * v_star,
+                           "≥ v*/2 (a credit-assignment failure: the objective still asks for a fast gait)")],
+          setup=SETUP + "; α = 0.5",
+          measured=f"Q-learning peaks {', '.join(f'{x:.3f}' for x in learned[:3])} at γ 0.8/0.85/0.9; "
+                   f"the γ-optimal policies there run at {', '.join(f'{at[g]:.3f}' for g in gammas[:3])}",
           note="the low scores are real, but the cause is the objective: even a perfect learner with that γ would not crawl fast")
 s95, s99 = gamma_axis[0.95], gamma_axis[0.99]
 v95, v99 = np.median(s95[0].max_v[s95[1].index]), np.median(s99[0].max_v[s99[1].index])
 d95, d99 = decays[s95[1].index], decays[s99[1].index]
+short = {g: hpo.sweep(mdp, [dict(budget=100_000, eps_decay=int(d), alpha=0.5, gamma=g) for d in decays if d <= 300_000],
+                      seeds(10), progress=False) for g in (0.95, 0.99)}
+short_best = {g: hpo.best_config(r, key="eps_decay", metric="mean_v") for g, r in short.items()}
+short_v = {g: r.max_v[short_best[g].index] for g, r in short.items()}
+short_d = {g: decays[short_best[g].index] for g in short}
 check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more exploration", "0.412 vs 0.377; more decay",
-          f"{v99:.3f} vs {v95:.3f} (max_v at each γ's best decay); decay* {d99:,} vs {d95:,}",
-          HOLDS if v99 > v95 and d99 >= d95 else PARTLY if v99 > v95 else FAILS)
-spread = max(max(alpha_star.values()) / min(alpha_star.values()),
-             max(decays[gamma_axis[g][1].index] for g in gammas[3:]) / min(decays[gamma_axis[g][1].index] for g in gammas[3:]))
+          [claims.near("max_v at γ = 0.99", short_v[0.99], 0.412, rel=0.1),
+           claims.near("max_v at γ = 0.95", short_v[0.95], 0.377, rel=0.1),
+           claims.at_least("γ 0.99 − γ 0.95", claims.bootstrap_groups([short_v[0.99], short_v[0.95]],
+                                                                      lambda a, b: np.median(a) - np.median(b)), 0.0,
+                           "≥ 0 (0.99 beats 0.95)"),
+           claims.at_least("decay* at 0.99 / at 0.95", (short_d[0.99] / short_d[0.95], short_best[0.99].ci[0] / short_best[0.95].ci[1],
+                                                        short_best[0.99].ci[1] / short_best[0.95].ci[0]), 1.0,
+                           "≥ 1 (needs more exploration)")],
+          setup="the study's budget, 100,000 steps, α = 0.5, 10 seeds, max_v at each γ's best decay (by mean_v); "
+                f"90 % bootstrap over seeds; also measured at {BUDGET:,} with {len(SEEDS)} seeds",
+          measured=f"100k: {np.median(short_v[0.99]):.3f} vs {np.median(short_v[0.95]):.3f}, decay* {short_d[0.99]:,} vs "
+                   f"{short_d[0.95]:,}; {BUDGET // 1000}k: {v99:.3f} vs {v95:.3f}, decay* {d99:,} vs {d95:,}")
+lo_alpha, hi_alpha = alpha_axis[alphas[0]][1], alpha_axis[alphas[-1]][1]
 check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
-          f"decay* varies {spread:.1f}× across α and γ at a fixed budget", HOLDS if spread >= 2 else FAILS)
+          claims.at_least(f"decay* at α = {alphas[0]} / at α = {alphas[-1]}",
+                          (alpha_star[alphas[0]] / alpha_star[alphas[-1]], lo_alpha.ci[0] / hi_alpha.ci[1], lo_alpha.ci[1] / hi_alpha.ci[0]),
+                          2.0, "≥ 2 (the optimal schedule moves with the recipe at a fixed budget)"),
+          setup=SETUP + "; γ = 0.95")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 assert ceiling[-1] == ceiling[-1] and np.isclose(ceiling[-1], v_star)   # high γ: the γ-optimal policy is the optimal gait
 assert at[0.8] < 0.5 * v_star                                           # low γ: the objective itself asks for a slow gait
-assert spread >= 2                                                      # the optimal schedule depends on the recipe
+check.expect({"C9.1": "partly holds", "C9.2": "partly holds", "C9.3": "inconclusive", "C9.4": "holds"})
 assert v99 > v95                                                        # γ = 0.99 beats 0.95
 assert abs(learned[3] - at[0.95]) < 0.02                                # the γ = 0.95 plateau is the γ = 0.95 optimum

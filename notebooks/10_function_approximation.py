@@ -33,9 +33,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
 from crawlerlib.agents import map_processes
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 
 plotting.use_course_style()
@@ -66,8 +66,8 @@ BUDGET = 100_000
 # configurations run in parallel processes, one per core.
 
 # %% slideshow={"slide_type": "subslide"}
-DQN = dict(mdp=mdp, budget=BUDGET, seeds=range(7), hidden=(32, 32), gamma=0.99)
-tabular = {w: agents.q_learning(mdp, budget=BUDGET, seeds=range(10), reward_window=w, **RECIPE) for w in (1, 10, 50, 200)}
+DQN = dict(mdp=mdp, budget=BUDGET, seeds=seeds(7), hidden=(32, 32), gamma=0.99)
+tabular = {w: agents.q_learning(mdp, budget=BUDGET, seeds=seeds(10), reward_window=w, **RECIPE) for w in (1, 10, 50, 200)}
 deep = dict(zip((1, 50), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (1, 50)])))
 tab_v = {w: metrics.max_velocity(r.rewards) for w, r in tabular.items()}
 dqn_v = {w: metrics.max_velocity(r.rewards) for w, r in deep.items()}
@@ -108,15 +108,61 @@ fig.tight_layout()
 plotting.save(fig, "compare_tabular_vs_dqn.png")
 plt.show()
 
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## 2b. The control: is it the network, or the replay?
+#
+# The two agents differ in more than the network. Tabular Q-learning makes **one** update per real
+# step, from the transition it just saw. The DQN stores every transition in a replay buffer and, every
+# 4 steps, trains on a minibatch of 32 of them: **8 replayed updates per real step**, the very effect
+# act 14 credits to Dyna's planning. So before crediting the network, the control: tabular Q-learning
+# with the DQN's replay (same buffer, warm-up, minibatch, update period and target-table sync;
+# `agents.replay_q_learning`), 10 seeds, same recipe. And the other side of the control: the same
+# DQN on **one-hot** states, a network that cannot generalise from one state to another (its
+# first layer is a lookup table, one row per state), 7 seeds.
+
 # %% slideshow={"slide_type": "subslide"}
-dqn_better = np.median(dqn_v[1]) > np.median(tab_v[1])
+replayed = agents.replay_q_learning(mdp, budget=BUDGET, seeds=seeds(10), **RECIPE)
+replay_v = metrics.max_velocity(replayed.rewards)
+replay_greedy = metrics.greedy_velocity(mdp, replayed.Q)
+one_hot = agents.dqn(**(DQN | dict(features="one_hot")), progress=True)
+one_hot_v = metrics.max_velocity(one_hot.rewards)
+one_hot_greedy = metrics.greedy_velocity(mdp, one_hot.Q.astype(float))
+tab_med, replay_med, dqn_med = np.median(tab_v[1]), np.median(replay_v), np.median(dqn_v[1])
+replay_share = (replay_med - tab_med) / (dqn_med - tab_med) if dqn_med > tab_med else float("nan")
+rows = ["| agent | updates per real step | max_v: median [min–max] | greedy_v: median |", "| --- | ---: | ---: | ---: |",
+        f"| tabular Q-learning | 1 | {tab_med:.3f} [{tab_v[1].min():.3f}–{tab_v[1].max():.3f}] | {np.median(tab_greedy):.3f} |",
+        f"| tabular + the DQN's replay | {32 / 4:.0f} | {replay_med:.3f} [{replay_v.min():.3f}–{replay_v.max():.3f}] | "
+        f"{np.median(replay_greedy):.3f} |",
+        f"| DQN on one-hot states (32-32) | {32 / 4:.0f} | {np.median(one_hot_v):.3f} [{one_hot_v.min():.3f}–"
+        f"{one_hot_v.max():.3f}] | {np.median(one_hot_greedy):.3f} |",
+        f"| DQN (angles, 32-32) | {32 / 4:.0f} | {dqn_med:.3f} [{dqn_v[1].min():.3f}–{dqn_v[1].max():.3f}] | {np.median(dqn_greedy):.3f} |"]
+display(Markdown("\n".join(rows)))
+
+# %% slideshow={"slide_type": "subslide"}
+fig, ax = plt.subplots(figsize=(7, 4))
+groups = {"tabular": tab_v[1], "tabular + replay": replay_v, "DQN, one-hot": one_hot_v, "DQN, angles": dqn_v[1]}
+ax.boxplot(list(groups.values()), tick_labels=list(groups))
+for k, v in enumerate(groups.values()):
+    ax.plot(np.full(len(v), k + 1) + np.linspace(-0.1, 0.1, len(v)), v, "k.", ms=5)
+plotting.optimum_line(ax, v_star)
+ax.set(ylabel="max_v (peak trailing 1000-step velocity)", ylim=(-0.02, 1.0),
+       title="The controls: replay without a network, a network without generalisation")
+ax.legend(loc="upper right", fontsize=8)
+fig.tight_layout()
+plotting.save(fig, "dqn_replay_control.png")
+plt.show()
+
+# %% slideshow={"slide_type": "subslide"}
 display(Markdown(
-    f"The DQN's median peak is **{np.median(dqn_v[1]):.3f}** against tabular's **{np.median(tab_v[1]):.3f}**, with "
-    f"{np.sum(dqn_v[1] > np.max(tab_v[1]))} of 7 DQN seeds above the *best* tabular seed and its worst seed at "
-    f"{dqn_v[1].min():.3f}. On this problem the network **helps**. Our reading, which the exercise below lets you test: "
-    f"the good stroke is a smooth path in (θ, φ), so a network that learns it in one region of the angle plane is already "
-    f"partly right next door, while the table must visit every cell. The price is variance: the DQN's seeds spread over "
-    f"{dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the tabular ones over {tab_v[1].min():.3f}–{tab_v[1].max():.3f}."
+    f"Replay alone lifts tabular Q-learning from **{tab_med:.3f}** to **{replay_med:.3f}**"
+    + (f", **{replay_share:.0%}** of the DQN's advantage ({dqn_med:.3f})" if np.isfinite(replay_share) else "")
+    + f". The DQN on one-hot states reaches **{np.median(one_hot_v):.3f}**: a network that cannot generalise does about "
+    "what the replayed table does. "
+    + ("The rest of the angle DQN's edge is generalisation: the good stroke is a smooth path in (θ, φ), so a network "
+       "that learns it in one region of the angle plane is already partly right next door, while the table must visit "
+       "every cell. " if dqn_med > max(replay_med, np.median(one_hot_v)) else "The angle features add nothing beyond replay here. ")
+    + f"The price is variance: the DQN's seeds spread over {dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the replayed "
+    f"table's over {replay_v.min():.2f}–{replay_v.max():.2f}."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -216,25 +262,44 @@ assert exercises.last("10.2").passed  # the instructor edition's solution passes
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=10, title="The function approximation experiment")
-tab_ok = within(np.median(tab_v[1]), 0.41, 0.05) and tab_v[1].min() > 0.38
-dqn_as_reported = np.mean(dqn_v[1] < 0.15) > 0.5
+SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %; tabular 10 seeds, DQN 7 seeds; the DQN "
+         "(angles in [−1, 1], 32-32 ReLU, Huber, Adam 1e-3, batch 32 every 4 steps, buffer 50k, target sync 1k) is the "
+         "course's design; 90 % bootstrap over seeds")
 check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 mostly", "0.41 / 0.41 sometimes, 0.07 mostly",
-          f"tabular {np.median(tab_v[1]):.3f} (min {tab_v[1].min():.3f}); DQN median {np.median(dqn_v[1]):.3f}, "
-          f"{np.sum(dqn_v[1] < 0.15)}/7 seeds below 0.15",
-          HOLDS if tab_ok and dqn_as_reported else PARTLY if tab_ok else FAILS,
-          note="the tabular half holds; this DQN (angles, 32-32, Huber, Adam) beats tabular at the median")
-helps_tab = np.median(tab_v[50]) > np.median(tab_v[1])
-hurts_dqn_little = np.median(dqn_v[50]) < np.median(dqn_v[1]) and np.median(dqn_v[50]) > 0.8 * np.median(dqn_v[1])
+          [claims.near("tabular median", tab_v[1], 0.41, rel=0.05),
+           claims.at_least("tabular, worst seed", tab_v[1].min(), 0.38, "≥ 0.38 (every seed)"),
+           claims.at_least("share of DQN seeds below 0.15", claims.bootstrap_interval(dqn_v[1] < 0.15, np.mean), 0.5,
+                           "≥ 50 % (mostly)")],
+          setup=SETUP, measured=f"tabular {np.median(tab_v[1]):.3f} (min {tab_v[1].min():.3f}); DQN median "
+                                f"{np.median(dqn_v[1]):.3f}, {np.sum(dqn_v[1] < 0.15)}/7 seeds below 0.15",
+          note="this DQN beats tabular at the median")
+median_change = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 check.add("C10.2", "50-step smoothing helps tabular a little, hurts DQN a little; all ≈0.4", "tabular ↑, DQN ↓, ≈0.4",
-          f"tabular {np.median(tab_v[1]):.3f} → {np.median(tab_v[50]):.3f}; DQN {np.median(dqn_v[1]):.3f} → {np.median(dqn_v[50]):.3f}",
-          HOLDS if helps_tab and hurts_dqn_little else FAILS,
-          note="smoothing lowers both; for the DQN it is a collapse")
-check.add("C11.3b", "best DQN (any of 7 seeds) 0.340 (from act 11's table)", "0.340", f"{dqn_v[1].max():.3f}",
-          HOLDS if within(dqn_v[1].max(), 0.340, 0.1) else FAILS, note="this course's DQN does better than the study's")
+          [claims.at_least("tabular: w = 50 − raw", claims.bootstrap_groups([tab_v[50], tab_v[1]], median_change), 0.0,
+                           "≥ 0 (helps)"),
+           claims.between("DQN: w = 50 / raw", claims.bootstrap_groups([dqn_v[50], dqn_v[1]],
+                                                                      lambda a, b: np.median(a) / np.median(b)), 0.8, 1.0,
+                          "in [0.8, 1] (hurts a little)")],
+          setup=SETUP + "; trained on the mean Δx of the last 50 steps, scored on the true Δx",
+          measured=f"tabular {np.median(tab_v[1]):.3f} → {np.median(tab_v[50]):.3f}; DQN {np.median(dqn_v[1]):.3f} → "
+                   f"{np.median(dqn_v[50]):.3f}")
+check.add("C11.3b", "best DQN (any of 7 seeds) 0.340 (from act 11's table)", "0.340",
+          claims.near("best of 7 DQN seeds", dqn_v[1].max(), 0.340, rel=0.1), setup=SETUP,
+          note="this course's DQN does better than the study's")
+check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisation, not only replay", "— (not in the study)",
+          [claims.at_least("angle DQN − replayed tabular (medians)",
+                           claims.bootstrap_groups([dqn_v[1], replay_v], median_change), 0.0, "≥ 0"),
+           claims.at_least("angle DQN − one-hot DQN (medians)",
+                           claims.bootstrap_groups([dqn_v[1], one_hot_v], median_change), 0.0, "≥ 0")],
+          setup=SETUP + "; controls: tabular Q-learning with the DQN's replay settings (10 seeds), the same DQN on one-hot "
+                        "states (7 seeds)",
+          measured=f"angle DQN {dqn_med:.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
+                   f"tabular {tab_med:.3f}")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-assert tab_ok                                                   # tabular: ≈0.41, every seed
+check.expect({"C10.1": "partly holds", "C10.2": "does not hold", "C11.3b": "does not hold", "C10.3": "holds"})
+assert replay_med > tab_med                                      # replay alone explains part of the DQN's edge
 assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
 assert dqn_v[1].max() > 0.6 and np.std(dqn_v[1]) > 5 * np.std(tab_v[1])  # ...with far more spread
 assert np.median(tab_v[50]) < np.median(tab_v[1])                # smoothing hurts tabular
@@ -244,5 +309,6 @@ assert all(np.median(tab_v[w]) >= np.median(tab_v[w2]) for w, w2 in zip(windows,
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
-# Switch the DQN to one-hot features (`features="one_hot"`): a network that cannot generalise across states.
-# Is it closer to the tabular agent or to the angle DQN? What does that say about *why* the angle DQN is better?
+# Give the one-hot DQN of section 2b the angle DQN's budget but half its minibatch (`batch=16`), so that it makes 4
+# replayed updates per step. Does it fall back towards plain tabular Q-learning? What does that say about how
+# much of a DQN's sample efficiency is its replay?

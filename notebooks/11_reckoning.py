@@ -16,7 +16,8 @@
 # # Act 11 · The reckoning
 #
 # The study's ten acts of model-free learning left the crawler, at the budgets it used, far below
-# what it could do; acts 9, 10 and 12 of this course found where that gap comes from. In this act we stop
+# what it could do; acts 9 and 10 of this course found where part of that gap comes from, and act 12
+# will measure the rest. In this act we stop
 # learning and **compute**. The crawler is a finite, deterministic MDP:
 # 1,872 states, four actions, and every (state, action) pair leads to one next state with one
 # reward. A problem like that is solved exactly by dynamic programming, and its best possible
@@ -39,8 +40,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets
@@ -153,7 +154,7 @@ display(Markdown(
 # %% slideshow={"slide_type": "subslide"}
 pi_star_rewards = planning.rollout(mdp, vi.policy, steps=2000)
 pi_star_max_v = metrics.max_velocity(pi_star_rewards)
-SEEDS = range(10)
+SEEDS = seeds(10)
 tabular = {g: agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=g) for g in (0.95, 0.99)}
 tab_max_v = {g: metrics.max_velocity(runs.rewards) for g, runs in tabular.items()}
 best_tabular = max(tab_max_v[0.95].max(), tab_max_v[0.99].max())
@@ -189,22 +190,22 @@ display(Markdown(
 # %% slideshow={"slide_type": "subslide"}
 pi_star_steps_500 = planning.steps_to_distance(pi_star_rewards, 500)
 train_steps_500 = planning.steps_to_distance(tabular[0.99].rewards, 500)
-greedy_rewards = np.stack([planning.rollout(mdp, p, steps=20_000) for p in tabular[0.99].policies])
-greedy_steps_500 = planning.steps_to_distance(greedy_rewards, 500)
-reached = [s for s in greedy_steps_500 if s is not None]
+greedy_v_99 = metrics.greedy_velocity(mdp, tabular[0.99].Q)  # exact, with the agents' random tie rule
 display(Markdown(
     f"π\\* reaches x = 500 in **{pi_star_steps_500} steps**. During training, the γ = 0.99 Q-learners first reach "
     f"x = 500 after a median of **{int(np.median(train_steps_500)):,} steps** (range {min(train_steps_500):,}–"
     f"{max(train_steps_500):,}), {np.median(train_steps_500) / pi_star_steps_500:.0f}× longer. Their final greedy "
-    f"policies, replayed from the start without exploration, reach it on {len(reached)} of {len(greedy_steps_500)} "
-    f"seeds" + (f" (median {int(np.median(reached)):,} steps)." if reached else ".")
+    f"policies, with exploration switched off, crawl at a median long-run **{np.median(greedy_v_99):.3f}** per step "
+    f"(greedy_v, exact; range {greedy_v_99.min():.3f}–{greedy_v_99.max():.3f}), so once under way they need about "
+    f"{500 / np.median(greedy_v_99):,.0f} steps per 500 units against π\\*'s {500 / v_star:.0f}."
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
-# The other seeds' greedy policies never get there. From the start state they walk into a
-# region the agent visited only while exploring. Every Q-value there is still exactly 0, so
-# the greedy policy (lowest action on ties) stops against a joint limit. What a model-free agent
-# learns is *local to where it ended up*: this is the `greedy_v` metric of the course at work.
+# greedy_v follows the greedy policy with the agents' own tie rule: where several actions share the
+# largest Q-value (in states the agent never tried, all four are still 0) it picks among them at
+# random, so the policy is a Markov chain and greedy_v is its exact long-run velocity (act 2's
+# glossary). The learners did find a gait, a slower one than π\*'s: what limits them is which
+# cycle their table prefers, not a dead end.
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 6. The picture: `optimal_policy.png`
@@ -301,28 +302,41 @@ assert exercises.last("11.2").passed  # the instructor edition's solution passes
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=11, title="The reckoning")
-check.add("C11.1", "determinism over 500k random steps", "1.000",
-          f"{probe.deterministic_fraction:.3f} ({probe.pairs_repeated:,} repeated pairs, {probe.table_mismatches} table mismatches)",
-          HOLDS if probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0 else FAILS)
+check.by_construction("C11.1", "determinism over 500k random steps", "1.000",
+                      f"{probe.deterministic_fraction:.3f} ({probe.pairs_repeated:,} repeated pairs, "
+                      f"{probe.table_mismatches} table mismatches)",
+                      holds=probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0,
+                      setup="500,000 uniformly random steps from the start; the crawler's tables are deterministic")
 check.add("C11.2", "value iteration: 833 iterations, 0.87 s", "833 it., 0.87 s",
+          claims.near("iterations, over the tolerances 1e-1 … 1e-10", (vi.iterations, sweeps.min(), sweeps.max()), 833,
+                      rel=0.1),
+          setup=f"γ = {GAMMA}, synchronous sweeps from V = 0; the study states no tolerance, so the count is measured over "
+                "a range of them (the course's 1e-8 as the estimate)",
           # no timing in the registry: it changes from run to run, and the README's copy of this table is checked
-          f"{vi.iterations} it. at tol 1e-8, in {'under' if vi.seconds < 0.87 else 'over'} 0.87 s; 833 ⇔ tol ≈ {tol_833:.0e}",
-          PARTLY if sweeps.min() <= 833 <= sweeps.max() else FAILS,
-          note="833 is reproduced by some tolerance, which the study does not state; the time is the implementation's")
-check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340",
-          "0.901 / 0.894 / 0.379 / 0.340",
-          f"{pi_star_max_v:.3f} / {v_star:.4f} / {tab_max_v[0.95].max():.3f} (γ 0.95), {tab_max_v[0.99].max():.3f} (γ 0.99) / act 10",
-          HOLDS if within(v_star, 0.894, 0.005) and within(pi_star_max_v, 0.901, 0.005) and within(tab_max_v[0.95].max(), 0.379, 0.03) else FAILS,
-          note="π*'s 0.901 is the 1000-step window's excess over v*; DQN is measured in act 10")
+          measured=f"{vi.iterations} it. at tol 1e-8; 833 ⇔ tol ≈ {tol_833:.0e}",
+          note="the count is set by the unstated tolerance; the time is the implementation's and the machine's")
+check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", "0.901 / 0.894 / 0.379 / 0.340",
+          [claims.near("π*'s max_v", pi_star_max_v, 0.901, rel=0.005), claims.near("Karp's v*", v_star, 0.894, rel=0.005),
+           claims.near("best tabular, γ = 0.95", tab_max_v[0.95].max(), 0.379, rel=0.03)],
+          setup="π*: value iteration at γ = 0.99, one 2,000-step rollout; tabular: 100k steps, α = 0.5, 10 seeds, the best "
+                "seed (the study's 'best'); the DQN is measured in act 10 (C11.3b)",
+          measured=f"{pi_star_max_v:.3f} / {v_star:.4f} / {tab_max_v[0.95].max():.3f} (γ 0.95), "
+                   f"{tab_max_v[0.99].max():.3f} (γ 0.99) / act 10",
+          note="π*'s 0.901 is the 1000-step window's excess over v*")
 check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,000",
-          f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)",
-          HOLDS if pi_star_steps_500 == 559 and within(np.median(train_steps_500), 22_000, 0.5) else PARTLY)
-check.add("C11.5", "a 16-step limit cycle", "16 steps", f"{len(cycle)} steps, mean {cycle.mean_reward:.4f}",
-          HOLDS if len(cycle) == 16 else FAILS)
+          [claims.between("π*'s steps to x = 500", pi_star_steps_500, 559, 559, "exactly 559"),
+           claims.near("tabular (γ = 0.99), training steps to x = 500", np.array(train_steps_500, dtype=float), 22_000,
+                       rel=0.5)],
+          setup="π* from the start state; tabular: γ = 0.99, 100k steps, 10 seeds, median with a 90 % bootstrap interval",
+          measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)")
+check.add("C11.5", "a 16-step limit cycle", "16 steps", claims.between("cycle length", len(cycle), 16, 16, "exactly 16"),
+          setup="π* (value iteration, γ = 0.99) followed from the start state", measured=f"{len(cycle)} steps, mean "
+          f"{cycle.mean_reward:.4f}")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 # What this notebook establishes, asserted so that a regression anywhere fails CI.
+check.expect({"C11.1": BY_CONSTRUCTION, "C11.2": "inconclusive", "C11.3": "holds", "C11.4": "holds", "C11.5": "holds"})
 assert mdp.n_states == 1872 and probe.pairs_seen == probe.pairs_total == 7488
 assert probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0
 assert same_values

@@ -33,14 +33,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
-SEEDS = range(10)
+SEEDS = seeds(10)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Three exploration strategies
@@ -249,29 +249,38 @@ assert exercises.last("12.2").passed  # the instructor edition's solution passes
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=12, title="Closing the gap, or trying to")
+SETUP = "α = 0.5, γ = 0.99, ε 1 → 0.05 linearly, 10 seeds, median max_v with a 90 % bootstrap interval"
 eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(max_v[n]) for n in ("ε-greedy 100k", fixed, scaled))
-no_help = eps_1m_scaled < 1.1 * eps_100k
 check.add("C12.1", "ε-greedy 0.411 at 100k, 0.418 at 1M: more time does not help", "0.411 / 0.418",
-          f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay) / {eps_1m_scaled:.3f} (decay scaled)",
-          HOLDS if no_help else PARTLY,
-          note="the numbers reproduce with the 100k run's schedule; scale the schedule with the budget and "
-               "1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*")
+          [claims.near("100k", max_v["ε-greedy 100k"], 0.411, rel=0.05),
+           claims.near("1M with the 100k run's decay", max_v[fixed], 0.418, rel=0.05),
+           claims.at_most("gain of the best 1M run (decay scaled) over 100k",
+                          claims.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+                                                  lambda a, b: np.median(a) - np.median(b)), 0.05,
+                          "≤ 0.05 (more time does not help)")],
+          setup=SETUP + "; the study does not say whether its 1M run stretched the ε schedule, so both are run",
+          measured=f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay) / {eps_1m_scaled:.3f} (decay scaled)",
+          note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*")
 count_100k, count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 100k", "count 500k, decay of the 100k run", "count 500k, decay scaled"))
 check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
-          f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
-          HOLDS if within(count_100k, 0.475, 0.05) and within(count_500k_fixed, 0.486, 0.05) else FAILS,
-          note=f"median of 10 seeds, no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
+          [claims.near("100k", max_v["count 100k"], 0.475, rel=0.05),
+           claims.near("500k with the 100k run's decay", max_v["count 500k, decay of the 100k run"], 0.486, rel=0.05)],
+          setup=SETUP + "; bonus β/√N(s, a) with β = 0.5",
+          measured=f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
+          note=f"no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
                "what helps at 500k is the longer schedule, not the bonus")
 ucb = [np.median(max_v[n]) for n in ("UCB1 100k", "UCB1 500k")]
-check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050", f"{ucb[0]:.3f} / {ucb[1]:.3f}",
-          HOLDS if all(within(u, 0.050, 0.3) for u in ucb) else FAILS)
+check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050",
+          [claims.near("100k", max_v["UCB1 100k"], 0.050, rel=0.3), claims.near("500k", max_v["UCB1 500k"], 0.050, rel=0.3)],
+          setup=SETUP + "; UCB1 with c = 1, no ε", measured=f"{ucb[0]:.3f} / {ucb[1]:.3f}")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 assert abs(eps_100k - 0.411) < 0.01 and abs(eps_1m_fixed - 0.418) < 0.01   # the study's numbers, its schedule
 assert eps_1m_scaled > 0.95 * v_star                                        # ... and what the scaled schedule does
 assert np.sum(np.isclose(greedy_v[scaled], v_star)) >= 8                    # the learned greedy policy is optimal
-assert np.median(greedy_v["ε-greedy 100k"]) < 0.1 * v_star                  # at 100k, greedy from the start goes nowhere
+assert np.median(greedy_v["ε-greedy 100k"]) < 0.6 * v_star                  # at 100k, the learned gait is a slow one
+check.expect({"C12.1": "partly holds", "C12.2": "does not hold", "C12.3": "holds"})
 assert abs(count_100k - eps_100k) < 0.05 and count_500k > 0.95 * v_star
 assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
 assert same_start

@@ -35,8 +35,8 @@ import numpy as np
 from IPython.display import Markdown, display
 from matplotlib.colors import ListedColormap
 
-from crawlerlib import CrawlerMDP, agents, exercises, metrics, planning, plotting
-from crawlerlib.claims import FAILS, PARTLY, ClaimCheck
+from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -91,7 +91,7 @@ display(Markdown(
 # The white line is the agent's last 300 steps.
 
 # %% slideshow={"slide_type": "subslide"}
-run = agents.r_max(mdp, budget=10_000, seeds=[0], r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
+run = agents.r_max(mdp, budget=10_000, seeds=seeds(1), r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
 known_at, trajectory = run.model["known_at"][0], run.model["states"][0]
 moments = [50, 250, 1000, 2500, 5000, 10_000]
 status_cmap = ListedColormap(["#222222", "#f39c12", "#3498db"])  # unvisited, frontier, fully known
@@ -125,14 +125,22 @@ known_end = int(run.model["known"][0].sum())
 visited_end = int((run.model["known"][0].sum(axis=1) > 0).sum())
 t85 = metrics.steps_to_fraction(run.rewards[0], v_star)
 idle = metrics.trailing_mean(run.rewards[0], 1000)[[1500, 4000]]
+# how long each visited state stays half-known: from its first known action to its last (or to the end)
+first_known = np.where(known_at > 0, known_at, np.inf).min(axis=1)
+all_known = np.where((known_at > 0).all(axis=1), known_at.max(axis=1), run.rewards.shape[1])
+half_known = (all_known - first_known)[np.isfinite(first_known)]
+long_half_known = int(np.sum(half_known >= 1000))
+gait_value = v_star / (1 - GAMMA)
 display(Markdown(
     f"R-MAX is not a cautious explorer. While nothing it knows pays well, every unknown pair anywhere is worth more than "
     f"anything known, so it roams: its velocity is {idle[0]:.2f} at step 2,500 and {idle[1]:.2f} at step 5,000, and by "
     f"the end it has visited **{visited_end:,}** of {mdp.n_states:,} states. It does not wander at random, though: the "
-    f"frontier advances as a front, and each region is finished (all four actions known) before the agent leaves it. "
+    f"frontier advances as a front. Nor does it finish each region before leaving it: **{long_half_known:,}** of the "
+    f"{half_known.size:,} states it visits stay half-known (some actions known, some not) for 1,000 steps or more, "
+    f"{int(np.sum(half_known >= 5000)):,} for 5,000 or more; it comes back for them, or never does. "
     f"Once the pairs of the optimal gait are known, value iteration turns that knowledge into the optimal policy at once, "
     f"and the agent crawls at v\\*: this run reaches 85 % of v\\* at step **{t85:,}**, knowing **{known_end:,} of "
-    f"{mdp.n_states * 4:,}** pairs. With the gait worth about 89 and optimism reaching only ~{horizon:.0f} steps, the far "
+    f"{mdp.n_states * 4:,}** pairs. With the gait worth about {gait_value:.0f} (v\\*/(1 − γ)) and optimism reaching only ~{horizon:.0f} steps, the far "
     f"unknown pairs are no longer worth the trip."
 ))
 
@@ -150,17 +158,51 @@ display(Markdown(
 epsilon = 0.15 * v_star                      # allowed shortfall per step: "within 85 % of optimal"
 H = np.log(1.0 / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
 discovery_bound = mdp.n_states * 4 * 1 * H
-seeds = range(10)
-population = agents.r_max(mdp, budget=10_000, seeds=seeds, r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
+population = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
 t85_all = metrics.steps_to_fraction(population.rewards, v_star)
 reached = [t for t in t85_all if t is not None]
 display(Markdown(
     f"|S|·|A|·m × H = {mdp.n_states * 4:,} × {H:.0f} ≈ **{discovery_bound:,.0f} steps** of possible exploration, "
     f"and the published bounds (with their |S|² and 1/(1 − γ)⁶ factors) are larger still. Measured, over 10 seeds: R-MAX reaches "
-    f"85 % of v\\* on **{len(reached)} of {len(seeds)}** seeds within 10,000 steps, after a median of "
-    f"**{int(np.median(reached)):,}** steps. The bound is honest and very loose. The crawler is easy for R-MAX for reasons "
-    f"the bound does not see: a deterministic world needs one visit per pair, the agent never has to learn most pairs, "
-    f"and moving between frontier states costs only a few steps on a grid this small."
+    f"85 % of v\\* on **{len(reached)} of {len(t85_all)}** seeds within 10,000 steps, after a median of "
+    f"**{int(np.median(reached)):,}** steps."
+))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **But that is not the R-MAX the guarantee is about.** The bound assumes R_max is at least every
+# reward the world can pay, so that an unknown pair is never worth less than it really is. The
+# tuned R_max = 1 used so far is *below* the crawler's largest one-step reward: it is a heuristic
+# that makes optimism short-sighted (horizon ≈ 11 steps). The guaranteed R-MAX sets R_max to the
+# largest reward of the MDP; we run it with the same m, K, γ and seeds.
+
+# %% slideshow={"slide_type": "subslide"}
+r_top = float(np.max(mdp.R))
+H_guaranteed = np.log(r_top / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
+bound_guaranteed = mdp.n_states * 4 * 1 * H_guaranteed
+guaranteed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=r_top, m=1, sweeps=20, gamma=GAMMA)
+t85_guaranteed = metrics.steps_to_fraction(guaranteed.rewards, v_star)
+reached_guaranteed = [t for t in t85_guaranteed if t is not None]
+guaranteed_v = metrics.max_velocity(guaranteed.rewards)
+fig, ax = plt.subplots(figsize=(8, 4))
+for runs_, color, label in [(population, "#2ca02c", "R_max = 1 (tuned, no guarantee)"),
+                            (guaranteed, "#d62728", f"R_max = max R = {r_top:.2f} (the guaranteed R-MAX)")]:
+    curve = metrics.trailing_mean(runs_.rewards, 1000)
+    steps = np.arange(1000, runs_.rewards.shape[1] + 1)
+    ax.plot(steps, np.median(curve, axis=0), color=color, label=label)
+    ax.fill_between(steps, *np.quantile(curve, [0.25, 0.75], axis=0), color=color, alpha=0.2)
+plotting.optimum_line(ax, v_star)
+ax.set(xlabel="real steps", ylabel="velocity (trailing 1000-step mean): median, IQR", ylim=(-0.02, 1.0),
+       title="R-MAX with and without its guarantee, 10 seeds")
+ax.legend(fontsize=8, loc="upper left")
+fig.tight_layout()
+plotting.save(fig, "rmax_guarantee.png")
+plt.show()
+display(Markdown(
+    f"With R_max = {r_top:.2f}, R-MAX reaches 85 % of v\\* on **{len(reached_guaranteed)} of {len(t85_guaranteed)}** "
+    f"seeds in 10,000 steps (median max_v {np.median(guaranteed_v):.3f}): its optimism now reaches across the whole grid, "
+    f"so it keeps leaving the gait to visit far unknown pairs. Its own bound is |S|·|A|·m × H = "
+    f"**{bound_guaranteed:,.0f}** steps. The crawler is easy for the *tuned* R-MAX for reasons the bound does not see: a "
+    f"deterministic world needs one visit per pair, and a short-sighted optimism never has to learn most pairs."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -212,15 +254,23 @@ assert exercises.last("13.2").passed  # the instructor edition's solution passes
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=13, title="The model-based pivot")
-fast = len(reached) == len(seeds) and max(reached) < 10_000
 check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,000 real steps", "< 10,000 steps",
-          f"t85 median {int(np.median(reached)):,} (max {max(reached):,}, {len(reached)}/{len(seeds)} seeds); bound ≥ {discovery_bound:,.0f}",
-          PARTLY if fast else FAILS,
-          note="R-MAX does need fewer than 10,000 steps here, but the bound allows far more: the speed is measured, not guaranteed")
+          [claims.at_most("the bound |S|·|A|·m·H for R_max = max R", bound_guaranteed, 10_000),
+           claims.at_least("share of seeds where the guaranteed R-MAX reaches 85 % of v* in 10k",
+                           claims.bootstrap_interval(np.array([t is not None for t in t85_guaranteed]), np.mean), 1.0,
+                           "= 100 %")],
+          setup=f"R-MAX with m = 1, K = 20 sweeps, γ = {GAMMA}, 10,000 steps, 10 seeds; ε = 15 % of v* (the t85 criterion) "
+                "in the bound; the guaranteed R-MAX has R_max = the largest reward",
+          measured=f"bound {bound_guaranteed:,.0f}; guaranteed R-MAX: {len(reached_guaranteed)}/10 seeds reach 85 %; tuned "
+                   f"R_max = 1: t85 median {int(np.median(reached)):,} on {len(reached)}/10",
+          note="the tuned R_max = 1 (no guarantee) does crawl within 10,000 steps: the speed is measured, not guaranteed")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-assert fast and np.median(reached) < 10_000
+check.expect({"C13.1": "does not hold"})
+assert len(reached) == 10 and np.median(reached) < 10_000  # the tuned R-MAX crawls within 10k steps
+assert bound_guaranteed > discovery_bound > 100_000 and len(reached_guaranteed) < len(reached)
+assert long_half_known > 0                      # regions are left half-known
 assert discovery_bound > 100_000                 # the guarantee is much weaker than the measurement
 assert 10 < horizon < 12                         # optimism with R_max = 1 reaches about 11 steps
 assert frontier_sizes[0] > 0 and known_end < mdp.n_states * 4

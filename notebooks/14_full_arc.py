@@ -32,13 +32,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, exercises, experiments, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting, seeds
+from crawlerlib.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
-SEEDS = range(10)
+SEEDS = seeds(10)
 
 # %% slideshow={"slide_type": "subslide"}
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
@@ -184,7 +184,7 @@ display(Markdown(
 
 # %% slideshow={"slide_type": "subslide"}
 r_max_values = [0.25, 0.5, 1.0, 1.5, 2.1, 4.0]
-sweep = {r: agents.r_max(mdp, 10_000, seeds=range(5), r_max=r, m=1, sweeps=20) for r in r_max_values}
+sweep = {r: agents.r_max(mdp, 10_000, seeds=seeds(5), r_max=r, m=1, sweeps=20) for r in r_max_values}
 rows = ["| R_max | max_v: median [min–max] | t85 (seeds reaching) | pairs known (median) |", "| ---: | --- | --- | ---: |"]
 for r, result in sweep.items():
     mv = metrics.max_velocity(result.rewards)
@@ -314,41 +314,53 @@ assert exercises.last("14.2").passed  # the instructor edition's solution passes
 # ## Claim check
 
 # %% slideshow={"slide_type": "subslide"}
-def verdict(max_v_ok, t85_ok):
-    return HOLDS if max_v_ok and t85_ok else PARTLY if max_v_ok or t85_ok else FAILS
+def steps_or_never(values, budget):
+    """First-passage steps per seed, a seed that never gets there counted as one step after the budget."""
+    return np.array([budget + 1 if t is None else t for t in values], dtype=float)
 
 
+SETUP = ("the line-up of crawlerlib.experiments: α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 %; Dyna and prioritized sweeping "
+         "30k steps, R-MAX 10k, ε-greedy 100k and 1M; 10 seeds; medians with a 90 % bootstrap interval, a seed that never "
+         "reaches 85 % counted as after the budget")
 check = ClaimCheck(act=14, title="The full arc")
 for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C14.2", dyna_plus, 0.868, 23_323)]:
-    median_v = np.median(s.max_v)
     check.add(claim_id, f"{s.label}: max_v {reported_v}, t85 {reported_t:,}", f"{reported_v} / {reported_t:,}",
-              f"{median_v:.3f} / {t85_text(s)}",
-              verdict(within(median_v, reported_v, 0.05), s.t85_median is not None and within(s.t85_median, reported_t, 0.25)),
-              note=f"10 seeds, bimodal: {crawling_share(s.label):.0%} reach 80 % of v*")
-rmax_every_seed = bool(np.all(rmax.max_v > 0.995 * 0.901))
+              [claims.near("max_v", s.max_v, reported_v, rel=0.05),
+               claims.near("t85", steps_or_never(s.t85, s.budget), reported_t, rel=0.25)],
+              setup=SETUP, measured=f"{np.median(s.max_v):.3f} / {t85_text(s)}",
+              note=f"bimodal: {crawling_share(s.label):.0%} of seeds reach 80 % of v*")
 check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7,595",
-          f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax.max_v > 0.995 * 0.901)}/{len(SEEDS)} seeds ≥ 0.897 / {rmax.t85_median:,}",
-          verdict(rmax_every_seed, within(rmax.t85_median, 7_595, 0.25)),
+          [claims.at_least("worst seed's max_v", rmax.max_v.min(), 0.995 * 0.901, "≥ 0.897 (every seed)"),
+           claims.near("t85", steps_or_never(rmax.t85, rmax.budget), 7_595, rel=0.25)],
+          setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13)",
+          measured=f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax.max_v > 0.995 * 0.901)}/{len(SEEDS)} seeds ≥ 0.897 / "
+                   f"{t85_text(rmax)}",
           note="0.901 is the 1000-step window's excess over v* = 0.8935 (act 11), not more than optimal")
-check.add("C14.4", "zero model mismatches", "0", f"{sum(mismatches)} over {len(SEEDS)} seeds", HOLDS if sum(mismatches) == 0 else FAILS)
+check.by_construction("C14.4", "zero model mismatches", "0", f"{sum(mismatches)} over {len(SEEDS)} seeds",
+                      holds=sum(mismatches) == 0,
+                      setup="R-MAX with m = 1 records one visit per pair; the crawler's tables are deterministic (act 11)")
 eps = results[experiments.FULL_ARC[0].label]
 long_eps = results[experiments.LONG_EPSILON_GREEDY.label]
+reaches = lambda s: claims.bootstrap_interval(np.array([t is not None for t in s.t85]), np.mean)  # noqa: E731
 check.add("C14.5", "ε-greedy never reaches 85 %", "never",
-          f"100k: {t85_text(eps)}; 1M, decay scaled: {t85_text(long_eps)}",
-          HOLDS if eps.t85_median is None and long_eps.t85_median is None else PARTLY,
-          note="true at 100k steps; with 1M steps and the schedule scaled it gets there")
-rmax_full = [t for t in metrics.steps_to_fraction(runs[rmax.label].rewards, v_star, fraction=0.99) if t is not None]
-q_moving = [t for t in metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0.10) if t is not None]
-faster = len(rmax_full) > len(SEEDS) / 2 and np.median(rmax_full) < np.median(q_moving)
+          [claims.at_most("share of seeds reaching 85 % at 100k", reaches(eps), 0.0, "= 0 (never)"),
+           claims.at_most("share of seeds reaching 85 % at 1M, decay scaled", reaches(long_eps), 0.0, "= 0 (never)")],
+          setup=SETUP, measured=f"100k: {t85_text(eps)}; 1M, decay scaled: {t85_text(long_eps)}")
+rmax_full = metrics.steps_to_fraction(runs[rmax.label].rewards, v_star, fraction=0.99)
+q_moving = metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0.10)
 check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving (from act 1)",
           "R-MAX < Q-learning's start",
-          f"R-MAX reaches 99 % of v* after {int(np.median(rmax_full)):,} steps ({len(rmax_full)}/{len(SEEDS)} seeds); "
-          f"ε-greedy first reaches 10 % of v* after {int(np.median(q_moving)):,} (medians)",
-          HOLDS if faster else FAILS)
+          claims.at_least("Q-learning's first step at 10 % of v* − R-MAX's first step at 99 % (medians)",
+                          claims.bootstrap_groups([steps_or_never(q_moving, eps.budget), steps_or_never(rmax_full, rmax.budget)],
+                                                  lambda a, b: np.median(a) - np.median(b)), 0.0, "≥ 0"),
+          setup=SETUP + "; 99 % of v* stands for the study's 100 %; the tuned R-MAX",
+          measured=f"R-MAX reaches 99 % of v* after {int(np.median(steps_or_never(rmax_full, rmax.budget))):,} steps "
+                   f"({sum(t is not None for t in rmax_full)}/{len(SEEDS)} seeds); ε-greedy first reaches 10 % of v* after "
+                   f"{int(np.median(steps_or_never(q_moving, eps.budget))):,} (medians)")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-assert sum(mismatches) == 0 and faster
+check.expect({"C14.1": "inconclusive", "C14.2": "inconclusive", "C14.3": "partly holds", "C14.4": BY_CONSTRUCTION, "C14.5": "partly holds", "C1.2": "holds"})
 assert np.median(rmax.max_v) > v_star and rmax.t85_median < 10_000                  # R-MAX: optimal and fast
 assert np.sum(rmax.max_v > 0.99 * v_star) >= 8
 assert eps.t85_median is None and long_eps.t85_median is not None                    # ε-greedy: only with 1M steps

@@ -30,13 +30,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting
-from crawlerlib.claims import FAILS, HOLDS, PARTLY, ClaimCheck, within
+from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting, seeds
+from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
-SEEDS = range(10)
+SEEDS = seeds(10)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The ladder: `ladder.png`
@@ -114,23 +114,27 @@ display(Markdown(f"""
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=15, title="Synthesis")
-ladder = [np.median(s.percent) for s in (eps, count, dyna, rmax)]
 reported = [46, 53, 97, 101]
 check.add("C15.1", "the ladder 46 % → 53 % → 97 % → 101 %", "46 / 53 / 97 / 101 %",
-          " / ".join(f"{p:.0f}" for p in ladder) + " %",
-          HOLDS if all(abs(p - r) <= 3 for p, r in zip(ladder, reported)) else
-          PARTLY if ladder == sorted(ladder) and abs(ladder[0] - 46) <= 3 and abs(ladder[3] - 101) <= 3 else FAILS,
-          note="ε-greedy and R-MAX match; the count bonus does not beat ε-greedy at the median; "
-               "Dyna-Q is bimodal over 10 seeds")
-sensitive = agents.r_max(mdp, 10_000, seeds=range(5), r_max=4.0)
-rmax_high = np.median(metrics.max_velocity(sensitive.rewards))
+          [claims.near(f"{s.label}: % of v*", s.percent, r, tol=3) for s, r in zip((eps, count, dyna, rmax), reported)],
+          setup="act 14's line-up (crawlerlib.experiments), 10 seeds, median max_v as % of v* with a 90 % bootstrap "
+                "interval; the study's rungs read as within ±3 points",
+          measured=" / ".join(f"{np.median(s.percent):.0f}" for s in (eps, count, dyna, rmax)) + " %",
+          note="Dyna-Q is bimodal over 10 seeds")
+sensitive = agents.r_max(mdp, 10_000, seeds=seeds(5), r_max=4.0)
+sensitive_v = metrics.max_velocity(sensitive.rewards)
+rmax_high = np.median(sensitive_v)
 check.add("C15.2", "R-MAX needs no exploration hyperparameter", "none",
-          f"R_max = 1: median {np.median(rmax.max_v):.3f}; R_max = 4: median {rmax_high:.3f} (10k steps, K = 20)",
-          HOLDS if within(rmax_high, np.median(rmax.max_v), 0.05) else FAILS,
+          claims.between("median max_v with R_max = 4 / with R_max = 1",
+                         claims.bootstrap_groups([sensitive_v, rmax.max_v], lambda a, b: np.median(a) / np.median(b)),
+                         0.95, 1.05, "in [0.95, 1.05] (R_max does not matter)"),
+          setup="R-MAX m = 1, K = 20, 10,000 steps; R_max = 1 on 10 seeds (act 14), R_max = 4 on 5",
+          measured=f"R_max = 1: median {np.median(rmax.max_v):.3f}; R_max = 4: median {rmax_high:.3f}",
           note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
+check.expect({"C15.1": "partly holds", "C15.2": "does not hold"})
 assert np.median(rmax.percent) > 100 and pi_star_window > v_star           # the ">100 %" is the window's generosity
 assert abs(np.median(eps.percent) - 46) < 2
 assert long_eps.t85_median > 20 * rmax.t85_median                           # the gap is sample efficiency

@@ -15,13 +15,16 @@ does. A notebook any of whose cells failed is still written, with the error outp
 from __future__ import annotations
 
 import json
+import os
 import time
 from pathlib import Path
 
 import nbformat
 import pytest
 
-OUT = Path(__file__).resolve().parents[1] / "build" / "executed"
+_BASE = os.environ.get("CRAWLERLIB_SEED_BASE", "0")
+# a run on a second seed set (scripts/notebooks.py run --seed-base N) must not replace the course's own outputs
+OUT = Path(__file__).resolve().parents[1] / "build" / ("executed" if _BASE in ("", "0") else f"seeds-{_BASE}/executed")
 
 _files: dict = {}  # IPyNbFile -> [(cell, seconds), ...] in execution order
 

@@ -213,9 +213,15 @@ def build() -> None:
             "notebooks run in Jupyter; here they appear as static snapshots."]
     (SOURCE / "index.md").write_text("\n".join(home) + "\n")
     (SOURCE / "instructors.md").write_text(instructors_guide(with_timings=True))
-    (SOURCE / "claims.md").write_text("# Every claim of the course\n\nRebuilt from the notebooks' claim checks "
-                                      "(`build/claims/registry.json`) each time the course is built.\n\n"
-                                      + claims.registry_table() + "\n")
+    (SOURCE / "claims.md").write_text(
+        "# Every claim of the course\n\nRebuilt from the notebooks' claim checks (`build/claims/registry.json`) each time "
+        "the course is built.\n\n## The verdict rule\n\nEvery row states its criterion: the band of values that agree "
+        "with the claim. The measurement comes with its uncertainty (a 90 % bootstrap interval over seeds, or an exact "
+        "number), and one rule, computed by `crawlerlib.claims` for every row of the course, turns the two into a verdict:"
+        "\n\n" + claims.vocabulary_table() + "\n\nA claim of several parts holds if every part holds, partly holds if "
+        "some hold and some do not (its note names which), does not hold if none holds and one fails, and is inconclusive "
+        "otherwise. Each notebook asserts its verdicts, so CI fails when one changes.\n\n## The claims\n\n"
+        + claims.registry_table() + "\n")
     toc = (["format: jb-book", "root: index", "chapters:"] + [f"- file: {a.notebook}" for a in ACTS]
            + ["- file: claims", "- file: instructors"])
     (SOURCE / "_toc.yml").write_text("\n".join(toc) + "\n")
@@ -230,7 +236,8 @@ def readme_text() -> str:
     text = (ROOT / "README.md").read_text()
     counts = claims.verdict_counts()
     rows = claims.all_claims()
-    results = [f"{len(rows)} claims of the study, re-measured by the notebooks: "
+    results = [f"{len(rows)} claims, re-measured by the notebooks and judged by one verdict rule (`crawlerlib.claims`; "
+               "the site's claims page defines each verdict): "
                + ", ".join(f"**{n} {verdict}**" for verdict, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))) + ".",
                "", "| act | claim | reported | measured | verdict |", "| --- | --- | --- | --- | --- |"]
     for r in rows:

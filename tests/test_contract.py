@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from crawlerlib import CrawlerMDP, agents, hpo, metrics, physics, planning, widgets
+from crawlerlib import CrawlerMDP, agents, claims, hpo, metrics, physics, planning, seeds, widgets
 from crawlerlib.agents import schedules
 
 SMALL = CrawlerMDP(3, 3)
@@ -112,6 +112,23 @@ CASES = [
           features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True), batch=bad_int(1, 50_000),
           buffer=bad_int(1), target_sync=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
           gamma=BAD_GAMMA, loss=st.sampled_from(["l1", None]), reward_window=bad_int(1), progress=BAD_BOOL)),
+    (agents.replay_q_learning, dict(mdp=SMALL, budget=50, seeds=[0], warmup=10),
+     dict(TABULAR, batch=bad_int(1, 100_000), buffer=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
+          target_sync=bad_int(1))),
+    (claims.near, dict(label="v", measured=0.4, reported=0.41, rel=0.1),
+     dict(label=st.sampled_from(["", None, 3]), measured=st.sampled_from([None, "a", np.nan, [], (1.0, 2.0, 0.0), (np.inf, 0, 1)]),
+          reported=bad_real(), rel=bad_real(0.0, low_open=True), tol=st.just(0.1))),
+    (claims.between, dict(label="v", measured=0.4, low=0.0, high=1.0),
+     dict(measured=st.sampled_from([None, [np.nan, 1.0], "x"]), low=st.sampled_from([None, "a", np.nan, 2.0]),
+          high=st.sampled_from([None, "a", np.nan, -1.0]))),
+    (claims.bootstrap_interval, dict(values=[1.0, 2.0]),
+     dict(values=st.sampled_from([[], None, "ab", [np.nan]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
+          n_boot=bad_int(1), seed=bad_int(0))),
+    (claims.bootstrap_groups, dict(groups=[[1.0, 2.0]], statistic=np.median),
+     dict(groups=st.sampled_from([[], [[]], [[np.nan]], [["a"]]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
+          n_boot=bad_int(1), seed=bad_int(0))),
+    (claims.settled_in, dict(act=14), dict(act=bad_int(1, 15))),
+    (seeds, dict(n=3), dict(n=bad_int(1), start=bad_int(0))),
     (agents.get, dict(agent="q_learning"), dict(agent=st.sampled_from(["schedules", "exploration", "Q", None, 1]))),
     (planning.value_iteration, dict(mdp=SMALL),
      dict(mdp=BAD_TABLES, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1), V0=BAD_V)),

@@ -118,3 +118,41 @@ def test_mlp_rejects_bad_sizes():
     with pytest.raises(ValueError, match="sizes"):
         MLP((3,), [np.random.default_rng(0)])
     assert FEATURES == ("angles", "one_hot")
+
+
+def test_one_hot_mlp_is_the_mlp_on_one_hot_vectors_and_its_sparse_gradient_the_dense_one():
+    from crawlerlib.agents.deep_q import OneHotMLP
+
+    rngs = [np.random.default_rng(k) for k in range(2)]
+    dense, sparse = MLP((6, 5, 3), rngs), OneHotMLP((6, 5, 3), rngs)
+    sparse.params = [p.copy() for p in dense.params]
+    for p in dense.params[1::2]:
+        p += 0.3
+    sparse.params = [p.copy() for p in dense.params]
+    states = np.array([[0, 2, 2, 5], [1, 1, 3, 0]])  # repeated states within a batch
+    d_out = np.random.default_rng(9).normal(size=(2, 4, 3))
+    out_d, cache_d = dense.forward(np.eye(6)[states])
+    out_s, cache_s = sparse.forward(states)
+    assert np.allclose(out_d, out_s)
+    g_d, g_s = dense.backward(cache_d, d_out), sparse.backward(cache_s, d_out)
+    assert np.allclose(g_s[0].dense(dense.params[0].shape), g_d[0])
+    assert all(np.allclose(a, b) for a, b in zip(g_d[1:], g_s[1:]))
+
+
+def test_lazy_adam_is_adam_when_every_row_has_a_gradient_and_leaves_other_rows_alone():
+    from crawlerlib.agents.deep_q import SparseRows
+
+    rng = np.random.default_rng(1)
+    W = rng.normal(size=(1, 3, 2))
+    dense_p, lazy_p = [W.copy()], [W.copy()]
+    dense_opt, lazy_opt = Adam(dense_p, lr=0.05), Adam(lazy_p, lr=0.05)
+    for _ in range(3):
+        index = np.array([[0, 1, 2, 1]])
+        values = rng.normal(size=(1, 4, 2))
+        g = SparseRows(index, values)
+        dense_opt.step(dense_p, [g.dense(W.shape)])
+        lazy_opt.step(lazy_p, [g])
+    assert np.allclose(dense_p[0], lazy_p[0])
+    lazy_opt.step(lazy_p, [SparseRows(np.array([[0]]), np.ones((1, 1, 2)))])
+    assert np.array_equal(lazy_p[0][0, 1:], dense_p[0][0, 1:])  # rows 1 and 2 had no gradient: untouched
+

@@ -43,6 +43,62 @@ def test_greedy_velocity_follows_the_table(chain):
     assert metrics.greedy_velocity(chain, np.stack([Q_cycle, Q_stay])) == pytest.approx([1 / 3, 0.2])
 
 
+def test_greedy_velocity_with_ties_is_a_markov_chain(chain):
+    # state 0 ties its two actions: half the time it enters the 1-2-0 cycle, half it stays;
+    # staying is also tied, so in the long run the chain lives on the class {0, 1, 2} with
+    # state 0 choosing at random: a closed form from the stationary distribution.
+    Q = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0]])
+    # chain: 0 -> 1 or 0 (½ each); 1 -> 2; 2 -> 0. π(0) = 2π(1), π(1) = π(2): π = (1/2, 1/4, 1/4)
+    # reward: state 0 pays ½·0 + ½·0.2 = 0.1, state 1 pays 1, state 2 pays 0
+    assert metrics.greedy_velocity(chain, Q) == pytest.approx(0.5 * 0.1 + 0.25 * 1.0)
+
+
+def test_greedy_velocity_sums_over_closed_classes():
+    # from 0 a tie leads to one of two absorbing states paying 1 and 0.4: the mean of the two
+    T = [[1, 2], [1, 1], [2, 2]]
+    R = [[0.0, 0.0], [1.0, 1.0], [0.4, 0.4]]
+    Q = np.array([[5.0, 5.0], [1.0, 0.0], [1.0, 2.0]])
+    assert metrics.greedy_velocity(TinyMDP(T, R), Q) == pytest.approx(0.7)
+
+
+def _monte_carlo(T, R, Q, start, steps, burn, runs, rng):
+    maximal = Q == Q.max(axis=1, keepdims=True)
+    total = 0.0
+    for _ in range(runs):
+        s = start
+        for t in range(steps):
+            acts = np.flatnonzero(maximal[s])
+            a = acts[rng.integers(len(acts))]
+            if t >= burn:
+                total += R[s, a]
+            s = T[s, a]
+    return total / (runs * (steps - burn))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_greedy_velocity_agrees_with_rollouts_on_random_tables_with_ties(seed):
+    rng = np.random.default_rng(seed)
+    n, m = 7, 3
+    T = rng.integers(0, n, size=(n, m))
+    R = rng.random((n, m))
+    Q = rng.integers(0, 2, size=(n, m)).astype(float)  # many ties
+    exact = metrics.greedy_velocity(TinyMDP(T, R), Q)
+    # the limit is the same in every run only if one closed class is reachable; average many runs
+    estimate = _monte_carlo(T, R, Q, 0, steps=2000, burn=500, runs=300, rng=rng)
+    assert exact == pytest.approx(estimate, abs=0.03)
+
+
+def test_greedy_velocity_without_ties_is_the_limit_cycle_mean():
+    from crawlerlib import CrawlerMDP
+    from crawlerlib.planning import limit_cycle
+
+    mdp = CrawlerMDP(5, 7)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        Q = rng.random((mdp.n_states, mdp.n_actions))
+        assert metrics.greedy_velocity(mdp, Q) == pytest.approx(limit_cycle(mdp, np.argmax(Q, axis=1)).mean_reward)
+
+
 def test_summarize():
     s = metrics.summarize([1, 2, 3, 4, 5])
     assert (s.median, s.q25, s.q75, s.n, s.minimum, s.maximum) == (3, 2, 4, 5, 1, 5)

@@ -6,7 +6,8 @@
 * :func:`dyna_q`: Dyna-Q, and Dyna-Q+ with ``kappa > 0`` (:mod:`.dyna`);
 * :func:`prioritized_sweeping` (:mod:`.prioritized`);
 * :func:`r_max`: R-MAX (:mod:`.rmax`);
-* :func:`dqn`: a deep Q-network in NumPy (:mod:`.deep_q`).
+* :func:`dqn`: a deep Q-network in NumPy (:mod:`.deep_q`);
+* :func:`replay_q_learning`: tabular Q-learning with the DQN's replay buffer (:mod:`.replay`).
 
 Every agent has the one signature ``agent(mdp, budget, seeds, *, progress=False, **hyperparameters)``,
 and :data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
@@ -20,6 +21,7 @@ from .deep_q import dqn
 from .dyna import dyna_q
 from .prioritized import prioritized_sweeping
 from .qlearning import q_learning
+from .replay import replay_q_learning
 from .rmax import learned_transitions, model_mismatches, optimistic_model, r_max
 from .schedules import Schedule
 
@@ -30,6 +32,7 @@ REGISTRY = {
     "prioritized_sweeping": prioritized_sweeping,
     "r_max": r_max,
     "dqn": dqn,
+    "replay_q_learning": replay_q_learning,
 }
 
 
@@ -54,6 +57,7 @@ __all__ = [
     "optimistic_model",
     "prioritized_sweeping",
     "q_learning",
+    "replay_q_learning",
     "r_max",
     "schedules",
 ]

@@ -91,6 +91,66 @@ class MLP:
         return [p.copy() for p in self.params]
 
 
+class OneHotMLP(MLP):
+    """An MLP on one-hot states, taking state *indices*: the same function as ``MLP`` on ``np.eye(n)[s]``.
+
+    The product one_hot(s) @ W1 is row s of W1, so the first layer is a lookup (an embedding),
+    and its gradient touches only the rows of the states in the batch. ``backward`` returns that
+    gradient as :class:`SparseRows`; :class:`Adam` then updates only those rows (the "lazy" Adam
+    of embedding layers, PyTorch's ``SparseAdam``). That makes a one-hot DQN on 1,872 states as
+    fast as the angle DQN; the dense version would spend its time multiplying by zeros.
+    """
+
+    def forward(self, x):
+        """Outputs (n_nets, batch, out) for state indices ``x`` of shape (n_nets, batch)."""
+        rows = np.arange(x.shape[0])[:, None]
+        z = self.params[0][rows, x] + self.params[1][:, None, :]  # one_hot(x) @ W1 + b1
+        cache = [x, z]
+        h = z
+        n_layers = len(self.params) // 2
+        if n_layers > 1:
+            h = np.maximum(z, 0.0)
+        for k in range(1, n_layers):
+            W, b = self.params[2 * k], self.params[2 * k + 1]
+            z = h @ W + b[:, None, :]
+            h = np.maximum(z, 0.0) if k < n_layers - 1 else z
+            cache.append(z)
+        return h, cache
+
+    def backward(self, cache, d_out):
+        grads = [None] * len(self.params)
+        n_layers = len(self.params) // 2
+        delta = d_out
+        for k in reversed(range(1, n_layers)):
+            z_in = cache[k]
+            grads[2 * k] = np.swapaxes(np.maximum(z_in, 0.0), 1, 2) @ delta
+            grads[2 * k + 1] = delta.sum(axis=1)
+            delta = (delta @ np.swapaxes(self.params[2 * k], 1, 2)) * (z_in > 0)
+        grads[0] = SparseRows(cache[0], delta)   # dL/dW1[s] = Σ over the batch entries with state s of δ
+        grads[1] = delta.sum(axis=1)
+        return grads
+
+
+class SparseRows:
+    """The gradient of a lookup table: ``values[n, j]`` is added to row ``index[n, j]`` of network n."""
+
+    def __init__(self, index, values):
+        self.index, self.values = index, values
+
+    def combined(self, n_rows: int):
+        """Flat row keys (network · n_rows + row), unique, and the summed gradient of each."""
+        keys = (np.arange(self.index.shape[0])[:, None] * n_rows + self.index).ravel()
+        unique, inverse = np.unique(keys, return_inverse=True)
+        summed = np.zeros((unique.size, self.values.shape[-1]), dtype=self.values.dtype)
+        np.add.at(summed, inverse, self.values.reshape(-1, self.values.shape[-1]))
+        return unique, summed
+
+    def dense(self, shape):
+        out = np.zeros(shape, dtype=self.values.dtype)
+        np.add.at(out, (np.arange(self.index.shape[0])[:, None], self.index), self.values)
+        return out
+
+
 class Adam:
     """Adam: m ← β1 m + (1−β1) g;  v ← β2 v + (1−β2) g²;  θ ← θ − lr · m̂ / (√v̂ + ε)."""
 
@@ -107,6 +167,13 @@ class Adam:
         correction = np.sqrt(1 - self.beta2 ** self.t) / (1 - self.beta1 ** self.t)
         eps = self.eps * np.sqrt(1 - self.beta2 ** self.t)
         for p, g, m, v in zip(params, grads, self.m, self.v):
+            if isinstance(g, SparseRows):  # lazy: only the rows in the batch move (moments included)
+                keys, g_rows = g.combined(p.shape[1])
+                flat_p, flat_m, flat_v = (a.reshape(-1, a.shape[-1]) for a in (p, m, v))
+                flat_m[keys] = self.beta1 * flat_m[keys] + (1 - self.beta1) * g_rows
+                flat_v[keys] = self.beta2 * flat_v[keys] + (1 - self.beta2) * np.square(g_rows)
+                flat_p[keys] -= (self.lr * correction) * flat_m[keys] / (np.sqrt(flat_v[keys]) + eps)
+                continue
             m *= self.beta1
             m += (1 - self.beta1) * g
             v *= self.beta2
@@ -211,13 +278,15 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     capacity = min(buffer, budget)  # never holds more than the run's transitions: the same samples, less memory
     widest = max((n_states if features == "one_hot" else 2, *hidden, n_actions))
     check_memory(n * (budget * 16.0 + capacity * 32.0 + 4096 * batch * 8.0 / train_every + 4 * batch * widest * 8.0)
-                 + (n_states * n_states * 8.0 if features == "one_hot" else 0),
+                 + (n * n_states * max(hidden[0], 1) * 24.0 if features == "one_hot" else 0),
                  f"budget={budget} with {n} seeds, buffer and batch={batch}")
-    phi = state_features(mdp, features).astype(dtype)
+    one_hot = features == "one_hot"
+    # a one-hot input is a state index: the network looks rows up instead of multiplying by zeros
+    phi = np.arange(n_states) if one_hot else state_features(mdp, features).astype(dtype)
 
     rngs = [np.random.default_rng(np.random.SeedSequence(int(seed))) for seed in seeds]
-    net = MLP((phi.shape[1], *hidden, n_actions), rngs, dtype=dtype)
-    target_net = MLP.__new__(MLP)  # the same architecture; its parameters θ⁻ are replaced at every sync
+    net = (OneHotMLP if one_hot else MLP)((n_states if one_hot else phi.shape[1], *hidden, n_actions), rngs, dtype=dtype)
+    target_net = type(net).__new__(type(net))  # the same architecture; its parameters θ⁻ are replaced at every sync
     target_net.params = net.copy_params()
     adam = Adam(net.params, lr=lr)
     memory = ReplayBuffer(n, capacity)
@@ -239,7 +308,7 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
             draws = [_random_block(rng, block, n_actions, batch, train_every) for rng in rngs]
             explore_u, random_a, tie_noise, batch_u = (np.stack(parts) for parts in zip(*draws))
         k = t % block
-        q, _ = net.forward(phi[s][:, None, :])
+        q, _ = net.forward(phi[s][:, None] if one_hot else phi[s][:, None, :])
         q = q[:, 0]
         greedy = np.argmax((q == q.max(axis=1, keepdims=True)) * (1.0 + tie_noise[:, k]), axis=1)  # random ties
         a = np.where(explore_u[:, k] < epsilons[t], random_a[:, k], greedy)

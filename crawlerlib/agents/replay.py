@@ -1,0 +1,97 @@
+"""Tabular Q-learning with the DQN's experience replay: the control for act 10.
+
+The DQN of act 10 differs from tabular Q-learning in two ways at once: it generalises across
+states (a network on the joint angles), and it learns from a replay buffer, making
+``batch / train_every`` updates (8 by default) per real step where tabular makes one. This
+agent keeps the table and takes the replay: the same buffer, warm-up, minibatch, update period
+and target table as :func:`crawlerlib.agents.dqn`. What it gains over plain Q-learning is what
+replay alone buys; what the DQN gains over it is what the network adds.
+
+For every run::
+
+    s ← start
+    for t = 0 … budget−1:
+        a ← ε-greedy in Q[s] (random ties);  s', r ← T[s, a], R[s, a]
+        store (s, a, r, s') in the ring buffer
+        if t ≥ warmup and t mod train_every = 0:
+            for each of `batch` transitions (x, b, r, x') drawn uniformly from the buffer:
+                Q[x, b] ← Q[x, b] + α · (r + γ · max_b' Q̄[x', b'] − Q[x, b])
+        every target_sync steps: Q̄ ← Q
+        s ← s'
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit, randint
+from ._core import Population, check_memory, exploration_schedule, explores, greedy_action, row_max
+from ._parallel import CHECK_MASK, run_all
+from .schedules import schedule_value
+
+
+@jit
+def replay_q_learning_run(T, R, start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup,
+                          target_sync, rng, Q, Q_target, N, rewards, buf_s, buf_a, buf_r, buf_next, stop):
+    s, size, head = start, 0, 0
+    for t in range(budget):
+        if (t & CHECK_MASK) == 0 and stop[0] != 0:
+            return
+        a = randint(rng, Q.shape[1]) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
+        s_next, r = T[s, a], R[s, a]
+        N[s, a] += 1
+        rewards[t] = r
+        buf_s[head], buf_a[head], buf_r[head], buf_next[head] = s, a, r, s_next
+        head = (head + 1) % capacity
+        size = min(size + 1, capacity)
+        if t >= warmup and t % train_every == 0:
+            step = schedule_value(alpha, t)
+            for _ in range(batch):
+                k = randint(rng, size)
+                x, b = buf_s[k], buf_a[k]
+                Q[x, b] += step * (buf_r[k] + gamma * row_max(Q_target, buf_next[k]) - Q[x, b])
+        if (t + 1) % target_sync == 0:
+            Q_target[:, :] = Q
+        s = s_next
+
+
+def replay_q_learning(mdp, budget: int, seeds, alpha=0.5, gamma: float = 0.99, batch: int = 32, buffer: int = 50_000,
+                      train_every: int = 4, warmup: int = 1_000, target_sync: int = 1_000, eps_start: float = 1.0,
+                      eps_end: float = 0.05, eps_decay: int | None = None, epsilon=None, progress: bool = False):
+    """Tabular Q-learning that learns only from replayed minibatches, as the DQN does.
+
+    Parameters
+    ----------
+    mdp, budget, seeds, alpha, gamma, eps_start, eps_end, eps_decay, epsilon, progress
+        As for :func:`crawlerlib.agents.q_learning`.
+    batch, buffer, train_every, warmup, target_sync
+        As for :func:`crawlerlib.agents.dqn` (same defaults): ``batch`` updates every
+        ``train_every`` steps once ``warmup`` transitions are stored, from a ring buffer of
+        ``buffer`` transitions, with targets from a table copied every ``target_sync`` steps.
+
+    Returns
+    -------
+    TabularRuns
+    """
+    buffer = _validate.positive_int("buffer", buffer)
+    batch = _validate.integer("batch", batch, low=1, high=100_000)
+    train_every = _validate.positive_int("train_every", train_every)
+    warmup = _validate.integer("warmup", warmup, low=1)
+    target_sync = _validate.positive_int("target_sync", target_sync)
+    pop = Population.create(mdp, budget, seeds, alpha, gamma)
+    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
+    capacity = min(buffer, pop.budget)
+    check_memory(pop.n_runs * (capacity * 32.0 + pop.T.size * 8.0), f"buffer={buffer} with {pop.n_runs} seeds")
+    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
+
+    def run(k):
+        replay_q_learning_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, batch, capacity,
+                              train_every, warmup, target_sync, pop.rng[k], pop.Q[k], np.zeros_like(pop.Q[k]), pop.N[k],
+                              pop.rewards[k], np.zeros(capacity, np.int64), np.zeros(capacity, np.int64),
+                              np.zeros(capacity), np.zeros(capacity, np.int64), pop.stop)
+
+    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "replayed Q-learning", stop=pop.stop)
+    config = dict(agent="replay_q_learning", budget=pop.budget, alpha=pop.alpha, gamma=pop.gamma, schedule=explore,
+                  batch=batch, buffer=capacity, train_every=train_every, warmup=warmup, target_sync=target_sync)
+    return pop.result(config)

@@ -1,0 +1,106 @@
+"""The long-run velocity of a greedy policy that breaks ties at random: a Markov chain.
+
+Every learning agent of the course breaks greedy ties uniformly at random. Its final greedy
+policy is therefore not one path but a Markov chain over states: in ``s`` it takes each
+maximal action with probability 1 / (number of maximal actions). From the start state the
+chain reaches one of its closed classes (bottom strongly connected components) and stays
+there, earning that class's stationary mean reward. So the exact long-run velocity is
+
+    greedy_v = Σ_C  P(reach C from start) · Σ_{s∈C} π_C(s) · r̄(s),
+
+with π_C the class's stationary distribution and r̄(s) the mean reward of the maximal actions
+of s. No seed, no rollout: an exact number. With no ties the chain is one path into one cycle
+and this is that cycle's mean reward.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse import csgraph
+from scipy.sparse.linalg import spsolve
+
+from .._numba import jit
+
+
+@jit
+def _reachable(T, maximal, start):
+    """States reachable from ``start`` along maximal actions, in discovery order, and whether any has a tie."""
+    n_states, n_actions = T.shape
+    seen = np.zeros(n_states, dtype=np.bool_)
+    order = np.empty(n_states, dtype=np.int64)
+    seen[start] = True
+    order[0] = start
+    head, tail, tie = 0, 1, False
+    while head < tail:
+        s = order[head]
+        head += 1
+        k = 0
+        for a in range(n_actions):
+            if maximal[s, a]:
+                k += 1
+                nxt = T[s, a]
+                if not seen[nxt]:
+                    seen[nxt] = True
+                    order[tail] = nxt
+                    tail += 1
+        if k > 1:
+            tie = True
+    return order[:tail], tie
+
+
+def _stationary(P):
+    """Stationary distribution of an irreducible chain (sparse P): solve π(P − I) = 0, Σπ = 1."""
+    n = P.shape[0]
+    if n == 1:
+        return np.ones(1)
+    A = (P.T - sparse.identity(n, format="csr")).tolil()
+    A[0, :] = 1.0
+    b = np.zeros(n)
+    b[0] = 1.0
+    return np.atleast_1d(spsolve(A.tocsc(), b))
+
+
+def tied_greedy_velocity(T, R, Q, start: int) -> float:
+    """Exact long-run mean reward from ``start`` of the random-tie greedy policy of ``Q``.
+
+    ``T`` (int) and ``R`` are the deterministic tables, ``Q`` a float table of the same shape.
+    The public, validated entry point is :func:`crawlerlib.metrics.greedy_velocity`.
+    """
+    maximal = Q == Q.max(axis=1, keepdims=True)
+    states, tie = _reachable(T, maximal, start)
+    if not tie:  # one path into one cycle: follow it
+        policy = np.argmax(maximal, axis=1)
+        s, first_seen, path = start, {}, []
+        while s not in first_seen:
+            first_seen[s] = len(path)
+            path.append(s)
+            s = int(T[s, policy[s]])
+        cycle = np.array(path[first_seen[s]:])
+        return float(R[cycle, policy[cycle]].mean())
+    index = np.full(T.shape[0], -1, dtype=np.int64)
+    index[states] = np.arange(len(states))
+    m = maximal[states]
+    weight = m / m.sum(axis=1, keepdims=True)
+    rows, cols = np.nonzero(m)
+    P = sparse.coo_matrix((weight[rows, cols], (rows, index[T[states][rows, cols]])), shape=(len(states),) * 2).tocsr()
+    P.sum_duplicates()
+    mean_reward = (weight * R[states]).sum(axis=1)
+    n_classes, label = csgraph.connected_components(P, directed=True, connection="strong")
+    coo = P.tocoo()
+    leaves = np.zeros(n_classes, dtype=bool)
+    leaves[label[coo.row[label[coo.row] != label[coo.col]]]] = True
+    closed = [c for c in range(n_classes) if not leaves[c]]
+    gain = np.zeros(len(states))  # each closed class's mean reward, on its states
+    for c in closed:
+        members = np.flatnonzero(label == c)
+        gain[members] = _stationary(P[members][:, members]) @ mean_reward[members]
+    in_closed = np.isin(label, closed)
+    if in_closed[0]:  # the start state (discovery order puts it first) is recurrent
+        return float(gain[0])
+    # h = P_tt h + P_tc g over the transient states t: the expected limiting reward from each
+    transient, recurrent = np.flatnonzero(~in_closed), np.flatnonzero(in_closed)
+    A = sparse.identity(len(transient), format="csc") - P[transient][:, transient].tocsc()
+    b = P[transient][:, recurrent] @ gain[recurrent]
+    h = np.atleast_1d(spsolve(A, b))
+    return float(h[np.searchsorted(transient, 0)])

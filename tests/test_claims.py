@@ -1,0 +1,149 @@
+"""The one verdict rule of crawlerlib.claims: its laws, its vocabulary, the registry."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from crawlerlib import claims
+from crawlerlib.claims import BY_CONSTRUCTION, FAILS, HOLDS, INCONCLUSIVE, PARTLY
+
+finite = st.floats(-1e6, 1e6, allow_nan=False)
+
+
+@given(finite, finite, finite, finite)
+def test_a_part_reaches_every_outcome_by_where_its_interval_lies(a, b, c, d):
+    low, high = sorted((a, b))
+    band_low, band_high = sorted((c, d))
+    part = claims.between("x", ((low + high) / 2, low, high), band_low, band_high)
+    inside = band_low <= low and high <= band_high
+    outside = high < band_low or low > band_high
+    assert part.verdict == (HOLDS if inside else FAILS if outside else INCONCLUSIVE)
+
+
+def test_all_three_outcomes_of_a_part():
+    assert claims.near("v", 0.40, 0.38, rel=0.1).verdict == HOLDS
+    assert claims.near("v", 0.06, 0.38, rel=0.2).verdict == FAILS
+    assert claims.near("v", (0.40, 0.30, 0.50), 0.38, rel=0.1).verdict == INCONCLUSIVE
+    assert claims.at_most("d", (-0.1, -0.2, -0.05), 0).verdict == HOLDS
+    assert claims.at_least("d", (-0.1, -0.2, -0.05), 0).verdict == FAILS
+
+
+def test_per_seed_values_get_a_bootstrap_interval_of_their_median():
+    values = np.array([0.40, 0.41, 0.42, 0.39, 0.43, 0.40, 0.41])
+    part = claims.near("max_v", values, 0.41, tol=0.05)
+    assert part.estimate == pytest.approx(np.median(values)) and part.low < part.estimate < part.high
+    assert part.verdict == HOLDS
+    spread = claims.near("max_v", [0.1, 0.9, 0.4, 0.5, 0.3], 0.41, tol=0.05)
+    assert spread.verdict == INCONCLUSIVE
+    est, low, high = claims.bootstrap_interval(values, np.mean, seed=1)
+    assert est == pytest.approx(values.mean()) and low <= est <= high
+
+
+@given(st.lists(st.sampled_from([HOLDS, FAILS, INCONCLUSIVE]), min_size=1, max_size=5))
+def test_combining_parts(verdicts):
+    bands = {HOLDS: (0, 2), FAILS: (5, 6), INCONCLUSIVE: (0.5, 1.5)}
+    parts = [claims.between(f"p{k}", (1.0, 0.0, 2.0) if v != INCONCLUSIVE else (1.0, 0.0, 2.0), *bands[v])
+             for k, v in enumerate(verdicts)]
+    assert [p.verdict for p in parts] == verdicts
+    got = claims.combine(parts)
+    if all(v == HOLDS for v in verdicts):
+        assert got == HOLDS
+    elif HOLDS in verdicts and FAILS in verdicts:
+        assert got == PARTLY
+    elif FAILS in verdicts:
+        assert got == FAILS
+    else:
+        assert got == INCONCLUSIVE
+
+
+def test_partly_holds_names_its_parts_and_rows_carry_setup_and_criterion(tmp_path, monkeypatch):
+    monkeypatch.setenv("CRAWLERLIB_ROOT", str(tmp_path))
+    check = claims.ClaimCheck(act=3, title="First contact")
+    row = check.add("C3.1", "two parts", "0.38 and 30k", [claims.near("peak", 0.38, 0.38, rel=0.1),
+                                                          claims.near("budget", 60_000, 30_000, rel=0.2)],
+                    setup="100k steps, 10 seeds")
+    assert row.verdict == PARTLY and "Holds: peak" in row.note and "Does not: budget" in row.note
+    assert "within ±10 % of 0.38" in row.criterion and row.setup == "100k steps, 10 seeds"
+    check.by_construction("C3.2", "1872 states", "1872", "1872", holds=True, setup="the default crawler")
+    check.settled("C1.2", "R-MAX", "100 %", 14)
+    md = check.markdown()
+    assert "⚠️ partly holds" in md and "setup: 100k steps" in md and "settled in act 14" in md
+    saved = json.loads(check.save().read_text())
+    assert [c["verdict"] for c in saved["3"]["claims"]] == [PARTLY, BY_CONSTRUCTION, "settled in act 14"]
+    assert all(claims.is_verdict(c["verdict"]) for c in saved["3"]["claims"])
+    other = claims.ClaimCheck(act=11, title="The reckoning")
+    other.add("C11.5", "16-step cycle", "16", claims.between("length", 16, 16, 16), setup="exact")
+    other.save()
+    check.save()  # saving an act again replaces its rows
+    rows = claims.all_claims()
+    assert [(r["act"], r["claim_id"]) for r in rows] == [(3, "C3.1"), (3, "C3.2"), (3, "C1.2"), (11, "C11.5")]
+    table = claims.registry_table(expected=[3, 11, 15])
+    assert table.count("| 3 | **C3") == 2 and "Not yet run:** act 15" in table
+    assert claims.verdict_counts() == {PARTLY: 1, BY_CONSTRUCTION: 1, "settled later": 1, HOLDS: 1}
+
+
+def test_expect_fails_with_the_deciding_measurement():
+    check = claims.ClaimCheck(act=5, title="BO")
+    check.add("C5.4", "BO is not better than the sweep", "0.34 vs 0.38",
+              claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k")
+    check.expect({"C5.4": FAILS})
+    with pytest.raises(AssertionError, match=r"C5.4: expected 'holds', computed 'does not hold' from BO − sweep: 0.1 \[0.05, 0.15\]"):
+        check.expect({"C5.4": HOLDS})
+    with pytest.raises(AssertionError, match="missing"):
+        check.expect({})
+
+
+def test_compare_lists_flipped_verdicts():
+    a = {"1": {"claims": [{"claim_id": "C1.1", "verdict": HOLDS}, {"claim_id": "C1.2", "verdict": FAILS}]}}
+    b = {"1": {"claims": [{"claim_id": "C1.1", "verdict": INCONCLUSIVE}, {"claim_id": "C1.2", "verdict": FAILS}]}}
+    assert claims.compare(a, b) == [("C1.1", HOLDS, INCONCLUSIVE)]
+    assert claims.compare(a, a) == []
+
+
+def test_vocabulary_is_exactly_the_spec():
+    assert set(claims.VERDICTS) == {HOLDS, PARTLY, FAILS, INCONCLUSIVE, BY_CONSTRUCTION, "settled in act N"}
+    assert "inconclusive" in claims.vocabulary_table()
+
+
+def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
+    monkeypatch.setenv("CRAWLERLIB_ROOT", str(tmp_path))
+    with pytest.raises(ValueError, match="rel"):
+        claims.near("x", 1.0, 1.0)
+    with pytest.raises(ValueError, match="low"):
+        claims.between("x", 1.0, 2.0, 1.0)
+    with pytest.raises(ValueError, match="high"):
+        claims.between("x", 1.0, 0.0, math.nan)
+    with pytest.raises(ValueError, match="measured"):
+        claims.near("x", math.nan, 1.0, rel=0.1)
+    with pytest.raises(ValueError, match="estimate"):
+        claims.near("x", (1.0, 2.0, 3.0), 1.0, rel=0.1)
+    check = claims.ClaimCheck(act=1, title="t")
+    with pytest.raises(ValueError, match="setup"):
+        check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="")
+    with pytest.raises(ValueError, match="parts"):
+        check.add("C1.1", "c", 1, ["holds"], setup="s")
+    check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="s")
+    with pytest.raises(ValueError, match="claim_id"):
+        check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="s")
+    with pytest.raises(AssertionError):
+        check.by_construction("C1.2", "c", 1, 1, holds=False, setup="s")
+    with pytest.raises(ValueError, match="act"):
+        claims.settled_in(0)
+
+
+def test_a_second_seed_set_moves_seeds_and_outputs(tmp_path, monkeypatch):
+    from crawlerlib import paths, seeds
+
+    monkeypatch.setenv("CRAWLERLIB_ROOT", str(tmp_path))
+    assert seeds(3) == range(0, 3) and claims.registry_path() == tmp_path / "build" / "claims" / "registry.json"
+    monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "1000")
+    assert seeds(3) == range(1000, 1003) and seeds(2, start=100) == range(1100, 1102)
+    assert claims.registry_path() == tmp_path / "build" / "seeds-1000" / "claims" / "registry.json"
+    assert paths.figures_dir() == tmp_path / "build" / "seeds-1000" / "figures"
+    monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "minus one")
+    with pytest.raises(ValueError, match="CRAWLERLIB_SEED_BASE"):
+        seeds(3)
