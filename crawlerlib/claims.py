@@ -102,6 +102,48 @@ def bootstrap_groups(groups, statistic, confidence: float = CONFIDENCE, n_boot: 
     return float(statistic(*arrays)), float(min(low, statistic(*arrays))), float(max(high, statistic(*arrays)))
 
 
+def proportion(outcomes, confidence: float = CONFIDENCE) -> tuple[float, float, float]:
+    """``(share, low, high)`` of the true outcomes among ``outcomes`` (bools), with the exact
+    Clopper-Pearson interval of a binomial proportion.
+
+    For a share of seeds, unlike a bootstrap: none of 10 seeds failing does not prove a failure
+    rate of 0, it bounds it (below 26 % at 90 % confidence), and the interval says so.
+    """
+    from scipy.stats import beta
+
+    x = np.asarray(outcomes)
+    if x.ndim != 1 or x.size == 0 or x.dtype != np.bool_:
+        raise ValueError(f"outcomes={outcomes!r} is invalid: expected a non-empty 1-D array of bools")
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
+    k, n, tail = int(x.sum()), int(x.size), (1 - confidence) / 2
+    low = 0.0 if k == 0 else float(beta.ppf(tail, k, n - k + 1))
+    high = 1.0 if k == n else float(beta.ppf(1 - tail, k + 1, n - k))
+    return k / n, low, high
+
+
+def grid_optimum(grid, index: int, ci) -> tuple[float, float, float]:
+    """``(estimate, low, high)`` of an optimum found on a grid: the winner's bootstrap interval ``ci``,
+    widened to the neighbouring grid points.
+
+    The best point of a sweep only says the optimum lies somewhere between its two neighbours:
+    the grid's resolution is part of the measurement's uncertainty, however many seeds there are.
+    """
+    g = _validate.float_array("grid", grid, ndim=1, min_size=1)
+    if not np.all(np.diff(g) > 0):
+        raise ValueError("grid is invalid: expected strictly increasing values")
+    index = _validate.integer("index", index, low=0, high=g.size - 1)
+    low, high = (_validate.real(f"ci[{k}]", x) for k, x in enumerate(ci))
+    return float(g[index]), float(min(low, g[max(index - 1, 0)])), float(max(high, g[min(index + 1, g.size - 1)]))
+
+
+def ratio_of(a, b) -> tuple[float, float, float]:
+    """``(a/b, low, high)`` for two positive ``(estimate, low, high)`` measurements: the widest ratio their intervals allow."""
+    (ae, al, ah), (be, bl, bh) = _measurement("a", a), _measurement("b", b)
+    if min(al, bl) <= 0:
+        raise ValueError(f"a={a!r}, b={b!r} is invalid: a ratio of intervals needs positive values")
+    return ae / be, al / bh, ah / bl
+
+
 def _measurement(name: str, measured) -> tuple[float, float, float]:
     """A float (exact), per-seed values (median, bootstrap interval) or ``(estimate, low, high)``."""
     if isinstance(measured, tuple) and len(measured) == 3:

@@ -611,7 +611,7 @@ EXERCISES = {e.id: e for e in (
              "distance; None if it never does."),
     Exercise("2.1", "the four cases of the displacement", _check_displacement,
              "Compute the tip before and after with physics.tip_position, then d = √(x² + y²). Decide the case from the "
-             "signs of y0 and y1 as in the table above; the crossing point x_c comes from the end that is in the air."),
+             "signs of y0 and y1 as in the table of section 1; the crossing point x_c comes from the end that is in the air."),
     Exercise("2.2", "the state index", _check_encode,
              "The arm bucket i changes slowest: each i covers n_hand consecutive states."),
     Exercise("3.1", "the Q-learning update", _check_q_update,

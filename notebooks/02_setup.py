@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, claims, drawing, exercises, physics, planning, plotting
+from crawlerlib import CrawlerMDP, agents, claims, drawing, exercises, metrics, physics, planning, plotting, seeds
 from crawlerlib.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
 
 plotting.use_course_style()
@@ -47,8 +47,19 @@ mdp = CrawlerMDP()
 #
 # When $y < 0$ the tip is pressed into the ground. It then acts as a pivot: moving the joints
 # changes the tip's distance $d = \sqrt{x^2 + y^2}$ from the body's corner, and the body slides by
-# exactly that change. The specification's four cases (tip in the air, coming down, on the ground,
-# lifting off) are written out in `crawlerlib.physics.displacement`.
+# exactly that change. With the tip at (x0, y0) before a move and (x1, y1) after it, the body's
+# displacement Δ (the reward) has four cases:
+#
+# | tip | condition | Δ |
+# | --- | --- | --- |
+# | on the ground throughout | y1 < 0 and y0 ≤ 0 | d0 − d1 |
+# | comes down | y1 < 0 and y0 > 0 | x_c − d1, with x_c = x0 − y0 (x1 − x0)/(y1 − y0) |
+# | in the air throughout | y1 ≥ 0 and y0 ≥ 0 | 0 |
+# | lifts off | y1 ≥ 0 and y0 < 0 | d0 − x_c, with x_c = x1 − y1 (x0 − x1)/(y0 − y1) |
+#
+# x_c is where the straight segment between the two tips crosses the ground line, written from the
+# end that is in the air. `crawlerlib.physics.displacement` evaluates the table on arrays; exercise
+# 2.1 asks you to write it for one move, and checks it against the library.
 
 # %% slideshow={"slide_type": "subslide"}
 def labelled_robot(ax, state):
@@ -101,6 +112,95 @@ display(Markdown(
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## The ideas every act uses
+#
+# The crawler is a **Markov decision process** (MDP), the object all of reinforcement learning is about:
+#
+# * a set of **states** S (here 1,872 joint-bucket pairs) and of **actions** A (the four buttons);
+# * **transitions**: taking action a in state s leads to a next state s′; here it is one state,
+#   `T[s, a]` (the crawler is *deterministic*), in general a probability distribution P(s′ | s, a);
+# * a **reward** r = R(s, a) for the step, here the body's displacement Δx.
+#
+# The **Markov property** is what makes this a good model: what happens next depends only on the
+# current state and action, not on how the robot got there. (Act 11 checks it on 500,000 random steps.)
+#
+# A **policy** π says what to do in each state: a fixed action π(s), or a probability for each action.
+# Following it from time t collects rewards r_{t+1}, r_{t+2}, … and the agent scores them with the
+# **return**
+#
+# $$G_t = r_{t+1} + \gamma\, r_{t+2} + \gamma^2 r_{t+3} + \dots = \sum_{k \ge 0} \gamma^k\, r_{t+k+1}, \qquad 0 \le \gamma < 1 .$$
+#
+# The **discount** γ makes a reward k steps away worth γ^k of one now. Its **effective horizon**
+# 1/(1 − γ) is roughly how far ahead the agent looks: after that many steps a reward's weight has
+# fallen to about e⁻¹ ≈ 0.37.
+#
+# The **value** of a state under π is the expected return from it, V^π(s); the value of an action,
+# Q^π(s, a), is the expected return of taking a in s and following π after. The best values any
+# policy can reach, V\* and Q\*, satisfy the **Bellman optimality equation**
+#
+# $$Q^*(s, a) = R(s, a) + \gamma \max_{a'} Q^*(T[s, a], a') ,$$
+#
+# "an action is worth its reward now plus the best you can do from where it leads". Every learner in
+# this course estimates Q\* from experience (Q-learning, act 3); every planner solves this equation
+# from the tables (value iteration, act 11).
+#
+# **Why velocity is a different objective.** What we want from the crawler is speed: the long-run
+# **average reward** per step, lim (1/n) Σ r_t, not a discounted sum. On a deterministic MDP a fixed
+# policy ends in a cycle of states, and its velocity is that cycle's mean reward; the best velocity any
+# policy can sustain is the **maximum mean cycle** of the transition graph, which Karp's algorithm
+# computes exactly: the course's **v\***. A discounted learner is only a proxy for it: with γ close to 1
+# its optimal policy is also the fastest, with a small γ it need not be (act 9 measures where).
+
+# %% slideshow={"slide_type": "subslide"}
+v_star = planning.max_mean_cycle(mdp)
+vi = planning.value_iteration(mdp, gamma=0.99)
+cycle = planning.limit_cycle(mdp, vi.policy)
+bellman_residual = np.abs(vi.Q - (mdp.R + 0.99 * vi.Q[mdp.T].max(axis=2))).max()
+horizons = {g: 1 / (1 - g) for g in (0.9, 0.95, 0.99)}
+display(Markdown(
+    "Effective horizons: " + ", ".join(f"γ = {g}: **{h:.0f} steps**" for g, h in horizons.items())
+    + f" (the optimal gait's cycle is {len(cycle)} steps long). Value iteration's Q\\* (γ = 0.99) satisfies the Bellman "
+    f"equation to within **{bellman_residual:.1e}** on all {mdp.n_states * mdp.n_actions:,} pairs. From the start state "
+    f"V\\*(start) = {vi.V[mdp.start]:.1f}, close to v\\*/(1 − γ) = {v_star / (1 - 0.99):.1f}: with γ = 0.99 the discounted "
+    f"value of the best policy is, to first order, its velocity v\\* = {v_star:.4f} times the horizon."
+))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Glossary: the numbers every act reports
+#
+# A training run produces one reward per step, r_1 … r_B (B is the **budget**). From that trace:
+#
+# | metric | definition | what it tells |
+# | --- | --- | --- |
+# | **v\*** | Karp's maximum mean cycle of the MDP, exact | the best velocity any policy can sustain |
+# | **max_v** | the largest trailing 1,000-step mean reward, over t ≥ 1,000 | the best stretch the agent ever crawled (the study's "peak") |
+# | **mean_v** | the mean of the whole trace | distance covered per step, exploring included |
+# | **% of v\*** | max_v / v\* × 100 | how close the best stretch came to optimal |
+# | **t85** | the first step whose trailing 1,000-step mean reaches 0.85 · v\* ("never" if none) | how much experience "nearly optimal" took |
+# | **greedy_v** | the exact long-run velocity from the start of the final greedy policy, ties broken at random as the agents do | what the agent *learned*, exploration switched off |
+#
+# A learning result is never one run: every act trains several **seeds** (independent runs) and
+# reports the **median** with its spread, the interquartile range (**IQR**, the middle half of the
+# seeds) or a **bootstrap interval** (resample the seeds with replacement, recompute, and take the
+# middle 90 % of the recomputed values). Here they are for one population: tabular Q-learning
+# (act 3) with γ = 0.99, 100,000 steps, 10 seeds.
+
+# %% slideshow={"slide_type": "subslide"}
+example = agents.q_learning(mdp, budget=100_000, seeds=seeds(10), alpha=0.5, gamma=0.99)
+example_max_v = metrics.max_velocity(example.rewards)
+example_t85 = metrics.steps_to_fraction(example.rewards, v_star)
+example_greedy = metrics.greedy_velocity(mdp, example.Q)
+spread = metrics.summarize(example_max_v)
+rows = ["| metric | median over 10 seeds | spread |", "| --- | ---: | --- |",
+        f"| max_v | {spread.median:.3f} | IQR {spread.q25:.3f}–{spread.q75:.3f}; 95 % bootstrap {spread.ci_low:.3f}–{spread.ci_high:.3f} |",
+        f"| mean_v | {np.median(metrics.mean_velocity(example.rewards)):.3f} | |",
+        f"| % of v\\* | {np.median(metrics.percent_of_optimum(example_max_v, v_star)):.0f} % | |",
+        f"| t85 | {'never' if sum(t is not None for t in example_t85) <= 5 else f'{int(np.median([t for t in example_t85 if t])):,}'} "
+        f"| reached on {sum(t is not None for t in example_t85)} of 10 seeds |",
+        f"| greedy_v | {np.median(example_greedy):.3f} | {example_greedy.min():.3f}–{example_greedy.max():.3f} |"]
+display(Markdown("\n".join(rows) + f"\n\nv\\* = {v_star:.4f}. These names are used unexplained in every later act."))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Where is the reward?
 #
 # From each state, what is the best Δx a single move can earn? The map below answers it for all
@@ -111,8 +211,6 @@ best_step = mdp.R.max(axis=1)
 theta, phi = mdp.angles(np.arange(mdp.n_states))
 tip_x, tip_y = physics.tip_position(theta, phi)
 on_ground = tip_y < 0
-vi = planning.value_iteration(mdp, gamma=0.99)
-cycle = planning.limit_cycle(mdp, vi.policy)
 
 fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1.4, 1]))
 ax = axes[0]
@@ -201,17 +299,7 @@ display(Markdown(f"Ten steps through Gymnasium: state {observation}, joint angle
 # ## Exercises
 #
 # **Exercise 2.1: the displacement, from its four cases.** The reward of a move is how far the body
-# slides forward. With the tip of the hand at (x0, y0) before and (x1, y1) after, and d = √(x² + y²)
-# its distance from the body's ground corner:
-#
-# | tip | condition | Δ |
-# | --- | --- | --- |
-# | on the ground throughout | y1 < 0 and y0 ≤ 0 | d0 − d1 |
-# | comes down | y1 < 0 and y0 > 0 | x_c − d1, with x_c = x0 − y0 (x1 − x0)/(y1 − y0) |
-# | in the air throughout | y1 ≥ 0 and y0 ≥ 0 | 0 |
-# | lifts off | y1 ≥ 0 and y0 < 0 | d0 − x_c, with x_c = x1 − y1 (x0 − x1)/(y0 − y1) |
-#
-# Write `my_displacement` for one move (use `physics.tip_position` for the tips). The check tries
+# slides forward, by the table of section 1. Write `my_displacement` for one move (use `physics.tip_position` for the tips). The check tries
 # 400 random moves and names the case you got wrong.
 
 # %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]

@@ -38,11 +38,71 @@ from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
 from crawlerlib.claims import FAILS, ClaimCheck, within
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## The algorithm, on the page
+#
+# Here is the whole agent in plain Python: the ε schedule, the ε-greedy choice with random
+# tie-breaking, the update, and the bookkeeping of rewards. Every term of the update has a job:
+# `r` is what the step paid, `γ · max Q[s']` is the table's estimate of everything that follows,
+# and α sets how far one surprise moves the entry. The random numbers come from the run's own
+# generator (`seed_states`), the same stream the library's agent uses.
+
+# %% slideshow={"slide_type": "subslide"}
+def greedy_with_random_ties(q_row, rng):
+    """A best action of ``q_row``, every tied best action equally likely (reservoir sampling)."""
+    best_action, best, ties = 0, q_row[0], 1
+    for a in range(1, len(q_row)):
+        if q_row[a] > best:
+            best_action, best, ties = a, q_row[a], 1
+        elif q_row[a] == best:
+            ties += 1
+            if randint(rng, ties) == 0:  # the k-th tie replaces the choice with probability 1/k
+                best_action = a
+    return best_action
+
+
+def q_learning_by_hand(mdp, budget, seed, alpha, gamma, eps_start=1.0, eps_end=0.05, eps_decay=None):
+    """Tabular ε-greedy Q-learning, one run: returns the Q-table and the reward of every step."""
+    eps_decay = eps_decay or int(round(0.6 * budget))
+    rng = seed_states([seed])[0]
+    Q = np.zeros((mdp.n_states, mdp.n_actions))
+    rewards = np.zeros(budget)
+    s = mdp.start
+    for t in range(budget):
+        epsilon = eps_start + (eps_end - eps_start) * min(t / eps_decay, 1.0)  # linear, then flat
+        if uniform(rng) < epsilon:
+            a = randint(rng, mdp.n_actions)              # explore
+        else:
+            a = greedy_with_random_ties(Q[s], rng)       # exploit
+        s_next, r = mdp.T[s, a], mdp.R[s, a]
+        target = r + gamma * Q[s_next].max()             # what this step says Q[s, a] should be
+        Q[s, a] += alpha * (target - Q[s, a])            # move part of the way there
+        rewards[t] = r
+        s = s_next
+    return Q, rewards
+
+
+small = CrawlerMDP(9, 13)  # CS188's resolution: plain Python is slow, so a smaller crawler and budget
+by_hand_Q, by_hand_rewards = q_learning_by_hand(small, budget=20_000, seed=seeds(1)[0], alpha=0.5, gamma=0.95)
+fast = agents.q_learning(small, budget=20_000, seeds=seeds(1), alpha=0.5, gamma=0.95)
+same_run = np.array_equal(by_hand_rewards, fast.rewards[0]) and np.array_equal(by_hand_Q, fast.Q[0])
+display(Markdown(
+    f"On `CrawlerMDP(9, 13)`, 20,000 steps: the plain loop and `agents.q_learning` give "
+    f"{'**the same run, step for step**' if same_run else '**different runs**'} (every reward and every Q-value "
+    f"identical; peak velocity {metrics.max_velocity(by_hand_rewards):.3f}). The library's version is the same loop "
+    "compiled by numba and run on all cores, one seed per thread: fast enough to train 10 seeds of 100,000 steps "
+    "on the full crawler in a fraction of a second, which is what lets every act of this course use many seeds."
+))
+
+# %% slideshow={"slide_type": "skip"}
+assert same_run  # the loop on the page is the library's agent
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's first run

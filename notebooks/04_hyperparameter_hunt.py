@@ -174,8 +174,8 @@ u_shape = best_50k.index not in (0, len(grid) - 1)
 check.add("C4.1", "an inverted U with its optimum ≈26k at a 50k budget", "inverted U, ≈26,000",
           [claims.between("optimum's place in the grid (0 = first)", best_50k.index, 1, len(grid) - 2,
                           "inside the grid, not at an edge (an inverted U)"),
-           claims.near("optimal decay", (grid[best_50k.index], *best_50k.ci), 26_000, rel=0.3)],
-          setup=SETUP + "; budget 50,000; interval: 90 % bootstrap over seeds",
+           claims.near("optimal decay", claims.grid_optimum(grid, best_50k.index, best_50k.ci), 26_000, rel=0.3)],
+          setup=SETUP + "; budget 50,000; interval: 90 % bootstrap over seeds, widened to the neighbouring grid points",
           note="the top of the U is near the budget, not at half of it")
 ratio_spread = replicates / np.array(budgets)
 ratio_spread = ratio_spread.max(axis=1) / ratio_spread.min(axis=1)

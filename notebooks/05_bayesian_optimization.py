@@ -34,6 +34,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
+from scipy.stats import norm
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, hpo, metrics, plotting, seed, seeds
 from crawlerlib.agents import schedules
@@ -108,10 +109,68 @@ sweep_best = hpo.best_config(sweep, key="eps_decay", metric="max_v")
 sweep_decay = sweep_decays[sweep_best.index]
 late = bo2.params[-10:, 1]
 near = np.mean((late > sweep_decay / 2) & (late < sweep_decay * 2))
+# one search is one draw: two more 2-D searches on independent streams, for the claim check
+repeats2 = [hpo.bayes_opt(lambda p, k=k: max_v(seeds(3, start=60 + 3 * k), alpha=p["alpha"], gamma=0.95,
+                                               eps_decay=int(p["decay"])).mean(),
+                          {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}, log=("alpha", "decay"), n_init=10, n_iter=30,
+                          seed=seed(20 + k)) for k in range(2)]
+late_all = np.concatenate([b.params[-10:, 1] for b in [bo2, *repeats2]])
+late_near = (late_all > sweep_decay / 2) & (late_all < sweep_decay * 2)
 display(Markdown(
     f"The sweep's best decay is **{sweep_decay:,}** (mean max_v {sweep_best.value:.3f} over 20 seeds). Of EI's last 10 "
-    f"choices, **{near:.0%}** lie within a factor 2 of it (their median decay: {np.median(late):,.0f})."
+    f"choices, **{near:.0%}** lie within a factor 2 of it (their median decay: {np.median(late):,.0f}); over three independent "
+    f"searches, **{late_near.mean():.0%}** of their last 10 choices do."
 ))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## The surrogate and the acquisition, on the page
+#
+# What BO computes at every step, in plain NumPy. The GP has observed values y at points X (in the
+# unit square; y standardised to mean 0 and spread 1). With the kernel k (Matérn 5/2, one length
+# scale per dimension), K = k(X, X) + σ_n² I and k\* = k(X, x), its belief about f at a new point x is
+#
+# $$\mu(x) = k_*^\top K^{-1} y, \qquad \sigma^2(x) = k(x, x) - k_*^\top K^{-1} k_* ,$$
+#
+# and Expected Improvement over the best value so far f⁺, with z = (μ − f⁺)/σ, is
+# EI(x) = (μ − f⁺) Φ(z) + σ φ(z): large where the mean is high *or* the uncertainty is.
+
+# %% slideshow={"slide_type": "subslide"}
+def matern52_by_hand(A, B, length_scales, variance):
+    r = np.sqrt((((A[:, None, :] - B[None, :, :]) / length_scales) ** 2).sum(axis=2))
+    return variance * (1 + np.sqrt(5) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5) * r)
+
+
+def gp_posterior_by_hand(gp, x):
+    """Posterior mean and variance of the fitted GP ``gp`` at points ``x``, in the units of y."""
+    K = matern52_by_hand(gp.X, gp.X, gp.length_scales, gp.variance) + (gp.noise + 1e-9) * np.eye(len(gp.X))
+    k_star = matern52_by_hand(gp.X, x, gp.length_scales, gp.variance)   # (n_seen, n_points)
+    mean = k_star.T @ np.linalg.solve(K, gp.z)                            # k*ᵀ K⁻¹ y
+    var = gp.variance - np.sum(k_star * np.linalg.solve(K, k_star), axis=0)  # k(x,x) − k*ᵀ K⁻¹ k*
+    return gp.y_mean + gp.y_std * mean, np.maximum(var, 1e-12) * gp.y_std ** 2
+
+
+def ei_by_hand(mean, var, best):
+    sigma = np.sqrt(var)
+    z = (mean - best) / sigma
+    return (mean - best) * norm.cdf(z) + sigma * norm.pdf(z)
+
+
+last_gp = bo2.gps[-1]
+mean_hand, var_hand = gp_posterior_by_hand(last_gp, grid)
+mean_lib, var_lib = last_gp.predict(grid)
+incumbent = last_gp.predict(last_gp.X)[0].max()
+gp_agrees = np.allclose(mean_hand, mean_lib, atol=1e-8) and np.allclose(var_hand, var_lib, rtol=1e-6, atol=1e-12)
+ei_agrees = np.allclose(ei_by_hand(mean_hand, var_hand, incumbent), expected_improvement(mean_lib, var_lib, incumbent), atol=1e-8)
+display(Markdown(
+    f"On the {len(grid):,} grid points of the maps above, after {len(last_gp.X)} evaluations: the plain posterior and "
+    f"`GaussianProcess.predict` {'agree' if gp_agrees else 'disagree'} (largest difference in the mean "
+    f"{np.abs(mean_hand - mean_lib).max():.1e}), and so does EI ({'agrees' if ei_agrees else 'disagrees'}). The library "
+    "adds what the page leaves out: the kernel's length scales, variance and noise are fitted by maximising the marginal "
+    "likelihood, and K is factored once (Cholesky) instead of solved twice."
+))
+
+# %% slideshow={"slide_type": "skip"}
+assert gp_agrees and ei_agrees
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Seven dimensions: the shape of the schedule
@@ -156,6 +215,21 @@ fig.colorbar(sc, ax=axes, label="mean max_v (3 seeds)", shrink=0.8)
 fig.suptitle("7-D Bayesian optimization of the Q-learning recipe (dotted line: end of the Latin-hypercube start)", fontweight="bold")
 plotting.save(fig, "bo_7d.png")
 plt.show()
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# One search is one draw: its top 10 are not ten independent votes. So we repeat the 7-D search
+# twice more, on independent random streams, and count rising α among the top 10 of all three.
+
+# %% slideshow={"slide_type": "subslide"}
+repeats7 = [hpo.bayes_opt(lambda p, k=k: max_v(seeds(3, start=50 + 3 * k), **recipe(p)).mean(), bounds7,
+                          log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45,
+                          seed=seed(12 + k)) for k in range(2)]
+rising_each = [np.mean(b.params[np.argsort(b.y)[::-1][:10], 1] > b.params[np.argsort(b.y)[::-1][:10], 0])
+               for b in [bo7, *repeats7]]
+rising_pooled = np.concatenate([b.params[np.argsort(b.y)[::-1][:10], 1] > b.params[np.argsort(b.y)[::-1][:10], 0]
+                                for b in [bo7, *repeats7]])
+display(Markdown("Share of the top 10 with a rising α, by search: " + ", ".join(f"{r:.0%}" for r in rising_each)
+                 + f"; pooled over the three searches: **{rising_pooled.mean():.0%}**."))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Re-evaluating with more seeds
@@ -238,15 +312,17 @@ check = ClaimCheck(act=5, title="Bayesian optimization")
 SETUP = ("budget 50,000 steps; each BO evaluation the mean max_v of 3 seeds; re-evaluation on 20 fresh seeds "
          "(all three the course's choices: the study states none); intervals: 90 % bootstrap")
 mean_ci = lambda v: claims.bootstrap_interval(v, np.mean)  # noqa: E731
-late_near = (late > sweep_decay / 2) & (late < sweep_decay * 2)
 check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
-          claims.at_least("share of EI's last 10 choices within ×2 of the sweep's best decay", mean_ci(late_near), 0.5,
+          claims.at_least("share of EI's last 10 choices within ×2 of the sweep's best decay, three searches pooled",
+                          claims.proportion(late_near), 0.5,
                           "≥ 50 % (most of them)"),
-          setup=SETUP + f"; 2-D search (α, ε decay), γ = 0.95; the sweep's best decay {sweep_decay:,}")
+          setup=SETUP + f"; 2-D search (α, ε decay), γ = 0.95, run three times on independent streams; the sweep's best "
+                        f"decay {sweep_decay:,}")
 check.add("C5.2", "the 7-D BO prefers a rising α", "rising α",
-          claims.at_least("share of the 10 best evaluations with α_end > α_start",
-                          mean_ci(params7[top, 1] > params7[top, 0]), 0.6, "≥ 60 % (a clear majority)"),
-          setup=SETUP + "; 7-D search over the α and ε schedules and γ")
+          claims.at_least("share of the 10 best evaluations with α_end > α_start, three searches pooled",
+                          claims.proportion(rising_pooled), 0.6, "≥ 60 % (a clear majority)"),
+          setup=SETUP + "; 7-D search over the α and ε schedules and γ, run three times on independent streams",
+          measured="rising α among the top 10: " + ", ".join(f"{r:.0%}" for r in rising_each) + " by search")
 flat_runs = max((check_runs["same, α constant at its start"], check_runs["same, α constant at its end"]), key=np.mean)
 check.add("C5.3", "with more seeds the rising-α effect mostly washes out", "washes out",
           claims.at_most("winner − the same recipe with α constant (better end), per fresh seed", mean_ci(w - flat_runs), 0.02,

@@ -37,12 +37,60 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, metrics, planning, plotting, seeds
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.hpo.pbt import BOUNDS
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 REPEATS = seeds(10)  # ten independent PBT runs per variant
 SETTINGS = dict(members=16, budget=100_000, interval=5_000)
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## One PBT step, on the page
+#
+# Between two training segments PBT holds a tournament. Here it is in plain Python: rank the
+# members by how fast they crawled in the last segment; each of the bottom quarter copies a random
+# member of the top quarter (*exploit*), then multiplies each copied hyperparameter by 0.8 or 1.25
+# (*explore*). γ is perturbed through its horizon 1 − γ, so that it can never pass 1.
+
+# %% slideshow={"slide_type": "subslide"}
+def pbt_step_by_hand(scores, hyper, rng, quantile=0.25):
+    """[(loser, winner, new hyperparameters)] for one tournament over the members' ``scores``."""
+    ranked = np.argsort(scores)                        # worst first
+    n = max(1, round(quantile * len(scores)))
+    losers, winners = ranked[:n], ranked[-n:]
+    moves = []
+    for loser in losers:
+        winner = int(rng.choice(winners))              # exploit: a random member of the top quarter
+        new = {}
+        for name, value in hyper[winner].items():      # explore: perturb every copied value
+            factor = 1.25 if rng.random() < 0.5 else 0.8
+            low, high = BOUNDS[name]
+            if name == "gamma":
+                new[name] = float(np.clip(1 - (1 - value) * factor, low, high))
+            else:
+                new[name] = float(np.clip(value * factor, low, high))
+        moves.append((int(loser), winner, new))
+    return moves
+
+
+toy_rng = np.random.default_rng(0)
+toy_scores = toy_rng.random(16)
+toy_hyper = [dict(alpha=float(a), gamma=float(g), epsilon=float(e)) for a, g, e in toy_rng.uniform([0.05, 0.9, 0.02], [1, 0.998, 1], (16, 3))]
+by_hand = pbt_step_by_hand(toy_scores, toy_hyper, np.random.default_rng(1))
+library = hpo.exploit_explore(toy_scores, toy_hyper, np.random.default_rng(1))
+same_step = by_hand == library
+loser, winner, new = by_hand[0]
+display(Markdown(
+    f"On 16 made-up members the plain step and `hpo.exploit_explore` make {'the same' if same_step else 'different'} "
+    f"{len(by_hand)} moves. For instance member {loser} (score {toy_scores[loser]:.2f}) copies member {winner} "
+    f"({toy_scores[winner]:.2f}): γ {toy_hyper[winner]['gamma']:.3f} → {new['gamma']:.3f}, α {toy_hyper[winner]['alpha']:.2f} → "
+    f"{new['alpha']:.2f}. `hpo.pbt` runs this between segments of its numba-compiled Q-learners; the variants differ in "
+    "what else a loser takes from its winner (the Q-table, or nothing)."
+))
+
+# %% slideshow={"slide_type": "skip"}
+assert same_step
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Four variants, ten runs each

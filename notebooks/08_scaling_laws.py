@@ -167,7 +167,8 @@ assert exercises.last("8.2").passed  # the instructor edition's solution passes 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=8, title="Scaling laws")
 SETUP = (f"α = 0.5, γ = 0.95, 20 decays × {len(SEEDS)} seeds at budgets " + ", ".join(f"{B // 1000}k" for B in budgets) +
-         "; objective mean_v; fitted on the budgets where something crawls; 90 % bootstrap over seeds")
+         "; objective mean_v; fitted on the budgets where something crawls; 90 % bootstrap over seeds (an optimum on "
+         "the grid widened to its neighbouring grid points)")
 check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39",
           claims.near("exponent b", (power.b, *power.b_ci), 0.39, rel=0.25),
           setup=SETUP, measured=f"{power.a:,.0f}·B^{power.b:.2f} (exponent CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})",
@@ -178,7 +179,7 @@ check.add("C8.2", "T∞ ≈ 42,000", "42,000",
 reported = {10_000: "> 1", 50_000: 0.85, 250_000: 0.34}
 measured = ", ".join(f"{B // 1000}k: {ratios[B]:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
 ratio_parts = [(claims.at_least if B == 10_000 else claims.near)(
-                   f"decay*/B at {B // 1000}k", (ratios[B], best[B].ci[0] / B, best[B].ci[1] / B),
+                   f"decay*/B at {B // 1000}k", tuple(x / B for x in claims.grid_optimum(decays, best[B].index, best[B].ci)),
                    *((1.0,) if B == 10_000 else (reported[B],)), **({} if B == 10_000 else dict(rel=0.2)))
                for B in reported if B in ratios]
 undefined = [f"{B // 1000}k" for B in reported if B not in ratios]

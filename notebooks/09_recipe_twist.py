@@ -39,7 +39,7 @@ plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 BUDGET = 300_000          # long enough for the slowest learner (α = 0.05)
-SEEDS = seeds(6)
+SEEDS = seeds(10)
 decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
 
 
@@ -193,12 +193,13 @@ assert exercises.last("9.2").passed  # the instructor edition's solution passes 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=9, title="The recipe twist")
 SETUP = (f"budget {BUDGET:,} (the course's choice, long enough for α = 0.05), 14 decays × {len(SEEDS)} seeds per value, "
-         "objective mean_v; 90 % bootstrap over seeds")
+         "objective mean_v; 90 % bootstrap over seeds, an optimum widened to its neighbouring grid points")
 alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
+# an optimum on the 14-point grid is known only to within its neighbours: that is part of its interval
+alpha_optimum = {a: claims.grid_optimum(decays, alpha_axis[a][1].index, alpha_axis[a][1].ci) for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
 check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",
-          [claims.near(f"decay* at α = {a}", (alpha_star[a], *alpha_axis[a][1].ci), reported_alpha[a], rel=0.5)
-           for a in alphas],
+          [claims.near(f"decay* at α = {a}", alpha_optimum[a], reported_alpha[a], rel=0.5) for a in alphas],
           setup=SETUP + "; γ = 0.95", measured=" / ".join(f"{alpha_star[a] / 1000:.0f}k" for a in alphas))
 low = max(gammas[:3], key=lambda g: learned[gammas.index(g)])
 check.add("C9.2", "below γ = 0.95 the task cannot be learned (credit assignment)", "cannot be learned",
@@ -213,28 +214,29 @@ check.add("C9.2", "below γ = 0.95 the task cannot be learned (credit assignment
 s95, s99 = gamma_axis[0.95], gamma_axis[0.99]
 v95, v99 = np.median(s95[0].max_v[s95[1].index]), np.median(s99[0].max_v[s99[1].index])
 d95, d99 = decays[s95[1].index], decays[s99[1].index]
-short = {g: hpo.sweep(mdp, [dict(budget=100_000, eps_decay=int(d), alpha=0.5, gamma=g) for d in decays if d <= 300_000],
+short_decays = decays[decays <= 300_000]
+short = {g: hpo.sweep(mdp, [dict(budget=100_000, eps_decay=int(d), alpha=0.5, gamma=g) for d in short_decays],
                       seeds(10), progress=False) for g in (0.95, 0.99)}
 short_best = {g: hpo.best_config(r, key="eps_decay", metric="mean_v") for g, r in short.items()}
 short_v = {g: r.max_v[short_best[g].index] for g, r in short.items()}
-short_d = {g: decays[short_best[g].index] for g in short}
+short_d = {g: short_decays[short_best[g].index] for g in short}
 check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more exploration", "0.412 vs 0.377; more decay",
           [claims.near("max_v at γ = 0.99", short_v[0.99], 0.412, rel=0.1),
            claims.near("max_v at γ = 0.95", short_v[0.95], 0.377, rel=0.1),
            claims.at_least("γ 0.99 − γ 0.95", claims.bootstrap_groups([short_v[0.99], short_v[0.95]],
                                                                       lambda a, b: np.median(a) - np.median(b)), 0.0,
                            "≥ 0 (0.99 beats 0.95)"),
-           claims.at_least("decay* at 0.99 / at 0.95", (short_d[0.99] / short_d[0.95], short_best[0.99].ci[0] / short_best[0.95].ci[1],
-                                                        short_best[0.99].ci[1] / short_best[0.95].ci[0]), 1.0,
+           claims.at_least("decay* at 0.99 / at 0.95",
+                           claims.ratio_of(*(claims.grid_optimum(short_decays, short_best[g].index, short_best[g].ci)
+                                             for g in (0.99, 0.95))), 1.0,
                            "≥ 1 (needs more exploration)")],
           setup="the study's budget, 100,000 steps, α = 0.5, 10 seeds, max_v at each γ's best decay (by mean_v); "
                 f"90 % bootstrap over seeds; also measured at {BUDGET:,} with {len(SEEDS)} seeds",
           measured=f"100k: {np.median(short_v[0.99]):.3f} vs {np.median(short_v[0.95]):.3f}, decay* {short_d[0.99]:,} vs "
                    f"{short_d[0.95]:,}; {BUDGET // 1000}k: {v99:.3f} vs {v95:.3f}, decay* {d99:,} vs {d95:,}")
-lo_alpha, hi_alpha = alpha_axis[alphas[0]][1], alpha_axis[alphas[-1]][1]
 check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
           claims.at_least(f"decay* at α = {alphas[0]} / at α = {alphas[-1]}",
-                          (alpha_star[alphas[0]] / alpha_star[alphas[-1]], lo_alpha.ci[0] / hi_alpha.ci[1], lo_alpha.ci[1] / hi_alpha.ci[0]),
+                          claims.ratio_of(alpha_optimum[alphas[0]], alpha_optimum[alphas[-1]]),
                           2.0, "≥ 2 (the optimal schedule moves with the recipe at a fixed budget)"),
           setup=SETUP + "; γ = 0.95")
 check.show()
@@ -242,6 +244,6 @@ check.show()
 # %% slideshow={"slide_type": "skip"}
 assert ceiling[-1] == ceiling[-1] and np.isclose(ceiling[-1], v_star)   # high γ: the γ-optimal policy is the optimal gait
 assert at[0.8] < 0.5 * v_star                                           # low γ: the objective itself asks for a slow gait
-check.expect({"C9.1": "partly holds", "C9.2": "partly holds", "C9.3": "inconclusive", "C9.4": "holds"})
+check.expect({"C9.1": "does not hold", "C9.2": "partly holds", "C9.3": "inconclusive", "C9.4": "holds"})
 assert v99 > v95                                                        # γ = 0.99 beats 0.95
 assert abs(learned[3] - at[0.95]) < 0.02                                # the γ = 0.95 plateau is the γ = 0.95 optimum

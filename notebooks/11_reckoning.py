@@ -88,10 +88,41 @@ display(Markdown(
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Value iteration, on the page.** The whole algorithm is four lines of NumPy: `R + γ V[T]` backs
+# up every (state, action) pair at once, and the maximum over actions is the new V. We run it on
+# CS188's `CrawlerMDP(9, 13)` and compare with the library.
+
+# %% slideshow={"slide_type": "subslide"}
+def value_iteration_by_hand(T, R, gamma, tol):
+    """V*, the greedy policy and the number of sweeps, by repeated Bellman optimality backups."""
+    V, sweeps = np.zeros(T.shape[0]), 0
+    while True:
+        Q = R + gamma * V[T]                  # Q(s, a) = R(s, a) + γ V(T(s, a)), all pairs at once
+        V_new, sweeps = Q.max(axis=1), sweeps + 1
+        if np.abs(V_new - V).max() < tol:     # the Bellman residual
+            return V_new, Q.argmax(axis=1), sweeps
+        V = V_new
+
+
+small = CrawlerMDP(9, 13)
+V_hand, policy_hand, sweeps_hand = value_iteration_by_hand(small.T, small.R, GAMMA, 1e-8)
+vi_small = planning.value_iteration(small, gamma=GAMMA, tol=1e-8)
+vi_agrees = np.allclose(V_hand, vi_small.V, atol=1e-6) and (policy_hand == vi_small.policy).all()
+display(Markdown(
+    f"On 117 states: {sweeps_hand} sweeps by hand, {vi_small.iterations} in the library; values and policy "
+    f"{'identical' if vi_agrees else 'different'} (largest difference in V {np.abs(V_hand - vi_small.V).max():.1e}). "
+    "The library's version is the same backup compiled by numba, which matters when a sweep over tolerances, "
+    "or act 9's thirty-five values of γ, calls it many times."
+))
+
+# %% slideshow={"slide_type": "skip"}
+assert vi_agrees
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # The study reports 833 iterations. The count depends only on γ, on the size of the rewards, and
 # on the tolerance. The residual shrinks by a factor γ per sweep, so each factor of 10 in the
-# tolerance costs about ln 10 / −ln γ ≈ 229 sweeps at γ = 0.99. The study did not state its
-# tolerance, so we scan it and find which one gives 833.
+# tolerance costs about ln 10 / −ln γ sweeps. The study did not state its tolerance, so we scan it
+# and find which one gives 833.
 
 # %% slideshow={"slide_type": "subslide"}
 tolerances = np.logspace(-1, -10, 19)
@@ -104,7 +135,11 @@ ax.invert_xaxis()
 ax.set(xlabel="tolerance on the Bellman residual", ylabel="sweeps to converge", title="Value iteration's work is set by the stopping rule")
 ax.legend()
 plt.show()
-display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**; at 10⁻⁸ it is {vi.iterations}."))
+per_decade = np.log(10) / -np.log(GAMMA)
+measured_per_decade = -np.polyfit(np.log10(tolerances[6:]), sweeps[6:], 1)[0]
+display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**; at 10⁻⁸ it is {vi.iterations}. Each factor "
+                 f"of 10 in the tolerance costs ln 10 / −ln γ = **{per_decade:.0f}** sweeps by the argument above; the scan "
+                 f"measures {measured_per_decade:.0f}."))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. The ceiling: Karp's maximum mean cycle
@@ -113,6 +148,38 @@ display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**;
 # then on you go round the same cycle forever. So the best long-run velocity of *any* policy is the
 # largest mean reward of a cycle in the transition graph (one node per state, one edge per
 # action). Karp (1978) computes it exactly in O(V·E) time, with no discount factor involved.
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Karp's recurrence, on the page.** Let D_k(v) be the largest total reward of a walk of exactly k
+# steps that ends in state v (D_0 = 0 everywhere). Then D_k(v) = max over edges u → v of
+# D_{k−1}(u) + r(u → v), and with n states the maximum mean cycle is
+#
+# $$v^* = \max_v \; \min_{0 \le k < n} \frac{D_n(v) - D_k(v)}{n - k} .$$
+
+# %% slideshow={"slide_type": "subslide"}
+def karp_by_hand(T, R):
+    """The maximum mean cycle of the graph s → T[s, a] with edge rewards R[s, a] (Karp 1978)."""
+    n = T.shape[0]
+    source, target, reward = np.repeat(np.arange(n), T.shape[1]), T.ravel(), R.ravel()
+    D = np.full((n + 1, n), -np.inf)
+    D[0] = 0.0
+    for k in range(1, n + 1):  # best k-step walk into each state: extend the best (k−1)-step walks by one edge
+        np.maximum.at(D[k], target, D[k - 1][source] + reward)
+    with np.errstate(invalid="ignore"):
+        ratio = (D[n] - D[:n]) / (n - np.arange(n))[:, None]
+    ratio[~np.isfinite(D[:n])] = np.inf      # no k-step walk into v: that k does not constrain v
+    worst_k = ratio.min(axis=0)
+    return worst_k[np.isfinite(D[n])].max()
+
+
+karp_hand = karp_by_hand(small.T, small.R)
+karp_agrees = np.isclose(karp_hand, planning.max_mean_cycle(small), atol=1e-12)
+display(Markdown(f"On 117 states: **{karp_hand:.6f}** by hand, {planning.max_mean_cycle(small):.6f} in the library "
+                 f"({'equal' if karp_agrees else 'different'}). The library runs the same recurrence compiled, on the "
+                 "full crawler's 1,872 states and 7,488 edges."))
+
+# %% slideshow={"slide_type": "skip"}
+assert karp_agrees
 
 # %% slideshow={"slide_type": "subslide"}
 started = time.perf_counter()
@@ -190,11 +257,15 @@ display(Markdown(
 # %% slideshow={"slide_type": "subslide"}
 pi_star_steps_500 = planning.steps_to_distance(pi_star_rewards, 500)
 train_steps_500 = planning.steps_to_distance(tabular[0.99].rewards, 500)
+never_500 = sum(t is None for t in train_steps_500)
+train_steps_500 = np.array([100_001 if t is None else t for t in train_steps_500])  # never: after the budget
+reached_500 = train_steps_500[train_steps_500 <= 100_000]
 greedy_v_99 = metrics.greedy_velocity(mdp, tabular[0.99].Q)  # exact, with the agents' random tie rule
 display(Markdown(
     f"π\\* reaches x = 500 in **{pi_star_steps_500} steps**. During training, the γ = 0.99 Q-learners first reach "
-    f"x = 500 after a median of **{int(np.median(train_steps_500)):,} steps** (range {min(train_steps_500):,}–"
-    f"{max(train_steps_500):,}), {np.median(train_steps_500) / pi_star_steps_500:.0f}× longer. Their final greedy "
+    f"x = 500 after a median of **{int(np.median(train_steps_500)):,} steps** (range {reached_500.min():,}–"
+    f"{reached_500.max():,}" + (f", {never_500} seeds never within the budget" if never_500 else "") + "), "
+    f"{np.median(train_steps_500) / pi_star_steps_500:.0f}× longer. Their final greedy "
     f"policies, with exploration switched off, crawl at a median long-run **{np.median(greedy_v_99):.3f}** per step "
     f"(greedy_v, exact; range {greedy_v_99.min():.3f}–{greedy_v_99.max():.3f}), so once under way they need about "
     f"{500 / np.median(greedy_v_99):,.0f} steps per 500 units against π\\*'s {500 / v_star:.0f}."
@@ -325,7 +396,7 @@ check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", 
           note="π*'s 0.901 is the 1000-step window's excess over v*")
 check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,000",
           [claims.between("π*'s steps to x = 500", pi_star_steps_500, 559, 559, "exactly 559"),
-           claims.near("tabular (γ = 0.99), training steps to x = 500", np.array(train_steps_500, dtype=float), 22_000,
+           claims.near("tabular (γ = 0.99), training steps to x = 500", train_steps_500.astype(float), 22_000,
                        rel=0.5)],
           setup="π* from the start state; tabular: γ = 0.99, 100k steps, 10 seeds, median with a 90 % bootstrap interval",
           measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)")

@@ -34,6 +34,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
 from crawlerlib.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 
@@ -84,6 +85,66 @@ for name in conditions:
     rows.append(f"| {name} | {s.median:.3f} [{s.minimum:.3f}–{s.maximum:.3f}] | {100 * s.median / v_star:.0f} % | "
                 f"{np.median(greedy_v[name]):.3f} | {t85_text} |")
 display(Markdown("\n".join(rows)))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## The three ways to explore, on the page
+#
+# One loop, three choices. The count bonus changes only the *update* (the reward it learns from);
+# UCB1 changes only the *choice*. Random numbers come from the run's own generator, as in act 3,
+# so each can be checked step for step against `agents.q_learning`.
+
+# %% slideshow={"slide_type": "subslide"}
+def greedy_with_random_ties(scores, rng):
+    best_action, best, ties = 0, scores[0], 1
+    for a in range(1, len(scores)):
+        if scores[a] > best:
+            best_action, best, ties = a, scores[a], 1
+        elif scores[a] == best:
+            ties += 1
+            if randint(rng, ties) == 0:
+                best_action = a
+    return best_action
+
+
+def ucb1_choice(q_row, n_row, t, c, rng):
+    """UCB1: an untried action if there is one (at random), else argmax Q + c·√(ln t / N)."""
+    untried = [a for a in range(len(q_row)) if n_row[a] == 0]
+    if untried:
+        return untried[randint(rng, len(untried))]
+    return greedy_with_random_ties(q_row + c * np.sqrt(np.log(t) / n_row), rng)
+
+
+def explore_by_hand(mdp, budget, seed, strategy, alpha=0.5, gamma=0.99, beta=0.5, c=1.0):
+    """Q-learning with 'epsilon', 'count' (ε-greedy + β/√N in the update) or 'ucb' (UCB1) exploration."""
+    rng = seed_states([seed])[0]
+    Q, N = np.zeros((mdp.n_states, mdp.n_actions)), np.zeros((mdp.n_states, mdp.n_actions), dtype=np.int64)
+    rewards, s, decay = np.zeros(budget), mdp.start, int(round(0.6 * budget))
+    for t in range(budget):
+        if strategy == "ucb":
+            a = ucb1_choice(Q[s], N[s], t + 1, c, rng)
+        else:
+            epsilon = 1.0 + (0.05 - 1.0) * min(t / decay, 1.0)
+            a = randint(rng, mdp.n_actions) if uniform(rng) < epsilon else greedy_with_random_ties(Q[s], rng)
+        s_next, r = mdp.T[s, a], mdp.R[s, a]
+        N[s, a] += 1
+        bonus = beta / np.sqrt(N[s, a]) if strategy == "count" else 0.0   # optimism for rarely tried pairs
+        Q[s, a] += alpha * (r + bonus + gamma * Q[s_next].max() - Q[s, a])
+        rewards[t] = r
+        s = s_next
+    return Q, rewards
+
+
+small = CrawlerMDP(9, 13)
+agree = {}
+for strategy, kwargs in [("count", dict(exploration="count", beta=0.5)), ("ucb", dict(exploration="ucb", c=1.0))]:
+    Q_hand, r_hand = explore_by_hand(small, 10_000, seeds(1)[0], strategy)
+    fast = agents.q_learning(small, budget=10_000, seeds=seeds(1), alpha=0.5, gamma=0.99, **kwargs)
+    agree[strategy] = np.array_equal(r_hand, fast.rewards[0]) and np.allclose(Q_hand, fast.Q[0], rtol=0, atol=1e-12)
+display(Markdown("On `CrawlerMDP(9, 13)`, 10,000 steps, the plain loops and the library: "
+                 + ", ".join(f"{k} {'identical' if v else 'different'}" for k, v in agree.items()) + "."))
+
+# %% slideshow={"slide_type": "skip"}
+assert all(agree.values())
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. What the table says

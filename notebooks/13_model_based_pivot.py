@@ -30,12 +30,15 @@
 
 # %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
+import heapq
+
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 from matplotlib.colors import ListedColormap
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run generator
 from crawlerlib.claims import ClaimCheck
 
 plotting.use_course_style()
@@ -64,6 +67,148 @@ GAMMA = 0.99
 # There is no ε and no schedule. An unknown pair looks better than anything known, so the greedy
 # plan *heads for* the nearest unknown pairs that are worth the trip. Once nothing worth the trip
 # is left, the plan is to exploit. (`crawlerlib.agents.r_max`)
+#
+# **Prioritized sweeping** (Moore & Atkeson 1993; act 14 races it against the others) is Dyna with
+# a better order: instead of replaying remembered pairs at random, it keeps a queue of pairs keyed by
+# how much their value would change (their Bellman error), replays the largest first, and after each
+# update queues the pairs that the model says *lead into* the updated state, its predecessors. Value
+# changes thus flow backwards along the paths that produced them.
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## The three agents, on the page
+#
+# Each is a few lines on top of act 3's Q-learning loop. They draw from the same per-run
+# generators as the library's agents, so Dyna-Q and R-MAX can be compared step for step.
+# Prioritized sweeping's queue is Python's `heapq` here (the library has its own heap), which may
+# order equal priorities differently, so it is compared by its values, to a stated tolerance.
+
+# %% slideshow={"slide_type": "subslide"}
+def greedy_with_random_ties(scores, rng):
+    best_action, best, ties = 0, scores[0], 1
+    for a in range(1, len(scores)):
+        if scores[a] > best:
+            best_action, best, ties = a, scores[a], 1
+        elif scores[a] == best:
+            ties += 1
+            if randint(rng, ties) == 0:
+                best_action = a
+    return best_action
+
+
+def epsilon_greedy(Q, s, t, decay, rng, fixed=None):
+    """act 3's choice: ε from 1 to 0.05 over ``decay`` steps (or a ``fixed`` ε), ties at random."""
+    epsilon = fixed if fixed is not None else 1.0 + (0.05 - 1.0) * min(t / decay, 1.0)
+    return randint(rng, Q.shape[1]) if uniform(rng) < epsilon else greedy_with_random_ties(Q[s], rng)
+
+
+def dyna_q_by_hand(mdp, budget, seed, n_planning=50, alpha=0.5, gamma=0.99):
+    rng, Q = seed_states([seed])[0], np.zeros((mdp.n_states, mdp.n_actions))
+    model, seen, rewards, s, decay = {}, [], np.zeros(budget), mdp.start, int(round(0.6 * budget))
+    for t in range(budget):
+        a = epsilon_greedy(Q, s, t, decay, rng)
+        s_next, r = mdp.T[s, a], mdp.R[s, a]
+        Q[s, a] += alpha * (r + gamma * Q[s_next].max() - Q[s, a])         # direct RL: act 3's update
+        if (s, a) not in model:
+            seen.append((s, a))
+        model[s, a] = (s_next, r)                                           # model learning
+        for _ in range(n_planning):                                         # planning: replay remembered pairs
+            ps, pa = seen[randint(rng, len(seen))]
+            ps_next, pr = model[ps, pa]
+            Q[ps, pa] += alpha * (pr + gamma * Q[ps_next].max() - Q[ps, pa])
+        rewards[t], s = r, s_next
+    return Q, rewards
+
+
+def prioritized_sweeping_by_hand(mdp, budget, seed, n_planning=50, theta=1e-4, alpha=0.5, gamma=0.99, epsilon=None):
+    rng, Q = seed_states([seed])[0], np.zeros((mdp.n_states, mdp.n_actions))
+    model, predecessors = {}, {}
+    heap, queued = [], {}                 # a max-queue: heapq keeps the smallest, so priorities go in negated
+    rewards, s, decay = np.zeros(budget), mdp.start, int(round(0.6 * budget))
+
+    def enqueue(pair, priority):
+        if priority > theta and priority > queued.get(pair, 0.0):       # only ever raise a pair's priority
+            queued[pair] = priority
+            heapq.heappush(heap, (-priority, pair))
+
+    def pop():
+        while heap:
+            priority, pair = heapq.heappop(heap)
+            if queued.get(pair) == -priority:                           # not a stale entry of a raised pair
+                del queued[pair]
+                return pair
+        return None
+
+    for t in range(budget):
+        a = epsilon_greedy(Q, s, t, decay, rng, epsilon)
+        s_next, r = mdp.T[s, a], mdp.R[s, a]
+        if (s, a) not in model:
+            predecessors.setdefault(s_next, []).append((s, a))           # (s, a) leads into s_next
+        model[s, a] = (s_next, r)
+        enqueue((s, a), abs(r + gamma * Q[s_next].max() - Q[s, a]))
+        for _ in range(n_planning):
+            pair = pop()                                                  # the largest Bellman error first
+            if pair is None:
+                break
+            ps, pa = pair
+            ps_next, pr = model[pair]
+            Q[ps, pa] += alpha * (pr + gamma * Q[ps_next].max() - Q[ps, pa])
+            for qs, qa in predecessors.get(ps, []):                       # its predecessors may now be wrong
+                enqueue((qs, qa), abs(model[qs, qa][1] + gamma * Q[ps].max() - Q[qs, qa]))
+        rewards[t], s = r, s_next
+    return Q, rewards
+
+
+def r_max_by_hand(mdp, budget, r_max=1.0, sweeps=20, gamma=0.99, tol=1e-10, seed=0):
+    """R-MAX with m = 1 on a deterministic MDP: a pair is known once tried; plan on the optimistic model."""
+    rng, v_max = seed_states([seed])[0], r_max / (1 - gamma)
+    known = np.zeros((mdp.n_states, mdp.n_actions), dtype=bool)
+    next_state, reward = np.zeros_like(known, dtype=np.int64), np.zeros(known.shape)
+    V, rewards, s = np.full(mdp.n_states, v_max), np.zeros(budget), mdp.start
+
+    def q_hat(x, a):                                   # the optimistic model: unknown pairs pay R_max forever
+        return reward[x, a] + gamma * V[next_state[x, a]] / 1 if known[x, a] else v_max
+
+    for t in range(budget):
+        a = greedy_with_random_ties([q_hat(s, b) for b in range(mdp.n_actions)], rng)
+        s_next, r = mdp.T[s, a], mdp.R[s, a]
+        if not known[s, a]:                            # the first visit makes the pair known: record, then plan
+            known[s, a], next_state[s, a], reward[s, a] = True, s_next, r
+            for _ in range(sweeps):                    # K in-place sweeps of value iteration on the model
+                residual = 0.0
+                for x in range(mdp.n_states):
+                    best = max(q_hat(x, b) for b in range(mdp.n_actions))
+                    residual, V[x] = max(residual, abs(best - V[x])), best
+                if residual < tol:
+                    break
+        rewards[t], s = r, s_next
+    return V, known, rewards
+
+
+small, tiny = CrawlerMDP(9, 13), CrawlerMDP(5, 7)  # CS188's crawler, and a smaller one for the slowest loop
+seed0 = seeds(1)[0]
+Q_dyna, r_dyna = dyna_q_by_hand(small, 3_000, seed0)
+lib_dyna = agents.dyna_q(small, 3_000, seeds=seeds(1), n_planning=50, alpha=0.5, gamma=0.99)
+dyna_same = np.array_equal(r_dyna, lib_dyna.rewards[0]) and np.allclose(Q_dyna, lib_dyna.Q[0], rtol=0, atol=1e-12)
+V_rmax, known_rmax, r_rmax = r_max_by_hand(small, 3_000, seed=seed0)
+lib_rmax = agents.r_max(small, 3_000, seeds=seeds(1), r_max=1.0, m=1, sweeps=20, gamma=0.99)
+rmax_same = np.array_equal(r_rmax, lib_rmax.rewards[0]) and np.array_equal(known_rmax, lib_rmax.model["known"][0])
+# pure exploration (ε = 1), so that the actions cannot depend on how equal priorities were ordered
+Q_ps, _ = prioritized_sweeping_by_hand(tiny, 4_000, seed0, n_planning=20, epsilon=1.0)
+lib_ps = agents.prioritized_sweeping(tiny, 4_000, seeds=seeds(1), n_planning=20, alpha=0.5, gamma=0.99, epsilon=1.0)
+ps_gap = np.abs(Q_ps - lib_ps.Q[0]).max() / np.abs(lib_ps.Q[0]).max()
+display(Markdown(
+    f"* Dyna-Q (n = 50) on `CrawlerMDP(9, 13)`, 3,000 steps: {'identical to' if dyna_same else 'different from'} "
+    f"`agents.dyna_q`, reward for reward.\n"
+    f"* R-MAX (m = 1, K = 20, R_max = 1), 3,000 steps: {'identical to' if rmax_same else 'different from'} `agents.r_max`, "
+    f"with {known_rmax.sum()} of {known_rmax.size} pairs known at the end.\n"
+    f"* Prioritized sweeping (n = 20) on `CrawlerMDP(5, 7)`, 4,000 steps of pure exploration: its Q-table is within "
+    f"**{ps_gap:.0e}** of `agents.prioritized_sweeping`'s, relative to the largest Q-value (tolerance 10⁻³).\n\n"
+    "The library compiles each loop with numba; on the full crawler Dyna-Q's 51 updates per real step would take the "
+    "plain loop minutes, the compiled one a fraction of a second per seed."
+))
+
+# %% slideshow={"slide_type": "skip"}
+assert dyna_same and rmax_same and ps_gap < 1e-3
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. How far ahead does optimism reach?
@@ -257,7 +402,7 @@ check = ClaimCheck(act=13, title="The model-based pivot")
 check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,000 real steps", "< 10,000 steps",
           [claims.at_most("the bound |S|·|A|·m·H for R_max = max R", bound_guaranteed, 10_000),
            claims.at_least("share of seeds where the guaranteed R-MAX reaches 85 % of v* in 10k",
-                           claims.bootstrap_interval(np.array([t is not None for t in t85_guaranteed]), np.mean), 1.0,
+                           claims.proportion(np.array([t is not None for t in t85_guaranteed])), 1.0,
                            "= 100 %")],
           setup=f"R-MAX with m = 1, K = 20 sweeps, γ = {GAMMA}, 10,000 steps, 10 seeds; ε = 15 % of v* (the t85 criterion) "
                 "in the bound; the guaranteed R-MAX has R_max = the largest reward",

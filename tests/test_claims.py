@@ -147,3 +147,36 @@ def test_a_second_seed_set_moves_seeds_and_outputs(tmp_path, monkeypatch):
     monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "minus one")
     with pytest.raises(ValueError, match="CRAWLERLIB_SEED_BASE"):
         seeds(3)
+
+
+def test_an_optimum_on_a_grid_is_known_to_its_neighbours():
+    grid = [1_000, 2_000, 4_000, 8_000]
+    assert claims.grid_optimum(grid, 2, (4_000, 4_000)) == (4_000, 2_000, 8_000)
+    assert claims.grid_optimum(grid, 0, (1_000, 4_000)) == (1_000, 1_000, 4_000)   # the bootstrap may say more
+    assert claims.grid_optimum(grid, 3, (8_000, 8_000)) == (8_000, 4_000, 8_000)   # an edge stays an edge
+    with pytest.raises(ValueError, match="grid"):
+        claims.grid_optimum([3, 2, 1], 0, (1, 1))
+    with pytest.raises(ValueError, match="index"):
+        claims.grid_optimum(grid, 4, (1, 1))
+
+
+def test_a_ratio_of_intervals_is_the_widest_they_allow():
+    assert claims.ratio_of((8.0, 6.0, 10.0), (2.0, 1.0, 4.0)) == (4.0, 1.5, 10.0)
+    assert claims.ratio_of(3.0, 1.5) == (2.0, 2.0, 2.0)
+    with pytest.raises(ValueError, match="positive"):
+        claims.ratio_of((1.0, -1.0, 2.0), 1.0)
+
+
+def test_a_share_of_seeds_gets_an_exact_binomial_interval():
+    share, low, high = claims.proportion(np.zeros(10, dtype=bool))
+    assert share == 0 and low == 0 and high == pytest.approx(1 - 0.05 ** (1 / 10))  # the rule of three's cousin
+    share, low, high = claims.proportion(np.ones(10, dtype=bool))
+    assert share == 1 and high == 1 and low == pytest.approx(0.05 ** (1 / 10))
+    share, low, high = claims.proportion(np.array([True, False] * 20))
+    assert share == 0.5 and low < 0.5 < high and high - low < 0.3
+    # none failing of 10 cannot establish "never": the verdict is inconclusive, not holds
+    assert claims.at_most("failures", claims.proportion(np.zeros(10, dtype=bool)), 0.0).verdict == INCONCLUSIVE
+    with pytest.raises(ValueError, match="outcomes"):
+        claims.proportion([0.5, 1.0])
+    with pytest.raises(ValueError, match="outcomes"):
+        claims.proportion(np.array([], dtype=bool))

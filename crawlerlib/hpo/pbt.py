@@ -47,6 +47,22 @@ class PBTResult:
     interval: int = 0
 
 
+def exploit_explore(scores, hyper, rng, quantile: float = 0.25) -> list:
+    """One PBT tournament: ``[(loser, winner, the winner's hyperparameters perturbed), ...]``.
+
+    The members are ranked by ``scores``; each of the lowest ``quantile`` picks a random member of
+    the highest ``quantile`` (exploit) and takes its hyperparameters, each multiplied by 0.8 or
+    1.25, γ through 1 − γ (explore). ``rng`` is a NumPy generator; ``hyper`` a list of dicts.
+    """
+    order = np.argsort(scores)
+    n_swap = max(1, int(round(quantile * len(scores))))
+    moves = []
+    for loser in order[:n_swap]:
+        winner = int(rng.choice(order[-n_swap:]))
+        moves.append((int(loser), winner, _perturb(hyper[winner], rng)))
+    return moves
+
+
 def _perturb(h, rng):
     out = {}
     for k, v in h.items():
@@ -104,12 +120,9 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
         result.velocity[:, k] = rewards[:, lo:lo + interval].mean(axis=1).reshape(members, subs).mean(axis=1)
         if k == n_segments - 1:
             break
-        order = np.argsort(result.velocity[:, k])
-        n_swap = max(1, int(round(quantile * members)))
-        for loser in order[:n_swap]:
-            winner = int(rng.choice(order[-n_swap:]))
+        for loser, winner, perturbed in exploit_explore(result.velocity[:, k], hyper, rng, quantile):
             before = dict(hyper[loser])
-            hyper[loser] = _perturb(hyper[winner], rng)
+            hyper[loser] = perturbed
             copied = variant == "baseline"
             if copied:  # the winner's table, in the loser's body: its own state is kept
                 Q[loser * subs:(loser + 1) * subs] = Q[winner * subs:(winner + 1) * subs]
