@@ -33,6 +33,7 @@ from IPython.display import Image, Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, drawing, exercises, metrics, physics, planning, plotting, seeds
 from crawlerlib.claims import PARTLY, ClaimCheck, settled_in
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -120,6 +121,18 @@ display(Markdown(
 # the optimum. That changes the shape of the story. The question is not whether model-free learning
 # *can* find the gait, but **how much experience it needs**. Act 12 measures this carefully, and act 14 compares
 # it with the model-based agents, which need far less.
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"The crawler's best possible gait moves the body **{v_star:.4f}** units per step, a {len(cycle)}-step cycle: "
+    "this optimum, v*, is computed exactly (act 11) and every learner is measured against it.",
+    f"Plain Q-learning after 100,000 steps peaks at **{np.median(pct_100k):.0f} %** of v* (median of 10 seeds): "
+    "the plateau the study reports.",
+    f"With ten times the experience and its exploration stretched to match, it reaches **{np.median(pct_1m):.0f} %**: "
+    "the plateau is a matter of experience, which acts 12 and 14 measure.",
+    f"It first moves at a tenth of v* after a median of {int(np.median(moving)):,} steps, the yardstick for "
+    "the model-based agents of act 14.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

@@ -32,6 +32,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, drawing, exercises, metrics, physics, planning, plotting, seeds
 from crawlerlib.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -294,6 +295,18 @@ for action in [3, 3, 3, 3, 3, 3, 1, 3, 3, 3]:
     total += reward
 display(Markdown(f"Ten steps through Gymnasium: state {observation}, joint angles θ = {info['theta']:.3f}, "
                  f"φ = {info['phi']:.3f}, body at x = {info['x']:.3f} (the sum of the rewards, {total:.3f})."))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"The crawler is a deterministic MDP of **{mdp.n_states:,} states** and {mdp.n_actions} actions; its reward, Δx, "
+    "follows the four cases of the tip's geometry.",
+    f"From {zero_share:.0%} of the states no move pays anything; reward lives where the tip touches the ground, and "
+    f"the optimal gait sits {corner_distance:.2f} of the grid from the nearest corner, near the start.",
+    f"Value iteration's Q* satisfies the Bellman equation to {bellman_residual:.0e}; with γ = 0.99 the agent looks about "
+    f"{1 / (1 - 0.99):.0f} steps ahead, and the goal, velocity, is an average reward (v* = {v_star:.4f}).",
+    f"The glossary's metrics on one population: max_v {spread.median:.3f} (IQR {spread.q25:.3f}–{spread.q75:.3f}), "
+    f"greedy_v {np.median(example_greedy):.3f}. Acts 3 to 15 use these words without explaining them again.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercises

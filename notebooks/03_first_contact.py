@@ -40,6 +40,7 @@ from matplotlib.animation import FuncAnimation
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
 from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
 from crawlerlib.claims import FAILS, ClaimCheck, within
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -52,7 +53,29 @@ v_star = planning.max_mean_cycle(mdp)
 # tie-breaking, the update, and the bookkeeping of rewards. Every term of the update has a job:
 # `r` is what the step paid, `γ · max Q[s']` is the table's estimate of everything that follows,
 # and α sets how far one surprise moves the entry. The random numbers come from the run's own
-# generator (`seed_states`), the same stream the library's agent uses.
+# generator (`seed_states`), the same stream the library's agent uses. One piece is left for you,
+# the update itself (exercise 3.1); the loop below then runs with your code.
+
+# %% [markdown] slideshow={"slide_type": "fragment"}
+# **Exercise 3.1: the update.** Write the Q-learning update of one transition (s, a, r, s′): move
+# Q(s, a) a fraction α of the way to the target r + γ max over a′ of Q(s′, a′), and return the table.
+# The check tries random tables and recognises the usual slips (a lost γ, the wrong state in the max).
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def q_update(Q, s, a, r, s_next, alpha, gamma):
+    """Q after one Q-learning update of the pair (s, a)."""
+    # BEGIN SOLUTION
+    target = r + gamma * Q[s_next].max()
+    Q[s, a] += alpha * (target - Q[s, a])
+    return Q
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("3.1", q_update)
+# exercises.hint("3.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("3.1").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "subslide"}
 def greedy_with_random_ties(q_row, rng):
@@ -82,27 +105,30 @@ def q_learning_by_hand(mdp, budget, seed, alpha, gamma, eps_start=1.0, eps_end=0
         else:
             a = greedy_with_random_ties(Q[s], rng)       # exploit
         s_next, r = mdp.T[s, a], mdp.R[s, a]
-        target = r + gamma * Q[s_next].max()             # what this step says Q[s, a] should be
-        Q[s, a] += alpha * (target - Q[s, a])            # move part of the way there
+        Q = q_update(Q, s, a, r, s_next, alpha, gamma)   # exercise 3.1: move Q[s, a] towards r + γ max Q[s']
         rewards[t] = r
         s = s_next
     return Q, rewards
 
 
 small = CrawlerMDP(9, 13)  # CS188's resolution: plain Python is slow, so a smaller crawler and budget
-by_hand_Q, by_hand_rewards = q_learning_by_hand(small, budget=20_000, seed=seeds(1)[0], alpha=0.5, gamma=0.95)
-fast = agents.q_learning(small, budget=20_000, seeds=seeds(1), alpha=0.5, gamma=0.95)
-same_run = np.array_equal(by_hand_rewards, fast.rewards[0]) and np.array_equal(by_hand_Q, fast.Q[0])
-display(Markdown(
-    f"On `CrawlerMDP(9, 13)`, 20,000 steps: the plain loop and `agents.q_learning` give "
-    f"{'**the same run, step for step**' if same_run else '**different runs**'} (every reward and every Q-value "
-    f"identical; peak velocity {metrics.max_velocity(by_hand_rewards):.3f}). The library's version is the same loop "
-    "compiled by numba and run on all cores, one seed per thread: fast enough to train 10 seeds of 100,000 steps "
-    "on the full crawler in a fraction of a second, which is what lets every act of this course use many seeds."
-))
+if exercises.last("3.1").passed:
+    by_hand_Q, by_hand_rewards = q_learning_by_hand(small, budget=20_000, seed=seeds(1)[0], alpha=0.5, gamma=0.95)
+    fast = agents.q_learning(small, budget=20_000, seeds=seeds(1), alpha=0.5, gamma=0.95)
+    same_run = np.array_equal(by_hand_rewards, fast.rewards[0]) and np.array_equal(by_hand_Q, fast.Q[0])
+    display(Markdown(
+        f"On `CrawlerMDP(9, 13)`, 20,000 steps: the plain loop, with your `q_update`, and `agents.q_learning` give "
+        f"{'**the same run, step for step**' if same_run else '**different runs**'} (every reward and every Q-value "
+        f"identical; peak velocity {metrics.max_velocity(by_hand_rewards):.3f}). The library's version is the same loop "
+        "compiled by numba and run on all cores, one seed per thread: fast enough to train 10 seeds of 100,000 steps "
+        "on the full crawler in a fraction of a second, which is what lets every act of this course use many seeds."
+    ))
+else:
+    display(Markdown("*Finish exercise 3.1 above: this loop then runs with your `q_update`, and is compared step for "
+                     "step with the library's agent.*"))
 
-# %% slideshow={"slide_type": "skip"}
-assert same_run  # the loop on the page is the library's agent
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert same_run  # the loop on the page, with the solution of 3.1, is the library's agent
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's first run
@@ -241,30 +267,19 @@ from crawlerlib import widgets
 explorer = widgets.EpsilonTauExplorer(Q=movie.Q[0], mdp=mdp)
 explorer.show()
 
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "Q-learning with ε-greedy is a dozen lines of Python; the library runs the same loop compiled, with the same random "
+    "stream, so many seeds cost little.",
+    f"After the study's 30,000 steps it does not crawl: median peak **{np.median(peak):.3f}**, against the reported 0.38.",
+    f"The reported numbers belong to about 100,000 steps: peak {np.median(match[0]):.3f}, mean {np.median(match[1]):.3f}.",
+    f"Even then the crawling seeds flatten at {scan_peak[100_000][crawling].min():.3f}–{scan_peak[100_000][crawling].max():.3f}, "
+    f"{100 * np.median(scan_peak[100_000]) / v_star:.0f} % of v*: the plateau acts 4 to 12 try to raise.",
+])
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercises
 #
-# **Exercise 3.1: the update.** Write the Q-learning update of one transition (s, a, r, s′): move
-# Q(s, a) a fraction α of the way to the target r + γ max over a′ of Q(s′, a′), and return the table.
-# The check tries random tables and recognises the usual slips (a lost γ, the wrong state in the max).
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def q_update(Q, s, a, r, s_next, alpha, gamma):
-    """Q after one Q-learning update of the pair (s, a)."""
-    # BEGIN SOLUTION
-    target = r + gamma * Q[s_next].max()
-    Q[s, a] += alpha * (target - Q[s, a])
-    return Q
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("3.1", q_update)
-# exercises.hint("3.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("3.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
 # **Exercise 3.2: ε-greedy, as a distribution.** Return the probability of each action under ε-greedy
 # for Q-values `q`: every action gets ε/n, and the greedy share 1 − ε is split equally among the
 # actions tied for the maximum, because the course's agents break ties at random. (The ε/τ explorer

@@ -35,6 +35,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
 from crawlerlib.claims import FAILS, PARTLY, ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -142,6 +143,31 @@ display(Markdown(
     f"data suggest is an optimum that *saturates*: a fixed amount of exploration this recipe needs, whatever the budget. "
     f"Act 8 fits that properly."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+# one budget, two grids: the optimum at 50,000 steps from section 1 and from section 2
+first_grid = claims.grid_optimum(grid, best_50k.index, best_50k.ci)
+second_grid = claims.grid_optimum(fractions * 50_000, optima[50_000].index, optima[50_000].ci)
+common = (max(first_grid[1], second_grid[1]), min(first_grid[2], second_grid[2]))
+display(Markdown(
+    f"**One budget, two answers?** At 50,000 steps section 1's grid puts the optimum at {first_grid[0]:,.0f} and "
+    f"section 2's proportional grid at {second_grid[0]:,.0f}. Each is the best point *of its grid*, known only to within "
+    f"its neighbours and its bootstrap interval: {first_grid[1]:,.0f}–{first_grid[2]:,.0f} and "
+    f"{second_grid[1]:,.0f}–{second_grid[2]:,.0f}. "
+    + (f"The two intervals overlap on {common[0]:,.0f}–{common[1]:,.0f}: one optimum, measured twice, somewhere in that "
+       "range (act 8's 20-point grid gives a third reading of the same quantity)."
+       if common[0] <= common[1] else "The two intervals do not overlap: the grids disagree, and the data cannot say which is right.")
+))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"At a 50,000-step budget the mean velocity is an inverted U in the ε decay, with its top at **{grid[best_50k.index]:,}** "
+    f"(90 % interval {best_50k.ci[0]:,.0f}–{best_50k.ci[1]:,.0f}): near the budget, not at the study's 26,000.",
+    f"The study's own grid stopped at its best point, {grid[best_study]:,}: an optimum at the edge of a grid is not an optimum.",
+    f"Across budgets from {budgets[0]:,} to {budgets[-1]:,}, decay*/B runs from {ratios[0]:.2f} to {ratios[-1]:.2f}: the "
+    "optimal schedule does not scale with the budget (act 8 fits the laws).",
+    "A seed-averaged optimum with a bootstrap interval is the only honest way to read a noisy sweep.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

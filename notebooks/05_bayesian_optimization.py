@@ -34,11 +34,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
-from scipy.stats import norm
+from scipy import stats
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, hpo, metrics, plotting, seed, seeds
 from crawlerlib.agents import schedules
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 from crawlerlib.hpo.bayesopt import expected_improvement
 
 plotting.use_course_style()
@@ -152,7 +153,7 @@ def gp_posterior_by_hand(gp, x):
 def ei_by_hand(mean, var, best):
     sigma = np.sqrt(var)
     z = (mean - best) / sigma
-    return (mean - best) * norm.cdf(z) + sigma * norm.pdf(z)
+    return (mean - best) * stats.norm.cdf(z) + sigma * stats.norm.pdf(z)
 
 
 last_gp = bo2.gps[-1]
@@ -278,6 +279,18 @@ display(Markdown(
 # BO is also model-free, in a different sense: the GP models the *hyperparameter landscape*, not the
 # crawler. We are using a model where one is optional, and not learning one of the world, where it would
 # have helped most (acts 13 and 14).
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "BO models the landscape of hyperparameters with a GP and picks the next point by Expected Improvement; "
+    "the posterior and EI are a few lines of linear algebra, checked against the library.",
+    f"Over three 2-D searches, {late_near.mean():.0%} of EI's late choices lie within ×2 of the sweep's best decay "
+    f"({sweep_decay:,}).",
+    f"The 7-D search's winner scores {best7['value']:.3f} on its 3 seeds and {w.mean():.3f} on 20 fresh ones: the "
+    "winner's curse of a noisy search.",
+    f"Moving α beats the α = 0.5 sweep: the 2-D winner scores {two_d:.3f} against {sweep_value:.3f}. Tuning helps a "
+    "model-free agent, but within its plateau.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

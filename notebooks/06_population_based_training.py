@@ -37,6 +37,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, metrics, planning, plotting, seeds
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 from crawlerlib.hpo.pbt import BOUNDS
 
 plotting.use_course_style()
@@ -211,6 +212,16 @@ display(Markdown(
 # action a is worth *in posture s*, whatever posture the copying robot happens to be in now. All
 # members face the same MDP, so a winner's table is as valid for the loser as for the winner; the
 # loser simply continues from its own state with better estimates for every state.
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "PBT's step is a tournament between segments: the bottom quarter copies the top quarter and perturbs what it copied.",
+    f"Pure over Baseline, ratio of medians **{ratio:.2f}**, not the study's 5: copying a Q-table is sound, since Q is "
+    "indexed by state and every member faces the same MDP.",
+    f"The best run reaches {best_any:.3f} ({100 * best_any / v_star:.0f} % of v*), but most runs of every variant never "
+    "crawl: PBT here is a lottery over runs.",
+    "Compare search methods by their distribution over repeated runs: the tightest spread can be a spread of failures.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

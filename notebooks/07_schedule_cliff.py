@@ -36,6 +36,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seed, seeds, widgets
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -116,6 +117,15 @@ display(Markdown(f"After five generations the band is {trajectory.bands[-1][0]:,
 # %% slideshow={"slide_type": "subslide"}
 explorer = widgets.ScheduleExplorer(mdp, seeds=seeds(5), alpha=0.5, gamma=0.95)
 explorer.show()
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"The landscape along the ε decay has a cliff: stuck below **{cliff:,}** (mean v {np.mean(below):.4f}), crawling "
+    f"above ({np.mean(above):.3f}).",
+    f"The cliff sits at {cliff:,}, not 22,000, beyond the {BUDGET:,}-step budget: ε must still be exploring when training ends.",
+    f"The evolutionary band loop converges to {final:,.0f}, on the crawling side of the cliff.",
+    "The cliff is a property of random-walk exploration on this task; act 13's directed exploration does not need it.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

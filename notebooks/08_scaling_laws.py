@@ -34,6 +34,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, plotting, seed, seeds
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -120,6 +121,16 @@ display(Markdown(
     f"root-mean-square errors in log space are {rms(power):.2f} (power law) and {rms(saturation):.2f} (saturation); "
     f"the bootstrap intervals show how little {len(fit_budgets)} noisy optima pin down a law's parameters."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"Only {len(fit_budgets)} of {len(budgets)} budgets have a defined optimum: at {budgets[0]:,} steps nothing crawls.",
+    f"A power law fits decay* ∝ B^{power.b:.2f}, but its exponent's interval {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f} "
+    "cannot tell scaling from none.",
+    f"A saturating law puts the ceiling at T∞ = {saturation.t_inf:,.0f} (interval {saturation.t_inf_ci[0]:,.0f}–"
+    f"{saturation.t_inf_ci[1]:,.0f}), not the study's 42,000.",
+    "A handful of noisy optima pins down little: bootstrap intervals on every fitted parameter say how little.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

@@ -34,6 +34,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -56,9 +57,15 @@ def axis_sweep(name, values, base):
 def table(name, results, reported):
     rows = [f"| {name} | decay* | 90 % interval | best mean v | best max_v (median) | study's decay* |", "| ---: | ---: | --- | ---: | ---: | ---: |"]
     for v, (result, best) in results.items():
-        rows.append(f"| {v} | {decays[best.index]:,} | {best.ci[0]:,.0f}–{best.ci[1]:,.0f} | {best.value:.3f} | "
+        at_edge = best.index in (0, len(decays) - 1)  # an optimum at the edge of the grid is not an optimum (act 4)
+        decay_text = f"undefined: the grid's edge, {decays[best.index]:,}" if at_edge else f"{decays[best.index]:,}"
+        interval = "—" if at_edge else f"{best.ci[0]:,.0f}–{best.ci[1]:,.0f}"
+        rows.append(f"| {v} | {decay_text} | {interval} | {best.value:.3f} | "
                     f"{np.median(result.max_v[best.index]):.3f} | {reported.get(v, '—')} |")
-    return "\n".join(rows)
+    edges = [v for v, (_, best) in results.items() if best.index in (0, len(decays) - 1)]
+    note = (f"\n\nFor {name} = {', '.join(map(str, edges))} the best decay is the first or last of the grid: nothing there "
+            "crawls enough for the schedule to matter, so no optimum is defined." if edges else "")
+    return "\n".join(rows) + note
 
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -143,6 +150,18 @@ display(Markdown(
     f"discount's doing. Only from γ ≈ {first_optimal:.3f} does the objective ask for the optimal gait, and the remaining "
     f"gap at γ = 0.99 ({learned[4]:.3f} against {at[0.99]:.3f}) is what exploration has to close."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "The optimal decay moves with the recipe: " + " / ".join(f"{decays[alpha_axis[a][1].index] / 1000:.0f}k" for a in alphas)
+    + " for α = " + ", ".join(map(str, alphas)) + " at γ = 0.95.",
+    f"γ decides what the optimal policy is: the γ-optimal gait reaches v* only from γ ≈ {first_optimal:.3f}; at γ = 0.8 "
+    f"it runs at {at[0.8]:.3f}.",
+    f"The γ = 0.95 plateau ({learned[3]:.3f}) is the γ = 0.95 optimum ({at[0.95]:.3f}): those agents found what their "
+    "objective asked for.",
+    f"At γ = 0.99 the gap between the learner ({learned[4]:.3f}) and its objective's optimum ({at[0.99]:.3f}) is what "
+    "exploration has to close (acts 12 to 14).",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercises

@@ -37,6 +37,7 @@ from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning,
 from crawlerlib.agents import map_processes
 from crawlerlib.agents.deep_q import MLP, state_features
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 from crawlerlib.experiments import RECIPE
 
 plotting.use_course_style()
@@ -275,6 +276,16 @@ display(Markdown(
     "after it happened, so it blurs *which* action earned the reward and credits whatever came next. Discounting "
     "already does the useful part, valuing the unpaid recovery moves for the stroke that follows them."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "A DQN step is a TD target from a target network, a Huber loss, and the chain rule through two ReLU layers; "
+    "the hand-written gradient matches the library's.",
+    f"On the angles, the DQN beats tabular Q-learning: median max_v {dqn_med:.3f} against {tab_med:.3f}, with a wider spread.",
+    f"Replay alone lifts the table to {replay_med:.3f}, and a network without generalisation (one-hot) reaches "
+    f"{np.median(one_hot_v):.3f}: the rest of the angle DQN's edge is generalisation.",
+    f"Training on a 50-step mean of the reward collapses the DQN to {np.median(dqn_v[50]):.3f}: smoothing blurs credit.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

@@ -42,6 +42,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
 from crawlerlib.claims import BY_CONSTRUCTION, ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets
@@ -88,34 +89,52 @@ display(Markdown(
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
-# **Value iteration, on the page.** The whole algorithm is four lines of NumPy: `R + γ V[T]` backs
-# up every (state, action) pair at once, and the maximum over actions is the new V. We run it on
-# CS188's `CrawlerMDP(9, 13)` and compare with the library.
+# **Value iteration, on the page.** The whole algorithm is a few lines of NumPy: `R + γ V[T]` backs
+# up every (state, action) pair at once, and the maximum over actions is the new V. You write it
+# (exercise 11.1); it is then run on CS188's `CrawlerMDP(9, 13)` and compared with the library.
+
+# %% [markdown] slideshow={"slide_type": "fragment"}
+# **Exercise 11.1: value iteration, in a few lines of NumPy.** Given the tables `T` (next state) and
+# `R` (reward), both (n_states, 4), start from V = 0 and repeat V ← max over a of R + γ V[T] until the
+# largest change is below `tol`. Return V. The check compares it with the library on the 9 × 13
+# crawler at γ = 0.9.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def my_value_iteration(T, R, gamma, tol):
+    """The optimal discounted values V* of the deterministic MDP (T, R)."""
+    # BEGIN SOLUTION
+    V = np.zeros(T.shape[0])
+    while True:
+        V_new = (R + gamma * V[T]).max(axis=1)
+        if np.abs(V_new - V).max() < tol:
+            return V_new
+        V = V_new
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("11.1", my_value_iteration)
+# exercises.hint("11.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("11.1").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "subslide"}
-def value_iteration_by_hand(T, R, gamma, tol):
-    """V*, the greedy policy and the number of sweeps, by repeated Bellman optimality backups."""
-    V, sweeps = np.zeros(T.shape[0]), 0
-    while True:
-        Q = R + gamma * V[T]                  # Q(s, a) = R(s, a) + γ V(T(s, a)), all pairs at once
-        V_new, sweeps = Q.max(axis=1), sweeps + 1
-        if np.abs(V_new - V).max() < tol:     # the Bellman residual
-            return V_new, Q.argmax(axis=1), sweeps
-        V = V_new
-
-
 small = CrawlerMDP(9, 13)
-V_hand, policy_hand, sweeps_hand = value_iteration_by_hand(small.T, small.R, GAMMA, 1e-8)
 vi_small = planning.value_iteration(small, gamma=GAMMA, tol=1e-8)
-vi_agrees = np.allclose(V_hand, vi_small.V, atol=1e-6) and (policy_hand == vi_small.policy).all()
-display(Markdown(
-    f"On 117 states: {sweeps_hand} sweeps by hand, {vi_small.iterations} in the library; values and policy "
-    f"{'identical' if vi_agrees else 'different'} (largest difference in V {np.abs(V_hand - vi_small.V).max():.1e}). "
-    "The library's version is the same backup compiled by numba, which matters when a sweep over tolerances, "
-    "or act 9's thirty-five values of γ, calls it many times."
-))
+if exercises.last("11.1").passed:
+    V_hand = my_value_iteration(small.T, small.R, GAMMA, 1e-8)
+    policy_hand = (small.R + GAMMA * V_hand[small.T]).argmax(axis=1)
+    vi_agrees = np.allclose(V_hand, vi_small.V, atol=1e-6) and (policy_hand == vi_small.policy).all()
+    display(Markdown(
+        f"On CS188's 117 states, your value iteration and the library's ({vi_small.iterations} sweeps) give "
+        f"{'the same values and the same greedy policy' if vi_agrees else 'different answers'} (largest difference in V "
+        f"{np.abs(V_hand - vi_small.V).max():.1e}). The library's version is the same backup compiled by numba, which "
+        "matters when a sweep over tolerances, or act 9's thirty-five values of γ, calls it many times."
+    ))
+else:
+    display(Markdown("*Finish exercise 11.1 above: your value iteration is then compared here with the library's.*"))
 
-# %% slideshow={"slide_type": "skip"}
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert vi_agrees
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
@@ -155,30 +174,51 @@ display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**;
 # D_{k−1}(u) + r(u → v), and with n states the maximum mean cycle is
 #
 # $$v^* = \max_v \; \min_{0 \le k < n} \frac{D_n(v) - D_k(v)}{n - k} .$$
+#
+# You write it (exercise 11.2), and it is checked against the library.
 
-# %% slideshow={"slide_type": "subslide"}
-def karp_by_hand(T, R):
-    """The maximum mean cycle of the graph s → T[s, a] with edge rewards R[s, a] (Karp 1978)."""
+# %% [markdown] slideshow={"slide_type": "fragment"}
+# **Exercise 11.2: Karp's recurrence.** v\* is the best mean reward of any cycle of the transition graph.
+# Karp computes D_k(v), the largest total reward of a k-step walk ending in v (D_0 = 0), then
+# v\* = max over v of min over k < n of (D_n(v) − D_k(v))/(n − k). Write `karp(T, R)` for tables with n
+# states; the check compares it with `planning.max_mean_cycle` on random graphs.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def karp(T, R):
+    """The maximum mean reward of a cycle of the deterministic graph (T, R)."""
+    # BEGIN SOLUTION
     n = T.shape[0]
-    source, target, reward = np.repeat(np.arange(n), T.shape[1]), T.ravel(), R.ravel()
     D = np.full((n + 1, n), -np.inf)
     D[0] = 0.0
-    for k in range(1, n + 1):  # best k-step walk into each state: extend the best (k−1)-step walks by one edge
-        np.maximum.at(D[k], target, D[k - 1][source] + reward)
-    with np.errstate(invalid="ignore"):
-        ratio = (D[n] - D[:n]) / (n - np.arange(n))[:, None]
-    ratio[~np.isfinite(D[:n])] = np.inf      # no k-step walk into v: that k does not constrain v
-    worst_k = ratio.min(axis=0)
-    return worst_k[np.isfinite(D[n])].max()
+    for k in range(1, n + 1):
+        for u in range(n):
+            for a in range(T.shape[1]):
+                D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
+    best = -np.inf
+    for v in range(n):
+        if np.isfinite(D[n, v]):
+            best = max(best, min((D[n, v] - D[k, v]) / (n - k) for k in range(n) if np.isfinite(D[k, v])))
+    return best
+    # END SOLUTION
 
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("11.2", karp)
+# exercises.hint("11.2")  # uncomment for a hint
 
-karp_hand = karp_by_hand(small.T, small.R)
-karp_agrees = np.isclose(karp_hand, planning.max_mean_cycle(small), atol=1e-12)
-display(Markdown(f"On 117 states: **{karp_hand:.6f}** by hand, {planning.max_mean_cycle(small):.6f} in the library "
-                 f"({'equal' if karp_agrees else 'different'}). The library runs the same recurrence compiled, on the "
-                 "full crawler's 1,872 states and 7,488 edges."))
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("11.2").passed  # the instructor edition's solution passes its check
 
-# %% slideshow={"slide_type": "skip"}
+# %% slideshow={"slide_type": "subslide"}
+if exercises.last("11.2").passed:
+    karp_hand = karp(small.T, small.R)
+    karp_agrees = np.isclose(karp_hand, planning.max_mean_cycle(small), atol=1e-12)
+    display(Markdown(f"On 117 states: **{karp_hand:.6f}** from your recurrence, {planning.max_mean_cycle(small):.6f} "
+                     f"from the library ({'equal' if karp_agrees else 'different'}). The library runs the same recurrence "
+                     "compiled, on the full crawler's 1,872 states and 7,488 edges."))
+else:
+    display(Markdown("*Finish exercise 11.2 above: your recurrence is then compared here with the library's.*"))
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert karp_agrees
 
 # %% slideshow={"slide_type": "subslide"}
@@ -310,63 +350,16 @@ fig.tight_layout()
 plotting.save(fig, "optimal_policy.png")
 plt.show()
 
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercises
-#
-# **Exercise 11.1: value iteration, in a few lines of NumPy.** Given the tables `T` (next state) and
-# `R` (reward), both (n_states, 4), start from V = 0 and repeat V ← max over a of R + γ V[T] until the
-# largest change is below `tol`. Return V. The check compares it with the library on the 9 × 13
-# crawler at γ = 0.9.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def my_value_iteration(T, R, gamma, tol):
-    """The optimal discounted values V* of the deterministic MDP (T, R)."""
-    # BEGIN SOLUTION
-    V = np.zeros(T.shape[0])
-    while True:
-        V_new = (R + gamma * V[T]).max(axis=1)
-        if np.abs(V_new - V).max() < tol:
-            return V_new
-        V = V_new
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("11.1", my_value_iteration)
-# exercises.hint("11.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("11.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 11.2: Karp's recurrence.** v\* is the best mean reward of any cycle of the transition graph.
-# Karp computes D_k(v), the largest total reward of a k-step walk ending in v (D_0 = 0), then
-# v\* = max over v of min over k < n of (D_n(v) − D_k(v))/(n − k). Write `karp(T, R)` for tables with n
-# states; the check compares it with `planning.max_mean_cycle` on random graphs.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def karp(T, R):
-    """The maximum mean reward of a cycle of the deterministic graph (T, R)."""
-    # BEGIN SOLUTION
-    n = T.shape[0]
-    D = np.full((n + 1, n), -np.inf)
-    D[0] = 0.0
-    for k in range(1, n + 1):
-        for u in range(n):
-            for a in range(T.shape[1]):
-                D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
-    best = -np.inf
-    for v in range(n):
-        if np.isfinite(D[n, v]):
-            best = max(best, min((D[n, v] - D[k, v]) / (n - k) for k in range(n) if np.isfinite(D[k, v])))
-    return best
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("11.2", karp)
-# exercises.hint("11.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("11.2").passed  # the instructor edition's solution passes its check
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"The crawler is deterministic ({probe.deterministic_fraction:.3f} of repeated pairs agree), so dynamic programming "
+    "on its tables is exact.",
+    f"Value iteration converges in {vi.iterations} sweeps at tolerance 10⁻⁸ (833 is a tolerance near {tol_833:.0e}); "
+    f"Karp's recurrence gives v* = {v_star:.4f} with no discount at all.",
+    f"π* runs a {len(cycle)}-step gait and reaches x = 500 in {pi_star_steps_500} steps; tabular learners needed a median "
+    f"of {int(np.median(train_steps_500)):,} steps of training to get that far.",
+    f"The study's π* at 0.901 is the 1000-step window's excess over v* (bound {window_bound:.4f}), not more than optimal.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -36,6 +36,7 @@ from IPython.display import Markdown, display
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
 from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 from crawlerlib.experiments import RECIPE
 
 plotting.use_course_style()
@@ -261,6 +262,18 @@ display(Markdown(
     + ". ε-greedy keeps paying for its fixed ε = 0.1 on every pull; UCB (c = 1) and Thompson sampling have "
     "largely stopped exploring the bad arms."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "The count bonus changes the update, UCB1 the choice; both are a few lines added to act 3's loop, checked step for "
+    "step against the library.",
+    f"More time alone does not help ε-greedy ({np.median(max_v[fixed]):.3f} at 1M with the 100k schedule); more time "
+    f"with the schedule stretched does: **{np.median(max_v[scaled]):.3f}**, {100 * np.median(max_v[scaled]) / v_star:.0f} % "
+    "of v*.",
+    f"The count bonus does no better than ε-greedy ({np.median(max_v['count 100k']):.3f} at 100k).",
+    f"UCB1 spends {ucb_top:.0%} of its steps in 100 states: an untried action is tried first everywhere, and it never gets "
+    "going.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercises

@@ -40,6 +40,7 @@ from matplotlib.colors import ListedColormap
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
 from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run generator
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -349,6 +350,17 @@ display(Markdown(
     f"**{bound_guaranteed:,.0f}** steps. The crawler is easy for the *tuned* R-MAX for reasons the bound does not see: a "
     f"deterministic world needs one visit per pair, and a short-sighted optimism never has to learn most pairs."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    "Dyna-Q, prioritized sweeping and R-MAX are act 3's loop plus a model: replayed, replayed in order of surprise, or "
+    "planned on with optimism.",
+    f"R-MAX with R_max = 1 reaches 85 % of v* on {len(reached)} of 10 seeds within 10,000 steps, knowing "
+    f"{known_end:,} of {mdp.n_states * 4:,} pairs in one run.",
+    f"It explores as a front, but leaves {long_half_known:,} states half-known for 1,000 steps or more.",
+    f"R_max = 1 is a heuristic: the R-MAX with a guarantee (R_max = {r_top:.2f}) reaches 85 % on "
+    f"{len(reached_guaranteed)} of 10 seeds, and its bound is {bound_guaranteed:,.0f} steps.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

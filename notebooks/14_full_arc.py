@@ -34,6 +34,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting, seeds
 from crawlerlib.claims import BY_CONSTRUCTION, ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -267,6 +268,16 @@ display(Markdown(
     f"{np.median(kappa_sweep[1e-2]):.3f} at κ = 1e-2. The crawler never changes, so a bonus for pairs that *might have* changed "
     f"is pure distraction here. Dyna-Q+ was designed for changing environments (Sutton & Barto's shortcut maze)."
 ))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"Model-based agents reach near v* in a tenth of the experience: R-MAX's t85 is {rmax.t85_median:,} steps, "
+    f"ε-greedy's, with a million steps, {results[experiments.LONG_EPSILON_GREEDY.label].t85_median:,}.",
+    f"Dyna-Q and prioritized sweeping are bimodal over 10 seeds: {crawling_share(dyna.label):.0%} and "
+    f"{crawling_share(ps.label):.0%} of seeds reach 80 % of v*.",
+    f"R-MAX's model matches the true tables on every pair it knows ({sum(mismatches)} mismatches over {len(SEEDS)} seeds).",
+    f"R_max is an exploration knob: at R_max = 4 R-MAX learns almost every pair and peaks at {np.median(metrics.max_velocity(sweep[4.0].rewards)):.3f}.",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercises

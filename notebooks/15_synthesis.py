@@ -15,8 +15,9 @@
 # %% [markdown] slideshow={"slide_type": "slide"}
 # # Act 15 · Synthesis
 #
-# What did fifteen acts of experiments establish? This notebook draws the course's ladder, every
-# method against the optimum. It then gathers every claim check of every act into one table,
+# What did fifteen acts of experiments establish? This notebook draws the course's ladder, act 14's
+# line-up of learners against the optimum (the tuning methods of acts 4 to 8 and the DQN of act 10
+# are measured in their acts). It then gathers every claim check of every act into one table,
 # regenerated each time the course is built.
 #
 # **You will learn**
@@ -32,6 +33,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting, seeds
 from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -66,7 +68,7 @@ ax.axvline(100 * pi_star_window / v_star, color=plotting.OPTIMUM_COLOR, ls=":", 
            label=f"π*'s best 1000-step window: {100 * pi_star_window / v_star:.1f} %")
 ax.set_yticks(range(len(order)), [s.label for s in order])
 ax.set(xlabel="max_v as % of v* (bars: median of 10 seeds; dots: seeds)", xlim=(0, 125),
-       title="The ladder: every method of the course against the optimum")
+       title="The ladder: act 14's line-up against the optimum")
 ax.legend(loc="lower right")
 fig.tight_layout()
 plotting.save(fig, "ladder.png")
@@ -103,11 +105,24 @@ display(Markdown(f"""
    model-free agent. What tuning did not do is close the gap in sample efficiency.
 4. **When you can learn the model, learn the model.** R-MAX's learned model matches the true tables exactly (act 14), and
    planning on it is what makes it fast.
-5. **Reproducibility needs many seeds.** With 10 seeds Dyna-Q, Dyna-Q+ and prioritized sweeping turn out to be
-   *bimodal*, and three seeds would have hidden it. Every number in this course is a median over seeds, with its spread.
+5. **Reproducibility comes from the right inductive bias, not from luck.** The study saw all three of its R-MAX seeds
+   reach 0.901 and all three Dyna-Q+ seeds reach 0.87. Re-measured on more seeds: R-MAX peaks at or above 0.897 on
+   {np.sum(rmax.max_v >= 0.995 * 0.901)} of {len(SEEDS)} seeds (act 14 finds the rare miss over 60), while Dyna-Q+ reaches
+   0.87 on only {np.sum(by_label[experiments.FULL_ARC[4].label].max_v >= 0.87)} of {len(SEEDS)}: the model-based agents
+   are *bimodal*, which three seeds could not show. The right algorithm makes success likely; only many seeds show how likely.
 6. **Old papers still solve problems.** Karp (1978), Sutton (1990), Moore & Atkeson (1993), Brafman & Tennenholtz (2002):
    every exact answer and every efficient agent in this course comes from them.
 """))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"The ladder holds in shape: ε-greedy {np.median(eps.percent):.0f} %, count bonus {np.median(count.percent):.0f} %, "
+    f"Dyna-Q {np.median(dyna.percent):.0f} %, R-MAX {np.median(rmax.percent):.0f} % of v* (medians of 10 seeds).",
+    f"The gap is sample efficiency, not a wall: ε-greedy reaches 85 % of v* too, {long_eps.t85_median / rmax.t85_median:.0f}× "
+    "later than R-MAX.",
+    "R-MAX is not free of tuning: R_max and the planning effort K decide between success and failure (act 14).",
+    "Every number here is re-measured when the notebook runs, and every verdict follows one rule (act 15's table).",
+])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Claim check
@@ -176,9 +191,13 @@ assert exercises.last("15.1").passed  # the instructor edition's solution passes
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Closing
-#
-# The robot arm crawls at v\*, and we can prove nothing crawls faster. The course found the same broad
-# arc as the study: a model-based agent closes, with ten thousand steps, a gap that model-free learning
-# needed a hundred times more experience to close. The course also found that the gap was never a wall,
-# that a few of the study's numbers belong to budgets it did not state, and that "no hyperparameters"
-# is too strong a word for R-MAX. Each of these findings is a cell you can re-run.
+
+# %% slideshow={"slide_type": "subslide"}
+display(Markdown(
+    "The robot arm crawls at v\\*, and we can prove nothing crawls faster. The course found the same broad arc as the "
+    f"study: a model-based agent closes, with ten thousand steps, a gap that model-free learning needed "
+    f"{long_eps.t85_median / rmax.t85_median:.0f} times more experience to close (t85: {rmax.t85_median:,} against "
+    f"{long_eps.t85_median:,} steps). The course also found that the gap was never a wall, that a few of the study's "
+    "numbers belong to budgets it did not state, and that \"no hyperparameters\" is too strong a word for R-MAX. Each of "
+    "these findings is a cell you can re-run."
+))

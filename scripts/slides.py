@@ -4,7 +4,8 @@
 
 The rules, so that each act presents as a talk of 12–30 slides with its widgets live:
 
-* the title and each ``##`` section open a new slide; other markdown cells a sub-slide;
+* the title and each ``##`` section open a new slide; other markdown cells a sub-slide, except an
+  exercise's task right after the text that sets it up, which is revealed on that slide (a fragment);
 * a code cell that shows something (a figure, a table, a widget, computed prose) gets a
   sub-slide of its own, so the output has the screen;
 * a code cell that shows nothing (set-up, definitions, saving), and every assertion cell, is
@@ -30,10 +31,14 @@ def is_assertions(cell) -> bool:
     return bool(lines) and all(line.startswith("assert") or line.startswith(("and ", "or ", ")")) for line in lines)
 
 
-def slide_type(cell, executed, first: bool) -> str:
+def slide_type(cell, executed, first: bool, previous=None) -> str:
     if cell.cell_type == "markdown":
         heading = cell.source.lstrip()
-        return "slide" if first or heading.startswith("## ") or heading.startswith("# ") else "subslide"
+        if first or heading.startswith("## ") or heading.startswith("# "):
+            return "slide"
+        if heading.startswith("**Exercise") and previous is not None and previous.cell_type == "markdown":
+            return "fragment"  # an exercise set inside a section: revealed on the slide that explains it
+        return "subslide"
     if is_assertions(cell) or not (executed is not None and executed.get("outputs")):
         return "skip"
     return "subslide"
@@ -51,7 +56,7 @@ def apply(source: Path) -> dict:
         if cell.cell_type == "code":
             match = executed[code_index] if code_index < len(executed) else None
             code_index += 1
-        kind = slide_type(cell, match, first=k == 0)
+        kind = slide_type(cell, match, first=k == 0, previous=notebook.cells[k - 1] if k else None)
         cell.metadata["slideshow"] = {"slide_type": kind}
         counts[kind] = counts.get(kind, 0) + 1
     config = jupytext.config.load_jupytext_config(str(source.parent))
