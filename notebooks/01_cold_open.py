@@ -66,6 +66,12 @@ display(Markdown("\n".join(rows)))
 #
 # Dynamic programming (act 11) computes the optimal policy π\* exactly. Here it is at work: from
 # the start state it settles within a few steps into a short repeating gait.
+#
+# Two words the whole course uses. A policy's **velocity** is how far it moves the body per step in
+# the long run. **v\*** is the largest velocity *any* policy can sustain: a number about the robot,
+# not about a learner, computed exactly from the rules of the world. A learner is then scored by the
+# best speed it ever reached over 1,000 consecutive steps, as a **percentage of v\***: 100 % means it
+# crawled as fast as anything can. (Act 2's glossary defines these and the course's other numbers.)
 
 # %% slideshow={"slide_type": "subslide"}
 vi = planning.value_iteration(mdp, gamma=0.99)

@@ -24,6 +24,9 @@
 # It explores ε-greedily: with probability ε a random action, otherwise the best one by the table
 # (ties broken at random). ε starts at 1 (pure exploration) and decays linearly.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * how the Q-table fills in as the agent explores, and how to read a learning curve;

@@ -20,6 +20,9 @@
 # and reports an inverted U with its optimum near 26,000 steps. It then repeats the sweep at other
 # budgets and finds the optimum scaling like decay\* ≈ 0.6·B.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * how to run a sweep properly: every configuration on the same seeds, the optimum of the

@@ -22,6 +22,9 @@
 # where the sweep pointed; that the 7-D search prefers a *rising* learning rate; that this mostly washes
 # out with more seeds; and that BO's best (≈0.34) is no better than the sweep's (0.38).
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * a GP surrogate with a Matérn-5/2 kernel whose length scales are fitted by maximum marginal likelihood;

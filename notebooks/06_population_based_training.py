@@ -22,6 +22,9 @@
 # only hyperparameters and beats it about 5×. Multi-seed PBT (each member three sub-agents) has the
 # tightest spread. And the best any variant reaches is still about 0.38.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * PBT's exploit/explore loop, and what exactly gets copied;
@@ -121,7 +124,7 @@ rows = ["| variant | best max_v per run: median [min–max] | runs above 0.3 | f
         "| --- | --- | ---: | ---: | ---: |"]
 for v, name in variants.items():
     q25, q75 = np.quantile(final[v], [0.25, 0.75])
-    rows.append(f"| {name} | {np.median(best[v]):.3f} [{best[v].min():.3f}–{best[v].max():.3f}] | {np.sum(best[v] > 0.3)} / 10 | "
+    rows.append(f"| {name} | {np.median(best[v]):.3f} [{best[v].min():.3f}–{best[v].max():.3f}] | {np.sum(best[v] > 0.3)} / {len(best[v])} | "
                 f"{np.median(final[v]):.3f} | {q75 - q25:.3f} |")
 display(Markdown("\n".join(rows)))
 

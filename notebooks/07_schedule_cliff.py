@@ -22,6 +22,9 @@
 # say which α, γ or budget; the course uses its first recipe (α = 0.5, γ = 0.95) and a 50,000-step
 # budget, the budget of its sweeps in act 4.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * to locate a sharp transition in a noisy landscape, with seeds;

@@ -20,6 +20,9 @@
 # and a saturation model with an asymptote T∞ ≈ 42,000, "the most exploration the task will benefit
 # from".
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * how to fit a scaling law to noisy optima, and put honest error bars on its parameters (a bootstrap over seeds);

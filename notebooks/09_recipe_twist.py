@@ -20,6 +20,9 @@
 # Below γ = 0.95 "the task cannot be learned", and γ = 0.99 beats γ = 0.95 (0.412 against 0.377) at the
 # cost of more exploration. Its conclusion: T∞ belongs to the recipe, not the task.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * to sweep a schedule along two other axes, at a budget large enough for the slowest setting;
@@ -40,15 +43,16 @@ plotting.use_course_style()
 mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 BUDGET = 300_000          # long enough for the slowest learner (α = 0.05)
-SEEDS = seeds(10)
+SEEDS = seeds(10)        # the α axis: C9.1 compares five optima with the study's
+GAMMA_SEEDS = seeds(6)   # the γ axis: its claims rest on exact values and on act 12's 100k runs
 decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
 
 
-def axis_sweep(name, values, base):
+def axis_sweep(name, values, base, seeds_=None):
     """For each value of the axis: the sweep over decays, and its seed-averaged optimum."""
     out = {}
     for v in values:
-        result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **(base | {name: v})) for d in decays], SEEDS,
+        result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **(base | {name: v})) for d in decays], seeds_ or SEEDS,
                            progress=False)
         out[v] = (result, hpo.best_config(result, key="eps_decay", metric="mean_v"))
     return out
@@ -99,7 +103,7 @@ axis_figure(alpha_axis, "α", "axis_sweep_alpha.png", "The α axis: stars mark e
 
 # %% slideshow={"slide_type": "subslide"}
 gammas = [0.8, 0.85, 0.9, 0.95, 0.99]
-gamma_axis = axis_sweep("gamma", gammas, dict(alpha=0.5))
+gamma_axis = axis_sweep("gamma", gammas, dict(alpha=0.5), seeds_=GAMMA_SEEDS)
 display(Markdown(table("γ", gamma_axis, {0.95: "31,000", 0.99: "77,000"})))
 axis_figure(gamma_axis, "γ", "axis_sweep_gamma.png", "The γ axis: stars mark each curve's optimal decay")
 
@@ -226,7 +230,7 @@ check.add("C9.2", "below γ = 0.95 the task cannot be learned (credit assignment
                           0.2, "≤ 0.2 (not learned)"),
            claims.at_least("fastest γ-optimal policy below 0.95 (exact)", max(at[g] for g in gammas[:3]), 0.5 * v_star,
                            "≥ v*/2 (a credit-assignment failure: the objective still asks for a fast gait)")],
-          setup=SETUP + "; α = 0.5",
+          setup=SETUP.replace(f"× {len(SEEDS)} seeds", f"× {len(GAMMA_SEEDS)} seeds") + "; α = 0.5",
           measured=f"Q-learning peaks {', '.join(f'{x:.3f}' for x in learned[:3])} at γ 0.8/0.85/0.9; "
                    f"the γ-optimal policies there run at {', '.join(f'{at[g]:.3f}' for g in gammas[:3])}",
           note="the low scores are real, but the cause is the objective: even a perfect learner with that γ would not crawl fast")
@@ -250,7 +254,7 @@ check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more explorat
                                              for g in (0.99, 0.95))), 1.0,
                            "≥ 1 (needs more exploration)")],
           setup="the study's budget, 100,000 steps, α = 0.5, 10 seeds, max_v at each γ's best decay (by mean_v); "
-                f"90 % bootstrap over seeds; also measured at {BUDGET:,} with {len(SEEDS)} seeds",
+                f"90 % bootstrap over seeds; also measured at {BUDGET:,} with {len(GAMMA_SEEDS)} seeds",
           measured=f"100k: {np.median(short_v[0.99]):.3f} vs {np.median(short_v[0.95]):.3f}, decay* {short_d[0.99]:,} vs "
                    f"{short_d[0.95]:,}; {BUDGET // 1000}k: {v99:.3f} vs {v95:.3f}, decay* {d99:,} vs {d95:,}")
 check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",

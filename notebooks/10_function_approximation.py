@@ -21,6 +21,9 @@
 # reports that this *hurts*: tabular Q-learning reaches about 0.41 on every seed, the DQN 0.41 only
 # sometimes and about 0.07 mostly. It then tries reward shaping. We re-run both.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * the parts of a DQN (an MLP, experience replay, a target network, Adam) and how to check a backward pass;
@@ -122,13 +125,17 @@ assert same_gradient and loss_after < loss
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Tabular against DQN, same recipe
 #
-# Both at 100,000 steps, γ = 0.99, the same ε schedule: tabular with 10 seeds, the DQN with 7. The two DQN
-# configurations run in parallel processes, one per core.
+# Both at 100,000 steps, γ = 0.99, the same ε schedule: tabular with 10 seeds, the DQN with 7. Every DQN
+# of this act trains here at once, in parallel processes on both cores: the four reward windows of
+# sections 2 to 4 and the one-hot control of section 2b (the slowest, started first).
 
 # %% slideshow={"slide_type": "subslide"}
 DQN = dict(mdp=mdp, budget=BUDGET, seeds=seeds(7), hidden=(32, 32), gamma=0.99)
 tabular = {w: agents.q_learning(mdp, budget=BUDGET, seeds=seeds(10), reward_window=w, **RECIPE) for w in (1, 10, 50, 200)}
-deep = dict(zip((1, 50), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (1, 50)])))
+jobs = {"one-hot": DQN | dict(features="one_hot"), **{w: DQN | dict(reward_window=w) for w in (1, 50, 10, 200)}}
+trained = dict(zip(jobs, map_processes(agents.dqn, list(jobs.values()))))
+one_hot = trained.pop("one-hot")
+deep = trained  # reward window → the DQN population trained with it
 tab_v = {w: metrics.max_velocity(r.rewards) for w, r in tabular.items()}
 dqn_v = {w: metrics.max_velocity(r.rewards) for w, r in deep.items()}
 tab_greedy = metrics.greedy_velocity(mdp, tabular[1].Q)
@@ -184,7 +191,6 @@ plt.show()
 replayed = agents.replay_q_learning(mdp, budget=BUDGET, seeds=seeds(10), **RECIPE)
 replay_v = metrics.max_velocity(replayed.rewards)
 replay_greedy = metrics.greedy_velocity(mdp, replayed.Q)
-one_hot = agents.dqn(**(DQN | dict(features="one_hot")), progress=True)
 one_hot_v = metrics.max_velocity(one_hot.rewards)
 one_hot_greedy = metrics.greedy_velocity(mdp, one_hot.Q.astype(float))
 tab_med, replay_med, dqn_med = np.median(tab_v[1]), np.median(replay_v), np.median(dqn_v[1])
@@ -248,10 +254,9 @@ plt.show()
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. The smoothing window, swept
 #
-# The remaining two DQN windows run in parallel again.
+# The DQNs for the windows 10 and 200 trained with the others, in section 2.
 
 # %% slideshow={"slide_type": "subslide"}
-deep.update(zip((10, 200), map_processes(agents.dqn, [DQN | dict(reward_window=w) for w in (10, 200)])))
 dqn_v = {w: metrics.max_velocity(deep[w].rewards) for w in sorted(deep)}
 windows = sorted(tab_v)
 fig, ax = plt.subplots(figsize=(7, 4))

@@ -23,6 +23,9 @@
 # reward. A problem like that is solved exactly by dynamic programming, and its best possible
 # speed is given by a graph algorithm from 1978.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * how to check empirically that an environment is deterministic, and rebuild its tables from a

@@ -20,6 +20,9 @@
 # the optimal cycle, and smarter exploration only partly helps. It tries three things: more time,
 # a count bonus, and UCB1.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * three ways to explore: ε-greedy, a count bonus β/√N(s,a) added to the reward, and UCB1;

@@ -20,6 +20,9 @@
 # forgets it. The crawler is small and deterministic, so there is an obvious alternative: *remember*
 # every transition, and plan with what you remember.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * **Dyna** (Sutton 1990): learn a model while you learn Q, and replay the model between real steps;

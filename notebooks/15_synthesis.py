@@ -20,6 +20,9 @@
 # are measured in their acts). It then gathers every claim check of every act into one table,
 # regenerated each time the course is built.
 #
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
 # **You will learn**
 #
 # * to read a comparison of methods against a *known* ceiling, and what "% of optimal" means;

@@ -45,3 +45,14 @@ def test_saving_through_the_contents_manager_leaves_the_sources_unchanged(tmp_pa
         manager.save(model, path)
         assert (folder / source.name).read_text() == source.read_text(), f"saving {source.name} rewrote it"
         assert (folder / f"{source.stem}.ipynb").exists(), "the paired notebook is written beside it"
+
+
+@pytest.mark.parametrize("source", sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("[0-9][0-9]_*.py")),
+                         ids=lambda p: p.stem)
+def test_every_act_teaches_its_words_and_ends_on_a_recap_before_its_claim_check(source):
+    text = source.read_text()
+    claim_check = text.index("Claim check")
+    assert "recap([" in text[:claim_check], "no recap before the claim check"
+    assert "check.expect(" in text, "the verdicts are not asserted"
+    if source.stem[:2] not in ("01", "02"):
+        assert "defined in act 2" in text[:text.index("You will learn")], "no pointer to act 2's glossary"

@@ -48,3 +48,16 @@ def test_map_processes_matches_a_plain_loop(small_mdp):
     parallel = map_processes(q_learning, calls, workers=2)
     serial = [q_learning(**c) for c in calls]
     assert all(np.array_equal(p.rewards, s.rewards) for p, s in zip(parallel, serial))
+
+
+def test_a_recap_has_three_to_five_points():
+    from crawlerlib.course import recap
+
+    text = recap(["one 1", "two 2", "three 3"])
+    assert text.startswith("**Recap") and text.count("\n* ") == 3
+    with pytest.raises(ValueError, match="3 to 5"):
+        recap(["one", "two"])
+    with pytest.raises(ValueError, match="points"):
+        recap("a single string")
+    with pytest.raises(ValueError, match="points"):
+        recap(["fine", "", "also fine"])
