@@ -22,7 +22,7 @@ class WidgetMoment:
 
 @dataclass(frozen=True)
 class Act:
-    number: int
+    number: int | str  # 1 … 15 for the acts, "A1" … for the appendices
     title: str
     notebook: str
     figures: tuple
@@ -30,6 +30,11 @@ class Act:
     discussion: str = ""
     exercise: str = ""
     widgets: tuple = ()
+
+    @property
+    def label(self) -> str:
+        """"Act 3" or "Appendix A1"."""
+        return f"Act {self.number}" if isinstance(self.number, int) else f"Appendix {self.number}"
 
 
 ACTS = (
@@ -144,6 +149,12 @@ ACTS = (
         exercise="Exercise 15.1 (checked): ranking the ladder; then pick one claim marked 'does not hold' and "
 
                  "design the control that would settle it."),
+    Act("A1", "A slippery floor", "A1_slippery_floor", ("slip_gain.png", "slip_learners.png"),
+        "moves that slip: planning in expectation, the optimal gain, and learners whose models assume determinism",
+        discussion="R-MAX with m = 1 was the best agent of the course on a firm floor and is among the worst on a "
+                   "slippery one. What assumption broke, and what does m > 1 cost?",
+        exercise="Exercise A1.1 (checked): the backup of a slippery move; then the open question, R-MAX with m = 3 "
+                 "and a longer budget."),
 )
 
 

@@ -302,6 +302,34 @@ def _check_count_bonus(answer):
     return True, "the count-bonus target r + β/√N(s,a) + γ max Q(s′, ·) is right on 10 cases"
 
 
+# --- appendix A1: a slippery move ------------------------------------------------------------------
+
+def _check_slippery_backup(answer):
+    from .mdp import CrawlerMDP
+    from .physics import SLIP_ACTION
+
+    rng = np.random.default_rng(21)
+    mdp = CrawlerMDP(5, 7)
+    for _ in range(12):
+        p, gamma = float(rng.uniform(0.05, 0.5)), 0.9
+        V = rng.normal(size=mdp.n_states)
+        s, a = int(rng.integers(mdp.n_states)), int(rng.integers(4))
+        slipped = SLIP_ACTION[a]
+        truth = (1 - p) * (mdp.R[s, a] + gamma * V[mdp.T[s, a]]) + p * (mdp.R[s, slipped] + gamma * V[mdp.T[s, slipped]])
+        got = _call(answer, mdp.T, mdp.R, V, s, a, p, gamma)
+        if _close(got, truth):
+            continue
+        if _close(got, mdp.R[s, a] + gamma * V[mdp.T[s, a]]):
+            return False, "you left out the slip: with probability p the move made is the next one of the cycle"
+        if _close(got, p * (mdp.R[s, a] + gamma * V[mdp.T[s, a]]) + (1 - p) * (mdp.R[s, slipped] + gamma * V[mdp.T[s, slipped]])):
+            return False, "the weights are swapped: the commanded move happens with probability 1 − p"
+        inverse = [1, 0, 3, 2][a]
+        if _close(got, (1 - p) * (mdp.R[s, a] + gamma * V[mdp.T[s, a]]) + p * (mdp.R[s, inverse] + gamma * V[mdp.T[s, inverse]])):
+            return False, "a slip is not the opposite move: it is the next of arm up → hand up → arm down → hand down"
+        return False, f"(s, a) = ({s}, {a}), p = {p:.2f}: expected {truth:.4f}, got {float(got):.4f}"
+    return True, "the backup of a slippery move, (1 − p)·[r + γV(s′)] + p·[r̃ + γV(s̃′)], is right on 12 cases"
+
+
 # --- act 4: a seed-averaged optimum ---------------------------------------------------------------
 
 #: decay × seed scores where the luckiest single run and the best average disagree
@@ -619,6 +647,9 @@ EXERCISES = {e.id: e for e in (
              "and return the table."),
     Exercise("3.2", "ε-greedy probabilities with random ties", _check_epsilon_greedy,
              "Every action gets ε/n. The remaining 1 − ε is shared equally by the actions whose Q equals the maximum."),
+    Exercise("A1.1", "the backup of a slippery move", _check_slippery_backup,
+             "Two outcomes: the move a itself with probability 1 − p, and physics.SLIP_ACTION[a] with probability p. "
+             "Each contributes its reward plus γ times the value of the state it leads to."),
     Exercise("4.1", "a seed-averaged optimum", _check_best_decay,
              "Average each row (one configuration) over its seeds, then take the configuration with the best mean."),
     Exercise("5.1", "Expected Improvement at a point", _check_ei,

@@ -1,8 +1,15 @@
-"""The discretised crawler as an exact, deterministic MDP with table lookups.
+"""The discretised crawler as an exact MDP with table lookups.
 
 ``CrawlerMDP`` compiles the continuous physics of :mod:`crawlerlib.physics` into two tables:
 ``T[s, a]``, the next state, and ``R[s, a]``, the reward Δx. Every agent and planner in the
 course reads these tables, so a learning step costs two array reads.
+
+``CrawlerMDP(..., slip=p)`` is the slippery floor of appendix A1: with probability p the
+commanded move is replaced by the next one in the cycle arm up → hand up → arm down → hand down
+(:data:`crawlerlib.physics.SLIP_ACTION`). ``T`` and ``R`` stay the tables of the move carried
+out, so each pair has two possible outcomes, given by :attr:`CrawlerMDP.successors`,
+:attr:`CrawlerMDP.probabilities` and :attr:`CrawlerMDP.outcome_rewards`; ``slip=0`` is the
+deterministic crawler of the acts.
 """
 
 from __future__ import annotations
@@ -23,6 +30,8 @@ class CrawlerMDP:
     n_arm, n_hand : int
         Number of arm and hand buckets (≥ 2 each). The study uses 36 × 52; CS188's own
         default is 9 × 13.
+    slip : float in [0, 1)
+        Probability that a move slips into the next move of the cycle (0: deterministic).
 
     Attributes
     ----------
@@ -43,6 +52,7 @@ class CrawlerMDP:
 
     n_arm: int = 36
     n_hand: int = 52
+    slip: float = 0.0
     T: np.ndarray = field(init=False, repr=False)
     R: np.ndarray = field(init=False, repr=False)
 
@@ -51,12 +61,33 @@ class CrawlerMDP:
     def __post_init__(self):
         n_arm = _validate.integer("n_arm", self.n_arm, low=2, high=physics.MAX_BUCKETS)
         n_hand = _validate.integer("n_hand", self.n_hand, low=2, high=physics.MAX_BUCKETS)
+        object.__setattr__(self, "slip", _validate.real("slip", self.slip, low=0.0, high=1.0, high_open=True))
         _validate.memory(n_arm * n_hand * 4 * 64.0, f"n_arm={n_arm} with n_hand={n_hand}")
         T, R = _compile_tables(n_arm, n_hand)
         T.flags.writeable = False
         R.flags.writeable = False
         object.__setattr__(self, "T", T)
         object.__setattr__(self, "R", R)
+
+    @property
+    def successors(self) -> np.ndarray:
+        """(n_states, 4, 2): the next state if the move is carried out, and if it slips."""
+        return np.stack([self.T, self.T[:, physics.SLIP_ACTION]], axis=2)
+
+    @property
+    def probabilities(self) -> np.ndarray:
+        """(n_states, 4, 2): the probabilities of the two outcomes of :attr:`successors`, 1 − slip and slip."""
+        return np.broadcast_to(np.array([1.0 - self.slip, self.slip]), self.T.shape + (2,)).copy()
+
+    @property
+    def outcome_rewards(self) -> np.ndarray:
+        """(n_states, 4, 2): the reward of each outcome (the Δx of the move carried out)."""
+        return np.stack([self.R, self.R[:, physics.SLIP_ACTION]], axis=2)
+
+    @property
+    def expected_rewards(self) -> np.ndarray:
+        """(n_states, 4): the expected reward of each pair, (1 − slip)·R[s, a] + slip·R[s, slipped a]."""
+        return (self.probabilities * self.outcome_rewards).sum(axis=2)
 
     @property
     def n_states(self) -> int:
@@ -97,10 +128,18 @@ class CrawlerMDP:
         i, j = self.decode(s)
         return self.theta[i], self.phi[j]
 
-    def step(self, s: int, a: int) -> tuple[int, float]:
-        """One transition: ``(next_state, reward)``, read from the tables."""
+    def step(self, s: int, a: int, rng=None) -> tuple[int, float]:
+        """One transition: ``(next_state, reward)``, read from the tables.
+
+        On a slippery floor pass a NumPy generator ``rng``: the move slips with probability ``slip``.
+        """
         s = _validate.state(s, self.n_states)
         a = _validate.action(a, self.n_actions)
+        if self.slip > 0:
+            if rng is None:
+                raise ValueError(f"rng=None is invalid: a crawler with slip={self.slip} needs a generator to step")
+            if rng.random() < self.slip:
+                a = int(physics.SLIP_ACTION[a])
         return int(self.T[s, a]), float(self.R[s, a])
 
     def simulate(self, s: int, a: int) -> tuple[int, float]:
@@ -119,7 +158,8 @@ class CrawlerMDP:
         return int(ni * self.n_hand + nj), float(physics.displacement(th[i], ph[j], th[ni], ph[nj]))
 
     def __repr__(self) -> str:
-        return f"CrawlerMDP(n_arm={self.n_arm}, n_hand={self.n_hand})"
+        slip = f", slip={self.slip:g}" if self.slip else ""
+        return f"CrawlerMDP(n_arm={self.n_arm}, n_hand={self.n_hand}{slip})"
 
 
 def _compile_tables(n_arm: int, n_hand: int) -> tuple[np.ndarray, np.ndarray]:

@@ -33,6 +33,9 @@ ACTION_NAMES = ("arm up", "arm down", "hand up", "hand down")
 ACTION_DELTAS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1)], dtype=np.int64)
 #: the action that undoes each action
 INVERSE_ACTION = np.array([ARM_DOWN, ARM_UP, HAND_DOWN, HAND_UP], dtype=np.int64)
+#: on a slippery floor, the move carried out instead of each commanded one: the next in the cycle
+#: arm up → hand up → arm down → hand down → arm up
+SLIP_ACTION = np.array([HAND_UP, HAND_DOWN, ARM_DOWN, ARM_UP], dtype=np.int64)
 
 
 def arm_angles(n_arm: int) -> np.ndarray:

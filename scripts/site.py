@@ -130,7 +130,7 @@ def instructors_guide(with_timings: bool) -> str:
         lines += ["The cell times are on the course site's copy of this guide, measured by each build "
                   "(`bash scripts/build.sh`), and printed by `bash scripts/bench.sh`.", ""]
     for act in ACTS:
-        lines += [f"## Act {act.number} · {act.title}", "", f"*{act.lesson}.* Notebook `notebooks/{act.notebook}.py`.", ""]
+        lines += [f"## {act.label} · {act.title}", "", f"*{act.lesson}.* Notebook `notebooks/{act.notebook}.py`.", ""]
         cells = _live_cells(act, timings.get(act.notebook))
         if with_timings:
             total = sum(t for _, _, t in cells if t is not None)
@@ -204,11 +204,12 @@ def build() -> None:
     for act in ACTS:
         shutil.copy(EXECUTED / f"{act.notebook}.ipynb", SOURCE / f"{act.notebook}.ipynb")
     home = ["# Teaching a Robot Arm to Crawl", "",
-            "A literate course in reinforcement learning on the CS188 crawler, in fifteen acts. Every claim of the study it "
+            "A literate course in reinforcement learning on the CS188 crawler, in fifteen acts and an appendix. "
+            "Every claim of the study it "
             "follows is re-run as an experiment: each act shows the reported number beside the measured one, and a verdict.",
             "", "![The optimal gait](figures/crawler_optimal.gif)", "", "## The course map", "",
             course_map(lambda act: f"{act.notebook}.ipynb"), "",
-            "The [table of every claim](claims.md) gathers the verdicts of all fifteen acts; the "
+            "The [table of every claim](claims.md) gathers the verdicts of all fifteen acts and the appendix; the "
             "[instructor's guide](instructors.md) plans a 50-minute session for each. The widgets are live when the "
             "notebooks run in Jupyter; here they appear as static snapshots."]
     (SOURCE / "index.md").write_text("\n".join(home) + "\n")

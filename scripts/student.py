@@ -2,6 +2,7 @@
 
     python scripts/student.py build   # build/student/*.ipynb
     python scripts/student.py run     # ... and execute them: every check must report ✗ ("not yet")
+                                      # (see runnable(): only what differs from the instructor edition)
 
 The notebooks in git are the instructor edition (the nbgrader convention of section 6 of the spec):
 
@@ -60,13 +61,37 @@ def build() -> list[Path]:
     return paths
 
 
+def _exercise_names(nb) -> set:
+    return {name for cell in nb.cells if "exercise" in cell.metadata.get("tags", [])
+            for name in re.findall(r"^def (\w+)", cell.source, re.M)}
+
+
+def runnable(nb):
+    """The cells of a student notebook that must run to test it, and whether that is all of them.
+
+    Its cells differ from the instructor edition's (which the notebook test has just executed)
+    only in the exercises. If no other cell uses a name an exercise defines, running the set-up
+    cell and the exercise and check cells tests everything that changed; otherwise (acts 3 and
+    11, whose algorithm on the page runs the student's function) the whole notebook runs.
+    """
+    names = _exercise_names(nb)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    others = [c for c in code if not {"exercise", "check"} & set(c.metadata.get("tags", []))]
+    if any(re.search(rf"\b{re.escape(n)}\b", c.source) for c in others for n in names):
+        return nb, True
+    keep = [code[0]] + [c for c in code if {"exercise", "check"} & set(c.metadata.get("tags", []))]
+    reduced = nbformat.v4.new_notebook(metadata=nb.metadata)
+    reduced.cells = keep
+    return reduced, False
+
+
 def run(paths: list[Path]) -> int:
     """Execute the student notebooks; each check cell must print a first line starting with ✗."""
     from nbconvert.preprocessors import ExecutePreprocessor
 
     failures = []
     for path in paths:
-        nb = nbformat.read(path, as_version=4)
+        nb, whole = runnable(nbformat.read(path, as_version=4))
         ExecutePreprocessor(timeout=900, kernel_name=KERNEL).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
         for cell in nb.cells:
             if "check" in cell.metadata.get("tags", []):
@@ -74,7 +99,8 @@ def run(paths: list[Path]) -> int:
                 first = text.strip().splitlines()[0] if text.strip() else ""
                 if not first.startswith("✗"):
                     failures.append(f"{path.name}: a check did not report ✗: {first!r}")
-        print(f"  {path.stem:<32} executed", flush=True)
+        print(f"  {path.stem:<32} executed ({'the whole notebook' if whole else 'set-up, exercises and checks'})",
+              flush=True)
     for failure in failures:
         print(failure, file=sys.stderr)
     return 1 if failures else 0

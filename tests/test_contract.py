@@ -20,6 +20,7 @@ from crawlerlib import CrawlerMDP, agents, claims, hpo, metrics, physics, planni
 from crawlerlib.agents import schedules
 
 SMALL = CrawlerMDP(3, 3)
+SLIPPERY = CrawlerMDP(3, 3, slip=0.1)
 HUGE = 10**13
 
 
@@ -170,7 +171,14 @@ CASES = [
     (physics.displacement, dict(theta0=0.0, phi0=-1.0, theta1=0.0, phi1=-1.2),
      dict(theta0=st.sampled_from([None, "a", np.nan]), phi1=st.sampled_from([None, np.inf, [[1.0, 2.0], [3.0]], "x"]))),
     (CrawlerMDP, dict(n_arm=3, n_hand=3),
-     dict(n_arm=st.one_of(bad_int(2), st.just(10**6)), n_hand=st.one_of(bad_int(2), st.just(10**6)))),
+     dict(n_arm=st.one_of(bad_int(2), st.just(10**6)), n_hand=st.one_of(bad_int(2), st.just(10**6)),
+          slip=bad_real(0.0, 1.0, high_open=True))),
+    (planning.expected_value_iteration, dict(mdp=SLIPPERY),
+     dict(mdp=BAD_TABLES, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1))),
+    (planning.average_reward, dict(mdp=SLIPPERY),
+     dict(mdp=BAD_TABLES, tol=bad_real(0.0, low_open=True), tau=bad_real(0.0, 1.0, low_open=True), max_iter=bad_int(1))),
+    (planning.policy_values_exact, dict(mdp=SLIPPERY, policy=np.zeros(n, dtype=int)),
+     dict(mdp=BAD_TABLES, policy=BAD_POLICY, gamma=BAD_GAMMA)),
     (schedules.linear, dict(start=1.0, end=0.1, length=10),
      dict(start=bad_real(), end=bad_real(), length=bad_int(1))),
     (hpo.sweep, dict(mdp=SMALL, configs=[dict(budget=1000)], seeds=[0], progress=False),

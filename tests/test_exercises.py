@@ -16,7 +16,7 @@ import pytest
 from crawlerlib import exercises, physics
 
 ROOT = Path(__file__).resolve().parents[1]
-CHECK = re.compile(r'exercises\.check\("([\d.]+)",\s*(\w+)\)')
+CHECK = re.compile(r'exercises\.check\("(A?[\d.]+)",\s*(\w+)\)')
 
 
 def _student_module():
@@ -115,6 +115,10 @@ def _by_average(a, b, gamma):
 def _ucb_log10(q, n, t, c):
     untried = np.flatnonzero(n == 0)
     return int(untried[0]) if untried.size else int(np.argmax(q + c * np.sqrt(np.log10(t) / n)))
+
+
+def _no_slip(T, R, V, s, a, p, gamma):
+    return R[s, a] + gamma * V[T[s, a]]
 
 
 def _bonus_over_n(r, n, beta, gamma, next_best):
@@ -219,6 +223,7 @@ MISTAKES = {
     "11.1": (_returns_q, "you returned Q"),
     "12.1": (_ucb_log10, "natural log"),
     "12.2": (_bonus_over_n, "not β/N"),
+    "A1.1": (_no_slip, "you left out the slip"),
     "14.1": (_window_start, "where the window *starts*"),
 }
 
@@ -257,3 +262,28 @@ def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
             if len(line) > 25:  # a distinctive solution line must not survive anywhere
                 assert all(line not in "\n".join(c.source for c in student.student_notebook(p).cells)
                            for p in (ROOT / "notebooks").glob("*.py")), line
+
+
+def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_used_later():
+    import nbformat
+
+    student = _student_module()
+
+    def notebook(*cells):
+        nb = nbformat.v4.new_notebook()
+        for source, tags in cells:
+            cell = nbformat.v4.new_code_cell(source)
+            cell.metadata["tags"] = tags
+            nb.cells.append(cell)
+        return nb
+
+    setup = ("import numpy as np", [])
+    exercise = ("def my_step(x):\n    ...", ["exercise"])
+    check = ('exercises.check("3.1", my_step)', ["check"])
+    heavy = ("train_for_an_hour()", [])
+    reduced, whole = student.runnable(notebook(setup, exercise, check, heavy))
+    assert not whole and [c.source for c in reduced.cells] == [setup[0], exercise[0], check[0]]
+    _, whole = student.runnable(notebook(setup, exercise, check, ("loop(my_step)", [])))
+    assert whole
+    wholes = {p.stem for p in sorted((ROOT / "notebooks").glob("*.py")) if student.runnable(student.student_notebook(p))[1]}
+    assert {"03_first_contact", "11_reckoning"} <= wholes

@@ -63,6 +63,34 @@ def explores(rng, epsilon):
     return uniform(rng) < epsilon
 
 
+@jit_inline
+def carried_out(a, slip, slip_action, rng):
+    """The move the robot actually makes: the commanded ``a``, or with probability ``slip`` the
+    next move of the cycle (``slip_action[a]``). No random number is drawn on a firm floor, so a
+    run with ``slip = 0`` is exactly the deterministic run."""
+    if slip > 0.0 and uniform(rng) < slip:
+        return slip_action[a]
+    return a
+
+
+def floor(mdp, n_actions: int) -> tuple[float, np.ndarray]:
+    """``(slip, slip_action)`` of ``mdp``: its probability of slipping (0 unless it has ``slip``)."""
+    from ..physics import SLIP_ACTION
+
+    slip = getattr(mdp, "slip", 0.0)
+    slip = _validate.real("mdp.slip", slip, low=0.0, high=1.0, high_open=True)
+    if slip > 0 and n_actions != len(SLIP_ACTION):
+        raise ValueError(f"mdp.slip={slip} is invalid for {n_actions} actions: the slip cycle needs the crawler's 4")
+    return slip, (SLIP_ACTION.copy() if slip > 0 else np.arange(n_actions, dtype=np.int64))
+
+
+def firm_floor_only(mdp, agent: str) -> None:
+    """Refuse a slippery MDP in an agent whose model assumes one outcome per pair."""
+    if getattr(mdp, "slip", 0.0):
+        raise ValueError(f"mdp.slip={mdp.slip} is invalid for {agent}: its model stores one outcome per pair, "
+                         "so it needs a deterministic MDP (use q_learning, dyna_q or r_max with m > 1)")
+
+
 @dataclass(frozen=True)
 class TabularRuns:
     """A population of training runs.
@@ -119,6 +147,8 @@ class Population:
     rewards: np.ndarray
     rng: np.ndarray
     stop: np.ndarray
+    slip: float = 0.0
+    slip_action: np.ndarray = None
 
     @classmethod
     def create(cls, mdp, budget, seeds, alpha, gamma, extra_bytes_per_step: int = 0) -> Population:
@@ -131,8 +161,9 @@ class Population:
         n = len(seeds)
         check_memory(n * (budget * (8 + extra_bytes_per_step) + T.size * 24), f"budget={budget} with {n} seeds")
         shape = (n,) + T.shape
+        slip, slip_action = floor(mdp, T.shape[1])
         return cls(T, R, start, budget, seeds, alpha_s, gamma, np.zeros(shape), np.zeros(shape, dtype=np.int64),
-                   np.empty((n, budget)), seed_states(seeds), new_stop_flag())
+                   np.empty((n, budget)), seed_states(seeds), new_stop_flag(), slip, slip_action)
 
     @property
     def n_runs(self) -> int:

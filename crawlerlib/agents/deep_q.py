@@ -24,7 +24,7 @@ import numpy as np
 
 from .. import _validate
 from ..planning._tables import start_state, tables
-from ._core import TabularRuns, check_memory, exploration_schedule
+from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
 
 FEATURES = ("angles", "one_hot")
 
@@ -255,6 +255,7 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
         ``Q`` is every network's Q(φ(s), ·) over all states at the end; ``config['sync_steps']``
         lists the steps at which the target network was synced.
     """
+    firm_floor_only(mdp, "dqn")
     T, R = tables(mdp)
     start = start_state(mdp, None)
     budget = _validate.positive_int("budget", budget)

@@ -22,14 +22,14 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit, randint
-from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, row_max
+from ._core import Population, TabularRuns, carried_out, exploration_schedule, explores, greedy_action, row_max
 from ._parallel import CHECK_MASK, run_all
 from .schedules import schedule_value
 
 
 @jit
 def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rng, Q, N, rewards,
-               model_next, model_reward, last_tried, seen_pairs, stop):
+               model_next, model_reward, last_tried, seen_pairs, stop, slip, slip_action):
     n_actions = Q.shape[1]
     n_seen = 0
     s = start
@@ -37,7 +37,8 @@ def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rn
         if stop[0] != 0:  # one load a step: cheap beside the n planning updates
             return
         a = randint(rng, n_actions) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
-        s_next, r = T[s, a], R[s, a]
+        move = carried_out(a, slip, slip_action, rng)  # on a slippery floor the model keeps the latest outcome
+        s_next, r = T[s, move], R[s, move]
         step_size = schedule_value(alpha, t)
         Q[s, a] += step_size * (r + gamma * row_max(Q, s_next) - Q[s, a])
         if N[s, a] == 0:
@@ -91,7 +92,8 @@ def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, al
 
     def run(k):
         dyna_q_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, n_planning, kappa, pop.rng[k],
-                   pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k], pop.stop)
+                   pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k], pop.stop,
+                   pop.slip, pop.slip_action)
 
     run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
     config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=pop.budget, n_planning=n_planning, kappa=kappa,

@@ -24,7 +24,7 @@ import numpy as np
 from .. import _validate
 from .._numba import jit, randint
 from . import _heap
-from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, row_max
+from ._core import Population, TabularRuns, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
 from ._parallel import CHECK_MASK, run_all
 from .schedules import schedule_value
 
@@ -94,6 +94,7 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
         ``model``: per run, the deterministic model the queue replays from (``next`` state and
         ``reward`` of every pair) and the ``known`` mask of pairs tried at least once.
     """
+    firm_floor_only(mdp, "prioritized_sweeping")
     pop = Population.create(mdp, budget, seeds, alpha, gamma)
     n_planning = _validate.integer("n_planning", n_planning, low=1)
     theta = _validate.real("theta", theta, low=0.0)

@@ -17,7 +17,7 @@ import numpy as np
 from .. import _validate
 from .._numba import jit, randint
 from . import exploration as _exploration
-from ._core import Population, TabularRuns, check_memory, exploration_schedule, explores, greedy_action, row_max
+from ._core import Population, TabularRuns, carried_out, check_memory, exploration_schedule, explores, greedy_action, row_max
 from ._parallel import CHECK_MASK, new_stop_flag, run_all
 from .exploration import COUNT, EPSILON, directed_action, reward_bonus
 from .schedules import Schedule, constant, make, schedule_value
@@ -25,14 +25,16 @@ from .schedules import Schedule, constant, make, schedule_value
 
 @jit
 def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng, Q, N, rewards, values, every,
-                   recent, stop):
+                   recent, stop, slip, slip_action):
     """One agent's training run; writes ``Q``, visit counts ``N`` and per-step ``rewards``, and
     returns the state it ends in (so a run can be continued in segments, as PBT does).
 
     ``alpha`` and ``explore`` are encoded schedules; if ``every`` > 0 the state values
     max_a Q(s, a) are copied into ``values`` every ``every`` steps. If ``recent`` holds w > 1
     slots, the update learns from the mean reward of the last w steps (reward shaping). The
-    run returns early when ``stop[0]`` is set (Ctrl-C; see :mod:`._parallel`).
+    run returns early when ``stop[0]`` is set (Ctrl-C; see :mod:`._parallel`). On a slippery
+    floor (``slip`` > 0) the move carried out may differ from the one chosen; the agent learns
+    about the one it chose.
     """
     window, recent_sum = recent.shape[0], 0.0
     scores = np.empty((1, Q.shape[1]))  # scratch row for UCB1's argmax
@@ -46,7 +48,8 @@ def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng,
             a = randint(rng, Q.shape[1]) if explores(rng, level) else greedy_action(Q, s, rng)  # random ties
         else:
             a = directed_action(Q, N, s, t, strategy, level, c, rng, scores)  # Boltzmann, UCB1
-        s_next, r = T[s, a], R[s, a]
+        move = carried_out(a, slip, slip_action, rng)
+        s_next, r = T[s, move], R[s, move]
         N[s, a] += 1
         learned = r
         if window > 1:  # shaped reward: the mean Δx of the last `window` steps
@@ -65,7 +68,7 @@ def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng,
 
 
 def q_learning_segment(T, R, state: int, steps: int, *, alpha: float, gamma: float, epsilon: float, rng, Q, N,
-                       rewards, stop=None) -> int:
+                       rewards, stop=None, slip: float = 0.0, slip_action=None) -> int:
     """Continue one ε-greedy Q-learning run for ``steps`` steps with constant α, γ and ε.
 
     For PBT, which trains members in segments and changes their hyperparameters in between:
@@ -75,7 +78,8 @@ def q_learning_segment(T, R, state: int, steps: int, *, alpha: float, gamma: flo
     empty = np.zeros((0, T.shape[0]))
     return int(q_learning_run(T, R, state, steps, constant(alpha).as_array(), gamma, constant(epsilon).as_array(),
                               EPSILON, 0.0, rng, Q, N, rewards, empty, 0, np.zeros(1),
-                              new_stop_flag() if stop is None else stop))
+                              new_stop_flag() if stop is None else stop, slip,
+                              np.arange(T.shape[1], dtype=np.int64) if slip_action is None else slip_action))
 
 
 def q_learning(
@@ -157,9 +161,10 @@ def q_learning(
     def run(k):
         q_learning_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, strategy, constant_c,
                        pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(reward_window),
-                       pop.stop)
+                       pop.stop, pop.slip, pop.slip_action)
 
     run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "Q-learning", stop=pop.stop)
     config = dict(agent="q_learning", budget=pop.budget, alpha=pop.alpha, gamma=pop.gamma, exploration=exploration,
-                  schedule=explore, constant=constant_c, record_every=record_every, reward_window=reward_window)
+                  schedule=explore, constant=constant_c, record_every=record_every, reward_window=reward_window,
+                  slip=pop.slip)
     return pop.result(config, values=values)

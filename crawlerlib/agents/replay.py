@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit, randint
-from ._core import Population, check_memory, exploration_schedule, explores, greedy_action, row_max
+from ._core import Population, check_memory, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
 from ._parallel import CHECK_MASK, run_all
 from .schedules import schedule_value
 
@@ -79,6 +79,7 @@ def replay_q_learning(mdp, budget: int, seeds, alpha=0.5, gamma: float = 0.99, b
     train_every = _validate.positive_int("train_every", train_every)
     warmup = _validate.integer("warmup", warmup, low=1)
     target_sync = _validate.positive_int("target_sync", target_sync)
+    firm_floor_only(mdp, "replay_q_learning")
     pop = Population.create(mdp, budget, seeds, alpha, gamma)
     explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
     capacity = min(buffer, pop.budget)

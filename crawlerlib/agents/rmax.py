@@ -23,7 +23,7 @@ import numpy as np
 from .. import _validate
 from .._numba import jit, seed_states, uniform
 from ..planning._tables import start_state, tables
-from ._core import TabularRuns, check_memory, greedy_action
+from ._core import TabularRuns, carried_out, check_memory, floor, greedy_action
 from ._parallel import CHECK_MASK, new_stop_flag, run_all
 
 
@@ -67,7 +67,7 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 
 @jit
 def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
-              outcomes, reward_sum, reward_mean, known, known_at, states, stop):
+              outcomes, reward_sum, reward_mean, known, known_at, states, stop, slip, slip_action):
     n_actions = R.shape[1]
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))
@@ -78,7 +78,8 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
         for a in range(n_actions):
             scores[0, a] = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, s, a)
         a = greedy_action(scores, 0, rng)  # the agents' tie rule: uniform among the best
-        s_next, r = _sample_next(next_states, cum_probs, s, a, rng), R[s, a]
+        move = carried_out(a, slip, slip_action, rng)  # a slippery floor: the move may not be the one chosen
+        s_next, r = _sample_next(next_states, cum_probs, s, move, rng), R[s, move]
         if not known[s, a]:
             outcomes[s, a, N[s, a]] = s_next
             reward_sum[s, a] += r
@@ -161,10 +162,12 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     known_at = np.full((n_runs, n_states, n_actions), -1, dtype=np.int64)
     states = np.zeros((n_runs, budget), dtype=np.int64)
     rng, stop = seed_states(seeds), new_stop_flag()
+    slip, slip_action = floor(mdp, n_actions)
 
     def run(k):
         r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
-                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop)
+                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop, slip,
+                  slip_action)
 
     run_all(run, n_runs, progress=_validate.flag("progress", progress) and "R-MAX", stop=stop)
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])

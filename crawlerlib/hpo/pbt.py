@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _seeding, _validate
+from ..agents._core import firm_floor_only
 from ..agents._parallel import new_stop_flag, run_all
 from ..agents.qlearning import q_learning_segment
 from ..planning._tables import start_state, tables
@@ -77,6 +78,7 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     """Run population-based training; see the module docstring for the variants."""
     if not isinstance(variant, str) or variant not in VARIANTS:
         raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
+    firm_floor_only(mdp, "pbt")
     T, R = tables(mdp)
     start = start_state(mdp, None)
     members = _validate.integer("members", members, low=4, high=10_000)

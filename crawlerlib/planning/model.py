@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate, physics
-from .._numba import jit, randint, seed_states
+from .._numba import jit, randint, seed_states, uniform
 from ._tables import start_state
 
 
@@ -69,20 +69,25 @@ def empirical_model(states, actions, next_states, rewards, n_states: int, n_acti
 
 
 @jit
-def _walk_buckets(n_arm, n_hand, start, steps, rng):
-    """Uniformly random joint moves on the bucket grid, by index arithmetic alone (no tables)."""
+def _walk_buckets(n_arm, n_hand, start, steps, rng, slip, slip_action):
+    """Uniformly random joint moves on the bucket grid, by index arithmetic alone (no tables).
+
+    On a slippery floor the move made is, with probability ``slip``, the next one of the cycle;
+    the commanded action is what gets recorded.
+    """
     states = np.empty(steps, dtype=np.int64)
     actions = np.empty(steps, dtype=np.int64)
     next_states = np.empty(steps, dtype=np.int64)
     s = start
     for t in range(steps):
         a = randint(rng, 4)
+        move = slip_action[a] if slip > 0.0 and uniform(rng) < slip else a
         i, j = s // n_hand, s % n_hand
-        if a == 0:
+        if move == 0:
             i = min(i + 1, n_arm - 1)
-        elif a == 1:
+        elif move == 1:
             i = max(i - 1, 0)
-        elif a == 2:
+        elif move == 2:
             j = min(j + 1, n_hand - 1)
         else:
             j = max(j - 1, 0)
@@ -95,7 +100,8 @@ def _walk_buckets(n_arm, n_hand, start, steps, rng):
 def random_walk(mdp, steps: int, seed: int = 0, start=None):
     """A uniformly random walk, with rewards recomputed from the continuous physics.
 
-    Returns ``(states, actions, next_states, rewards)``. The moves use bucket arithmetic and
+    Returns ``(states, actions, next_states, rewards)``; on a slippery floor (``mdp.slip``) a
+    move slips as the MDP says, and ``actions`` are the commanded ones. The moves use bucket arithmetic and
     the rewards :func:`crawlerlib.physics.displacement`, so nothing is read from ``mdp.T`` or
     ``mdp.R``: the walk is an independent witness of what the tables should say.
     """
@@ -106,7 +112,8 @@ def random_walk(mdp, steps: int, seed: int = 0, start=None):
     _validate.memory(steps * 40.0, f"steps={steps}")
     seed = _validate.integer("seed", seed, low=0)
     rng = seed_states([seed])[0]
-    s, a, s2 = _walk_buckets(mdp.n_arm, mdp.n_hand, start_state(mdp, start), steps, rng)
+    slip = float(getattr(mdp, "slip", 0.0))
+    s, a, s2 = _walk_buckets(mdp.n_arm, mdp.n_hand, start_state(mdp, start), steps, rng, slip, physics.SLIP_ACTION)
     (th0, ph0), (th1, ph1) = mdp.angles(s), mdp.angles(s2)
     r = np.where(s == s2, 0.0, physics.displacement(th0, ph0, th1, ph1))
     return s, a, s2, r

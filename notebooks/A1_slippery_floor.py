@@ -1,0 +1,370 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     notebook_metadata_filter: -jupytext.text_representation.jupytext_version,-jupytext.text_representation.format_version
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python (crawlerlib)
+#     language: python
+#     name: crawlerlib
+# ---
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# # Appendix A1 · A slippery floor
+#
+# Every act so far had a deterministic robot: press "hand down" and the hand goes down. Real
+# floors slip. Here, with probability p, the commanded move is replaced by the next one of the cycle
+# arm up → hand up → arm down → hand down → arm up (the rule of a maze in one of the course's
+# source documents, where an agent slips with probability 0.1). Each pair (s, a) now has two possible
+# outcomes, and everything the course computed exactly has to be computed *in expectation*.
+#
+# *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
+# % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
+#
+# **You will learn**
+#
+# * to write a stochastic MDP's transition probabilities and expected rewards, and plan on them;
+# * why Karp's maximum mean cycle no longer gives the best velocity, and what does (relative value iteration);
+# * how Q-learning, Dyna-Q and R-MAX degrade when the world stops being deterministic;
+# * what a small maze with a slippery floor says about γ, ε and the learning rate.
+
+# %% slideshow={"slide_type": "skip"}
+# %matplotlib inline
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, physics, planning, plotting, seed, seeds
+from crawlerlib.claims import ClaimCheck
+from crawlerlib.course import recap
+
+plotting.use_course_style()
+SLIPS = [0.0, 0.05, 0.1, 0.2]
+firm = CrawlerMDP()
+v_star = planning.max_mean_cycle(firm)
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## 1. The slip rule, exactly
+#
+# `CrawlerMDP(slip=p)` keeps the tables `T` and `R` of the moves themselves and adds, for every
+# pair, its two outcomes: the commanded move with probability 1 − p, and the slipped move with
+# probability p. Its expected reward is (1 − p)·R(s, a) + p·R(s, ã), with ã the next move of the cycle.
+
+# %% slideshow={"slide_type": "subslide"}
+slippery = CrawlerMDP(slip=0.1)
+nxt, prob, rew = planning.stochastic.outcome_tables(slippery)
+s0 = slippery.start
+rows = ["| commanded move | carried out (p) → state, Δx | slipped (p) → state, Δx | expected Δx |", "| --- | --- | --- | ---: |"]
+for a in range(4):
+    rows.append(f"| {physics.ACTION_NAMES[a]} | {physics.ACTION_NAMES[a]} ({prob[s0, a, 0]:.2f}) → {slippery.decode(nxt[s0, a, 0])}, "
+                f"{rew[s0, a, 0]:+.3f} | {physics.ACTION_NAMES[physics.SLIP_ACTION[a]]} ({prob[s0, a, 1]:.2f}) → "
+                f"{slippery.decode(nxt[s0, a, 1])}, {rew[s0, a, 1]:+.3f} | {slippery.expected_rewards[s0, a]:+.3f} |")
+stochastic_rows = np.allclose(prob.sum(axis=2), 1.0) and (prob >= 0).all()
+display(Markdown("From the start state " + str(slippery.decode(s0)) + ", slip 0.1:\n\n" + "\n".join(rows)
+                 + f"\n\nEvery row of the {slippery.n_states * 4:,} pairs' outcome probabilities sums to 1: "
+                 f"{'a stochastic matrix' if stochastic_rows else 'NOT a stochastic matrix'}."))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## 2. Planning in expectation
+#
+# The Bellman optimality equation now averages over the outcomes:
+#
+# $$Q^*(s, a) = \sum_{k} p_k \,\big[r_k + \gamma \max_{a'} Q^*(s'_k, a')\big].$$
+#
+# **Why Karp no longer applies.** On a firm floor a policy *chooses* its cycle, and Karp finds the
+# best cycle of the graph. With a slip the robot cannot follow a cycle: every move may land it
+# elsewhere, and what a policy controls is a Markov chain over states. Its velocity is the chain's
+# long-run average reward, its **gain**. The best gain is found by **relative value iteration**:
+# iterate the undiscounted backup h ← max_a Σ p_k (r_k + h(s′_k)) and subtract h at a reference state
+# each time, so the values stay bounded; the amount subtracted converges to the gain. (A "lazy" chain,
+# which stays put with probability ½, makes the iteration converge even on a firm floor, where every
+# policy is periodic.)
+
+# %% slideshow={"slide_type": "subslide"}
+gains = {p: planning.average_reward(CrawlerMDP(slip=p), tol=1e-9) for p in SLIPS}
+discounted = {p: planning.expected_value_iteration(CrawlerMDP(slip=p), gamma=0.99, tol=1e-8) for p in SLIPS}
+rows = ["| slip p | optimal gain (relative value iteration) | % of the firm floor's v\\* | (1 − γ)·V\\*(start), γ = 0.99 |",
+        "| ---: | ---: | ---: | ---: |"]
+for p in SLIPS:
+    rows.append(f"| {p} | {gains[p].gain:.4f} | {100 * gains[p].gain / v_star:.0f} % | {(1 - 0.99) * discounted[p].V[firm.start]:.4f} |")
+karp_agrees = abs(gains[0.0].gain - v_star) < 1e-8
+display(Markdown("\n".join(rows) + f"\n\nAt p = 0 relative value iteration gives {gains[0.0].gain:.6f}, Karp {v_star:.6f}: "
+                 + ("the same number, computed by a method that also works when moves slip." if karp_agrees else "they DISAGREE.")))
+
+# %% slideshow={"slide_type": "subslide"}
+fig, ax = plt.subplots(figsize=(6.5, 4))
+ax.plot(SLIPS, [gains[p].gain for p in SLIPS], "o-", color="k", label="optimal gain (exact)")
+ax.axhline(v_star, color="gray", ls=":", label=f"firm floor v* = {v_star:.3f} (Karp)")
+ax.set(xlabel="slip probability p", ylabel="best long-run velocity", ylim=(0, 1.0),
+       title="How much a slippery floor costs the best possible crawl")
+ax.legend()
+fig.tight_layout()
+plotting.save(fig, "slip_gain.png")
+plt.show()
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise A1.1: one backup on a slippery floor.** Write the value of commanding move `a` in
+# state `s` when the floor slips with probability `p`: the move itself with probability 1 − p, the
+# next move of the cycle (`physics.SLIP_ACTION[a]`) with probability p, each worth its reward plus
+# γ times the value `V` of the state it leads to. This is one entry of the backup above.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def slippery_backup(T, R, V, s, a, p, gamma):
+    """Σ over the two outcomes of commanding a in s: probability × (reward + γ V(next state))."""
+    # BEGIN SOLUTION
+    slipped = physics.SLIP_ACTION[a]
+    carried = R[s, a] + gamma * V[T[s, a]]
+    return (1 - p) * carried + p * (R[s, slipped] + gamma * V[T[s, slipped]])
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("A1.1", slippery_backup)
+# exercises.hint("A1.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("A1.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Does the determinism probe of act 11 notice?** It walks at random and checks that every pair
+# always gave the same outcome.
+
+# %% slideshow={"slide_type": "subslide"}
+probes = {p: planning.determinism_probe(CrawlerMDP(slip=p), steps=200_000, seed=seed(11)) for p in (0.0, 0.1)}
+display(Markdown(" ".join(
+    f"Slip {p}: {r.deterministic_fraction:.3f} of the repeated pairs always gave the same outcome, and the rebuilt "
+    f"model disagrees with the tables on {r.table_mismatches:,} pairs." for p, r in probes.items())
+    + " The probe detects the slip at once: a table of one outcome per pair no longer describes the world."))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## 3. The learners on a slippery floor
+#
+# The agents of the acts, unchanged but for the floor: they choose a move, the move may slip, and
+# they learn about the move they chose. Q-learning (100,000 steps) and Dyna-Q (n = 50, 30,000 steps)
+# with the recipe of act 9; R-MAX with m = 1, the tuned R_max = 1 (30,000 steps), which trusts one
+# visit per pair, and with m = 3, which averages three. 10 seeds each (5 for R-MAX, whose planning after
+# every new pair makes it the slowest); every score as a percentage of
+# the *slippery* optimum, the gain at that p.
+
+# %% slideshow={"slide_type": "subslide"}
+LEARNERS = {
+    "Q-learning": lambda m: agents.q_learning(m, 100_000, seeds=seeds(10), alpha=0.5, gamma=0.99),
+    "Dyna-Q n = 50": lambda m: agents.dyna_q(m, 30_000, seeds=seeds(10), n_planning=50, alpha=0.5, gamma=0.99),
+    "R-MAX m = 1": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), r_max=1.0, m=1),
+    "R-MAX m = 3": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), r_max=1.0, m=3),
+}
+score = {name: {} for name in LEARNERS}
+for p in SLIPS:
+    world = CrawlerMDP(slip=p)
+    for name, train in LEARNERS.items():
+        score[name][p] = 100 * metrics.max_velocity(train(world).rewards) / gains[p].gain
+rows = ["| learner | " + " | ".join(f"p = {p}" for p in SLIPS) + " |", "| --- |" + " ---: |" * len(SLIPS)]
+for name in LEARNERS:
+    rows.append(f"| {name} | " + " | ".join(f"{np.median(score[name][p]):.0f} %" for p in SLIPS) + " |")
+display(Markdown("Median max_v as a percentage of the optimal gain at each slip:\n\n" + "\n".join(rows)))
+
+# %% slideshow={"slide_type": "subslide"}
+fig, ax = plt.subplots(figsize=(7.5, 4.2))
+for name, color in zip(LEARNERS, ["#1f77b4", "#9467bd", "#d62728", "#ff7f0e"]):
+    q25, q50, q75 = np.array([np.quantile(score[name][p], [0.25, 0.5, 0.75]) for p in SLIPS]).T
+    ax.plot(SLIPS, q50, "o-", color=color, label=name)
+    ax.fill_between(SLIPS, q25, q75, color=color, alpha=0.15)
+ax.axhline(100, color="k", ls="--", lw=1, label="the optimum at each p")
+ax.set(xlabel="slip probability p", ylabel="max_v, % of the slippery optimum (median, IQR)", ylim=(0, 110),
+       title="Model-based agents lose most when their model assumes determinism")
+ax.legend(fontsize=8, loc="lower left")
+fig.tight_layout()
+plotting.save(fig, "slip_learners.png")
+plt.show()
+
+# %% slideshow={"slide_type": "subslide"}
+drop = {name: np.median(score[name][0.0]) - np.median(score[name][0.2]) for name in LEARNERS}
+most = max(drop, key=drop.get)
+display(Markdown(
+    "From p = 0 to p = 0.2 the median score, as a share of each floor's own optimum, changes by "
+    + ", ".join(f"{-d:+.0f} points for {name}" for name, d in drop.items()) + f". {most} loses most. "
+    "The model-based agents plan as if their model were the world: Dyna-Q's model keeps the latest outcome of each "
+    "pair and replays it fifty times a step as if it were certain, and R-MAX with m = 1 fixes a pair's outcome at its "
+    "first visit. R-MAX with m = 3 averages three outcomes, but must visit every pair it learns three times. "
+    "Q-learning never trusted a model: its step size α averages the outcomes it sees, and its score (low, for the "
+    "reasons of acts 3 to 12) hardly moves."
+))
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## 4. A worked example: the flag maze
+#
+# The source's maze is a 4 × 5 grid with obstacles, three flags, a start and a goal; moves are up,
+# right, down, left; with probability 0.1 a move slips to the next one clockwise (up → right, as its
+# example says); a move into an obstacle or the border bounces back. It gives neither the layout nor
+# the rewards, so **this layout and these rewards are the course's design**: +1 for each flag the
+# first time it is reached, +10 on reaching the goal, which ends the episode.
+
+# %% slideshow={"slide_type": "subslide"}
+LAYOUT = ["S..#F",
+          ".#F..",
+          "....#",
+          "F#..G"]
+MOVES = [(-1, 0), (0, 1), (1, 0), (0, -1)]  # up, right, down, left; a slip takes the next one
+cells = [(r, c) for r in range(4) for c in range(5)]
+flags = [(r, c) for r, c in cells if LAYOUT[r][c] == "F"]
+start_cell = next((r, c) for r, c in cells if LAYOUT[r][c] == "S")
+goal_cell = next((r, c) for r, c in cells if LAYOUT[r][c] == "G")
+n_maze = len(cells) * 2 ** len(flags) + 1  # (cell, flags collected), and one absorbing state after the goal
+END = n_maze - 1
+
+
+def maze_index(cell, got):
+    return (cell[0] * 5 + cell[1]) * 2 ** len(flags) + got
+
+
+def maze_move(cell, got, action):
+    """(next cell, flags collected after, reward) of moving ``action`` from ``cell`` having collected ``got``."""
+    r, c = cell[0] + MOVES[action][0], cell[1] + MOVES[action][1]
+    if not (0 <= r < 4 and 0 <= c < 5) or LAYOUT[r][c] == "#":
+        r, c = cell  # bounce back
+    reward = 0.0
+    if (r, c) in flags and not got >> flags.index((r, c)) & 1:
+        got, reward = got | 1 << flags.index((r, c)), 1.0
+    if (r, c) == goal_cell:
+        reward += 10.0
+    return (r, c), got, reward
+
+
+class FlagMaze:
+    """The maze as outcome tables: 2 outcomes per pair (the move, or the clockwise slip)."""
+
+    def __init__(self, slip=0.1):
+        self.successors = np.full((n_maze, 4, 2), END)
+        self.outcome_rewards = np.zeros((n_maze, 4, 2))
+        self.probabilities = np.broadcast_to([1 - slip, slip], (n_maze, 4, 2)).copy()
+        for cell in cells:
+            for got in range(2 ** len(flags)):
+                s = maze_index(cell, got)
+                for a in range(4):
+                    for k, move in enumerate((a, (a + 1) % 4)):
+                        if cell == goal_cell or LAYOUT[cell[0]][cell[1]] == "#":
+                            continue  # the goal and the walls lead to the end state, paying nothing
+                        nxt_cell, nxt_got, reward = maze_move(cell, got, move)
+                        self.successors[s, a, k] = END if nxt_cell == goal_cell else maze_index(nxt_cell, nxt_got)
+                        self.outcome_rewards[s, a, k] = reward
+        self.T, self.R = self.successors[:, :, 0], self.outcome_rewards[:, :, 0]
+        self.start = maze_index(start_cell, 0)
+        self.flag_count = np.array([bin(i % 2 ** len(flags)).count("1") for i in range(n_maze)])
+
+
+def episodes(maze, policy, n, rng):
+    """(flags collected, steps) of ``n`` episodes of ``policy`` (an array, or a callable of state and rng)."""
+    out = []
+    for _ in range(n):
+        s, steps, collected = maze.start, 0, 0
+        while s != END and steps < 200:
+            a = policy[s] if isinstance(policy, np.ndarray) else policy(s, rng)
+            k = 1 if rng.random() < maze.probabilities[s, a, 1] else 0
+            nxt_s = maze.successors[s, a, k]
+            collected += int(maze.outcome_rewards[s, a, k] % 10 == 1)
+            s, steps = nxt_s, steps + 1
+        out.append((collected, steps))
+    return np.array(out)
+
+
+maze = FlagMaze(slip=0.1)
+rng = np.random.default_rng(seed(3))
+plans = {g: planning.expected_value_iteration(maze, gamma=g, tol=1e-10) for g in (0.9, 0.99)}
+outcome = {g: episodes(maze, plans[g].policy, 2000, rng) for g in plans}
+display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | steps to the goal (mean) |", "| ---: | ---: | ---: |"]
+                           + [f"| {g} | {o[:, 0].mean():.2f} | {o[:, 1].mean():.1f} |" for g, o in outcome.items()])
+                 + "\n\n```\n" + "\n".join(LAYOUT) + "\n```\nS start, G goal, F flag, # obstacle."))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Q-learning in the maze, and what ε and α do.** An episodic Q-learner on the same maze: ε-greedy
+# with random ties, 1,500 episodes, γ = 0.99. We measure how much the return of an episode still
+# swings at the end of training, the standard deviation of the last 300 episodes' returns, for a
+# small and a large ε and a small and a large learning rate, over 5 seeds.
+
+# %% slideshow={"slide_type": "subslide"}
+def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
+    """Episodic ε-greedy Q-learning on the maze; the return of every episode."""
+    Q, returns = np.zeros((n_maze, 4)), np.zeros(episodes_n)
+    for e in range(episodes_n):
+        s, total, steps = maze.start, 0.0, 0
+        while s != END and steps < 200:
+            best = np.flatnonzero(Q[s] == Q[s].max())
+            a = int(rng.integers(4)) if rng.random() < epsilon else int(rng.choice(best))
+            k = 1 if rng.random() < maze.probabilities[s, a, 1] else 0
+            s_next, r = maze.successors[s, a, k], maze.outcome_rewards[s, a, k]
+            td_error = r + (0.0 if s_next == END else gamma * Q[s_next].max()) - Q[s, a]
+            Q[s, a] += alpha * td_error
+            s, total, steps = s_next, total + r, steps + 1
+        returns[e] = total
+    return returns
+
+
+SETTINGS = {"ε 0.05, α 0.1": (0.1, 0.05), "ε 0.5, α 0.1": (0.1, 0.5), "ε 0.05, α 0.6": (0.6, 0.05)}
+late_swing = {name: np.array([maze_q_learning(maze, 1500, alpha, eps, 0.99, np.random.default_rng(k))[-300:].std()
+                              for k in seeds(5)]) for name, (alpha, eps) in SETTINGS.items()}
+display(Markdown("Standard deviation of the return over the last 300 episodes (median of 5 seeds): "
+                 + ", ".join(f"{name}: **{np.median(v):.2f}**" for name, v in late_swing.items()) + "."))
+
+# %% slideshow={"slide_type": "subslide"}
+recap([
+    f"A slip makes each pair a distribution over two outcomes; planning averages over them, and at p = 0 relative value "
+    f"iteration gives Karp's v* = {v_star:.4f} exactly.",
+    f"The best velocity falls from {gains[0.0].gain:.3f} to {gains[0.2].gain:.3f} at p = 0.2: a slippery floor costs the "
+    "optimum itself, before any learning.",
+    f"R-MAX with m = 1 falls from {np.median(score['R-MAX m = 1'][0.0]):.0f} % to {np.median(score['R-MAX m = 1'][0.2]):.0f} % "
+    "of the optimum: a model that trusts one visit is wrong on a stochastic floor.",
+    f"In the maze, γ = 0.99 collects {outcome[0.99][:, 0].mean():.2f} flags on average against {outcome[0.9][:, 0].mean():.2f} "
+    "for γ = 0.9; a large ε keeps the returns swinging.",
+])
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Claim check
+#
+# The claims of the source's maze, on the course's layout, and the course's own about the crawler.
+
+# %% slideshow={"slide_type": "subslide"}
+check = ClaimCheck(act="A1", title="A slippery floor")
+MAZE_SETUP = ("the course's 4 × 5 layout and rewards (+1 a flag, +10 the goal; the source gives neither), slip 0.1 "
+              "clockwise")
+flag_gap = claims.bootstrap_groups([outcome[0.99][:, 0], outcome[0.9][:, 0]], lambda a, b: a.mean() - b.mean())
+check.add("A1.1", "a γ of 0.9 collects fewer flags than 0.99 (2 against 3)", "2 vs 3 flags",
+          claims.at_least("flags at γ = 0.99 − at γ = 0.9 (mean of 2,000 episodes each)", flag_gap, 0.5, "≥ 0.5"),
+          setup=MAZE_SETUP + "; the γ-optimal policies by value iteration in expectation",
+          measured=f"{outcome[0.9][:, 0].mean():.2f} vs {outcome[0.99][:, 0].mean():.2f} flags")
+swing_gap = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
+check.add("A1.2", "a large ε makes Q-learning oscillate", "large oscillation",
+          claims.at_least("late-return spread, ε 0.5 − ε 0.05",
+                          claims.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                          0.1, "≥ 0.1 (a tenth of a flag's reward)"),
+          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 5 seeds; spread = std of the last 300 returns",
+          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "α 0.1" in k))
+check.add("A1.3", "a large learning rate makes Q-learning oscillate", "larger variance",
+          claims.at_least("late-return spread, α 0.6 − α 0.1",
+                          claims.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                          0.1, "≥ 0.1 (a tenth of a flag's reward)"),
+          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 5 seeds",
+          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k))
+check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
+          "— (not in the sources)",
+          claims.at_least("drop from p = 0 to 0.2, R-MAX m = 1 − Q-learning (points of the optimum)",
+                          claims.bootstrap_groups([score["R-MAX m = 1"][0.0], score["R-MAX m = 1"][0.2], score["Q-learning"][0.0],
+                                                   score["Q-learning"][0.2]],
+                                                  lambda a, b, c, d: (np.median(a) - np.median(b)) - (np.median(c) - np.median(d))),
+                          10.0, "≥ 10 points"),
+          setup="the crawler with slip 0 and 0.2; R-MAX 30,000 steps (5 seeds), Q-learning 100,000 (10 seeds)",
+          measured=f"R-MAX m = 1 −{drop['R-MAX m = 1']:.0f}, Q-learning −{drop['Q-learning']:.0f} points")
+check.show()
+
+# %% slideshow={"slide_type": "skip"}
+check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "does not hold", "A1.4": "inconclusive"})
+assert stochastic_rows and karp_agrees
+assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
+assert probes[0.0].deterministic_fraction == 1.0 and probes[0.1].deterministic_fraction < 0.5
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# Give R-MAX with m = 3 a budget of 100,000 steps at p = 0.1. Does averaging three outcomes make its
+# model good enough to beat Dyna-Q? How many of the 7,488 pairs does it get to know?
