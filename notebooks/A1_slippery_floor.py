@@ -281,7 +281,7 @@ display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | s
 # **Q-learning in the maze, and what ε and α do.** An episodic Q-learner on the same maze: ε-greedy
 # with random ties, 1,500 episodes, γ = 0.99. We measure how much the return of an episode still
 # swings at the end of training, the standard deviation of the last 300 episodes' returns, for a
-# small and a large ε and a small and a large learning rate, over 5 seeds.
+# small and a large ε and a small and a large learning rate, over 10 seeds.
 
 # %% slideshow={"slide_type": "subslide"}
 def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
@@ -303,8 +303,8 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
 
 SETTINGS = {"ε 0.05, α 0.1": (0.1, 0.05), "ε 0.5, α 0.1": (0.1, 0.5), "ε 0.05, α 0.6": (0.6, 0.05)}
 late_swing = {name: np.array([maze_q_learning(maze, 1500, alpha, eps, 0.99, np.random.default_rng(k))[-300:].std()
-                              for k in seeds(5)]) for name, (alpha, eps) in SETTINGS.items()}
-display(Markdown("Standard deviation of the return over the last 300 episodes (median of 5 seeds): "
+                              for k in seeds(10)]) for name, (alpha, eps) in SETTINGS.items()}
+display(Markdown("Standard deviation of the return over the last 300 episodes (median of 10 seeds): "
                  + ", ".join(f"{name}: **{np.median(v):.2f}**" for name, v in late_swing.items()) + "."))
 
 # %% slideshow={"slide_type": "subslide"}
@@ -338,13 +338,13 @@ check.add("A1.2", "a large ε makes Q-learning oscillate", "large oscillation",
           claims.at_least("late-return spread, ε 0.5 − ε 0.05",
                           claims.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 5 seeds; spread = std of the last 300 returns",
+          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 10 seeds; spread = std of the last 300 returns",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "α 0.1" in k))
 check.add("A1.3", "a large learning rate makes Q-learning oscillate", "larger variance",
           claims.at_least("late-return spread, α 0.6 − α 0.1",
                           claims.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 5 seeds",
+          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 10 seeds",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k))
 check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
           "— (not in the sources)",
@@ -357,8 +357,8 @@ check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: 
           measured=f"R-MAX m = 1 −{drop['R-MAX m = 1']:.0f}, Q-learning −{drop['Q-learning']:.0f} points")
 check.show()
 
-# %% slideshow={"slide_type": "skip"}
-check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "does not hold", "A1.4": "inconclusive"})
+# %% slideshow={"slide_type": "subslide"}
+check.expect({"A1.1": "holds", "A1.2": "holds", "A1.3": "inconclusive", "A1.4": "inconclusive"})
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
 assert probes[0.0].deterministic_fraction == 1.0 and probes[0.1].deterministic_fraction < 0.5
