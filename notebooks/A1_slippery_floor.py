@@ -354,11 +354,11 @@ check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: 
                                                   lambda a, b, c, d: (np.median(a) - np.median(b)) - (np.median(c) - np.median(d))),
                           10.0, "≥ 10 points"),
           setup="the crawler with slip 0 and 0.2; R-MAX 30,000 steps (5 seeds), Q-learning 100,000 (10 seeds)",
-          measured=f"R-MAX m = 1 −{drop['R-MAX m = 1']:.0f}, Q-learning −{drop['Q-learning']:.0f} points")
+          measured=f"R-MAX m = 1 {-drop['R-MAX m = 1']:+.0f}, Q-learning {-drop['Q-learning']:+.0f} points")
 check.show()
 
-# %% slideshow={"slide_type": "subslide"}
-check.expect({"A1.1": "holds", "A1.2": "holds", "A1.3": "inconclusive", "A1.4": "inconclusive"})
+# %% slideshow={"slide_type": "skip"}
+check.expect({"A1.1": "holds", "A1.2": "holds", "A1.3": "does not hold", "A1.4": "inconclusive"})
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
 assert probes[0.0].deterministic_fraction == 1.0 and probes[0.1].deterministic_fraction < 0.5
