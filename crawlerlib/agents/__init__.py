@@ -7,7 +7,8 @@
 * :func:`prioritized_sweeping` (:mod:`.prioritized`);
 * :func:`r_max`: R-MAX (:mod:`.rmax`);
 * :func:`dqn`: a deep Q-network in NumPy (:mod:`.deep_q`);
-* :func:`replay_q_learning`: tabular Q-learning with the DQN's replay buffer (:mod:`.replay`).
+* :func:`replay_q_learning`: tabular Q-learning with the DQN's replay buffer (:mod:`.replay`);
+* :func:`reinforce` and :func:`ppo`: policy gradients with a linear softmax policy (:mod:`.policy_gradient`).
 
 Every agent has the one signature ``agent(mdp, budget, seeds, *, progress=False, **hyperparameters)``,
 and :data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
@@ -19,6 +20,7 @@ from ._core import TabularRuns
 from ._parallel import map_processes
 from .deep_q import dqn
 from .dyna import dyna_q
+from .policy_gradient import ppo, reinforce
 from .prioritized import prioritized_sweeping
 from .qlearning import q_learning
 from .replay import replay_q_learning
@@ -33,6 +35,8 @@ REGISTRY = {
     "r_max": r_max,
     "dqn": dqn,
     "replay_q_learning": replay_q_learning,
+    "reinforce": reinforce,
+    "ppo": ppo,
 }
 
 
@@ -55,9 +59,11 @@ __all__ = [
     "map_processes",
     "model_mismatches",
     "optimistic_model",
+    "ppo",
     "prioritized_sweeping",
     "q_learning",
     "replay_q_learning",
     "r_max",
+    "reinforce",
     "schedules",
 ]

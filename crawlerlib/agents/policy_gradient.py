@@ -1,0 +1,199 @@
+"""Policy-gradient agents in NumPy (for appendix A2): REINFORCE with a baseline and PPO.
+
+The policy is a softmax over a linear function of the state's features,
+π(a | s) = softmax(φ(s)ᵀθ)_a, with φ one-hot (a table in disguise) or Gaussian bumps over the two
+joint angles (neighbouring states share what they learn). The pieces, each tested against finite
+differences or a direct formula:
+
+* :func:`policy_probabilities` and :func:`log_policy_gradient`: ∇_θ log π(a|s) = φ(s) (e_a − π(·|s))ᵀ;
+* :func:`reinforce_gradient`: mean_t ∇ log π(a_t|s_t) (G_t − b(s_t)) (Williams 1992);
+* :func:`advantages_gae`: generalised advantage estimation, A_t = Σ_k (γλ)^k δ_{t+k} (Schulman et al. 2016);
+* :func:`ppo_objective` and :func:`ppo_gradient`: the clipped surrogate
+  mean_t min(ρ_t A_t, clip(ρ_t, 1 − ε, 1 + ε) A_t), ρ_t = π_θ(a_t|s_t) / π_old(a_t|s_t) (Schulman et al. 2017).
+
+The crawler never ends, so both agents learn from consecutive segments of ``horizon`` steps; REINFORCE's
+returns are truncated at the segment's end, PPO bootstraps them with its value estimate.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import _validate
+from ..planning._tables import start_state, tables
+from ._core import TabularRuns, check_memory, firm_floor_only
+
+FEATURES = ("one_hot", "angles")
+
+
+def policy_features(mdp, kind: str = "one_hot", bumps: int = 6) -> np.ndarray:
+    """φ(s) of every state, (n_states, d): one-hot, or ``bumps`` × ``bumps`` Gaussian bumps over the angles."""
+    n_states = np.shape(mdp.R)[0]
+    kind = _validate.choice("features", kind, FEATURES)
+    if kind == "one_hot":
+        return np.eye(n_states)
+    if not hasattr(mdp, "n_arm"):
+        raise ValueError("features='angles' needs an MDP with n_arm and n_hand (a CrawlerMDP)")
+    bumps = _validate.integer("bumps", bumps, low=2, high=50)
+    i, j = np.divmod(np.arange(n_states), mdp.n_hand)
+    x, y = i / (mdp.n_arm - 1), j / (mdp.n_hand - 1)
+    centres = np.linspace(0, 1, bumps)
+    width = 1.0 / (bumps - 1)
+    gx = np.exp(-0.5 * ((x[:, None] - centres[None, :]) / width) ** 2)
+    gy = np.exp(-0.5 * ((y[:, None] - centres[None, :]) / width) ** 2)
+    return (gx[:, :, None] * gy[:, None, :]).reshape(n_states, -1)
+
+
+def policy_probabilities(theta, phi):
+    """π(·|s) for feature rows ``phi`` (n, d) and weights ``theta`` (d, n_actions): (n, n_actions)."""
+    logits = phi @ theta
+    logits = logits - logits.max(axis=-1, keepdims=True)
+    e = np.exp(logits)
+    return e / e.sum(axis=-1, keepdims=True)
+
+
+def log_policy_gradient(theta, phi_s, a):
+    """∇_θ log π(a|s) = φ(s) (e_a − π(·|s))ᵀ, shape of ``theta``."""
+    p = policy_probabilities(theta, phi_s[None, :])[0]
+    e = np.zeros_like(p)
+    e[a] = 1.0
+    return np.outer(phi_s, e - p)
+
+
+def discounted_returns(rewards, gamma: float):
+    """G_t = Σ_{k ≥ 0} γ^k r_{t+k} within the segment (truncated at its end)."""
+    G, running = np.zeros(len(rewards)), 0.0
+    for t in range(len(rewards) - 1, -1, -1):
+        running = rewards[t] + gamma * running
+        G[t] = running
+    return G
+
+
+def reinforce_gradient(theta, phis, actions, returns, baselines):
+    """mean_t ∇ log π(a_t|s_t) (G_t − b_t): the gradient of the surrogate mean_t log π(a_t|s_t) (G_t − b_t)."""
+    p = policy_probabilities(theta, phis)
+    onehot = np.zeros_like(p)
+    onehot[np.arange(len(actions)), actions] = 1.0
+    weights = (np.asarray(returns) - np.asarray(baselines))[:, None] * (onehot - p)
+    return phis.T @ weights / len(actions)
+
+
+def advantages_gae(rewards, values, next_value: float, gamma: float, lam: float):
+    """A_t = Σ_k (γλ)^k δ_{t+k}, δ_t = r_t + γ V(s_{t+1}) − V(s_t), with V(s_H) = ``next_value``."""
+    values = np.asarray(values, dtype=float)
+    following = np.r_[values[1:], next_value]
+    deltas = np.asarray(rewards) + gamma * following - values
+    A, running = np.zeros(len(deltas)), 0.0
+    for t in range(len(deltas) - 1, -1, -1):
+        running = deltas[t] + gamma * lam * running
+        A[t] = running
+    return A
+
+
+def _ratios(theta, old_log_prob, phis, actions):
+    p = policy_probabilities(theta, phis)
+    return p, np.exp(np.log(p[np.arange(len(actions)), actions]) - old_log_prob)
+
+
+def ppo_objective(theta, old_log_prob, phis, actions, advantages, clip: float = 0.2) -> float:
+    """mean_t min(ρ_t A_t, clip(ρ_t, 1 − ε, 1 + ε) A_t)."""
+    _, rho = _ratios(theta, old_log_prob, phis, actions)
+    A = np.asarray(advantages)
+    return float(np.mean(np.minimum(rho * A, np.clip(rho, 1 - clip, 1 + clip) * A)))
+
+
+def ppo_gradient(theta, old_log_prob, phis, actions, advantages, clip: float = 0.2):
+    """∇_θ of :func:`ppo_objective`: A_t ρ_t ∇ log π(a_t|s_t) where the unclipped term is the minimum, else 0."""
+    p, rho = _ratios(theta, old_log_prob, phis, actions)
+    A = np.asarray(advantages)
+    active = rho * A <= np.clip(rho, 1 - clip, 1 + clip) * A  # the clipped branch is constant in θ
+    onehot = np.zeros_like(p)
+    onehot[np.arange(len(actions)), actions] = 1.0
+    weights = (active * A * rho)[:, None] * (onehot - p)
+    return phis.T @ weights / len(actions)
+
+
+def _check(mdp, budget, seeds, features, horizon, gamma):
+    firm_floor_only(mdp, "the policy-gradient agents")
+    T, R = tables(mdp)
+    start = start_state(mdp, None)
+    budget = _validate.positive_int("budget", budget)
+    seeds = _validate.seeds(seeds)
+    horizon = _validate.integer("horizon", horizon, low=2, high=budget)
+    gamma = _validate.gamma(gamma)
+    phi = policy_features(mdp, features)
+    check_memory(len(seeds) * (budget * 16.0 + phi.size * 8.0), f"budget={budget} with {len(seeds)} seeds")
+    return T, R, start, budget, seeds, horizon, gamma, phi
+
+
+def _segment(T, R, phi, theta, s, horizon, rng):
+    states, actions, rewards = np.empty(horizon, np.int64), np.empty(horizon, np.int64), np.empty(horizon)
+    for t in range(horizon):
+        p = policy_probabilities(theta, phi[s][None, :])[0]
+        a = int(min(np.searchsorted(np.cumsum(p), rng.random(), side="right"), len(p) - 1))
+        states[t], actions[t], rewards[t] = s, a, R[s, a]
+        s = int(T[s, a])
+    return states, actions, rewards, s
+
+
+def _train(T, R, start, budget, seeds, horizon, phi, update, config) -> TabularRuns:
+    """Run every seed on consecutive segments; ``update(theta, w, phi_states, actions, rewards, phi_end)``
+    changes the policy weights θ and the value weights w in place after each segment."""
+    rewards_all, logits = np.zeros((len(seeds), budget)), np.zeros((len(seeds),) + T.shape)
+    for k, seed in enumerate(seeds):
+        rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
+        theta, w, s = np.zeros((phi.shape[1], T.shape[1])), np.zeros(phi.shape[1]), start
+        for lo in range(0, budget, horizon):
+            steps = min(horizon, budget - lo)
+            states, actions, rewards, s = _segment(T, R, phi, theta, s, steps, rng)
+            update(theta, w, phi[states], actions, rewards, phi[s])
+            rewards_all[k, lo:lo + steps] = rewards
+        logits[k] = phi @ theta
+    return TabularRuns(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
+                       config)
+
+
+def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, baseline_lr: float = 0.1,
+              horizon: int = 200, gamma: float = 0.99, progress: bool = False) -> TabularRuns:
+    """REINFORCE with a learned linear baseline, one run per seed, on consecutive segments of ``horizon`` steps.
+
+    ``Q`` of the result holds the final policy's logits φ(s)ᵀθ (its greedy action is the policy's mode).
+    """
+    T, R, start, budget, seeds, horizon, gamma, phi = _check(mdp, budget, seeds, features, horizon, gamma)
+    lr = _validate.real("lr", lr, low=0.0, low_open=True)
+    baseline_lr = _validate.real("baseline_lr", baseline_lr, low=0.0)
+    _validate.flag("progress", progress)
+
+    def update(theta, w, phis, actions, rewards, phi_end):
+        G = discounted_returns(rewards, gamma)
+        b = phis @ w
+        theta += lr * reinforce_gradient(theta, phis, actions, G, b)
+        w += baseline_lr * phis.T @ (G - b) / len(rewards)
+
+    return _train(T, R, start, budget, seeds, horizon, phi, update,
+                  dict(agent="reinforce", budget=budget, features=features, lr=lr, baseline_lr=baseline_lr,
+                       horizon=horizon, gamma=gamma))
+
+
+def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, value_lr: float = 0.1, horizon: int = 256,
+        epochs: int = 4, clip: float = 0.2, gamma: float = 0.99, lam: float = 0.95, progress: bool = False) -> TabularRuns:
+    """PPO with the clipped surrogate and GAE, a linear value function, full-batch steps over each segment."""
+    T, R, start, budget, seeds, horizon, gamma, phi = _check(mdp, budget, seeds, features, horizon, gamma)
+    lr = _validate.real("lr", lr, low=0.0, low_open=True)
+    value_lr = _validate.real("value_lr", value_lr, low=0.0)
+    epochs = _validate.integer("epochs", epochs, low=1, high=1000)
+    clip = _validate.real("clip", clip, low=0.0, high=1.0, low_open=True, high_open=True)
+    lam = _validate.real("lam", lam, low=0.0, high=1.0)
+    _validate.flag("progress", progress)
+
+    def update(theta, w, phis, actions, rewards, phi_end):
+        values = phis @ w
+        A = advantages_gae(rewards, values, float(phi_end @ w), gamma, lam)
+        old = np.log(policy_probabilities(theta, phis)[np.arange(len(actions)), actions])
+        for _ in range(epochs):
+            theta += lr * ppo_gradient(theta, old, phis, actions, A, clip)
+        w += value_lr * phis.T @ A / len(rewards)  # towards the GAE returns A + V: the error is A
+
+    return _train(T, R, start, budget, seeds, horizon, phi, update,
+                  dict(agent="ppo", budget=budget, features=features, lr=lr, value_lr=value_lr, horizon=horizon,
+                       epochs=epochs, clip=clip, gamma=gamma, lam=lam))
