@@ -99,7 +99,8 @@ def bootstrap_groups(groups, statistic, confidence: float = CONFIDENCE, n_boot: 
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     replicates = [statistic(*(g[rng.integers(0, g.size, g.size)] for g in arrays)) for _ in range(n_boot)]
     low, high = np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2])
-    return float(statistic(*arrays)), float(min(low, statistic(*arrays))), float(max(high, statistic(*arrays)))
+    estimate = float(statistic(*arrays))
+    return estimate, float(min(low, estimate)), float(max(high, estimate))
 
 
 def proportion(outcomes, confidence: float = CONFIDENCE) -> tuple[float, float, float]:
@@ -374,8 +375,8 @@ def _table(rows: list[dict], with_act: bool = False) -> str:
         "| claim | the study reported | the course measured | verdict |"
     lines = [head, "| --- " * (5 if with_act else 4) + "|"]
     for r in rows:
-        bits = [f"needs {r['criterion']}" if r.get("criterion") and r["verdict"] not in (BY_CONSTRUCTION,)
-                and not r["verdict"].startswith(_SETTLED) else "",
+        decided = r["verdict"] != BY_CONSTRUCTION and not r["verdict"].startswith(_SETTLED)
+        bits = [f"needs {r['criterion']}" if decided and r.get("criterion") else "",
                 f"setup: {r['setup']}" if r.get("setup") else "", r.get("note", "")]
         small = "".join(f"<br><small>{b}</small>" for b in bits if b)
         act = f"{r['act']} | " if with_act else ""

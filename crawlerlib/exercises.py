@@ -647,9 +647,6 @@ EXERCISES = {e.id: e for e in (
              "and return the table."),
     Exercise("3.2", "ε-greedy probabilities with random ties", _check_epsilon_greedy,
              "Every action gets ε/n. The remaining 1 − ε is shared equally by the actions whose Q equals the maximum."),
-    Exercise("A1.1", "the backup of a slippery move", _check_slippery_backup,
-             "Two outcomes: the move a itself with probability 1 − p, and physics.SLIP_ACTION[a] with probability p. "
-             "Each contributes its reward plus γ times the value of the state it leads to."),
     Exercise("4.1", "a seed-averaged optimum", _check_best_decay,
              "Average each row (one configuration) over its seeds, then take the configuration with the best mean."),
     Exercise("5.1", "Expected Improvement at a point", _check_ei,
@@ -690,6 +687,9 @@ EXERCISES = {e.id: e for e in (
              "Replace None by infinity, take the median, and turn an infinite median back into None."),
     Exercise("15.1", "ranking the ladder", _check_ladder,
              "sorted() with key=percents.get and reverse=True."),
+    Exercise("A1.1", "the backup of a slippery move", _check_slippery_backup,
+             "Two outcomes: the move a itself with probability 1 − p, and physics.SLIP_ACTION[a] with probability p. "
+             "Each contributes its reward plus γ times the value of the state it leads to."),
     Exercise("14.1", "t85 of a trace", _check_t85,
              "The trailing mean at step t covers steps t − 999 … t. np.convolve or a cumulative sum gives all of them; "
              "return the first t where it reaches 0.85 · v*, or None."),

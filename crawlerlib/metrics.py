@@ -7,6 +7,7 @@ A trace is the reward of each step of one run, r_1 … r_B; most functions accep
 * :func:`mean_velocity`: the mean of the whole trace (mean_v)
 * :func:`percent_of_optimum`: max_v / v* × 100
 * :func:`steps_to_fraction`: the first step whose trailing mean reaches ``fraction`` · v* (t85)
+* :func:`steps_or_never`: those first-passage steps with "never" counted as after the budget
 * :func:`greedy_velocity`: the exact long-run velocity of the greedy policy of a Q-table
 * :func:`summarize`: median, quartiles and a bootstrap CI of the median over seeds
 """
@@ -78,6 +79,13 @@ def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: i
     hit = m >= fraction * ceiling
     out = [int(np.argmax(row)) + window if row.any() else None for row in hit]
     return out[0] if np.ndim(rewards) == 1 else out
+
+
+def steps_or_never(steps, budget: int) -> np.ndarray:
+    """First-passage steps per seed (from :func:`steps_to_fraction`), a seed that never got there
+    (``None``) counted as one step after the ``budget``: an int array ready for a median or a bootstrap."""
+    budget = _validate.positive_int("budget", budget)
+    return np.array([budget + 1 if t is None else t for t in np.atleast_1d(np.asarray(steps, dtype=object))], dtype=np.int64)
 
 
 def greedy_velocity(mdp, Q):

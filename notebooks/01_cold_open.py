@@ -111,7 +111,7 @@ runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma
 pct_100k = metrics.percent_of_optimum(metrics.max_velocity(runs_100k.rewards), v_star)
 pct_1m = metrics.percent_of_optimum(metrics.max_velocity(runs_1m.rewards), v_star)
 moving = metrics.steps_to_fraction(runs_100k.rewards, v_star, fraction=0.10)
-moving = np.array([100_001 if t is None else t for t in moving])  # a seed that never moves: after the budget
+moving = metrics.steps_or_never(moving, 100_000)
 display(Markdown(
     f"* After **100,000 steps**, Q-learning peaks at a median **{np.median(pct_100k):.0f} %** of v\\* "
     f"(range {pct_100k.min():.0f}–{pct_100k.max():.0f} %): the study's plateau.\n"

@@ -301,7 +301,7 @@ display(Markdown(
 pi_star_steps_500 = planning.steps_to_distance(pi_star_rewards, 500)
 train_steps_500 = planning.steps_to_distance(tabular[0.99].rewards, 500)
 never_500 = sum(t is None for t in train_steps_500)
-train_steps_500 = np.array([100_001 if t is None else t for t in train_steps_500])  # never: after the budget
+train_steps_500 = metrics.steps_or_never(train_steps_500, 100_000)
 reached_500 = train_steps_500[train_steps_500 <= 100_000]
 greedy_v_99 = metrics.greedy_velocity(mdp, tabular[0.99].Q)  # exact, with the agents' random tie rule
 display(Markdown(

@@ -321,7 +321,7 @@ display(Markdown(
 # **But that is not the R-MAX the guarantee is about.** The bound assumes R_max is at least every
 # reward the world can pay, so that an unknown pair is never worth less than it really is. The
 # tuned R_max = 1 used so far is *below* the crawler's largest one-step reward: it is a heuristic
-# that makes optimism short-sighted (horizon ≈ 11 steps). The guaranteed R-MAX sets R_max to the
+# that makes optimism short-sighted (the horizon of section 2). The guaranteed R-MAX sets R_max to the
 # largest reward of the MDP; we run it with the same m, K, γ and seeds.
 
 # %% slideshow={"slide_type": "subslide"}

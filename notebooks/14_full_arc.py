@@ -331,11 +331,6 @@ assert exercises.last("14.2").passed  # the instructor edition's solution passes
 # ## Claim check
 
 # %% slideshow={"slide_type": "subslide"}
-def steps_or_never(values, budget):
-    """First-passage steps per seed, a seed that never gets there counted as one step after the budget."""
-    return np.array([budget + 1 if t is None else t for t in values], dtype=float)
-
-
 SETUP = ("the line-up of crawlerlib.experiments: α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 %; Dyna and prioritized sweeping "
          "30k steps, R-MAX 10k, ε-greedy 100k and 1M; 10 seeds; medians with a 90 % bootstrap interval, a seed that never "
          "reaches 85 % counted as after the budget")
@@ -343,7 +338,7 @@ check = ClaimCheck(act=14, title="The full arc")
 for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C14.2", dyna_plus, 0.868, 23_323)]:
     check.add(claim_id, f"{s.label}: max_v {reported_v}, t85 {reported_t:,}", f"{reported_v} / {reported_t:,}",
               [claims.near("max_v", s.max_v, reported_v, rel=0.05),
-               claims.near("t85", steps_or_never(s.t85, s.budget), reported_t, rel=0.25)],
+               claims.near("t85", metrics.steps_or_never(s.t85, s.budget), reported_t, rel=0.25)],
               setup=SETUP, measured=f"{np.median(s.max_v):.3f} / {t85_text(s)}",
               note=f"bimodal: {crawling_share(s.label):.0%} of seeds reach 80 % of v*")
 # "every seed" is a claim about a failure rate: 50 more seeds (R-MAX's 10,000 steps are cheap), and an exact
@@ -353,7 +348,7 @@ rmax_all = np.concatenate([rmax.max_v, rmax_more])
 check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7,595",
           [claims.at_most(f"share of {len(rmax_all)} seeds whose max_v < 0.897", claims.proportion(rmax_all < 0.995 * 0.901),
                           0.0, "= 0 (every seed)"),
-           claims.near("t85", steps_or_never(rmax.t85, rmax.budget), 7_595, rel=0.25)],
+           claims.near("t85", metrics.steps_or_never(rmax.t85, rmax.budget), 7_595, rel=0.25)],
           setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13)",
           measured=f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax_all > 0.995 * 0.901)}/{len(rmax_all)} seeds ≥ 0.897 / "
                    f"{t85_text(rmax)}",
@@ -364,9 +359,9 @@ check.by_construction("C14.4", "zero model mismatches", "0", f"{sum(mismatches)}
 eps = results[experiments.FULL_ARC[0].label]
 long_eps = results[experiments.LONG_EPSILON_GREEDY.label]
 check.add("C14.5", "ε-greedy never reaches 85 %", "never",
-          [claims.at_least("t85 at 100k (median; never = after the budget)", steps_or_never(eps.t85, eps.budget),
+          [claims.at_least("t85 at 100k (median; never = after the budget)", metrics.steps_or_never(eps.t85, eps.budget),
                            eps.budget + 1, "after the budget (never)"),
-           claims.at_least("t85 at 1M, decay scaled (median)", steps_or_never(long_eps.t85, long_eps.budget),
+           claims.at_least("t85 at 1M, decay scaled (median)", metrics.steps_or_never(long_eps.t85, long_eps.budget),
                            long_eps.budget + 1, "after the budget (never)")],
           setup=SETUP, measured=f"100k: {t85_text(eps)}; 1M, decay scaled: {t85_text(long_eps)}")
 rmax_full = metrics.steps_to_fraction(runs[rmax.label].rewards, v_star, fraction=0.99)
@@ -374,12 +369,12 @@ q_moving = metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0
 check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving (from act 1)",
           "R-MAX < Q-learning's start",
           claims.at_least("Q-learning's first step at 10 % of v* − R-MAX's first step at 99 % (medians)",
-                          claims.bootstrap_groups([steps_or_never(q_moving, eps.budget), steps_or_never(rmax_full, rmax.budget)],
+                          claims.bootstrap_groups([metrics.steps_or_never(q_moving, eps.budget), metrics.steps_or_never(rmax_full, rmax.budget)],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.0, "≥ 0"),
           setup=SETUP + "; 99 % of v* stands for the study's 100 %; the tuned R-MAX",
-          measured=f"R-MAX reaches 99 % of v* after {int(np.median(steps_or_never(rmax_full, rmax.budget))):,} steps "
+          measured=f"R-MAX reaches 99 % of v* after {int(np.median(metrics.steps_or_never(rmax_full, rmax.budget))):,} steps "
                    f"({sum(t is not None for t in rmax_full)}/{len(SEEDS)} seeds); ε-greedy first reaches 10 % of v* after "
-                   f"{int(np.median(steps_or_never(q_moving, eps.budget))):,} (medians)")
+                   f"{int(np.median(metrics.steps_or_never(q_moving, eps.budget))):,} (medians)")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -168,6 +168,7 @@ CASES = [
      dict(rewards=BAD_TRACE, ceiling=bad_real(0.0, low_open=True), fraction=bad_real(0.0, 1.0, low_open=True),
           window=bad_int(1))),
     (metrics.greedy_velocity, dict(mdp=SMALL, Q=np.zeros((n, m))), dict(mdp=BAD_TABLES, Q=BAD_Q)),
+    (metrics.steps_or_never, dict(steps=[1, None], budget=10), dict(budget=bad_int(1))),
     (metrics.summarize, dict(values=[1.0, 2.0]),
      dict(values=st.sampled_from([[], None, "ab", [np.nan], [[1.0], [2.0, 3.0]]]),
           confidence=bad_real(0.0, 1.0, low_open=True, high_open=True), n_boot=st.one_of(bad_int(1), st.just(HUGE)),

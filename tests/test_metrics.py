@@ -99,6 +99,13 @@ def test_greedy_velocity_without_ties_is_the_limit_cycle_mean():
         assert metrics.greedy_velocity(mdp, Q) == pytest.approx(limit_cycle(mdp, np.argmax(Q, axis=1)).mean_reward)
 
 
+def test_steps_or_never_counts_never_as_after_the_budget():
+    assert metrics.steps_or_never([120, None, 80], budget=500).tolist() == [120, 501, 80]
+    assert metrics.steps_or_never([None, None], budget=10).dtype == np.int64
+    with pytest.raises(ValueError, match="budget"):
+        metrics.steps_or_never([1], budget=0)
+
+
 def test_summarize():
     s = metrics.summarize([1, 2, 3, 4, 5])
     assert (s.median, s.q25, s.q75, s.n, s.minimum, s.maximum) == (3, 2, 4, 5, 1, 5)

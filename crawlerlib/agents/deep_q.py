@@ -61,30 +61,36 @@ class MLP:
             self.params.append(np.stack([rng.normal(0.0, scale, (fan_in, fan_out)) for rng in rngs]).astype(dtype))
             self.params.append(np.zeros((len(rngs), fan_out), dtype=dtype))
 
+    def _input_layer(self, x):
+        """The first layer's pre-activation x W1 + b1."""
+        return x @ self.params[0] + self.params[1][:, None, :]
+
+    def _input_gradient(self, x, delta):
+        """dL/dW1 = xᵀ δ."""
+        return np.swapaxes(x, 1, 2) @ delta
+
     def forward(self, x):
         """Outputs (n_nets, batch, out) for inputs (n_nets, batch, in), and the cache for backward."""
-        cache = [x]
-        h = x
         n_layers = len(self.params) // 2
-        for k in range(n_layers):
+        z = self._input_layer(x)
+        cache = [x, z]
+        for k in range(1, n_layers):
             W, b = self.params[2 * k], self.params[2 * k + 1]
-            z = h @ W + b[:, None, :]
-            h = np.maximum(z, 0.0) if k < n_layers - 1 else z
+            z = np.maximum(z, 0.0) @ W + b[:, None, :]
             cache.append(z)
-        return h, cache
+        return z, cache
 
     def backward(self, cache, d_out):
         """Gradients of the loss w.r.t. every parameter, given dL/d(output) of shape (n_nets, batch, out)."""
         grads = [None] * len(self.params)
         n_layers = len(self.params) // 2
         delta = d_out
-        for k in reversed(range(n_layers)):
-            z_in = cache[k]  # the input of layer k: x itself, or the pre-activation of layer k − 1
-            h_in = z_in if k == 0 else np.maximum(z_in, 0.0)
-            grads[2 * k] = np.swapaxes(h_in, 1, 2) @ delta  # dL/dW = h_inᵀ δ
-            grads[2 * k + 1] = delta.sum(axis=1)              # dL/db = Σ_batch δ
-            if k > 0:
-                delta = (delta @ np.swapaxes(self.params[2 * k], 1, 2)) * (z_in > 0)  # back through W and ReLU
+        for k in reversed(range(1, n_layers)):
+            z_in = cache[k]  # the pre-activation of layer k − 1
+            grads[2 * k] = np.swapaxes(np.maximum(z_in, 0.0), 1, 2) @ delta  # dL/dW = h_inᵀ δ
+            grads[2 * k + 1] = delta.sum(axis=1)                               # dL/db = Σ_batch δ
+            delta = (delta @ np.swapaxes(self.params[2 * k], 1, 2)) * (z_in > 0)  # back through W and ReLU
+        grads[0], grads[1] = self._input_gradient(cache[0], delta), delta.sum(axis=1)
         return grads
 
     def copy_params(self):
@@ -101,34 +107,13 @@ class OneHotMLP(MLP):
     fast as the angle DQN; the dense version would spend its time multiplying by zeros.
     """
 
-    def forward(self, x):
-        """Outputs (n_nets, batch, out) for state indices ``x`` of shape (n_nets, batch)."""
-        rows = np.arange(x.shape[0])[:, None]
-        z = self.params[0][rows, x] + self.params[1][:, None, :]  # one_hot(x) @ W1 + b1
-        cache = [x, z]
-        h = z
-        n_layers = len(self.params) // 2
-        if n_layers > 1:
-            h = np.maximum(z, 0.0)
-        for k in range(1, n_layers):
-            W, b = self.params[2 * k], self.params[2 * k + 1]
-            z = h @ W + b[:, None, :]
-            h = np.maximum(z, 0.0) if k < n_layers - 1 else z
-            cache.append(z)
-        return h, cache
+    def _input_layer(self, x):
+        """one_hot(x) W1 + b1 is row x of W1, plus b1: a lookup, for state indices ``x`` (n_nets, batch)."""
+        return self.params[0][np.arange(x.shape[0])[:, None], x] + self.params[1][:, None, :]
 
-    def backward(self, cache, d_out):
-        grads = [None] * len(self.params)
-        n_layers = len(self.params) // 2
-        delta = d_out
-        for k in reversed(range(1, n_layers)):
-            z_in = cache[k]
-            grads[2 * k] = np.swapaxes(np.maximum(z_in, 0.0), 1, 2) @ delta
-            grads[2 * k + 1] = delta.sum(axis=1)
-            delta = (delta @ np.swapaxes(self.params[2 * k], 1, 2)) * (z_in > 0)
-        grads[0] = SparseRows(cache[0], delta)   # dL/dW1[s] = Σ over the batch entries with state s of δ
-        grads[1] = delta.sum(axis=1)
-        return grads
+    def _input_gradient(self, x, delta):
+        """dL/dW1[s] is the sum of δ over the batch entries with state s: kept sparse."""
+        return SparseRows(x, delta)
 
 
 class SparseRows:

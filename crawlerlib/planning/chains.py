@@ -84,7 +84,6 @@ def tied_greedy_velocity(T, R, Q, start: int) -> float:
     weight = m / m.sum(axis=1, keepdims=True)
     rows, cols = np.nonzero(m)
     P = sparse.coo_matrix((weight[rows, cols], (rows, index[T[states][rows, cols]])), shape=(len(states),) * 2).tocsr()
-    P.sum_duplicates()
     mean_reward = (weight * R[states]).sum(axis=1)
     n_classes, label = csgraph.connected_components(P, directed=True, connection="strong")
     coo = P.tocoo()
