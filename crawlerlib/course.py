@@ -155,6 +155,18 @@ ACTS = (
                    "slippery one. What assumption broke, and what does m > 1 cost?",
         exercise="Exercise A1.1 (checked): the backup of a slippery move; then the open question, R-MAX with m = 3 "
                  "and a longer budget."),
+    Act("A2", "Policy gradients", "A2_policy_gradients", ("pg_crawler.png", "gym_learners.png"),
+        "REINFORCE and PPO on the crawler and on Acrobot and MountainCar, beside Q-learning",
+        discussion="A policy gradient follows the reward it has seen. What must happen before it has anything to "
+                   "follow, and which of the course's learners make that happen on purpose?",
+        exercise="Exercise A2.1 (checked): the score function ∇ log π of a softmax policy; then the open question, "
+                 "which change lets REINFORCE learn Acrobot."),
+    Act("A3", "Learned world models", "A3_world_models", ("world_model_error.png", "world_model_learning.png"),
+        "an MLP dynamics model: its errors as data grows, planning on it, and the loop against R-MAX and the DQN",
+        discussion="Planning on the learned model offline fails; in the loop it works. What does the loop add that "
+                   "more data alone does not?",
+        exercise="Exercise A3.1 (checked): a model's prediction as a table entry; then the open question, a better "
+                 "model against R-MAX's optimism."),
 )
 
 

@@ -330,6 +330,66 @@ def _check_slippery_backup(answer):
     return True, "the backup of a slippery move, (1 − p)·[r + γV(s′)] + p·[r̃ + γV(s̃′)], is right on 12 cases"
 
 
+# --- appendix A2: the score function of a softmax policy ------------------------------------------
+
+def _check_log_softmax_gradient(answer):
+    from .agents.policy_gradient import log_policy_gradient, policy_probabilities
+
+    rng = np.random.default_rng(22)
+    for _ in range(10):
+        d, n_actions = int(rng.integers(2, 7)), int(rng.integers(2, 5))
+        theta, phi_s, a = rng.normal(size=(d, n_actions)), rng.normal(size=d), int(rng.integers(n_actions))
+        truth = log_policy_gradient(theta, phi_s, a)
+        got = _call(answer, theta.copy(), phi_s.copy(), a)
+        if np.shape(got) != truth.shape:
+            return False, f"the gradient has the shape of θ, {truth.shape}; got {np.shape(got)}"
+        if _close(got, truth):
+            continue
+        p = policy_probabilities(theta, phi_s[None, :])[0]
+        e = np.eye(n_actions)[a]
+        if _close(got, -truth):
+            return False, "the sign is flipped: it is φ(s)(e_a − π)ᵀ, which raises the chosen action's probability"
+        if _close(got, np.outer(phi_s, e)):
+            return False, "the −π part is missing: the log of the softmax's normaliser depends on θ too"
+        if _close(got, np.outer(phi_s, e - phi_s @ theta)):
+            return False, "you subtracted the logits φᵀθ; subtract the probabilities π = softmax(φᵀθ)"
+        if _close(got, np.outer(phi_s, p * (e - p))):
+            return False, "that is the gradient of π(a|s), not of log π(a|s): divide by π(a|s)"
+        return False, f"θ of shape {theta.shape}, a = {a}: the largest error is {np.abs(np.asarray(got) - truth).max():.3g}"
+    return True, "∇_θ log π(a|s) = φ(s)(e_a − π(·|s))ᵀ is right on 10 random cases"
+
+
+# --- appendix A3: a learned model's prediction as a table entry ------------------------------------
+
+def _check_predicted_next_state(answer):
+    rng = np.random.default_rng(23)
+    cases = [(0, -0.8, -0.9), (6 * 7 - 1, 0.9, 0.7)]  # corners pushed outwards: the clip matters
+    cases += [(int(rng.integers(42)), float(rng.uniform(-1.4, 1.4)), float(rng.uniform(-1.4, 1.4))) for _ in range(30)]
+    n_arm, n_hand = 6, 7
+    for s, d_arm, d_hand in cases:
+        d_arm, d_hand = (d if abs(abs(d) % 1 - 0.5) > 0.05 else d + 0.1 for d in (d_arm, d_hand))  # no ties at .5
+        i, j = divmod(s, n_hand)
+        i2, j2 = min(max(int(np.rint(i + d_arm)), 0), n_arm - 1), min(max(int(np.rint(j + d_hand)), 0), n_hand - 1)
+        truth = i2 * n_hand + j2
+        got = _call(answer, s, d_arm, d_hand, n_arm, n_hand)
+        try:
+            got = int(got)
+        except (TypeError, ValueError):
+            return False, f"expected a state index (an int), got {got!r}"
+        if got == truth:
+            continue
+        raw_i, raw_j = int(np.rint(i + d_arm)), int(np.rint(j + d_hand))
+        if got == raw_i * n_hand + raw_j or not 0 <= got < n_arm * n_hand:
+            return False, (f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): a joint cannot go past its last bucket; "
+                           "clip each angle to its range before combining them")
+        if got == int(np.clip(np.floor(i + d_arm), 0, n_arm - 1)) * n_hand + int(np.clip(np.floor(j + d_hand), 0, n_hand - 1)):
+            return False, f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): round to the nearest bucket, do not truncate"
+        if got == i2 * n_arm + j2 or got == j2 * n_arm + i2:
+            return False, "the state index is arm · n_hand + hand (the hand varies fastest)"
+        return False, f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): expected state {truth}, got {got}"
+    return True, "the predicted next state (rounded, clipped, re-indexed) is right on 32 cases, corners included"
+
+
 # --- act 4: a seed-averaged optimum ---------------------------------------------------------------
 
 #: decay × seed scores where the luckiest single run and the best average disagree
@@ -690,6 +750,12 @@ EXERCISES = {e.id: e for e in (
     Exercise("A1.1", "the backup of a slippery move", _check_slippery_backup,
              "Two outcomes: the move a itself with probability 1 − p, and physics.SLIP_ACTION[a] with probability p. "
              "Each contributes its reward plus γ times the value of the state it leads to."),
+    Exercise("A2.1", "the score function of a softmax policy", _check_log_softmax_gradient,
+             "log π(a|s) = φ(s)ᵀθ_a − log Σ_b exp(φ(s)ᵀθ_b). The first term's gradient is φ(s) in column a; "
+             "the second's is φ(s) times π(b|s) in every column b."),
+    Exercise("A3.1", "a model's prediction as a table entry", _check_predicted_next_state,
+             "divmod(s, n_hand) gives (arm, hand). Add each predicted change, round with np.rint, clip to "
+             "[0, n − 1], and return arm · n_hand + hand."),
     Exercise("14.1", "t85 of a trace", _check_t85,
              "The trailing mean at step t covers steps t − 999 … t. np.convolve or a cumulative sum gives all of them; "
              "return the first t where it reaches 0.85 · v*, or None."),

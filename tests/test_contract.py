@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from crawlerlib import CrawlerMDP, agents, claims, hpo, metrics, physics, planning, seeds, widgets
+from crawlerlib import CrawlerMDP, agents, claims, classic, hpo, metrics, physics, planning, seeds, widgets
 from crawlerlib.agents import schedules
 
 SMALL = CrawlerMDP(3, 3)
@@ -130,6 +130,31 @@ CASES = [
           n_boot=bad_int(1), seed=bad_int(0))),
     (claims.settled_in, dict(act=14), dict(act=bad_int(1, 15))),
     (seeds, dict(n=3), dict(n=bad_int(1), start=bad_int(0))),
+    (agents.model_based, dict(mdp=SMALL, budget=50, seeds=[0], round_steps=25, fit_steps=2),
+     dict(AGENT_COMMON, use=st.sampled_from(["dream", None, 1]), round_steps=bad_int(1, 10**9),
+          epsilon=BAD_PROB, alpha=BAD_ALPHA, gamma=BAD_GAMMA, imagined=bad_int(0, 10_000), fit_steps=bad_int(1, 1_000_000),
+          batch=bad_int(1, 100_000), hidden=st.sampled_from([(0,), ("a",), None, (HUGE,)]), lr=bad_real(0.0, low_open=True),
+          trust_seen=BAD_BOOL, progress=BAD_BOOL)),
+    (classic.step, dict(task="MountainCar-v0", state=[-0.5, 0.0], action=1),
+     dict(task=st.sampled_from(["MountainCar", None, 3, "acrobot-v1"]),
+          state=st.sampled_from([None, "s", [0.0], [np.nan, 0.0], [[0.0, 0.0]], [0.0, 0.0, 0.0]]),
+          action=st.one_of(bad_int(0, 2)))),
+    (classic.q_learning, dict(task="MountainCar-v0", episodes=2, seeds=[0]),
+     dict(task=st.sampled_from(["CartPole-v1", None]), episodes=st.one_of(bad_int(1, 1_000_000)), seeds=BAD_SEEDS,
+          bins=bad_int(1, 50), alpha=BAD_ALPHA, epsilon=BAD_PROB, gamma=BAD_GAMMA,
+          alpha_decay=bad_real(0.0, 1.0, low_open=True), epsilon_decay=bad_real(0.0, 1.0, low_open=True),
+          alpha_min=bad_real(0.0, 0.1), epsilon_min=bad_real(0.0, 0.1))),
+    (classic.greedy_returns, dict(task="MountainCar-v0", Q=np.zeros((1, 4, 3)), bins=2, episodes=2),
+     dict(Q=st.sampled_from([None, np.zeros((1, 5, 3)), np.zeros((4, 3)), np.full((1, 4, 3), np.nan)]),
+          bins=bad_int(1, 50), episodes=bad_int(1, 100_000))),
+    (classic.reinforce, dict(task="MountainCar-v0", episodes=2, seeds=[0]),
+     dict(task=st.sampled_from(["CartPole-v1", None]), episodes=bad_int(1, 1_000_000), seeds=BAD_SEEDS,
+          lr=bad_real(0.0, low_open=True), gamma=BAD_GAMMA, action_repeat=bad_int(1, 200),
+          baseline_window=bad_int(1, 10_000))),
+    (classic.ppo, dict(task="MountainCar-v0", episodes=2, seeds=[0]),
+     dict(episodes=bad_int(1, 1_000_000), seeds=BAD_SEEDS, lr=bad_real(0.0, low_open=True), value_lr=bad_real(0.0),
+          gamma=BAD_GAMMA, lam=bad_real(0.0, 1.0), clip=bad_real(0.0, 1.0, low_open=True, high_open=True),
+          epochs=bad_int(1, 1000), episodes_per_batch=bad_int(1, 10_000), action_repeat=bad_int(1, 200))),
     (agents.reinforce, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10),
      dict(AGENT_COMMON, features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True),
           baseline_lr=bad_real(0.0), horizon=bad_int(2, 50), gamma=BAD_GAMMA, progress=BAD_BOOL)),

@@ -121,6 +121,15 @@ def _no_slip(T, R, V, s, a, p, gamma):
     return R[s, a] + gamma * V[T[s, a]]
 
 
+def _score_without_normaliser(theta, phi_s, a):
+    return np.outer(phi_s, np.eye(theta.shape[1])[a])
+
+
+def _next_state_unclipped(s, d_arm, d_hand, n_arm, n_hand):
+    i, j = divmod(s, n_hand)
+    return int(np.rint(i + d_arm)) * n_hand + int(np.rint(j + d_hand))
+
+
 def _bonus_over_n(r, n, beta, gamma, next_best):
     return r + beta / n + gamma * next_best
 
@@ -224,6 +233,8 @@ MISTAKES = {
     "12.1": (_ucb_log10, "natural log"),
     "12.2": (_bonus_over_n, "not β/N"),
     "A1.1": (_no_slip, "you left out the slip"),
+    "A2.1": (_score_without_normaliser, "−π part is missing"),
+    "A3.1": (_next_state_unclipped, "clip each angle"),
     "14.1": (_window_start, "where the window *starts*"),
 }
 

@@ -170,7 +170,7 @@ def test_agent_modules_are_modules_and_agents_are_functions():
     import importlib
     from unittest import mock
 
-    for module in ("qlearning", "deep_q", "rmax", "dyna", "prioritized"):
+    for module in ("qlearning", "deep_q", "rmax", "dyna", "prioritized", "world_model", "policy_gradient"):
         assert type(importlib.import_module(f"crawlerlib.agents.{module}")).__name__ == "module"
     for name, function in agents.REGISTRY.items():
         assert getattr(agents, name) is function and callable(function)
@@ -183,7 +183,8 @@ def test_every_registered_agent_runs_through_a_method_and_is_summarized():
     from crawlerlib import experiments, metrics
 
     mdp = CrawlerMDP(9, 13)
-    fast = {"dqn": dict(hidden=(4,), warmup=100), "dyna_q": dict(n_planning=2), "prioritized_sweeping": dict(n_planning=2)}
+    fast = {"dqn": dict(hidden=(4,), warmup=100), "dyna_q": dict(n_planning=2), "prioritized_sweeping": dict(n_planning=2),
+            "model_based": dict(round_steps=1000, fit_steps=5)}
     methods = [experiments.Method(name, name, 2000, fast.get(name, {})) for name in agents.REGISTRY]
     runs = experiments.run_methods(mdp, methods, seeds=[0, 1])
     summaries = experiments.summarize_methods(mdp, methods, runs, planning.max_mean_cycle(mdp))

@@ -8,7 +8,8 @@
 * :func:`r_max`: R-MAX (:mod:`.rmax`);
 * :func:`dqn`: a deep Q-network in NumPy (:mod:`.deep_q`);
 * :func:`replay_q_learning`: tabular Q-learning with the DQN's replay buffer (:mod:`.replay`);
-* :func:`reinforce` and :func:`ppo`: policy gradients with a linear softmax policy (:mod:`.policy_gradient`).
+* :func:`reinforce` and :func:`ppo`: policy gradients with a linear softmax policy (:mod:`.policy_gradient`);
+* :func:`model_based`: a learned MLP world model, used to plan or to imagine updates (:mod:`.world_model`).
 
 Every agent has the one signature ``agent(mdp, budget, seeds, *, progress=False, **hyperparameters)``,
 and :data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
@@ -26,6 +27,7 @@ from .qlearning import q_learning
 from .replay import replay_q_learning
 from .rmax import learned_transitions, model_mismatches, optimistic_model, r_max
 from .schedules import Schedule
+from .world_model import model_based
 
 #: every agent by name (the one list of them)
 REGISTRY = {
@@ -37,6 +39,7 @@ REGISTRY = {
     "replay_q_learning": replay_q_learning,
     "reinforce": reinforce,
     "ppo": ppo,
+    "model_based": model_based,
 }
 
 
@@ -57,6 +60,7 @@ __all__ = [
     "get",
     "learned_transitions",
     "map_processes",
+    "model_based",
     "model_mismatches",
     "optimistic_model",
     "ppo",

@@ -18,8 +18,10 @@ returns are truncated at the segment's end, PPO bootstraps them with its value e
 from __future__ import annotations
 
 import numpy as np
+from scipy import sparse
 
 from .. import _validate
+from .._numba import jit, seed_states, uniform
 from ..planning._tables import start_state, tables
 from ._core import TabularRuns, check_memory, firm_floor_only
 
@@ -122,33 +124,53 @@ def _check(mdp, budget, seeds, features, horizon, gamma):
     horizon = _validate.integer("horizon", horizon, low=2, high=budget)
     gamma = _validate.gamma(gamma)
     phi = policy_features(mdp, features)
+    if features == "one_hot":  # the same rows, stored sparse: φᵀ·w costs a segment's length, not |S|²
+        phi = sparse.csr_matrix(phi)
     check_memory(len(seeds) * (budget * 16.0 + phi.size * 8.0), f"budget={budget} with {len(seeds)} seeds")
     return T, R, start, budget, seeds, horizon, gamma, phi
 
 
-def _segment(T, R, phi, theta, s, horizon, rng):
-    states, actions, rewards = np.empty(horizon, np.int64), np.empty(horizon, np.int64), np.empty(horizon)
+@jit
+def _segment(T, R, cumulative, s, horizon, rng, states, actions, rewards):
+    """Walk ``horizon`` steps of the fixed policy whose cumulative action probabilities per state are
+    ``cumulative``, filling the three arrays; return the state reached."""
+    n_actions = cumulative.shape[1]
     for t in range(horizon):
-        p = policy_probabilities(theta, phi[s][None, :])[0]
-        a = int(min(np.searchsorted(np.cumsum(p), rng.random(), side="right"), len(p) - 1))
+        u = uniform(rng)
+        a = 0
+        while a < n_actions - 1 and u >= cumulative[s, a]:
+            a += 1
         states[t], actions[t], rewards[t] = s, a, R[s, a]
-        s = int(T[s, a])
-    return states, actions, rewards, s
+        s = T[s, a]
+    return s
 
 
-def _train(T, R, start, budget, seeds, horizon, phi, update, config) -> TabularRuns:
+def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: bool) -> TabularRuns:
     """Run every seed on consecutive segments; ``update(theta, w, phi_states, actions, rewards, phi_end)``
-    changes the policy weights θ and the value weights w in place after each segment."""
+    changes the policy weights θ and the value weights w in place after each segment.
+
+    θ is fixed within a segment, so the policy of every state is computed once per segment and the
+    walk itself is a jitted loop; the updates are a few small matrix products per segment.
+    """
     rewards_all, logits = np.zeros((len(seeds), budget)), np.zeros((len(seeds),) + T.shape)
-    for k, seed in enumerate(seeds):
-        rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
+    rngs = seed_states(seeds)
+    states, actions = np.empty(horizon, np.int64), np.empty(horizon, np.int64)
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(seeds) * budget, desc=config["agent"], unit="step", leave=False)
+    for k in range(len(seeds)):
         theta, w, s = np.zeros((phi.shape[1], T.shape[1])), np.zeros(phi.shape[1]), start
         for lo in range(0, budget, horizon):
             steps = min(horizon, budget - lo)
-            states, actions, rewards, s = _segment(T, R, phi, theta, s, steps, rng)
-            update(theta, w, phi[states], actions, rewards, phi[s])
-            rewards_all[k, lo:lo + steps] = rewards
-        logits[k] = phi @ theta
+            cumulative = np.cumsum(policy_probabilities(theta, phi), axis=1)
+            s = _segment(T, R, cumulative, s, steps, rngs[k], states, actions, rewards_all[k, lo:lo + steps])
+            update(theta, w, phi[states[:steps]], actions[:steps], rewards_all[k, lo:lo + steps], phi[[s]])
+            if progress:
+                bar.update(steps)
+        logits[k] = np.asarray(phi @ theta)
+    if progress:
+        bar.close()
     return TabularRuns(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
                        config)
 
@@ -162,7 +184,7 @@ def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.
     T, R, start, budget, seeds, horizon, gamma, phi = _check(mdp, budget, seeds, features, horizon, gamma)
     lr = _validate.real("lr", lr, low=0.0, low_open=True)
     baseline_lr = _validate.real("baseline_lr", baseline_lr, low=0.0)
-    _validate.flag("progress", progress)
+    progress = _validate.flag("progress", progress)
 
     def update(theta, w, phis, actions, rewards, phi_end):
         G = discounted_returns(rewards, gamma)
@@ -172,7 +194,7 @@ def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.
 
     return _train(T, R, start, budget, seeds, horizon, phi, update,
                   dict(agent="reinforce", budget=budget, features=features, lr=lr, baseline_lr=baseline_lr,
-                       horizon=horizon, gamma=gamma))
+                       horizon=horizon, gamma=gamma), progress)
 
 
 def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, value_lr: float = 0.1, horizon: int = 256,
@@ -184,11 +206,11 @@ def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, val
     epochs = _validate.integer("epochs", epochs, low=1, high=1000)
     clip = _validate.real("clip", clip, low=0.0, high=1.0, low_open=True, high_open=True)
     lam = _validate.real("lam", lam, low=0.0, high=1.0)
-    _validate.flag("progress", progress)
+    progress = _validate.flag("progress", progress)
 
     def update(theta, w, phis, actions, rewards, phi_end):
         values = phis @ w
-        A = advantages_gae(rewards, values, float(phi_end @ w), gamma, lam)
+        A = advantages_gae(rewards, values, float((phi_end @ w)[0]), gamma, lam)
         old = np.log(policy_probabilities(theta, phis)[np.arange(len(actions)), actions])
         for _ in range(epochs):
             theta += lr * ppo_gradient(theta, old, phis, actions, A, clip)
@@ -196,4 +218,4 @@ def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, val
 
     return _train(T, R, start, budget, seeds, horizon, phi, update,
                   dict(agent="ppo", budget=budget, features=features, lr=lr, value_lr=value_lr, horizon=horizon,
-                       epochs=epochs, clip=clip, gamma=gamma, lam=lam))
+                       epochs=epochs, clip=clip, gamma=gamma, lam=lam), progress)

@@ -1,0 +1,247 @@
+"""A learned world model (appendix A3): a small MLP from (joint angles, action) to (next angles, Δx).
+
+R-MAX (act 13) keeps its model as a table: it knows exactly the pairs it has tried and nothing
+about the others. A learned model is a function: trained on the pairs tried, it predicts every
+pair, including the ones never tried, because neighbouring angles move alike. This module has
+
+* :class:`WorldModel`: one MLP per seed (the population trains in one batched loop, with the MLP
+  and Adam of :mod:`.deep_q`), inputs the two angles scaled to [−1, 1] and the action one-hot,
+  outputs the change of each angle (in buckets) and Δx; :meth:`WorldModel.tables` rounds its
+  predictions to the nearest bucket, giving tables T̂, R̂ for every pair;
+* :func:`model_errors`: how far T̂, R̂ are from the true tables, on the pairs seen and the others;
+* :func:`model_based`: the learning loop. In rounds of ``round_steps`` real steps: act ε-greedily,
+  refit the model on every pair tried so far, then either plan on T̂, R̂ by value iteration and act
+  on the plan (``use="plan"``: the model as a simulator), or keep Q-learning and add ``imagined``
+  Q-updates per real step on pairs drawn from the model (``use="dyna"``: Dyna with a learned model).
+
+The floor must be firm: a pair's outcome, observed once, is then its outcome for ever.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from .. import _validate
+from .._numba import jit, randint, seed_states
+from ..planning._tables import start_state, tables
+from ._core import TabularRuns, check_memory, firm_floor_only, row_max
+from ._parallel import new_stop_flag
+from .deep_q import MLP, Adam
+from .qlearning import q_learning_segment
+
+USES = ("plan", "dyna")
+
+
+def model_inputs(mdp) -> np.ndarray:
+    """The model's input for every pair (s, a), row s · n_actions + a: [arm, hand] in [−1, 1], one-hot a."""
+    T, _ = tables(mdp)
+    if not hasattr(mdp, "n_arm"):
+        raise ValueError("a world model needs an MDP with n_arm and n_hand (a CrawlerMDP)")
+    n_states, n_actions = T.shape
+    i, j = np.divmod(np.arange(n_states), mdp.n_hand)
+    angles = np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
+    return np.hstack([np.repeat(angles, n_actions, axis=0), np.tile(np.eye(n_actions), (n_states, 1))])
+
+
+class WorldModel:
+    """A population of MLP dynamics models, one per seed, over the pairs of ``mdp``.
+
+    The targets of pair (s, a) with outcome (s′, r) are (Δarm, Δhand, r): the change of each angle's
+    bucket and the displacement.
+    """
+
+    def __init__(self, mdp, seeds, hidden=(64, 64), lr: float = 3e-3):
+        T, _ = tables(mdp)
+        seeds = _validate.seeds(seeds)
+        hidden = tuple(_validate.integer("hidden", h, low=1, high=4096) for h in np.atleast_1d(hidden))
+        self.n_arm, self.n_hand = mdp.n_arm, mdp.n_hand
+        self.n_states, self.n_actions = T.shape
+        self.inputs = model_inputs(mdp).astype(np.float32)  # single precision: the small products run twice as fast
+        rngs = [np.random.default_rng(np.random.SeedSequence([int(s), 3])) for s in seeds]
+        self.mlp = MLP((self.inputs.shape[1], *hidden, 3), rngs, dtype=np.float32)
+        self.adam = Adam(self.mlp.params, lr)
+        self.n_models = len(seeds)
+
+    def targets(self, pairs, next_states, rewards) -> np.ndarray:
+        """(Δarm, Δhand, r) of observed transitions: pairs are rows s · n_actions + a."""
+        s = np.asarray(pairs) // self.n_actions
+        (i, j), (i2, j2) = np.divmod(s, self.n_hand), np.divmod(np.asarray(next_states), self.n_hand)
+        return np.stack([i2 - i, j2 - j, rewards], axis=-1).astype(np.float32)
+
+    def fit(self, pairs, targets, counts, steps: int, batch: int, rngs) -> float:
+        """``steps`` Adam steps on the mean squared error, each on a minibatch of ``batch`` of each model's
+        ``counts[k]`` data (rows ``pairs[k, :counts[k]]``, targets ``targets[k, :counts[k]]``), drawn with
+        model k's own generator ``rngs[k]`` (so a model's training does not depend on the others').
+        Returns the last minibatch's mean loss, before its step."""
+        counts = np.asarray(counts)
+        if len(rngs) != self.n_models or counts.shape != (self.n_models,) or (counts < 1).any():
+            raise ValueError(f"rngs and counts are invalid: expected {self.n_models} generators and {self.n_models} "
+                             "positive counts, one per model")
+        loss = 0.0
+        for _ in range(steps):
+            picks = (np.stack([rng.random(batch) for rng in rngs]) * counts[:, None]).astype(np.int64)
+            rows = np.take_along_axis(pairs, picks, axis=1)
+            x, y = self.inputs[rows], np.take_along_axis(targets, picks[:, :, None], axis=1)
+            out, cache = self.mlp.forward(x)
+            error = out - y
+            loss = float(np.mean(error ** 2))
+            self.adam.step(self.mlp.params, self.mlp.backward(cache, error * np.float32(2 / (batch * 3))))
+        return loss
+
+    def predict(self) -> np.ndarray:
+        """The raw predictions (n_models, n_pairs, 3) for every pair."""
+        out, _ = self.mlp.forward(np.broadcast_to(self.inputs, (self.n_models,) + self.inputs.shape))
+        return out
+
+    def tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """T̂ (n_models, n_states, n_actions) with each angle rounded to the nearest bucket in range, and R̂."""
+        out = self.predict()
+        s = np.arange(self.n_states * self.n_actions) // self.n_actions
+        i, j = np.divmod(s, self.n_hand)
+        i2 = np.clip(np.rint(i + out[:, :, 0]), 0, self.n_arm - 1).astype(np.int64)
+        j2 = np.clip(np.rint(j + out[:, :, 1]), 0, self.n_hand - 1).astype(np.int64)
+        shape = (self.n_models, self.n_states, self.n_actions)
+        return (i2 * self.n_hand + j2).reshape(shape), out[:, :, 2].reshape(shape).astype(np.float64)
+
+
+def model_errors(mdp, T_hat, R_hat, seen) -> dict:
+    """How far a model's tables are from the true ones, on the pairs ``seen`` (bool, like T) and the rest.
+
+    Returns the share of pairs whose predicted next state is wrong and the root-mean-square error of the
+    predicted reward, each over the seen pairs and the unseen ones (NaN where there are none).
+    """
+    T, R = tables(mdp)
+    T_hat, R_hat, seen = np.asarray(T_hat), np.asarray(R_hat), np.asarray(seen, dtype=bool)
+    if T_hat.shape != T.shape or R_hat.shape != T.shape or seen.shape != T.shape:
+        raise ValueError(f"T_hat, R_hat and seen of shapes {T_hat.shape}, {R_hat.shape}, {seen.shape} are invalid: "
+                         f"expected {T.shape}")
+
+    def part(mask):
+        if not mask.any():
+            return np.nan, np.nan
+        return float(np.mean(T_hat[mask] != T[mask])), float(np.sqrt(np.mean((R_hat[mask] - R[mask]) ** 2)))
+
+    (wrong_seen, rmse_seen), (wrong_unseen, rmse_unseen) = part(seen), part(~seen)
+    return dict(wrong_next_seen=wrong_seen, wrong_next_unseen=wrong_unseen, reward_rmse_seen=rmse_seen,
+                reward_rmse_unseen=rmse_unseen, share_seen=float(seen.mean()))
+
+
+@jit
+def imagined_updates(Q, T_hat, R_hat, n, alpha, gamma, rng):
+    """``n`` Q-learning updates on pairs drawn uniformly from all pairs, with the model's outcomes."""
+    n_states, n_actions = Q.shape
+    for _ in range(n):
+        s, a = randint(rng, n_states), randint(rng, n_actions)
+        Q[s, a] += alpha * (R_hat[s, a] + gamma * row_max(Q, T_hat[s, a]) - Q[s, a])
+
+
+def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2000, epsilon: float = 0.1,
+                alpha: float = 0.5, gamma: float = 0.99, imagined: int = 10, fit_steps: int = 300, batch: int = 128,
+                hidden=(64, 64), lr: float = 3e-3, trust_seen: bool = False, progress: bool = False) -> TabularRuns:
+    """Learn the crawler with an MLP world model, one run per seed (the models train together).
+
+    Parameters
+    ----------
+    mdp : CrawlerMDP with a firm floor
+    budget : int ≥ 1
+        Real steps per run.
+    seeds : iterable of distinct non-negative ints
+    use : {'plan', 'dyna'}
+        ``plan``: after each round, value iteration on the model's tables (γ) gives Q, and the agent acts
+        ε-greedily on it. ``dyna``: Q-learning (α, γ) on the real steps, plus ``imagined`` updates per real
+        step on pairs drawn from the model, after each round.
+    round_steps : int ≥ 1
+        Real steps between model fits.
+    epsilon, alpha, gamma : float
+    imagined : int ≥ 0
+        Imagined updates per real step (``dyna``).
+    fit_steps, batch : int ≥ 1
+        Adam steps per round, and minibatch size.
+    hidden, lr
+        The MLP's hidden layer sizes and Adam's step size.
+    trust_seen : bool
+        Plan with the observed outcome on the pairs tried, and the model's prediction only on the others
+        (by default the model's tables are its predictions everywhere).
+    progress : bool
+        Show a progress bar over rounds.
+
+    Returns
+    -------
+    TabularRuns
+        ``model`` holds, per round, the real steps so far (``steps``), the errors of :func:`model_errors`
+        per run (``errors``, a list of lists of dicts), the model's own v̂* by Karp on its tables
+        (``believed_v``) and the true velocity of its greedy policy (``true_v``), each (n_rounds, n_runs).
+    """
+    from ..metrics import greedy_velocity
+    from ..planning import max_mean_cycle, value_iteration
+
+    firm_floor_only(mdp, "the world-model agent")
+    T, R = tables(mdp)
+    start = start_state(mdp, None)
+    budget = _validate.positive_int("budget", budget)
+    seeds = _validate.seeds(seeds)
+    use = _validate.choice("use", use, USES)
+    round_steps = _validate.integer("round_steps", round_steps, low=1, high=10**9)
+    epsilon = _validate.real("epsilon", epsilon, low=0.0, high=1.0)
+    alpha, gamma = _validate.alpha(alpha), _validate.gamma(gamma)
+    imagined = _validate.integer("imagined", imagined, low=0, high=10_000)
+    fit_steps = _validate.integer("fit_steps", fit_steps, low=1, high=1_000_000)
+    batch = _validate.integer("batch", batch, low=1, high=100_000)
+    progress, trust_seen = _validate.flag("progress", progress), _validate.flag("trust_seen", trust_seen)
+    check_memory(len(seeds) * (budget * 8.0 + T.size * 40.0), f"budget={budget} with {len(seeds)} seeds")
+    model = WorldModel(mdp, seeds, hidden=hidden, lr=lr)
+
+    n = len(seeds)
+    rewards, Q, N = np.zeros((n, budget)), np.zeros((n,) + T.shape), np.zeros((n,) + T.shape, np.int64)
+    rngs, stop = seed_states(seeds), new_stop_flag()
+    fit_rngs = [np.random.default_rng(np.random.SeedSequence([int(seed), 4])) for seed in seeds]
+    states = np.full(n, start)
+    history = dict(steps=[], errors=[], believed_v=[], true_v=[])
+    learn_alpha = alpha if use == "dyna" else 0.0  # the planner does not learn from single steps: it re-plans
+    bounds = list(range(0, budget, round_steps)) + [budget]
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(bounds) - 1, desc=f"world model ({use})", unit="round", leave=False)
+    values = np.zeros((n, T.shape[0]))
+    for lo, hi in zip(bounds[:-1], bounds[1:]):
+        for k in range(n):
+            states[k] = q_learning_segment(T, R, int(states[k]), hi - lo, alpha=learn_alpha, gamma=gamma, epsilon=epsilon,
+                                           rng=rngs[k], Q=Q[k], N=N[k], rewards=rewards[k, lo:hi], stop=stop)
+        # every pair tried so far, with its (deterministic) outcome, is the training set
+        seen = N > 0
+        counts = seen.reshape(n, -1).sum(axis=1)
+        pairs = np.zeros((n, counts.max()), np.int64)
+        for k in range(n):
+            pairs[k, :counts[k]] = np.flatnonzero(seen[k].ravel())
+        flat_T, flat_R = T.ravel(), R.ravel()
+        model.fit(pairs, model.targets(pairs, flat_T[pairs], flat_R[pairs]), counts, fit_steps, batch, fit_rngs)
+        T_hat, R_hat = model.tables()
+        errors = [model_errors(mdp, T_hat[k], R_hat[k], seen[k]) for k in range(n)]  # of the model itself
+        if trust_seen:
+            T_hat, R_hat = np.where(seen, T, T_hat), np.where(seen, R, R_hat)
+        believed, true_v = [], []
+        for k in range(n):
+            imagined_world = SimpleNamespace(T=T_hat[k], R=R_hat[k], start=start)
+            if use == "plan":
+                plan = value_iteration(imagined_world, gamma=gamma, tol=1e-6, V0=values[k])
+                values[k], Q[k] = plan.V, plan.Q
+            else:
+                imagined_updates(Q[k], T_hat[k], R_hat[k], imagined * (hi - lo), alpha, gamma, rngs[k])
+            believed.append(max_mean_cycle(imagined_world))
+            true_v.append(float(greedy_velocity(mdp, Q[k])))
+        history["steps"].append(hi)
+        history["errors"].append(errors)
+        history["believed_v"].append(believed)
+        history["true_v"].append(true_v)
+        if progress:
+            bar.update(1)
+    if progress:
+        bar.close()
+    history["believed_v"], history["true_v"] = np.array(history["believed_v"]), np.array(history["true_v"])
+    config = dict(agent=f"world_model_{use}", budget=budget, round_steps=round_steps, epsilon=epsilon, alpha=alpha,
+                  gamma=gamma, imagined=imagined, fit_steps=fit_steps, batch=batch, hidden=tuple(hidden), lr=lr,
+                  trust_seen=trust_seen)
+    return TabularRuns(rewards, Q, N, seeds, np.zeros((n, 0, T.shape[0])), config, history)
