@@ -8,11 +8,16 @@ the runs into the numbers the course reports.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from functools import cache
+from pathlib import Path
 
 import numpy as np
 
 from . import agents, metrics
+from .paths import results_dir
 
 
 @dataclass(frozen=True)
@@ -81,3 +86,44 @@ def summarize_methods(mdp, methods, runs: dict, v_star: float) -> list[MethodSum
         out.append(MethodSummary(m.label, m.family, m.budget, metrics.max_velocity(r.rewards),
                                  metrics.steps_to_fraction(r.rewards, v_star), metrics.greedy_velocity(mdp, r.Q), v_star))
     return out
+
+
+# --- a line-up's summaries, kept for the next notebook ----------------------------------------------
+
+@cache
+def _source_hash() -> str:
+    """A hash of the package's source: stored results are reused only by the code that computed them."""
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).resolve().parent.rglob("*.py")):
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def fingerprint(mdp, methods, seeds) -> str:
+    """What a line-up's numbers depend on: the crawler, the methods, the seeds and the package's code."""
+    what = repr((type(mdp).__name__, getattr(mdp, "n_arm", None), getattr(mdp, "n_hand", None), getattr(mdp, "slip", 0.0),
+                 tuple(methods), [int(s) for s in seeds], _source_hash()))
+    return hashlib.sha256(what.encode()).hexdigest()
+
+
+def save_summaries(name: str, key: str, summaries) -> Path:
+    """Store a line-up's summaries in ``build/line-ups/<name>.json`` under the :func:`fingerprint` ``key``."""
+    rows = [asdict(s) | dict(max_v=[float(x) for x in s.max_v], greedy_v=[float(x) for x in s.greedy_v],
+                             t85=[None if t is None else int(t) for t in s.t85]) for s in summaries]
+    path = results_dir("line-ups") / f"{name}.json"
+    path.write_text(json.dumps(dict(fingerprint=key, summaries=rows)))
+    return path
+
+
+def load_summaries(name: str, key: str) -> list[MethodSummary] | None:
+    """The summaries stored under ``name`` if their fingerprint is ``key`` (same crawler, methods, seeds and
+    code), else None: an act that shows a line-up another act trained reads it instead of re-training."""
+    path = results_dir("line-ups") / f"{name}.json"
+    try:
+        stored = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    if stored.get("fingerprint") != key:
+        return None
+    return [MethodSummary(r["label"], r["family"], r["budget"], np.array(r["max_v"]), r["t85"], np.array(r["greedy_v"]),
+                          r["v_star"]) for r in stored["summaries"]]

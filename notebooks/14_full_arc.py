@@ -48,6 +48,7 @@ SEEDS = seeds(10)
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
 runs = experiments.run_methods(mdp, methods, SEEDS, progress=True)
 results = {s.label: s for s in experiments.summarize_methods(mdp, methods, runs, v_star)}
+experiments.save_summaries("full_arc", experiments.fingerprint(mdp, methods, SEEDS), results.values())  # for act 15
 
 
 def t85_text(summary):

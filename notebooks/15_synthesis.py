@@ -51,8 +51,11 @@ SEEDS = seeds(10)
 
 # %% slideshow={"slide_type": "subslide"}
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
-runs = experiments.run_methods(mdp, methods, SEEDS)
-results = experiments.summarize_methods(mdp, methods, runs, v_star)
+# act 14 trains this line-up and stores its summaries; they are read back only if the crawler, methods, seeds and
+# the package's code are the same (otherwise, or when act 14 has not run, the line-up is trained here)
+results = experiments.load_summaries("full_arc", experiments.fingerprint(mdp, methods, SEEDS))
+if results is None:
+    results = experiments.summarize_methods(mdp, methods, experiments.run_methods(mdp, methods, SEEDS, progress=True), v_star)
 pi_star_window = metrics.max_velocity(planning.rollout(mdp, planning.value_iteration(mdp).policy, steps=2000))
 
 order = sorted(results, key=lambda s: np.median(s.percent))

@@ -239,10 +239,6 @@ display(Markdown(
        "the gradient cannot leave, because near it every direction looks worse. Q-learning's ε keeps "
        "trying every move, which is exactly what gets it out." if stuck else "")))
 
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **At the course's resolution.** The acts' crawler has 1,872 states. The same agents, at the best
-# step sizes above, on 5 seeds and 100,000 steps, beside a walk of uniformly random moves (ε = 1):
-
 # %% slideshow={"slide_type": "subslide"}
 big = CrawlerMDP()
 v_big = planning.max_mean_cycle(big)
@@ -253,7 +249,8 @@ big_runs["random moves (ε = 1)"] = agents.q_learning(big, 100_000, few, alpha=0
                                                      epsilon=agents.schedules.constant(1.0))
 big_runs["Q-learning"] = agents.q_learning(big, 100_000, few, alpha=0.5, gamma=0.99)
 big_score = {name: 100 * metrics.max_velocity(r.rewards) / v_big for name, r in big_runs.items()}
-display(Markdown("Median max_v on the 36 × 52 crawler, 100,000 steps: " + ", ".join(
+display(Markdown("**At the course's resolution.** The acts' crawler has 1,872 states. The same agents at the best step "
+                 "sizes above, 5 seeds of 100,000 steps, beside a walk of uniformly random moves (ε = 1). Median max_v: " + ", ".join(
     f"{name} **{np.median(v):.0f} %**" for name, v in big_score.items())
     + " of v\\*. The policy-gradient agents score what random moves score: in 100,000 steps the random "
     "walk of their initial policy never finds the narrow band of states where the tip pushes on the ground "
@@ -343,10 +340,6 @@ q_table("MountainCar-v0")
 train_q("Acrobot-v1")
 q_table("Acrobot-v1")
 
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Is the sign really enough?** On MountainCar the claim can be checked exhaustively: a 2-bin policy
-# assigns one of 3 actions to each of the 4 cells, 3⁴ = 81 policies. Play each for 100 episodes.
-
 # %% slideshow={"slide_type": "subslide"}
 tables = np.array([np.eye(3)[list(np.unravel_index(k, (3, 3, 3, 3)))] for k in range(81)])  # Q = one-hot of the action
 policy_returns = classic.greedy_returns("MountainCar-v0", tables, bins=2, episodes=100).mean(axis=1)
@@ -360,6 +353,8 @@ best_moves = ", ".join(f"{c}: {ACTION_WORDS[a]}" for c, a in zip(["x < −0.3, v
 threshold = classic.TASKS["MountainCar-v0"].reward_threshold
 q_best = np.median(greedy["MountainCar-v0", "decaying α, ε"])
 display(Markdown(
+    "**Is the sign really enough?** On MountainCar the claim can be checked exhaustively: a 2-bin policy assigns one "
+    "of 3 actions to each of the 4 cells, 3⁴ = 81 policies, each played for 100 episodes. "
     f"The best of the 81 policies returns **{policy_returns[best_sign]:.1f}** ({best_moves}), and "
     f"{best_sign_returns.mean():.1f} on 200 fresh episodes; Gymnasium calls "
     f"{threshold:.0f} solved. {int((policy_returns > -200).sum())} of the 81 ever reach the flag. So the sign of the "
