@@ -41,7 +41,7 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, agents, claims, classic, exercises, metrics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, claims, classic, exercises, metrics, physics, planning, plotting, seeds
 from crawlerlib.agents import policy_gradient as pg
 from crawlerlib.claims import ClaimCheck
 from crawlerlib.course import recap
@@ -228,16 +228,31 @@ def where_it_stays(mdp, logits, rng, steps=3000, last=1000):
 
 stuck = [(name, k) for name in PG_AGENTS for k in range(10) if late[name][k] < 10]
 stays = [where_it_stays(small, runs[name].Q[k], np.random.default_rng(k)) for name, k in stuck]
+parked = {state for state, share in stays if share > 0.5}
 corner = [(name, k) for (name, k), (state, share) in zip(stuck, stays) if share > 0.5]
+at_5000 = [100 * metrics.trailing_mean(runs[name].rewards[k:k + 1])[0, 5000 - 1000] / v_small for name, k in stuck]
+
+
+def exits(state):
+    """The moves out of ``state`` (arm, hand), with their rewards, and the moves that stay, with theirs."""
+    s = int(np.ravel_multi_index(state, (small.n_arm, small.n_hand)))
+    leave = [f"{physics.ACTION_NAMES[a]} {small.R[s, a]:+.1f}" for a in range(4) if small.T[s, a] != s]
+    stay = [f"{physics.ACTION_NAMES[a]} {small.R[s, a]:+.1f}" for a in range(4) if small.T[s, a] == s]
+    return ", ".join(leave), ", ".join(stay)
+
+
 display(Markdown(
     f"{len(stuck)} of the 40 policy-gradient runs end below 10 % of v\\*. "
     + (f"Of these, {len(corner)} park the robot: more than half of their last 1,000 steps are spent in one state ("
-       + ", ".join(sorted({str(state) for state, share in stays if share > 0.5})) + " as (arm, hand) buckets). "
-       "A corner is where every move bumps a joint against its limit and pays exactly 0. Early on, the random "
-       "flailing drags the body backwards as often as forwards, the rewards average below zero, and a policy "
-       "that climbs the gradient of the return finds that standing still beats flailing: a local optimum "
-       "the gradient cannot leave, because near it every direction looks worse. Q-learning's ε keeps "
-       "trying every move, which is exactly what gets it out." if stuck else "")))
+       + ", ".join(map(str, sorted(parked))) + " as (arm, hand) buckets). "
+       + " ".join(f"From {state}, the moves that leave pay {exits(state)[0]}; the moves that push a joint against its "
+                  f"limit ({exits(state)[1]}) stay put." for state in sorted(parked))
+       + f" The collapse comes early: at step 5,000 these runs already crawl at a median {np.median(at_5000):.0f} % of v\\* "
+       "over their last 1,000 steps. A policy that climbs the gradient of the return learns, correctly for what it has "
+       "just seen, that the moves out of the corner cost and the bumps do not; with angle bumps, what it learns in the "
+       "corner spreads to the states around it, and the policy leaves less and less often: a local optimum the gradient "
+       "cannot leave, because near it every direction looks worse. Q-learning's ε keeps trying every move, and its "
+       "values, unlike a policy's probabilities, remember that a costly move led somewhere better." if stuck else "")))
 
 # %% slideshow={"slide_type": "subslide"}
 big = CrawlerMDP()
@@ -419,11 +434,12 @@ plt.show()
 
 # %% slideshow={"slide_type": "subslide"}
 acrobot_pg = {learner: np.median(pg_runs["Acrobot-v1", learner].returns[:, -100:].mean(axis=1)) for learner in PG_LEARNERS}
+first_return = lambda steps: pg.discounted_returns(-np.ones(steps), 0.99)[0]  # noqa: E731  (−1 a step until the end)
 display(Markdown(
     f"On Acrobot REINFORCE ends at {acrobot_pg['REINFORCE']:.0f} and PPO at {acrobot_pg['PPO']:.0f}. Every step pays −1, so "
     "a REINFORCE episode that hits the time limit has returns G_t that depend only on t, whatever was done, and with "
-    "γ = 0.99 (a horizon of about 100 steps) an episode that ends at step 400 looks almost exactly like one that never "
-    "ends: the Monte-Carlo signal is nearly all noise. PPO's critic learns which *states* are worth more (the tip higher, "
+    f"γ = 0.99 (a horizon of about 100 steps) an episode that ends at step 400 starts with G_0 = {first_return(400):.1f}, "
+    f"one that never ends with {first_return(500):.1f}: the Monte-Carlo signal is nearly all noise. PPO's critic learns which *states* are worth more (the tip higher, "
     "the links swinging faster) and its advantages credit each step for moving towards them, the signal REINFORCE's "
     "scalar baseline cannot give. On MountainCar neither policy gradient reaches the flag often enough to learn "
     "anything: the random walk of the initial policy, even holding each action for 5 steps, almost never gets there."))

@@ -218,8 +218,8 @@ plt.show()
 # **What the numbers say.** The model learns the *kinematics* almost at once: with a few thousand random
 # steps its next states are right on nearly every pair it never saw, because "arm up moves the arm one
 # bucket up" holds everywhere. Δx is another matter. It is zero in the air and a sharp function of the
-# geometry on the ground, and the MLP smooths it: its error on unseen pairs stays of the order of v\*
-# itself. Planning then does what planning does with any model: it maximises over it, errors included.
+# geometry on the ground, and the MLP smooths it: its error on unseen pairs shrinks only slowly with
+# data (the table above). Planning then does what planning does with any model: it maximises over it, errors included.
 # The plan heads for the pairs whose Δx the model *overestimates*, and the model "believes" it can crawl
 # far faster than the real crawler can. The table of what was seen cannot be fooled that way: it knows
 # nothing about unseen pairs and promises nothing.
