@@ -85,22 +85,33 @@ def runnable(nb):
     return reduced, False
 
 
-def run(paths: list[Path]) -> int:
-    """Execute the student notebooks; each check cell must print a first line starting with ✗."""
+def _execute(path: Path) -> tuple[bool, list[str]]:
+    """Run one student notebook; (whether it ran whole, the checks that did not report ✗)."""
     from nbconvert.preprocessors import ExecutePreprocessor
 
+    nb, whole = runnable(nbformat.read(path, as_version=4))
+    ExecutePreprocessor(timeout=900, kernel_name=KERNEL).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
     failures = []
-    for path in paths:
-        nb, whole = runnable(nbformat.read(path, as_version=4))
-        ExecutePreprocessor(timeout=900, kernel_name=KERNEL).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
-        for cell in nb.cells:
-            if "check" in cell.metadata.get("tags", []):
-                text = "".join(o.get("text", "") for o in cell.get("outputs", []) if o.get("output_type") == "stream")
-                first = text.strip().splitlines()[0] if text.strip() else ""
-                if not first.startswith("✗"):
-                    failures.append(f"{path.name}: a check did not report ✗: {first!r}")
-        print(f"  {path.stem:<32} executed ({'the whole notebook' if whole else 'set-up, exercises and checks'})",
-              flush=True)
+    for cell in nb.cells:
+        if "check" in cell.metadata.get("tags", []):
+            text = "".join(o.get("text", "") for o in cell.get("outputs", []) if o.get("output_type") == "stream")
+            first = text.strip().splitlines()[0] if text.strip() else ""
+            if not first.startswith("✗"):
+                failures.append(f"{path.name}: a check did not report ✗: {first!r}")
+    return whole, failures
+
+
+def run(paths: list[Path]) -> int:
+    """Execute the student notebooks, two at a time (each in its own kernel: most of the time is kernels
+    starting and importing); each check cell must print a first line starting with ✗."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    failures = []
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        for path, (whole, found) in zip(paths, pool.map(_execute, paths)):
+            failures += found
+            print(f"  {path.stem:<32} executed ({'the whole notebook' if whole else 'set-up, exercises and checks'})",
+                  flush=True)
     for failure in failures:
         print(failure, file=sys.stderr)
     return 1 if failures else 0
