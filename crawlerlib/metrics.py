@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate
+from ._numba import jit
 from .planning._tables import start_state, tables
 from .planning.chains import tied_greedy_velocity
 
@@ -48,10 +49,39 @@ def trailing_mean(rewards, window: int = WINDOW) -> np.ndarray:
     return out[0] if single else out
 
 
+@jit
+def _trailing_scan(r, window, threshold, out_max, out_first):
+    """Per row of ``r``: the largest trailing ``window``-step mean, and the first column at which it reaches
+    ``threshold`` (−1 if never), without the (n_runs, B) array of means: the same arithmetic as
+    :func:`trailing_mean` (a running sum, left to right as ``np.cumsum`` adds, then (x[c + w] − x[c]) / w)."""
+    n, B = r.shape
+    x = np.empty(B + 1)
+    for i in range(n):
+        x[0] = 0.0
+        for t in range(B):
+            x[t + 1] = x[t] + r[i, t]
+        best, first = -np.inf, -1
+        for c in range(B - window + 1):
+            m = (x[c + window] - x[c]) / window
+            if m > best:
+                best = m
+            if first < 0 and m >= threshold:
+                first = c
+        out_max[i], out_first[i] = best, first
+
+
+def _scan(rewards, window, threshold=np.inf):
+    window = _validate.positive_int("window", window)
+    r, single = _traces(rewards, window)
+    best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
+    _trailing_scan(np.ascontiguousarray(r), window, threshold, best, first)
+    return best, first, single
+
+
 def max_velocity(rewards, window: int = WINDOW):
     """max_v: the maximum over t ≥ ``window`` of the trailing ``window``-step mean reward."""
-    m = trailing_mean(rewards, window).max(axis=-1)
-    return float(m) if np.ndim(m) == 0 else m
+    best, _, single = _scan(rewards, window)
+    return float(best[0]) if single else best
 
 
 def mean_velocity(rewards):
@@ -74,11 +104,9 @@ def steps_to_fraction(rewards, ceiling: float, fraction: float = 0.85, window: i
     """
     ceiling = _validate.real("ceiling", ceiling, low=0.0, low_open=True)
     fraction = _validate.real("fraction", fraction, low=0.0, high=1.0, low_open=True)
-    window = _validate.positive_int("window", window)
-    m = np.atleast_2d(trailing_mean(rewards, window))
-    hit = m >= fraction * ceiling
-    out = [int(np.argmax(row)) + window if row.any() else None for row in hit]
-    return out[0] if np.ndim(rewards) == 1 else out
+    _, first, single = _scan(rewards, window, fraction * ceiling)
+    out = [int(c) + window if c >= 0 else None for c in first]
+    return out[0] if single else out
 
 
 def steps_or_never(steps, budget: int) -> np.ndarray:

@@ -219,7 +219,7 @@ CASES = [
      dict(mdp=BAD_MDPS, configs=st.sampled_from([[], None, {}, "a", [dict()], [dict(budget=10)], [dict(budget=1000, foo=1)],
                                                  [dict(budget=1000, alpha=2.0)], [3]]),
           seeds=BAD_SEEDS, agent=st.sampled_from(["schedules", "exploration", None, 3, "Q"]),
-          v_star=bad_real(0.0, low_open=True), progress=BAD_BOOL)),
+          v_star=bad_real(0.0, low_open=True), progress=BAD_BOOL, greedy=BAD_BOOL)),
     (hpo.best_config, dict(result=None, key="eps_decay"),
      dict(key=st.sampled_from(["nope", None, 3]), metric=st.sampled_from(["nope", None]), n_boot=bad_int(1),
           seed=bad_int(0), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True))),

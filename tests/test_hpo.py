@@ -55,6 +55,11 @@ def test_sweep_matches_direct_runs(small_mdp):
     assert np.allclose(result.max_v[1], metrics.max_velocity(direct.rewards))
     assert result.max_v.shape == (2, 2) and len(result.rows()) == 4
     assert result.column("eps_decay").tolist() == [500, 2000]
+    with pytest.raises(ValueError, match="greedy=True"):  # not computed unless asked: it costs a solve per run
+        result.values("greedy_v")
+    asked = hpo.sweep(small_mdp, configs, seeds=[0, 1], progress=False, greedy=True)
+    assert np.allclose(asked.values("greedy_v")[1], metrics.greedy_velocity(small_mdp, direct.Q))
+    assert np.array_equal(asked.max_v, result.max_v)
 
 
 def test_sweep_rejects_bad_input(small_mdp):

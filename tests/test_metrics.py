@@ -130,3 +130,15 @@ def test_metrics_reject_bad_arguments():
         metrics.summarize([])
     with pytest.raises(ValueError, match="Q"):
         metrics.greedy_velocity(TinyMDP([[0]], [[0.0]]), np.zeros((2, 2)))
+
+
+def test_the_jitted_scans_equal_the_trailing_mean_definitions_exactly():
+    rng = np.random.default_rng(11)
+    for shape, window in [((4, 2500), 1000), ((3, 700), 50), ((1, 1000), 1000)]:
+        r = np.abs(rng.normal(size=shape)) * (rng.random(shape) < 0.3)
+        means = metrics.trailing_mean(r, window)
+        assert np.array_equal(metrics.max_velocity(r, window), means.max(axis=1))
+        for threshold in np.quantile(means, [0.1, 0.6, 0.99]).tolist() + [means.max() + 1.0]:
+            first = [int(np.argmax(row)) + window if row.any() else None for row in means >= threshold]
+            assert metrics.steps_to_fraction(r, threshold, 1.0, window) == first
+    assert metrics.max_velocity(r[0], window) == means.max()  # one trace gives a float

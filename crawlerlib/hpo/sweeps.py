@@ -23,6 +23,8 @@ class SweepResult:
         The keyword arguments of each configuration.
     seeds : ndarray
     max_v, mean_v, greedy_v : ndarray
+        ``greedy_v`` is NaN unless the sweep was asked for it (``greedy=True``: an exact Markov-chain solve
+        per run, often the slowest part of a sweep of short runs).
     t85 : ndarray of float
         Steps to 85 % of ``v_star`` (NaN where never, or if no ``v_star`` was given).
     """
@@ -37,6 +39,8 @@ class SweepResult:
     def values(self, metric: str) -> np.ndarray:
         if metric not in METRICS + ("t85",):
             raise ValueError(f"metric={metric!r} is invalid: expected one of {METRICS + ('t85',)}")
+        if metric == "greedy_v" and np.isnan(self.greedy_v).all():
+            raise ValueError("metric='greedy_v' is invalid for this sweep: it was run without greedy=True")
         return getattr(self, metric)
 
     def rows(self) -> list[dict]:
@@ -51,7 +55,7 @@ class SweepResult:
 
 
 def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None = None,
-          progress: bool = True) -> SweepResult:
+          progress: bool = True, greedy: bool = False) -> SweepResult:
     """Train ``agent`` with every configuration in ``configs`` on every seed.
 
     Parameters
@@ -67,10 +71,12 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         The optimum, for t85.
     progress : bool
         Show a progress bar over configurations.
+    greedy : bool
+        Also compute every run's greedy_v.
     """
     train = agents.get(agent)  # refuses a name outside the registry, naming agent=
     accepted = set(inspect.signature(train).parameters)
-    progress = _validate.flag("progress", progress)
+    progress, greedy = _validate.flag("progress", progress), _validate.flag("greedy", greedy)
     if isinstance(configs, (dict, str)):
         raise ValueError(f"configs={configs!r} is invalid: expected a list of dicts of keyword arguments")
     try:
@@ -107,7 +113,8 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
             raise ValueError(f"configs[{i}] is invalid: {error}") from None
         out["max_v"][i] = metrics.max_velocity(runs.rewards)
         out["mean_v"][i] = metrics.mean_velocity(runs.rewards)
-        out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
+        if greedy:
+            out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
         if v_star is not None:
             out["t85"][i] = [np.nan if t is None else t for t in metrics.steps_to_fraction(runs.rewards, v_star)]
     return SweepResult(configs, seeds, **out)
