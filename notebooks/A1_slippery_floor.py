@@ -34,10 +34,13 @@
 # %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
 import matplotlib.pyplot as plt
+import numba
 import numpy as np
 from IPython.display import Markdown, display
+from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, physics, planning, plotting, seed, seeds
+from crawlerlib._numba import randint, seed_states, uniform
 from crawlerlib.claims import ClaimCheck
 from crawlerlib.course import recap
 
@@ -156,10 +159,20 @@ LEARNERS = {
     "R-MAX m = 3": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), r_max=1.0, m=3),
 }
 score = {name: {} for name in LEARNERS}
-for p in SLIPS:
-    world = CrawlerMDP(slip=p)
-    for name, train in LEARNERS.items():
-        score[name][p] = 100 * metrics.max_velocity(train(world).rewards) / gains[p].gain
+
+
+def train_learners(slips):
+    """Every learner at every slip of ``slips``: max_v as a percentage of that floor's optimal gain."""
+    for p in tqdm(slips, desc="slips", leave=False):
+        world = CrawlerMDP(slip=p)
+        for name, train in LEARNERS.items():
+            score[name][p] = 100 * metrics.max_velocity(train(world).rewards) / gains[p].gain
+
+
+train_learners(SLIPS[:2])  # two slips per cell, so that each cell runs in a few seconds
+
+# %% slideshow={"slide_type": "subslide"}
+train_learners(SLIPS[2:])
 rows = ["| learner | " + " | ".join(f"p = {p}" for p in SLIPS) + " |", "| --- |" + " ---: |" * len(SLIPS)]
 for name in LEARNERS:
     rows.append(f"| {name} | " + " | ".join(f"{np.median(score[name][p]):.0f} %" for p in SLIPS) + " |")
@@ -281,18 +294,25 @@ display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | s
 # **Q-learning in the maze, and what ε and α do.** An episodic Q-learner on the same maze: ε-greedy
 # with random ties, 1,500 episodes, γ = 0.99. We measure how much the return of an episode still
 # swings at the end of training, the standard deviation of the last 300 episodes' returns, for a
-# small and a large ε and a small and a large learning rate, over 10 seeds.
+# small and a large ε and a small and a large learning rate, over 100 seeds. The learner is written
+# twice: in plain Python, as it reads in a textbook, and the same lines jitted with numba, which runs
+# all 450,000 episodes in about a second; both draw from the course's seeded generator, and they are
+# checked to give the same returns, bit for bit, before the fast one is used.
 
 # %% slideshow={"slide_type": "subslide"}
 def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
-    """Episodic ε-greedy Q-learning on the maze; the return of every episode."""
+    """Episodic ε-greedy Q-learning on the maze; the return of every episode. ``rng`` is a generator row
+    of ``crawlerlib._numba.seed_states``."""
     Q, returns = np.zeros((n_maze, 4)), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = maze.start, 0.0, 0
         while s != END and steps < 200:
-            best = np.flatnonzero(Q[s] == Q[s].max())
-            a = int(rng.integers(4)) if rng.random() < epsilon else int(rng.choice(best))
-            k = 1 if rng.random() < maze.probabilities[s, a, 1] else 0
+            if uniform(rng) < epsilon:
+                a = randint(rng, 4)
+            else:
+                best = np.flatnonzero(Q[s] == Q[s].max())  # ties broken at random
+                a = int(best[randint(rng, len(best))])
+            k = 1 if uniform(rng) < maze.probabilities[s, a, 1] else 0
             s_next, r = maze.successors[s, a, k], maze.outcome_rewards[s, a, k]
             td_error = r + (0.0 if s_next == END else gamma * Q[s_next].max()) - Q[s, a]
             Q[s, a] += alpha * td_error
@@ -301,10 +321,39 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
     return returns
 
 
+@numba.njit
+def maze_q_learning_jit(successors, outcome_rewards, slip, start, end, episodes_n, alpha, epsilon, gamma, rng):
+    """The same lines as ``maze_q_learning``, on the maze's arrays (numba compiles loops over arrays)."""
+    Q, returns = np.zeros((successors.shape[0], 4)), np.zeros(episodes_n)
+    for e in range(episodes_n):
+        s, total, steps = start, 0.0, 0
+        while s != end and steps < 200:
+            if uniform(rng) < epsilon:
+                a = randint(rng, 4)
+            else:
+                best = np.flatnonzero(Q[s] == Q[s].max())
+                a = best[randint(rng, len(best))]
+            k = 1 if uniform(rng) < slip[s, a] else 0
+            s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
+            td_error = r + (0.0 if s_next == end else gamma * Q[s_next].max()) - Q[s, a]
+            Q[s, a] += alpha * td_error
+            s, total, steps = s_next, total + r, steps + 1
+        returns[e] = total
+    return returns
+
+
+def train_maze(episodes_n, alpha, epsilon, seed_value):
+    rng = seed_states([seed_value])[0]
+    return maze_q_learning_jit(maze.successors, maze.outcome_rewards, np.ascontiguousarray(maze.probabilities[:, :, 1]),
+                               maze.start, END, episodes_n, alpha, epsilon, 0.99, rng)
+
+
+same = np.array_equal(maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0]), train_maze(60, 0.6, 0.5, seed(5)))
 SETTINGS = {"ε 0.05, α 0.1": (0.1, 0.05), "ε 0.5, α 0.1": (0.1, 0.5), "ε 0.05, α 0.6": (0.6, 0.05)}
-late_swing = {name: np.array([maze_q_learning(maze, 1500, alpha, eps, 0.99, np.random.default_rng(k))[-300:].std()
-                              for k in seeds(10)]) for name, (alpha, eps) in SETTINGS.items()}
-display(Markdown("Standard deviation of the return over the last 300 episodes (median of 10 seeds): "
+late_swing = {name: np.array([train_maze(1500, alpha, eps, k)[-300:].std() for k in seeds(100)])
+              for name, (alpha, eps) in SETTINGS.items()}
+display(Markdown(f"Plain Python and jitted, 60 episodes from the same seed: {'the same returns' if same else 'DIFFERENT returns'}. "
+                 "Standard deviation of the return over the last 300 episodes (median of 100 seeds): "
                  + ", ".join(f"{name}: **{np.median(v):.2f}**" for name, v in late_swing.items()) + "."))
 
 # %% slideshow={"slide_type": "subslide"}
@@ -316,7 +365,8 @@ recap([
     f"R-MAX with m = 1 falls from {np.median(score['R-MAX m = 1'][0.0]):.0f} % to {np.median(score['R-MAX m = 1'][0.2]):.0f} % "
     "of the optimum: a model that trusts one visit is wrong on a stochastic floor.",
     f"In the maze, γ = 0.99 collects {outcome[0.99][:, 0].mean():.2f} flags on average against {outcome[0.9][:, 0].mean():.2f} "
-    "for γ = 0.9; a large ε keeps the returns swinging.",
+    f"for γ = 0.9. Late in training the returns swing with a spread of {np.median(late_swing['ε 0.5, α 0.1']):.2f} at ε = 0.5, "
+    f"{np.median(late_swing['ε 0.05, α 0.1']):.2f} at ε = 0.05 and {np.median(late_swing['ε 0.05, α 0.6']):.2f} at α = 0.6.",
 ])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -338,13 +388,13 @@ check.add("A1.2", "a large ε makes Q-learning oscillate", "large oscillation",
           claims.at_least("late-return spread, ε 0.5 − ε 0.05",
                           claims.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 10 seeds; spread = std of the last 300 returns",
+          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 100 seeds; spread = std of the last 300 returns",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "α 0.1" in k))
 check.add("A1.3", "a large learning rate makes Q-learning oscillate", "larger variance",
           claims.at_least("late-return spread, α 0.6 − α 0.1",
                           claims.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 10 seeds",
+          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 100 seeds",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k))
 check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
           "— (not in the sources)",
@@ -358,7 +408,8 @@ check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: 
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"A1.1": "holds", "A1.2": "holds", "A1.3": "does not hold", "A1.4": "inconclusive"})
+check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "does not hold", "A1.4": "inconclusive"})
+assert same  # the jitted maze learner is the plain one
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
 assert probes[0.0].deterministic_fraction == 1.0 and probes[0.1].deterministic_fraction < 0.5
