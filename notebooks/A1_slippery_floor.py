@@ -169,10 +169,16 @@ def train_learners(slips):
             score[name][p] = 100 * metrics.max_velocity(train(world).rewards) / gains[p].gain
 
 
-train_learners(SLIPS[:2])  # two slips per cell, so that each cell runs in a few seconds
+train_learners(SLIPS[:1])  # one slip per cell, so that each cell runs in a couple of seconds
 
 # %% slideshow={"slide_type": "subslide"}
-train_learners(SLIPS[2:])
+train_learners(SLIPS[1:2])
+
+# %% slideshow={"slide_type": "subslide"}
+train_learners(SLIPS[2:3])
+
+# %% slideshow={"slide_type": "subslide"}
+train_learners(SLIPS[3:])
 rows = ["| learner | " + " | ".join(f"p = {p}" for p in SLIPS) + " |", "| --- |" + " ---: |" * len(SLIPS)]
 for name in LEARNERS:
     rows.append(f"| {name} | " + " | ".join(f"{np.median(score[name][p]):.0f} %" for p in SLIPS) + " |")
@@ -323,16 +329,21 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
 
 @numba.njit
 def maze_q_learning_jit(successors, outcome_rewards, slip, start, end, episodes_n, alpha, epsilon, gamma, rng):
-    """The same lines as ``maze_q_learning``, on the maze's arrays (numba compiles loops over arrays)."""
+    """The lines of ``maze_q_learning``, on the maze's arrays (numba compiles loops over arrays)."""
     Q, returns = np.zeros((successors.shape[0], 4)), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = start, 0.0, 0
         while s != end and steps < 200:
             if uniform(rng) < epsilon:
                 a = randint(rng, 4)
-            else:
-                best = np.flatnonzero(Q[s] == Q[s].max())
-                a = best[randint(rng, len(best))]
+            else:  # the j-th of the tied best moves, j drawn as above, without building the array of them
+                top, ties = Q[s].max(), 0
+                for b in range(4):
+                    ties += Q[s, b] == top
+                j, a = randint(rng, ties), 0
+                while Q[s, a] != top or j > 0:
+                    j -= Q[s, a] == top
+                    a += 1
             k = 1 if uniform(rng) < slip[s, a] else 0
             s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
             td_error = r + (0.0 if s_next == end else gamma * Q[s_next].max()) - Q[s, a]
