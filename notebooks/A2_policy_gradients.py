@@ -171,8 +171,19 @@ BUDGET, STEP_SIZES = 50_000, (0.05, 0.2, 0.5, 2.0)
 PG_AGENTS = {"REINFORCE, one-hot": (agents.reinforce, "one_hot"), "REINFORCE, angle bumps": (agents.reinforce, "angles"),
              "PPO, one-hot": (agents.ppo, "one_hot"), "PPO, angle bumps": (agents.ppo, "angles")}
 tuning, evaluation = seeds(3, start=500), seeds(10)
-sweep = {name: [np.median(metrics.max_velocity(agent(small, BUDGET, tuning, features=f, lr=lr).rewards)) / v_small
-                for lr in STEP_SIZES] for name, (agent, f) in tqdm(PG_AGENTS.items(), desc="step-size sweep", leave=False)}
+
+
+def sweep_step_sizes(names):
+    """Median max_v (fraction of v*) of the tuning seeds at every step size, for the agents ``names``."""
+    return {name: [np.median(metrics.max_velocity(PG_AGENTS[name][0](small, BUDGET, tuning, features=PG_AGENTS[name][1],
+                                                                     lr=lr).rewards)) / v_small for lr in STEP_SIZES]
+            for name in tqdm(names, desc="step-size sweep", leave=False)}
+
+
+sweep = sweep_step_sizes(list(PG_AGENTS)[:2])  # REINFORCE here, PPO in the next cell: a few seconds each
+
+# %% slideshow={"slide_type": "subslide"}
+sweep |= sweep_step_sizes(list(PG_AGENTS)[2:])
 best_lr = {name: STEP_SIZES[int(np.argmax(scores))] for name, scores in sweep.items()}
 display(Markdown("Median max_v of the 3 tuning seeds, % of v\\*:\n\n| agent | " + " | ".join(f"lr {lr}" for lr in STEP_SIZES)
                  + " |\n| --- |" + " ---: |" * len(STEP_SIZES) + "\n"
