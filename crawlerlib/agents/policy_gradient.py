@@ -124,8 +124,8 @@ def _check(mdp, budget, seeds, features, horizon, gamma):
     horizon = _validate.integer("horizon", horizon, low=2, high=budget)
     gamma = _validate.gamma(gamma)
     phi = policy_features(mdp, features)
-    if features == "one_hot":  # the same rows, stored sparse: φᵀ·w costs a segment's length, not |S|²
-        phi = sparse.csr_matrix(phi)
+    if features == "one_hot" and phi.shape[0] > 512:  # the same rows, stored sparse: φᵀ·w costs a segment's
+        phi = sparse.csr_matrix(phi)                      # length, not |S|² (below ~500 states dense is faster)
     check_memory(len(seeds) * (budget * 16.0 + phi.size * 8.0), f"budget={budget} with {len(seeds)} seeds")
     return T, R, start, budget, seeds, horizon, gamma, phi
 
