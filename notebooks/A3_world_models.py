@@ -290,7 +290,7 @@ ax.axhline(100, color="gray", ls="--", lw=1, label="v* (Karp)")
 ax.axhline(85, color="gray", ls=":", lw=1, label="85 % of v*")
 ax.set(xlabel="real steps", ylabel="velocity over the last 1,000 steps, % of v* (median)", ylim=(-5, 110),
        title="Sample efficiency: a learned model, an exact table, and model-free learners")
-ax.legend(fontsize=8, loc="center right")
+ax.legend(fontsize=8, loc="center left")
 fig.tight_layout()
 plotting.save(fig, "world_model_learning.png")
 plt.show()
