@@ -87,7 +87,7 @@ display(Markdown("From the start state " + str(slippery.decode(s0)) + ", slip 0.
 # policy is periodic.)
 
 # %% slideshow={"slide_type": "subslide"}
-gains = {p: planning.average_reward(CrawlerMDP(slip=p), tol=1e-9) for p in SLIPS}
+gains = {p: planning.average_reward(CrawlerMDP(slip=p), tol=1e-9) for p in tqdm(SLIPS, desc="optimal gains", leave=False)}
 discounted = {p: planning.expected_value_iteration(CrawlerMDP(slip=p), gamma=0.99, tol=1e-8) for p in SLIPS}
 rows = ["| slip p | optimal gain (relative value iteration) | % of the firm floor's v\\* | (1 − γ)·V\\*(start), γ = 0.99 |",
         "| ---: | ---: | ---: | ---: |"]

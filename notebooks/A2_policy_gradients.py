@@ -343,7 +343,7 @@ q_runs, greedy = {}, {}
 
 
 def train_q(name):
-    for setting, kwargs in Q_SETTINGS.items():
+    for setting, kwargs in tqdm(Q_SETTINGS.items(), desc=f"Q-learning on {name}", leave=False):
         q_runs[name, setting] = classic.q_learning(name, EPISODES, GYM_SEEDS[name], bins=2, **kwargs)
         greedy[name, setting] = classic.greedy_returns(name, q_runs[name, setting].policy, bins=2, episodes=100).mean(axis=1)
 
