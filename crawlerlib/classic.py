@@ -28,8 +28,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validate
-from ._numba import jit, seed_states, uniform
+from ._numba import jit, randint, seed_states, uniform
 from .agents import policy_gradient as pg
+from .agents._core import greedy_action, row_max
 
 
 @dataclass(frozen=True)
@@ -211,20 +212,6 @@ def _cell(obs, low, high, bins):
 
 
 @jit
-def _greedy(Q, c, rng):
-    """argmax_a Q[c, a], ties broken uniformly at random (reservoir sampling)."""
-    best, count = 0, 0
-    for a in range(Q.shape[1]):
-        if count == 0 or Q[c, a] > Q[c, best]:
-            best, count = a, 1
-        elif Q[c, a] == Q[c, best]:
-            count += 1
-            if uniform(rng) * count < 1.0:
-                best = a
-    return best
-
-
-@jit
 def _q_episodes(index, max_steps, low, high, bins, Q, alphas, epsilons, gamma, rng, returns):
     """Episodic ε-greedy Q-learning, one episode per entry of ``alphas``/``epsilons``; ε = 0 with α = 0
     evaluates the greedy policy. A time-limit cut is not a terminal state: its target bootstraps."""
@@ -236,16 +223,13 @@ def _q_episodes(index, max_steps, low, high, bins, Q, alphas, epsilons, gamma, r
         c, total = _cell(obs, low, high, bins), 0.0
         for _ in range(max_steps):
             if uniform(rng) < epsilons[e]:
-                a = int(uniform(rng) * n_actions)
+                a = randint(rng, n_actions)
             else:
-                a = _greedy(Q, c, rng)
+                a = greedy_action(Q, c, rng)  # the agents' tie rule: uniform among the best
             r, terminated = _step(index, state, a)
             _observe(index, state, obs)
             c_next = _cell(obs, low, high, bins)
-            best_next = Q[c_next, 0]
-            for b in range(1, n_actions):
-                best_next = max(best_next, Q[c_next, b])
-            target = r if terminated else r + gamma * best_next
+            target = r if terminated else r + gamma * row_max(Q, c_next)
             Q[c, a] += alphas[e] * (target - Q[c, a])
             c, total = c_next, total + r
             if terminated:

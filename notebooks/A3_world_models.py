@@ -70,10 +70,7 @@ SEEDS = seeds(5)
 # %% slideshow={"slide_type": "subslide"}
 walk = agents.q_learning(crawler, 3000, SEEDS, epsilon=agents.schedules.constant(1.0))  # random moves: the data
 seen = walk.visits > 0
-counts = seen.reshape(len(SEEDS), -1).sum(axis=1)
-pairs = np.zeros((len(SEEDS), counts.max()), np.int64)
-for k in range(len(SEEDS)):
-    pairs[k, :counts[k]] = np.flatnonzero(seen[k].ravel())  # row s · 4 + a of every pair tried
+counts, pairs = wm.training_pairs(seen)  # per seed: how many pairs it tried, and their rows s · 4 + a
 model = wm.WorldModel(crawler, SEEDS)
 targets = model.targets(pairs, crawler.T.ravel()[pairs], crawler.R.ravel()[pairs])
 
@@ -149,10 +146,7 @@ errors, planned, believed, models = {}, {}, {}, {}
 for size in tqdm(SIZES, desc="data sizes", leave=False):
     walk = agents.q_learning(crawler, size, SEEDS, epsilon=agents.schedules.constant(1.0))
     seen_n = walk.visits > 0
-    counts_n = seen_n.reshape(len(SEEDS), -1).sum(axis=1)
-    pairs_n = np.zeros((len(SEEDS), counts_n.max()), np.int64)
-    for k in range(len(SEEDS)):
-        pairs_n[k, :counts_n[k]] = np.flatnonzero(seen_n[k].ravel())
+    counts_n, pairs_n = wm.training_pairs(seen_n)
     m = wm.WorldModel(crawler, SEEDS)
     m.fit(pairs_n, m.targets(pairs_n, crawler.T.ravel()[pairs_n], crawler.R.ravel()[pairs_n]), counts_n, 1000, 128,
           [np.random.default_rng([k, size]) for k in SEEDS])

@@ -13,11 +13,15 @@ SMALL = CrawlerMDP(5, 7)
 def _data(mdp, steps, seeds):
     walk = agents.q_learning(mdp, steps, seeds, epsilon=agents.schedules.constant(1.0))
     seen = walk.visits > 0
-    counts = seen.reshape(len(seeds), -1).sum(axis=1)
-    pairs = np.zeros((len(seeds), counts.max()), np.int64)
-    for k in range(len(seeds)):
-        pairs[k, :counts[k]] = np.flatnonzero(seen[k].ravel())
+    counts, pairs = wm.training_pairs(seen)
     return seen, counts, pairs
+
+
+def test_training_pairs_lists_each_runs_tried_pairs_in_order():
+    seen = np.zeros((2, 3, 4), bool)
+    seen[0, 0, 1] = seen[0, 2, 3] = seen[1, 1, 0] = True
+    counts, pairs = wm.training_pairs(seen)
+    assert counts.tolist() == [2, 1] and pairs[0, :2].tolist() == [1, 11] and pairs[1, 0] == 4
 
 
 def test_inputs_and_targets_describe_each_pair():

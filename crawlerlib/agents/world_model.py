@@ -25,6 +25,8 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit, randint, seed_states
+from ..metrics import greedy_velocity
+from ..planning import max_mean_cycle, value_iteration
 from ..planning._tables import start_state, tables
 from ._core import TabularRuns, check_memory, firm_floor_only, row_max
 from ._parallel import new_stop_flag
@@ -43,6 +45,17 @@ def model_inputs(mdp) -> np.ndarray:
     i, j = np.divmod(np.arange(n_states), mdp.n_hand)
     angles = np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
     return np.hstack([np.repeat(angles, n_actions, axis=0), np.tile(np.eye(n_actions), (n_states, 1))])
+
+
+def training_pairs(seen) -> tuple[np.ndarray, np.ndarray]:
+    """``(counts, pairs)`` of the pairs each run has tried, from ``seen`` (bool, (n_runs, n_states, n_actions)):
+    ``pairs[k, :counts[k]]`` are run k's rows s · n_actions + a, in order (the rest of the row is 0)."""
+    flat = np.asarray(seen, dtype=bool).reshape(len(seen), -1)
+    counts = flat.sum(axis=1)
+    pairs = np.zeros((len(flat), max(int(counts.max()), 1)), np.int64)
+    for k, row in enumerate(flat):
+        pairs[k, :counts[k]] = np.flatnonzero(row)
+    return counts, pairs
 
 
 class WorldModel:
@@ -174,9 +187,6 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
         per run (``errors``, a list of lists of dicts), the model's own v̂* by Karp on its tables
         (``believed_v``) and the true velocity of its greedy policy (``true_v``), each (n_rounds, n_runs).
     """
-    from ..metrics import greedy_velocity
-    from ..planning import max_mean_cycle, value_iteration
-
     firm_floor_only(mdp, "the world-model agent")
     T, R = tables(mdp)
     start = start_state(mdp, None)
@@ -212,12 +222,8 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
                                            rng=rngs[k], Q=Q[k], N=N[k], rewards=rewards[k, lo:hi], stop=stop)
         # every pair tried so far, with its (deterministic) outcome, is the training set
         seen = N > 0
-        counts = seen.reshape(n, -1).sum(axis=1)
-        pairs = np.zeros((n, counts.max()), np.int64)
-        for k in range(n):
-            pairs[k, :counts[k]] = np.flatnonzero(seen[k].ravel())
-        flat_T, flat_R = T.ravel(), R.ravel()
-        model.fit(pairs, model.targets(pairs, flat_T[pairs], flat_R[pairs]), counts, fit_steps, batch, fit_rngs)
+        counts, pairs = training_pairs(seen)
+        model.fit(pairs, model.targets(pairs, T.ravel()[pairs], R.ravel()[pairs]), counts, fit_steps, batch, fit_rngs)
         T_hat, R_hat = model.tables()
         errors = [model_errors(mdp, T_hat[k], R_hat[k], seen[k]) for k in range(n)]  # of the model itself
         if trust_seen:

@@ -113,11 +113,11 @@ def average_reward(mdp, tol: float = 1e-10, tau: float = 0.5, max_iter: int = 20
     max_iter = _validate.positive_int("max_iter", max_iter)
     h = np.zeros(nxt.shape[0])
     for k in range(1, max_iter + 1):
-        Th = tau * _backup(h, nxt, prob, rew, 1.0).max(axis=1) + (1 - tau) * h
+        Q = _backup(h, nxt, prob, rew, 1.0)
+        Th = tau * Q.max(axis=1) + (1 - tau) * h
         diff = Th - h
         if diff.max() - diff.min() < tol:
             gain = float((diff.max() + diff.min()) / 2) / tau
-            policy = _backup(h, nxt, prob, rew, 1.0).argmax(axis=1)
-            return AverageReward(gain, h - h[0], policy, k)
+            return AverageReward(gain, h - h[0], Q.argmax(axis=1), k)
         h = Th - Th[0]
     raise ValueError(f"max_iter={max_iter} is invalid: relative value iteration did not reach tol={tol} (raise it)")
