@@ -301,9 +301,10 @@ display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | s
 # with random ties, 1,500 episodes, γ = 0.99. We measure how much the return of an episode still
 # swings at the end of training, the standard deviation of the last 300 episodes' returns, for a
 # small and a large ε and a small and a large learning rate, over 100 seeds. The learner is written
-# twice: in plain Python, as it reads in a textbook, and the same lines jitted with numba, which runs
-# all 450,000 episodes in about a second; both draw from the course's seeded generator, and they are
-# checked to give the same returns, bit for bit, before the fast one is used.
+# twice: in plain Python, as it reads in a textbook, and jitted with numba (the same steps, the tie
+# among the best moves picked by a loop instead of an array), which makes the 450,000 episodes of 100
+# seeds affordable; both draw from the course's seeded generator, and they are checked to give the
+# same returns, bit for bit, before the fast one is used.
 
 # %% slideshow={"slide_type": "subslide"}
 def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
@@ -329,7 +330,7 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
 
 @numba.njit
 def maze_q_learning_jit(successors, outcome_rewards, slip, start, end, episodes_n, alpha, epsilon, gamma, rng):
-    """The lines of ``maze_q_learning``, on the maze's arrays (numba compiles loops over arrays)."""
+    """``maze_q_learning`` on the maze's arrays (numba compiles loops over arrays), the same draws in the same order."""
     Q, returns = np.zeros((successors.shape[0], 4)), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = start, 0.0, 0
