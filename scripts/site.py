@@ -81,9 +81,9 @@ the title and each section open a slide; set-up and assertion cells are skipped)
 live with Ctrl+Enter. A typical session: 5 minutes on the last act's recap, 30 on the sections
 below (running the live cells as you go), 10 on the discussion question, 5 on the exercise.
 
-The widgets are live in the notebook view. In the RISE slide view of jupyterlab-rise 0.43 they
-show their static snapshot instead (an upstream incompatibility with ipywidgets 8), so drive each
-widget moment from the notebook tab, next to the slides.
+The widgets are live in the slides too: run a widget's cell from its slide (Ctrl+Enter) and its
+controls appear there, driven by the notebook's kernel. This needs the ipywidgets 8.1.2 pair the
+project pins; later JupyterLab widget managers do not load in RISE's slide app.
 """
 
 

@@ -1,19 +1,16 @@
 """Act 3 presented as slides (RISE) in JupyterLab, from a fresh clone, as an instructor would.
 
 Run all cells in the notebook view, select the ε/τ explorer, open the slideshow with Alt+R (RISE's
-preview beside the notebook), run the explorer's cell from its slide, and check what the slide
-shows. A screenshot is saved.
+preview beside the notebook), walk to the explorer's slide, run its cell from the slide, drag the
+τ slider and check that the explorer's picture on the slide is redrawn. Screenshots are saved.
 
-jupyterlab-rise 0.43 does not render ipywidgets 8 views in its slide app (an open upstream issue,
-jupyterlab-contrib/rise#119 and #126): the slide shows the widget's static snapshot, and the live
-controls stay in the notebook view. The live-τ check below is therefore an expected failure,
-``strict`` so that it turns into a failure, and is noticed, once an upstream release fixes it.
+The widgets are live in the slides because the project pins ipywidgets 8.1.2 with JupyterLab
+manager 3.0.10 (see pyproject.toml): later managers import ``@jupyterlab/console``, which RISE's
+slide app does not share, and no widget renders there (jupyterlab-contrib/rise#119, #126).
 """
 
 import time
 from pathlib import Path
-
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "build" / "artifacts"
@@ -40,42 +37,32 @@ def _open_act3_slides(browser, base, token):
     return page, slides
 
 
-def test_act3_presents_as_slides_and_its_explorer_runs_from_its_slide(browser, jupyter_lab_on_clone):
-    base, token, _ = jupyter_lab_on_clone
-    page, slides = _open_act3_slides(browser, base, token)
-    current = slides.locator("section.present")
-    code = current.locator(".jp-CodeCell", has_text="EpsilonTauExplorer")
-    deadline = time.time() + 60  # reveal.js goes to the selected cell's slide once the notebook has rendered
-    while code.count() == 0 and time.time() < deadline:
-        time.sleep(0.5)
-    for _ in range(40):  # if it opened elsewhere, walk the talk to the explorer's slide, as a presenter would
-        if code.count():
-            break
-        slides.locator(".reveal").first.press("ArrowRight")
-        time.sleep(0.3)
-    assert code.count() == 1, "the slideshow has a slide with the ε/τ explorer"
-    code.first.locator(".jp-InputPrompt").click(force=True)
-    page.keyboard.press("Control+Enter")  # run it from the slide, in the notebook's kernel
-    shown = current.locator(".jp-OutputArea-output img").first
-    shown.wait_for(timeout=60_000)
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(ARTIFACTS / "act3_slides_explorer.png"))
-    assert (shown.bounding_box() or {}).get("height", 0) > 50, "the explorer's picture is on its slide"
-    page.close()
-
-
-@pytest.mark.xfail(strict=True, reason="jupyterlab-rise 0.43 renders no ipywidgets 8 views in slides (upstream #119, #126)")
-def test_the_tau_slider_is_live_in_the_slideshow(browser, jupyter_lab_on_clone):
+def test_act3_presents_as_slides_with_a_live_tau_slider(browser, jupyter_lab_on_clone):
     base, token, _ = jupyter_lab_on_clone
     page, slides = _open_act3_slides(browser, base, token)
     try:
-        current = slides.locator("section.present")
-        current.locator(".jp-CodeCell", has_text="EpsilonTauExplorer").first.locator(".jp-InputPrompt").click(force=True)
-        page.keyboard.press("Control+Enter")
+        current = slides.locator("section.present").last  # reveal.js marks the stack and the slide in it
+        code = current.locator(".jp-CodeCell", has_text="EpsilonTauExplorer")
+        deadline = time.time() + 60  # reveal.js goes to the selected cell's slide once the notebook has rendered
+        while code.count() == 0 and time.time() < deadline:
+            time.sleep(0.5)
+        for _ in range(40):  # if it opened elsewhere, walk the talk to the explorer's slide, as a presenter would
+            if code.count():
+                break
+            slides.locator(".reveal").first.press("ArrowRight")
+            time.sleep(0.3)
+        assert code.count() == 1, "the slideshow has a slide with the ε/τ explorer"
+        code.first.locator(".jp-InputPrompt").click(force=True)
+        page.keyboard.press("Control+Enter")  # run it from the slide, in the notebook's kernel
         slider = current.locator(".widget-slider", has_text="τ (softmax)")
-        slider.wait_for(timeout=20_000)
-        image = current.locator(".widget-image, .jupyter-widgets img").first
+        slider.wait_for(timeout=60_000)
+        image = current.locator(".widget-image").first
+        image.wait_for(timeout=20_000)
+        assert (image.bounding_box() or {}).get("height", 0) > 50, "the explorer's picture is on its slide"
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(ARTIFACTS / "act3_slides_explorer.png"))
         before = image.get_attribute("src")
+        readout = slider.locator(".widget-readout").inner_text()
         box = slider.locator(".noUi-handle").bounding_box()
         page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
         page.mouse.down()
@@ -84,6 +71,8 @@ def test_the_tau_slider_is_live_in_the_slideshow(browser, jupyter_lab_on_clone):
         deadline = time.time() + 20
         while image.get_attribute("src") == before and time.time() < deadline:
             time.sleep(0.25)
-        assert image.get_attribute("src") != before
+        page.screenshot(path=str(ARTIFACTS / "act3_slides_explorer_tau_moved.png"))
+        assert slider.locator(".widget-readout").inner_text() != readout, "dragging the handle moved τ"
+        assert image.get_attribute("src") != before, "the explorer redrew its picture on the slide for the new τ"
     finally:
         page.close()
