@@ -108,7 +108,7 @@ ACTS = (
                  "gaits γ prefers; then the γ-optimal policy's velocity at γ = 0.97 and 0.98."),
     Act(10, "Function approximation", "10_function_approximation",
         ("compare_tabular_vs_dqn.png", "compare_reward_shaping.png", "smoothing_window_sweep.png"),
-        "a NumPy DQN against tabular Q-learning; reward shaping",
+        "a DQN (NumPy, and jitted) against tabular Q-learning; reward shaping",
         discussion="The DQN replays each transition many times; tabular Q-learning uses it once. What would you have "
                    "to control for before crediting the DQN's win to generalisation?",
         exercise="Exercises 10.1 and 10.2 (checked): the TD targets of a batch, and the Huber gradient; then the "

@@ -37,7 +37,6 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
-from crawlerlib.agents import map_processes
 from crawlerlib.agents.deep_q import MLP, state_features
 from crawlerlib.claims import ClaimCheck
 from crawlerlib.course import recap
@@ -51,7 +50,9 @@ BUDGET = 100_000
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The network
 #
-# `crawlerlib.agents.dqn` is about 150 lines of NumPy. The network maps the two normalised angles
+# `crawlerlib.agents.dqn` comes in two implementations that train the same networks: a readable NumPy
+# loop over the whole population of seeds (`implementation="numpy"`), and the default, one jitted loop
+# per network (`crawlerlib/agents/_dqn_kernel.py`) that runs the seeds on both cores. The network maps the two normalised angles
 # (arm and hand bucket, scaled to [−1, 1]) through two ReLU layers of 32 units to four Q-values.
 # Training follows Mnih et al. (2015):
 #
@@ -122,20 +123,40 @@ display(Markdown(
 # %% slideshow={"slide_type": "skip"}
 assert same_gradient and loss_after < loss
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **The NumPy loop beside the jitted one.** The NumPy implementation is the one to read; the jitted one
+# is the one that runs. Both draw the same random numbers (ε draws, random actions, tie-breaks and
+# minibatches, per seed), so in float64 they must take the same actions at every step and end with the
+# same network. Here is that check on 3,000 steps of two seeds.
+
+# %% slideshow={"slide_type": "subslide"}
+side_by_side = dict(mdp=mdp, budget=3_000, seeds=seeds(2), hidden=(32, 32), gamma=0.99, warmup=500, target_sync=500,
+                    dtype=np.float64)
+by_numpy = agents.dqn(**side_by_side, implementation="numpy")
+by_numba = agents.dqn(**side_by_side, implementation="numba")
+same_actions = np.array_equal(by_numpy.rewards, by_numba.rewards)
+q_gap = float(np.abs(by_numpy.Q - by_numba.Q).max())
+display(Markdown(
+    f"Over {by_numpy.rewards.size:,} steps the two implementations "
+    f"{'earn the same reward at every step' if same_actions else 'part ways'}; their final Q-tables differ by at most "
+    f"**{q_gap:.1e}** (Q-values up to {np.abs(by_numpy.Q).max():.1f}): rounding, as the matrix products sum in a "
+    "different order. The DQNs below train in float32 with the jitted loop."
+))
+
+# %% slideshow={"slide_type": "skip"}
+assert same_actions and q_gap < 1e-9
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Tabular against DQN, same recipe
 #
-# Both at 100,000 steps, γ = 0.99, the same ε schedule: tabular with 10 seeds, the DQN with 7. Every DQN
-# of this act trains here at once, in parallel processes on both cores: the four reward windows of
-# sections 2 to 4 and the one-hot control of section 2b (the slowest, started first).
+# Both at 100,000 steps, γ = 0.99, the same ε schedule: tabular with 10 seeds, the DQN with 7 (its seeds
+# train in parallel, one per core). Tabular Q-learning trains here with all four reward windows of
+# sections 2 to 4; each DQN trains in the section that uses it.
 
 # %% slideshow={"slide_type": "subslide"}
-DQN = dict(mdp=mdp, budget=BUDGET, seeds=seeds(7), hidden=(32, 32), gamma=0.99)
+DQN = dict(mdp=mdp, budget=BUDGET, seeds=seeds(7), hidden=(32, 32), gamma=0.99, progress=True)
 tabular = {w: agents.q_learning(mdp, budget=BUDGET, seeds=seeds(10), reward_window=w, **RECIPE) for w in (1, 10, 50, 200)}
-jobs = {"one-hot": DQN | dict(features="one_hot"), **{w: DQN | dict(reward_window=w) for w in (1, 50, 10, 200)}}
-trained = dict(zip(jobs, map_processes(agents.dqn, list(jobs.values()))))
-one_hot = trained.pop("one-hot")
-deep = trained  # reward window → the DQN population trained with it
+deep = {1: agents.dqn(**DQN)}  # reward window → the DQN population trained with it
 tab_v = {w: metrics.max_velocity(r.rewards) for w, r in tabular.items()}
 dqn_v = {w: metrics.max_velocity(r.rewards) for w, r in deep.items()}
 tab_greedy = metrics.greedy_velocity(mdp, tabular[1].Q)
@@ -170,7 +191,7 @@ for ax, values, title in [(axes[1, 0], (tab_v[1], dqn_v[1]), "C · Peak velocity
     plotting.optimum_line(ax, v_star)
     ax.set(title=title, ylabel="velocity", ylim=(-0.02, 1.0))
     ax.legend(loc="upper right", fontsize=8)
-fig.suptitle("Tabular Q-learning against a NumPy DQN, same recipe, 100k steps", fontweight="bold")
+fig.suptitle("Tabular Q-learning against a DQN, same recipe, 100k steps", fontweight="bold")
 fig.tight_layout()
 plotting.save(fig, "compare_tabular_vs_dqn.png")
 plt.show()
@@ -188,6 +209,7 @@ plt.show()
 # first layer is a lookup table, one row per state), 7 seeds.
 
 # %% slideshow={"slide_type": "subslide"}
+one_hot = agents.dqn(**DQN, features="one_hot")
 replayed = agents.replay_q_learning(mdp, budget=BUDGET, seeds=seeds(10), **RECIPE)
 replay_v = metrics.max_velocity(replayed.rewards)
 replay_greedy = metrics.greedy_velocity(mdp, replayed.Q)
@@ -224,11 +246,13 @@ display(Markdown(
     + (f", **{replay_share:.0%}** of the DQN's advantage ({dqn_med:.3f})" if np.isfinite(replay_share) else "")
     + f". The DQN on one-hot states reaches **{np.median(one_hot_v):.3f}**: a network that cannot generalise does about "
     "what the replayed table does. "
-    + ("The rest of the angle DQN's edge is generalisation: the good stroke is a smooth path in (θ, φ), so a network "
-       "that learns it in one region of the angle plane is already partly right next door, while the table must visit "
-       "every cell. " if dqn_med > max(replay_med, np.median(one_hot_v)) else "The angle features add nothing beyond replay here. ")
+    + ("What the angle DQN adds at the median would be generalisation: the good stroke is a smooth path in (θ, φ), "
+       "so a network that learns it in one region of the angle plane is already partly right next door, while the "
+       "table must visit every cell. " if dqn_med > max(replay_med, np.median(one_hot_v))
+       else "The angle features add nothing beyond replay here. ")
     + f"The price is variance: the DQN's seeds spread over {dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the replayed "
-    f"table's over {replay_v.min():.2f}–{replay_v.max():.2f}."
+    f"table's over {replay_v.min():.2f}–{replay_v.max():.2f}; whether the edge over the replayed table is more than "
+    "seed noise is claim C10.3, decided at the end of the act."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -239,6 +263,8 @@ display(Markdown(
 # credit is spread over the steps that set up a stroke. The reported rewards stay the true Δx.
 
 # %% slideshow={"slide_type": "subslide"}
+deep[50] = agents.dqn(**DQN, reward_window=50)
+dqn_v[50] = metrics.max_velocity(deep[50].rewards)
 fig, axes = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
 for ax, (name, values) in zip(axes, [("tabular", tab_v), ("DQN", dqn_v)]):
     ax.boxplot([values[1], values[50]], tick_labels=["raw Δx", "50-step rolling mean"])
@@ -254,9 +280,13 @@ plt.show()
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. The smoothing window, swept
 #
-# The DQNs for the windows 10 and 200 trained with the others, in section 2.
+# The two windows left, 10 and 200, for the DQN (tabular trained with all four in section 2).
 
 # %% slideshow={"slide_type": "subslide"}
+deep[10] = agents.dqn(**DQN, reward_window=10)
+
+# %% slideshow={"slide_type": "subslide"}
+deep[200] = agents.dqn(**DQN, reward_window=200)
 dqn_v = {w: metrics.max_velocity(deep[w].rewards) for w in sorted(deep)}
 windows = sorted(tab_v)
 fig, ax = plt.subplots(figsize=(7, 4))
@@ -288,7 +318,8 @@ recap([
     "the hand-written gradient matches the library's.",
     f"On the angles, the DQN beats tabular Q-learning: median max_v {dqn_med:.3f} against {tab_med:.3f}, with a wider spread.",
     f"Replay alone lifts the table to {replay_med:.3f}, and a network without generalisation (one-hot) reaches "
-    f"{np.median(one_hot_v):.3f}: the rest of the angle DQN's edge is generalisation.",
+    f"{np.median(one_hot_v):.3f}; what the angle DQN adds beyond them at the median is generalisation, if it is "
+    "more than seed noise (claim C10.3).",
     f"Training on a 50-step mean of the reward collapses the DQN to {np.median(dqn_v[50]):.3f}: smoothing blurs credit.",
 ])
 
@@ -369,11 +400,13 @@ check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisatio
           setup=SETUP + "; controls: tabular Q-learning with the DQN's replay settings (10 seeds), the same DQN on one-hot "
                         "states (7 seeds)",
           measured=f"angle DQN {dqn_med:.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
-                   f"tabular {tab_med:.3f}")
+                   f"tabular {tab_med:.3f}",
+          note=f"{np.sum(dqn_v[1] < replay_med)} of 7 angle-DQN seeds end below the replayed table's median "
+               f"(the lowest at {dqn_v[1].min():.3f}): with 7 seeds one stuck run decides whether the interval clears 0")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C10.1": "partly holds", "C10.2": "does not hold", "C11.3b": "does not hold", "C10.3": "holds"})
+check.expect({"C10.1": "partly holds", "C10.2": "does not hold", "C11.3b": "does not hold", "C10.3": "inconclusive"})
 assert replay_med > tab_med                                      # replay alone explains part of the DQN's edge
 assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
 assert np.ptp(dqn_v[1]) > 0.1                                   # ...with a wide spread over seeds

@@ -67,11 +67,50 @@ def test_target_network_changes_only_at_sync_steps(chain, monkeypatch):
         return params
 
     monkeypatch.setattr(MLP, "copy_params", spy)
-    runs = dqn(chain, 1000, seeds=[0], hidden=(8,), features="one_hot", target_sync=300, warmup=50, batch=8)
+    runs = dqn(chain, 1000, seeds=[0], hidden=(8,), features="one_hot", target_sync=300, warmup=50, batch=8,
+               implementation="numpy")
     assert runs.config["sync_steps"] == [300, 600, 900]
     assert len(snapshots) == 1 + 3  # the initial copy, then one per sync
     final_target = runs.model["target"]
     assert all(np.array_equal(a, b) for a, b in zip(final_target, snapshots[-1]))
+
+
+@pytest.mark.parametrize("features", FEATURES)
+def test_the_jitted_target_network_is_the_network_of_the_last_sync(small_mdp, features):
+    """Training stopped at a sync step leaves θ⁻ = θ; one step later θ has moved and θ⁻ has not."""
+    kwargs = dict(mdp=small_mdp, seeds=[0], hidden=(8,), features=features, target_sync=300, warmup=50, batch=8,
+                  train_every=1, eps_decay=500, dtype=np.float64)  # the same schedule at both budgets
+    at_sync, after = dqn(budget=900, **kwargs), dqn(budget=901, **kwargs)
+    assert all(np.array_equal(a, b) for a, b in zip(at_sync.model["target"], at_sync.model["params"]))
+    assert all(np.array_equal(a, b) for a, b in zip(after.model["target"], at_sync.model["target"]))
+    assert not all(np.array_equal(a, b) for a, b in zip(after.model["params"], at_sync.model["params"]))
+
+
+@pytest.mark.parametrize("features, window, loss", [("angles", 1, "huber"), ("one_hot", 10, "mse"),
+                                                    ("angles", 50, "mse")])
+def test_the_jitted_dqn_trains_the_numpy_dqn_s_networks(features, window, loss):
+    """Same seeds, same random numbers: in float64 the two implementations take the same actions and end
+    with the same networks, to rounding (the matrix products sum in different orders)."""
+    from crawlerlib import CrawlerMDP
+
+    kwargs = dict(mdp=CrawlerMDP(9, 13), budget=3000, seeds=[5, 6], hidden=(16, 8), features=features,
+                  reward_window=window, loss=loss, warmup=200, target_sync=250, batch=16, lr=3e-3, dtype=np.float64)
+    jitted, reference = dqn(implementation="numba", **kwargs), dqn(implementation="numpy", **kwargs)
+    assert np.array_equal(jitted.rewards, reference.rewards)
+    assert np.allclose(jitted.Q, reference.Q, rtol=0, atol=1e-9) and np.ptp(jitted.Q) > 0.1
+    for a, b in zip(jitted.model["params"], reference.model["params"]):
+        assert np.allclose(a, b, rtol=0, atol=1e-9)
+    for a, b in zip(jitted.model["target"], reference.model["target"]):
+        assert np.allclose(a, b, rtol=0, atol=1e-9)
+
+
+def test_the_jitted_dqn_in_float32_learns_what_the_float64_one_learns():
+    from crawlerlib import CrawlerMDP
+
+    kwargs = dict(mdp=CrawlerMDP(9, 13), budget=4000, seeds=[1], hidden=(16,), warmup=200, target_sync=250)
+    single, double = dqn(dtype=np.float32, **kwargs), dqn(dtype=np.float64, **kwargs)
+    assert single.Q.dtype == np.float32 and double.Q.dtype == np.float64
+    assert np.allclose(single.Q, double.Q, rtol=0, atol=1e-2 * np.abs(double.Q).max())
 
 
 def test_dqn_learns_a_small_mdp_with_known_q_star(chain):
@@ -103,6 +142,7 @@ def test_features():
     (dict(budget=0), "budget"), (dict(seeds=[]), "seeds"), (dict(lr=0), "lr"), (dict(batch=0), "batch"),
     (dict(target_sync=0), "target_sync"), (dict(gamma=1.0), "gamma"), (dict(loss="l1"), "loss"),
     (dict(features="pixels"), "features"), (dict(hidden=(0,)), "hidden"), (dict(reward_window=0), "reward_window"),
+    (dict(implementation="torch"), "implementation"),
 ])
 def test_bad_arguments_raise(small_mdp, kwargs, name):
     with pytest.raises(ValueError, match=name):

@@ -6,7 +6,7 @@
 * :func:`dyna_q`: Dyna-Q, and Dyna-Q+ with ``kappa > 0`` (:mod:`.dyna`);
 * :func:`prioritized_sweeping` (:mod:`.prioritized`);
 * :func:`r_max`: R-MAX (:mod:`.rmax`);
-* :func:`dqn`: a deep Q-network in NumPy (:mod:`.deep_q`);
+* :func:`dqn`: a deep Q-network, in NumPy (:mod:`.deep_q`) and as a jitted loop (:mod:`._dqn_kernel`);
 * :func:`replay_q_learning`: tabular Q-learning with the DQN's replay buffer (:mod:`.replay`);
 * :func:`reinforce` and :func:`ppo`: policy gradients with a linear softmax policy (:mod:`.policy_gradient`);
 * :func:`model_based`: a learned MLP world model, used to plan or to imagine updates (:mod:`.world_model`).

@@ -14,6 +14,10 @@ one loop with batched matrix products. The pieces:
           y_j = r_j + γ max_a' Q(φ(s'_j); θ⁻)          (θ⁻: the target network)
           θ ← Adam step on  mean_j  huber(Q(φ(s_j), a_j; θ) − y_j)
       every target_sync steps:  θ⁻ ← θ
+
+That loop is the reference (``implementation="numpy"``). By default :func:`dqn` runs the same
+algorithm, on the same random numbers, as one jitted loop per network (:mod:`._dqn_kernel`), the
+networks on all cores: several times faster, and in float64 equal to the reference to rounding.
 """
 
 from __future__ import annotations
@@ -25,8 +29,15 @@ import numpy as np
 from .. import _validate
 from ..planning._tables import start_state, tables
 from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
+from ._dqn_kernel import dqn_segment, target_table
+from ._parallel import new_stop_flag, run_all
 
 FEATURES = ("angles", "one_hot")
+#: ``numba``: one jitted loop per network (:mod:`._dqn_kernel`), the default; ``numpy``: the
+#: population in one NumPy loop of batched products, the readable reference it is tested against
+IMPLEMENTATIONS = ("numba", "numpy")
+#: each network draws its random numbers a block of steps at a time (both implementations alike)
+BLOCK = 4096
 
 
 def state_features(mdp, kind: str = "angles") -> np.ndarray:
@@ -205,7 +216,8 @@ def _huber_grad(delta, kind):
 def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: float = 1e-3, batch: int = 32,
         buffer: int = 50_000, target_sync: int = 1_000, train_every: int = 4, warmup: int = 1_000,
         gamma: float = 0.99, loss: str = "huber", eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
-        epsilon=None, reward_window: int = 1, dtype=np.float32, progress: bool = False) -> TabularRuns:
+        epsilon=None, reward_window: int = 1, dtype=np.float32, progress: bool = False,
+        implementation: str = "numba") -> TabularRuns:
     """Train one DQN per seed on ``mdp``; returns per-step rewards and each network's final Q-table.
 
     Parameters
@@ -232,7 +244,10 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
         Precision of the networks (float32 by default, for speed; the tests check the
         gradients in float64).
     progress : bool
-        Show a progress bar over the steps.
+        Show a progress bar (over the networks; over the steps for ``implementation='numpy'``).
+    implementation : {'numba', 'numpy'}
+        The jitted loop (fast; every network on its own core) or the NumPy reference. Both draw
+        the same random numbers; in float64 they train the same networks (to rounding).
 
     Returns
     -------
@@ -266,12 +281,37 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     check_memory(n * (budget * 16.0 + capacity * 32.0 + 4096 * batch * 8.0 / train_every + 4 * batch * widest * 8.0)
                  + (n * n_states * max(hidden[0], 1) * 24.0 if features == "one_hot" else 0),
                  f"budget={budget} with {n} seeds, buffer and batch={batch}")
+    implementation = _validate.choice("implementation", implementation, IMPLEMENTATIONS)
     one_hot = features == "one_hot"
     # a one-hot input is a state index: the network looks rows up instead of multiplying by zeros
     phi = np.arange(n_states) if one_hot else state_features(mdp, features).astype(dtype)
 
     rngs = [np.random.default_rng(np.random.SeedSequence(int(seed))) for seed in seeds]
     net = (OneHotMLP if one_hot else MLP)((n_states if one_hot else phi.shape[1], *hidden, n_actions), rngs, dtype=dtype)
+    epsilons = explore(np.arange(budget))
+    settings = dict(T=T, R=R, start=start, phi=phi, one_hot=one_hot, rngs=rngs, epsilons=epsilons, capacity=capacity,
+                    batch=batch, train_every=train_every, warmup=warmup, target_sync=target_sync, gamma=gamma,
+                    lr=lr, loss=loss, reward_window=reward_window, progress=progress)
+    train = _train_numpy if implementation == "numpy" else _train_jitted
+    rewards, target_params = train(net, **settings)
+    q_table, _ = net.forward(np.broadcast_to(phi, (n, *phi.shape)))
+    config = dict(agent="dqn", budget=budget, hidden=hidden, features=features, lr=lr, batch=batch, buffer=buffer,
+                  target_sync=target_sync, train_every=train_every, warmup=warmup, gamma=gamma, loss=loss,
+                  schedule=explore, reward_window=reward_window, implementation=implementation,
+                  sync_steps=list(range(target_sync, budget + 1, target_sync)))
+    visits = np.zeros((n, n_states, n_actions), dtype=np.int64)
+    return TabularRuns(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,
+                       dict(target=target_params, params=net.params))
+
+
+def _train_numpy(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batch, train_every, warmup, target_sync,
+                 gamma, lr, loss, reward_window, progress):
+    """The population's steps in one Python loop of batched NumPy products; trains ``net`` in place.
+
+    Returns the true rewards (n_nets, budget) and the target network's final parameters.
+    """
+    n, budget, dtype = len(rngs), len(epsilons), net.params[0].dtype
+    n_actions = T.shape[1]
     target_net = type(net).__new__(type(net))  # the same architecture; its parameters θ⁻ are replaced at every sync
     target_net.params = net.copy_params()
     adam = Adam(net.params, lr=lr)
@@ -279,21 +319,18 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     s = np.full(n, start)
     rewards = np.empty((n, budget))
     recent = np.zeros((n, reward_window))
-    sync_steps = []
-    epsilons = explore(np.arange(budget))
-    block = 4096  # each network draws its own random numbers, a block of steps at a time
     bar = None
     if progress:
         from tqdm.auto import tqdm
 
         bar = tqdm(total=budget, desc="DQN", unit="step", unit_scale=True, leave=False)
     for t in range(budget):  # a Python loop: Ctrl-C interrupts it between any two steps
-        if t % block == 0:
+        if t % BLOCK == 0:
             if bar is not None:
-                bar.update(min(block, budget - t))
-            draws = [_random_block(rng, block, n_actions, batch, train_every) for rng in rngs]
+                bar.update(min(BLOCK, budget - t))
+            draws = [_random_block(rng, BLOCK, n_actions, batch, train_every) for rng in rngs]
             explore_u, random_a, tie_noise, batch_u = (np.stack(parts) for parts in zip(*draws))
-        k = t % block
+        k = t % BLOCK
         q, _ = net.forward(phi[s][:, None] if one_hot else phi[s][:, None, :])
         q = q[:, 0]
         greedy = np.argmax((q == q.max(axis=1, keepdims=True)) * (1.0 + tie_noise[:, k]), axis=1)  # random ties
@@ -315,13 +352,72 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
             adam.step(net.params, net.backward(cache, d_out))
         if (t + 1) % target_sync == 0:
             target_net.params = net.copy_params()
-            sync_steps.append(t + 1)
     if bar is not None:
         bar.close()
-    q_table, _ = net.forward(np.broadcast_to(phi, (n, *phi.shape)))
-    config = dict(agent="dqn", budget=budget, hidden=hidden, features=features, lr=lr, batch=batch, buffer=buffer,
-                  target_sync=target_sync, train_every=train_every, warmup=warmup, gamma=gamma, loss=loss,
-                  schedule=explore, reward_window=reward_window, sync_steps=sync_steps)
-    visits = np.zeros((n, n_states, n_actions), dtype=np.int64)
-    return TabularRuns(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,
-                       dict(target=target_net.params, params=net.params))
+    return rewards, target_net.params
+
+
+def _flat_layout(sizes):
+    """Where each layer's W and b start in the flat parameter vector θ = (W1, b1, W2, b2, …), and its length."""
+    w_at, b_at, at = [], [], 0
+    for fan_in, fan_out in zip(sizes[:-1], sizes[1:]):
+        w_at.append(at)
+        at += fan_in * fan_out
+        b_at.append(at)
+        at += fan_out
+    return np.array(w_at, dtype=np.int64), np.array(b_at, dtype=np.int64), at
+
+
+def _train_jitted(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batch, train_every, warmup, target_sync,
+                  gamma, lr, loss, reward_window, progress):
+    """Each network's steps in the jitted loop of :mod:`._dqn_kernel`, the networks on all cores.
+
+    The same contract as :func:`_train_numpy`; ``net.params`` hold the trained networks afterwards.
+    """
+    n, budget, dtype = len(rngs), len(epsilons), net.params[0].dtype
+    sizes = np.array(net.sizes, dtype=np.int64)
+    n_layers, n_states, n_actions, width = len(sizes) - 1, T.shape[0], T.shape[1], int(sizes.max())
+    w_at, b_at, n_params = _flat_layout(net.sizes)
+    theta = np.empty((n, n_params), dtype=dtype)
+    for k in range(n_layers):
+        theta[:, w_at[k]:b_at[k]] = net.params[2 * k].reshape(n, -1)
+        theta[:, b_at[k]:b_at[k] + sizes[k + 1]] = net.params[2 * k + 1]
+    target = theta.copy()
+    features = np.zeros((1, 1), dtype=dtype) if one_hot else np.ascontiguousarray(phi)  # unused on one-hot states
+    rewards = np.empty((n, budget))
+    huber = loss == "huber"
+    stop = new_stop_flag()
+
+    def run_one(i):
+        rng = rngs[i]
+        grad, m, v = (np.zeros(n_params, dtype=dtype) for _ in range(3))
+        adam_t, state, fill = np.zeros(1, dtype=np.int64), np.array([start], dtype=np.int64), np.zeros(2, dtype=np.int64)
+        memory = (np.zeros(capacity, dtype=np.int64), np.zeros(capacity, dtype=np.int64), np.zeros(capacity),
+                  np.zeros(capacity, dtype=np.int64))
+        z = np.zeros((n_layers + 1, width), dtype=dtype)
+        touched, touched_rows = np.zeros(n_states, dtype=np.int8), np.zeros(batch, dtype=np.int64)
+        bs, ba, by = np.zeros(batch, dtype=np.int64), np.zeros(batch, dtype=np.int64), np.zeros(batch, dtype=dtype)
+        target_max = np.zeros(n_states, dtype=dtype)
+        recent = np.zeros(reward_window)
+        target_table(target[i], sizes, w_at, b_at, features, one_hot, target_max)
+        for t_from in range(0, budget, BLOCK):
+            if stop[0]:
+                return
+            explore_u, random_a, tie_noise, batch_u = _random_block(rng, BLOCK, n_actions, batch, train_every)
+            dqn_segment(t_from, min(t_from + BLOCK, budget), T, R, features, one_hot, sizes, w_at, b_at, theta[i],
+                        target[i], grad, m, v, adam_t, target_max, state, *memory, fill, recent, rewards[i], epsilons,
+                        explore_u, random_a, tie_noise, batch_u, gamma, lr, 0.9, 0.999, 1e-8, huber, batch,
+                        train_every, warmup, target_sync, z, touched, touched_rows, bs, ba, by)
+
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1, user_api="blas"):  # the products are 32 × 32: BLAS's own threads would only contend
+        run_all(run_one, n, progress="DQN" if progress else False, stop=stop)
+    params, target_params = [], []
+    for k in range(n_layers):
+        fan_in, fan_out = sizes[k], sizes[k + 1]
+        for flat, out in ((theta, params), (target, target_params)):
+            out.append(flat[:, w_at[k]:b_at[k]].reshape(n, fan_in, fan_out).copy())
+            out.append(flat[:, b_at[k]:b_at[k] + fan_out].copy())
+    net.params = params
+    return rewards, target_params

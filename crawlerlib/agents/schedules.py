@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate
-from .._numba import jit_inline
+from .._numba import jit, jit_inline
 
 KINDS = {"constant": 0, "linear": 1, "exponential": 2}
 
@@ -48,7 +48,7 @@ class Schedule:
     def __call__(self, t):
         """Value at step(s) ``t`` (int or array)."""
         t = np.asarray(t)
-        out = np.array([schedule_value(self.as_array(), int(x)) for x in t.ravel()]).reshape(t.shape)
+        out = _schedule_values(self.as_array(), t.ravel().astype(np.int64)).reshape(t.shape)
         return out[()] if out.ndim == 0 else out
 
     def check_range(self, name: str, low: float, high: float, *, low_open=False) -> Schedule:
@@ -92,3 +92,12 @@ def schedule_value(params, t):
     if kind == 1:
         return start + (end - start) * progress
     return start * (end / start) ** progress
+
+
+@jit
+def _schedule_values(params, steps):
+    """:func:`schedule_value` at every step of ``steps``, the same arithmetic in one loop."""
+    out = np.empty(steps.shape[0])
+    for i in range(steps.shape[0]):
+        out[i] = schedule_value(params, steps[i])
+    return out

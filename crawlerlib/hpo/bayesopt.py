@@ -16,8 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve
-from scipy.optimize import minimize
-from scipy.stats import norm
+from scipy.special import ndtr  # Φ; scipy.stats (whose norm.cdf is this) costs 0.4 s to import
 
 from .. import _seeding, _validate
 
@@ -57,6 +56,8 @@ class GaussianProcess:
             starts = [self._theta()] + [np.r_[rng.uniform(np.log(0.05), np.log(2.0), d), rng.uniform(-1, 1),
                                               rng.uniform(np.log(1e-4), np.log(0.5))] for _ in range(restarts)]
             bounds = [(np.log(1e-3), np.log(20.0))] * d + [(np.log(1e-2), np.log(20.0)), (np.log(1e-6), np.log(2.0))]
+            from scipy.optimize import minimize  # imported on first fit: it costs 0.2 s
+
             best = min((minimize(self._nll, t, jac=True, method="L-BFGS-B", bounds=bounds) for t in starts),
                        key=lambda r: r.fun)
             self._set(best.x)
@@ -122,7 +123,7 @@ def expected_improvement(mean, variance, best: float, xi: float = 0.0):
     sigma = np.sqrt(np.maximum(variance, 1e-18))
     improvement = mean - best - xi
     z = improvement / sigma
-    return improvement * norm.cdf(z) + sigma * norm.pdf(z)
+    return improvement * ndtr(z) + sigma * (np.exp(-z ** 2 / 2.0) / np.sqrt(2 * np.pi))  # φ as scipy.stats writes it
 
 
 def latin_hypercube(n: int, d: int, seed: int = 0) -> np.ndarray:

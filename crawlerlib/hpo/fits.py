@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from .. import _validate
 
@@ -68,6 +67,8 @@ def _saturation(B, y):
         return np.log(np.exp(p[0]) * B / (B + np.exp(p[1]))) - np.log(y)
 
     start = np.log([2 * y.max(), np.median(B)])
+    from scipy.optimize import least_squares  # imported on first fit: it costs 0.2 s
+
     fit = least_squares(residual, start)
     return float(np.exp(fit.x[0])), float(np.exp(fit.x[1]))
 

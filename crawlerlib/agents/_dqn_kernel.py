@@ -1,0 +1,211 @@
+"""The DQN of :mod:`.deep_q` as one jitted loop per network: the same algorithm, the same random numbers.
+
+:func:`.deep_q.dqn` trains a population with NumPy's batched products, which is easy to read but
+spends most of its time in Python between tiny array operations. This module runs each network's
+steps in a numba loop instead, written as the textbook writes the pieces:
+
+* the parameters θ of one network are one flat vector, layer by layer ``W1, b1, W2, b2, …``
+  (``w_at[k]``, ``b_at[k]`` say where layer k starts), so Adam is one loop over one vector;
+* the forward pass is z_{k+1} = relu(z_k) W_k + b_k: a loop for the one state the agent acts in,
+  matrix products (BLAS, one thread per network) for a minibatch; the backward pass is the chain
+  rule, dL/dW_k = relu(z_k)ᵀ δ, dL/db_k = Σ_j δ_j, δ ← (δ W_kᵀ) ⊙ [z_k > 0];
+* on one-hot states the first layer is a row lookup and its gradient touches only the rows of
+  the states in the batch; Adam then moves only those rows (the "lazy" Adam of :class:`.deep_q.Adam`);
+* the target network θ⁻ is fixed between syncs, so at each sync the kernel tabulates
+  max_a Q(s, a; θ⁻) for every state once; the targets y = r + γ max_a Q(s', a; θ⁻) are then
+  lookups. This is exact: the target of a transition is that state's value under θ⁻ either way.
+
+The random numbers (ε draws, random actions, tie-break noise, minibatch uniforms) are drawn by
+NumPy, per network and per block of steps, exactly as :func:`.deep_q.dqn` draws them, and
+passed in; so in float64 the two implementations agree step for step (``tests/test_dqn.py``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit
+
+
+@jit
+def _forward_one(theta, sizes, w_at, b_at, phi, one_hot, s, z):
+    """Pre-activations of every layer for state ``s``: z[k + 1, :sizes[k + 1]] (z[L] are the Q-values)."""
+    n_layers = sizes.shape[0] - 1
+    for k in range(n_layers):
+        fan_in, fan_out = sizes[k], sizes[k + 1]
+        for o in range(fan_out):
+            z[k + 1, o] = 0
+        if k == 0 and one_hot:  # one_hot(s) W1 is row s of W1
+            row = w_at[0] + s * fan_out
+            for o in range(fan_out):
+                z[1, o] += theta[row + o]
+        else:
+            for i in range(fan_in):
+                h = phi[s, i] if k == 0 else z[k, i]  # the layer's input: φ(s), or relu of the last layer
+                if h == 0 or (k > 0 and h < 0):  # relu: a negative pre-activation adds nothing
+                    continue
+                row = w_at[k] + i * fan_out
+                for o in range(fan_out):
+                    z[k + 1, o] += h * theta[row + o]
+        for o in range(fan_out):
+            z[k + 1, o] += theta[b_at[k] + o]
+
+
+@jit
+def _weights(theta, sizes, w_at, k):
+    """Layer k's weight matrix W_k (fan_in, fan_out), a view into θ."""
+    return theta[w_at[k]:w_at[k] + sizes[k] * sizes[k + 1]].reshape((sizes[k], sizes[k + 1]))
+
+
+@jit
+def _relu(z):
+    out = np.empty_like(z)
+    for j in range(z.shape[0]):
+        for i in range(z.shape[1]):
+            out[j, i] = z[j, i] if z[j, i] > 0 else 0
+    return out
+
+
+@jit
+def _add_bias(z, b):
+    """z + b on every row, in place (a loop: NumPy's broadcasting is slow inside numba at this size)."""
+    for j in range(z.shape[0]):
+        for o in range(z.shape[1]):
+            z[j, o] += b[o]
+    return z
+
+
+@jit
+def _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states):
+    """Pre-activations z_1 … z_L of every layer for a batch of states (z_L are the Q-values)."""
+    n_layers = sizes.shape[0] - 1
+    W1, b1 = _weights(theta, sizes, w_at, 0), theta[b_at[0]:b_at[0] + sizes[1]]
+    z = _add_bias(W1[states] if one_hot else phi[states] @ W1, b1)  # one_hot(s) W1 is row s of W1
+    zs = [z]
+    for k in range(1, n_layers):
+        z = _add_bias(_relu(z) @ _weights(theta, sizes, w_at, k), theta[b_at[k]:b_at[k] + sizes[k + 1]])
+        zs.append(z)
+    return zs
+
+
+@jit
+def target_table(theta, sizes, w_at, b_at, phi, one_hot, out):
+    """out[s] = max_a Q(s, a; θ) for every state: the targets' table, made at each sync."""
+    q = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, np.arange(out.shape[0]))[-1]
+    for s in range(out.shape[0]):
+        out[s] = q[s].max()
+
+
+@jit
+def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, ba, by, touched, touched_rows,
+                lr, beta1, beta2, eps, huber):
+    """One Adam step on mean_j loss(Q(s_j, a_j; θ) − y_j) over the minibatch (bs, ba, by)."""
+    n_layers, batch = sizes.shape[0] - 1, bs.shape[0]
+    zs = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, bs)
+    q = zs[-1]
+    delta = np.zeros_like(q)  # dL/dQ: non-zero only at the action taken
+    for j in range(batch):
+        error = q[j, ba[j]] - by[j]
+        if huber:
+            error = min(max(error, -1.0), 1.0)
+        delta[j, ba[j]] = error / batch
+    n_touched = 0
+    for k in range(n_layers - 1, -1, -1):
+        fan_in, fan_out = sizes[k], sizes[k + 1]
+        for o in range(fan_out):  # dL/db_k = Σ_j δ_j
+            grad[b_at[k] + o] = 0
+        for j in range(batch):
+            for o in range(fan_out):
+                grad[b_at[k] + o] += delta[j, o]
+        if k == 0 and one_hot:  # dL/dW1[s] = Σ of δ over the batch entries with state s
+            for j in range(batch):
+                row = bs[j]
+                if touched[row] == 0:
+                    touched[row] = 1
+                    touched_rows[n_touched] = row
+                    n_touched += 1
+                    grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] = 0
+                grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] += delta[j]
+            break
+        h = phi[bs] if k == 0 else _relu(zs[k - 1])  # the layer's input
+        grad[w_at[k]:w_at[k] + fan_in * fan_out] = (h.T @ delta).reshape(-1)  # dL/dW_k = hᵀ δ
+        if k > 0:
+            delta = delta @ _weights(theta, sizes, w_at, k).T  # back through W_k ...
+            below = zs[k - 1]
+            for j in range(batch):  # ... and through the relu
+                for i in range(fan_in):
+                    if below[j, i] <= 0:
+                        delta[j, i] = 0
+    # Adam, with the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ) folded into one step size. The update
+    # is computed in float64: a parameter without gradient sees m shrink by β1 per step into float32's
+    # subnormal range, where float32 arithmetic is many times slower (it halved the whole run's speed).
+    adam_t[0] += 1
+    t = adam_t[0]
+    correction = np.sqrt(1 - beta2 ** t) / (1 - beta1 ** t)
+    b1, c1, b2, c2 = beta1, 1 - beta1, beta2, 1 - beta2
+    step, eps_t = lr * correction, eps * np.sqrt(1 - beta2 ** t)
+    dense_from = b_at[0] if one_hot else 0  # on one-hot states W1 moves only in the batch's rows
+    for p in range(dense_from, theta.shape[0]):
+        m[p] = b1 * m[p] + c1 * grad[p]
+        v[p] = b2 * v[p] + c2 * (grad[p] * grad[p])
+        theta[p] -= step * m[p] / (np.sqrt(v[p]) + eps_t)
+    if one_hot:
+        fan_out = sizes[1]
+        for r in range(n_touched):
+            row = touched_rows[r]
+            touched[row] = 0
+            for p in range(w_at[0] + row * fan_out, w_at[0] + (row + 1) * fan_out):
+                m[p] = b1 * m[p] + c1 * grad[p]
+                v[p] = b2 * v[p] + c2 * (grad[p] * grad[p])
+                theta[p] -= step * m[p] / (np.sqrt(v[p]) + eps_t)
+
+
+@jit
+def dqn_segment(t_from, t_to, T, R, phi, one_hot, sizes, w_at, b_at, theta, target, grad, m, v, adam_t,
+                target_max, state, memory_s, memory_a, memory_r, memory_next, memory_fill, recent, rewards, epsilons,
+                explore_u, random_a, tie_noise, batch_u, gamma, lr, beta1, beta2, eps, huber, batch, train_every,
+                warmup, target_sync, z, touched, touched_rows, bs, ba, by):
+    """Steps ``t_from … t_to − 1`` of one network; the random numbers are the block starting at ``t_from``.
+
+    ``state[0]`` is the current state, ``memory_fill`` = (size, position) of the replay ring buffer,
+    ``target_max`` the table max_a Q(·, a; θ⁻). Everything is updated in place.
+    """
+    n_layers, n_actions = sizes.shape[0] - 1, sizes[-1]
+    window, capacity = recent.shape[0], memory_s.shape[0]
+    s = state[0]
+    for t in range(t_from, t_to):
+        k = t - t_from
+        _forward_one(theta, sizes, w_at, b_at, phi, one_hot, s, z)  # Q(s, ·; θ)
+        best_q = z[n_layers, 0]
+        for a in range(1, n_actions):
+            best_q = max(best_q, z[n_layers, a])
+        greedy, best_score = 0, -1.0
+        for a in range(n_actions):  # argmax with ties broken by the noise
+            score = 1.0 + tie_noise[k, a] if z[n_layers, a] == best_q else 0.0
+            if score > best_score:
+                greedy, best_score = a, score
+        action = random_a[k] if explore_u[k] < epsilons[t] else greedy
+        s_next, r = T[s, action], R[s, action]
+        rewards[t] = r
+        recent[t % window] = r
+        shaped = 0.0
+        for i in range(window):
+            shaped += recent[i]
+        shaped /= min(t + 1, window)
+        position = memory_fill[1]
+        memory_s[position], memory_a[position], memory_r[position], memory_next[position] = s, action, shaped, s_next
+        memory_fill[1] = (position + 1) % capacity
+        memory_fill[0] = min(memory_fill[0] + 1, capacity)
+        s = s_next
+        if memory_fill[0] >= warmup and t % train_every == 0:
+            row = k // train_every
+            for j in range(batch):  # a uniform minibatch; targets from the table of θ⁻
+                idx = int(batch_u[row, j] * memory_fill[0])
+                bs[j], ba[j] = memory_s[idx], memory_a[idx]
+                by[j] = memory_r[idx] + gamma * target_max[memory_next[idx]]
+            _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, ba, by, touched, touched_rows,
+                        lr, beta1, beta2, eps, huber)
+        if (t + 1) % target_sync == 0:  # θ⁻ ← θ
+            target[:] = theta
+            target_table(target, sizes, w_at, b_at, phi, one_hot, target_max)
+    state[0] = s
