@@ -86,7 +86,14 @@ class _GifWriter(AbstractMovieWriter):
 def save_animation(animation, name: str, fps: int = 12):
     """Save a matplotlib animation as a GIF under ``figures/`` (drawn on its canvas, encoded by Pillow)."""
     path = figures_dir() / name
-    animation.save(path, writer=_GifWriter(fps=fps))
+    canvas = animation._fig.canvas
+    # Animation.save asks the canvas for an idle redraw after every frame, and the writer then draws
+    # the frame it grabs: two full draws per frame. Muting the idle redraw leaves one.
+    canvas.draw_idle = lambda *args, **kwargs: None
+    try:
+        animation.save(path, writer=_GifWriter(fps=fps))
+    finally:
+        del canvas.draw_idle
     plt.close(animation._fig)
     return path
 
