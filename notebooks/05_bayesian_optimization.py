@@ -224,10 +224,18 @@ plt.show()
 # One search is one draw: its top 10 are not ten independent votes. So we repeat the 7-D search
 # twice more, on independent random streams, and count rising α among the top 10 of all three.
 
+# %% slideshow={"slide_type": "skip"}
+def repeat_search7(k):
+    """The 7-D search again, on the k-th independent stream (its own evaluation seeds and BO seed)."""
+    return hpo.bayes_opt(lambda p: max_v(seeds(3, start=50 + 3 * k), **recipe(p)).mean(), bounds7,
+                         log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45,
+                         seed=seed(12 + k))
+
+
+repeats7 = [repeat_search7(0)]
+
 # %% slideshow={"slide_type": "subslide"}
-repeats7 = [hpo.bayes_opt(lambda p, k=k: max_v(seeds(3, start=50 + 3 * k), **recipe(p)).mean(), bounds7,
-                          log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45,
-                          seed=seed(12 + k)) for k in range(2)]
+repeats7.append(repeat_search7(1))
 rising_each = [np.mean(b.params[np.argsort(b.y)[::-1][:10], 1] > b.params[np.argsort(b.y)[::-1][:10], 0])
                for b in [bo7, *repeats7]]
 rising_pooled = np.concatenate([b.params[np.argsort(b.y)[::-1][:10], 1] > b.params[np.argsort(b.y)[::-1][:10], 0]

@@ -89,3 +89,44 @@ def test_bad_bounds_raise():
         bayes_opt(lambda p: 0.0, {"x": (0.0, 1.0)}, log=("x",))
     with pytest.raises(ValueError, match="n_init"):
         bayes_opt(lambda p: 0.0, {"x": (0.0, 1.0)}, n_init=0)
+
+
+def _plain_nll(gp, theta):
+    """The marginal likelihood as first written (one (n, n, d) array, NumPy's sums): the reference the
+    faster layout must reproduce bit for bit, so that every BO trajectory of the course is unchanged."""
+    from scipy.linalg import cho_factor, cho_solve
+
+    d, n = gp.X.shape[1], gp.X.shape[0]
+    ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
+    diff2 = ((gp.X[:, None, :] - gp.X[None, :, :]) / ell) ** 2
+    r = np.sqrt(diff2.sum(axis=2))
+    expo = np.exp(-np.sqrt(5.0) * r)
+    K_signal = var * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * expo
+    factor = cho_factor(K_signal + (noise + 1e-9) * np.eye(n), lower=True)
+    alpha = cho_solve(factor, gp.z)
+    nll = 0.5 * gp.z @ alpha + np.sum(np.log(np.diag(factor[0]))) + 0.5 * n * np.log(2 * np.pi)
+    W = np.outer(alpha, alpha) - cho_solve(factor, np.eye(n))
+    common = var * (5.0 / 3.0) * (1 + np.sqrt(5.0) * r) * expo
+    grad = np.empty_like(theta)
+    for j in range(d):
+        grad[j] = -0.5 * np.sum(W * common * diff2[:, :, j])
+    grad[d] = -0.5 * np.sum(W * K_signal)
+    grad[d + 1] = -0.5 * np.trace(W) * noise
+    return float(nll), grad
+
+
+@pytest.mark.parametrize("d", [1, 2, 7, 8, 11])
+def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d):
+    from crawlerlib.hpo.bayesopt import matern52
+
+    rng = np.random.default_rng(d)
+    X, y = rng.random((40, d)), rng.normal(size=40)
+    gp = GaussianProcess(length_scales=np.full(d, 0.4)).fit(X, y, optimize=False)
+    for _ in range(3):
+        theta = np.r_[rng.uniform(-2, 1, d), rng.uniform(-1, 1), rng.uniform(-8, -1)]
+        nll, grad = gp._nll(theta)
+        plain_nll, plain_grad = _plain_nll(gp, theta)
+        assert nll == plain_nll and np.array_equal(grad, plain_grad)
+    A, B, ls = rng.random((30, d)), rng.random((20, d)), rng.uniform(0.1, 2, d)
+    r = np.sqrt(np.sum(((A[:, None, :] - B[None, :, :]) / ls) ** 2, axis=2))
+    assert np.array_equal(matern52(A, B, ls, 1.7), 1.7 * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5.0) * r))

@@ -23,10 +23,29 @@ from .. import _seeding, _validate
 SQRT5 = np.sqrt(5.0)
 
 
+def _scaled_squares(X1, X2, length_scales):
+    """((x_d − x'_d)/ℓ_d)² for every pair of rows, one (n1, n2) slab per dimension d: shape (d, n1, n2)."""
+    delta = X1.T[:, :, None] - X2.T[:, None, :]
+    return (delta / np.asarray(length_scales)[:, None, None]) ** 2
+
+
+def _sum_over_dimensions(slabs):
+    """Σ_d slabs[d], bit for bit what ``np.sum(diff ** 2, axis=2)`` gives on the (n1, n2, d) layout.
+
+    NumPy adds fewer than 8 numbers in order, d = 0, 1, …; adding whole slabs in that order gives the
+    same floats at a fraction of the cost. From 8 dimensions on it sums pairwise, so we let it.
+    """
+    if len(slabs) >= 8:
+        return np.ascontiguousarray(np.moveaxis(slabs, 0, -1)).sum(axis=-1)
+    total = slabs[0].copy()
+    for slab in slabs[1:]:
+        total += slab
+    return total
+
+
 def matern52(X1, X2, length_scales, variance):
     """k(x, x') = σ² (1 + √5 r + 5r²/3) exp(−√5 r), r² = Σ_d ((x_d − x'_d)/ℓ_d)²."""
-    diff = (X1[:, None, :] - X2[None, :, :]) / length_scales
-    r = np.sqrt(np.sum(diff ** 2, axis=2))
+    r = np.sqrt(_sum_over_dimensions(_scaled_squares(X1, X2, length_scales)))
     return variance * (1 + SQRT5 * r + 5 * r ** 2 / 3) * np.exp(-SQRT5 * r)
 
 
@@ -46,6 +65,7 @@ class GaussianProcess:
         if X.shape[0] != y.shape[0] or X.shape[0] < 1:
             raise ValueError(f"X of shape {X.shape} and y of shape {y.shape} are invalid: expected n ≥ 1 matching rows")
         self.X = X
+        self._delta = X.T[:, :, None] - X.T[:, None, :]  # x_d − x'_d for every pair: fixed while θ is fitted
         self.y_mean, self.y_std = float(y.mean()), float(y.std()) or 1.0
         self.z = (y - self.y_mean) / self.y_std
         d = X.shape[1]
@@ -75,8 +95,8 @@ class GaussianProcess:
         """Negative log marginal likelihood of the standardised outputs, and its gradient."""
         d, n = self.X.shape[1], self.X.shape[0]
         ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
-        diff2 = ((self.X[:, None, :] - self.X[None, :, :]) / ell) ** 2
-        r = np.sqrt(diff2.sum(axis=2))
+        diff2 = (self._delta / ell[:, None, None]) ** 2  # ((x_d − x'_d)/ℓ_d)², (d, n, n)
+        r = np.sqrt(_sum_over_dimensions(diff2))
         expo = np.exp(-SQRT5 * r)
         K_signal = var * (1 + SQRT5 * r + 5 * r ** 2 / 3) * expo
         K = K_signal + (noise + 1e-9) * np.eye(n)
@@ -89,8 +109,9 @@ class GaussianProcess:
         W = np.outer(alpha, alpha) - cho_solve(factor, np.eye(n))  # dNLL/dθ = −½ tr(W ∂K/∂θ)
         common = var * (5.0 / 3.0) * (1 + SQRT5 * r) * expo       # ∂k/∂log ℓ_d = common · (Δ_d/ℓ_d)²
         grad = np.empty_like(theta)
+        weighted = W * common
         for j in range(d):
-            grad[j] = -0.5 * np.sum(W * common * diff2[:, :, j])
+            grad[j] = -0.5 * np.sum(weighted * diff2[j])
         grad[d] = -0.5 * np.sum(W * K_signal)
         grad[d + 1] = -0.5 * np.trace(W) * noise
         return float(nll), grad
