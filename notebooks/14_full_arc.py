@@ -82,11 +82,12 @@ order = list(results)
 colors = {"model-free": "#1f77b4", "model-based": "#d62728"}
 line_colors = dict(zip(order, ["#1f77b4", "#ff7f0e", "#8c564b", "#17becf", "#9467bd", "#bcbd22", "#d62728", "#7f7f7f"]))
 tick_labels = [textwrap.fill(label, 12) for label in order]
+median_curves = {label: np.median(metrics.trailing_mean(runs[label].rewards, window=1000), axis=0) for label in order}
 fig, axes = plt.subplots(2, 2, figsize=(15, 10))
 
 ax = axes[0, 0]
 for label in order:
-    v = np.median(metrics.trailing_mean(runs[label].rewards, window=1000), axis=0)
+    v = median_curves[label]
     t = np.arange(1000, len(v) + 1000)
     stride = max(1, len(v) // 2000)
     ax.plot(t[::stride], v[::stride], lw=1.5, label=label, color=line_colors[label],
@@ -122,7 +123,7 @@ ax.set(ylabel="t85: real steps to 85 % of v* (log)", ylim=(1e3, 5e6), title="C �
 
 ax = axes[1, 1]
 for label in order:
-    pct = 100 * np.median(metrics.trailing_mean(runs[label].rewards, window=1000), axis=0) / v_star
+    pct = 100 * median_curves[label] / v_star
     best_so_far = np.maximum.accumulate(pct)
     t = np.arange(1000, len(pct) + 1000)
     stride = max(1, len(pct) // 2000)
@@ -331,6 +332,18 @@ assert exercises.last("14.2").passed  # the instructor edition's solution passes
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# "R-MAX reaches the optimum on every seed" is a claim about a failure rate, and ten seeds cannot
+# bound a failure rate: 50 more seeds first (R-MAX's 10,000 steps are cheap), then an exact binomial
+# interval for the share of seeds that fall short.
+
+# %% slideshow={"slide_type": "subslide"}
+more_rmax = [experiments.FULL_ARC[6].run(mdp, seeds(25, start=100), progress=True)]  # seeds 100–124
+
+# %% slideshow={"slide_type": "subslide"}
+more_rmax.append(experiments.FULL_ARC[6].run(mdp, seeds(25, start=125), progress=True))  # seeds 125–149
+rmax_more = np.concatenate([metrics.max_velocity(r.rewards) for r in more_rmax])
+
 # %% slideshow={"slide_type": "subslide"}
 SETUP = ("the line-up of crawlerlib.experiments: α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 %; Dyna and prioritized sweeping "
          "30k steps, R-MAX 10k, ε-greedy 100k and 1M; 10 seeds; medians with a 90 % bootstrap interval, a seed that never "
@@ -342,9 +355,6 @@ for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C1
                claims.near("t85", metrics.steps_or_never(s.t85, s.budget), reported_t, rel=0.25)],
               setup=SETUP, measured=f"{np.median(s.max_v):.3f} / {t85_text(s)}",
               note=f"bimodal: {crawling_share(s.label):.0%} of seeds reach 80 % of v*")
-# "every seed" is a claim about a failure rate: 50 more seeds (R-MAX's 10,000 steps are cheap), and an exact
-# binomial interval for the share of seeds that fall short
-rmax_more = metrics.max_velocity(experiments.FULL_ARC[6].run(mdp, seeds(50, start=100)).rewards)
 rmax_all = np.concatenate([rmax.max_v, rmax_more])
 check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7,595",
           [claims.at_most(f"share of {len(rmax_all)} seeds whose max_v < 0.897", claims.proportion(rmax_all < 0.995 * 0.901),
