@@ -107,7 +107,10 @@ assert same_step
 # %% slideshow={"slide_type": "subslide"}
 variants = {"baseline": "Baseline (copy Q + hyperparameters)", "pure": "Pure (hyperparameters only)",
             "multi": "Multi-seed (3 sub-agents per member)", "long": "Long (3× the budget)"}
-runs = {v: [hpo.pbt(mdp, v, seed=s, **SETTINGS) for s in REPEATS] for v in variants}
+runs = {v: hpo.pbt_runs(mdp, v, REPEATS, progress=True, **SETTINGS) for v in ("baseline", "pure")}  # 10 runs each
+
+# %% slideshow={"slide_type": "subslide"}
+runs |= {v: hpo.pbt_runs(mdp, v, REPEATS, progress=True, **SETTINGS) for v in ("multi", "long")}
 
 
 def best_max_v(result):

@@ -51,3 +51,20 @@ def test_pbt_is_reproducible_by_seed(small_mdp):
 def test_bad_arguments_raise(small_mdp, kwargs, name):
     with pytest.raises(ValueError, match=name):
         pbt(small_mdp, **(dict(budget=1000, interval=500) | kwargs))
+
+
+def test_pbt_runs_are_the_runs_of_the_plain_loop(small_mdp):
+    from crawlerlib.hpo import pbt_runs
+
+    settings = dict(members=4, budget=2_000, interval=500)
+    side_by_side = pbt_runs(small_mdp, "baseline", [3, 4, 5], **settings)
+    one_by_one = [pbt(small_mdp, "baseline", seed=s, **settings) for s in (3, 4, 5)]
+    for a, b in zip(side_by_side, one_by_one):
+        assert np.array_equal(a.rewards, b.rewards) and a.lineage == b.lineage and a.hyper == b.hyper
+    assert not np.array_equal(side_by_side[0].rewards, side_by_side[1].rewards)
+    with pytest.raises(ValueError, match="seed"):
+        pbt_runs(small_mdp, "pure", [0], seed=1)
+    with pytest.raises(ValueError, match="variant"):
+        pbt_runs(small_mdp, "greedy", [0], **settings)
+    with pytest.raises(ValueError, match="workers"):
+        pbt(small_mdp, "pure", workers=0, **settings)

@@ -85,6 +85,36 @@ def q_learning_segment(T, R, state: int, steps: int, *, alpha: float, gamma: flo
                               np.arange(T.shape[1], dtype=np.int64) if slip_action is None else slip_action))
 
 
+@jit
+def _segments_of(runs, T, R, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop, slip, slip_action):
+    """:func:`q_learning_segment` for each run index in ``runs``, in one compiled loop (``rewards`` are
+    the population's (n, steps) slices; ``alphas``, ``explores`` one encoded constant schedule per run)."""
+    empty, recent = np.zeros((0, T.shape[0])), np.zeros(1)
+    for j in runs:
+        states[j] = q_learning_run(T, R, states[j], steps, alphas[j], gammas[j], explores[j], EPSILON, 0.0, rng[j],
+                                   Q[j], N[j], rewards[j], empty, 0, recent, stop, slip, slip_action)
+
+
+def q_learning_segments(T, R, states, steps: int, *, alphas, gammas, epsilons, rng, Q, N, rewards, stop, workers=None):
+    """Continue every run of a population for ``steps`` steps, run j with constant α_j, γ_j, ε_j.
+
+    The same as calling :func:`q_learning_segment` for each run (the same numbers), but the runs
+    are split into one chunk per core and each chunk is one compiled call: for short segments
+    (PBT's 5,000 steps take a fraction of a millisecond) dispatching each run separately would
+    cost more than running it. ``states`` (n,) is updated in place.
+    """
+    from ._parallel import default_workers
+
+    n = len(states)
+    alphas = np.array([constant(a).as_array() for a in alphas])
+    explores = np.array([constant(e).as_array() for e in epsilons])
+    gammas = np.asarray(gammas, dtype=np.float64)
+    slip_action = np.arange(T.shape[1], dtype=np.int64)
+    chunks = np.array_split(np.arange(n), min(n, workers or default_workers()))
+    run_all(lambda c: _segments_of(chunks[c], T, R, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop,
+                                   0.0, slip_action), len(chunks), stop=stop)
+
+
 def q_learning(
     mdp,
     budget: int,

@@ -24,7 +24,7 @@ import numpy as np
 from .. import _seeding, _validate
 from ..agents._core import firm_floor_only
 from ..agents._parallel import new_stop_flag, run_all
-from ..agents.qlearning import q_learning_segment
+from ..agents.qlearning import q_learning_segments
 from ..planning._tables import start_state, tables
 
 VARIANTS = ("baseline", "pure", "multi", "long")
@@ -74,8 +74,13 @@ def _perturb(h, rng):
 
 
 def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, interval: int = 5_000, seed: int = 0,
-        sub_agents: int = 3, long_factor: int = 3, quantile: float = 0.25) -> PBTResult:
-    """Run population-based training; see the module docstring for the variants."""
+        sub_agents: int = 3, long_factor: int = 3, quantile: float = 0.25, workers: int | None = None,
+        stop=None) -> PBTResult:
+    """Run population-based training; see the module docstring for the variants.
+
+    ``workers`` threads train the members' segments (default: one per core); ``stop`` is a stop
+    flag shared with other runs (see :func:`pbt_runs`). Neither changes any number.
+    """
     if not isinstance(variant, str) or variant not in VARIANTS:
         raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
     firm_floor_only(mdp, "pbt")
@@ -88,6 +93,8 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     if interval > budget:
         raise ValueError(f"interval={interval} is invalid: it must not exceed the budget {budget}")
     quantile = _validate.real("quantile", quantile, low=0.0, high=0.5, low_open=True)
+    if workers is not None:
+        workers = _validate.integer("workers", workers, low=1, high=1024)
     subs = _validate.integer("sub_agents", sub_agents, low=1, high=1000)
     subs = subs if variant == "multi" else 1
     n_states, n_actions = T.shape
@@ -101,7 +108,7 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     N = np.zeros((n, n_states, n_actions), dtype=np.int64)
     state = np.full(n, start, dtype=np.int64)
     streams = _seeding.kernel_states(member_streams)
-    stop = new_stop_flag()
+    stop = new_stop_flag() if stop is None else stop
     n_segments = budget // interval
     rewards = np.zeros((n, n_segments * interval))
     hyper = [{"alpha": float(np.exp(rng.uniform(np.log(0.05), np.log(1.0)))),
@@ -109,16 +116,15 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
               "epsilon": float(np.exp(rng.uniform(np.log(0.02), np.log(1.0))))} for _ in range(members)]
     result = PBTResult(variant, np.zeros((members, n_segments)), [], [], None, interval)
     for k in range(n_segments):
+        if stop[0]:
+            break
         result.hyper.append([dict(h) for h in hyper])
         lo = k * interval
 
-        def segment(j, lo=lo):
-            h = hyper[j // subs]
-            state[j] = q_learning_segment(T, R, state[j], interval, alpha=h["alpha"], gamma=h["gamma"],
-                                          epsilon=h["epsilon"], rng=streams[j], Q=Q[j], N=N[j],
-                                          rewards=rewards[j, lo:lo + interval], stop=stop)
-
-        run_all(segment, n, stop=stop)
+        learner_hyper = [hyper[j // subs] for j in range(n)]  # a member's sub-agents share its hyperparameters
+        q_learning_segments(T, R, state, interval, alphas=[h["alpha"] for h in learner_hyper],
+                            gammas=[h["gamma"] for h in learner_hyper], epsilons=[h["epsilon"] for h in learner_hyper],
+                            rng=streams, Q=Q, N=N, rewards=rewards[:, lo:lo + interval], stop=stop, workers=workers)
         result.velocity[:, k] = rewards[:, lo:lo + interval].mean(axis=1).reshape(members, subs).mean(axis=1)
         if k == n_segments - 1:
             break
@@ -133,3 +139,23 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
                                        after=dict(hyper[loser]), copied_q=copied))
     result.rewards = rewards.reshape(members, subs, -1)
     return result
+
+
+def pbt_runs(mdp, variant: str, seeds, progress: bool = False, **settings) -> list[PBTResult]:
+    """``[pbt(mdp, variant, seed=s, **settings) for s in seeds]``, the runs side by side on all cores.
+
+    A PBT run alternates short compiled segments with Python tournaments; running whole runs in
+    parallel (each on one thread) keeps the cores busy where splitting each segment would not. The
+    runs are independent and seeded, so the results are those of the plain loop.
+    """
+    seeds = _validate.seeds(seeds)
+    progress = _validate.flag("progress", progress)
+    if "seed" in settings or "stop" in settings or "workers" in settings:
+        raise ValueError(f"settings {sorted(settings)} are invalid: pbt_runs sets seed, workers and stop itself")
+    results, stop = [None] * len(seeds), new_stop_flag()
+
+    def run_one(k):
+        results[k] = pbt(mdp, variant, seed=seeds[k], workers=1, stop=stop, **settings)
+
+    run_all(run_one, len(seeds), progress=progress and f"PBT {variant}", stop=stop)
+    return results
