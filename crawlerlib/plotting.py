@@ -38,10 +38,29 @@ def optimum_line(ax, v_star: float, label: str = "v* (Karp, optimum)", orientati
 
 
 def save(fig, name: str):
-    """Save ``fig`` as ``figures/<name>`` and return the path."""
+    """Save ``fig`` as ``figures/<name>`` and return the path.
+
+    In a notebook (matplotlib's inline backend) the saved file is also shown, at the size the inline
+    backend would show the figure, and the figure is closed: drawing a large figure a second time
+    for the notebook costs as much as saving it, and the picture is the same.
+    """
     path = figures_dir() / name
     fig.savefig(path)
+    if "inline" in mpl.get_backend():
+        from IPython.display import Image, display
+        from PIL import Image as PILImage
+
+        with PILImage.open(path) as image:
+            pixels = image.size[0]
+        # the inline backend draws at figure.dpi: the same inches, in fewer pixels than the file
+        display(Image(filename=str(path), width=round(pixels * mpl.rcParams["figure.dpi"] / _savefig_dpi(fig))))
+        plt.close(fig)
     return path
+
+
+def _savefig_dpi(fig) -> float:
+    dpi = mpl.rcParams["savefig.dpi"]
+    return fig.dpi if dpi == "figure" else float(dpi)
 
 
 class _GifWriter(AbstractMovieWriter):
