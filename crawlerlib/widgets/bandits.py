@@ -18,7 +18,7 @@ import numpy as np
 from .. import _seeding, _validate
 from .._numba import jit, randint, uniform
 from ..agents._core import greedy_action
-from ..agents._parallel import run_all
+from ..agents._parallel import default_workers, run_all
 
 STRATEGIES = ("ε-greedy", "UCB", "Thompson")
 
@@ -84,5 +84,14 @@ def cumulative_regret(means, strategy: str, horizon: int = 1000, runs: int = 100
     code = STRATEGIES.index(strategy)
     rng = _seeding.kernel_states(_seeding.spawn(seed, runs))
     regret = np.zeros((runs, horizon))
-    run_all(lambda k: _run(means, code, param, horizon, rng[k], regret[k]), runs)
+    # one compiled call per core, each over its share of the runs: a run takes microseconds, so
+    # dispatching the runs one by one would cost more than running them (and widgets must be fast)
+    chunks = np.array_split(np.arange(runs), min(runs, default_workers()))
+    run_all(lambda c: _runs(chunks[c], means, code, param, horizon, rng, regret), len(chunks))
     return regret.mean(axis=0)
+
+
+@jit
+def _runs(indices, means, strategy, param, horizon, rng, regret):
+    for k in indices:
+        _run(means, strategy, param, horizon, rng[k], regret[k])

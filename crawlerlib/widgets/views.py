@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import ipywidgets as w
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from .. import _validate, agents, metrics, physics, planning
 from ..drawing import CrawlerArtist
@@ -107,6 +108,7 @@ class BanditExplorer(Shows):
         self.c = w.FloatSlider(value=1.0, min=0, max=5, step=0.1, description="UCB c", **style)
         self.horizon = w.IntSlider(value=horizon, min=min(100, horizon), max=5000, step=100, description="horizon", **style)
         self.runs = w.IntSlider(value=runs, min=min(10, runs), max=500, step=10, description="runs", **style)
+        self._curves = {}  # strategy → (its inputs, its regret curve)
         self.new_arms = w.Button(description="new arm set", icon="refresh")
         self.new_arms.on_click(self._new_arms)
         for control in (self.epsilon, self.c, self.horizon, self.runs):
@@ -120,7 +122,10 @@ class BanditExplorer(Shows):
         self.ax_regret.set(xlabel="pull t", ylabel="cumulative regret (mean of runs)")
         self.legend = self.ax_regret.legend(list(self.lines.values()), list(self.lines), fontsize=8, loc="upper left")
         self.arm_bars = self.ax_arms.bar(np.arange(10), np.zeros(10))
-        self.ax_arms.set(xlabel="arm", ylabel="true mean", title="the testbed", ylim=(0, 1.05))
+        self.ax_arms.set(xlabel="the 10 arms (best in green)", ylabel="true mean", title="the testbed", ylim=(0, 1.05),
+                         xticks=[], yticks=[0, 0.5, 1])
+        for axis in (self.ax_regret.xaxis, self.ax_regret.yaxis):  # few tick labels: text is most of a redraw
+            axis.set_major_locator(MaxNLocator(5))
         self.view.freeze_layout()
         self.widget = w.VBox([w.HBox([self.epsilon, self.c]), w.HBox([self.horizon, self.runs, self.new_arms]),
                               self.note, self.view.image])
@@ -130,11 +135,20 @@ class BanditExplorer(Shows):
         self.seed += 1
         self.update()
 
+    def _curve(self, strategy: str) -> np.ndarray:
+        """A strategy's mean regret curve, recomputed only when one of its own inputs changed (moving c
+        leaves ε-greedy's and Thompson's curves as they were)."""
+        own = {"ε-greedy": self.epsilon.value, "UCB": self.c.value, "Thompson": None}[strategy]
+        key = (strategy, own, self.horizon.value, self.runs.value, self.seed)
+        if self._curves.get(strategy, (None,))[0] != key:
+            curve = bandits.cumulative_regret(self.means, strategy, self.horizon.value, self.runs.value,
+                                              epsilon=self.epsilon.value, c=self.c.value, seed=self.seed)
+            self._curves[strategy] = (key, curve)
+        return self._curves[strategy][1]
+
     def update(self) -> None:
         self.means = bandits.testbed(10, self.seed)
-        self.regret = {s: bandits.cumulative_regret(self.means, s, self.horizon.value, self.runs.value,
-                                                    epsilon=self.epsilon.value, c=self.c.value, seed=self.seed)
-                       for s in bandits.STRATEGIES}
+        self.regret = {s: self._curve(s) for s in bandits.STRATEGIES}
         t = np.arange(1, self.horizon.value + 1)
         labels = {"ε-greedy": f"ε-greedy (ε = {self.epsilon.value:.2f})", "UCB": f"UCB (c = {self.c.value:.1f})",
                   "Thompson": "Thompson (Gaussian)"}
