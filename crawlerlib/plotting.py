@@ -89,7 +89,8 @@ class _GifWriter(AbstractMovieWriter):
         background = np.asarray(mpl.colors.to_rgb(self.fig.get_facecolor())) * 255
         inked = np.zeros(self._frames[0].shape[:2], bool)
         for frame in self._frames:
-            inked |= np.abs(frame.astype(np.int16) - background).max(axis=2) > 8
+            for channel in range(3):  # a pixel is inked if any channel is off the background (one channel at a time
+                inked |= np.abs(frame[..., channel] - background[channel]) > 8  # is faster than a max over 3)
         rows, cols = np.flatnonzero(inked.any(axis=1)), np.flatnonzero(inked.any(axis=0))
         if rows.size:
             pad = 6
