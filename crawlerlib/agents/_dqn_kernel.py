@@ -22,9 +22,14 @@ passed in; so in float64 the two implementations agree step for step (``tests/te
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
-from .._numba import jit
+from .._numba import CACHE
+
+# NumPy's error model: a division by zero gives inf instead of raising, so numba need not test every
+# divisor, and Adam's loop over the parameters vectorises (4x faster). No divisor here can be zero.
+jit = numba.njit(cache=CACHE, nogil=True, error_model="numpy")
 
 
 @jit
