@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import AbstractMovieWriter
 
+from . import _validate
 from .paths import figures_dir
 
 OPTIMUM_COLOR = "#2ca02c"
@@ -79,7 +80,10 @@ class _GifWriter(AbstractMovieWriter):
 
     def grab_frame(self, **savefig_kwargs):
         self.fig.canvas.draw()
-        self._frames.append(np.asarray(self.fig.canvas.buffer_rgba())[..., :3].copy())
+        self.add_frame(np.asarray(self.fig.canvas.buffer_rgba()))
+
+    def add_frame(self, rgba) -> None:
+        self._frames.append(rgba[..., :3].copy())
 
     def finish(self):
         from PIL import Image
@@ -115,6 +119,39 @@ def save_animation(animation, name: str, fps: int = 12):
     finally:
         del canvas.draw_idle
     plt.close(animation._fig)
+    return path
+
+
+def save_frames(fig, update, n_frames: int, name: str, fps: int = 12):
+    """Save the GIF of ``update(k)``, k = 0 … n_frames − 1, under ``figures/``, redrawing only what changes.
+
+    ``update`` changes some artists of ``fig`` and returns them; everything else (axes, ticks,
+    colour bar, labels) must stay as it is, so it is drawn once and each frame only redraws the
+    returned artists over that background (matplotlib's blitting). For an animation whose axes
+    move, use :func:`save_animation`.
+    """
+    n_frames = _validate.positive_int("n_frames", n_frames)
+    path = figures_dir() / name
+    writer = _GifWriter(fps=fps)
+    writer.setup(fig, path, _savefig_dpi(fig))
+    canvas = fig.canvas
+    try:
+        changing = update(0)
+        for artist in changing:
+            artist.set_animated(True)  # left out of the background
+        canvas.draw()
+        background = canvas.copy_from_bbox(fig.bbox)
+        # the spines of the axes the changing artists live in are drawn over them, as a full draw does
+        spines = [spine for ax in {artist.axes for artist in changing if artist.axes is not None}
+                  for spine in ax.spines.values() if spine.get_visible()]
+        for k in range(n_frames):
+            canvas.restore_region(background)
+            for artist in [*update(k), *spines]:
+                fig.draw_artist(artist)
+            writer.add_frame(np.asarray(canvas.buffer_rgba()))
+        writer.finish()
+    finally:
+        plt.close(fig)
     return path
 
 

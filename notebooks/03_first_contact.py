@@ -38,7 +38,6 @@
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
-from matplotlib.animation import FuncAnimation
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
 from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
@@ -208,7 +207,7 @@ def show(k):
 
 
 fig.tight_layout()
-path = plotting.save_animation(FuncAnimation(fig, show, frames=len(frames)), "q_evolution.gif", fps=8)
+path = plotting.save_frames(fig, show, len(frames), "q_evolution.gif", fps=8)  # only the image and title redrawn
 display(Image(filename=str(path)))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
