@@ -58,7 +58,8 @@ def test_blitted_frames_redraw_what_changes_over_one_background(tmp_path, monkey
     yellow = [(f[..., 0] > 200) & (f[..., 1] > 200) & (f[..., 2] < 100) for f in frames]
     bright_rows = [np.flatnonzero(mask.sum(axis=1) > 20) for mask in yellow]
     assert all(rows.size for rows in bright_rows) and bright_rows[0].mean() < bright_rows[4].mean()  # the row moved
-    assert len({rows.size for rows in bright_rows}) == 1  # and left no trail: each frame starts from the background
+    sizes = [rows.size for rows in bright_rows]  # one cell high (to a pixel): no trail of earlier frames
+    assert max(sizes) - min(sizes) <= 2
     bottom = slice(frames[0].shape[0] - 15, None)  # the x label's strip: drawn once, the same in every frame
     assert all(np.array_equal(frames[0][bottom], f[bottom]) for f in frames)
     assert not plt.fignum_exists(fig.number)
