@@ -21,16 +21,18 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, seed_states, uniform
+from .._numba import jit, jit_inline, seed_states, uniform
 from ..planning._tables import start_state, tables
 from ._core import TabularRuns, carried_out, check_memory, floor, greedy_action
 from ._parallel import CHECK_MASK, new_stop_flag, run_all
 
 
-@jit
+@jit_inline
 def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
     if not known[x, a]:
         return v_max
+    if m == 1:  # the deterministic case: the loop below, without its loop (the same number)
+        return reward_mean[x, a] + gamma * V[outcomes[x, a, 0]]
     expected = 0.0
     for k in range(m):
         expected += V[outcomes[x, a, k]]
