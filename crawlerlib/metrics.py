@@ -84,6 +84,18 @@ def max_velocity(rewards, window: int = WINDOW):
     return float(best[0]) if single else best
 
 
+def median_over_runs(values) -> np.ndarray:
+    """``np.median(values, axis=0)`` for (n_runs, B) curves, the same numbers, by sorting each column.
+
+    NumPy partitions each column of a C-ordered array with a stride of B; for a few runs and a long
+    trace (10 × 1,000,000 points) sorting the short columns is several times faster.
+    """
+    v = _validate.float_array("values", values, ndim=2, min_size=1)
+    ordered = np.sort(v, axis=0)
+    n = v.shape[0]
+    return ordered[n // 2].copy() if n % 2 else (ordered[n // 2 - 1] + ordered[n // 2]) / 2
+
+
 def mean_velocity(rewards):
     """mean_v: the mean reward per step over the whole trace."""
     r, single = _traces(rewards)

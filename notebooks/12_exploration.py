@@ -215,7 +215,7 @@ ax.set(ylabel="max_v (best trailing 1000-step mean)", title="Peak velocity: bars
 ax.legend(loc="upper right")
 ax = axes[1]
 for name, color, style in [(fixed, "#1f77b4", "-"), (scaled, "#2ca02c", "-"), ("ε-greedy 100k", "#ff7f0e", ":")]:
-    v = np.median(metrics.trailing_mean(runs[name].rewards, window=1000), axis=0)[::100]
+    v = np.median(metrics.trailing_mean(runs[name].rewards, window=1000)[:, ::100], axis=0)  # every 100th step
     ax.plot(np.arange(1000, runs[name].rewards.shape[1] + 1)[::100], v, color=color, ls=style, lw=2, label=name)
 plotting.optimum_line(ax, v_star)
 ax.set_xscale("log")

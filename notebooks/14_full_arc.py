@@ -82,7 +82,7 @@ order = list(results)
 colors = {"model-free": "#1f77b4", "model-based": "#d62728"}
 line_colors = dict(zip(order, ["#1f77b4", "#ff7f0e", "#8c564b", "#17becf", "#9467bd", "#bcbd22", "#d62728", "#7f7f7f"]))
 tick_labels = [textwrap.fill(label, 12) for label in order]
-median_curves = {label: np.median(metrics.trailing_mean(runs[label].rewards, window=1000), axis=0) for label in order}
+median_curves = {label: metrics.median_over_runs(metrics.trailing_mean(runs[label].rewards, window=1000)) for label in order}
 fig, axes = plt.subplots(2, 2, figsize=(15, 10))
 
 ax = axes[0, 0]

@@ -142,3 +142,13 @@ def test_the_jitted_scans_equal_the_trailing_mean_definitions_exactly():
             first = [int(np.argmax(row)) + window if row.any() else None for row in means >= threshold]
             assert metrics.steps_to_fraction(r, threshold, 1.0, window) == first
     assert metrics.max_velocity(r[0], window) == means.max()  # one trace gives a float
+
+
+@pytest.mark.parametrize("n_runs", [1, 2, 5, 10, 11])
+def test_median_over_runs_is_numpys_median_bit_for_bit(n_runs):
+    rng = np.random.default_rng(n_runs)
+    values = rng.normal(size=(n_runs, 5_000))
+    values[:, :100] = 0.25  # ties
+    assert np.array_equal(metrics.median_over_runs(values), np.median(values, axis=0))
+    with pytest.raises(ValueError, match="values"):
+        metrics.median_over_runs(values[0])
