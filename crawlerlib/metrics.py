@@ -96,6 +96,20 @@ def median_over_runs(values) -> np.ndarray:
     return ordered[n // 2].copy() if n % 2 else (ordered[n // 2 - 1] + ordered[n // 2]) / 2
 
 
+def population_velocities(rewards, window: int = WINDOW) -> tuple[np.ndarray, np.ndarray]:
+    """(max_v, mean_v) of every run of a population, for the (n_runs, B) rewards an agent returned.
+
+    The same numbers as :func:`max_velocity` and :func:`mean_velocity`, without checking the array
+    twice: a sweep calls this for every configuration, on arrays the library itself produced.
+    """
+    r = np.ascontiguousarray(rewards, dtype=np.float64)
+    if r.ndim != 2 or r.shape[1] < window:
+        raise ValueError(f"rewards of shape {r.shape} is invalid: expected (n_runs, B) with B >= {window}")
+    best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
+    _trailing_scan(r, window, np.inf, best, first)
+    return best, r.mean(axis=1)
+
+
 def mean_velocity(rewards):
     """mean_v: the mean reward per step over the whole trace."""
     r, single = _traces(rewards)

@@ -152,3 +152,11 @@ def test_median_over_runs_is_numpys_median_bit_for_bit(n_runs):
     assert np.array_equal(metrics.median_over_runs(values), np.median(values, axis=0))
     with pytest.raises(ValueError, match="values"):
         metrics.median_over_runs(values[0])
+
+
+def test_population_velocities_are_max_and_mean_velocity():
+    rewards = np.random.default_rng(4).normal(size=(6, 3_000))
+    best, mean = metrics.population_velocities(rewards)
+    assert np.array_equal(best, metrics.max_velocity(rewards)) and np.array_equal(mean, metrics.mean_velocity(rewards))
+    with pytest.raises(ValueError, match="rewards"):
+        metrics.population_velocities(rewards[:, :10])

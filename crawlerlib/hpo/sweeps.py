@@ -111,8 +111,7 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
             runs = train(mdp, seeds=seeds, **config)
         except ValueError as error:  # the tables and seeds were checked above: the configuration is at fault
             raise ValueError(f"configs[{i}] is invalid: {error}") from None
-        out["max_v"][i] = metrics.max_velocity(runs.rewards)
-        out["mean_v"][i] = metrics.mean_velocity(runs.rewards)
+        out["max_v"][i], out["mean_v"][i] = metrics.population_velocities(runs.rewards)
         if greedy:
             out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
         if v_star is not None:
