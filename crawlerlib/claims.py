@@ -110,15 +110,17 @@ def proportion(outcomes, confidence: float = CONFIDENCE) -> tuple[float, float, 
     For a share of seeds, unlike a bootstrap: none of 10 seeds failing does not prove a failure
     rate of 0, it bounds it (below 26 % at 90 % confidence), and the interval says so.
     """
-    from scipy.stats import beta
+    # the quantiles of the Beta distributions, as scipy.stats.beta.ppf computes them (the same function
+    # underneath), without importing scipy.stats (0.4 s)
+    from scipy.special import betaincinv
 
     x = np.asarray(outcomes)
     if x.ndim != 1 or x.size == 0 or x.dtype != np.bool_:
         raise ValueError(f"outcomes={outcomes!r} is invalid: expected a non-empty 1-D array of bools")
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
     k, n, tail = int(x.sum()), int(x.size), (1 - confidence) / 2
-    low = 0.0 if k == 0 else float(beta.ppf(tail, k, n - k + 1))
-    high = 1.0 if k == n else float(beta.ppf(1 - tail, k + 1, n - k))
+    low = 0.0 if k == 0 else float(betaincinv(k, n - k + 1, tail))
+    high = 1.0 if k == n else float(betaincinv(k + 1, n - k, 1 - tail))
     return k / n, low, high
 
 

@@ -180,3 +180,15 @@ def test_a_share_of_seeds_gets_an_exact_binomial_interval():
         claims.proportion([0.5, 1.0])
     with pytest.raises(ValueError, match="outcomes"):
         claims.proportion(np.array([], dtype=bool))
+
+
+@pytest.mark.parametrize("n", [1, 7, 10, 60])
+def test_the_clopper_pearson_interval_is_scipy_stats_beta_quantiles(n):
+    from scipy.stats import beta
+
+    tail = (1 - 0.9) / 2
+    for k in range(n + 1):
+        share, low, high = claims.proportion(np.arange(n) < k, confidence=0.9)
+        assert share == k / n
+        assert low == (0.0 if k == 0 else beta.ppf(tail, k, n - k + 1))
+        assert high == (1.0 if k == n else beta.ppf(1 - tail, k + 1, n - k))
