@@ -107,17 +107,32 @@ class _GifWriter(AbstractMovieWriter):
         frames[0].save(self.outfile, save_all=True, append_images=frames[1:], duration=int(1000 / self.fps), loop=0)
 
 
-def save_animation(animation, name: str, fps: int = 12):
-    """Save a matplotlib animation as a GIF under ``figures/`` (drawn on its canvas, encoded by Pillow)."""
+def save_animation(animation, name: str, fps: int = 12, progress: bool = False):
+    """Save a matplotlib animation as a GIF under ``figures/`` (drawn on its canvas, encoded by Pillow).
+
+    ``progress`` shows a bar over the frames.
+    """
     path = figures_dir() / name
     canvas = animation._fig.canvas
     # Animation.save asks the canvas for an idle redraw after every frame, and the writer then draws
     # the frame it grabs: two full draws per frame. Muting the idle redraw leaves one.
     canvas.draw_idle = lambda *args, **kwargs: None
+    bar, callback = None, None
+    if _validate.flag("progress", progress):
+        from tqdm.auto import tqdm
+
+        bar = tqdm(desc="frames", unit="frame", leave=False)
+
+        def callback(frame, total):
+            bar.total = total
+            bar.update()
+
     try:
-        animation.save(path, writer=_GifWriter(fps=fps))
+        animation.save(path, writer=_GifWriter(fps=fps), progress_callback=callback)
     finally:
         del canvas.draw_idle
+        if bar is not None:
+            bar.close()
     plt.close(animation._fig)
     return path
 

@@ -65,7 +65,7 @@ def max_v(seeds, **config):
 # %% slideshow={"slide_type": "subslide"}
 bo2 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, alpha=p["alpha"], gamma=0.95, eps_decay=int(p["decay"])).mean(),
                     {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}, log=("alpha", "decay"),
-                    n_init=10, n_iter=30, seed=seed(5), keep_gps=True)
+                    n_init=10, n_iter=30, seed=seed(5), keep_gps=True, progress=True)
 best2 = bo2.best
 display(Markdown(f"Best evaluation: α = {best2['alpha']:.2f}, decay = {best2['decay']:,.0f}, mean max_v of 3 seeds "
                  f"**{best2['value']:.3f}** (evaluation {best2['index'] + 1} of {len(bo2.y)})."))
@@ -108,7 +108,7 @@ display(Image(filename=str(path)))
 # %% slideshow={"slide_type": "subslide"}
 sweep_decays = np.unique(np.geomspace(5_000, 200_000, 12).astype(int))
 sweep = hpo.sweep(mdp, [dict(budget=BUDGET, alpha=0.5, gamma=0.95, eps_decay=int(d)) for d in sweep_decays],
-                  CHECK_SEEDS, progress=False)
+                  CHECK_SEEDS, progress=True)
 sweep_best = hpo.best_config(sweep, key="eps_decay", metric="max_v")
 sweep_decay = sweep_decays[sweep_best.index]
 late = bo2.params[-10:, 1]
@@ -117,7 +117,7 @@ near = np.mean((late > sweep_decay / 2) & (late < sweep_decay * 2))
 repeats2 = [hpo.bayes_opt(lambda p, k=k: max_v(seeds(3, start=60 + 3 * k), alpha=p["alpha"], gamma=0.95,
                                                eps_decay=int(p["decay"])).mean(),
                           {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}, log=("alpha", "decay"), n_init=10, n_iter=30,
-                          seed=seed(20 + k)) for k in range(2)]
+                          seed=seed(20 + k), progress=True) for k in range(2)]
 late_all = np.concatenate([b.params[-10:, 1] for b in [bo2, *repeats2]])
 late_near = (late_all > sweep_decay / 2) & (late_all < sweep_decay * 2)
 display(Markdown(
@@ -193,7 +193,8 @@ def recipe(p):
 
 
 bo7 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, **recipe(p)).mean(), bounds7,
-                    log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45, seed=seed(11))
+                    log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45, seed=seed(11),
+                    progress=True)
 params7 = bo7.params
 top = np.argsort(bo7.y)[::-1][:10]
 rising = np.mean(params7[top, 1] > params7[top, 0])
@@ -224,12 +225,12 @@ plt.show()
 # One search is one draw: its top 10 are not ten independent votes. So we repeat the 7-D search
 # twice more, on independent random streams, and count rising α among the top 10 of all three.
 
-# %% slideshow={"slide_type": "skip"}
+# %% slideshow={"slide_type": "subslide"}
 def repeat_search7(k):
     """The 7-D search again, on the k-th independent stream (its own evaluation seeds and BO seed)."""
     return hpo.bayes_opt(lambda p: max_v(seeds(3, start=50 + 3 * k), **recipe(p)).mean(), bounds7,
                          log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45,
-                         seed=seed(12 + k))
+                         seed=seed(12 + k), progress=True)
 
 
 repeats7 = [repeat_search7(0)]

@@ -52,7 +52,7 @@ SEEDS = seeds(10)
 # %% slideshow={"slide_type": "subslide"}
 budgets = [10_000, 25_000, 50_000, 100_000, 250_000]
 decays = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))
-sweeps = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(d), **RECIPE) for d in decays], SEEDS, progress=False)
+sweeps = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(d), **RECIPE) for d in decays], SEEDS, progress=True)
           for B in budgets}
 best = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in sweeps.items()}
 defined = {B: best[B].value > 0.02 for B in budgets}  # did anything crawl at this budget? (v* ≈ 0.89)

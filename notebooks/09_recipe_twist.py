@@ -53,7 +53,7 @@ def axis_sweep(name, values, base, seeds_=None):
     out = {}
     for v in values:
         result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **(base | {name: v})) for d in decays], seeds_ or SEEDS,
-                           progress=False)
+                           progress=True)
         out[v] = (result, hpo.best_config(result, key="eps_decay", metric="mean_v"))
     return out
 

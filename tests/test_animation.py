@@ -19,7 +19,7 @@ def test_a_gif_has_every_frame_cropped_margins_and_moving_content(tmp_path, monk
     ax.set(xlim=(0, 1), ylim=(0, 2))
     (line,) = ax.plot([0, 1], [0, 0], lw=4)
     anim = FuncAnimation(fig, lambda k: line.set_ydata([k / 2, k / 2]) or (line,), frames=4)
-    path = plotting.save_animation(anim, "moving.gif", fps=5)
+    path = plotting.save_animation(anim, "moving.gif", fps=5, progress=True)  # with a bar over the frames
     gif = Image.open(path)
     assert gif.n_frames == 4
     assert gif.size[0] < 4 * 120 and gif.size[1] <= 3 * 120  # cropped from the 480 × 360 canvas

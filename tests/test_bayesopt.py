@@ -130,3 +130,12 @@ def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d):
     A, B, ls = rng.random((30, d)), rng.random((20, d)), rng.uniform(0.1, 2, d)
     r = np.sqrt(np.sum(((A[:, None, :] - B[None, :, :]) / ls) ** 2, axis=2))
     assert np.array_equal(matern52(A, B, ls, 1.7), 1.7 * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5.0) * r))
+
+
+def test_a_progress_bar_leaves_the_search_unchanged():
+    objective = lambda p: -(p["x"] - 0.3) ** 2  # noqa: E731
+    plain = bayes_opt(objective, {"x": (0.0, 1.0)}, n_init=4, n_iter=3, seed=2)
+    with_bar = bayes_opt(objective, {"x": (0.0, 1.0)}, n_init=4, n_iter=3, seed=2, progress=True)
+    assert np.array_equal(plain.U, with_bar.U) and np.array_equal(plain.y, with_bar.y)
+    with pytest.raises(ValueError, match="progress"):
+        bayes_opt(objective, {"x": (0.0, 1.0)}, n_init=2, n_iter=0, progress="yes")

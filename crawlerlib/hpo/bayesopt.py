@@ -214,8 +214,12 @@ class BayesOptResult:
 
 
 def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 30, seed: int = 0,
-              n_candidates: int = 3000, restarts: int = 3, keep_gps: bool = False) -> BayesOptResult:
-    """Maximise ``objective(params: dict) -> float`` over the box ``bounds`` (name → (low, high))."""
+              n_candidates: int = 3000, restarts: int = 3, keep_gps: bool = False,
+              progress: bool = False) -> BayesOptResult:
+    """Maximise ``objective(params: dict) -> float`` over the box ``bounds`` (name → (low, high)).
+
+    ``progress`` shows a bar over the ``n_init + n_iter`` evaluations.
+    """
     if not callable(objective):
         raise ValueError(f"objective={objective!r} is invalid: expected a function of a dict of parameters")
     space = Space.of(bounds, log)
@@ -225,12 +229,19 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
     n_candidates = _validate.integer("n_candidates", n_candidates, low=1, high=10**6)
     restarts = _validate.integer("restarts", restarts, low=1, high=100)
     keep_gps = _validate.flag("keep_gps", keep_gps)
+    bar = None
+    if _validate.flag("progress", progress):
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=n_init + n_iter, desc="Bayesian optimization", unit="evaluation", leave=False)
     design_seed, candidate_stream, fit_stream = _seeding.spawn(seed, 3)  # one stream per use, never shared
     rng = np.random.default_rng(candidate_stream)
     fit_seeds = fit_stream.generate_state(max(n_iter, 1), dtype=np.uint32)  # the GP fit of iteration it
     d = len(space.names)
     U = latin_hypercube(n_init, d, int(design_seed.generate_state(1, dtype=np.uint32)[0]))
     y = np.array([objective(dict(zip(space.names, p))) for p in space.to_params(U)], dtype=float)
+    if bar is not None:
+        bar.update(n_init)
     gps = []
     gp = GaussianProcess()
     for it in range(n_iter):
@@ -246,4 +257,8 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
         u = candidates[np.argmax(expected_improvement(mean, var, best_mean))]
         U = np.vstack([U, u])
         y = np.append(y, objective(dict(zip(space.names, space.to_params(u)[0]))))
+        if bar is not None:
+            bar.update()
+    if bar is not None:
+        bar.close()
     return BayesOptResult(space, U, y, gps, n_init)
