@@ -121,10 +121,9 @@ def save_animation(animation, name: str, fps: int = 12, progress: bool = False):
     if _validate.flag("progress", progress):
         from tqdm.auto import tqdm
 
-        bar = tqdm(desc="frames", unit="frame", leave=False)
+        bar = tqdm(total=getattr(animation, "_save_count", None), desc="frames", unit="frame", leave=False)
 
         def callback(frame, total):
-            bar.total = total
             bar.update()
 
     try:

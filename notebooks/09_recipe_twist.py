@@ -34,6 +34,7 @@
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
+from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
 from crawlerlib.claims import ClaimCheck
@@ -51,9 +52,9 @@ decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
 def axis_sweep(name, values, base, seeds_=None):
     """For each value of the axis: the sweep over decays, and its seed-averaged optimum."""
     out = {}
-    for v in values:
+    for v in tqdm(values, desc=f"{name} axis", unit="value", leave=False):
         result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **(base | {name: v})) for d in decays], seeds_ or SEEDS,
-                           progress=True)
+                           progress=False)
         out[v] = (result, hpo.best_config(result, key="eps_decay", metric="mean_v"))
     return out
 
