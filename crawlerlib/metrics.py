@@ -70,12 +70,17 @@ def _trailing_scan(r, window, threshold, out_max, out_first):
         out_max[i], out_first[i] = best, first
 
 
+def _scan_rows(r, window, threshold=np.inf):
+    """(best trailing mean, first column reaching ``threshold``) of every row of the 2-D float array ``r``."""
+    best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
+    _trailing_scan(np.ascontiguousarray(r), window, threshold, best, first)
+    return best, first
+
+
 def _scan(rewards, window, threshold=np.inf):
     window = _validate.positive_int("window", window)
     r, single = _traces(rewards, window)
-    best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
-    _trailing_scan(np.ascontiguousarray(r), window, threshold, best, first)
-    return best, first, single
+    return (*_scan_rows(r, window, threshold), single)
 
 
 def max_velocity(rewards, window: int = WINDOW):
@@ -102,12 +107,10 @@ def population_velocities(rewards, window: int = WINDOW) -> tuple[np.ndarray, np
     The same numbers as :func:`max_velocity` and :func:`mean_velocity`, without checking the array
     twice: a sweep calls this for every configuration, on arrays the library itself produced.
     """
-    r = np.ascontiguousarray(rewards, dtype=np.float64)
+    r = np.asarray(rewards, dtype=np.float64)
     if r.ndim != 2 or r.shape[1] < window:
         raise ValueError(f"rewards of shape {r.shape} is invalid: expected (n_runs, B) with B >= {window}")
-    best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
-    _trailing_scan(r, window, np.inf, best, first)
-    return best, r.mean(axis=1)
+    return _scan_rows(r, window)[0], r.mean(axis=1)
 
 
 def mean_velocity(rewards):

@@ -74,7 +74,7 @@ class _GifWriter(AbstractMovieWriter):
     """
 
     def setup(self, fig, outfile, dpi=None):
-        super().setup(fig, outfile, dpi or mpl.rcParams["savefig.dpi"])
+        super().setup(fig, outfile, dpi or _savefig_dpi(fig))
         self._frames, self._figure_dpi = [], fig.get_dpi()
         fig.set_dpi(self.dpi)
 
@@ -147,7 +147,7 @@ def save_frames(fig, update, n_frames: int, name: str, fps: int = 12):
     n_frames = _validate.positive_int("n_frames", n_frames)
     path = figures_dir() / name
     writer = _GifWriter(fps=fps)
-    writer.setup(fig, path, _savefig_dpi(fig))
+    writer.setup(fig, path)
     canvas = fig.canvas
     try:
         changing = update(0)

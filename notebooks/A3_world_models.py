@@ -253,12 +253,7 @@ baselines = {"R-MAX (exact table)": agents.r_max(crawler, BUDGET, SEEDS, r_max=1
              "Q-learning": agents.q_learning(crawler, BUDGET, SEEDS, alpha=0.5, gamma=0.99)}
 
 # %% slideshow={"slide_type": "subslide"}
-# the DQN in two cells of a few seconds each; a network's run depends only on its own seed
-dqn_first = agents.dqn(crawler, BUDGET, SEEDS[:3], progress=True)
-
-# %% slideshow={"slide_type": "subslide"}
-dqn_rest = agents.dqn(crawler, BUDGET, SEEDS[3:], progress=True)
-baselines["DQN (angles)"] = SimpleNamespace(rewards=np.vstack([dqn_first.rewards, dqn_rest.rewards]))
+baselines["DQN (angles)"] = agents.dqn(crawler, BUDGET, SEEDS, progress=True)
 
 # %% slideshow={"slide_type": "subslide"}
 LABELS = {"plan": "learned model, as a simulator", "dyna": "learned model, imagined updates"}

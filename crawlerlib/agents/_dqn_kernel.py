@@ -147,22 +147,23 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
     adam_t[0] += 1
     t = adam_t[0]
     correction = np.sqrt(1 - beta2 ** t) / (1 - beta1 ** t)
-    b1, c1, b2, c2 = beta1, 1 - beta1, beta2, 1 - beta2
     step, eps_t = lr * correction, eps * np.sqrt(1 - beta2 ** t)
     dense_from = b_at[0] if one_hot else 0  # on one-hot states W1 moves only in the batch's rows
-    for p in range(dense_from, theta.shape[0]):
-        m[p] = b1 * m[p] + c1 * grad[p]
-        v[p] = b2 * v[p] + c2 * (grad[p] * grad[p])
+    _adam_update(theta, grad, m, v, dense_from, theta.shape[0], beta1, beta2, step, eps_t)
+    for r in range(n_touched):
+        row = touched_rows[r]
+        touched[row] = 0
+        first = w_at[0] + row * sizes[1]
+        _adam_update(theta, grad, m, v, first, first + sizes[1], beta1, beta2, step, eps_t)
+
+
+@jit
+def _adam_update(theta, grad, m, v, lo, hi, beta1, beta2, step, eps_t):
+    """Adam on θ[lo:hi]: m ← β1 m + (1 − β1) g;  v ← β2 v + (1 − β2) g²;  θ ← θ − step · m / (√v + ε)."""
+    for p in range(lo, hi):
+        m[p] = beta1 * m[p] + (1 - beta1) * grad[p]
+        v[p] = beta2 * v[p] + (1 - beta2) * (grad[p] * grad[p])
         theta[p] -= step * m[p] / (np.sqrt(v[p]) + eps_t)
-    if one_hot:
-        fan_out = sizes[1]
-        for r in range(n_touched):
-            row = touched_rows[r]
-            touched[row] = 0
-            for p in range(w_at[0] + row * fan_out, w_at[0] + (row + 1) * fan_out):
-                m[p] = b1 * m[p] + c1 * grad[p]
-                v[p] = b2 * v[p] + c2 * (grad[p] * grad[p])
-                theta[p] -= step * m[p] / (np.sqrt(v[p]) + eps_t)
 
 
 @jit

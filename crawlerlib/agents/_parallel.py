@@ -80,6 +80,16 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
             bar.close()
 
 
+def run_chunks(run_chunk, n_runs: int, workers: int | None = None, stop=None) -> None:
+    """Call ``run_chunk(indices)`` on one contiguous share of ``range(n_runs)`` per worker thread.
+
+    For runs too short to dispatch one by one (a few milliseconds or less): each share is one
+    compiled call that loops over its runs. The results are those of :func:`run_all`.
+    """
+    chunks = np.array_split(np.arange(n_runs), min(n_runs, workers or default_workers()))
+    run_all(lambda c: run_chunk(chunks[c]), len(chunks), stop=stop)
+
+
 def map_processes(function, calls: list[dict], workers: int | None = None) -> list:
     """``[function(**kwargs) for kwargs in calls]``, one call per process, on all cores.
 

@@ -18,7 +18,7 @@ from .. import _validate
 from .._numba import jit, randint
 from . import exploration as _exploration
 from ._core import Population, TabularRuns, carried_out, check_memory, exploration_schedule, explores, greedy_action, row_max
-from ._parallel import CHECK_MASK, new_stop_flag, run_all
+from ._parallel import CHECK_MASK, new_stop_flag, run_all, run_chunks
 from .exploration import COUNT, EPSILON, directed_action, reward_bonus
 from .schedules import Schedule, constant, make, schedule_value
 
@@ -103,16 +103,12 @@ def q_learning_segments(T, R, states, steps: int, *, alphas, gammas, epsilons, r
     (PBT's 5,000 steps take a fraction of a millisecond) dispatching each run separately would
     cost more than running it. ``states`` (n,) is updated in place.
     """
-    from ._parallel import default_workers
-
-    n = len(states)
     alphas = np.array([constant(a).as_array() for a in alphas])
     explores = np.array([constant(e).as_array() for e in epsilons])
     gammas = np.asarray(gammas, dtype=np.float64)
     slip_action = np.arange(T.shape[1], dtype=np.int64)
-    chunks = np.array_split(np.arange(n), min(n, workers or default_workers()))
-    run_all(lambda c: _segments_of(chunks[c], T, R, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop,
-                                   0.0, slip_action), len(chunks), stop=stop)
+    run_chunks(lambda runs: _segments_of(runs, T, R, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop,
+                                         0.0, slip_action), len(states), workers=workers, stop=stop)
 
 
 def q_learning(

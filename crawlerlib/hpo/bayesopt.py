@@ -23,9 +23,13 @@ from .. import _seeding, _validate
 SQRT5 = np.sqrt(5.0)
 
 
-def _scaled_squares(X1, X2, length_scales):
-    """((x_d − x'_d)/ℓ_d)² for every pair of rows, one (n1, n2) slab per dimension d: shape (d, n1, n2)."""
-    delta = X1.T[:, :, None] - X2.T[:, None, :]
+def _differences(X1, X2):
+    """x_d − x'_d for every pair of rows, one (n1, n2) slab per dimension d: shape (d, n1, n2)."""
+    return X1.T[:, :, None] - X2.T[:, None, :]
+
+
+def _scaled_squares(delta, length_scales):
+    """((x_d − x'_d)/ℓ_d)², slab by slab, from the :func:`_differences` ``delta``."""
     return (delta / np.asarray(length_scales)[:, None, None]) ** 2
 
 
@@ -45,7 +49,7 @@ def _sum_over_dimensions(slabs):
 
 def matern52(X1, X2, length_scales, variance):
     """k(x, x') = σ² (1 + √5 r + 5r²/3) exp(−√5 r), r² = Σ_d ((x_d − x'_d)/ℓ_d)²."""
-    r = np.sqrt(_sum_over_dimensions(_scaled_squares(X1, X2, length_scales)))
+    r = np.sqrt(_sum_over_dimensions(_scaled_squares(_differences(X1, X2), length_scales)))
     return variance * (1 + SQRT5 * r + 5 * r ** 2 / 3) * np.exp(-SQRT5 * r)
 
 
@@ -65,7 +69,7 @@ class GaussianProcess:
         if X.shape[0] != y.shape[0] or X.shape[0] < 1:
             raise ValueError(f"X of shape {X.shape} and y of shape {y.shape} are invalid: expected n ≥ 1 matching rows")
         self.X = X
-        self._delta = X.T[:, :, None] - X.T[:, None, :]  # x_d − x'_d for every pair: fixed while θ is fitted
+        self._delta = _differences(X, X)  # fixed while θ is fitted
         self.y_mean, self.y_std = float(y.mean()), float(y.std()) or 1.0
         self.z = (y - self.y_mean) / self.y_std
         d = X.shape[1]
@@ -95,7 +99,7 @@ class GaussianProcess:
         """Negative log marginal likelihood of the standardised outputs, and its gradient."""
         d, n = self.X.shape[1], self.X.shape[0]
         ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
-        diff2 = (self._delta / ell[:, None, None]) ** 2  # ((x_d − x'_d)/ℓ_d)², (d, n, n)
+        diff2 = _scaled_squares(self._delta, ell)
         r = np.sqrt(_sum_over_dimensions(diff2))
         expo = np.exp(-SQRT5 * r)
         K_signal = var * (1 + SQRT5 * r + 5 * r ** 2 / 3) * expo

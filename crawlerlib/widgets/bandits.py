@@ -18,7 +18,7 @@ import numpy as np
 from .. import _seeding, _validate
 from .._numba import jit, randint, uniform
 from ..agents._core import greedy_action
-from ..agents._parallel import default_workers, run_all
+from ..agents._parallel import run_chunks
 
 STRATEGIES = ("ε-greedy", "UCB", "Thompson")
 
@@ -84,10 +84,8 @@ def cumulative_regret(means, strategy: str, horizon: int = 1000, runs: int = 100
     code = STRATEGIES.index(strategy)
     rng = _seeding.kernel_states(_seeding.spawn(seed, runs))
     regret = np.zeros((runs, horizon))
-    # one compiled call per core, each over its share of the runs: a run takes microseconds, so
-    # dispatching the runs one by one would cost more than running them (and widgets must be fast)
-    chunks = np.array_split(np.arange(runs), min(runs, default_workers()))
-    run_all(lambda c: _runs(chunks[c], means, code, param, horizon, rng, regret), len(chunks))
+    # a run takes microseconds: one compiled call per core over its share of the runs (widgets must be fast)
+    run_chunks(lambda indices: _runs(indices, means, code, param, horizon, rng, regret), runs)
     return regret.mean(axis=0)
 
 
