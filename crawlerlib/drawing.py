@@ -86,36 +86,75 @@ def draw_crawler(ax, mdp, state=None, x: float = 0.0, view=(-20, 220, -60, 130))
     return artist
 
 
-def animate_gait(mdp, states, positions, title: str = "", interval: int = 80, view_width: float = 260.0):
-    """An animation of the crawler through ``states`` with its body at ``positions``.
+def gait_scene(mdp, states, positions, title: str = "", view_width: float = 260.0, mark_every: float = 50.0):
+    """A figure of the crawler walking through ``states``, and ``update(k)`` that shows frame k.
 
     ``positions[k]`` is the body's x before step k (the running sum of the rewards), so frame k
-    shows the robot in ``states[k]`` at ``positions[k]``. The camera follows the body.
-    Returns a ``matplotlib.animation.FuncAnimation``; save it with :func:`crawlerlib.plotting.save_animation`.
+    shows the robot in ``states[k]`` at ``positions[k]``. The camera follows the body: the robot is
+    drawn in place and the ground moves under it (its marks, the grid and the distance labels),
+    which keeps the axes themselves still, so each frame redraws only what moved. Save it with
+    :func:`crawlerlib.plotting.save_frames`; :func:`animate_gait` plays it.
+
+    Returns
+    -------
+    (figure, update)
+        ``update(k)`` draws frame k and returns the artists it changed.
     """
+    import matplotlib as mpl
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation
+    from matplotlib.collections import LineCollection
+    from matplotlib.transforms import offset_copy
 
     states, positions = np.asarray(states), np.asarray(positions, dtype=float)
     if states.shape != positions.shape or states.ndim != 1 or len(states) == 0:
         raise ValueError(f"states {states.shape} and positions {positions.shape} must be equal-length 1-D arrays")
+    if not np.isfinite(positions).all():
+        raise ValueError("positions is invalid: expected finite numbers")
     fig, ax = plt.subplots(figsize=(6.4, 2.8))
-    artist = CrawlerArtist(ax, mdp, int(states[0]), positions[0])
-    ax.set_ylim(-30, 120)
-    ticks = np.arange(0, positions.max() + view_width, 50)
-    ax.vlines(ticks, -8, 0, color=GROUND_COLOR, lw=1)
-    label = ax.text(0.01, 0.95, "", transform=ax.transAxes, va="top", family="monospace")
-    ax.set_title(title)
-    ax.set_xlabel("x (distance units)")
-    ax.set_yticks([])
-    fig.tight_layout()
+    left = -40.0  # the body's rear corner sits 40 units from the left edge
+    artist = CrawlerArtist(ax, mdp, int(states[0]), 0.0)
+    ax.set(xlim=(left, left + view_width), ylim=(-30, 120), xticks=[], yticks=[], title=title)
+    label_points = mpl.font_manager.FontProperties(size=mpl.rcParams["xtick.labelsize"]).get_size_in_points()
+    below = mpl.rcParams["xtick.major.size"] + mpl.rcParams["xtick.major.pad"]  # where tick labels would start
+    ax.set_xlabel("x (distance units)", labelpad=below + 1.2 * label_points + mpl.rcParams["axes.labelpad"])
+    n_marks = int(np.ceil(view_width / mark_every)) + 1  # the most marks the view can hold at once
+    grid = LineCollection([], transform=ax.get_xaxis_transform(), colors=mpl.rcParams["grid.color"],
+                          linewidths=mpl.rcParams["grid.linewidth"], alpha=mpl.rcParams["grid.alpha"], zorder=0.5)
+    marks = LineCollection([], colors=GROUND_COLOR, linewidths=1, zorder=1)
+    ax.add_collection(grid)
+    ax.add_collection(marks)
+    below_axis = offset_copy(ax.get_xaxis_transform(), fig=fig, units="points", y=-below)
+    labels = [ax.text(0, 0, "", transform=below_axis, ha="center", va="top", clip_on=False, fontsize=label_points)
+              for _ in range(n_marks)]
+    readout = ax.text(0.01, 0.95, "", transform=ax.transAxes, va="top", family="monospace")
 
-    def frame(k):
+    def update(k):
         x = positions[k]
-        ax.set_xlim(x - 40, x - 40 + view_width)
-        artist.update(int(states[k]), x)
+        first = np.ceil((x + left) / mark_every) * mark_every  # the first mark in view, in world units
+        world = first + mark_every * np.arange(n_marks)
+        world = world[world - x <= left + view_width]
+        screen = world - x
+        grid.set_segments([[(u, 0.0), (u, 1.0)] for u in screen])
+        marks.set_segments([[(u, -8.0), (u, 0.0)] for u in screen])
+        for label, u, w in zip(labels, np.r_[screen, np.full(n_marks - len(screen), np.nan)], np.r_[world, np.zeros(n_marks)]):
+            label.set_visible(bool(np.isfinite(u)))
+            if np.isfinite(u):
+                label.set(x=u, text=f"{w:.0f}")
         velocity = x / k if k else 0.0
-        label.set_text(f"step {k:4d}   x = {x:6.1f}   x/step = {velocity:.3f}")
-        return (*artist.update(int(states[k]), x), label)
+        readout.set_text(f"step {k:4d}   x = {x:6.1f}   x/step = {velocity:.3f}")
+        return (*artist.update(int(states[k]), 0.0), grid, marks, *labels, readout)
 
-    return FuncAnimation(fig, frame, frames=len(states), interval=interval, blit=False)
+    update(0)
+    fig.tight_layout()
+    return fig, update
+
+
+def animate_gait(mdp, states, positions, title: str = "", interval: int = 80, view_width: float = 260.0):
+    """The :func:`gait_scene` as a ``matplotlib.animation.FuncAnimation``, to play in a notebook.
+
+    To save a GIF, pass the scene to :func:`crawlerlib.plotting.save_frames`: it redraws only what moves.
+    """
+    from matplotlib.animation import FuncAnimation
+
+    fig, update = gait_scene(mdp, states, positions, title=title, view_width=view_width)
+    return FuncAnimation(fig, update, frames=len(states), interval=interval, blit=True)

@@ -70,10 +70,25 @@ def _trailing_scan(r, window, threshold, out_max, out_first):
         out_max[i], out_first[i] = best, first
 
 
+#: traces of at least this many rewards in all are scanned on every core, a share of the runs each
+PARALLEL_SCAN = 1_000_000
+
+
 def _scan_rows(r, window, threshold=np.inf):
-    """(best trailing mean, first column reaching ``threshold``) of every row of the 2-D float array ``r``."""
+    """(best trailing mean, first column reaching ``threshold``) of every row of the 2-D float array ``r``.
+
+    Each row is scanned on its own, so scanning shares of the rows in threads (the scan releases
+    the GIL) gives the same numbers as one call; a sweep scans millions of rewards per configuration.
+    """
+    r = np.ascontiguousarray(r)
     best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
-    _trailing_scan(np.ascontiguousarray(r), window, threshold, best, first)
+    if r.shape[0] < 2 or r.size < PARALLEL_SCAN:
+        _trailing_scan(r, window, threshold, best, first)
+    else:
+        from .agents._parallel import run_chunks  # agents import this module
+
+        run_chunks(lambda rows: _trailing_scan(r[rows[0]:rows[-1] + 1], window, threshold,
+                                               best[rows[0]:rows[-1] + 1], first[rows[0]:rows[-1] + 1]), r.shape[0])
     return best, first
 
 

@@ -91,10 +91,15 @@ class _GifWriter(AbstractMovieWriter):
         self.fig.set_dpi(self._figure_dpi)
         # crop the white margins every frame shares, as savefig's bbox="tight" would (a few pixels kept)
         background = np.asarray(mpl.colors.to_rgb(self.fig.get_facecolor())) * 255
-        inked = np.zeros(self._frames[0].shape[:2], bool)
-        for frame in self._frames:
-            for channel in range(3):  # a pixel is inked if any channel is off the background (one channel at a time
-                inked |= np.abs(frame[..., channel] - background[channel]) > 8  # is faster than a max over 3)
+        # a pixel is inked if in some frame a channel is more than 8 off the background: if the channel's
+        # least value over the frames is below b − 8 or its largest above b + 8 (in the frames' integers)
+        least, largest = self._frames[0].copy(), self._frames[0].copy()
+        for frame in self._frames[1:]:
+            np.minimum(least, frame, out=least)
+            np.maximum(largest, frame, out=largest)
+        inked = np.zeros(least.shape[:2], bool)
+        for channel, b in enumerate(background):
+            inked |= (least[..., channel] < np.ceil(b - 8)) | (largest[..., channel] > np.floor(b + 8))
         rows, cols = np.flatnonzero(inked.any(axis=1)), np.flatnonzero(inked.any(axis=0))
         if rows.size:
             pad = 6

@@ -83,8 +83,8 @@ for _ in range(n_frames - 1):
     states.append(int(mdp.T[states[-1], vi.policy[states[-1]]]))
 rewards = planning.rollout(mdp, vi.policy, steps=n_frames)
 positions = np.r_[0.0, np.cumsum(rewards)[:-1]]
-animation = drawing.animate_gait(mdp, states, positions, title=f"The optimal policy π*: a {len(cycle)}-step rowing gait")
-path = plotting.save_animation(animation, "crawler_optimal.gif", fps=10, progress=True)
+fig, show_frame = drawing.gait_scene(mdp, states, positions, title=f"The optimal policy π*: a {len(cycle)}-step rowing gait")
+path = plotting.save_frames(fig, show_frame, len(states), "crawler_optimal.gif", fps=10)  # only what moves is redrawn
 display(Image(filename=str(path)))
 
 # %% slideshow={"slide_type": "subslide"}

@@ -115,12 +115,12 @@ def _plain_nll(gp, theta):
     return float(nll), grad
 
 
-@pytest.mark.parametrize("d", [1, 2, 7, 8, 11])
-def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d):
+@pytest.mark.parametrize("d, n", [(1, 40), (2, 40), (7, 40), (8, 40), (11, 40), (7, 130)])  # n² > 8192 too
+def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d, n):
     from crawlerlib.hpo.bayesopt import matern52
 
     rng = np.random.default_rng(d)
-    X, y = rng.random((40, d)), rng.normal(size=40)
+    X, y = rng.random((n, d)), rng.normal(size=n)
     gp = GaussianProcess(length_scales=np.full(d, 0.4)).fit(X, y, optimize=False)
     for _ in range(3):
         theta = np.r_[rng.uniform(-2, 1, d), rng.uniform(-1, 1), rng.uniform(-8, -1)]
@@ -130,6 +130,31 @@ def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d):
     A, B, ls = rng.random((30, d)), rng.random((20, d)), rng.uniform(0.1, 2, d)
     r = np.sqrt(np.sum(((A[:, None, :] - B[None, :, :]) / ls) ** 2, axis=2))
     assert np.array_equal(matern52(A, B, ls, 1.7), 1.7 * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5.0) * r))
+
+
+def test_the_posterior_is_bit_for_bit_scipys_cholesky_solve():
+    """The GP calls LAPACK's potrf/potrs itself; cho_factor/cho_solve are the same routines behind checks."""
+    from scipy.linalg import cho_factor, cho_solve
+
+    from crawlerlib.hpo.bayesopt import matern52
+
+    rng = np.random.default_rng(3)
+    X, y, Xs = rng.random((25, 3)), rng.normal(size=25), rng.random((50, 3))
+    gp = GaussianProcess(length_scales=np.array([0.3, 0.5, 0.8]), variance=1.3, noise=0.05).fit(X, y, optimize=False)
+    factor = cho_factor(matern52(X, X, gp.length_scales, gp.variance) + (gp.noise + 1e-9) * np.eye(25), lower=True)
+    alpha = cho_solve(factor, gp.z)
+    Ks = matern52(Xs, X, gp.length_scales, gp.variance)
+    var = np.maximum(gp.variance - np.sum(Ks * cho_solve(factor, Ks.T).T, axis=1), 1e-12)
+    mean, variance = gp.predict(Xs)
+    assert np.array_equal(mean, gp.y_mean + gp.y_std * (Ks @ alpha))
+    assert np.array_equal(variance, var * gp.y_std ** 2)
+
+
+def test_a_kernel_matrix_that_is_not_positive_definite_is_reported_not_factored():
+    from crawlerlib.hpo.bayesopt import _cholesky
+
+    assert _cholesky(np.array([[1.0, 2.0], [2.0, 1.0]])) is None
+    assert np.allclose(np.tril(_cholesky(np.array([[4.0, 2.0], [2.0, 3.0]]))), [[2.0, 0.0], [1.0, np.sqrt(2.0)]])
 
 
 def test_a_progress_bar_leaves_the_search_unchanged():

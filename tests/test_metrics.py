@@ -160,3 +160,16 @@ def test_population_velocities_are_max_and_mean_velocity():
     assert np.array_equal(best, metrics.max_velocity(rewards)) and np.array_equal(mean, metrics.mean_velocity(rewards))
     with pytest.raises(ValueError, match="rewards"):
         metrics.population_velocities(rewards[:, :10])
+
+
+@pytest.mark.parametrize("n_runs", [2, 3, 7])
+def test_large_populations_are_scanned_in_parallel_with_the_same_numbers(n_runs, monkeypatch):
+    rng = np.random.default_rng(n_runs)
+    r = np.abs(rng.normal(size=(n_runs, 4_000))) * (rng.random((n_runs, 4_000)) < 0.3)
+    serial_best = metrics.max_velocity(r)
+    serial_t = metrics.steps_to_fraction(r, 0.4, 1.0)
+    monkeypatch.setattr(metrics, "PARALLEL_SCAN", 1)  # every population above the threshold: scanned in shares
+    assert np.array_equal(metrics.max_velocity(r), serial_best)
+    assert metrics.steps_to_fraction(r, 0.4, 1.0) == serial_t
+    assert np.array_equal(metrics.population_velocities(r)[0], serial_best)
+    assert np.array_equal(metrics.max_velocity(r[::-1]), serial_best[::-1])  # each run keeps its own answer

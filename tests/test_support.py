@@ -28,6 +28,43 @@ def test_artist_updates_in_place(mdp):
     plt.close(fig)
 
 
+def test_the_gait_scene_moves_the_ground_under_a_robot_drawn_in_place(mdp, tmp_path, monkeypatch):
+    """The camera follows the body: the robot stays put on screen, the marks and their distance labels
+    slide back by the distance walked, and the GIF of the scene has one frame per state."""
+    from PIL import Image
+
+    from crawlerlib import plotting
+
+    states = [mdp.start, int(mdp.T[mdp.start, 3]), int(mdp.T[mdp.T[mdp.start, 3], 1])]
+    positions = [0.0, 12.5, 61.0]
+    fig, update = drawing.gait_scene(mdp, states, positions, title="t")
+    ax = fig.axes[0]
+
+    def shown(k):
+        update(k)
+        labels = {t.get_text(): t.get_position()[0] for t in ax.texts if t.get_visible() and t.get_text().isdigit()}
+        return labels, np.array(ax.collections[1].get_segments())[:, 0, 0]  # the ground marks' x on screen
+
+    labels0, marks0 = shown(0)
+    assert labels0 == {"0": 0.0, "50": 50.0, "100": 100.0, "150": 150.0, "200": 200.0}  # 0 … 220 in view
+    labels2, marks2 = shown(2)
+    assert labels2 == {"50": -11.0, "100": 39.0, "150": 89.0, "200": 139.0, "250": 189.0}  # 21 … 281 in view
+    assert np.array_equal(marks2, [-11.0, 39.0, 89.0, 139.0, 189.0])
+    assert any(t.get_text().startswith("step    2   x =   61.0") for t in ax.texts)
+    for k in range(3):  # the body's rear ground corner, the point it tips about, stays at screen x = 0
+        update(k)
+        assert np.array_equal(ax.patches[0].get_xy()[0], [0.0, 0.0])
+    monkeypatch.setenv("CRAWLERLIB_ROOT", str(tmp_path))
+    path = plotting.save_frames(fig, update, len(states), "gait.gif", fps=5)
+    gif = Image.open(path)
+    assert gif.n_frames == 3
+    with pytest.raises(ValueError, match="equal-length"):
+        drawing.gait_scene(mdp, states, positions[:2])
+    with pytest.raises(ValueError, match="finite"):
+        drawing.gait_scene(mdp, states, [0.0, np.nan, 1.0])
+    plt.close("all")
+
+
 def test_run_all_runs_everything_and_reraises():
     done = []
     run_all(done.append, 5, workers=2)

@@ -63,12 +63,40 @@ def _weights(theta, sizes, w_at, k):
 
 
 @jit
-def _relu(z):
-    out = np.empty_like(z)
+def _block(buffer, at, rows, cols):
+    """The (rows, cols) matrix stored from ``buffer[at]`` on, a C-ordered view."""
+    return buffer[at:at + rows * cols].reshape((rows, cols))
+
+
+@jit
+def _layer_offsets(sizes, rows):
+    """Where layer k's (rows, sizes[k]) block starts in a workspace buffer, k = 1 … L; the last entry is the size."""
+    at = np.zeros(sizes.shape[0] + 1, dtype=np.int64)
+    for k in range(1, sizes.shape[0]):
+        at[k + 1] = at[k] + rows * sizes[k]
+    return at
+
+
+@jit
+def _workspace(sizes, rows, one_hot, dtype_of):
+    """Buffers for a batch of ``rows`` states: the inputs φ(s) (none on one-hot states), every layer's
+    pre-activations z_k and activations relu(z_k), and two back-propagated errors δ (ping and pong).
+
+    The products of the forward and backward passes write into these (``np.dot(a, b, out)``, the same
+    BLAS call as ``a @ b``): a fresh array per product cost more than the product at this size.
+    """
+    at = _layer_offsets(sizes, rows)
+    inputs = np.empty(0 if one_hot else rows * sizes[0], dtype=dtype_of.dtype)
+    pre, act = np.empty(at[-1], dtype=dtype_of.dtype), np.empty(at[-1], dtype=dtype_of.dtype)
+    ping, pong = np.empty(rows * sizes.max(), dtype=dtype_of.dtype), np.empty(rows * sizes.max(), dtype=dtype_of.dtype)
+    return at, inputs, pre, act, ping, pong
+
+
+@jit
+def _relu_into(z, out):
     for j in range(z.shape[0]):
         for i in range(z.shape[1]):
             out[j, i] = z[j, i] if z[j, i] > 0 else 0
-    return out
 
 
 @jit
@@ -77,38 +105,59 @@ def _add_bias(z, b):
     for j in range(z.shape[0]):
         for o in range(z.shape[1]):
             z[j, o] += b[o]
+
+
+@jit
+def _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, pre, act):
+    """Pre-activations z_1 … z_L of every layer for a batch of states, in the workspace (see :func:`_workspace`):
+    z_k is ``_block(pre, at[k], …)``, relu(z_k) ``_block(act, at[k], …)``; returns z_L, the Q-values."""
+    n_layers, rows = sizes.shape[0] - 1, states.shape[0]
+    z = _block(pre, at[1], rows, sizes[1])
+    if one_hot:  # one_hot(s) W1 is row s of W1
+        for j in range(rows):
+            first = w_at[0] + states[j] * sizes[1]
+            for o in range(sizes[1]):
+                z[j, o] = theta[first + o]
+    else:
+        x = _block(inputs, 0, rows, sizes[0])
+        for j in range(rows):
+            for i in range(sizes[0]):
+                x[j, i] = phi[states[j], i]
+        np.dot(x, _weights(theta, sizes, w_at, 0), z)
+    _add_bias(z, theta[b_at[0]:b_at[0] + sizes[1]])
+    for k in range(1, n_layers):
+        h = _block(act, at[k], rows, sizes[k])
+        _relu_into(z, h)
+        z = _block(pre, at[k + 1], rows, sizes[k + 1])
+        np.dot(h, _weights(theta, sizes, w_at, k), z)
+        _add_bias(z, theta[b_at[k]:b_at[k] + sizes[k + 1]])
     return z
 
 
 @jit
-def _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states):
-    """Pre-activations z_1 … z_L of every layer for a batch of states (z_L are the Q-values)."""
-    n_layers = sizes.shape[0] - 1
-    W1, b1 = _weights(theta, sizes, w_at, 0), theta[b_at[0]:b_at[0] + sizes[1]]
-    z = _add_bias(W1[states] if one_hot else phi[states] @ W1, b1)  # one_hot(s) W1 is row s of W1
-    zs = [z]
-    for k in range(1, n_layers):
-        z = _add_bias(_relu(z) @ _weights(theta, sizes, w_at, k), theta[b_at[k]:b_at[k] + sizes[k + 1]])
-        zs.append(z)
-    return zs
-
-
-@jit
-def target_table(theta, sizes, w_at, b_at, phi, one_hot, out):
-    """out[s] = max_a Q(s, a; θ) for every state: the targets' table, made at each sync."""
-    q = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, np.arange(out.shape[0]))[-1]
+def _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, states, workspace):
+    at, inputs, pre, act, _, _ = workspace
+    q = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, pre, act)
     for s in range(out.shape[0]):
         out[s] = q[s].max()
 
 
 @jit
+def target_table(theta, sizes, w_at, b_at, phi, one_hot, out):
+    """out[s] = max_a Q(s, a; θ) for every state: the targets' table, made at each sync."""
+    _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, np.arange(out.shape[0]),
+                  _workspace(sizes, out.shape[0], one_hot, theta[:1]))
+
+
+@jit
 def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, ba, by, touched, touched_rows,
-                lr, beta1, beta2, eps, huber):
+                lr, beta1, beta2, eps, huber, workspace):
     """One Adam step on mean_j loss(Q(s_j, a_j; θ) − y_j) over the minibatch (bs, ba, by)."""
     n_layers, batch = sizes.shape[0] - 1, bs.shape[0]
-    zs = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, bs)
-    q = zs[-1]
-    delta = np.zeros_like(q)  # dL/dQ: non-zero only at the action taken
+    at, inputs, pre, act, ping, pong = workspace
+    q = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, bs, at, inputs, pre, act)
+    delta = _block(ping, 0, batch, sizes[n_layers])  # dL/dQ: non-zero only at the action taken
+    delta[:] = 0
     for j in range(batch):
         error = q[j, ba[j]] - by[j]
         if huber:
@@ -132,15 +181,18 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
                     grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] = 0
                 grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] += delta[j]
             break
-        h = phi[bs] if k == 0 else _relu(zs[k - 1])  # the layer's input
-        grad[w_at[k]:w_at[k] + fan_in * fan_out] = (h.T @ delta).reshape(-1)  # dL/dW_k = hᵀ δ
+        h = _block(inputs, 0, batch, fan_in) if k == 0 else _block(act, at[k], batch, fan_in)  # the layer's input
+        np.dot(h.T, delta, _block(grad, w_at[k], fan_in, fan_out))  # dL/dW_k = hᵀ δ
         if k > 0:
-            delta = delta @ _weights(theta, sizes, w_at, k).T  # back through W_k ...
-            below = zs[k - 1]
+            below = _block(pre, at[k], batch, fan_in)
+            ping, pong = pong, ping
+            back = _block(ping, 0, batch, fan_in)
+            np.dot(delta, _weights(theta, sizes, w_at, k).T, back)  # back through W_k ...
             for j in range(batch):  # ... and through the relu
                 for i in range(fan_in):
                     if below[j, i] <= 0:
-                        delta[j, i] = 0
+                        back[j, i] = 0
+            delta = back
     # Adam, with the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ) folded into one step size. The update
     # is computed in float64: a parameter without gradient sees m shrink by β1 per step into float32's
     # subnormal range, where float32 arithmetic is many times slower (it halved the whole run's speed).
@@ -178,6 +230,9 @@ def dqn_segment(t_from, t_to, T, R, phi, one_hot, sizes, w_at, b_at, theta, targ
     """
     n_layers, n_actions = sizes.shape[0] - 1, sizes[-1]
     window, capacity = recent.shape[0], memory_s.shape[0]
+    batch_space = _workspace(sizes, batch, one_hot, theta[:1])
+    table_states = np.arange(target_max.shape[0])
+    table_space = _workspace(sizes, target_max.shape[0], one_hot, theta[:1])
     s = state[0]
     for t in range(t_from, t_to):
         k = t - t_from
@@ -210,8 +265,8 @@ def dqn_segment(t_from, t_to, T, R, phi, one_hot, sizes, w_at, b_at, theta, targ
                 bs[j], ba[j] = memory_s[idx], memory_a[idx]
                 by[j] = memory_r[idx] + gamma * target_max[memory_next[idx]]
             _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, ba, by, touched, touched_rows,
-                        lr, beta1, beta2, eps, huber)
+                        lr, beta1, beta2, eps, huber, batch_space)
         if (t + 1) % target_sync == 0:  # θ⁻ ← θ
             target[:] = theta
-            target_table(target, sizes, w_at, b_at, phi, one_hot, target_max)
+            _target_table(target, sizes, w_at, b_at, phi, one_hot, target_max, table_states, table_space)
     state[0] = s

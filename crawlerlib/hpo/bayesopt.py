@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
+from scipy.linalg.lapack import dpotrf, dpotrs
 from scipy.special import ndtr  # Φ; scipy.stats (whose norm.cdf is this) costs 0.4 s to import
 
 from .. import _seeding, _validate
@@ -28,9 +28,14 @@ def _differences(X1, X2):
     return X1.T[:, :, None] - X2.T[:, None, :]
 
 
-def _scaled_squares(delta, length_scales):
-    """((x_d − x'_d)/ℓ_d)², slab by slab, from the :func:`_differences` ``delta``."""
-    return (delta / np.asarray(length_scales)[:, None, None]) ** 2
+def _scaled_squares(delta, length_scales, out=None):
+    """((x_d − x'_d)/ℓ_d)², slab by slab, from the :func:`_differences` ``delta``.
+
+    ``out``, an array of delta's shape, is written instead of allocating one: the likelihood is
+    evaluated thousands of times per search, and a fresh array this size costs more than the arithmetic.
+    """
+    out = np.divide(delta, np.asarray(length_scales)[:, None, None], out=out)
+    return np.multiply(out, out, out=out)
 
 
 def _sum_over_dimensions(slabs):
@@ -45,6 +50,30 @@ def _sum_over_dimensions(slabs):
     for slab in slabs[1:]:
         total += slab
     return total
+
+
+def _cholesky(K):
+    """The lower Cholesky factor L of K (L Lᵀ = K), or None when K is not positive definite.
+
+    LAPACK's ``potrf``, which :func:`scipy.linalg.cho_factor` calls after checks that cost more than
+    the factorisation itself at the few dozen points a GP has here; the same routine, the same floats.
+    """
+    factor, info = dpotrf(K, lower=1, clean=0)
+    return factor if info == 0 else None
+
+
+def _solve(factor, b):
+    """K⁻¹ b from K's factor (LAPACK's ``potrs``, what :func:`scipy.linalg.cho_solve` calls)."""
+    x, info = dpotrs(factor, b, lower=1)
+    if info != 0:
+        raise ValueError(f"argument {-info} of LAPACK's potrs is invalid")
+    return x
+
+
+def _add_to_diagonal(K, value):
+    """K + value · I, in place (the same floats as adding ``value * np.eye(n)``: off the diagonal x + 0 = x)."""
+    K.flat[::K.shape[0] + 1] += value
+    return K
 
 
 def matern52(X1, X2, length_scales, variance):
@@ -70,6 +99,8 @@ class GaussianProcess:
             raise ValueError(f"X of shape {X.shape} and y of shape {y.shape} are invalid: expected n ≥ 1 matching rows")
         self.X = X
         self._delta = _differences(X, X)  # fixed while θ is fitted
+        self._eye = np.eye(len(X))
+        self._buffer = np.empty(self._delta.shape)  # C order (see the gradient in _nll)
         self.y_mean, self.y_std = float(y.mean()), float(y.std()) or 1.0
         self.z = (y - self.y_mean) / self.y_std
         d = X.shape[1]
@@ -99,38 +130,38 @@ class GaussianProcess:
         """Negative log marginal likelihood of the standardised outputs, and its gradient."""
         d, n = self.X.shape[1], self.X.shape[0]
         ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
-        diff2 = _scaled_squares(self._delta, ell)
+        diff2 = _scaled_squares(self._delta, ell, out=self._buffer)
         r = np.sqrt(_sum_over_dimensions(diff2))
         expo = np.exp(-SQRT5 * r)
         K_signal = var * (1 + SQRT5 * r + 5 * r ** 2 / 3) * expo
-        K = K_signal + (noise + 1e-9) * np.eye(n)
-        try:
-            factor = cho_factor(K, lower=True)
-        except np.linalg.LinAlgError:
+        factor = _cholesky(_add_to_diagonal(K_signal.copy(), noise + 1e-9))
+        if factor is None:
             return 1e10, np.zeros_like(theta)
-        alpha = cho_solve(factor, self.z)
-        nll = 0.5 * self.z @ alpha + np.sum(np.log(np.diag(factor[0]))) + 0.5 * n * np.log(2 * np.pi)
-        W = np.outer(alpha, alpha) - cho_solve(factor, np.eye(n))  # dNLL/dθ = −½ tr(W ∂K/∂θ)
+        alpha = _solve(factor, self.z)
+        nll = 0.5 * self.z @ alpha + np.log(np.diag(factor)).sum() + 0.5 * n * np.log(2 * np.pi)
+        W = np.outer(alpha, alpha) - _solve(factor, self._eye)  # dNLL/dθ = −½ tr(W ∂K/∂θ)
         common = var * (5.0 / 3.0) * (1 + SQRT5 * r) * expo       # ∂k/∂log ℓ_d = common · (Δ_d/ℓ_d)²
         grad = np.empty_like(theta)
-        weighted = W * common
-        for j in range(d):
-            grad[j] = -0.5 * np.sum(weighted * diff2[j])
-        grad[d] = -0.5 * np.sum(W * K_signal)
+        # on the C-ordered buffer each slab is one row of n² floats, pairwise-summed as np.sum sums a
+        # C-ordered (n, n) product; another layout would add the same floats in another order
+        grad[:d] = -0.5 * np.multiply(diff2, W * common, out=diff2).reshape(d, n * n).sum(axis=1)
+        grad[d] = -0.5 * (W * K_signal).sum()
         grad[d + 1] = -0.5 * np.trace(W) * noise
         return float(nll), grad
 
     def _factor(self):
-        K = matern52(self.X, self.X, self.length_scales, self.variance) + (self.noise + 1e-9) * np.eye(len(self.X))
-        self._chol = cho_factor(K, lower=True)
-        self._alpha = cho_solve(self._chol, self.z)
+        K = _add_to_diagonal(matern52(self.X, self.X, self.length_scales, self.variance), self.noise + 1e-9)
+        self._chol = _cholesky(K)
+        if self._chol is None:
+            raise np.linalg.LinAlgError("the GP's kernel matrix is not positive definite at its fitted hyperparameters")
+        self._alpha = _solve(self._chol, self.z)
 
     def predict(self, Xs):
         """Posterior mean and variance of the latent function at ``Xs`` (in the original y units)."""
         Xs = np.atleast_2d(np.asarray(Xs, dtype=float))
         Ks = matern52(Xs, self.X, self.length_scales, self.variance)
         mean = Ks @ self._alpha
-        v = cho_solve(self._chol, Ks.T)
+        v = _solve(self._chol, Ks.T)
         var = np.maximum(self.variance - np.sum(Ks * v.T, axis=1), 1e-12)
         return self.y_mean + self.y_std * mean, var * self.y_std ** 2
 
