@@ -153,3 +153,28 @@ def test_optimistic_model_needs_r_max_runs_with_m_1(small_mdp):
         agents.optimistic_model(agents.dyna_q(small_mdp, 10, seeds=[0]))
     with pytest.raises(ValueError, match="m=2"):
         agents.optimistic_model(agents.r_max(small_mdp, 10, seeds=[0], m=2))
+
+
+@pytest.mark.parametrize("m", [1, 3])
+def test_r_max_sweeps_over_the_states_with_a_known_pair_are_full_sweeps(m):
+    """The kernel sweeps only the states with a known pair; on any partly known model that gives, bit for
+    bit, the V (and the early stop) of sweeping every state."""
+    from crawlerlib.agents.rmax import _insert_sorted, _sweeps
+
+    rng = np.random.default_rng(m)
+    n_states, n_actions, gamma, v_max = 40, 4, 0.95, 1.0 / (1 - 0.95)
+    for known_share in (0.05, 0.3, 0.9):
+        known = rng.random((n_states, n_actions)) < known_share
+        outcomes = rng.integers(0, n_states, (n_states, n_actions, m))
+        reward_mean = rng.normal(size=(n_states, n_actions))
+        active, n_active = np.empty(n_states, dtype=np.int64), 0
+        for x in rng.permutation(np.flatnonzero(known.any(axis=1))):  # in the order states become known
+            n_active = _insert_sorted(active, n_active, x)
+        assert np.array_equal(active[:n_active], np.flatnonzero(known.any(axis=1)))
+        for n_sweeps, tol in ((1, 0.0), (7, 0.0), (200, 1e-6)):
+            V_skip, V_full = np.full(n_states, v_max), np.full(n_states, v_max)
+            stop = np.zeros(1, dtype=np.int64)
+            _sweeps(V_skip, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active)
+            _sweeps(V_full, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop,
+                    np.arange(n_states), n_states)
+            assert np.array_equal(V_skip, V_full)

@@ -40,13 +40,19 @@ def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
 
 
 @jit
-def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop):
-    n_states, n_actions = known.shape
+def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active):
+    """K in-place sweeps V(x) ← max_a Q̂(x, a) over the states ``active[:n_active]`` (in increasing order).
+
+    The other states have no known pair: every Q̂ there is V_max, so V stays V_max and a sweep
+    would leave it, and the residual, as they are. Skipping them is the same computation.
+    """
+    n_actions = known.shape[1]
     for _ in range(n_sweeps):
         if stop[0] != 0:
             return
         residual = 0.0
-        for x in range(n_states):
+        for i in range(n_active):
+            x = active[i]
             best = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, 0)
             for a in range(1, n_actions):
                 best = max(best, _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a))
@@ -54,6 +60,17 @@ def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, sto
             V[x] = best
         if residual < tol:
             break
+
+
+@jit
+def _insert_sorted(values, size, x):
+    """Insert ``x`` into the increasing ``values[:size]``; returns the new size."""
+    i = size
+    while i > 0 and values[i - 1] > x:
+        values[i] = values[i - 1]
+        i -= 1
+    values[i] = x
+    return size + 1
 
 
 @jit
@@ -70,9 +87,10 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 @jit
 def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
               outcomes, reward_sum, reward_mean, known, known_at, states, stop, slip, slip_action):
-    n_actions = R.shape[1]
+    n_states, n_actions = R.shape
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))
+    active, n_active = np.empty(n_states, dtype=np.int64), 0  # the states with a known pair, in increasing order
     s = start
     for t in range(budget):
         if (t & CHECK_MASK) == 0 and stop[0] != 0:
@@ -90,7 +108,13 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
                 known[s, a] = True
                 known_at[s, a] = t + 1
                 reward_mean[s, a] = reward_sum[s, a] / m
-                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop)
+                first_known = True
+                for b in range(n_actions):
+                    if b != a and known[s, b]:
+                        first_known = False
+                if first_known:
+                    n_active = _insert_sorted(active, n_active, s)
+                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active)
         else:
             N[s, a] += 1
         rewards[t] = r
