@@ -494,22 +494,34 @@ def _check_steps_to(answer):
 
 # --- act 5: Expected Improvement ----------------------------------------------------------------------
 
-def _check_ei(answer):
-    from scipy.stats import norm
+def _normal_cdf(z):
+    """Φ(z), the standard normal distribution function, from the error function: ½ (1 + erf(z/√2))."""
+    from scipy.special import erf
 
+    return 0.5 * (1.0 + erf(z / np.sqrt(2.0)))
+
+
+def _normal_pdf(z):
+    """φ(z) = exp(−z²/2) / √(2π), the standard normal density."""
+    return np.exp(-z * z / 2.0) / np.sqrt(2.0 * np.pi)
+
+
+def _check_ei(answer):
+    # Φ and φ from their formulas rather than scipy.stats.norm (0.4 s to import): the same numbers to 1e-16
+    cdf, pdf = _normal_cdf, _normal_pdf
     for mean, std, best in ((0.5, 0.2, 0.4), (0.3, 0.1, 0.4), (0.2, 0.5, 0.25), (0.9, 0.05, 0.4), (0.4, 0.3, 0.4)):
         z = (mean - best) / std
-        truth = (mean - best) * norm.cdf(z) + std * norm.pdf(z)
+        truth = (mean - best) * cdf(z) + std * pdf(z)
         got = _call(answer, mean, std, best)
         if _close(got, truth, 1e-9):
             continue
-        if _close(got, (mean - best) * norm.cdf(z), 1e-9):
+        if _close(got, (mean - best) * cdf(z), 1e-9):
             return False, (f"μ = {mean}, σ = {std}: the σ·φ(z) term is missing, so a point below the incumbent but very "
                            "uncertain gets no credit for what it might turn out to be")
-        if _close(got, norm.cdf(z), 1e-9):
+        if _close(got, cdf(z), 1e-9):
             return False, "that is the probability of improvement, Φ(z); EI weighs it by how much is gained"
         zv = (mean - best) / std ** 2
-        if _close(got, (mean - best) * norm.cdf(zv) + std ** 2 * norm.pdf(zv), 1e-9):
+        if _close(got, (mean - best) * cdf(zv) + std ** 2 * pdf(zv), 1e-9):
             return False, "you used the variance where the standard deviation σ belongs"
         return False, f"μ = {mean}, σ = {std}, best = {best}: expected EI = {truth:.5f}, got {float(got):.5f}"
     return True, "EI = (μ − best)·Φ(z) + σ·φ(z) right at 5 points, z = (μ − best)/σ"
@@ -710,7 +722,8 @@ EXERCISES = {e.id: e for e in (
     Exercise("4.1", "a seed-averaged optimum", _check_best_decay,
              "Average each row (one configuration) over its seeds, then take the configuration with the best mean."),
     Exercise("5.1", "Expected Improvement at a point", _check_ei,
-             "With z = (μ − best)/σ: EI = (μ − best)·Φ(z) + σ·φ(z). scipy.stats.norm has cdf (Φ) and pdf (φ)."),
+             "With z = (μ − best)/σ: EI = (μ − best)·Φ(z) + σ·φ(z). Φ(z) = ½(1 + erf(z/√2)) (scipy.special.erf) and "
+             "φ(z) = exp(−z²/2)/√(2π); scipy.stats.norm's cdf and pdf are the same two functions."),
     Exercise("6.1", "PBT's truncation selection", _check_truncation,
              "Sort the members by score. With n members and quantile q, the n·q lowest are losers and the n·q highest winners."),
     Exercise("6.2", "PBT's perturbation of γ", _check_perturb_gamma,

@@ -37,7 +37,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 from matplotlib.animation import FuncAnimation
-from scipy import stats
+from scipy import special
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, hpo, metrics, plotting, seed, seeds
 from crawlerlib.agents import schedules
@@ -136,7 +136,8 @@ display(Markdown(
 # $$\mu(x) = k_*^\top K^{-1} y, \qquad \sigma^2(x) = k(x, x) - k_*^\top K^{-1} k_* ,$$
 #
 # and Expected Improvement over the best value so far f⁺, with z = (μ − f⁺)/σ, is
-# EI(x) = (μ − f⁺) Φ(z) + σ φ(z): large where the mean is high *or* the uncertainty is.
+# EI(x) = (μ − f⁺) Φ(z) + σ φ(z): large where the mean is high *or* the uncertainty is. Φ and φ are the
+# standard normal's distribution function and density, Φ(z) = ½(1 + erf(z/√2)) and φ(z) = e^(−z²/2)/√(2π).
 
 # %% slideshow={"slide_type": "subslide"}
 def matern52_by_hand(A, B, length_scales, variance):
@@ -153,10 +154,18 @@ def gp_posterior_by_hand(gp, x):
     return gp.y_mean + gp.y_std * mean, np.maximum(var, 1e-12) * gp.y_std ** 2
 
 
+def normal_cdf(z):
+    return 0.5 * (1 + special.erf(z / np.sqrt(2)))     # Φ(z)
+
+
+def normal_pdf(z):
+    return np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi)    # φ(z)
+
+
 def ei_by_hand(mean, var, best):
     sigma = np.sqrt(var)
     z = (mean - best) / sigma
-    return (mean - best) * stats.norm.cdf(z) + sigma * stats.norm.pdf(z)
+    return (mean - best) * normal_cdf(z) + sigma * normal_pdf(z)
 
 
 last_gp = bo2.gps[-1]
@@ -316,10 +325,12 @@ recap([
 def expected_improvement_at(mean, std, best):
     """EI of a Gaussian posterior N(mean, std²) over the incumbent ``best`` (maximisation)."""
     # BEGIN SOLUTION
-    from scipy.stats import norm
+    from scipy.special import erf
 
     z = (mean - best) / std
-    return (mean - best) * norm.cdf(z) + std * norm.pdf(z)
+    cdf = 0.5 * (1 + erf(z / np.sqrt(2)))            # Φ(z)
+    pdf = np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi)   # φ(z)
+    return (mean - best) * cdf + std * pdf
     # END SOLUTION
 
 # %% slideshow={"slide_type": "subslide"} tags=["check"]

@@ -246,6 +246,18 @@ def test_a_typical_mistake_is_named(exercise):
     assert not result.passed and diagnosis in result.message, result.message
 
 
+def test_expected_improvement_written_with_scipy_stats_passes():
+    """The check computes Φ and φ from their formulas; an answer written with scipy.stats.norm is as right."""
+    from scipy.stats import norm
+
+    def with_scipy_stats(mean, std, best):
+        z = (mean - best) / std
+        return (mean - best) * norm.cdf(z) + std * norm.pdf(z)
+
+    result = exercises.check("5.1", with_scipy_stats)
+    assert result.passed, result.message
+
+
 @pytest.mark.parametrize("answer", [None, 3, "text", lambda *a: 1 / 0])
 def test_a_check_reports_and_never_raises(answer):
     for exercise in exercises.EXERCISES:
