@@ -44,9 +44,30 @@ def trailing_mean(rewards, window: int = WINDOW) -> np.ndarray:
     """
     window = _validate.positive_int("window", window)
     r, single = _traces(rewards, window)
-    x = np.concatenate([np.zeros((r.shape[0], 1)), np.cumsum(r, axis=1)], axis=1)
-    out = (x[:, window:] - x[:, :-window]) / window
+    r = np.ascontiguousarray(r)
+    out = np.empty((r.shape[0], r.shape[1] - window + 1))
+    if r.shape[0] < 2 or r.size < PARALLEL_SCAN:
+        _trailing_means(r, window, out)
+    else:
+        from .agents._parallel import run_chunks  # agents import this module
+
+        run_chunks(lambda rows: _trailing_means(r[rows[0]:rows[-1] + 1], window, out[rows[0]:rows[-1] + 1]), r.shape[0])
     return out[0] if single else out
+
+
+@jit
+def _trailing_means(r, window, out):
+    """out[i, c] = (x[c + window] − x[c]) / window with x the running sum of row i (x[0] = 0, x[t + 1] = x[t] + r[i, t]),
+    which is what ``np.cumsum`` adds, left to right: the NumPy formula's floats without its three temporary arrays
+    (for 10 runs of 1,000,000 steps, 240 MB of memory to fault in)."""
+    n, B = r.shape
+    x = np.empty(B + 1)
+    for i in range(n):
+        x[0] = 0.0
+        for t in range(B):
+            x[t + 1] = x[t] + r[i, t]
+        for c in range(B - window + 1):
+            out[i, c] = (x[c + window] - x[c]) / window
 
 
 @jit

@@ -173,3 +173,16 @@ def test_large_populations_are_scanned_in_parallel_with_the_same_numbers(n_runs,
     assert metrics.steps_to_fraction(r, 0.4, 1.0) == serial_t
     assert np.array_equal(metrics.population_velocities(r)[0], serial_best)
     assert np.array_equal(metrics.max_velocity(r[::-1]), serial_best[::-1])  # each run keeps its own answer
+
+
+@pytest.mark.parametrize("parallel", [False, True])
+def test_trailing_mean_is_the_numpy_formula_bit_for_bit(parallel, monkeypatch):
+    """The compiled trailing mean adds what np.cumsum adds, in its order: the formula's floats exactly."""
+    if parallel:
+        monkeypatch.setattr(metrics, "PARALLEL_SCAN", 1)
+    rng = np.random.default_rng(5)
+    for shape, window in [((4, 2_500), 1000), ((3, 700), 50), ((1, 1_000), 1000), ((5, 3_001), 7)]:
+        r = rng.normal(size=shape) * (rng.random(shape) < 0.4)
+        x = np.concatenate([np.zeros((shape[0], 1)), np.cumsum(r, axis=1)], axis=1)
+        assert np.array_equal(metrics.trailing_mean(r, window), (x[:, window:] - x[:, :-window]) / window)
+    assert np.array_equal(metrics.trailing_mean(r[0], window), ((x[:, window:] - x[:, :-window]) / window)[0])
