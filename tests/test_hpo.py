@@ -1,3 +1,5 @@
+import warnings
+
 import numpy as np
 import pytest
 
@@ -46,6 +48,24 @@ def test_best_config_uses_the_seed_average_not_the_luckiest_run():
     assert best.index == 1 and best.value == pytest.approx(2.125)
     assert best.p_best.sum() == pytest.approx(1.0) and best.p_best[1] > 0.5
     assert best.ci[0] <= 20 <= best.ci[1]
+
+
+@pytest.mark.parametrize("n_seeds", [3, 8, 10, 17])
+def test_bootstrap_winners_are_the_resample_by_resample_argmax(n_seeds):
+    """All resamples in one array give the winners of the plain loop, NaN (a run that never got there) included."""
+    rng = np.random.default_rng(n_seeds)
+    values = rng.normal(size=(3, n_seeds))
+    values[0, : n_seeds // 2] = np.nan  # configuration 0 often has no value in a resample
+    result = SweepResult([dict(budget=100, eps_decay=d) for d in (10, 20, 30)], np.arange(n_seeds), values, values,
+                         values, values)
+    picks = np.random.default_rng(4).integers(0, n_seeds, size=(300, n_seeds))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # "mean of empty slice" where a resample has only NaN
+        plain = [np.nanargmax(np.nanmean(values[:, p], axis=1)) for p in picks]
+    assert np.array_equal(hpo.bootstrap_winners(result, "t85", n_boot=300, seed=4), plain)
+    nothing = SweepResult(result.configs, result.seeds, values, values, values, np.full(values.shape, np.nan))
+    with pytest.raises(ValueError, match="no value for any configuration"):
+        hpo.bootstrap_winners(nothing, "t85")
 
 
 def test_sweep_matches_direct_runs(small_mdp):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -150,7 +151,14 @@ def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int =
     _validate.memory(n_boot * values.shape[1] * 8.0, f"n_boot={n_boot}")
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
-    return np.array([np.nanargmax(np.nanmean(values[:, p], axis=1)) for p in picks])
+    # all resamples at once: means[c, b] is configuration c's mean over resample b's seeds, each summed along
+    # a contiguous last axis as the resample-by-resample loop summed it (the same floats, tested)
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a configuration all NaN in a resample: NaN, skipped below
+        means = np.nanmean(values[:, picks], axis=2)
+    if np.isnan(means).all(axis=0).any():
+        raise ValueError(f"result's {metric} is invalid: a resample of the seeds has no value for any configuration")
+    return np.nanargmax(means, axis=0)
 
 
 def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0,
