@@ -70,7 +70,7 @@ class _GifWriter(AbstractMovieWriter):
 
     matplotlib's ``PillowWriter`` calls ``savefig`` for every frame (a fresh layout and a copy of the
     whole image each time) and lets Pillow choose a palette per frame; drawing on the canvas and sharing
-    one palette makes the same GIF about four times faster (act 1's gait: 85 frames in under 2 s).
+    one palette makes the same GIF about four times faster.
     """
 
     def setup(self, fig, outfile, dpi=None):
