@@ -36,6 +36,10 @@ cat > "$lab_settings/overrides.json" <<'JSON'
 }
 JSON
 export PATH="$VENV/bin:$PATH"
+# Every notebook's kernel imports crawlerlib afresh: its bytecode cache saves compiling ~8,000 lines each
+# time (60 ms a kernel). Python writes that cache itself unless PYTHONDONTWRITEBYTECODE is set, as some
+# environments do; compileall writes it regardless, and only for files whose source changed.
+python -m compileall -q crawlerlib >/dev/null
 export MPLBACKEND=Agg
 export PYTHONHASHSEED=0
 export CRAWLERLIB_ROOT="$ROOT"
