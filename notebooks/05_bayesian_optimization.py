@@ -36,7 +36,6 @@
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
-from matplotlib.animation import FuncAnimation
 from scipy import special
 
 from crawlerlib import CrawlerMDP, agents, claims, exercises, hpo, metrics, plotting, seed, seeds
@@ -78,27 +77,36 @@ grid_params = bo2.space.to_params(grid)
 frames = [0, 5, 10, 15, 20, 25, 29]
 fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
 extent = (np.log10(0.05), 0, 3, np.log10(2e5))
+panels = []  # per map: its image, the evaluations so far, EI's next pick, and its title
+for ax, title, cmap in [(axes[0], "GP posterior mean of max_v", "viridis"), (axes[1], "Expected Improvement", "magma")]:
+    image = ax.imshow(np.zeros((40, 40)), origin="lower", extent=extent, aspect="auto", cmap=cmap)
+    (seen_dots,) = ax.plot([], [], "w.", ms=6)
+    (next_star,) = ax.plot([], [], "r*", ms=14)
+    ax.set(xlabel="log10 α", ylabel="log10 ε decay", title=f"{title}, after 10 evaluations")
+    panels.append((image, seen_dots, next_star, ax.title, title))
 
 
 def show_frame(i):
+    """Frame i: the GP and EI after frames[i] BO steps; returns what changed (the axes stay)."""
     it = frames[i]
     gp = bo2.gps[it]
     n_seen = bo2.n_init + it
     mean, var = gp.predict(grid)
     ei = expected_improvement(mean, var, gp.predict(bo2.U[:n_seen])[0].max())
     seen = np.log10(bo2.params[:n_seen])
-    for ax, values, title, cmap in [(axes[0], mean, "GP posterior mean of max_v", "viridis"),
-                                    (axes[1], ei, "Expected Improvement", "magma")]:
-        ax.clear()
-        ax.imshow(values.reshape(40, 40), origin="lower", extent=extent, aspect="auto", cmap=cmap)
-        ax.plot(seen[:, 0], seen[:, 1], "w.", ms=6)
-        ax.plot(*np.log10(bo2.params[n_seen]), "r*", ms=14)
-        ax.set(xlabel="log10 α", ylabel="log10 ε decay", title=f"{title}, after {n_seen} evaluations")
-    return []
+    changed = []
+    for (image, seen_dots, next_star, title_text, title), values in zip(panels, (mean, ei)):
+        image.set_data(values.reshape(40, 40))
+        image.set_clim(values.min(), values.max())  # each map on its own colour scale, as imshow picks it
+        seen_dots.set_data(seen[:, 0], seen[:, 1])
+        next_star.set_data(*np.log10(bo2.params[n_seen])[:, None])
+        title_text.set_text(f"{title}, after {n_seen} evaluations")
+        changed += [image, seen_dots, next_star, title_text]
+    return changed
 
 
 fig.tight_layout()
-path = plotting.save_animation(FuncAnimation(fig, show_frame, frames=len(frames)), "bo_evolution.gif", fps=1)
+path = plotting.save_frames(fig, show_frame, len(frames), "bo_evolution.gif", fps=1)  # only the maps and titles redrawn
 display(Image(filename=str(path)))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
