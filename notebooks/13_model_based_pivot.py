@@ -156,8 +156,9 @@ def prioritized_sweeping_by_hand(mdp, budget, seed, n_planning=50, theta=1e-4, a
             ps, pa = pair
             ps_next, pr = model[pair]
             Q[ps, pa] += alpha * (pr + gamma * Q[ps_next].max() - Q[ps, pa])
+            target = gamma * Q[ps].max()                                  # what ps is now worth to a predecessor
             for qs, qa in predecessors.get(ps, []):                       # its predecessors may now be wrong
-                enqueue((qs, qa), abs(model[qs, qa][1] + gamma * Q[ps].max() - Q[qs, qa]))
+                enqueue((qs, qa), abs(model[qs, qa][1] + target - Q[qs, qa]))
         rewards[t], s = r, s_next
     return Q, rewards
 
