@@ -136,10 +136,10 @@ def gait_scene(mdp, states, positions, title: str = "", view_width: float = 260.
         screen = world - x
         grid.set_segments([[(u, 0.0), (u, 1.0)] for u in screen])
         marks.set_segments([[(u, -8.0), (u, 0.0)] for u in screen])
-        for label, u, w in zip(labels, np.r_[screen, np.full(n_marks - len(screen), np.nan)], np.r_[world, np.zeros(n_marks)]):
-            label.set_visible(bool(np.isfinite(u)))
-            if np.isfinite(u):
-                label.set(x=u, text=f"{w:.0f}")
+        for i, label in enumerate(labels):  # one label per mark in view; the rest hidden
+            label.set_visible(i < len(screen))
+            if i < len(screen):
+                label.set(x=screen[i], text=f"{world[i]:.0f}")
         velocity = x / k if k else 0.0
         readout.set_text(f"step {k:4d}   x = {x:6.1f}   x/step = {velocity:.3f}")
         return (*artist.update(int(states[k]), 0.0), grid, marks, *labels, readout)

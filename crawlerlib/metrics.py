@@ -44,28 +44,50 @@ def trailing_mean(rewards, window: int = WINDOW) -> np.ndarray:
     """
     window = _validate.positive_int("window", window)
     r, single = _traces(rewards, window)
-    r = np.ascontiguousarray(r)
     out = np.empty((r.shape[0], r.shape[1] - window + 1))
-    if r.shape[0] < 2 or r.size < PARALLEL_SCAN:
-        _trailing_means(r, window, out)
-    else:
-        from .agents._parallel import run_chunks  # agents import this module
-
-        run_chunks(lambda rows: _trailing_means(r[rows[0]:rows[-1] + 1], window, out[rows[0]:rows[-1] + 1]), r.shape[0])
+    _by_rows(_trailing_means, r, (window,), (out,))
     return out[0] if single else out
+
+
+#: traces of at least this many rewards in all are scanned on every core, a share of the runs each
+PARALLEL_SCAN = 1_000_000
+
+
+def _by_rows(kernel, r, args, outputs):
+    """``kernel(r, *args, *outputs)`` for a 2-D ``r`` whose rows the kernel treats one by one.
+
+    Large arrays are split into one share of rows per core (the kernels release the GIL), each
+    share writing its rows of ``outputs``: the same numbers as one call over all rows.
+    """
+    r = np.ascontiguousarray(r)
+    if r.shape[0] < 2 or r.size < PARALLEL_SCAN:
+        kernel(r, *args, *outputs)
+        return
+    from .agents._parallel import run_chunks  # agents import this module
+
+    def share(rows):
+        part = slice(rows[0], rows[-1] + 1)
+        kernel(r[part], *args, *(out[part] for out in outputs))
+
+    run_chunks(share, r.shape[0])
+
+
+@jit
+def _running_sum(row, x):
+    """x[0] = 0, x[t + 1] = x[t] + row[t]: what ``np.cumsum`` adds, left to right."""
+    x[0] = 0.0
+    for t in range(row.shape[0]):
+        x[t + 1] = x[t] + row[t]
 
 
 @jit
 def _trailing_means(r, window, out):
-    """out[i, c] = (x[c + window] − x[c]) / window with x the running sum of row i (x[0] = 0, x[t + 1] = x[t] + r[i, t]),
-    which is what ``np.cumsum`` adds, left to right: the NumPy formula's floats without its three temporary arrays
-    (for 10 runs of 1,000,000 steps, 240 MB of memory to fault in)."""
+    """out[i, c] = (x[c + window] − x[c]) / window with x the running sum of row i: the NumPy formula's floats
+    without its three temporary arrays (for 10 runs of 1,000,000 steps, 240 MB of memory to fault in)."""
     n, B = r.shape
     x = np.empty(B + 1)
     for i in range(n):
-        x[0] = 0.0
-        for t in range(B):
-            x[t + 1] = x[t] + r[i, t]
+        _running_sum(r[i], x)
         for c in range(B - window + 1):
             out[i, c] = (x[c + window] - x[c]) / window
 
@@ -78,9 +100,7 @@ def _trailing_scan(r, window, threshold, out_max, out_first):
     n, B = r.shape
     x = np.empty(B + 1)
     for i in range(n):
-        x[0] = 0.0
-        for t in range(B):
-            x[t + 1] = x[t] + r[i, t]
+        _running_sum(r[i], x)
         best, first = -np.inf, -1
         for c in range(B - window + 1):
             m = (x[c + window] - x[c]) / window
@@ -91,25 +111,10 @@ def _trailing_scan(r, window, threshold, out_max, out_first):
         out_max[i], out_first[i] = best, first
 
 
-#: traces of at least this many rewards in all are scanned on every core, a share of the runs each
-PARALLEL_SCAN = 1_000_000
-
-
 def _scan_rows(r, window, threshold=np.inf):
-    """(best trailing mean, first column reaching ``threshold``) of every row of the 2-D float array ``r``.
-
-    Each row is scanned on its own, so scanning shares of the rows in threads (the scan releases
-    the GIL) gives the same numbers as one call; a sweep scans millions of rewards per configuration.
-    """
-    r = np.ascontiguousarray(r)
+    """(best trailing mean, first column reaching ``threshold``) of every row of the 2-D float array ``r``."""
     best, first = np.empty(r.shape[0]), np.empty(r.shape[0], np.int64)
-    if r.shape[0] < 2 or r.size < PARALLEL_SCAN:
-        _trailing_scan(r, window, threshold, best, first)
-    else:
-        from .agents._parallel import run_chunks  # agents import this module
-
-        run_chunks(lambda rows: _trailing_scan(r[rows[0]:rows[-1] + 1], window, threshold,
-                                               best[rows[0]:rows[-1] + 1], first[rows[0]:rows[-1] + 1]), r.shape[0])
+    _by_rows(_trailing_scan, r, (window, threshold), (best, first))
     return best, first
 
 

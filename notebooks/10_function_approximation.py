@@ -401,8 +401,8 @@ check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisatio
                         "states (7 seeds)",
           measured=f"angle DQN {dqn_med:.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
                    f"tabular {tab_med:.3f}",
-          note=f"{np.sum(dqn_v[1] < replay_med)} of 7 angle-DQN seeds end below the replayed table's median "
-               f"(the lowest at {dqn_v[1].min():.3f}): with 7 seeds one stuck run decides whether the interval clears 0")
+          note=f"{np.sum(dqn_v[1] < replay_med)} of {len(dqn_v[1])} angle-DQN seeds end below the replayed table's median "
+               f"(the lowest at {dqn_v[1].min():.3f}): with {len(dqn_v[1])} seeds one stuck run decides whether the interval clears 0")
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

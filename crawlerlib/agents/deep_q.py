@@ -150,7 +150,10 @@ class SparseRows:
 class Adam:
     """Adam: m ← β1 m + (1−β1) g;  v ← β2 v + (1−β2) g²;  θ ← θ − lr · m̂ / (√v̂ + ε)."""
 
-    def __init__(self, params, lr: float = 1e-3, beta1: float = 0.9, beta2: float = 0.999, eps: float = 1e-8):
+    #: Kingma & Ba's defaults, which both implementations of :func:`dqn` train with
+    BETA1, BETA2, EPS = 0.9, 0.999, 1e-8
+
+    def __init__(self, params, lr: float = 1e-3, beta1: float = BETA1, beta2: float = BETA2, eps: float = EPS):
         self.lr = _validate.real("lr", lr, low=0.0, low_open=True)
         self.beta1, self.beta2, self.eps = beta1, beta2, eps
         self.m = [np.zeros_like(p) for p in params]
@@ -406,7 +409,7 @@ def _train_jitted(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batc
             explore_u, random_a, tie_noise, batch_u = _random_block(rng, BLOCK, n_actions, batch, train_every)
             dqn_segment(t_from, min(t_from + BLOCK, budget), T, R, features, one_hot, sizes, w_at, b_at, theta[i],
                         target[i], grad, m, v, adam_t, target_max, state, *memory, fill, recent, rewards[i], epsilons,
-                        explore_u, random_a, tie_noise, batch_u, gamma, lr, 0.9, 0.999, 1e-8, huber, batch,
+                        explore_u, random_a, tie_noise, batch_u, gamma, lr, Adam.BETA1, Adam.BETA2, Adam.EPS, huber, batch,
                         train_every, warmup, target_sync, z, touched, touched_rows, bs, ba, by)
 
     from threadpoolctl import threadpool_limits

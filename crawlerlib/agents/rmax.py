@@ -108,11 +108,7 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
                 known[s, a] = True
                 known_at[s, a] = t + 1
                 reward_mean[s, a] = reward_sum[s, a] / m
-                first_known = True
-                for b in range(n_actions):
-                    if b != a and known[s, b]:
-                        first_known = False
-                if first_known:
+                if known[s].sum() == 1:  # s's first known pair: from now on the sweeps visit s
                     n_active = _insert_sorted(active, n_active, s)
                 _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active)
         else:

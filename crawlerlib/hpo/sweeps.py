@@ -148,12 +148,12 @@ def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int =
         raise ValueError(f"result={result!r} is invalid: expected a SweepResult (from hpo.sweep)")
     values = result.values(metric)
     n_boot = _validate.positive_int("n_boot", n_boot)
-    _validate.memory(n_boot * values.shape[1] * 8.0, f"n_boot={n_boot}")
+    _validate.memory(values.size * n_boot * 8.0, f"n_boot={n_boot}")  # every configuration's seeds, per resample
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
     # all resamples at once: means[c, b] is configuration c's mean over resample b's seeds, each summed along
     # a contiguous last axis as the resample-by-resample loop summed it (the same floats, tested)
-    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+    with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a configuration all NaN in a resample: NaN, skipped below
         means = np.nanmean(values[:, picks], axis=2)
     if np.isnan(means).all(axis=0).any():

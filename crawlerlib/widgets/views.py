@@ -139,7 +139,7 @@ class BanditExplorer(Shows):
         """A strategy's mean regret curve, recomputed only when one of its own inputs changed (moving c
         leaves ε-greedy's and Thompson's curves as they were)."""
         own = {"ε-greedy": self.epsilon.value, "UCB": self.c.value, "Thompson": None}[strategy]
-        key = (strategy, own, self.horizon.value, self.runs.value, self.seed)
+        key = (own, self.horizon.value, self.runs.value, self.seed)
         if self._curves.get(strategy, (None,))[0] != key:
             curve = bandits.cumulative_regret(self.means, strategy, self.horizon.value, self.runs.value,
                                               epsilon=self.epsilon.value, c=self.c.value, seed=self.seed)
