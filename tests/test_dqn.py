@@ -196,3 +196,25 @@ def test_lazy_adam_is_adam_when_every_row_has_a_gradient_and_leaves_other_rows_a
     lazy_opt.step(lazy_p, [SparseRows(np.array([[0]]), np.ones((1, 1, 2)))])
     assert np.array_equal(lazy_p[0][0, 1:], dense_p[0][0, 1:])  # rows 1 and 2 had no gradient: untouched
 
+
+
+def test_the_jitted_adam_flushes_a_vanishing_first_moment_and_the_parameters_do_not_notice():
+    from crawlerlib.agents._dqn_kernel import _adam_update
+
+    rng = np.random.default_rng(0)
+    theta = rng.normal(size=64).astype(np.float32)
+    m = np.full(64, 1.25e-38, np.float32)  # no gradient this step: 0.9 m falls below float32's smallest normal
+    v = rng.uniform(1e-12, 1e-6, 64).astype(np.float32)
+    grad = np.zeros(64, np.float32)
+    m_plain = (0.9 * m.astype(np.float64)).astype(np.float32)  # what Adam without the flush would store
+    assert (m_plain != 0).all() and (np.abs(m_plain) < np.finfo(np.float32).tiny).all()
+    v_plain = (0.999 * v.astype(np.float64)).astype(np.float32)
+    theta_plain = (theta - 1e-3 * m_plain.astype(np.float64) / (np.sqrt(v_plain) + 1e-8)).astype(np.float32)
+    before = theta.copy(), m.copy(), v.copy()
+    _adam_update(theta, grad, m, v, 8, 56, 0.9, 0.999, 1e-3, 1e-8)
+    inside = slice(8, 56)
+    assert (m[inside] == 0).all()
+    np.testing.assert_array_equal(theta[inside], theta_plain[inside])
+    np.testing.assert_array_equal(v[inside], v_plain[inside])
+    for after, original in zip((theta, m, v), before):  # outside [lo, hi) nothing moves
+        np.testing.assert_array_equal(np.r_[after[:8], after[56:]], np.r_[original[:8], original[56:]])

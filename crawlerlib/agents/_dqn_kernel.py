@@ -38,22 +38,25 @@ def _forward_one(theta, sizes, w_at, b_at, phi, one_hot, s, z):
     n_layers = sizes.shape[0] - 1
     for k in range(n_layers):
         fan_in, fan_out = sizes[k], sizes[k + 1]
-        for o in range(fan_out):
-            z[k + 1, o] = 0
+        out = z[k + 1, :fan_out]
+        out[:] = 0
+        # the rows of W_k and b_k as views: indices from 0 cannot be negative, so numba need not test
+        # them for wrap-around, and the loops over the outputs vectorise
         if k == 0 and one_hot:  # one_hot(s) W1 is row s of W1
-            row = w_at[0] + s * fan_out
+            weights = theta[w_at[0] + s * fan_out:w_at[0] + (s + 1) * fan_out]
             for o in range(fan_out):
-                z[1, o] += theta[row + o]
+                out[o] += weights[o]
         else:
             for i in range(fan_in):
                 h = phi[s, i] if k == 0 else z[k, i]  # the layer's input: φ(s), or relu of the last layer
                 if h == 0 or (k > 0 and h < 0):  # relu: a negative pre-activation adds nothing
                     continue
-                row = w_at[k] + i * fan_out
+                weights = theta[w_at[k] + i * fan_out:w_at[k] + (i + 1) * fan_out]
                 for o in range(fan_out):
-                    z[k + 1, o] += h * theta[row + o]
+                    out[o] += h * weights[o]
+        bias = theta[b_at[k]:b_at[k] + fan_out]
         for o in range(fan_out):
-            z[k + 1, o] += theta[b_at[k] + o]
+            out[o] += bias[o]
 
 
 @jit
@@ -166,11 +169,11 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
     n_touched = 0
     for k in range(n_layers - 1, -1, -1):
         fan_in, fan_out = sizes[k], sizes[k + 1]
-        for o in range(fan_out):  # dL/db_k = Σ_j δ_j
-            grad[b_at[k] + o] = 0
-        for j in range(batch):
+        bias_grad = grad[b_at[k]:b_at[k] + fan_out]  # a view, whose loops vectorise (see _forward_one)
+        bias_grad[:] = 0
+        for j in range(batch):  # dL/db_k = Σ_j δ_j
             for o in range(fan_out):
-                grad[b_at[k] + o] += delta[j, o]
+                bias_grad[o] += delta[j, o]
         if k == 0 and one_hot:  # dL/dW1[s] = Σ of δ over the batch entries with state s
             for j in range(batch):
                 row = bs[j]
@@ -193,9 +196,7 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
                     if below[j, i] <= 0:
                         back[j, i] = 0
             delta = back
-    # Adam, with the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ) folded into one step size. The update
-    # is computed in float64: a parameter without gradient sees m shrink by β1 per step into float32's
-    # subnormal range, where float32 arithmetic is many times slower (it halved the whole run's speed).
+    # Adam, with the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ) folded into one step size.
     adam_t[0] += 1
     t = adam_t[0]
     correction = np.sqrt(1 - beta2 ** t) / (1 - beta1 ** t)
@@ -211,9 +212,22 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
 
 @jit
 def _adam_update(theta, grad, m, v, lo, hi, beta1, beta2, step, eps_t):
-    """Adam on θ[lo:hi]: m ← β1 m + (1 − β1) g;  v ← β2 v + (1 − β2) g²;  θ ← θ − step · m / (√v + ε)."""
-    for p in range(lo, hi):
-        m[p] = beta1 * m[p] + (1 - beta1) * grad[p]
+    """Adam on θ[lo:hi]: m ← β1 m + (1 − β1) g;  v ← β2 v + (1 − β2) g²;  θ ← θ − step · m / (√v + ε).
+
+    A parameter without gradient (a dead ReLU's weights) sees m shrink by β1 per step until it falls
+    below the smallest normal number of m's dtype; from there on every load and store of that m
+    takes a microcode assist, about a hundred times a normal one, and a few dozen such parameters
+    doubled the time of a training step. Such an m is set to 0 instead: its step, at most
+    lr · 1e-38 / ε, is below half a unit in the last place of any parameter not itself within
+    1e-23 of zero, so the parameters come out the same (``tests/test_dqn.py`` checks it).
+    """
+    tiny = np.finfo(m.dtype).tiny
+    # views from lo on: an index from 0 cannot be negative, so numba drops its wrap-around test, which
+    # kept the loop from being vectorised (five times slower)
+    theta, grad, m, v = theta[lo:hi], grad[lo:hi], m[lo:hi], v[lo:hi]
+    for p in range(theta.shape[0]):
+        m_p = beta1 * m[p] + (1 - beta1) * grad[p]
+        m[p] = m_p if abs(m_p) >= tiny else 0.0
         v[p] = beta2 * v[p] + (1 - beta2) * (grad[p] * grad[p])
         theta[p] -= step * m[p] / (np.sqrt(v[p]) + eps_t)
 
