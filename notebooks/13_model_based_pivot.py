@@ -209,7 +209,9 @@ display(Markdown(
     f"* Prioritized sweeping (n = 20) on `CrawlerMDP(5, 7)`, 4,000 steps of pure exploration: its Q-table is within "
     f"**{ps_gap:.0e}** of `agents.prioritized_sweeping`'s, relative to the largest Q-value (tolerance 10⁻³).\n\n"
     "The library compiles each loop with numba; on the full crawler Dyna-Q's 51 updates per real step would take the "
-    "plain loop minutes, the compiled one a fraction of a second per seed."
+    "plain loop minutes, the compiled one a fraction of a second per seed. Its R-MAX also leaves out, in each sweep, "
+    "the states none of whose successors changed value since they were last computed: they would get the same "
+    "value again, so leaving them out changes no number."
 ))
 
 # %% slideshow={"slide_type": "skip"}

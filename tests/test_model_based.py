@@ -155,26 +155,55 @@ def test_optimistic_model_needs_r_max_runs_with_m_1(small_mdp):
         agents.optimistic_model(agents.r_max(small_mdp, 10, seeds=[0], m=2))
 
 
+def _optimistic_q(V, known, outcomes, reward_mean, gamma, v_max, x, a):
+    """R-MAX's Q̂(x, a): V_max if the pair is unknown, else its mean reward plus γ times the mean V of its outcomes."""
+    if not known[x, a]:
+        return v_max
+    if outcomes.shape[2] == 1:
+        return reward_mean[x, a] + gamma * V[outcomes[x, a, 0]]
+    return reward_mean[x, a] + gamma * sum(V[y] for y in outcomes[x, a]) / outcomes.shape[2]
+
+
+def _full_sweeps(V, known, outcomes, reward_mean, gamma, v_max, n_sweeps, tol):
+    """R-MAX's K in-place sweeps as the textbook writes them: every state, every action, in order."""
+    n_states, n_actions, _ = outcomes.shape
+    for _ in range(n_sweeps):
+        residual = 0.0
+        for x in range(n_states):
+            best = max(_optimistic_q(V, known, outcomes, reward_mean, gamma, v_max, x, a) for a in range(n_actions))
+            residual = max(residual, abs(best - V[x]))
+            V[x] = best
+        if residual < tol:
+            break
+
+
 @pytest.mark.parametrize("m", [1, 3])
-def test_r_max_sweeps_over_the_states_with_a_known_pair_are_full_sweeps(m):
-    """The kernel sweeps only the states with a known pair; on any partly known model that gives, bit for
-    bit, the V (and the early stop) of sweeping every state."""
-    from crawlerlib.agents.rmax import _insert_sorted, _sweeps
+def test_r_max_sweeps_of_the_stale_states_are_full_sweeps(m):
+    """The kernel recomputes only the states with a known pair whose inputs changed; as pairs become known one
+    by one, with K sweeps after each, that gives bit for bit the V (and the early stops) of sweeping every state."""
+    from crawlerlib.agents.rmax import _add_predecessor, _insert_sorted, _sweeps
 
     rng = np.random.default_rng(m)
-    n_states, n_actions, gamma, v_max = 40, 4, 0.95, 1.0 / (1 - 0.95)
-    for known_share in (0.05, 0.3, 0.9):
-        known = rng.random((n_states, n_actions)) < known_share
-        outcomes = rng.integers(0, n_states, (n_states, n_actions, m))
-        reward_mean = rng.normal(size=(n_states, n_actions))
+    n_states, n_actions, gamma, v_max = 24, 4, 0.95, 1.0 / (1 - 0.95)
+    outcomes = rng.integers(0, n_states, (n_states, n_actions, m))
+    outcomes[rng.random((n_states, n_actions)) < 0.2, 0] = 0  # a state with many predecessors
+    reward_mean = rng.normal(size=(n_states, n_actions))
+    for n_sweeps, tol in ((1, 0.0), (5, 0.0), (60, 1e-6)):
+        known = np.zeros((n_states, n_actions), dtype=bool)
+        V_kernel, V_full = np.full(n_states, v_max), np.full(n_states, v_max)
         active, n_active = np.empty(n_states, dtype=np.int64), 0
-        for x in rng.permutation(np.flatnonzero(known.any(axis=1))):  # in the order states become known
-            n_active = _insert_sorted(active, n_active, x)
+        stale = np.zeros(n_states, dtype=bool)
+        first, nxt = np.full(n_states, -1, dtype=np.int64), np.full(n_states * n_actions * m, -1, dtype=np.int64)
+        stop = np.zeros(1, dtype=np.int64)
+        for pair in rng.permutation(n_states * n_actions)[:60]:  # pairs become known in a random order
+            s, a = divmod(int(pair), n_actions)
+            known[s, a] = True
+            if known[s].sum() == 1:
+                n_active = _insert_sorted(active, n_active, s)
+            stale[s] = True
+            _add_predecessor(first, nxt, outcomes, s, a)
+            _sweeps(V_kernel, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active,
+                    stale, first, nxt)
+            _full_sweeps(V_full, known, outcomes, reward_mean, gamma, v_max, n_sweeps, tol)
+            assert np.array_equal(V_kernel, V_full)
         assert np.array_equal(active[:n_active], np.flatnonzero(known.any(axis=1)))
-        for n_sweeps, tol in ((1, 0.0), (7, 0.0), (200, 1e-6)):
-            V_skip, V_full = np.full(n_states, v_max), np.full(n_states, v_max)
-            stop = np.zeros(1, dtype=np.int64)
-            _sweeps(V_skip, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active)
-            _sweeps(V_full, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop,
-                    np.arange(n_states), n_states)
-            assert np.array_equal(V_skip, V_full)

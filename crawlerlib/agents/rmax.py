@@ -40,11 +40,20 @@ def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
 
 
 @jit
-def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active):
+def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active, stale,
+            first_predecessor, next_predecessor):
     """K in-place sweeps V(x) ← max_a Q̂(x, a) over the states ``active[:n_active]`` (in increasing order).
 
     The other states have no known pair: every Q̂ there is V_max, so V stays V_max and a sweep
     would leave it, and the residual, as they are. Skipping them is the same computation.
+
+    Nor does a sweep recompute a state none of whose inputs changed since it was last computed:
+    the same numbers would give it the same value, and add nothing to the residual. ``stale[x]``
+    marks a state that must be recomputed: one with a newly known pair, or one with a known pair
+    into a state whose value just changed (its predecessors in the model, linked from
+    ``first_predecessor[y]`` through ``next_predecessor``). So each sweep does what a full sweep
+    does, in the same order, on the same values; it only leaves out the recomputations that
+    would change nothing.
     """
     n_actions = known.shape[1]
     for _ in range(n_sweeps):
@@ -53,13 +62,30 @@ def _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, sto
         residual = 0.0
         for i in range(n_active):
             x = active[i]
+            if not stale[x]:
+                continue
+            stale[x] = False
             best = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, 0)
             for a in range(1, n_actions):
                 best = max(best, _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a))
             residual = max(residual, abs(best - V[x]))
-            V[x] = best
+            if best != V[x]:
+                V[x] = best
+                node = first_predecessor[x]
+                while node >= 0:  # the states with a known pair into x now read a new value
+                    stale[node // (n_actions * m)] = True
+                    node = next_predecessor[node]
         if residual < tol:
             break
+
+
+@jit
+def _add_predecessor(first_predecessor, next_predecessor, outcomes, s, a):
+    """Record the newly known pair (s, a) as a predecessor of each of its outcome states (see :func:`_sweeps`)."""
+    n_actions, m = outcomes.shape[1], outcomes.shape[2]
+    for k in range(m):
+        node, y = (s * n_actions + a) * m + k, outcomes[s, a, k]
+        next_predecessor[node], first_predecessor[y] = first_predecessor[y], node
 
 
 @jit
@@ -91,6 +117,10 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))
     active, n_active = np.empty(n_states, dtype=np.int64), 0  # the states with a known pair, in increasing order
+    stale = np.zeros(n_states, dtype=np.bool_)  # states the next sweep must recompute (see _sweeps)
+    # the model's predecessor lists: node (x · n_actions + a) · m + k stands for outcome k of the known pair (x, a)
+    first_predecessor = np.full(n_states, -1, dtype=np.int64)
+    next_predecessor = np.full(n_states * n_actions * m, -1, dtype=np.int64)
     s = start
     for t in range(budget):
         if (t & CHECK_MASK) == 0 and stop[0] != 0:
@@ -110,7 +140,10 @@ def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweep
                 reward_mean[s, a] = reward_sum[s, a] / m
                 if known[s].sum() == 1:  # s's first known pair: from now on the sweeps visit s
                     n_active = _insert_sorted(active, n_active, s)
-                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active)
+                stale[s] = True
+                _add_predecessor(first_predecessor, next_predecessor, outcomes, s, a)
+                _sweeps(V, known, outcomes, reward_mean, m, gamma, v_max, n_sweeps, tol, stop, active, n_active, stale,
+                        first_predecessor, next_predecessor)
         else:
             N[s, a] += 1
         rewards[t] = r
