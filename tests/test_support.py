@@ -98,3 +98,19 @@ def test_a_recap_has_three_to_five_points():
         recap("a single string")
     with pytest.raises(ValueError, match="points"):
         recap(["fine", "", "also fine"])
+
+
+@pytest.mark.parametrize("collecting", [True, False])
+def test_importing_the_package_freezes_what_exists_and_leaves_the_collector_as_it_was(collecting):
+    import subprocess
+    import sys
+
+    code = ("import gc\n"
+            f"{'gc.enable()' if collecting else 'gc.disable()'}\n"
+            "before = gc.get_freeze_count()\n"
+            "import crawlerlib\n"
+            "assert gc.isenabled() is " + str(collecting) + "\n"
+            "assert gc.get_freeze_count() > before + 100_000, gc.get_freeze_count()\n"
+            "assert not hasattr(crawlerlib, 'gc')\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
