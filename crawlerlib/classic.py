@@ -31,6 +31,7 @@ from . import _validate
 from ._numba import jit, randint, seed_states, uniform
 from .agents import policy_gradient as pg
 from .agents._core import greedy_action, row_max
+from .agents._parallel import new_stop_flag, run_all
 
 
 @dataclass(frozen=True)
@@ -268,11 +269,17 @@ def q_learning(task: str, episodes: int, seeds, bins: int = 2, alpha: float = 0.
     low, high = np.array(t.obs_low), np.array(t.obs_high)
     rngs = seed_states(seeds)
     returns, Q = np.zeros((len(seeds), episodes)), np.zeros((len(seeds), bins ** t.n_obs, t.n_actions))
-    for k in range(len(seeds)):
+    stop = new_stop_flag()
+
+    def run(k):  # one seed per worker thread (the kernel releases the GIL); Ctrl-C is seen between chunks
         for lo in range(0, episodes, _CHUNK):
+            if stop[0]:
+                return
             hi = min(lo + _CHUNK, episodes)
             _q_episodes(t.index, t.max_steps, low, high, bins, Q[k], alphas[lo:hi], epsilons[lo:hi], gamma, rngs[k],
                         returns[k, lo:hi])
+
+    run_all(run, len(seeds), stop=stop)
     return EpisodeRuns(returns, Q, seeds, dict(agent="q_learning", task=task, episodes=episodes, bins=bins, alpha=alpha,
                                                epsilon=epsilon, gamma=gamma, alpha_min=alpha_min,
                                                epsilon_min=epsilon_min, **decays))
@@ -288,8 +295,16 @@ def greedy_returns(task: str, Q, bins: int, episodes: int = 100, seed: int = 0) 
     rngs = seed_states(np.arange(len(Q)) + int(seed))
     out = np.zeros((len(Q), episodes))
     zeros = np.zeros(episodes)
-    for k in range(len(Q)):
-        _q_episodes(t.index, t.max_steps, low, high, bins, Q[k], zeros, zeros, 0.99, rngs[k], out[k])
+    stop = new_stop_flag()
+
+    def run(k):  # one table per worker thread, as in q_learning
+        for lo in range(0, episodes, _CHUNK):
+            if stop[0]:
+                return
+            hi = min(lo + _CHUNK, episodes)
+            _q_episodes(t.index, t.max_steps, low, high, bins, Q[k], zeros[lo:hi], zeros[lo:hi], 0.99, rngs[k], out[k, lo:hi])
+
+    run_all(run, len(Q), stop=stop)
     return out
 
 
