@@ -76,7 +76,7 @@ conditions = {
     "UCB1 100k": dict(budget=100_000, exploration="ucb", c=1.0),
     "UCB1 500k": dict(budget=500_000, exploration="ucb", c=1.0),
 }
-runs = {name: agents.q_learning(mdp, seeds=SEEDS, **RECIPE, **kw) for name, kw in conditions.items()}
+runs = {name: agents.q_learning(mdp, seeds=SEEDS, progress=True, **RECIPE, **kw) for name, kw in conditions.items()}
 max_v = {name: metrics.max_velocity(r.rewards) for name, r in runs.items()}
 greedy_v = {name: metrics.greedy_velocity(mdp, r.Q) for name, r in runs.items()}
 t85 = {name: metrics.steps_to_fraction(r.rewards, v_star) for name, r in runs.items()}

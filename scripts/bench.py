@@ -118,6 +118,22 @@ def report_cells(path: Path) -> None:
     ranked = sorted(((c["seconds"], name, c["cell"], c["first_line"]) for name, rows in cells.items() for c in rows), reverse=True)
     for seconds, name, cell, first_line in ranked[:10]:
         print(f"    {seconds:5.1f} s  {name} cell {cell:<3} {first_line[:60]}")
+    silent = [f"{name} cell {cell} ({seconds:.1f} s)" for seconds, name, cell, _ in ranked
+              if seconds > 2.0 and not _shows_progress(path.parent / f"{name}.ipynb", cell)]
+    print(f"  cells over 2 s without a progress bar: {', '.join(silent) or 'none'}")
+
+
+def _shows_progress(notebook: Path, cell: int) -> bool:
+    """Whether code cell ``cell`` of the executed ``notebook`` displayed a tqdm progress bar."""
+    import json
+
+    if not notebook.exists():
+        return False
+    code = [c for c in json.loads(notebook.read_text())["cells"] if c["cell_type"] == "code"]
+    outputs = code[cell]["outputs"] if cell < len(code) else []
+    # a tqdm bar in a notebook is a widget whose plain-text fallback reads like "label:  40%|████   | 2/5 [...]"
+    return any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
+               and re.search(r"\d+/\d+ \[", "".join(o["data"].get("text/plain", ""))) for o in outputs)
 
 
 if __name__ == "__main__":
