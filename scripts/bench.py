@@ -51,11 +51,16 @@ def main() -> int:
     B = args.steps
     recipe = dict(alpha=0.5, gamma=0.99)  # the C loop's recipe: ε 1 → 0.05 over 60 %, random ties
     agents.q_learning(mdp, 1000, seeds=[0], **recipe)  # compile or load the cache
-    one = best_of(3, lambda: agents.q_learning(mdp, B, seeds=[1], **recipe))
+    # ours and the C loop take turns, so a drift in the machine's speed (it is shared) affects both alike
+    ones, references = [], []
+    for _ in range(3):
+        ones.append(best_of(1, lambda: agents.q_learning(mdp, B, seeds=[1], **recipe)))
+        references.append(c_loop(B))
+    one = min(ones)
+    reference = None if references[0] is None else max(references)
     n_pop = 8
     pop = best_of(2, lambda: agents.q_learning(mdp, B, seeds=range(n_pop), **recipe))
     ours_max_v = metrics.max_velocity(agents.q_learning(mdp, B, seeds=[1], **recipe).rewards)[0]
-    reference = c_loop(B)
 
     print(f"Q-learning, 36×52 crawler, {B:,} steps per run")
     print(f"  crawlerlib, 1 run            {B / one / 1e6:7.1f} M steps/s   (max_v {ours_max_v:.3f})")
