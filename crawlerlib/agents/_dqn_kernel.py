@@ -217,7 +217,7 @@ def _adam_update(theta, grad, m, v, lo, hi, beta1, beta2, step, eps_t):
     A parameter without gradient (a dead ReLU's weights) sees m shrink by β1 per step until it falls
     below the smallest normal number of m's dtype; from there on every load and store of that m
     takes a microcode assist, about a hundred times a normal one, and a few dozen such parameters
-    doubled the time of a training step. Such an m is set to 0 instead: its step, at most
+    made a training step a third slower. Such an m is set to 0 instead: its step, at most
     lr · 1e-38 / ε, is below half a unit in the last place of any parameter not itself within
     1e-23 of zero, so the parameters come out the same (``tests/test_dqn.py`` checks it).
     """
