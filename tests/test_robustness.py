@@ -116,6 +116,7 @@ LONG_RUNS = {
     "r_max": "agents.r_max(mdp, budget=100_000, seeds=[0], sweeps=10_000_000, tol=0.0)",
     "dqn": "agents.dqn(mdp, budget=10_000_000, seeds=[0, 1])",
     "sweep": "hpo.sweep(mdp, [dict(budget=50_000_000, exploration='boltzmann', tau=0.5)] * 4, seeds=[0, 1], progress=False)",
+    "classic_q_learning": "classic.q_learning('Acrobot-v1', 1_000_000, seeds=[0, 1])",
 }
 
 
@@ -123,10 +124,11 @@ LONG_RUNS = {
 def test_ctrl_c_stops_a_long_run_within_two_seconds(name):
     script = textwrap.dedent(f"""
         import sys
-        from crawlerlib import CrawlerMDP, agents, hpo
+        from crawlerlib import CrawlerMDP, agents, classic, hpo
         mdp = CrawlerMDP()
         agents.q_learning(mdp, budget=2000, seeds=[0], exploration='boltzmann', tau=0.5)   # compile first
         agents.dyna_q(mdp, budget=10, seeds=[0]); agents.r_max(mdp, budget=10, seeds=[0])
+        classic.q_learning('Acrobot-v1', 1, seeds=[0])
         print("started", flush=True)
         {LONG_RUNS[name]}
         print("finished", flush=True)
