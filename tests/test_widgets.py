@@ -149,3 +149,28 @@ def test_show_offers_the_widget_and_a_static_fallback(monkeypatch):
     bundle, raw = shown[0]
     assert raw and {"application/vnd.jupyter.widget-view+json", "image/png", "text/html", "text/plain"} <= set(bundle)
     assert "live widget" in bundle["text/html"] and bundle["image/png"] in bundle["text/html"]
+
+
+def test_regrets_of_several_strategies_in_one_pass_are_each_strategys_own():
+    means = bandits.testbed(10, 4)
+    together = bandits.cumulative_regrets(means, ["Thompson", "ε-greedy"], horizon=300, runs=7, epsilon=0.2, seed=9)
+    assert list(together) == ["Thompson", "ε-greedy"]
+    for strategy, curve in together.items():
+        alone = bandits.cumulative_regret(means, strategy, horizon=300, runs=7, epsilon=0.2, seed=9)
+        np.testing.assert_array_equal(curve, alone)
+    with pytest.raises(ValueError, match="strategies"):
+        bandits.cumulative_regrets(means, "UCB")
+    with pytest.raises(ValueError, match="strategy"):
+        bandits.cumulative_regrets(means, ["UCB", "softmax"])
+
+
+def test_the_bandit_explorer_recomputes_only_the_curves_whose_inputs_changed(monkeypatch):
+    ex = widgets.BanditExplorer(horizon=200, runs=10)
+    asked = []
+    original = bandits.cumulative_regrets
+    monkeypatch.setattr(bandits, "cumulative_regrets", lambda means, strategies, *a, **k: asked.append(list(strategies))
+                        or original(means, strategies, *a, **k))
+    ex.c.value = 2.0
+    ex.epsilon.value = 0.3
+    ex.new_arms.click()
+    assert asked == [["UCB"], ["ε-greedy"], list(bandits.STRATEGIES)]

@@ -72,24 +72,42 @@ def _run(means, strategy, param, horizon, rng, regret):
 def cumulative_regret(means, strategy: str, horizon: int = 1000, runs: int = 100, epsilon: float = 0.1,
                       c: float = 2.0, seed: int = 0) -> np.ndarray:
     """Mean cumulative pseudo-regret over ``runs`` runs of ``strategy``; shape (horizon,)."""
+    strategy = _validate.choice("strategy", strategy, STRATEGIES)
+    return cumulative_regrets(means, (strategy,), horizon, runs, epsilon, c, seed)[strategy]
+
+
+def cumulative_regrets(means, strategies=STRATEGIES, horizon: int = 1000, runs: int = 100, epsilon: float = 0.1,
+                       c: float = 2.0, seed: int = 0) -> dict:
+    """``{strategy: cumulative_regret(means, strategy, …)}`` for several strategies, in one pass on all cores.
+
+    The numbers are those of one call per strategy: run k of every strategy starts from the same
+    seeded stream (common random numbers), whichever core trains it.
+    """
     means = _validate.float_array("means", means, ndim=1)
     if means.size < 2:
         raise ValueError(f"means of shape {means.shape} is invalid: expected at least 2 arm means")
-    strategy = _validate.choice("strategy", strategy, STRATEGIES)
+    if isinstance(strategies, str) or not strategies:
+        raise ValueError(f"strategies={strategies!r} is invalid: expected a non-empty list of names from {STRATEGIES}")
+    strategies = [_validate.choice("strategy", s, STRATEGIES) for s in strategies]
     horizon = _validate.positive_int("horizon", horizon)
     runs = _validate.positive_int("runs", runs)
-    _validate.memory(runs * horizon * 8.0, f"runs={runs} with horizon={horizon}")
-    param = {"ε-greedy": _validate.real("epsilon", epsilon, low=0.0, high=1.0),
-             "UCB": _validate.real("c", c, low=0.0), "Thompson": 0.0}[strategy]
-    code = STRATEGIES.index(strategy)
-    rng = _seeding.kernel_states(_seeding.spawn(seed, runs))
-    regret = np.zeros((runs, horizon))
-    # a run takes microseconds: one compiled call per core over its share of the runs (widgets must be fast)
-    run_chunks(lambda indices: _runs(indices, means, code, param, horizon, rng, regret), runs)
-    return regret.mean(axis=0)
+    _validate.memory(len(strategies) * runs * horizon * 8.0, f"runs={runs} with horizon={horizon}")
+    params = {"ε-greedy": _validate.real("epsilon", epsilon, low=0.0, high=1.0),
+              "UCB": _validate.real("c", c, low=0.0), "Thompson": 0.0}
+    codes = np.array([STRATEGIES.index(s) for s in strategies], dtype=np.int64)
+    values = np.array([params[s] for s in strategies])
+    streams = _seeding.kernel_states(_seeding.spawn(seed, runs))
+    rng = np.stack([streams] * len(strategies))  # (strategy, run, state): each strategy advances its own copy
+    regret = np.zeros((len(strategies), runs, horizon))
+    # a run takes microseconds, so each core gets one compiled call over a contiguous share of the
+    # (run, strategy) pairs, run-major: every share holds the cheap and the dear strategies alike
+    run_chunks(lambda pairs: _pairs(pairs, means, codes, values, horizon, rng, regret), runs * len(strategies))
+    return {s: regret[j].mean(axis=0) for j, s in enumerate(strategies)}
 
 
 @jit
-def _runs(indices, means, strategy, param, horizon, rng, regret):
-    for k in indices:
-        _run(means, strategy, param, horizon, rng[k], regret[k])
+def _pairs(pairs, means, codes, values, horizon, rng, regret):
+    n_strategies = codes.shape[0]
+    for i in pairs:
+        k, j = i // n_strategies, i % n_strategies  # run k of strategy j
+        _run(means, codes[j], values[j], horizon, rng[j, k], regret[j, k])

@@ -135,20 +135,22 @@ class BanditExplorer(Shows):
         self.seed += 1
         self.update()
 
-    def _curve(self, strategy: str) -> np.ndarray:
-        """A strategy's mean regret curve, recomputed only when one of its own inputs changed (moving c
-        leaves ε-greedy's and Thompson's curves as they were)."""
-        own = {"ε-greedy": self.epsilon.value, "UCB": self.c.value, "Thompson": None}[strategy]
-        key = (own, self.horizon.value, self.runs.value, self.seed)
-        if self._curves.get(strategy, (None,))[0] != key:
-            curve = bandits.cumulative_regret(self.means, strategy, self.horizon.value, self.runs.value,
-                                              epsilon=self.epsilon.value, c=self.c.value, seed=self.seed)
-            self._curves[strategy] = (key, curve)
-        return self._curves[strategy][1]
+    def _curves_now(self) -> dict:
+        """Every strategy's mean regret curve. A curve is recomputed only when one of its own inputs
+        changed (moving c leaves ε-greedy's and Thompson's curves as they were); the curves to
+        recompute are computed together, in one pass on all cores."""
+        own = {"ε-greedy": self.epsilon.value, "UCB": self.c.value, "Thompson": None}
+        keys = {s: (own[s], self.horizon.value, self.runs.value, self.seed) for s in bandits.STRATEGIES}
+        stale = [s for s in bandits.STRATEGIES if self._curves.get(s, (None,))[0] != keys[s]]
+        if stale:
+            fresh = bandits.cumulative_regrets(self.means, stale, self.horizon.value, self.runs.value,
+                                               epsilon=self.epsilon.value, c=self.c.value, seed=self.seed)
+            self._curves |= {s: (keys[s], curve) for s, curve in fresh.items()}
+        return {s: self._curves[s][1] for s in bandits.STRATEGIES}
 
     def update(self) -> None:
         self.means = bandits.testbed(10, self.seed)
-        self.regret = {s: self._curve(s) for s in bandits.STRATEGIES}
+        self.regret = self._curves_now()
         t = np.arange(1, self.horizon.value + 1)
         labels = {"ε-greedy": f"ε-greedy (ε = {self.epsilon.value:.2f})", "UCB": f"UCB (c = {self.c.value:.1f})",
                   "Thompson": "Thompson (Gaussian)"}
