@@ -51,10 +51,11 @@ def main() -> int:
     B = args.steps
     recipe = dict(alpha=0.5, gamma=0.99)  # the C loop's recipe: ε 1 → 0.05 over 60 %, random ties
     agents.q_learning(mdp, 1000, seeds=[0], **recipe)  # compile or load the cache
-    # ours and the C loop take turns, so a drift in the machine's speed (it is shared) affects both alike
+    # ours and the C loop take turns, so a drift in the machine's speed (it is shared) affects both alike;
+    # each round is the best of three runs of each (limit.sh runs the C loop three times)
     ones, references = [], []
     for _ in range(3):
-        ones.append(best_of(1, lambda: agents.q_learning(mdp, B, seeds=[1], **recipe)))
+        ones.append(best_of(3, lambda: agents.q_learning(mdp, B, seeds=[1], **recipe)))
         references.append(c_loop(B))
     one = min(ones)
     reference = None if references[0] is None else max(references)
