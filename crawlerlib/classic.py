@@ -245,6 +245,22 @@ def _decayed(start: float, decay: float, floor: float, episodes: int) -> np.ndar
 _CHUNK = 50  # episodes per kernel call: Ctrl-C is seen between calls, well within a second
 
 
+def _episodes_per_core(t, low, high, bins, Q, alphas, epsilons, gamma, rngs, returns):
+    """:func:`_q_episodes` for every table ``Q[k]`` with generator ``rngs[k]``, writing ``returns[k]``: one
+    table per worker thread (the kernel releases the GIL), in chunks of episodes between which Ctrl-C is seen."""
+    stop = new_stop_flag()
+
+    def run(k):
+        for lo in range(0, returns.shape[1], _CHUNK):
+            if stop[0]:
+                return
+            hi = min(lo + _CHUNK, returns.shape[1])
+            _q_episodes(t.index, t.max_steps, low, high, bins, Q[k], alphas[lo:hi], epsilons[lo:hi], gamma, rngs[k],
+                        returns[k, lo:hi])
+
+    run_all(run, len(Q), stop=stop)
+
+
 def q_learning(task: str, episodes: int, seeds, bins: int = 2, alpha: float = 0.1, epsilon: float = 0.1,
                gamma: float = 0.99, alpha_decay: float = 1.0, epsilon_decay: float = 1.0, alpha_min: float = 0.0,
                epsilon_min: float = 0.0) -> EpisodeRuns:
@@ -269,17 +285,7 @@ def q_learning(task: str, episodes: int, seeds, bins: int = 2, alpha: float = 0.
     low, high = np.array(t.obs_low), np.array(t.obs_high)
     rngs = seed_states(seeds)
     returns, Q = np.zeros((len(seeds), episodes)), np.zeros((len(seeds), bins ** t.n_obs, t.n_actions))
-    stop = new_stop_flag()
-
-    def run(k):  # one seed per worker thread (the kernel releases the GIL); Ctrl-C is seen between chunks
-        for lo in range(0, episodes, _CHUNK):
-            if stop[0]:
-                return
-            hi = min(lo + _CHUNK, episodes)
-            _q_episodes(t.index, t.max_steps, low, high, bins, Q[k], alphas[lo:hi], epsilons[lo:hi], gamma, rngs[k],
-                        returns[k, lo:hi])
-
-    run_all(run, len(seeds), stop=stop)
+    _episodes_per_core(t, low, high, bins, Q, alphas, epsilons, gamma, rngs, returns)
     return EpisodeRuns(returns, Q, seeds, dict(agent="q_learning", task=task, episodes=episodes, bins=bins, alpha=alpha,
                                                epsilon=epsilon, gamma=gamma, alpha_min=alpha_min,
                                                epsilon_min=epsilon_min, **decays))
@@ -295,16 +301,7 @@ def greedy_returns(task: str, Q, bins: int, episodes: int = 100, seed: int = 0) 
     rngs = seed_states(np.arange(len(Q)) + int(seed))
     out = np.zeros((len(Q), episodes))
     zeros = np.zeros(episodes)
-    stop = new_stop_flag()
-
-    def run(k):  # one table per worker thread, as in q_learning
-        for lo in range(0, episodes, _CHUNK):
-            if stop[0]:
-                return
-            hi = min(lo + _CHUNK, episodes)
-            _q_episodes(t.index, t.max_steps, low, high, bins, Q[k], zeros[lo:hi], zeros[lo:hi], 0.99, rngs[k], out[k, lo:hi])
-
-    run_all(run, len(Q), stop=stop)
+    _episodes_per_core(t, low, high, bins, Q, zeros, zeros, 0.99, rngs, out)
     return out
 
 

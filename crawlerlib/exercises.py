@@ -494,33 +494,25 @@ def _check_steps_to(answer):
 
 # --- act 5: Expected Improvement ----------------------------------------------------------------------
 
-def _normal_cdf(z):
-    """Φ(z), the standard normal distribution function, from the error function: ½ (1 + erf(z/√2))."""
-    from scipy.special import erf
-
-    return 0.5 * (1.0 + erf(z / np.sqrt(2.0)))
-
-
-def _normal_pdf(z):
-    """φ(z) = exp(−z²/2) / √(2π), the standard normal density."""
-    return np.exp(-z * z / 2.0) / np.sqrt(2.0 * np.pi)
-
-
 def _check_ei(answer):
-    # Φ and φ from their formulas rather than scipy.stats.norm (0.4 s to import): the same numbers to 1e-16
+    # Φ and φ as the library's expected_improvement computes them, not scipy.stats.norm (0.4 s to import)
+    from scipy.special import ndtr
+
+    from .hpo.bayesopt import normal_pdf
+
     for mean, std, best in ((0.5, 0.2, 0.4), (0.3, 0.1, 0.4), (0.2, 0.5, 0.25), (0.9, 0.05, 0.4), (0.4, 0.3, 0.4)):
         z = (mean - best) / std
-        truth = (mean - best) * _normal_cdf(z) + std * _normal_pdf(z)
+        truth = (mean - best) * ndtr(z) + std * normal_pdf(z)
         got = _call(answer, mean, std, best)
         if _close(got, truth, 1e-9):
             continue
-        if _close(got, (mean - best) * _normal_cdf(z), 1e-9):
+        if _close(got, (mean - best) * ndtr(z), 1e-9):
             return False, (f"μ = {mean}, σ = {std}: the σ·φ(z) term is missing, so a point below the incumbent but very "
                            "uncertain gets no credit for what it might turn out to be")
-        if _close(got, _normal_cdf(z), 1e-9):
+        if _close(got, ndtr(z), 1e-9):
             return False, "that is the probability of improvement, Φ(z); EI weighs it by how much is gained"
         zv = (mean - best) / std ** 2
-        if _close(got, (mean - best) * _normal_cdf(zv) + std ** 2 * _normal_pdf(zv), 1e-9):
+        if _close(got, (mean - best) * ndtr(zv) + std ** 2 * normal_pdf(zv), 1e-9):
             return False, "you used the variance where the standard deviation σ belongs"
         return False, f"μ = {mean}, σ = {std}, best = {best}: expected EI = {truth:.5f}, got {float(got):.5f}"
     return True, "EI = (μ − best)·Φ(z) + σ·φ(z) right at 5 points, z = (μ − best)/σ"

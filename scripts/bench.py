@@ -12,6 +12,7 @@ number to read, not the absolute speed.
 from __future__ import annotations
 
 import argparse
+import functools
 import re
 import subprocess
 import sys
@@ -129,13 +130,19 @@ def report_cells(path: Path) -> None:
     print(f"  cells over 2 s without a progress bar: {', '.join(silent) or 'none'}")
 
 
-def _shows_progress(notebook: Path, cell: int) -> bool:
-    """Whether code cell ``cell`` of the executed ``notebook`` displayed a tqdm progress bar."""
+@functools.cache
+def _code_cells(notebook: Path) -> list:
+    """The code cells of an executed notebook (none if it is missing), read once per notebook."""
     import json
 
     if not notebook.exists():
-        return False
-    code = [c for c in json.loads(notebook.read_text())["cells"] if c["cell_type"] == "code"]
+        return []
+    return [c for c in json.loads(notebook.read_text())["cells"] if c["cell_type"] == "code"]
+
+
+def _shows_progress(notebook: Path, cell: int) -> bool:
+    """Whether code cell ``cell`` of the executed ``notebook`` displayed a tqdm progress bar."""
+    code = _code_cells(notebook)
     outputs = code[cell]["outputs"] if cell < len(code) else []
     # a tqdm bar in a notebook is a widget whose plain-text fallback reads like "label:  40%|████   | 2/5 [...]"
     return any("application/vnd.jupyter.widget-view+json" in o.get("data", {})

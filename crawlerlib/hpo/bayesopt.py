@@ -166,6 +166,11 @@ class GaussianProcess:
         return self.y_mean + self.y_std * mean, var * self.y_std ** 2
 
 
+def normal_pdf(z):
+    """φ(z) = exp(−z²/2) / √(2π), the standard normal density (as scipy.stats writes it); Φ is ``scipy.special.ndtr``."""
+    return np.exp(-z ** 2 / 2.0) / np.sqrt(2 * np.pi)
+
+
 def expected_improvement(mean, variance, best: float, xi: float = 0.0):
     """EI of maximisation at posterior ``mean``/``variance`` against the incumbent ``best``."""
     mean = _validate.float_array("mean", mean)
@@ -179,7 +184,7 @@ def expected_improvement(mean, variance, best: float, xi: float = 0.0):
     sigma = np.sqrt(np.maximum(variance, 1e-18))
     improvement = mean - best - xi
     z = improvement / sigma
-    return improvement * ndtr(z) + sigma * (np.exp(-z ** 2 / 2.0) / np.sqrt(2 * np.pi))  # φ as scipy.stats writes it
+    return improvement * ndtr(z) + sigma * normal_pdf(z)
 
 
 def latin_hypercube(n: int, d: int, seed: int = 0) -> np.ndarray:
