@@ -110,7 +110,10 @@ variants = {"baseline": "Baseline (copy Q + hyperparameters)", "pure": "Pure (hy
 runs = {v: hpo.pbt_runs(mdp, v, REPEATS, progress=True, **SETTINGS) for v in ("baseline", "pure")}  # 10 runs each
 
 # %% slideshow={"slide_type": "subslide"}
-runs |= {v: hpo.pbt_runs(mdp, v, REPEATS, progress=True, **SETTINGS) for v in ("multi", "long")}
+runs["multi"] = hpo.pbt_runs(mdp, "multi", REPEATS, progress=True, **SETTINGS)  # one variant a cell: a few seconds each
+
+# %% slideshow={"slide_type": "subslide"}
+runs["long"] = hpo.pbt_runs(mdp, "long", REPEATS, progress=True, **SETTINGS)
 
 
 def best_max_v(result):
