@@ -132,6 +132,19 @@ def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d, n):
     assert np.array_equal(matern52(A, B, ls, 1.7), 1.7 * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5.0) * r))
 
 
+@pytest.mark.parametrize("d", [2, 7, 9])
+def test_the_kernel_built_in_blocks_of_rows_is_the_kernel_built_at_once(d):
+    """matern52 builds a tall matrix in blocks of rows (for the cache); every entry must be the one
+    the whole (d, n1, n2) computation gives, including the last, shorter block."""
+    from crawlerlib.hpo import bayesopt
+
+    rng = np.random.default_rng(d)
+    A, B, ls = rng.random((3 * bayesopt.KERNEL_BLOCK_ROWS + 17, d)), rng.random((45, d)), rng.uniform(0.1, 2, d)
+    whole = bayesopt._matern52_block(A, B, ls, 0.8)
+    blocked = bayesopt.matern52(A, B, ls, 0.8)
+    assert blocked.shape == whole.shape and np.array_equal(blocked, whole)
+
+
 def test_the_posterior_is_bit_for_bit_scipys_cholesky_solve():
     """The GP calls LAPACK's potrf/potrs itself; cho_factor/cho_solve are the same routines behind checks."""
     from scipy.linalg import cho_factor, cho_solve
