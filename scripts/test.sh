@@ -18,8 +18,8 @@ fi
 started=$(date +%s)
 echo ">> lint (ruff)"
 ruff check --quiet .
-echo ">> unit and property tests"
-python -m pytest tests -q -p no:cacheprovider
+echo ">> unit and property tests (one pytest worker per core; a test file stays on one worker)"
+python -m pytest tests -q -p no:cacheprovider -n auto --dist loadfile
 echo ">> notebooks (nbval; executed once, kept in build/executed/ with cell timings)"
 python scripts/notebooks.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> the student edition (solutions stripped) executes, and every check reports 'not yet'"

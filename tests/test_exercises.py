@@ -274,17 +274,19 @@ def test_hints_are_there_on_request_and_unknown_ids_are_refused(capsys):
 
 def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
     student = _student_module()
+    texts = []  # each notebook converted once: the edition is a pure function of its source
     for source in sorted((ROOT / "notebooks").glob("*.py")):
         notebook = student.student_notebook(source)
         text = "\n".join(cell.source for cell in notebook.cells)
         assert "BEGIN SOLUTION" not in text and "END SOLUTION" not in text
         assert not any("instructor" in cell.metadata.get("tags", []) for cell in notebook.cells)
+        texts.append(text)
+    assert len(texts) >= 18
     for solution, _, _ in CELLS.values():
         body = re.search(r"# BEGIN SOLUTION\n(.*?)# END SOLUTION", solution, re.S).group(1)
         for line in (line.strip() for line in body.splitlines()):
             if len(line) > 25:  # a distinctive solution line must not survive anywhere
-                assert all(line not in "\n".join(c.source for c in student.student_notebook(p).cells)
-                           for p in (ROOT / "notebooks").glob("*.py")), line
+                assert all(line not in text for text in texts), line
 
 
 def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_used_later():
