@@ -27,6 +27,7 @@ import numbers
 import numpy as np
 
 from .. import _validate
+from .._blas import one_blas_thread
 from ..planning._tables import start_state, tables
 from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
 from ._dqn_kernel import dqn_segment, target_table
@@ -412,9 +413,7 @@ def _train_jitted(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batc
                         explore_u, random_a, tie_noise, batch_u, gamma, lr, Adam.BETA1, Adam.BETA2, Adam.EPS, huber, batch,
                         train_every, warmup, target_sync, z, touched, touched_rows, bs, ba, by)
 
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(1, user_api="blas"):  # the products are 32 × 32: BLAS's own threads would only contend
+    with one_blas_thread():  # the products are 32 × 32 (see crawlerlib._blas)
         run_all(run_one, n, progress="DQN" if progress else False, stop=stop)
     params, target_params = [], []
     for k in range(n_layers):

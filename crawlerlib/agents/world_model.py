@@ -24,6 +24,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .. import _validate
+from .._blas import one_blas_thread
 from .._numba import jit, randint, seed_states
 from ..metrics import greedy_velocity
 from ..planning import max_mean_cycle, value_iteration
@@ -93,19 +94,21 @@ class WorldModel:
             raise ValueError(f"rngs and counts are invalid: expected {self.n_models} generators and {self.n_models} "
                              "positive counts, one per model")
         loss = 0.0
-        for _ in range(steps):
-            picks = (np.stack([rng.random(batch) for rng in rngs]) * counts[:, None]).astype(np.int64)
-            rows = np.take_along_axis(pairs, picks, axis=1)
-            x, y = self.inputs[rows], np.take_along_axis(targets, picks[:, :, None], axis=1)
-            out, cache = self.mlp.forward(x)
-            error = out - y
-            loss = float(np.mean(error ** 2))
-            self.adam.step(self.mlp.params, self.mlp.backward(cache, error * np.float32(2 / (batch * 3))))
+        with one_blas_thread():  # batches of 128 through 64-unit layers (see crawlerlib._blas)
+            for _ in range(steps):
+                picks = (np.stack([rng.random(batch) for rng in rngs]) * counts[:, None]).astype(np.int64)
+                rows = np.take_along_axis(pairs, picks, axis=1)
+                x, y = self.inputs[rows], np.take_along_axis(targets, picks[:, :, None], axis=1)
+                out, cache = self.mlp.forward(x)
+                error = out - y
+                loss = float(np.mean(error ** 2))
+                self.adam.step(self.mlp.params, self.mlp.backward(cache, error * np.float32(2 / (batch * 3))))
         return loss
 
     def predict(self) -> np.ndarray:
         """The raw predictions (n_models, n_pairs, 3) for every pair."""
-        out, _ = self.mlp.forward(np.broadcast_to(self.inputs, (self.n_models,) + self.inputs.shape))
+        with one_blas_thread():
+            out, _ = self.mlp.forward(np.broadcast_to(self.inputs, (self.n_models,) + self.inputs.shape))
         return out
 
     def tables(self) -> tuple[np.ndarray, np.ndarray]:

@@ -19,6 +19,7 @@ from scipy.linalg.lapack import dpotrf, dpotrs
 from scipy.special import ndtr  # Φ; scipy.stats (whose norm.cdf is this) costs 0.4 s to import
 
 from .. import _seeding, _validate
+from .._blas import one_blas_thread
 
 SQRT5 = np.sqrt(5.0)
 
@@ -304,14 +305,8 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
         bar.update(n_init)
     gps = []
     gp = GaussianProcess()
-    from threadpoolctl import ThreadpoolController
-
-    blas = ThreadpoolController()  # found once: looking up the loaded BLAS libraries costs milliseconds
     for it in range(n_iter):
-        # The GP's matrices are a few dozen rows wide: BLAS threads only wait on one another there (the
-        # searches ran 22 % faster on one), and they would spin on the core the objective's runs need.
-        # Their number changes no result. The objective itself runs outside this limit.
-        with blas.limit(limits=1, user_api="blas"):
+        with one_blas_thread():  # the model's matrices are a few dozen wide (see crawlerlib._blas); not the objective
             gp = GaussianProcess(length_scales=gp.length_scales, variance=gp.variance, noise=gp.noise)
             gp.fit(U, y, restarts=restarts, seed=int(fit_seeds[it]))
             if keep_gps:
