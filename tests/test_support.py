@@ -1,3 +1,4 @@
+import os
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -114,3 +115,22 @@ def test_importing_the_package_freezes_what_exists_and_leaves_the_collector_as_i
             "assert not hasattr(crawlerlib, 'gc')\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_the_course_kernel_runs_numpy_without_huge_pages():
+    """scripts/_env.sh installs the course's kernel with NUMPY_MADVISE_HUGEPAGE=0 (the reason is beside
+    it), and NumPy honours the switch: its import-time setting is then off."""
+    import subprocess
+    import sys
+
+    from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
+
+    switch_off = dict(os.environ, NUMPY_MADVISE_HUGEPAGE="0")
+    probe = "from numpy._core import multiarray as m; print(m._set_madvise_hugepage(False))"
+    out = subprocess.run([sys.executable, "-c", probe], env=switch_off, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+    try:
+        spec = KernelSpecManager().get_kernel_spec("crawlerlib")
+    except NoSuchKernel:
+        pytest.skip("the course's kernel is installed by scripts/_env.sh")
+    assert spec.env.get("NUMPY_MADVISE_HUGEPAGE") == "0"
