@@ -102,6 +102,29 @@ def test_bandit_explorer_buttons_and_sliders():
     assert len(ex.ax_regret.lines) == 3
 
 
+def _pixels(view):
+    return np.asarray(view.canvas.buffer_rgba()).copy()
+
+
+def test_the_bandit_explorer_draws_only_what_changed_and_the_picture_is_a_full_draws():
+    """Its render restores a background drawn once and redraws only the changing artists (lines, legend,
+    title, the regret axes' ticks, the bars); after any sequence of changes the picture must be, pixel for
+    pixel, what drawing the whole figure gives (nothing stale, nothing missing)."""
+    ex = widgets.BanditExplorer(horizon=300, runs=20)
+    assert ex.view._background is not None and ex.lines["UCB"].get_animated()
+    for change in (ex.new_arms.click, lambda: setattr(ex.c, "value", 3.0), lambda: setattr(ex.horizon, "value", 1200),
+                   lambda: setattr(ex.epsilon, "value", 0.4), ex.new_arms.click):
+        change()
+        blitted = _pixels(ex.view)
+        for artist in ex.view._changing:
+            artist.set_animated(False)
+        ex.view.canvas.draw()
+        full = _pixels(ex.view)
+        for artist in ex.view._changing:
+            artist.set_animated(True)
+        assert np.array_equal(blitted, full)
+
+
 def test_bandit_arguments_are_checked():
     with pytest.raises(ValueError, match="strategy"):
         bandits.cumulative_regret(bandits.testbed(), "softmax")

@@ -21,7 +21,8 @@ class FigureImage:
     """A figure and the ``Image`` widget that shows it.
 
     Views lay the figure out once (:meth:`freeze_layout`) and then only change artists, so a
-    render is one Agg draw plus a fast PNG encode (well under 100 ms for these sizes).
+    render is one Agg draw plus a fast PNG encode (well under 100 ms for these sizes). A view that
+    names the artists its updates change draws only those (blitting) over a background drawn once.
     """
 
     def __init__(self, figsize=(8, 3), dpi=80):
@@ -29,12 +30,31 @@ class FigureImage:
         self.canvas = FigureCanvasAgg(self.figure)
         self.image = w.Image(format="png")
         self.renders = 0
+        self._changing, self._background = [], None
 
-    def freeze_layout(self) -> None:
+    def freeze_layout(self, changing=()) -> None:
+        """Lay the figure out once. ``changing``: the artists an update may change (lines, texts, an
+        axis whose limits move). Everything else is drawn once, as a cached background, and each
+        render restores it and draws only these, sorted by zorder (stable: pass them in the order the
+        axes lists its children, so that ties fall as in a full draw): the same picture (tested) at a
+        fraction of the text a full draw lays out."""
         self.figure.tight_layout()
+        self._changing = sorted(changing, key=lambda artist: artist.get_zorder())
+        for artist in self._changing:
+            artist.set_animated(True)  # a full draw leaves animated artists out
+        self._background = None
 
     def render(self) -> None:
-        self.canvas.draw()
+        if self._changing:
+            if self._background is None:
+                self.canvas.draw()
+                self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+            else:
+                self.canvas.restore_region(self._background)
+            for artist in self._changing:
+                self.figure.draw_artist(artist)
+        else:
+            self.canvas.draw()
         pixels = Image.frombuffer("RGBA", self.canvas.get_width_height(), self.canvas.buffer_rgba())
         buffer = io.BytesIO()
         pixels.save(buffer, format="png", compress_level=1)

@@ -126,7 +126,11 @@ class BanditExplorer(Shows):
                          xticks=[], yticks=[0, 0.5, 1])
         for axis in (self.ax_regret.xaxis, self.ax_regret.yaxis):  # few tick labels: text is most of a redraw
             axis.set_major_locator(MaxNLocator(5))
-        self.view.freeze_layout()
+        # What an update changes, in the order matplotlib lists an axes' children (a full draw sorts them by
+        # zorder, ties in that order); the frame is redrawn because the curves cross it. The axis labels and
+        # the testbed's axes stay in the background.
+        self.view.freeze_layout(changing=[*self.lines.values(), *self.ax_regret.spines.values(), self.ax_regret.xaxis,
+                                          self.ax_regret.yaxis, self.ax_regret.title, self.legend, *self.arm_bars])
         self.widget = w.VBox([w.HBox([self.epsilon, self.c]), w.HBox([self.horizon, self.runs, self.new_arms]),
                               self.note, self.view.image])
         self.update()
