@@ -106,6 +106,35 @@ def _pixels(view):
     return np.asarray(view.canvas.buffer_rgba()).copy()
 
 
+def _blitted_equals_full_draw(view):
+    blitted = _pixels(view)
+    for artist in view._changing:
+        artist.set_animated(False)
+    view.canvas.draw()
+    full = _pixels(view)
+    for artist in view._changing:
+        artist.set_animated(True)
+    return np.array_equal(blitted, full)
+
+
+def test_the_explorers_redraw_only_what_changed_and_the_picture_is_a_full_draws(mdp):
+    """The ε/τ explorer (both modes: fixed Q-values, and a Q-table whose state picks the scale) blits too."""
+    fixed = widgets.EpsilonTauExplorer()
+    for change in (lambda: setattr(fixed.tau, "value", 0.01), lambda: setattr(fixed.epsilon, "value", 0.9)):
+        change()
+        assert _blitted_equals_full_draw(fixed.view)
+    Q = np.random.default_rng(0).normal(size=mdp.T.shape) * np.linspace(0.1, 3, mdp.n_states)[:, None]
+    table = widgets.EpsilonTauExplorer(Q=Q, mdp=mdp)
+    for state in [option[1] for option in table.state.options[:4]]:
+        table.state.value = state
+        assert _blitted_equals_full_draw(table.view)
+    schedule = widgets.ScheduleExplorer(mdp, seeds=range(2))
+    for change in (lambda: setattr(schedule.budget, "value", 20_000), lambda: setattr(schedule.decay, "value", 5_000),
+                   lambda: setattr(schedule.budget, "value", 60_000)):
+        change()
+        assert _blitted_equals_full_draw(schedule.view)
+
+
 def test_the_bandit_explorer_draws_only_what_changed_and_the_picture_is_a_full_draws():
     """Its render restores a background drawn once and redraws only the changing artists (lines, legend,
     title, the regret axes' ticks, the bars); after any sequence of changes the picture must be, pixel for
@@ -115,14 +144,7 @@ def test_the_bandit_explorer_draws_only_what_changed_and_the_picture_is_a_full_d
     for change in (ex.new_arms.click, lambda: setattr(ex.c, "value", 3.0), lambda: setattr(ex.horizon, "value", 1200),
                    lambda: setattr(ex.epsilon, "value", 0.4), ex.new_arms.click):
         change()
-        blitted = _pixels(ex.view)
-        for artist in ex.view._changing:
-            artist.set_animated(False)
-        ex.view.canvas.draw()
-        full = _pixels(ex.view)
-        for artist in ex.view._changing:
-            artist.set_animated(True)
-        assert np.array_equal(blitted, full)
+        assert _blitted_equals_full_draw(ex.view)
 
 
 def test_bandit_arguments_are_checked():

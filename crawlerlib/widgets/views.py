@@ -62,11 +62,16 @@ class EpsilonTauExplorer(Shows):
         for ax in self.axes:
             ax.set_xticks(x, self.labels, fontsize=7, rotation=30)
         self.axes[0].set_title("Q-values", fontsize=9)
-        self.axes[0].axhline(0, color="k", lw=0.5)
+        zero = self.axes[0].axhline(0, color="k", lw=0.5)
         for ax in self.axes[1:]:
             ax.set_ylim(0, 1)
+        for ax in self.axes:
+            ax.set_axisbelow(True)  # grid and ticks behind the bars, as bar charts draw them
         self.titles = [ax.set_title("\n", fontsize=9) for ax in self.axes[1:]]
-        self.view.freeze_layout()
+        # What an update changes (the Q panel's scale moves with the state), and what lies on the bars' edges
+        # (the zero line, the frames), redrawn over a background that holds the rest: the rotated tick labels.
+        self.view.freeze_layout(changing=[self.axes[0].yaxis, *[bar for bars in self.bars for bar in bars], zero,
+                                          *[spine for ax in self.axes for spine in ax.spines.values()], *self.titles])
         self.tau.observe(lambda _: self.update(), names="value")
         self.epsilon.observe(lambda _: self.update(), names="value")
         self.widget = w.VBox([w.HBox(controls), self.view.image])
@@ -253,11 +258,14 @@ class ScheduleExplorer(Shows):
         self.view = FigureImage(figsize=(8, 3))
         self.ax = self.view.figure.subplots()
         (self.line,) = self.ax.plot([], [], color="#1f77b4", label=f"median of {len(self.seeds)} seeds")
-        self.ax.axhline(self.v_star, color="#2ca02c", ls="--", label=f"v* = {self.v_star:.3f}")
+        optimum = self.ax.axhline(self.v_star, color="#2ca02c", ls="--", label=f"v* = {self.v_star:.3f}")
         self.decay_line = self.ax.axvline(0, color="k", lw=0.8, alpha=0.6, label="ε reaches 0.05")
         self.ax.set(ylim=(-0.02, 1.0), xlabel="training step", ylabel=f"velocity (trailing {metrics.WINDOW})")
-        self.ax.legend(loc="upper left", fontsize=8)
-        self.view.freeze_layout()
+        legend = self.ax.legend(loc="upper left", fontsize=8)
+        # what an update changes (the curve, the decay marker, the step axis) and what is drawn over them
+        # (the v* line, the frame, the legend), in the axes' order; the velocity axis stays in the background
+        self.view.freeze_layout(changing=[self.line, optimum, self.decay_line, *self.ax.spines.values(), self.ax.xaxis,
+                                          legend])
         self.widget = w.VBox([w.HBox([self.budget, self.decay]), self.summary, self.view.image])
         self.update()
 
