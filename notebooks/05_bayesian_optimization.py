@@ -242,7 +242,7 @@ plt.show()
 # One search is one draw: its top 10 are not ten independent votes. So we repeat the 7-D search
 # twice more, on independent random streams, and count rising α among the top 10 of all three.
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 def repeat_search7(k):
     """The 7-D search again, on the k-th independent stream (its own evaluation seeds and BO seed)."""
     return hpo.bayes_opt(lambda p: max_v(seeds(3, start=50 + 3 * k), **recipe(p)).mean(), bounds7,

@@ -104,12 +104,12 @@ assert same_step
 # hyperparameter is multiplied by 0.8 or 1.25 (γ through 1 − γ). Every member keeps its own robot:
 # its own posture in the world, whatever it copies.
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 variants = {"baseline": "Baseline (copy Q + hyperparameters)", "pure": "Pure (hyperparameters only)",
             "multi": "Multi-seed (3 sub-agents per member)", "long": "Long (3× the budget)"}
 runs = {v: hpo.pbt_runs(mdp, v, REPEATS, progress=True, **SETTINGS) for v in ("baseline", "pure")}  # 10 runs each
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 runs["multi"] = hpo.pbt_runs(mdp, "multi", REPEATS, progress=True, **SETTINGS)  # one variant a cell: a few seconds each
 
 # %% slideshow={"slide_type": "subslide"}

@@ -282,7 +282,7 @@ plt.show()
 #
 # The two windows left, 10 and 200, for the DQN (tabular trained with all four in section 2).
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 deep[10] = agents.dqn(**DQN, reward_window=10)
 
 # %% slideshow={"slide_type": "subslide"}

@@ -337,10 +337,10 @@ assert exercises.last("14.2").passed  # the instructor edition's solution passes
 # bound a failure rate: 50 more seeds first (R-MAX's 10,000 steps are cheap), then an exact binomial
 # interval for the share of seeds that fall short.
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 more_rmax = [experiments.FULL_ARC[6].run(mdp, seeds(25, start=100), progress=True)]  # seeds 100–124
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 more_rmax.append(experiments.FULL_ARC[6].run(mdp, seeds(25, start=125), progress=True))  # seeds 125–149
 rmax_more = np.concatenate([metrics.max_velocity(r.rewards) for r in more_rmax])
 

@@ -151,7 +151,7 @@ display(Markdown(" ".join(
 # every new pair makes it the slowest); every score as a percentage of
 # the *slippery* optimum, the gain at that p.
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 LEARNERS = {
     "Q-learning": lambda m: agents.q_learning(m, 100_000, seeds=seeds(10), alpha=0.5, gamma=0.99),
     "Dyna-Q n = 50": lambda m: agents.dyna_q(m, 30_000, seeds=seeds(10), n_planning=50, alpha=0.5, gamma=0.99),
@@ -171,10 +171,10 @@ def train_learners(slips):
 
 train_learners(SLIPS[:1])  # one slip per cell, so that each cell runs in a couple of seconds
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 train_learners(SLIPS[1:2])
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 train_learners(SLIPS[2:3])
 
 # %% slideshow={"slide_type": "subslide"}

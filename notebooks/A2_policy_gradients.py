@@ -166,7 +166,7 @@ display(Markdown(f"{clipped} of the 200 steps are clipped and give no gradient. 
 # own and none of the acts tuned it, so each agent gets a sweep over four step sizes on 3 tuning seeds;
 # the best is then run on 10 fresh seeds, beside Q-learning with act 9's recipe (α = 0.5, γ = 0.99).
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 BUDGET, STEP_SIZES = 50_000, (0.05, 0.2, 0.5, 2.0)
 PG_AGENTS = {"REINFORCE, one-hot": (agents.reinforce, "one_hot"), "REINFORCE, angle bumps": (agents.reinforce, "angles"),
              "PPO, one-hot": (agents.ppo, "one_hot"), "PPO, angle bumps": (agents.ppo, "angles")}
@@ -265,12 +265,22 @@ display(Markdown(
        "cannot leave, because near it every direction looks worse. Q-learning's ε keeps trying every move, and its "
        "values, unlike a policy's probabilities, remember that a costly move led somewhere better." if stuck else "")))
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 big = CrawlerMDP()
 v_big = planning.max_mean_cycle(big)
 few = seeds(5)
-big_runs = {name: PG_AGENTS[name][0](big, 100_000, few, features=PG_AGENTS[name][1], lr=best_lr[name], progress=True)
-            for name in ("REINFORCE, one-hot", "PPO, one-hot")}
+big_runs = {}
+
+
+def train_big(name):
+    """A policy-gradient agent on the 1,872-state crawler (an agent a cell: a few seconds each)."""
+    big_runs[name] = PG_AGENTS[name][0](big, 100_000, few, features=PG_AGENTS[name][1], lr=best_lr[name], progress=True)
+
+
+train_big("REINFORCE, one-hot")
+
+# %% slideshow={"slide_type": "subslide"}
+train_big("PPO, one-hot")
 big_runs["random moves (ε = 1)"] = agents.q_learning(big, 100_000, few, alpha=0.5, gamma=0.99,
                                                      epsilon=agents.schedules.constant(1.0))
 big_runs["Q-learning"] = agents.q_learning(big, 100_000, few, alpha=0.5, gamma=0.99)
@@ -411,15 +421,26 @@ for name in tqdm(classic.TASKS, desc="step-size sweeps", leave=False):
 display(Markdown("Step sizes chosen: " + ", ".join(f"{learner} on {name}: {lr}" for (name, learner), lr in gym_best_lr.items())
                  + "."))
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 PG_SEEDS = seeds(5)
-pg_runs = {(name, learner): train(name, EPISODES, PG_SEEDS, lr=gym_best_lr[name, learner], action_repeat=REPEAT[name])
-           for name, learner in tqdm([(n, k) for n in classic.TASKS for k in PG_LEARNERS], desc="REINFORCE and PPO", leave=False)
-           for train in [PG_LEARNERS[learner][0]]}
+pg_runs = {}
+
+
+def train_everywhere(learner):
+    """One learner on every task at its chosen step sizes (a learner a cell: a few seconds each)."""
+    for name in tqdm(classic.TASKS, desc=f"{learner} on each task", leave=False):
+        pg_runs[name, learner] = PG_LEARNERS[learner][0](name, EPISODES, PG_SEEDS, lr=gym_best_lr[name, learner],
+                                                         action_repeat=REPEAT[name])
+
+
+train_everywhere("REINFORCE")
+
+# %% slideshow={"slide_type": "subslide"}
+train_everywhere("PPO")
 rows = ["| task | learner | return, first 100 episodes | return, last 100 episodes | episodes that ended early (all 1,000) |",
         "| --- | --- | ---: | ---: | ---: |"]
-for (name, learner), r in pg_runs.items():
-    limit = -classic.TASKS[name].max_steps
+for name, learner in [(name, learner) for name in classic.TASKS for learner in PG_LEARNERS]:
+    r, limit = pg_runs[name, learner], -classic.TASKS[name].max_steps
     rows.append(f"| {name} | {learner} | {np.median(r.returns[:, :100].mean(axis=1)):.0f} | "
                 f"{np.median(r.returns[:, -100:].mean(axis=1)):.0f} | {100 * (r.returns > limit).mean():.1f} % |")
 display(Markdown("Medians of 5 seeds:\n\n" + "\n".join(rows)))

@@ -140,7 +140,7 @@ assert exercises.last("A3.1").passed  # the instructor edition's solution passes
 # * the **learned model where unseen**, the observed outcome where seen (what the agents below use);
 # * the **table of what was seen** and nothing else: an unseen pair is assumed to stay put and pay 0.
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 SIZES = (300, 1000, 3000, 10_000)
 errors, planned, believed, models = {}, {}, {}, {}
 for size in tqdm(SIZES, desc="data sizes", leave=False):
@@ -241,18 +241,18 @@ display(Markdown(
 # Beside them, 24,000 real steps each, 5 seeds: R-MAX with its exact table (m = 1, the tuned R_max = 1
 # of act 14), act 10's DQN on angle features, and tabular Q-learning.
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 BUDGET = 24_000
 loop = {use: wm.model_based(crawler, BUDGET, SEEDS, use=use, round_steps=3000, fit_steps=200, trust_seen=True,
                             progress=True) for use in ("plan",)}
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 loop["dyna"] = wm.model_based(crawler, BUDGET, SEEDS, use="dyna", round_steps=3000, fit_steps=200, trust_seen=True,
                               progress=True)
 baselines = {"R-MAX (exact table)": agents.r_max(crawler, BUDGET, SEEDS, r_max=1.0, m=1),
              "Q-learning": agents.q_learning(crawler, BUDGET, SEEDS, alpha=0.5, gamma=0.99)}
 
-# %% slideshow={"slide_type": "subslide"}
+# %% slideshow={"slide_type": "-"}
 baselines["DQN (angles)"] = agents.dqn(crawler, BUDGET, SEEDS, progress=True)
 
 # %% slideshow={"slide_type": "subslide"}

@@ -8,6 +8,8 @@ The rules, so that each act presents as a talk of 12–30 slides with its widget
   exercise's task right after the text that sets it up, which is revealed on that slide (a fragment);
 * a code cell that shows something (a figure, a table, a widget, computed prose) gets a
   sub-slide of its own, so the output has the screen;
+* a code cell whose only output is a progress bar (it trains; a later cell shows what it found)
+  continues the slide before it, so splitting a long computation into cells adds no slides;
 * a code cell that shows nothing (set-up, definitions, saving), and every assertion cell, is
   skipped: present after **Run All**, as the instructor's guide says.
 
@@ -17,6 +19,7 @@ so run the notebooks first. ``tests/test_slides.py`` checks the result on the co
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
@@ -31,6 +34,14 @@ def is_assertions(cell) -> bool:
     return bool(lines) and all(line.startswith("assert") or line.startswith(("and ", "or ", ")")) for line in lines)
 
 
+def only_progress(executed) -> bool:
+    """Whether every output of the executed cell is a tqdm bar: a widget whose plain-text fallback
+    reads like "label:  40%|████   | 2/5 [...]" (the benchmark recognises bars the same way)."""
+    outputs = executed.get("outputs", []) if executed is not None else []
+    return bool(outputs) and all("application/vnd.jupyter.widget-view+json" in o.get("data", {})
+                                 and re.search(r"\d+/\d+ \[", "".join(o["data"].get("text/plain", ""))) for o in outputs)
+
+
 def slide_type(cell, executed, first: bool, previous=None) -> str:
     if cell.cell_type == "markdown":
         heading = cell.source.lstrip()
@@ -41,7 +52,7 @@ def slide_type(cell, executed, first: bool, previous=None) -> str:
         return "subslide"
     if is_assertions(cell) or not (executed is not None and executed.get("outputs")):
         return "skip"
-    return "subslide"
+    return "-" if only_progress(executed) else "subslide"
 
 
 def apply(source: Path) -> dict:
