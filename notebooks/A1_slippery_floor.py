@@ -363,7 +363,7 @@ def train_maze(episodes_n, alpha, epsilon, seed_value):
 same = np.array_equal(maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0]), train_maze(60, 0.6, 0.5, seed(5)))
 SETTINGS = {"ε 0.05, α 0.1": (0.1, 0.05), "ε 0.5, α 0.1": (0.1, 0.5), "ε 0.05, α 0.6": (0.6, 0.05)}
 late_swing = {name: np.array([train_maze(1500, alpha, eps, k)[-300:].std() for k in seeds(100)])
-              for name, (alpha, eps) in SETTINGS.items()}
+              for name, (alpha, eps) in tqdm(SETTINGS.items(), desc="100 seeds a setting", leave=False)}
 display(Markdown(f"Plain Python and jitted, 60 episodes from the same seed: {'the same returns' if same else 'DIFFERENT returns'}. "
                  "Standard deviation of the return over the last 300 episodes (median of 100 seeds): "
                  + ", ".join(f"{name}: **{np.median(v):.2f}**" for name, v in late_swing.items()) + "."))
