@@ -273,7 +273,7 @@ big_runs = {}
 
 
 def train_big(name):
-    """A policy-gradient agent on the 1,872-state crawler (an agent a cell: a few seconds each)."""
+    """A policy-gradient agent on the acts' crawler (an agent a cell: a few seconds each)."""
     big_runs[name] = PG_AGENTS[name][0](big, 100_000, few, features=PG_AGENTS[name][1], lr=best_lr[name], progress=True)
 
 

@@ -142,11 +142,11 @@ def _code_cells(notebook: Path) -> list:
 
 def _shows_progress(notebook: Path, cell: int) -> bool:
     """Whether code cell ``cell`` of the executed ``notebook`` displayed a tqdm progress bar."""
+    from slides import is_progress_bar  # beside this script: the slides' rules recognise a bar the same way
+
     code = _code_cells(notebook)
     outputs = code[cell]["outputs"] if cell < len(code) else []
-    # a tqdm bar in a notebook is a widget whose plain-text fallback reads like "label:  40%|████   | 2/5 [...]"
-    return any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
-               and re.search(r"\d+/\d+ \[", "".join(o["data"].get("text/plain", ""))) for o in outputs)
+    return any(is_progress_bar(o) for o in outputs)
 
 
 if __name__ == "__main__":

@@ -34,12 +34,17 @@ def is_assertions(cell) -> bool:
     return bool(lines) and all(line.startswith("assert") or line.startswith(("and ", "or ", ")")) for line in lines)
 
 
+def is_progress_bar(output) -> bool:
+    """Whether an executed cell's output is a tqdm bar: a widget whose plain-text fallback reads like
+    "label:  40%|████   | 2/5 [...]" (the benchmark asks this too)."""
+    data = output.get("data", {})
+    return "application/vnd.jupyter.widget-view+json" in data and bool(re.search(r"\d+/\d+ \[", "".join(data.get("text/plain", ""))))
+
+
 def only_progress(executed) -> bool:
-    """Whether every output of the executed cell is a tqdm bar: a widget whose plain-text fallback
-    reads like "label:  40%|████   | 2/5 [...]" (the benchmark recognises bars the same way)."""
+    """Whether every output of the executed cell is a progress bar."""
     outputs = executed.get("outputs", []) if executed is not None else []
-    return bool(outputs) and all("application/vnd.jupyter.widget-view+json" in o.get("data", {})
-                                 and re.search(r"\d+/\d+ \[", "".join(o["data"].get("text/plain", ""))) for o in outputs)
+    return bool(outputs) and all(is_progress_bar(o) for o in outputs)
 
 
 def slide_type(cell, executed, first: bool, previous=None) -> str:

@@ -1,6 +1,19 @@
-"""Small hand-made models shared by the tests."""
+"""Small hand-made models shared by the tests, and a loader for the scripts they test."""
+
+import importlib.util
+from pathlib import Path
 
 import numpy as np
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+
+
+def load_script(name: str):
+    """``scripts/<name>.py`` as a module (the scripts are run, not installed)."""
+    spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 class TinyMDP:

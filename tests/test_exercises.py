@@ -5,13 +5,13 @@ diagnosis. The student edition holds no solution code.
 
 from __future__ import annotations
 
-import importlib.util
 import re
 from pathlib import Path
 
 import jupytext
 import numpy as np
 import pytest
+from helpers import load_script
 
 from crawlerlib import exercises, physics
 
@@ -20,10 +20,7 @@ CHECK = re.compile(r'exercises\.check\("(A?[\d.]+)",\s*(\w+)\)')
 
 
 def _student_module():
-    spec = importlib.util.spec_from_file_location("student", ROOT / "scripts" / "student.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("student")
 
 
 def _exercise_cells():

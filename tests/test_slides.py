@@ -28,19 +28,11 @@ def test_every_cell_has_a_slide_type_and_the_talk_has_a_sane_length(source):
             assert kind == "slide", f"a section does not open a slide: {text[:60]!r}"
 
 
-def _slides_module():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("slides", ROOT / "scripts" / "slides.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_a_cell_that_only_shows_a_progress_bar_continues_the_slide_before_it():
     import nbformat
+    from helpers import load_script
 
-    slides = _slides_module()
+    slides = load_script("slides")
     bar = {"output_type": "display_data", "metadata": {},
            "data": {"application/vnd.jupyter.widget-view+json": {"model_id": "x", "version_major": 2, "version_minor": 0},
                     "text/plain": "PBT long:  40%|████      | 4/10 [00:01<00:01,  3.9run/s]"}}
