@@ -19,6 +19,8 @@ import sys
 import time
 from pathlib import Path
 
+import machine  # beside this script
+
 from crawlerlib import CrawlerMDP, agents, metrics, planning
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -103,12 +105,13 @@ def main() -> int:
     if args.notebooks:
         sys.stdout.flush()
         subprocess.run([sys.executable, str(ROOT / "scripts" / "notebooks.py"), "run"], check=True)
-    report_cells(ROOT / "build" / "executed" / "cell_timings.json")
+    report_cells(ROOT / "build" / "executed" / "cell_timings.json", probe_now=machine.probe_ms())
     return 0
 
 
-def report_cells(path: Path) -> None:
-    """Per-notebook totals and the slowest ten cells, from the timings the last notebook run wrote."""
+def report_cells(path: Path, probe_now: float | None = None) -> None:
+    """Per-notebook totals and the slowest ten cells, from the timings the last notebook run wrote,
+    and how fast the machine was while the acts ran (``machine.json`` beside them) against ``probe_now``."""
     import json
 
     if not path.exists():
@@ -121,6 +124,14 @@ def report_cells(path: Path) -> None:
     for name, total in {**acts, **appendices}.items():
         print(f"  {name:<34} {total:6.1f} s   slowest cell {max(c['seconds'] for c in cells[name]):5.1f} s")
     print(f"  {'all acts':<34} {sum(acts.values()):6.1f} s")
+    readings = path.with_name("machine.json")
+    during = machine.summarize(json.loads(readings.read_text()), acts) if readings.exists() else None
+    if during:
+        speed = "" if not probe_now else (f"; now {probe_now:.1f} ms, a ratio of {during['probe_ms'] / probe_now:.2f} "
+                                          "(above 1: the machine was slower during the build)")
+        stolen = during["steal_percent"]
+        steal = "no steal accounting" if stolen is None else f"the host stole {stolen:.1f} % of the CPU time"
+        print(f"  the machine while the acts ran: CPU probe {during['probe_ms']:.1f} ms (median){speed}; {steal}")
     print("  slowest ten cells:")
     ranked = sorted(((c["seconds"], name, c["cell"], c["first_line"]) for name, rows in cells.items() for c in rows), reverse=True)
     for seconds, name, cell, first_line in ranked[:10]:

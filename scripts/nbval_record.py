@@ -6,7 +6,9 @@ of the session writes
 
 * ``build/executed/<notebook>.ipynb``: the executed notebook (what the static site is built from);
 * ``build/executed/timings.json``: seconds per notebook;
-* ``build/executed/cell_timings.json``: seconds per code cell, with the cell's first line.
+* ``build/executed/cell_timings.json``: seconds per code cell, with the cell's first line;
+* ``build/executed/machine.json``: per notebook, how fast the machine was while it ran (a CPU probe
+  taken before its first cell, and the CPU time the host stole during its cells; see ``machine.py``).
 
 Load it with ``-p nbval_record`` (``scripts/`` on ``PYTHONPATH``); ``scripts/notebooks.py test``
 does. A notebook any of whose cells failed is still written, with the error output.
@@ -19,6 +21,7 @@ import os
 import time
 from pathlib import Path
 
+import machine  # beside this plugin
 import nbformat
 import pytest
 
@@ -27,6 +30,7 @@ _BASE = os.environ.get("CRAWLERLIB_SEED_BASE", "0")
 OUT = Path(__file__).resolve().parents[1] / "build" / ("executed" if _BASE in ("", "0") else f"seeds-{_BASE}/executed")
 
 _files: dict = {}  # IPyNbFile -> [(cell, seconds), ...] in execution order
+_machine: dict = {}  # IPyNbFile -> {"probe_ms", "start", "end"}: the machine's readings around its cells
 
 
 def _is_nbval_cell(item) -> bool:
@@ -38,9 +42,12 @@ def pytest_runtest_call(item):
     if not _is_nbval_cell(item):
         yield
         return
+    if item.parent not in _machine:  # before the notebook's first cell, outside its timing
+        _machine[item.parent] = {"probe_ms": machine.probe_ms(), "start": machine.cpu_ticks()}
     started = time.perf_counter()
     yield
     seconds = time.perf_counter() - started
+    _machine[item.parent]["end"] = machine.cpu_ticks()
     entry = _files.setdefault(item.parent, [])
     cell = item.cell
     outputs = []
@@ -61,15 +68,18 @@ def pytest_sessionfinish(session):
     if not _files:
         return
     OUT.mkdir(parents=True, exist_ok=True)
-    timings, cells = {}, {}
+    timings, cells, readings = {}, {}, {}
     for nb_file, entry in _files.items():
         stem = Path(str(nb_file.fspath)).stem
         nbformat.write(nb_file.nb, OUT / f"{stem}.ipynb")
         timings[stem] = round(sum(s for _, s in entry), 3)
         cells[stem] = [{"cell": i, "seconds": round(s, 3), "first_line": (c.source.strip().splitlines() or [""])[0][:80]}
                        for i, (c, s) in enumerate(entry)]
+        reading = _machine[nb_file]
+        (steal0, total0), (steal1, total1) = reading["start"], reading["end"]
+        readings[stem] = {"probe_ms": reading["probe_ms"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
     # a run of some notebooks keeps the others' earlier timings
-    for name, new in (("timings.json", timings), ("cell_timings.json", cells)):
+    for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
         path = OUT / name
         old = json.loads(path.read_text()) if path.exists() else {}
         path.write_text(json.dumps(dict(sorted((old | new).items())), indent=2))

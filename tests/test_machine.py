@@ -1,0 +1,64 @@
+"""The machine's readings around a build (scripts/machine.py) and the benchmark's report of them."""
+
+import json
+
+import pytest
+from helpers import SCRIPTS, load_script
+
+machine = load_script("machine")
+
+STAT = """cpu  4834637 43717 455905 6259336 19431 0 8321 34544 0 0
+cpu0 2417318 21858 227952 3129668 9715 0 4160 17272 0 0
+intr 123
+"""
+
+
+def test_cpu_ticks_reads_the_steal_column_and_the_total_of_the_first_eight():
+    steal, total = machine.cpu_ticks(STAT)
+    assert steal == 34544
+    assert total == 4834637 + 43717 + 455905 + 6259336 + 19431 + 0 + 8321 + 34544
+
+
+@pytest.mark.parametrize("text", ["", "intr 1 2 3\n", "cpu 1 2 3\n"])
+def test_cpu_ticks_of_a_missing_or_malformed_table_is_zero_not_an_error(text):
+    assert machine.cpu_ticks(text) == (0, 0)
+
+
+def test_cpu_ticks_of_this_machine_grow():
+    steal0, total0 = machine.cpu_ticks()
+    machine.probe_ms()
+    steal1, total1 = machine.cpu_ticks()
+    assert steal1 >= steal0 and total1 >= total0
+
+
+def test_the_probe_is_a_positive_number_of_milliseconds():
+    assert 0 < machine.probe_ms() < 10_000
+
+
+def test_summarize_takes_the_median_probe_and_the_steal_share_of_all_ticks():
+    readings = {"01_a": {"probe_ms": 7.0, "steal_ticks": 10, "ticks": 100},
+                "02_b": {"probe_ms": 9.0, "steal_ticks": 0, "ticks": 300},
+                "03_c": {"probe_ms": 8.0, "steal_ticks": 30, "ticks": 100},
+                "A1_x": {"probe_ms": 100.0, "steal_ticks": 500, "ticks": 500}}
+    assert machine.summarize(readings, ["01_a", "02_b", "03_c"]) == {"notebooks": 3, "probe_ms": 8.0, "steal_percent": 8.0}
+    assert machine.summarize(readings, ["01_a", "02_b"])["probe_ms"] == 8.0  # an even count: the mean of the middle two
+    assert machine.summarize(readings, ["99_missing"]) is None
+    no_time = {"01_a": {"probe_ms": 7.0, "steal_ticks": 0, "ticks": 0}}
+    assert machine.summarize(no_time, ["01_a"])["steal_percent"] is None
+
+
+def test_the_benchmark_reports_the_machine_beside_the_acts_total(tmp_path, monkeypatch, capsys):
+    monkeypatch.syspath_prepend(str(SCRIPTS))
+    bench = load_script("bench")
+    monkeypatch.setattr(bench, "ROOT", tmp_path)
+    cells = {"01_a": [{"cell": 0, "seconds": 50.0, "first_line": "x = 1"}],
+             "02_b": [{"cell": 0, "seconds": 45.0, "first_line": "y = 2"}]}
+    readings = {"01_a": {"probe_ms": 9.0, "steal_ticks": 5, "ticks": 100},
+                "02_b": {"probe_ms": 9.0, "steal_ticks": 15, "ticks": 100}}
+    (tmp_path / "cell_timings.json").write_text(json.dumps(cells))
+    (tmp_path / "machine.json").write_text(json.dumps(readings))
+    bench.report_cells(tmp_path / "cell_timings.json", probe_now=6.0)
+    out = capsys.readouterr().out
+    assert "all acts" in out and "95.0 s" in out
+    assert "CPU probe 9.0 ms (median)" in out and "now 6.0 ms, a ratio of 1.50" in out
+    assert "the host stole 10.0 % of the CPU time" in out
