@@ -27,13 +27,18 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo "$want" > "$stamp"
 fi
 # The environment's JupyterLab opens the course's .py notebooks as notebooks on double-click
-# (jupytext's viewer as the default for Python files), instead of as plain scripts.
+# (jupytext's viewer as the default for Python files), instead of as plain scripts; and it does not
+# ask, over the first slide of a class, whether to fetch Jupyter's news (the course runs offline).
 lab_settings="$VENV/share/jupyter/lab/settings"
 mkdir -p "$lab_settings"
 cat > "$lab_settings/overrides.json" <<'JSON'
 {
   "@jupyterlab/docmanager-extension:plugin": {
     "defaultViewers": {"python": "Jupytext Notebook"}
+  },
+  "@jupyterlab/apputils-extension:notification": {
+    "fetchNews": "false",
+    "checkForUpdates": false
   }
 }
 JSON

@@ -59,6 +59,8 @@ def test_act3_presents_as_slides_with_a_live_tau_slider(browser, jupyter_lab_on_
         image = current.locator(".widget-image").first
         image.wait_for(timeout=20_000)
         assert (image.bounding_box() or {}).get("height", 0) > 50, "the explorer's picture is on its slide"
+        # the set-up answers JupyterLab's "fetch the news?" question (scripts/_env.sh): no toast over the slides
+        assert page.get_by_text("Would you like to get notified").count() == 0, "JupyterLab's news prompt is showing"
         ARTIFACTS.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(ARTIFACTS / "act3_slides_explorer.png"))
         before = image.get_attribute("src")
