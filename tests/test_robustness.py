@@ -117,6 +117,12 @@ LONG_RUNS = {
     "dqn": "agents.dqn(mdp, budget=10_000_000, seeds=[0, 1])",
     "sweep": "hpo.sweep(mdp, [dict(budget=50_000_000, exploration='boltzmann', tau=0.5)] * 4, seeds=[0, 1], progress=False)",
     "classic_q_learning": "classic.q_learning('Acrobot-v1', 1_000_000, seeds=[0, 1])",
+    # the in-class cells of acts 5 and 6 and of appendices A2 and A3
+    "bayes_opt": "hpo.bayes_opt(lambda p: agents.q_learning(mdp, 100_000_000, seeds=[0, 1], alpha=p['a']).rewards.mean(), "
+                 "{'a': (0.1, 1.0)}, n_init=3, n_iter=3)",
+    "pbt_runs": "hpo.pbt_runs(mdp, 'pure', seeds=[0, 1, 2, 3], members=16, budget=50_000_000, interval=5_000)",
+    "ppo": "agents.ppo(mdp, 100_000_000, seeds=[0, 1])",
+    "world_model": "world_model.model_based(mdp, 10_000_000, [0, 1], use='dyna', round_steps=3000, fit_steps=200)",
 }
 
 
@@ -125,6 +131,7 @@ def test_ctrl_c_stops_a_long_run_within_two_seconds(name):
     script = textwrap.dedent(f"""
         import sys
         from crawlerlib import CrawlerMDP, agents, classic, hpo
+        from crawlerlib.agents import world_model
         mdp = CrawlerMDP()
         agents.q_learning(mdp, budget=2000, seeds=[0], exploration='boltzmann', tau=0.5)   # compile first
         agents.dyna_q(mdp, budget=10, seeds=[0]); agents.r_max(mdp, budget=10, seeds=[0])
