@@ -110,34 +110,45 @@ def test_gym_options_and_actions_are_checked_not_coerced():
 
 # --- Ctrl-C ---------------------------------------------------------------------------------------
 
+# name → (a short call of the same code, which compiles it or loads it from numba's cache; the long run).
+# The short call matters on a fresh clone: a signal that arrives while LLVM compiles is handled only
+# when the compilation returns, seconds later, which is not what this test is about.
 LONG_RUNS = {
-    "q_learning": "agents.q_learning(mdp, budget=200_000_000, seeds=[0], exploration='boltzmann', tau=0.5)",
-    "dyna_q": "agents.dyna_q(mdp, budget=100_000, seeds=[0, 1], n_planning=1_000_000)",
-    "r_max": "agents.r_max(mdp, budget=100_000, seeds=[0], sweeps=10_000_000, tol=0.0)",
-    "dqn": "agents.dqn(mdp, budget=10_000_000, seeds=[0, 1])",
-    "sweep": "hpo.sweep(mdp, [dict(budget=50_000_000, exploration='boltzmann', tau=0.5)] * 4, seeds=[0, 1], progress=False)",
-    "classic_q_learning": "classic.q_learning('Acrobot-v1', 1_000_000, seeds=[0, 1])",
+    "q_learning": ("agents.q_learning(mdp, budget=2000, seeds=[0], exploration='boltzmann', tau=0.5)",
+                   "agents.q_learning(mdp, budget=200_000_000, seeds=[0], exploration='boltzmann', tau=0.5)"),
+    "dyna_q": ("agents.dyna_q(mdp, budget=10, seeds=[0])",
+               "agents.dyna_q(mdp, budget=100_000, seeds=[0, 1], n_planning=1_000_000)"),
+    "r_max": ("agents.r_max(mdp, budget=10, seeds=[0])",
+              "agents.r_max(mdp, budget=100_000, seeds=[0], sweeps=10_000_000, tol=0.0)"),
+    "dqn": ("agents.dqn(mdp, budget=600, seeds=[0], warmup=100)", "agents.dqn(mdp, budget=10_000_000, seeds=[0, 1])"),
+    "sweep": ("hpo.sweep(mdp, [dict(budget=2000, exploration='boltzmann', tau=0.5)], seeds=[0], progress=False)",
+              "hpo.sweep(mdp, [dict(budget=50_000_000, exploration='boltzmann', tau=0.5)] * 4, seeds=[0, 1], progress=False)"),
+    "classic_q_learning": ("classic.q_learning('Acrobot-v1', 1, seeds=[0])",
+                           "classic.q_learning('Acrobot-v1', 1_000_000, seeds=[0, 1])"),
     # the in-class cells of acts 5 and 6 and of appendices A2 and A3
-    "bayes_opt": "hpo.bayes_opt(lambda p: agents.q_learning(mdp, 100_000_000, seeds=[0, 1], alpha=p['a']).rewards.mean(), "
-                 "{'a': (0.1, 1.0)}, n_init=3, n_iter=3)",
-    "pbt_runs": "hpo.pbt_runs(mdp, 'pure', seeds=[0, 1, 2, 3], members=16, budget=50_000_000, interval=5_000)",
-    "ppo": "agents.ppo(mdp, 100_000_000, seeds=[0, 1])",
-    "world_model": "world_model.model_based(mdp, 10_000_000, [0, 1], use='dyna', round_steps=3000, fit_steps=200)",
+    "bayes_opt": ("hpo.bayes_opt(lambda p: agents.q_learning(mdp, 2000, seeds=[0], alpha=p['a']).rewards.mean(), "
+                  "{'a': (0.1, 1.0)}, n_init=2, n_iter=1)",
+                  "hpo.bayes_opt(lambda p: agents.q_learning(mdp, 100_000_000, seeds=[0, 1], alpha=p['a']).rewards.mean(), "
+                  "{'a': (0.1, 1.0)}, n_init=3, n_iter=3)"),
+    "pbt_runs": ("hpo.pbt_runs(mdp, 'pure', seeds=[0], members=4, budget=2_000, interval=1_000)",
+                 "hpo.pbt_runs(mdp, 'pure', seeds=[0, 1, 2, 3], members=16, budget=50_000_000, interval=5_000)"),
+    "ppo": ("agents.ppo(mdp, 512, seeds=[0])", "agents.ppo(mdp, 100_000_000, seeds=[0, 1])"),
+    "world_model": ("world_model.model_based(mdp, 3000, [0], use='dyna', round_steps=3000, fit_steps=20)",
+                    "world_model.model_based(mdp, 10_000_000, [0, 1], use='dyna', round_steps=3000, fit_steps=200)"),
 }
 
 
 @pytest.mark.parametrize("name", sorted(LONG_RUNS))
 def test_ctrl_c_stops_a_long_run_within_two_seconds(name):
+    short, long = LONG_RUNS[name]
     script = textwrap.dedent(f"""
         import sys
         from crawlerlib import CrawlerMDP, agents, classic, hpo
         from crawlerlib.agents import world_model
         mdp = CrawlerMDP()
-        agents.q_learning(mdp, budget=2000, seeds=[0], exploration='boltzmann', tau=0.5)   # compile first
-        agents.dyna_q(mdp, budget=10, seeds=[0]); agents.r_max(mdp, budget=10, seeds=[0])
-        classic.q_learning('Acrobot-v1', 1, seeds=[0])
+        {short}
         print("started", flush=True)
-        {LONG_RUNS[name]}
+        {long}
         print("finished", flush=True)
     """)
     process = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
