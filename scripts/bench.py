@@ -105,7 +105,8 @@ def main() -> int:
     if args.notebooks:
         sys.stdout.flush()
         subprocess.run([sys.executable, str(ROOT / "scripts" / "notebooks.py"), "run"], check=True)
-    report_cells(ROOT / "build" / "executed" / "cell_timings.json", probe_now=machine.probe_ms())
+    probe_now = machine.median(machine.probe() for _ in range(5))  # the build's figure is a median over notebooks
+    report_cells(ROOT / "build" / "executed" / "cell_timings.json", probe_now=probe_now)
     return 0
 
 
@@ -127,11 +128,12 @@ def report_cells(path: Path, probe_now: float | None = None) -> None:
     readings = path.with_name("machine.json")
     during = machine.summarize(json.loads(readings.read_text()), acts) if readings.exists() else None
     if during:
-        speed = "" if not probe_now else (f"; now {probe_now:.1f} ms, a ratio of {during['probe_ms'] / probe_now:.2f} "
-                                          "(above 1: the machine was slower during the build)")
+        speed = "" if not probe_now else (f"; now {probe_now:.1f}, a ratio of {during['probe'] / probe_now:.2f} "
+                                          "(below 1: the machine was slower during the build)")
         stolen = during["steal_percent"]
         steal = "no steal accounting" if stolen is None else f"the host stole {stolen:.1f} % of the CPU time"
-        print(f"  the machine while the acts ran: CPU probe {during['probe_ms']:.1f} ms (median){speed}; {steal}")
+        print(f"  the machine while the acts ran: Q-learning at {during['probe']:.1f} M steps/s (median over the acts){speed}; "
+              f"{steal}")
     print("  slowest ten cells:")
     ranked = sorted(((c["seconds"], name, c["cell"], c["first_line"]) for name, rows in cells.items() for c in rows), reverse=True)
     for seconds, name, cell, first_line in ranked[:10]:

@@ -7,8 +7,8 @@ of the session writes
 * ``build/executed/<notebook>.ipynb``: the executed notebook (what the static site is built from);
 * ``build/executed/timings.json``: seconds per notebook;
 * ``build/executed/cell_timings.json``: seconds per code cell, with the cell's first line;
-* ``build/executed/machine.json``: per notebook, how fast the machine was while it ran (a CPU probe
-  taken before its first cell, and the CPU time the host stole during its cells; see ``machine.py``).
+* ``build/executed/machine.json``: per notebook, how fast the machine was while it ran (Q-learning's
+  speed just before its first cell, and the CPU time the host stole during its cells; see ``machine.py``).
 
 Load it with ``-p nbval_record`` (``scripts/`` on ``PYTHONPATH``); ``scripts/notebooks.py test``
 does. A notebook any of whose cells failed is still written, with the error output.
@@ -30,7 +30,7 @@ _BASE = os.environ.get("CRAWLERLIB_SEED_BASE", "0")
 OUT = Path(__file__).resolve().parents[1] / "build" / ("executed" if _BASE in ("", "0") else f"seeds-{_BASE}/executed")
 
 _files: dict = {}  # IPyNbFile -> [(cell, seconds), ...] in execution order
-_machine: dict = {}  # IPyNbFile -> {"probe_ms", "start", "end"}: the machine's readings around its cells
+_machine: dict = {}  # IPyNbFile -> {"probe", "start", "end"}: the machine's readings around its cells
 
 
 def _is_nbval_cell(item) -> bool:
@@ -43,7 +43,7 @@ def pytest_runtest_call(item):
         yield
         return
     if item.parent not in _machine:  # before the notebook's first cell, outside its timing
-        _machine[item.parent] = {"probe_ms": machine.probe_ms(), "start": machine.cpu_ticks()}
+        _machine[item.parent] = {"probe": machine.probe(), "start": machine.cpu_ticks()}
     started = time.perf_counter()
     yield
     seconds = time.perf_counter() - started
@@ -77,7 +77,7 @@ def pytest_sessionfinish(session):
                        for i, (c, s) in enumerate(entry)]
         reading = _machine[nb_file]
         (steal0, total0), (steal1, total1) = reading["start"], reading["end"]
-        readings[stem] = {"probe_ms": reading["probe_ms"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
+        readings[stem] = {"probe": reading["probe"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
     # a run of some notebooks keeps the others' earlier timings
     for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
         path = OUT / name

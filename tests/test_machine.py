@@ -26,24 +26,29 @@ def test_cpu_ticks_of_a_missing_or_malformed_table_is_zero_not_an_error(text):
 
 def test_cpu_ticks_of_this_machine_grow():
     steal0, total0 = machine.cpu_ticks()
-    machine.probe_ms()
+    machine.probe()
     steal1, total1 = machine.cpu_ticks()
-    assert steal1 >= steal0 and total1 >= total0
+    assert steal1 >= steal0 and total1 > total0
 
 
-def test_the_probe_is_a_positive_number_of_milliseconds():
-    assert 0 < machine.probe_ms() < 10_000
+def test_the_probe_is_q_learning_speed_in_millions_of_steps_per_second():
+    assert 0.1 < machine.probe() < 1000  # tens of M steps/s on the course's machine
+
+
+def test_median_of_odd_and_even_counts():
+    assert machine.median([3, 1, 2]) == 2
+    assert machine.median([4, 1, 3, 2]) == 2.5
 
 
 def test_summarize_takes_the_median_probe_and_the_steal_share_of_all_ticks():
-    readings = {"01_a": {"probe_ms": 7.0, "steal_ticks": 10, "ticks": 100},
-                "02_b": {"probe_ms": 9.0, "steal_ticks": 0, "ticks": 300},
-                "03_c": {"probe_ms": 8.0, "steal_ticks": 30, "ticks": 100},
-                "A1_x": {"probe_ms": 100.0, "steal_ticks": 500, "ticks": 500}}
-    assert machine.summarize(readings, ["01_a", "02_b", "03_c"]) == {"notebooks": 3, "probe_ms": 8.0, "steal_percent": 8.0}
-    assert machine.summarize(readings, ["01_a", "02_b"])["probe_ms"] == 8.0  # an even count: the mean of the middle two
+    readings = {"01_a": {"probe": 50.0, "steal_ticks": 10, "ticks": 100},
+                "02_b": {"probe": 40.0, "steal_ticks": 0, "ticks": 300},
+                "03_c": {"probe": 45.0, "steal_ticks": 30, "ticks": 100},
+                "A1_x": {"probe": 1.0, "steal_ticks": 500, "ticks": 500}}
+    assert machine.summarize(readings, ["01_a", "02_b", "03_c"]) == {"notebooks": 3, "probe": 45.0, "steal_percent": 8.0}
+    assert machine.summarize(readings, ["01_a", "02_b"])["probe"] == 45.0  # an even count: the mean of the middle two
     assert machine.summarize(readings, ["99_missing"]) is None
-    no_time = {"01_a": {"probe_ms": 7.0, "steal_ticks": 0, "ticks": 0}}
+    no_time = {"01_a": {"probe": 50.0, "steal_ticks": 0, "ticks": 0}}
     assert machine.summarize(no_time, ["01_a"])["steal_percent"] is None
 
 
@@ -53,12 +58,12 @@ def test_the_benchmark_reports_the_machine_beside_the_acts_total(tmp_path, monke
     monkeypatch.setattr(bench, "ROOT", tmp_path)
     cells = {"01_a": [{"cell": 0, "seconds": 50.0, "first_line": "x = 1"}],
              "02_b": [{"cell": 0, "seconds": 45.0, "first_line": "y = 2"}]}
-    readings = {"01_a": {"probe_ms": 9.0, "steal_ticks": 5, "ticks": 100},
-                "02_b": {"probe_ms": 9.0, "steal_ticks": 15, "ticks": 100}}
+    readings = {"01_a": {"probe": 45.0, "steal_ticks": 5, "ticks": 100},
+                "02_b": {"probe": 45.0, "steal_ticks": 15, "ticks": 100}}
     (tmp_path / "cell_timings.json").write_text(json.dumps(cells))
     (tmp_path / "machine.json").write_text(json.dumps(readings))
-    bench.report_cells(tmp_path / "cell_timings.json", probe_now=6.0)
+    bench.report_cells(tmp_path / "cell_timings.json", probe_now=60.0)
     out = capsys.readouterr().out
     assert "all acts" in out and "95.0 s" in out
-    assert "CPU probe 9.0 ms (median)" in out and "now 6.0 ms, a ratio of 1.50" in out
+    assert "Q-learning at 45.0 M steps/s (median over the acts)" in out and "now 60.0, a ratio of 0.75" in out
     assert "the host stole 10.0 % of the CPU time" in out
