@@ -243,8 +243,8 @@ display(Markdown(
 
 # %% slideshow={"slide_type": "-"}
 BUDGET = 24_000
-loop = {use: wm.model_based(crawler, BUDGET, SEEDS, use=use, round_steps=3000, fit_steps=200, trust_seen=True,
-                            progress=True) for use in ("plan",)}
+loop = {"plan": wm.model_based(crawler, BUDGET, SEEDS, use="plan", round_steps=3000, fit_steps=200, trust_seen=True,
+                               progress=True)}
 
 # %% slideshow={"slide_type": "-"}
 loop["dyna"] = wm.model_based(crawler, BUDGET, SEEDS, use="dyna", round_steps=3000, fit_steps=200, trust_seen=True,

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import functools
 import re
+import statistics
 import subprocess
 import sys
 import time
@@ -105,7 +106,7 @@ def main() -> int:
     if args.notebooks:
         sys.stdout.flush()
         subprocess.run([sys.executable, str(ROOT / "scripts" / "notebooks.py"), "run"], check=True)
-    probe_now = machine.median(machine.probe() for _ in range(5))  # the build's figure is a median over notebooks
+    probe_now = statistics.median(machine.probe() for _ in range(5))  # the build's figure is a median over notebooks
     report_cells(ROOT / "build" / "executed" / "cell_timings.json", probe_now=probe_now)
     return 0
 

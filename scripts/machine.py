@@ -15,6 +15,7 @@ another. Two readings, both cheap:
 from __future__ import annotations
 
 import functools
+import statistics
 import time
 from pathlib import Path
 
@@ -56,12 +57,6 @@ def cpu_ticks(stat_text: str | None = None) -> tuple[int, int]:
     return ticks[7], sum(ticks)
 
 
-def median(values) -> float:
-    values = sorted(values)
-    middle = len(values) // 2
-    return values[middle] if len(values) % 2 else (values[middle - 1] + values[middle]) / 2
-
-
 def summarize(readings: dict, names) -> dict | None:
     """The median probe and the overall steal share over the notebooks ``names`` of ``readings``
     (``{name: {"probe", "steal_ticks", "ticks"}}``, as the build writes them); None without readings."""
@@ -70,4 +65,4 @@ def summarize(readings: dict, names) -> dict | None:
         return None
     ticks = sum(r["ticks"] for r in rows)
     steal = None if ticks <= 0 else round(100 * sum(r["steal_ticks"] for r in rows) / ticks, 1)
-    return {"notebooks": len(rows), "probe": round(median(r["probe"] for r in rows), 2), "steal_percent": steal}
+    return {"notebooks": len(rows), "probe": round(statistics.median(r["probe"] for r in rows), 2), "steal_percent": steal}

@@ -29,8 +29,9 @@ _BASE = os.environ.get("CRAWLERLIB_SEED_BASE", "0")
 # a run on a second seed set (scripts/notebooks.py run --seed-base N) must not replace the course's own outputs
 OUT = Path(__file__).resolve().parents[1] / "build" / ("executed" if _BASE in ("", "0") else f"seeds-{_BASE}/executed")
 
-_files: dict = {}  # IPyNbFile -> [(cell, seconds), ...] in execution order
-_machine: dict = {}  # IPyNbFile -> {"probe", "start", "end"}: the machine's readings around its cells
+# IPyNbFile -> {"cells": [(cell, seconds), ...] in execution order, and the machine's readings around
+# them: "probe" (Q-learning's speed before the first cell), "start" and "end" (CPU ticks)}
+_files: dict = {}
 
 
 def _is_nbval_cell(item) -> bool:
@@ -42,13 +43,14 @@ def pytest_runtest_call(item):
     if not _is_nbval_cell(item):
         yield
         return
-    if item.parent not in _machine:  # before the notebook's first cell, outside its timing
-        _machine[item.parent] = {"probe": machine.probe(), "start": machine.cpu_ticks()}
+    if item.parent not in _files:  # before the notebook's first cell, outside its timing
+        _files[item.parent] = {"cells": [], "probe": machine.probe(), "start": machine.cpu_ticks()}
     started = time.perf_counter()
     yield
     seconds = time.perf_counter() - started
-    _machine[item.parent]["end"] = machine.cpu_ticks()
-    entry = _files.setdefault(item.parent, [])
+    record = _files[item.parent]
+    record["end"] = machine.cpu_ticks()
+    entry = record["cells"]
     cell = item.cell
     outputs = []
     count = len(entry) + 1
@@ -69,15 +71,15 @@ def pytest_sessionfinish(session):
         return
     OUT.mkdir(parents=True, exist_ok=True)
     timings, cells, readings = {}, {}, {}
-    for nb_file, entry in _files.items():
+    for nb_file, record in _files.items():
+        entry = record["cells"]
         stem = Path(str(nb_file.fspath)).stem
         nbformat.write(nb_file.nb, OUT / f"{stem}.ipynb")
         timings[stem] = round(sum(s for _, s in entry), 3)
         cells[stem] = [{"cell": i, "seconds": round(s, 3), "first_line": (c.source.strip().splitlines() or [""])[0][:80]}
                        for i, (c, s) in enumerate(entry)]
-        reading = _machine[nb_file]
-        (steal0, total0), (steal1, total1) = reading["start"], reading["end"]
-        readings[stem] = {"probe": reading["probe"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
+        (steal0, total0), (steal1, total1) = record["start"], record["end"]
+        readings[stem] = {"probe": record["probe"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
     # a run of some notebooks keeps the others' earlier timings
     for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
         path = OUT / name

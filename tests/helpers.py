@@ -4,6 +4,7 @@ import importlib.util
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_info
 
 SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
 
@@ -14,6 +15,11 @@ def load_script(name: str):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def blas_threads() -> list:
+    """The thread count of every loaded BLAS library, as threadpoolctl reports it."""
+    return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
 
 
 class TinyMDP:

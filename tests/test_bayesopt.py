@@ -182,10 +182,7 @@ def test_a_progress_bar_leaves_the_search_unchanged():
 def test_the_gp_step_runs_on_one_blas_thread_and_the_objective_outside_that_limit(monkeypatch):
     """BLAS threads only wait on one another at a GP's few dozen rows, so the search caps them at one
     around the model, and leaves the user's objective (which may multiply large matrices) alone."""
-    from threadpoolctl import threadpool_info
-
-    def blas_threads():
-        return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
+    from helpers import blas_threads
 
     seen = {"fit": [], "objective": []}
     original_fit = GaussianProcess.fit

@@ -1,15 +1,13 @@
 """crawlerlib._blas: the one-thread cap on BLAS around the course's small NumPy products."""
 
+from contextlib import nullcontext
+
 import numpy as np
-from threadpoolctl import threadpool_info
+from helpers import blas_threads
 
 from crawlerlib import CrawlerMDP, seeds
 from crawlerlib._blas import one_blas_thread
 from crawlerlib.agents import world_model
-
-
-def blas_threads():
-    return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
 
 
 def test_inside_the_cap_every_blas_library_has_one_thread_and_afterwards_its_own_number_again():
@@ -36,7 +34,7 @@ def test_the_world_models_products_run_on_one_thread_and_give_what_they_give_wit
         m = world_model.WorldModel(mdp, pop)
         targets = m.targets(pairs, mdp.T.ravel()[pairs], mdp.R.ravel()[pairs])
         if not cap:
-            monkeypatch.setattr(world_model, "one_blas_thread", _no_cap)
+            monkeypatch.setattr(world_model, "one_blas_thread", nullcontext)
         m.fit(pairs, targets, np.array([40, 40]), 5, 8, [np.random.default_rng(k) for k in range(2)])
         monkeypatch.setattr(world_model, "one_blas_thread", one_blas_thread)
         return m.predict()
@@ -45,11 +43,3 @@ def test_the_world_models_products_run_on_one_thread_and_give_what_they_give_wit
     capped = fitted(cap=True)
     assert seen and all(set(threads) == {1} for threads in seen)
     assert np.array_equal(capped, fitted(cap=False))
-
-
-class _no_cap:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False

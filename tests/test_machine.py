@@ -35,11 +35,6 @@ def test_the_probe_is_q_learning_speed_in_millions_of_steps_per_second():
     assert 0.1 < machine.probe() < 1000  # tens of M steps/s on the course's machine
 
 
-def test_median_of_odd_and_even_counts():
-    assert machine.median([3, 1, 2]) == 2
-    assert machine.median([4, 1, 3, 2]) == 2.5
-
-
 def test_summarize_takes_the_median_probe_and_the_steal_share_of_all_ticks():
     readings = {"01_a": {"probe": 50.0, "steal_ticks": 10, "ticks": 100},
                 "02_b": {"probe": 40.0, "steal_ticks": 0, "ticks": 300},

@@ -1,4 +1,6 @@
 import os
+import subprocess
+import sys
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -103,9 +105,6 @@ def test_a_recap_has_three_to_five_points():
 
 @pytest.mark.parametrize("collecting", [True, False])
 def test_importing_the_package_freezes_what_exists_and_leaves_the_collector_as_it_was(collecting):
-    import subprocess
-    import sys
-
     code = ("import gc\n"
             f"{'gc.enable()' if collecting else 'gc.disable()'}\n"
             "before = gc.get_freeze_count()\n"
@@ -120,9 +119,6 @@ def test_importing_the_package_freezes_what_exists_and_leaves_the_collector_as_i
 def test_the_course_kernel_runs_numpy_without_huge_pages():
     """scripts/_env.sh installs the course's kernel with NUMPY_MADVISE_HUGEPAGE=0 (the reason is beside
     it), and NumPy honours the switch: its import-time setting is then off."""
-    import subprocess
-    import sys
-
     from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
 
     switch_off = dict(os.environ, NUMPY_MADVISE_HUGEPAGE="0")
