@@ -31,9 +31,9 @@
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, drawing, exercises, metrics, physics, planning, plotting, seeds
-from crawlerlib.claims import PARTLY, ClaimCheck, settled_in
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import PARTLY, ClaimCheck, settled_in
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -180,6 +180,7 @@ check.add("C1.1", "every model-free method plateaus at ≈42 % of DP", "≈42 %"
           note="Q-learning alone is measured here; the other model-free methods are checked in acts 4 to 12")
 check.settled("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving", "R-MAX < Q-learning's start", 14,
               measured=f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

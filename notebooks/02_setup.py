@@ -30,9 +30,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, drawing, exercises, metrics, physics, planning, plotting, seeds
-from crawlerlib.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -373,6 +373,7 @@ check.add("C2.2", "reward ≈0 almost everywhere, a thin high-reward path in one
           setup="every state of CrawlerMDP(), exact; the thresholds for 'almost everywhere', 'thin' and 'corner' are the course's",
           note="mostly flat, yes (two thirds of the states); but the reward fills a broad band and the optimal gait "
                "sits mid-grid near the start")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

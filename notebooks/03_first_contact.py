@@ -39,10 +39,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds
 from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
-from crawlerlib.claims import FAILS, ClaimCheck, within
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import FAILS, ClaimCheck, within
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -317,6 +317,7 @@ check.add("C3.1", "after 30,000 steps: mean velocity ≈0.23, peak ≈0.38", "me
                    f"100k: mean {np.median(match[1]):.3f}, peak {np.median(match[0]):.3f} (medians)",
           note="not at 30k (the agent has not started crawling); the reported numbers are what the recipe gives at 100k"
           if at_100k else "")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -36,9 +36,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
-from crawlerlib.claims import FAILS, PARTLY, ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, hpo, planning, plotting, seeds, stats
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import FAILS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -149,8 +149,8 @@ display(Markdown(
 
 # %% slideshow={"slide_type": "subslide"}
 # one budget, two grids: the optimum at 50,000 steps from section 1 and from section 2
-first_grid = claims.grid_optimum(grid, best_50k.index, best_50k.ci)
-second_grid = claims.grid_optimum(fractions * 50_000, optima[50_000].index, optima[50_000].ci)
+first_grid = stats.grid_optimum(grid, best_50k.index, best_50k.ci)
+second_grid = stats.grid_optimum(fractions * 50_000, optima[50_000].index, optima[50_000].ci)
 common = (max(first_grid[1], second_grid[1]), min(first_grid[2], second_grid[2]))
 display(Markdown(
     f"**One budget, two answers?** At 50,000 steps section 1's grid puts the optimum at {first_grid[0]:,.0f} and "
@@ -203,7 +203,7 @@ u_shape = best_50k.index not in (0, len(grid) - 1)
 check.add("C4.1", "an inverted U with its optimum ≈26k at a 50k budget", "inverted U, ≈26,000",
           [claims.between("optimum's place in the grid (0 = first)", best_50k.index, 1, len(grid) - 2,
                           "inside the grid, not at an edge (an inverted U)"),
-           claims.near("optimal decay", claims.grid_optimum(grid, best_50k.index, best_50k.ci), 26_000, rel=0.3)],
+           claims.near("optimal decay", stats.grid_optimum(grid, best_50k.index, best_50k.ci), 26_000, rel=0.3)],
           setup=SETUP + "; budget 50,000; interval: 90 % bootstrap over seeds, widened to the neighbouring grid points",
           note="the top of the U is near the budget, not at half of it")
 ratio_spread = replicates / np.array(budgets)
@@ -217,6 +217,7 @@ check.add("C4.2", "decay* ≈ 0.6·B", "k ≈ 0.6",
                    f"(90 % CI {k_ci[0]:.2f}–{k_ci[1]:.2f})",
           note="a fitted k can land near 0.6, but the proportional law does not describe the optima: "
                "decay* barely moves with the budget, it saturates (act 8)")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

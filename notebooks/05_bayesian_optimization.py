@@ -38,10 +38,10 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 from scipy import special
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, hpo, metrics, plotting, seed, seeds
+from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting, seed, seeds, stats
 from crawlerlib.agents import schedules
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.hpo.bayesopt import expected_improvement
 
 plotting.use_course_style()
@@ -355,16 +355,16 @@ assert exercises.last("5.1").passed  # the instructor edition's solution passes 
 check = ClaimCheck(act=5, title="Bayesian optimization")
 SETUP = ("budget 50,000 steps; each BO evaluation the mean max_v of 3 seeds; re-evaluation on 20 fresh seeds "
          "(all three the course's choices: the study states none); intervals: 90 % bootstrap")
-mean_ci = lambda v: claims.bootstrap_interval(v, np.mean)  # noqa: E731
+mean_ci = lambda v: stats.bootstrap_interval(v, np.mean)  # noqa: E731
 check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
           claims.at_least("share of EI's last 10 choices within ×2 of the sweep's best decay, three searches pooled",
-                          claims.proportion(late_near), 0.5,
+                          stats.proportion(late_near), 0.5,
                           "≥ 50 % (most of them)"),
           setup=SETUP + f"; 2-D search (α, ε decay), γ = 0.95, run three times on independent streams; the sweep's best "
                         f"decay {sweep_decay:,}")
 check.add("C5.2", "the 7-D BO prefers a rising α", "rising α",
           claims.at_least("share of the 10 best evaluations with α_end > α_start, three searches pooled",
-                          claims.proportion(rising_pooled), 0.6, "≥ 60 % (a clear majority)"),
+                          stats.proportion(rising_pooled), 0.6, "≥ 60 % (a clear majority)"),
           setup=SETUP + "; 7-D search over the α and ε schedules and γ, run three times on independent streams",
           measured="rising α among the top 10: " + ", ".join(f"{r:.0%}" for r in rising_each) + " by search")
 flat_runs = max((check_runs["same, α constant at its start"], check_runs["same, α constant at its end"]), key=np.mean)
@@ -380,6 +380,7 @@ check.add("C5.4", "BO's best ≈0.34, not better than the sweep's 0.38", "0.34 v
                           "≤ 0 (not better than the sweep)")],
           setup=SETUP, measured=f"7-D {w.mean():.3f}, 2-D {two_d:.3f} vs sweep {sweep_value:.3f} (20 fresh seeds each)",
           note="the 2-D search beats the sweep by varying α, which the sweep held at 0.5")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -38,9 +38,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, claims, exercises, hpo, metrics, planning, plotting, seeds
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, hpo, metrics, planning, plotting, seeds, stats
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.hpo.pbt import BOUNDS
 
 plotting.use_course_style()
@@ -290,12 +290,12 @@ def iqr_of(v):
 others = [v for v in variants if v != "multi"]
 check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×",
           claims.near("ratio of medians Pure / Baseline (best max_v per run)",
-                      claims.bootstrap_groups([best["pure"], best["baseline"]], lambda a, b: np.median(a) / np.median(b)),
+                      stats.bootstrap_groups([best["pure"], best["baseline"]], lambda a, b: np.median(a) / np.median(b)),
                       5, rel=0.4),
           setup=SETUP)
 check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed",
           claims.at_most("IQR of Multi-seed − smallest IQR of the others (final best member)",
-                         claims.bootstrap_groups([final["multi"]] + [final[v] for v in others],
+                         stats.bootstrap_groups([final["multi"]] + [final[v] for v in others],
                                                  lambda m, *rest: iqr_of(m) - min(iqr_of(r) for r in rest)), 0.0,
                          "≤ 0 (Multi-seed the tightest)"),
           setup=SETUP, measured=f"tightest: {variants[tightest]} (IQR {iqr[tightest]:.3f})",
@@ -306,6 +306,7 @@ check.add("C6.3", "still ≈0.38 at best", "≈0.38",
            claims.near(f"median of the best variant ({variants[top_median].split(' (')[0]})", best[top_median], 0.38, rel=0.2)],
           setup=SETUP, measured=f"best run {best_any:.3f}; medians {', '.join(f'{np.median(b):.2f}' for b in best.values())}",
           note="the lucky runs that evolve γ upward go well past 0.38")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -37,9 +37,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seed, seeds, widgets
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, hpo, planning, plotting, seed, seeds, stats, widgets
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -169,9 +169,9 @@ rng = np.random.default_rng(0)
 cliff_boot = [cliff_of(rng.integers(0, mean_v.shape[1], mean_v.shape[1])) for _ in range(500)]
 check.add("C7.1", "stuck below ≈22k (mean v ≈0.002), crawling above (≈0.08): a cliff", "22,000; 0.002 / 0.08",
           [claims.near("cliff", (cliff, *np.quantile(cliff_boot, [0.05, 0.95])), 22_000, rel=0.2),
-           claims.at_most("mean v below the cliff", claims.bootstrap_interval(below.ravel(), np.mean), 0.01,
+           claims.at_most("mean v below the cliff", stats.bootstrap_interval(below.ravel(), np.mean), 0.01,
                           "≤ 0.01 (stuck)"),
-           claims.near("mean v above (up to 1.5× the cliff)", claims.bootstrap_interval(above.ravel(), np.mean), 0.08,
+           claims.near("mean v above (up to 1.5× the cliff)", stats.bootstrap_interval(above.ravel(), np.mean), 0.08,
                        rel=0.5)],
           setup=SETUP + "; cliff: the first decay where half the seeds move (mean v > 0.02); 90 % bootstrap over seeds",
           measured=f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above")
@@ -179,6 +179,7 @@ check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000",
           claims.near("final band centre", final, 30_000, rel=0.25),
           setup=SETUP + "; one run of the loop: 10 decays per generation, 5 seeds each, keep 3, 5 generations",
           note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -35,9 +35,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, claims, exercises, hpo, plotting, seed, seeds
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, hpo, plotting, seed, seeds, stats
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -193,13 +193,14 @@ check.add("C8.2", "T∞ ≈ 42,000", "42,000",
 reported = {10_000: "> 1", 50_000: 0.85, 250_000: 0.34}
 measured = ", ".join(f"{B // 1000}k: {ratios[B]:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
 ratio_parts = [(claims.at_least if B == 10_000 else claims.near)(
-                   f"decay*/B at {B // 1000}k", tuple(x / B for x in claims.grid_optimum(decays, best[B].index, best[B].ci)),
+                   f"decay*/B at {B // 1000}k", tuple(x / B for x in stats.grid_optimum(decays, best[B].index, best[B].ci)),
                    *((1.0,) if B == 10_000 else (reported[B],)), **({} if B == 10_000 else dict(rel=0.2)))
                for B in reported if B in ratios]
 undefined = [f"{B // 1000}k" for B in reported if B not in ratios]
 check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", ratio_parts,
           setup=SETUP, measured=measured,
           note=f"at {', '.join(undefined)} nothing crawls, so decay* is undefined there" if undefined else "")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

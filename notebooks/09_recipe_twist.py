@@ -36,9 +36,9 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, claims, exercises, hpo, planning, plotting, seeds
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, hpo, planning, plotting, seeds, stats
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -220,7 +220,7 @@ SETUP = (f"budget {BUDGET:,} (the course's choice, long enough for α = 0.05), 1
          "objective mean_v; 90 % bootstrap over seeds, an optimum widened to its neighbouring grid points")
 alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
 # an optimum on the 14-point grid is known only to within its neighbours: that is part of its interval
-alpha_optimum = {a: claims.grid_optimum(decays, alpha_axis[a][1].index, alpha_axis[a][1].ci) for a in alphas}
+alpha_optimum = {a: stats.grid_optimum(decays, alpha_axis[a][1].index, alpha_axis[a][1].ci) for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
 check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",
           [claims.near(f"decay* at α = {a}", alpha_optimum[a], reported_alpha[a], rel=0.5) for a in alphas],
@@ -247,11 +247,11 @@ short_d = {g: short_decays[short_best[g].index] for g in short}
 check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more exploration", "0.412 vs 0.377; more decay",
           [claims.near("max_v at γ = 0.99", short_v[0.99], 0.412, rel=0.1),
            claims.near("max_v at γ = 0.95", short_v[0.95], 0.377, rel=0.1),
-           claims.at_least("γ 0.99 − γ 0.95", claims.bootstrap_groups([short_v[0.99], short_v[0.95]],
+           claims.at_least("γ 0.99 − γ 0.95", stats.bootstrap_groups([short_v[0.99], short_v[0.95]],
                                                                       lambda a, b: np.median(a) - np.median(b)), 0.0,
                            "≥ 0 (0.99 beats 0.95)"),
            claims.at_least("decay* at 0.99 / at 0.95",
-                           claims.ratio_of(*(claims.grid_optimum(short_decays, short_best[g].index, short_best[g].ci)
+                           stats.ratio_of(*(stats.grid_optimum(short_decays, short_best[g].index, short_best[g].ci)
                                              for g in (0.99, 0.95))), 1.0,
                            "≥ 1 (needs more exploration)")],
           setup="the study's budget, 100,000 steps, α = 0.5, 10 seeds, max_v at each γ's best decay (by mean_v); "
@@ -260,9 +260,10 @@ check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more explorat
                    f"{short_d[0.95]:,}; {BUDGET // 1000}k: {v99:.3f} vs {v95:.3f}, decay* {d99:,} vs {d95:,}")
 check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
           claims.at_least(f"decay* at α = {alphas[0]} / at α = {alphas[-1]}",
-                          claims.ratio_of(alpha_optimum[alphas[0]], alpha_optimum[alphas[-1]]),
+                          stats.ratio_of(alpha_optimum[alphas[0]], alpha_optimum[alphas[-1]]),
                           2.0, "≥ 2 (the optimal schedule moves with the recipe at a fixed budget)"),
           setup=SETUP + "; γ = 0.95")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

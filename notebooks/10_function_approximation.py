@@ -36,10 +36,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
 from crawlerlib.agents.deep_q import MLP, state_features
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 
 plotting.use_course_style()
@@ -374,16 +374,16 @@ SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %;
 check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 mostly", "0.41 / 0.41 sometimes, 0.07 mostly",
           [claims.near("tabular median", tab_v[1], 0.41, rel=0.05),
            claims.at_least("tabular, worst seed", tab_v[1].min(), 0.38, "≥ 0.38 (every seed)"),
-           claims.at_least("share of DQN seeds below 0.15", claims.proportion(dqn_v[1] < 0.15), 0.5,
+           claims.at_least("share of DQN seeds below 0.15", stats.proportion(dqn_v[1] < 0.15), 0.5,
                            "≥ 50 % (mostly)")],
           setup=SETUP, measured=f"tabular {np.median(tab_v[1]):.3f} (min {tab_v[1].min():.3f}); DQN median "
                                 f"{np.median(dqn_v[1]):.3f}, {np.sum(dqn_v[1] < 0.15)}/7 seeds below 0.15",
           note="this DQN beats tabular at the median")
 median_change = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 check.add("C10.2", "50-step smoothing helps tabular a little, hurts DQN a little; all ≈0.4", "tabular ↑, DQN ↓, ≈0.4",
-          [claims.at_least("tabular: w = 50 − raw", claims.bootstrap_groups([tab_v[50], tab_v[1]], median_change), 0.0,
+          [claims.at_least("tabular: w = 50 − raw", stats.bootstrap_groups([tab_v[50], tab_v[1]], median_change), 0.0,
                            "≥ 0 (helps)"),
-           claims.between("DQN: w = 50 / raw", claims.bootstrap_groups([dqn_v[50], dqn_v[1]],
+           claims.between("DQN: w = 50 / raw", stats.bootstrap_groups([dqn_v[50], dqn_v[1]],
                                                                       lambda a, b: np.median(a) / np.median(b)), 0.8, 1.0,
                           "in [0.8, 1] (hurts a little)")],
           setup=SETUP + "; trained on the mean Δx of the last 50 steps, scored on the true Δx",
@@ -394,15 +394,16 @@ check.add("C11.3b", "best DQN (any of 7 seeds) 0.340 (from act 11's table)", "0.
           note="this course's DQN does better than the study's")
 check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisation, not only replay", "— (not in the study)",
           [claims.at_least("angle DQN − replayed tabular (medians)",
-                           claims.bootstrap_groups([dqn_v[1], replay_v], median_change), 0.0, "≥ 0"),
+                           stats.bootstrap_groups([dqn_v[1], replay_v], median_change), 0.0, "≥ 0"),
            claims.at_least("angle DQN − one-hot DQN (medians)",
-                           claims.bootstrap_groups([dqn_v[1], one_hot_v], median_change), 0.0, "≥ 0")],
+                           stats.bootstrap_groups([dqn_v[1], one_hot_v], median_change), 0.0, "≥ 0")],
           setup=SETUP + "; controls: tabular Q-learning with the DQN's replay settings (10 seeds), the same DQN on one-hot "
                         "states (7 seeds)",
           measured=f"angle DQN {dqn_med:.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
                    f"tabular {tab_med:.3f}",
           note=f"{np.sum(dqn_v[1] < replay_med)} of {len(dqn_v[1])} angle-DQN seeds end below the replayed table's median "
                f"(the lowest at {dqn_v[1].min():.3f}): with {len(dqn_v[1])} seeds one stuck run decides whether the interval clears 0")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -43,9 +43,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
-from crawlerlib.claims import BY_CONSTRUCTION, ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()  # the study's resolution: 36 arm buckets × 52 hand buckets
@@ -399,6 +399,7 @@ check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,
 check.add("C11.5", "a 16-step limit cycle", "16 steps", claims.between("cycle length", len(cycle), 16, 16, "exactly 16"),
           setup="π* (value iteration, γ = 0.99) followed from the start state", measured=f"{len(cycle)} steps, mean "
           f"{cycle.mean_reward:.4f}")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

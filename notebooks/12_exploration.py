@@ -36,10 +36,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
 from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 
 plotting.use_course_style()
@@ -332,7 +332,7 @@ check.add("C12.1", "ε-greedy 0.411 at 100k, 0.418 at 1M: more time does not hel
           [claims.near("100k", max_v["ε-greedy 100k"], 0.411, rel=0.05),
            claims.near("1M with the 100k run's decay", max_v[fixed], 0.418, rel=0.05),
            claims.at_most("gain of the best 1M run (decay scaled) over 100k",
-                          claims.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+                          stats.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.05,
                           "≤ 0.05 (more time does not help)")],
           setup=SETUP + "; the study does not say whether its 1M run stretched the ε schedule, so both are run",
@@ -350,6 +350,7 @@ ucb = [np.median(max_v[n]) for n in ("UCB1 100k", "UCB1 500k")]
 check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050",
           [claims.near("100k", max_v["UCB1 100k"], 0.050, rel=0.3), claims.near("500k", max_v["UCB1 500k"], 0.050, rel=0.3)],
           setup=SETUP + "; UCB1 with c = 1, no ε", measured=f"{ucb[0]:.3f} / {ucb[1]:.3f}")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

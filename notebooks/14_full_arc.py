@@ -35,9 +35,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting, seeds
-from crawlerlib.claims import BY_CONSTRUCTION, ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, agents, experiments, metrics, planning, plotting, seeds, stats
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -357,7 +357,7 @@ for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C1
               note=f"bimodal: {crawling_share(s.label):.0%} of seeds reach 80 % of v*")
 rmax_all = np.concatenate([rmax.max_v, rmax_more])
 check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7,595",
-          [claims.at_most(f"share of {len(rmax_all)} seeds whose max_v < 0.897", claims.proportion(rmax_all < 0.995 * 0.901),
+          [claims.at_most(f"share of {len(rmax_all)} seeds whose max_v < 0.897", stats.proportion(rmax_all < 0.995 * 0.901),
                           0.0, "= 0 (every seed)"),
            claims.near("t85", metrics.steps_or_never(rmax.t85, rmax.budget), 7_595, rel=0.25)],
           setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13)",
@@ -380,12 +380,13 @@ q_moving = metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0
 check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving (from act 1)",
           "R-MAX < Q-learning's start",
           claims.at_least("Q-learning's first step at 10 % of v* − R-MAX's first step at 99 % (medians)",
-                          claims.bootstrap_groups([metrics.steps_or_never(q_moving, eps.budget), metrics.steps_or_never(rmax_full, rmax.budget)],
+                          stats.bootstrap_groups([metrics.steps_or_never(q_moving, eps.budget), metrics.steps_or_never(rmax_full, rmax.budget)],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.0, "≥ 0"),
           setup=SETUP + "; 99 % of v* stands for the study's 100 %; the tuned R-MAX",
           measured=f"R-MAX reaches 99 % of v* after {int(np.median(metrics.steps_or_never(rmax_full, rmax.budget))):,} steps "
                    f"({sum(t is not None for t in rmax_full)}/{len(SEEDS)} seeds); ε-greedy first reaches 10 % of v* after "
                    f"{int(np.median(metrics.steps_or_never(q_moving, eps.budget))):,} (medians)")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

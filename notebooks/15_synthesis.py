@@ -34,9 +34,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, experiments, metrics, planning, plotting, seeds
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib import CrawlerMDP, agents, experiments, metrics, planning, plotting, seeds, stats
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -147,11 +147,12 @@ sensitive_v = metrics.max_velocity(sensitive.rewards)
 rmax_high = np.median(sensitive_v)
 check.add("C15.2", "R-MAX needs no exploration hyperparameter", "none",
           claims.between("median max_v with R_max = 4 / with R_max = 1",
-                         claims.bootstrap_groups([sensitive_v, rmax.max_v], lambda a, b: np.median(a) / np.median(b)),
+                         stats.bootstrap_groups([sensitive_v, rmax.max_v], lambda a, b: np.median(a) / np.median(b)),
                          0.95, 1.05, "in [0.95, 1.05] (R_max does not matter)"),
           setup="R-MAX m = 1, K = 20, 10,000 steps; R_max = 1 on 10 seeds (act 14), R_max = 4 on 5",
           measured=f"R_max = 1: median {np.median(rmax.max_v):.3f}; R_max = 4: median {rmax_high:.3f}",
           note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

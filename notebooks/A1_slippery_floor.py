@@ -39,10 +39,10 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, physics, planning, plotting, seed, seeds
+from crawlerlib import CrawlerMDP, agents, metrics, physics, planning, plotting, seed, seeds, stats
 from crawlerlib._numba import randint, seed_states, uniform
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 SLIPS = [0.0, 0.05, 0.1, 0.2]
@@ -390,7 +390,7 @@ recap([
 check = ClaimCheck(act="A1", title="A slippery floor")
 MAZE_SETUP = ("the course's 4 × 5 layout and rewards (+1 a flag, +10 the goal; the source gives neither), slip 0.1 "
               "clockwise")
-flag_gap = claims.bootstrap_groups([outcome[0.99][:, 0], outcome[0.9][:, 0]], lambda a, b: a.mean() - b.mean())
+flag_gap = stats.bootstrap_groups([outcome[0.99][:, 0], outcome[0.9][:, 0]], lambda a, b: a.mean() - b.mean())
 check.add("A1.1", "a γ of 0.9 collects fewer flags than 0.99 (2 against 3)", "2 vs 3 flags",
           claims.at_least("flags at γ = 0.99 − at γ = 0.9 (mean of 2,000 episodes each)", flag_gap, 0.5, "≥ 0.5"),
           setup=MAZE_SETUP + "; the γ-optimal policies by value iteration in expectation",
@@ -398,25 +398,26 @@ check.add("A1.1", "a γ of 0.9 collects fewer flags than 0.99 (2 against 3)", "2
 swing_gap = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 check.add("A1.2", "a large ε makes Q-learning oscillate", "large oscillation",
           claims.at_least("late-return spread, ε 0.5 − ε 0.05",
-                          claims.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                          stats.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
           setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 100 seeds; spread = std of the last 300 returns",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "α 0.1" in k))
 check.add("A1.3", "a large learning rate makes Q-learning oscillate", "larger variance",
           claims.at_least("late-return spread, α 0.6 − α 0.1",
-                          claims.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                          stats.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
           setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 100 seeds",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k))
 check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
           "— (not in the sources)",
           claims.at_least("drop from p = 0 to 0.2, R-MAX m = 1 − Q-learning (points of the optimum)",
-                          claims.bootstrap_groups([score["R-MAX m = 1"][0.0], score["R-MAX m = 1"][0.2], score["Q-learning"][0.0],
+                          stats.bootstrap_groups([score["R-MAX m = 1"][0.0], score["R-MAX m = 1"][0.2], score["Q-learning"][0.0],
                                                    score["Q-learning"][0.2]],
                                                   lambda a, b, c, d: (np.median(a) - np.median(b)) - (np.median(c) - np.median(d))),
                           10.0, "≥ 10 points"),
           setup="the crawler with slip 0 and 0.2; R-MAX 30,000 steps (5 seeds), Q-learning 100,000 (10 seeds)",
           measured=f"R-MAX m = 1 {-drop['R-MAX m = 1']:+.0f}, Q-learning {-drop['Q-learning']:+.0f} points")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

@@ -41,10 +41,10 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, agents, claims, classic, exercises, metrics, physics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, classic, metrics, physics, planning, plotting, seeds, stats
 from crawlerlib.agents import policy_gradient as pg
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 small = CrawlerMDP(9, 13)  # CS188's resolution: 117 states
@@ -503,10 +503,10 @@ best_pg = max(PG_AGENTS, key=lambda n: np.median(score[n]))
 check.add("A2.1", "(the course's) at equal real steps a policy gradient learns the crawler more slowly than Q-learning",
           "— (not in the sources)",
           claims.at_least(f"max_v, Q-learning − the best policy gradient ({best_pg}), % of v*",
-                          claims.bootstrap_groups([score["Q-learning"], score[best_pg]], diff_median), 5.0, "≥ 5 points"),
+                          stats.bootstrap_groups([score["Q-learning"], score[best_pg]], diff_median), 5.0, "≥ 5 points"),
           setup="9 × 13 crawler, 50,000 steps, 10 seeds; each policy gradient at the best of 4 step sizes (3 tuning seeds)",
           measured=f"Q-learning {np.median(score['Q-learning']):.0f} %, {best_pg} {np.median(score[best_pg]):.0f} %")
-decay_gain = {name: claims.bootstrap_groups([greedy[name, "decaying α, ε"], greedy[name, "constant α, ε"]],
+decay_gain = {name: stats.bootstrap_groups([greedy[name, "decaying α, ε"], greedy[name, "constant α, ε"]],
                                             lambda a, b: a.mean() - b.mean()) for name in classic.TASKS}
 check.add("A2.2", "a learning-rate and ε decay schedule helps the discretised Q-learner converge", "helpful",
           [claims.at_least(f"{name}: mean greedy return, decaying − constant", decay_gain[name], 0.0, "≥ 0 (any gain helps)")
@@ -518,14 +518,14 @@ check.add("A2.2", "a learning-rate and ε decay schedule helps the discretised Q
                              for n in classic.TASKS))
 mc_reinforce = pg_runs["MountainCar-v0", "REINFORCE"].returns[:, -100:].mean(axis=1)
 check.add("A2.3", "REINFORCE struggles to converge on MountainCar-v0 (its sparse reward)", "difficult to converge",
-          claims.at_most("REINFORCE's return over the last 100 of 1,000 episodes", claims.bootstrap_interval(mc_reinforce),
+          claims.at_most("REINFORCE's return over the last 100 of 1,000 episodes", stats.bootstrap_interval(mc_reinforce),
                          -180.0, "≤ −180 (within 10 % of never reaching the flag)"),
           setup="the source's update, baseline and 5-step action repeat; step size the best of 3; 5 seeds",
           measured=f"{np.median(mc_reinforce):.0f}")
 acrobot_reinforce = pg_runs["Acrobot-v1", "REINFORCE"].returns
 acrobot_gain = acrobot_reinforce[:, -100:].mean(axis=1) - acrobot_reinforce[:, :100].mean(axis=1)
 check.add("A2.4", "REINFORCE converges on Acrobot-v1 (the source's curve, unlike MountainCar's)", "converges",
-          claims.at_least("REINFORCE's return, last − first 100 of 1,000 episodes", claims.bootstrap_interval(acrobot_gain),
+          claims.at_least("REINFORCE's return, last − first 100 of 1,000 episodes", stats.bootstrap_interval(acrobot_gain),
                           50.0, "≥ 50 (fifty steps sooner)"),
           setup="the source's update and baseline, no action repeat; step size the best of 3; 5 seeds",
           measured=f"{np.median(acrobot_reinforce[:, :100].mean(axis=1)):.0f} → {np.median(acrobot_reinforce[:, -100:].mean(axis=1)):.0f}"
@@ -534,12 +534,13 @@ mc_q = greedy["MountainCar-v0", "decaying α, ε"]
 check.add("A2.5", "n = 2 bins suffice, since the best force depends only on the signs of position and velocity",
           "n = 2 chosen",
           [claims.at_least("MountainCar: the best of the 81 two-bin policies, mean return on 200 fresh episodes",
-                           claims.bootstrap_interval(best_sign_returns, np.mean),
+                           stats.bootstrap_interval(best_sign_returns, np.mean),
                            1.1 * threshold, f"≥ {1.1 * threshold:.0f} (within 10 % of Gymnasium's 'solved')"),
-           claims.at_least("MountainCar: 2-bin Q-learning's greedy return", claims.bootstrap_interval(mc_q),
+           claims.at_least("MountainCar: 2-bin Q-learning's greedy return", stats.bootstrap_interval(mc_q),
                            1.1 * threshold, f"≥ {1.1 * threshold:.0f}")],
           setup="exhaustive search over the 3⁴ policies (100 episodes each); Q-learning with decay, 100 seeds",
           measured=f"best 2-bin policy {best_sign_returns.mean():.0f}, Q-learning {np.median(mc_q):.0f}")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

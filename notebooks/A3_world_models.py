@@ -44,10 +44,10 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, agents, claims, exercises, metrics, physics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, metrics, physics, planning, plotting, seeds, stats
 from crawlerlib.agents import world_model as wm
-from crawlerlib.claims import ClaimCheck
-from crawlerlib.course import recap
+from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
 crawler = CrawlerMDP()
@@ -356,7 +356,7 @@ LOOP_SETUP = (f"the crawler (1,872 states), {BUDGET:,} real steps, 5 seeds; the 
 check.add("A3.1", "a learned world model makes an agent far more sample-efficient than a model-free one",
           "WM-PPO 403.7 vs PPO 212.3 (mean of 18 tasks)",
           claims.at_least(f"max_v, learned model as a simulator − the better model-free agent ({model_free}), % of v*",
-                          claims.bootstrap_groups([score[LABELS["plan"]], score[model_free]], diff_median), 10.0,
+                          stats.bootstrap_groups([score[LABELS["plan"]], score[model_free]], diff_median), 10.0,
                           "≥ 10 points"),
           setup=LOOP_SETUP, measured=f"{np.median(score[LABELS['plan']]):.0f} % vs {np.median(score[model_free]):.0f} %")
 first_gap = (history["believed_v"][0] - history["true_v"][0]) / v_star
@@ -364,8 +364,8 @@ last_gap = (history["believed_v"][-1] - history["true_v"][-1]) / v_star
 check.add("A3.2", "early in training the agent exploits an immature world model (imagined rewards spiky, settling later)",
           "spiky until ~100K steps",
           [claims.at_least("after the first round: the model's belief − its plan's true velocity (fraction of v*)",
-                           claims.bootstrap_interval(first_gap), 0.2, "≥ 0.2"),
-           claims.at_least("that gap, first round − last round", claims.bootstrap_interval(first_gap - last_gap), 0.0,
+                           stats.bootstrap_interval(first_gap), 0.2, "≥ 0.2"),
+           claims.at_least("that gap, first round − last round", stats.bootstrap_interval(first_gap - last_gap), 0.0,
                            "≥ 0 (it shrinks)")],
           setup=LOOP_SETUP + "; belief = Karp on the model's tables, true = greedy_v of the plan",
           measured=f"gap {np.median(first_gap):.2f} → {np.median(last_gap):.2f} of v*")
@@ -373,7 +373,7 @@ rmax_t85, plan_t85 = t85["R-MAX (exact table)"], t85[LABELS["plan"]]
 check.add("A3.3", "(the course's) on the crawler an exact tabular model beats the learned one: R-MAX reaches 85 % of v* sooner",
           "— (not in the sources)",
           claims.at_most("t85, R-MAX − learned model as a simulator (steps; 'never' counts as past the budget)",
-                         claims.bootstrap_groups([rmax_t85, plan_t85], diff_median), 0.0, "≤ 0"),
+                         stats.bootstrap_groups([rmax_t85, plan_t85], diff_median), 0.0, "≤ 0"),
           setup=LOOP_SETUP + "; R-MAX m = 1, R_max = 1 (tuned, act 14)",
           measured=f"R-MAX {np.median(rmax_t85):,.0f}, learned model "
                    + (f"{np.median(plan_t85):,.0f}" if np.median(plan_t85) <= BUDGET else "never"))
@@ -382,13 +382,14 @@ unseen_wrong = np.array([e["wrong_next_unseen"] for e in errors[size]])
 check.add("A3.4", "(the course's) the model generalises the kinematics but not the reward: planned on offline, it loses to "
           "the table of what was seen", "— (not in the sources)",
           [claims.at_most(f"wrong next state on unseen pairs after {size:,} random steps",
-                          claims.bootstrap_interval(unseen_wrong), 0.05, "≤ 5 %"),
+                          stats.bootstrap_interval(unseen_wrong), 0.05, "≤ 5 %"),
            claims.at_least(f"greedy_v after {size:,} random steps: table of what was seen − learned model (% of v*)",
-                           claims.bootstrap_groups([planned["table of what was seen", size], planned["learned model", size]],
+                           stats.bootstrap_groups([planned["table of what was seen", size], planned["learned model", size]],
                                                    diff_median), 10.0, "≥ 10 points")],
           setup="random-walk data, 5 seeds; 1,000 Adam steps on the pairs seen; value iteration (γ = 0.99) on each table",
           measured=f"{100 * np.median(unseen_wrong):.1f} % wrong; {np.median(planned['table of what was seen', size]):.0f} % "
                    f"vs {np.median(planned['learned model', size]):.0f} %")
+check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}

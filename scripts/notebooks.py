@@ -53,7 +53,7 @@ def run(only: list[str]) -> int:
 def flips(base: str) -> int:
     """Print every claim whose verdict differs between the main run and the run on seed base ``base``."""
     sys.path.insert(0, str(ROOT))
-    from crawlerlib import claims
+    from crawlerlib.course import claims
 
     main = claims.load_registry(ROOT / "build" / "claims" / "registry.json")
     other = claims.load_registry(ROOT / "build" / f"seeds-{base}" / "claims" / "registry.json")

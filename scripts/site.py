@@ -26,8 +26,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from crawlerlib import claims  # noqa: E402
-from crawlerlib.course import ACTS  # noqa: E402
+from crawlerlib import stats  # noqa: E402
+from crawlerlib.course import ACT_NUMBERS, ACTS, claims  # noqa: E402
 
 EXECUTED = ROOT / "build" / "executed"
 SOURCE = ROOT / "build" / "site-src"
@@ -204,12 +204,12 @@ def build() -> None:
     for act in ACTS:
         shutil.copy(EXECUTED / f"{act.notebook}.ipynb", SOURCE / f"{act.notebook}.ipynb")
     home = ["# Teaching a Robot Arm to Crawl", "",
-            "A literate course in reinforcement learning on the CS188 crawler, in fifteen acts and an appendix. "
+            f"A literate course in reinforcement learning on the CS188 crawler, in {_acts_and_appendices()}. "
             "Every claim of the study it "
             "follows is re-run as an experiment: each act shows the reported number beside the measured one, and a verdict.",
             "", "![The optimal gait](figures/crawler_optimal.gif)", "", "## The course map", "",
             course_map(lambda act: f"{act.notebook}.ipynb"), "",
-            "The [table of every claim](claims.md) gathers the verdicts of all fifteen acts and the appendix; the "
+            f"The [table of every claim](claims.md) gathers the verdicts of all {_acts_and_appendices()}; the "
             "[instructor's guide](instructors.md) plans a 50-minute session for each. The widgets are live when the "
             "notebooks run in Jupyter; here they appear as static snapshots."]
     (SOURCE / "index.md").write_text("\n".join(home) + "\n")
@@ -217,11 +217,10 @@ def build() -> None:
     (SOURCE / "claims.md").write_text(
         "# Every claim of the course\n\nRebuilt from the notebooks' claim checks (`build/claims/registry.json`) each time "
         "the course is built.\n\n## The verdict rule\n\nEvery row states its criterion: the band of values that agree "
-        "with the claim. The measurement comes with its uncertainty (a 90 % bootstrap interval over seeds, or an exact "
-        "number), and one rule, computed by `crawlerlib.claims` for every row of the course, turns the two into a verdict:"
-        "\n\n" + claims.vocabulary_table() + "\n\nA claim of several parts holds if every part holds, partly holds if "
-        "some hold and some do not (its note names which), does not hold if none holds and one fails, and is inconclusive "
-        "otherwise. Each notebook asserts its verdicts, so CI fails when one changes.\n\n## The claims\n\n"
+        f"with the claim. The measurement comes with its uncertainty (a {stats.CONFIDENCE * 100:g} % bootstrap interval over "
+        "seeds, or an exact number), and one rule, computed by `crawlerlib.course.claims` for every row of the course, "
+        "turns the two into a verdict:\n\n" + claims.vocabulary_table() + "\n\n" + claims.RULE + " Each notebook "
+        "asserts its verdicts, so CI fails when one changes.\n\n## The claims\n\n"
         + claims.registry_table() + "\n")
     toc = (["format: jb-book", "root: index", "chapters:"] + [f"- file: {a.notebook}" for a in ACTS]
            + ["- file: claims", "- file: instructors"])
@@ -232,12 +231,17 @@ def build() -> None:
     print(f"site: {OUT / '_build' / 'html' / 'index.html'}")
 
 
+def _acts_and_appendices() -> str:
+    appendices = len(ACTS) - len(ACT_NUMBERS)
+    return f"{len(ACT_NUMBERS)} acts and {appendices} " + ("appendix" if appendices == 1 else "appendices")
+
+
 def readme_text() -> str:
     """README.md with its generated sections (course map, results) rendered from the course and the registry."""
     text = (ROOT / "README.md").read_text()
     counts = claims.verdict_counts()
     rows = claims.all_claims()
-    results = [f"{len(rows)} claims, re-measured by the notebooks and judged by one verdict rule (`crawlerlib.claims`; "
+    results = [f"{len(rows)} claims, re-measured by the notebooks and judged by one verdict rule (`crawlerlib.course.claims`; "
                "the site's claims page defines each verdict): "
                + ", ".join(f"**{n} {verdict}**" for verdict, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))) + ".",
                "", "| act | claim | reported | measured | verdict |", "| --- | --- | --- | --- | --- |"]

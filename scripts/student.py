@@ -9,7 +9,7 @@ The notebooks in git are the instructor edition (the nbgrader convention of sect
 * a cell tagged ``exercise`` holds the solution between ``# BEGIN SOLUTION`` and ``# END SOLUTION``;
   the student edition replaces that region with ``...`` at the region's indentation, so the
   scaffold (a function's signature and docstring) stays and the function returns None;
-* a cell tagged ``check`` calls :func:`crawlerlib.exercises.check`, which reports and never raises;
+* a cell tagged ``check`` calls :func:`crawlerlib.course.exercises.check`, which reports and never raises;
 * a cell tagged ``instructor`` (the assertion that the solution passes) is left out.
 """
 

@@ -16,8 +16,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from crawlerlib import CrawlerMDP, agents, claims, classic, hpo, metrics, physics, planning, seeds, widgets
+from crawlerlib import CrawlerMDP, agents, classic, hpo, metrics, physics, planning, seeds, stats, widgets
 from crawlerlib.agents import schedules
+from crawlerlib.course import claims
 
 SMALL = CrawlerMDP(3, 3)
 SLIPPERY = CrawlerMDP(3, 3, slip=0.1)
@@ -122,10 +123,10 @@ CASES = [
     (claims.between, dict(label="v", measured=0.4, low=0.0, high=1.0),
      dict(measured=st.sampled_from([None, [np.nan, 1.0], "x"]), low=st.sampled_from([None, "a", np.nan, 2.0]),
           high=st.sampled_from([None, "a", np.nan, -1.0]))),
-    (claims.bootstrap_interval, dict(values=[1.0, 2.0]),
+    (stats.bootstrap_interval, dict(values=[1.0, 2.0]),
      dict(values=st.sampled_from([[], None, "ab", [np.nan]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
           n_boot=bad_int(1), seed=bad_int(0))),
-    (claims.bootstrap_groups, dict(groups=[[1.0, 2.0]], statistic=np.median),
+    (stats.bootstrap_groups, dict(groups=[[1.0, 2.0]], statistic=np.median),
      dict(groups=st.sampled_from([[], [[]], [[np.nan]], [["a"]]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
           n_boot=bad_int(1), seed=bad_int(0))),
     (claims.settled_in, dict(act=14), dict(act=bad_int(1, 15))),

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 from helpers import load_script
 
-from crawlerlib import exercises, physics
+from crawlerlib import physics
+from crawlerlib.course import exercises
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = re.compile(r'exercises\.check\("(A?[\d.]+)",\s*(\w+)\)')

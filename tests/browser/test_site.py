@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from crawlerlib.course import ACTS
-from crawlerlib.exercises import EXERCISES
+from crawlerlib.course.exercises import EXERCISES
 
 ROOT = Path(__file__).resolve().parents[2]
 SITE = ROOT / "build" / "site" / "_build" / "html"

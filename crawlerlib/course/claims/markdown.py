@@ -1,0 +1,46 @@
+"""The claim tables as Markdown: one act's table, the course-wide table, the vocabulary."""
+
+from __future__ import annotations
+
+from ..acts import ACT_NUMBERS
+from .registry import all_claims, missing_acts
+from .rule import BY_CONSTRUCTION, FAILS, HOLDS, INCONCLUSIVE, PARTLY, VERDICTS, is_decided
+
+_ICONS = {HOLDS: "✅", PARTLY: "⚠️", FAILS: "❌", INCONCLUSIVE: "❔", BY_CONSTRUCTION: "📐"}
+
+
+def icon(verdict: str) -> str:
+    return _ICONS.get(verdict, "⏭")
+
+
+def table(rows: list[dict], with_act: bool = False) -> str:
+    """A table of claim rows (dicts of :class:`~crawlerlib.course.claims.table.Claim`, with ``act`` if ``with_act``)."""
+    head = "| act | claim | the study reported | the course measured | verdict |" if with_act else \
+        "| claim | the study reported | the course measured | verdict |"
+    lines = [head, "| --- " * (5 if with_act else 4) + "|"]
+    for r in rows:
+        bits = [f"needs {r['criterion']}" if is_decided(r["verdict"]) and r.get("criterion") else "",
+                f"setup: {r['setup']}" if r.get("setup") else "", r.get("note", "")]
+        small = "".join(f"<br><small>{b}</small>" for b in bits if b)
+        act = f"{r['act']} | " if with_act else ""
+        lines.append(f"| {act}**{r['claim_id']}** {r['claim']} | {r['reported']} | {r['measured']} | "
+                     f"{icon(r['verdict'])} {r['verdict']}{small} |")
+    return "\n".join(lines)
+
+
+def vocabulary_table() -> str:
+    """The verdict vocabulary with each verdict's definition (Markdown)."""
+    lines = ["| verdict | meaning |", "| --- | --- |"]
+    lines += [f"| {icon(v if not v.endswith('N') else 'settled')} {v} | {text} |" for v, text in VERDICTS.items()]
+    return "\n".join(lines)
+
+
+def registry_table(expected=ACT_NUMBERS) -> str:
+    """The course-wide claims table (Markdown), with a note naming acts that have not run."""
+    rows = all_claims()
+    text = table(rows, with_act=True) if rows else "*No act has recorded its claims yet.*"
+    missing = missing_acts(expected)
+    if missing:
+        text += ("\n\n> **Not yet run:** act" + ("s " if len(missing) > 1 else " ") + ", ".join(map(str, missing)) +
+                 ". Run the whole course (`bash scripts/build.sh`) to fill in their claims.")
+    return text

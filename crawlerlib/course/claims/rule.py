@@ -1,0 +1,157 @@
+"""The verdict rule: a claim's measurable parts, each with its band, and the verdict they give.
+
+A notebook measures each part of a claim, with its uncertainty (a bootstrap interval over
+seeds, or an exact number), and states the *band* of values that agree with the claim: "within
+±20 % of the reported 0.38", "at most 0", "at least 0.9 · v*". The verdict then follows from one
+rule, the same for every row of the course (:data:`RULE` states it, :data:`VERDICTS` defines each
+verdict).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ... import _validate
+from ...stats import measurement
+from ..acts import ACT_NUMBERS
+
+HOLDS = "holds"
+PARTLY = "partly holds"
+FAILS = "does not hold"
+INCONCLUSIVE = "inconclusive"
+BY_CONSTRUCTION = "by construction"
+SETTLED = "settled in act "
+
+#: the vocabulary, each verdict with its definition (shown on the site's claims page)
+VERDICTS = {
+    HOLDS: "the measurement's whole uncertainty interval lies inside the row's tolerance band, "
+           "so the study's number (or its conclusion) is reproduced",
+    PARTLY: "the claim has parts; at least one holds and at least one does not, and the note names them",
+    FAILS: "the whole interval lies outside the band: the number is not reproduced, or the course's "
+           "evidence refutes the conclusion",
+    INCONCLUSIVE: "the interval reaches both inside and outside the band: the data cannot decide",
+    BY_CONSTRUCTION: "true by definition of the model (a count, the determinism of a deterministic "
+                     "table); shown for completeness, not counted as evidence",
+    SETTLED + "N": "a claim this act cannot test yet; the act named settles it",
+}
+
+#: how the verdicts of a claim's parts combine into the claim's (what :func:`combine` computes)
+RULE = ("A claim of several parts holds if every part holds, partly holds if some hold and some do not "
+        "(its note names which), does not hold if none holds and one fails, and is inconclusive otherwise.")
+
+
+def within(measured: float, reported: float, rel: float) -> bool:
+    """Whether ``measured`` is within a relative tolerance ``rel`` of ``reported`` (for prose, not verdicts)."""
+    return math.isclose(measured, reported, rel_tol=rel)
+
+
+def settled_in(act: int) -> str:
+    """The verdict ``settled in act N``."""
+    return SETTLED + str(_validate.integer("act", act, low=ACT_NUMBERS[0], high=ACT_NUMBERS[-1]))
+
+
+def is_verdict(text: str) -> bool:
+    return text in VERDICTS or (isinstance(text, str) and text.startswith(SETTLED) and text[len(SETTLED):].isdigit())
+
+
+def is_decided(verdict: str) -> bool:
+    """Whether a verdict was computed from a measurement (not ``by construction``, not ``settled in act N``)."""
+    return verdict != BY_CONSTRUCTION and not verdict.startswith(SETTLED)
+
+
+@dataclass(frozen=True)
+class Part:
+    """One measurable part of a claim: an estimate, its interval, and the band that agrees with the claim."""
+
+    label: str
+    estimate: float
+    low: float
+    high: float
+    band_low: float
+    band_high: float
+    criterion: str
+
+    @property
+    def verdict(self) -> str:
+        if self.band_low <= self.low and self.high <= self.band_high:
+            return HOLDS
+        if self.high < self.band_low or self.low > self.band_high:
+            return FAILS
+        return INCONCLUSIVE
+
+    def measured(self) -> str:
+        """The estimate, with its interval unless it is exact."""
+        return f"{fmt(self.estimate)}" + ("" if self.low == self.high else f" [{fmt(self.low)}, {fmt(self.high)}]")
+
+    def describe(self) -> str:
+        return f"{self.label}: {self.measured()}, needs {self.criterion} → {self.verdict}"
+
+
+def fmt(x: float) -> str:
+    """A number as the claim tables print it."""
+    if x == math.inf or x == -math.inf:
+        return "∞" if x > 0 else "−∞"
+    if x != 0 and (abs(x) >= 1e4 or abs(x) < 1e-3):
+        return f"{x:,.0f}" if abs(x) >= 1e4 else f"{x:.2e}"
+    return f"{x:.3g}"
+
+
+def _bound(name: str, value) -> float:
+    """A band edge: any real number, ±inf allowed, NaN refused."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or math.isnan(value):
+        raise ValueError(f"{name}={value!r} is invalid: expected a real number (±inf allowed)")
+    return float(value)
+
+
+def between(label: str, measured, low: float, high: float, criterion: str | None = None) -> Part:
+    """The claim holds for values in ``[low, high]``.
+
+    ``measured`` is an exact number, per-seed values (their median, with a bootstrap interval)
+    or an ``(estimate, low, high)`` triple computed elsewhere.
+    """
+    if not isinstance(label, str) or not label:
+        raise ValueError(f"label={label!r} is invalid: expected a non-empty string naming what is measured")
+    low, high = _bound("low", low), _bound("high", high)
+    if low > high:
+        raise ValueError(f"low={low} is invalid: it must not exceed high={high}")
+    est, lo, hi = measurement("measured", measured)
+    return Part(label, est, lo, hi, low, high, criterion or f"a value in [{fmt(low)}, {fmt(high)}]")
+
+
+def near(label: str, measured, reported: float, *, rel: float | None = None, tol: float | None = None) -> Part:
+    """The claim holds within a relative (``rel``) or absolute (``tol``) tolerance of ``reported``."""
+    reported = _validate.real("reported", reported)
+    if (rel is None) == (tol is None):
+        raise ValueError(f"rel={rel!r}, tol={tol!r} is invalid: give exactly one of rel and tol")
+    if rel is not None:
+        width = abs(reported) * _validate.real("rel", rel, low=0.0, low_open=True)
+        text = f"within ±{rel * 100:g} % of {fmt(reported)}"
+    else:
+        width = _validate.real("tol", tol, low=0.0)
+        text = f"within ±{fmt(width)} of {fmt(reported)}"
+    return between(label, measured, reported - width, reported + width, text)
+
+
+def at_least(label: str, measured, threshold: float, criterion: str | None = None) -> Part:
+    return between(label, measured, threshold, math.inf, criterion or f"≥ {fmt(threshold)}")
+
+
+def at_most(label: str, measured, threshold: float, criterion: str | None = None) -> Part:
+    return between(label, measured, -math.inf, threshold, criterion or f"≤ {fmt(threshold)}")
+
+
+def combine(parts) -> str:
+    """The verdict of a claim made of ``parts`` (see :data:`RULE`)."""
+    verdicts = [p.verdict for p in parts]
+    if not verdicts:
+        raise ValueError("parts=[] is invalid: a measured claim needs at least one part")
+    if all(v == HOLDS for v in verdicts):
+        return HOLDS
+    if HOLDS in verdicts and FAILS in verdicts:
+        return PARTLY
+    if FAILS in verdicts and HOLDS not in verdicts:
+        return FAILS
+    return INCONCLUSIVE

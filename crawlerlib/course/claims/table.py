@@ -1,0 +1,115 @@
+"""The claim-check table of one act: a row per claim, its verdict computed by the rule."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+from . import markdown, registry
+from .rule import BY_CONSTRUCTION, HOLDS, PARTLY, Part, combine, settled_in
+
+
+@dataclass
+class Claim:
+    claim_id: str
+    claim: str
+    reported: str
+    measured: str
+    verdict: str
+    criterion: str = ""
+    setup: str = ""
+    note: str = ""
+    parts: list = field(default_factory=list)
+
+    def evidence(self) -> str:
+        return "; ".join(Part(**p).describe() for p in self.parts) or self.measured
+
+
+@dataclass
+class ClaimCheck:
+    """The claim-check table of one act.
+
+    Each notebook builds one, adds a row per claim, records it in the course's registry
+    (:meth:`save`), displays it (:meth:`show`), and asserts every verdict (:meth:`expect`),
+    which prints the deciding measurement when one changes, so CI notices.
+    """
+
+    act: int | str
+    title: str
+    rows: list = field(default_factory=list)
+
+    def _append(self, row: Claim) -> Claim:
+        if any(r.claim_id == row.claim_id for r in self.rows):
+            raise ValueError(f"claim_id={row.claim_id!r} is invalid: this act already has a row with that ID")
+        self.rows.append(row)
+        return row
+
+    def add(self, claim_id: str, claim: str, reported, parts, *, setup: str, measured: str | None = None,
+            note: str = "") -> Claim:
+        """A measured claim: its verdict is computed from ``parts`` (one :class:`Part` or a list).
+
+        ``measured`` is the text of the measurement column (by default each part's estimate and
+        interval). For a "partly holds" verdict the note names the parts that hold and fail.
+        """
+        parts = [parts] if isinstance(parts, Part) else list(parts)
+        if not all(isinstance(p, Part) for p in parts):
+            raise ValueError(f"parts={parts!r} is invalid: expected Part objects (from near, between, at_least, at_most)")
+        if not setup:
+            raise ValueError(f"setup={setup!r} is invalid: state the experiment's budget, seeds and settings")
+        verdict = combine(parts)
+        if measured is None:
+            measured = "; ".join(f"{p.label} {p.measured()}" for p in parts)
+        if verdict == PARTLY:
+            held = ", ".join(p.label for p in parts if p.verdict == HOLDS)
+            failed = ", ".join(p.label for p in parts if p.verdict != HOLDS)
+            note = (note + " " if note else "") + f"Holds: {held}. Does not: {failed}."
+        criterion = "; ".join(f"{p.label} {p.criterion}" if len(parts) > 1 else p.criterion for p in parts)
+        return self._append(Claim(claim_id, claim, str(reported), measured, verdict, criterion, setup, note,
+                                  [asdict(p) for p in parts]))
+
+    def by_construction(self, claim_id: str, claim: str, reported, measured, *, holds: bool, setup: str,
+                        note: str = "") -> Claim:
+        """A claim true by definition of the model; ``holds`` is the shown check (it must be true)."""
+        if not holds:
+            raise AssertionError(f"{claim_id}: a claim true by construction failed its check ({measured})")
+        return self._append(Claim(claim_id, claim, str(reported), str(measured), BY_CONSTRUCTION,
+                                  "true by definition of the model", setup, note))
+
+    def settled(self, claim_id: str, claim: str, reported, act: int, *, measured: str = "", note: str = "") -> Claim:
+        """A claim this act cannot test yet."""
+        return self._append(Claim(claim_id, claim, str(reported), measured or "—", settled_in(act),
+                                  f"measured in act {act}", "", note))
+
+    def __getitem__(self, claim_id: str) -> Claim:
+        for r in self.rows:
+            if r.claim_id == claim_id:
+                return r
+        raise KeyError(claim_id)
+
+    def expect(self, verdicts: dict) -> None:
+        """Assert every row's verdict (``{claim ID: verdict}``, covering every row of the act).
+
+        The notebooks call this after the table, so that a change anywhere in the library that
+        moves a deciding measurement across its band fails CI with that measurement named.
+        """
+        ids = {r.claim_id for r in self.rows}
+        if set(verdicts) != ids:
+            raise AssertionError(f"expect() must cover exactly this act's rows: missing {sorted(ids - set(verdicts))}, "
+                                 f"unknown {sorted(set(verdicts) - ids)}")
+        changed = [f"{cid}: expected {want!r}, computed {self[cid].verdict!r} from {self[cid].evidence()}"
+                   for cid, want in verdicts.items() if self[cid].verdict != want]
+        if changed:
+            raise AssertionError("verdicts changed:\n" + "\n".join(changed))
+
+    def markdown(self) -> str:
+        """The table as Markdown."""
+        return markdown.table([asdict(r) for r in self.rows])
+
+    def save(self):
+        """Record this act's rows in the registry (replacing the act's earlier rows); returns its path."""
+        return registry.save_act(self.act, self.title, [asdict(r) for r in self.rows])
+
+    def show(self) -> None:
+        """Display the table (Markdown); it writes nothing (:meth:`save` records it)."""
+        from IPython.display import Markdown, display
+
+        display(Markdown(self.markdown()))

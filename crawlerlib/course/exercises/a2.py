@@ -1,0 +1,39 @@
+"""Appendix A2, Policy gradients: its exercises, each checker with its title and hint."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...agents.policy_gradient import log_policy_gradient, policy_probabilities
+from .base import call, close, exercise
+
+
+@exercise("A2.1", "the score function of a softmax policy",
+          hint="log π(a|s) = φ(s)ᵀθ_a − log Σ_b exp(φ(s)ᵀθ_b). The first term's gradient is φ(s) in column a; the "
+               "second's is φ(s) times π(b|s) in every column b.")
+def log_softmax_gradient(answer):
+    rng = np.random.default_rng(22)
+    for _ in range(10):
+        d, n_actions = int(rng.integers(2, 7)), int(rng.integers(2, 5))
+        theta, phi_s, a = rng.normal(size=(d, n_actions)), rng.normal(size=d), int(rng.integers(n_actions))
+        truth = log_policy_gradient(theta, phi_s, a)
+        got = call(answer, theta.copy(), phi_s.copy(), a)
+        if np.shape(got) != truth.shape:
+            return False, f"the gradient has the shape of θ, {truth.shape}; got {np.shape(got)}"
+        if close(got, truth):
+            continue
+        p = policy_probabilities(theta, phi_s[None, :])[0]
+        e = np.eye(n_actions)[a]
+        if close(got, -truth):
+            return False, "the sign is flipped: it is φ(s)(e_a − π)ᵀ, which raises the chosen action's probability"
+        if close(got, np.outer(phi_s, e)):
+            return False, "the −π part is missing: the log of the softmax's normaliser depends on θ too"
+        if close(got, np.outer(phi_s, e - phi_s @ theta)):
+            return False, "you subtracted the logits φᵀθ; subtract the probabilities π = softmax(φᵀθ)"
+        if close(got, np.outer(phi_s, p * (e - p))):
+            return False, "that is the gradient of π(a|s), not of log π(a|s): divide by π(a|s)"
+        return False, f"θ of shape {theta.shape}, a = {a}: the largest error is {np.abs(np.asarray(got) - truth).max():.3g}"
+    return True, "∇_θ log π(a|s) = φ(s)(e_a − π(·|s))ᵀ is right on 10 random cases"
+
+
+EXERCISES = (log_softmax_gradient,)

@@ -1,0 +1,42 @@
+"""Appendix A3, Learned world models: its exercises, each checker with its title and hint."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import call, exercise
+
+
+@exercise("A3.1", "a model's prediction as a table entry",
+          hint="divmod(s, n_hand) gives (arm, hand). Add each predicted change, round with np.rint, clip to [0, n − 1], "
+               "and return arm · n_hand + hand.")
+def predicted_next_state(answer):
+    rng = np.random.default_rng(23)
+    cases = [(0, -0.8, -0.9), (6 * 7 - 1, 0.9, 0.7)]  # corners pushed outwards: the clip matters
+    cases += [(int(rng.integers(42)), float(rng.uniform(-1.4, 1.4)), float(rng.uniform(-1.4, 1.4))) for _ in range(30)]
+    n_arm, n_hand = 6, 7
+    for s, d_arm, d_hand in cases:
+        d_arm, d_hand = (d if abs(abs(d) % 1 - 0.5) > 0.05 else d + 0.1 for d in (d_arm, d_hand))  # no ties at .5
+        i, j = divmod(s, n_hand)
+        i2, j2 = min(max(int(np.rint(i + d_arm)), 0), n_arm - 1), min(max(int(np.rint(j + d_hand)), 0), n_hand - 1)
+        truth = i2 * n_hand + j2
+        got = call(answer, s, d_arm, d_hand, n_arm, n_hand)
+        try:
+            got = int(got)
+        except (TypeError, ValueError):
+            return False, f"expected a state index (an int), got {got!r}"
+        if got == truth:
+            continue
+        raw_i, raw_j = int(np.rint(i + d_arm)), int(np.rint(j + d_hand))
+        if got == raw_i * n_hand + raw_j or not 0 <= got < n_arm * n_hand:
+            return False, (f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): a joint cannot go past its last bucket; "
+                           "clip each angle to its range before combining them")
+        if got == int(np.clip(np.floor(i + d_arm), 0, n_arm - 1)) * n_hand + int(np.clip(np.floor(j + d_hand), 0, n_hand - 1)):
+            return False, f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): round to the nearest bucket, do not truncate"
+        if got == i2 * n_arm + j2 or got == j2 * n_arm + i2:
+            return False, "the state index is arm · n_hand + hand (the hand varies fastest)"
+        return False, f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): expected state {truth}, got {got}"
+    return True, "the predicted next state (rounded, clipped, re-indexed) is right on 32 cases, corners included"
+
+
+EXERCISES = (predicted_next_state,)

@@ -1,0 +1,103 @@
+"""Statistics of a measurement over seeds: percentile-bootstrap intervals, the exact interval of a
+share, and the arithmetic of ``(estimate, low, high)`` triples.
+
+Every interval of the course comes from here, with one default confidence, :data:`CONFIDENCE`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _validate
+
+#: the confidence of every interval a verdict is computed from
+CONFIDENCE = 0.90
+
+
+def bootstrap_interval(values, statistic=np.median, confidence: float = CONFIDENCE, n_boot: int = 2000,
+                       seed: int = 0) -> tuple[float, float, float]:
+    """``(estimate, low, high)``: ``statistic`` of ``values`` with a percentile-bootstrap interval over them."""
+    v = _validate.float_array("values", values, min_size=1).ravel()
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
+    n_boot = _validate.positive_int("n_boot", n_boot)
+    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
+    replicates = statistic(v[rng.integers(0, v.size, size=(n_boot, v.size))], axis=1)
+    low, high = np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2])
+    return float(statistic(v)), float(low), float(high)
+
+
+def bootstrap_groups(groups, statistic, confidence: float = CONFIDENCE, n_boot: int = 2000,
+                     seed: int = 0) -> tuple[float, float, float]:
+    """``(estimate, low, high)`` of ``statistic(*groups)``, resampling each group independently.
+
+    For a comparison of independent samples, e.g. a ratio of medians
+    ``bootstrap_groups([a, b], lambda a, b: np.median(a) / np.median(b))``.
+    """
+    arrays = [_validate.float_array(f"groups[{k}]", g, min_size=1).ravel() for k, g in enumerate(groups)]
+    if not arrays:
+        raise ValueError("groups=[] is invalid: expected at least one sample")
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
+    n_boot = _validate.positive_int("n_boot", n_boot)
+    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
+    replicates = [statistic(*(g[rng.integers(0, g.size, g.size)] for g in arrays)) for _ in range(n_boot)]
+    low, high = np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2])
+    estimate = float(statistic(*arrays))
+    return estimate, float(min(low, estimate)), float(max(high, estimate))
+
+
+def proportion(outcomes, confidence: float = CONFIDENCE) -> tuple[float, float, float]:
+    """``(share, low, high)`` of the true outcomes among ``outcomes`` (bools), with the exact
+    Clopper-Pearson interval of a binomial proportion.
+
+    For a share of seeds, unlike a bootstrap: none of 10 seeds failing does not prove a failure
+    rate of 0, it bounds it (below 26 % at 90 % confidence), and the interval says so.
+    """
+    # the quantiles of the Beta distributions, as scipy.stats.beta.ppf computes them (the same function
+    # underneath), without importing scipy.stats (0.4 s)
+    from scipy.special import betaincinv
+
+    x = np.asarray(outcomes)
+    if x.ndim != 1 or x.size == 0 or x.dtype != np.bool_:
+        raise ValueError(f"outcomes={outcomes!r} is invalid: expected a non-empty 1-D array of bools")
+    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
+    k, n, tail = int(x.sum()), int(x.size), (1 - confidence) / 2
+    low = 0.0 if k == 0 else float(betaincinv(k, n - k + 1, tail))
+    high = 1.0 if k == n else float(betaincinv(k + 1, n - k, 1 - tail))
+    return k / n, low, high
+
+
+def grid_optimum(grid, index: int, ci) -> tuple[float, float, float]:
+    """``(estimate, low, high)`` of an optimum found on a grid: the winner's bootstrap interval ``ci``,
+    widened to the neighbouring grid points.
+
+    The best point of a sweep only says the optimum lies somewhere between its two neighbours:
+    the grid's resolution is part of the measurement's uncertainty, however many seeds there are.
+    """
+    g = _validate.float_array("grid", grid, ndim=1, min_size=1)
+    if not np.all(np.diff(g) > 0):
+        raise ValueError("grid is invalid: expected strictly increasing values")
+    index = _validate.integer("index", index, low=0, high=g.size - 1)
+    low, high = (_validate.real(f"ci[{k}]", x) for k, x in enumerate(ci))
+    return float(g[index]), float(min(low, g[max(index - 1, 0)])), float(max(high, g[min(index + 1, g.size - 1)]))
+
+
+def measurement(name: str, measured) -> tuple[float, float, float]:
+    """``(estimate, low, high)`` of a float (exact), per-seed values (their median with a bootstrap
+    interval) or an ``(estimate, low, high)`` triple (checked)."""
+    if isinstance(measured, tuple) and len(measured) == 3:
+        est, low, high = (_validate.real(f"{name}[{k}]", x) for k, x in enumerate(measured))
+        if not low <= est <= high:
+            raise ValueError(f"{name}={measured!r} is invalid: expected (estimate, low, high) with low <= estimate <= high")
+        return est, low, high
+    if np.ndim(measured) == 0:
+        x = _validate.real(name, measured)
+        return x, x, x
+    return bootstrap_interval(_validate.float_array(name, measured, min_size=1))
+
+
+def ratio_of(a, b) -> tuple[float, float, float]:
+    """``(a/b, low, high)`` for two positive ``(estimate, low, high)`` measurements: the widest ratio their intervals allow."""
+    (ae, al, ah), (be, bl, bh) = measurement("a", a), measurement("b", b)
+    if min(al, bl) <= 0:
+        raise ValueError(f"a={a!r}, b={b!r} is invalid: a ratio of intervals needs positive values")
+    return ae / be, al / bh, ah / bl

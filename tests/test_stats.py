@@ -1,0 +1,54 @@
+"""Statistics of measurements over seeds (crawlerlib.stats): bootstrap intervals, the exact interval
+of a share, and intervals on a grid and of a ratio."""
+
+import numpy as np
+import pytest
+
+from crawlerlib import stats
+from crawlerlib.course import claims
+from crawlerlib.course.claims import INCONCLUSIVE
+
+
+def test_an_optimum_on_a_grid_is_known_to_its_neighbours():
+    grid = [1_000, 2_000, 4_000, 8_000]
+    assert stats.grid_optimum(grid, 2, (4_000, 4_000)) == (4_000, 2_000, 8_000)
+    assert stats.grid_optimum(grid, 0, (1_000, 4_000)) == (1_000, 1_000, 4_000)   # the bootstrap may say more
+    assert stats.grid_optimum(grid, 3, (8_000, 8_000)) == (8_000, 4_000, 8_000)   # an edge stays an edge
+    with pytest.raises(ValueError, match="grid"):
+        stats.grid_optimum([3, 2, 1], 0, (1, 1))
+    with pytest.raises(ValueError, match="index"):
+        stats.grid_optimum(grid, 4, (1, 1))
+
+
+def test_a_ratio_of_intervals_is_the_widest_they_allow():
+    assert stats.ratio_of((8.0, 6.0, 10.0), (2.0, 1.0, 4.0)) == (4.0, 1.5, 10.0)
+    assert stats.ratio_of(3.0, 1.5) == (2.0, 2.0, 2.0)
+    with pytest.raises(ValueError, match="positive"):
+        stats.ratio_of((1.0, -1.0, 2.0), 1.0)
+
+
+def test_a_share_of_seeds_gets_an_exact_binomial_interval():
+    share, low, high = stats.proportion(np.zeros(10, dtype=bool))
+    assert share == 0 and low == 0 and high == pytest.approx(1 - 0.05 ** (1 / 10))  # the rule of three's cousin
+    share, low, high = stats.proportion(np.ones(10, dtype=bool))
+    assert share == 1 and high == 1 and low == pytest.approx(0.05 ** (1 / 10))
+    share, low, high = stats.proportion(np.array([True, False] * 20))
+    assert share == 0.5 and low < 0.5 < high and high - low < 0.3
+    # none failing of 10 cannot establish "never": the verdict is inconclusive, not holds
+    assert claims.at_most("failures", stats.proportion(np.zeros(10, dtype=bool)), 0.0).verdict == INCONCLUSIVE
+    with pytest.raises(ValueError, match="outcomes"):
+        stats.proportion([0.5, 1.0])
+    with pytest.raises(ValueError, match="outcomes"):
+        stats.proportion(np.array([], dtype=bool))
+
+
+@pytest.mark.parametrize("n", [1, 7, 10, 60])
+def test_the_clopper_pearson_interval_is_scipy_stats_beta_quantiles(n):
+    from scipy.stats import beta
+
+    tail = (1 - 0.9) / 2
+    for k in range(n + 1):
+        share, low, high = stats.proportion(np.arange(n) < k, confidence=0.9)
+        assert share == k / n
+        assert low == (0.0 if k == 0 else beta.ppf(tail, k, n - k + 1))
+        assert high == (1.0 if k == n else beta.ppf(1 - tail, k + 1, n - k))
