@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate
+from . import _validate, stats
 from ._numba import jit
 from .planning._tables import start_state, tables
 from .planning.chains import tied_greedy_velocity
@@ -224,11 +224,7 @@ class Summary:
 def summarize(values, confidence: float = 0.95, n_boot: int = 2000, seed: int = 0) -> Summary:
     """Median, interquartile range and a percentile-bootstrap CI of the median over seeds."""
     v = _validate.float_array("values", values, min_size=1).ravel()
-    confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
-    n_boot = _validate.positive_int("n_boot", n_boot)
-    _validate.memory(n_boot * v.size * 16.0, f"n_boot={n_boot} with {v.size} values")
-    rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
-    medians = np.median(rng.choice(v, size=(n_boot, v.size), replace=True), axis=1)
-    lo, hi = np.quantile(medians, [(1 - confidence) / 2, (1 + confidence) / 2])
+    _validate.memory(_validate.positive_int("n_boot", n_boot) * v.size * 16.0, f"n_boot={n_boot} with {v.size} values")
+    _, lo, hi = stats.bootstrap_interval(v, np.median, confidence, n_boot, seed)
     q25, med, q75 = np.quantile(v, [0.25, 0.5, 0.75])
     return Summary(float(med), float(q25), float(q75), float(lo), float(hi), float(v.min()), float(v.max()), int(v.size))

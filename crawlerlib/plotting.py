@@ -9,6 +9,7 @@ from matplotlib.animation import AbstractMovieWriter
 
 from . import _validate
 from .paths import figures_dir
+from .progress import progress_bar
 
 OPTIMUM_COLOR = "#2ca02c"
 ACTION_COLORS = ("#1f77b4", "#aec7e8", "#d62728", "#ff9896")  # arm up/down, hand up/down
@@ -122,21 +123,12 @@ def save_animation(animation, name: str, fps: int = 12, progress: bool = False):
     # Animation.save asks the canvas for an idle redraw after every frame, and the writer then draws
     # the frame it grabs: two full draws per frame. Muting the idle redraw leaves one.
     canvas.draw_idle = lambda *args, **kwargs: None
-    bar, callback = None, None
-    if _validate.flag("progress", progress):
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=getattr(animation, "_save_count", None), desc="frames", unit="frame", leave=False)
-
-        def callback(frame, total):
-            bar.update()
-
+    bar = progress_bar(_validate.flag("progress", progress), getattr(animation, "_save_count", None), "frames", "frame")
     try:
-        animation.save(path, writer=_GifWriter(fps=fps), progress_callback=callback)
+        animation.save(path, writer=_GifWriter(fps=fps), progress_callback=lambda frame, total: bar.update())
     finally:
         del canvas.draw_idle
-        if bar is not None:
-            bar.close()
+        bar.close()
     plt.close(animation._fig)
     return path
 

@@ -1,7 +1,10 @@
 """Statistics of a measurement over seeds: percentile-bootstrap intervals, the exact interval of a
 share, and the arithmetic of ``(estimate, low, high)`` triples.
 
-Every interval of the course comes from here, with one default confidence, :data:`CONFIDENCE`.
+Every interval of the course comes from here, with one default confidence, :data:`CONFIDENCE`:
+the bootstraps of the claims, of :func:`crawlerlib.metrics.summarize`, of a sweep's optimum and of
+the scaling-law fits all resample with :func:`resample` and read their interval with
+:func:`percentile_interval`.
 """
 
 from __future__ import annotations
@@ -10,8 +13,19 @@ import numpy as np
 
 from . import _validate
 
-#: the confidence of every interval a verdict is computed from
+#: the confidence of every interval the course reports unless a caller asks for another
 CONFIDENCE = 0.90
+
+
+def resample(rng: np.random.Generator, n: int, n_boot: int) -> np.ndarray:
+    """Indices of ``n_boot`` bootstrap resamples of ``n`` values (with replacement): shape (n_boot, n)."""
+    return rng.integers(0, n, size=(n_boot, n))
+
+
+def percentile_interval(replicates, confidence: float = CONFIDENCE, axis=None) -> np.ndarray:
+    """The central ``confidence`` interval of bootstrap ``replicates``, ``[low, high]`` (along ``axis``:
+    shape (2,) + the other axes)."""
+    return np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2], axis=axis)
 
 
 def bootstrap_interval(values, statistic=np.median, confidence: float = CONFIDENCE, n_boot: int = 2000,
@@ -21,8 +35,7 @@ def bootstrap_interval(values, statistic=np.median, confidence: float = CONFIDEN
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
     n_boot = _validate.positive_int("n_boot", n_boot)
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
-    replicates = statistic(v[rng.integers(0, v.size, size=(n_boot, v.size))], axis=1)
-    low, high = np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2])
+    low, high = percentile_interval(statistic(v[resample(rng, v.size, n_boot)], axis=1), confidence)
     return float(statistic(v)), float(low), float(high)
 
 
@@ -39,8 +52,9 @@ def bootstrap_groups(groups, statistic, confidence: float = CONFIDENCE, n_boot: 
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
     n_boot = _validate.positive_int("n_boot", n_boot)
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
+    # one resample of every group per replicate, in turn (the order the draws were always made in)
     replicates = [statistic(*(g[rng.integers(0, g.size, g.size)] for g in arrays)) for _ in range(n_boot)]
-    low, high = np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2])
+    low, high = percentile_interval(replicates, confidence)
     estimate = float(statistic(*arrays))
     return estimate, float(min(low, estimate)), float(max(high, estimate))
 
@@ -51,9 +65,13 @@ def proportion(outcomes, confidence: float = CONFIDENCE) -> tuple[float, float, 
 
     For a share of seeds, unlike a bootstrap: none of 10 seeds failing does not prove a failure
     rate of 0, it bounds it (below 26 % at 90 % confidence), and the interval says so.
+
+    The bounds are the quantiles of Beta distributions, ``scipy.stats.beta.ppf`` exactly (the same
+    function underneath, without importing scipy.stats: 0.4 s). Not
+    ``scipy.stats.binomtest(k, n).proportion_ci(method="exact")``: in scipy 1.17 it finds the bounds by
+    root-finding on the binomial's tails, and its bounds differ from these by up to 4.8e-13 over
+    every k of n in {1, 5, 7, 10, 20, 60} at 90 %, so a verdict on a band edge could move.
     """
-    # the quantiles of the Beta distributions, as scipy.stats.beta.ppf computes them (the same function
-    # underneath), without importing scipy.stats (0.4 s)
     from scipy.special import betaincinv
 
     x = np.asarray(outcomes)

@@ -302,7 +302,7 @@ def test_a_bad_argument_raises_value_error_naming_it(a_sweep, function, valid, a
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, previous)
-    message = str(error.value)
+    message = " ".join([str(error.value), *getattr(error.value, "__notes__", [])])  # a traceback prints both
     named = arg if arg != "mdp" else ("mdp", "start", "T", "R", "table")
     assert any(word in message for word in np.atleast_1d(named)), f"{function.__name__}({arg}={value!r}): {message}"
 

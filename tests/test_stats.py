@@ -52,3 +52,25 @@ def test_the_clopper_pearson_interval_is_scipy_stats_beta_quantiles(n):
         assert share == k / n
         assert low == (0.0 if k == 0 else beta.ppf(tail, k, n - k + 1))
         assert high == (1.0 if k == n else beta.ppf(1 - tail, k + 1, n - k))
+
+
+def test_every_bootstrap_of_the_package_is_the_one_resample_and_percentile_interval():
+    from crawlerlib import metrics
+
+    v = np.random.default_rng(5).normal(size=11)
+    est, low, high = stats.bootstrap_interval(v, np.median, confidence=0.8, n_boot=500, seed=3)
+    replicates = np.median(v[stats.resample(np.random.default_rng(3), v.size, 500)], axis=1)
+    assert (low, high) == tuple(np.quantile(replicates, [0.1, 0.9])) and est == np.median(v)
+    summary = metrics.summarize(v, confidence=0.8, n_boot=500, seed=3)
+    assert (summary.ci_low, summary.ci_high) == (low, high)
+    # the draws are numpy's Generator.choice with replacement, as summarize always made them
+    drawn = np.random.default_rng(3).choice(v, size=(500, v.size), replace=True)
+    assert np.array_equal(drawn, v[stats.resample(np.random.default_rng(3), v.size, 500)])
+    assert stats.percentile_interval(np.arange(12.0).reshape(6, 2), 0.5, axis=0).shape == (2, 2)
+
+
+def test_the_latin_hypercube_keeps_one_point_per_stratum():
+    from crawlerlib import hpo
+
+    points = hpo.latin_hypercube(9, 3, seed=4)
+    assert all(sorted(np.floor(points[:, k] * 9).astype(int)) == list(range(9)) for k in range(3))

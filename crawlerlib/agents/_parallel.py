@@ -18,6 +18,8 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
 import numpy as np
 
+from ..progress import progress_bar
+
 #: kernels look at the stop flag when ``t & CHECK_MASK == 0``: every 4,096 steps
 CHECK_MASK = 4095
 
@@ -54,11 +56,7 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
         The stop flag the runs' kernels poll (:func:`new_stop_flag`); raised on Ctrl-C.
     """
     workers = min(n_runs, workers or default_workers())
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=n_runs, desc=progress if isinstance(progress, str) else "runs", unit="run", leave=False)
+    bar = progress_bar(progress, n_runs, "runs", "run")
     pool = ThreadPoolExecutor(max_workers=workers)
     pending = {pool.submit(run_one, k) for k in range(n_runs)}
     try:
@@ -66,8 +64,7 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
             done, pending = wait(pending, timeout=0.05, return_when=FIRST_COMPLETED)
             for future in done:
                 future.result()  # re-raises a run's exception here
-                if bar is not None:
-                    bar.update()
+                bar.update()
     except BaseException:
         if stop is not None:
             stop[0] = 1
@@ -76,8 +73,7 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
         raise
     finally:
         pool.shutdown(wait=True)  # after a stop, the kernels return within one check interval
-        if bar is not None:
-            bar.close()
+        bar.close()
 
 
 def run_chunks(run_chunk, n_runs: int, workers: int | None = None, stop=None) -> None:

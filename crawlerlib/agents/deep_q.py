@@ -29,6 +29,7 @@ import numpy as np
 from .. import _validate
 from .._blas import one_blas_thread
 from ..planning._tables import start_state, tables
+from ..progress import progress_bar
 from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
 from ._dqn_kernel import dqn_segment, target_table
 from ._parallel import new_stop_flag, run_all
@@ -323,15 +324,10 @@ def _train_numpy(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batch
     s = np.full(n, start)
     rewards = np.empty((n, budget))
     recent = np.zeros((n, reward_window))
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=budget, desc="DQN", unit="step", unit_scale=True, leave=False)
+    bar = progress_bar(progress, budget, "DQN", "step", unit_scale=True)
     for t in range(budget):  # a Python loop: Ctrl-C interrupts it between any two steps
         if t % BLOCK == 0:
-            if bar is not None:
-                bar.update(min(BLOCK, budget - t))
+            bar.update(min(BLOCK, budget - t))
             draws = [_random_block(rng, BLOCK, n_actions, batch, train_every) for rng in rngs]
             explore_u, random_a, tie_noise, batch_u = (np.stack(parts) for parts in zip(*draws))
         k = t % BLOCK
@@ -356,8 +352,7 @@ def _train_numpy(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batch
             adam.step(net.params, net.backward(cache, d_out))
         if (t + 1) % target_sync == 0:
             target_net.params = net.copy_params()
-    if bar is not None:
-        bar.close()
+    bar.close()
     return rewards, target_net.params
 
 

@@ -23,6 +23,7 @@ from scipy import sparse
 from .. import _validate
 from .._numba import jit, seed_states, uniform
 from ..planning._tables import start_state, tables
+from ..progress import progress_bar
 from ._core import TabularRuns, check_memory, firm_floor_only
 
 FEATURES = ("one_hot", "angles")
@@ -155,10 +156,7 @@ def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: b
     rewards_all, logits = np.zeros((len(seeds), budget)), np.zeros((len(seeds),) + T.shape)
     rngs = seed_states(seeds)
     states, actions = np.empty(horizon, np.int64), np.empty(horizon, np.int64)
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(seeds) * budget, desc=config["agent"], unit="step", leave=False)
+    bar = progress_bar(progress, len(seeds) * budget, config["agent"], "step")
     for k in range(len(seeds)):
         theta, w, s = np.zeros((phi.shape[1], T.shape[1])), np.zeros(phi.shape[1]), start
         for lo in range(0, budget, horizon):
@@ -166,11 +164,9 @@ def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: b
             cumulative = np.cumsum(policy_probabilities(theta, phi), axis=1)
             s = _segment(T, R, cumulative, s, steps, rngs[k], states, actions, rewards_all[k, lo:lo + steps])
             update(theta, w, phi[states[:steps]], actions[:steps], rewards_all[k, lo:lo + steps], phi[[s]])
-            if progress:
-                bar.update(steps)
+            bar.update(steps)
         logits[k] = np.asarray(phi @ theta)
-    if progress:
-        bar.close()
+    bar.close()
     return TabularRuns(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
                        config)
 

@@ -29,6 +29,7 @@ from .._numba import jit, randint, seed_states
 from ..metrics import greedy_velocity
 from ..planning import max_mean_cycle, value_iteration
 from ..planning._tables import start_state, tables
+from ..progress import progress_bar
 from ._core import TabularRuns, check_memory, firm_floor_only, row_max
 from ._parallel import new_stop_flag
 from .deep_q import MLP, Adam
@@ -214,10 +215,7 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
     history = dict(steps=[], errors=[], believed_v=[], true_v=[])
     learn_alpha = alpha if use == "dyna" else 0.0  # the planner does not learn from single steps: it re-plans
     bounds = list(range(0, budget, round_steps)) + [budget]
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(bounds) - 1, desc=f"world model ({use})", unit="round", leave=False)
+    bar = progress_bar(progress, len(bounds) - 1, f"world model ({use})", "round")
     values = np.zeros((n, T.shape[0]))
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         for k in range(n):
@@ -245,10 +243,8 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
         history["errors"].append(errors)
         history["believed_v"].append(believed)
         history["true_v"].append(true_v)
-        if progress:
-            bar.update(1)
-    if progress:
-        bar.close()
+        bar.update(1)
+    bar.close()
     history["believed_v"], history["true_v"] = np.array(history["believed_v"]), np.array(history["true_v"])
     config = dict(agent=f"world_model_{use}", budget=budget, round_steps=round_steps, epsilon=epsilon, alpha=alpha,
                   gamma=gamma, imagined=imagined, fit_steps=fit_steps, batch=batch, hidden=tuple(hidden), lr=lr,

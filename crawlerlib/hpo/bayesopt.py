@@ -20,6 +20,7 @@ from scipy.special import ndtr  # Φ; scipy.stats (whose norm.cdf is this) costs
 
 from .. import _seeding, _validate
 from .._blas import one_blas_thread
+from ..progress import progress_bar
 
 SQRT5 = np.sqrt(5.0)
 
@@ -208,7 +209,14 @@ def expected_improvement(mean, variance, best: float, xi: float = 0.0):
 
 
 def latin_hypercube(n: int, d: int, seed: int = 0) -> np.ndarray:
-    """n points in [0, 1]^d with exactly one point in each of the n equal strata of every dimension."""
+    """n points in [0, 1]^d with exactly one point in each of the n equal strata of every dimension.
+
+    For each dimension in turn, a random permutation of the strata and then a uniform offset within
+    each. ``scipy.stats.qmc.LatinHypercube`` draws the same design in another order (all the offsets
+    first, then the permutations, and its points sit at ``(perm - u) / n``): seeded with the same
+    generator it gives other points (by up to 0.93 in a coordinate, at n = 5, d = 1), so every search
+    of act 5 would start elsewhere and its numbers would change.
+    """
     n, d = _validate.positive_int("n", n), _validate.positive_int("d", d)
     _validate.memory(n * d * 24.0, f"n={n} with d={d}")
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
@@ -290,19 +298,14 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
     n_candidates = _validate.integer("n_candidates", n_candidates, low=1, high=10**6)
     restarts = _validate.integer("restarts", restarts, low=1, high=100)
     keep_gps = _validate.flag("keep_gps", keep_gps)
-    bar = None
-    if _validate.flag("progress", progress):
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=n_init + n_iter, desc="Bayesian optimization", unit="evaluation", leave=False)
+    bar = progress_bar(_validate.flag("progress", progress), n_init + n_iter, "Bayesian optimization", "evaluation")
     design_seed, candidate_stream, fit_stream = _seeding.spawn(seed, 3)  # one stream per use, never shared
     rng = np.random.default_rng(candidate_stream)
     fit_seeds = fit_stream.generate_state(max(n_iter, 1), dtype=np.uint32)  # the GP fit of iteration it
     d = len(space.names)
     U = latin_hypercube(n_init, d, int(design_seed.generate_state(1, dtype=np.uint32)[0]))
     y = np.array([objective(dict(zip(space.names, p))) for p in space.to_params(U)], dtype=float)
-    if bar is not None:
-        bar.update(n_init)
+    bar.update(n_init)
     gps = []
     gp = GaussianProcess()
     for it in range(n_iter):
@@ -320,8 +323,6 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
             u = candidates[np.argmax(expected_improvement(mean, var, best_mean))]
         U = np.vstack([U, u])
         y = np.append(y, objective(dict(zip(space.names, space.to_params(u)[0]))))
-        if bar is not None:
-            bar.update()
-    if bar is not None:
-        bar.close()
+        bar.update()
+    bar.close()
     return BayesOptResult(space, U, y, gps, n_init)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate
+from .. import _validate, stats
 
 
 def _check(B, y, y_name="y"):
@@ -28,10 +28,6 @@ def _check(B, y, y_name="y"):
     if (y <= 0).any():
         raise ValueError(f"{y_name} is invalid: values must all be > 0 for a fit in log space")
     return B, y
-
-
-def _interval(samples, confidence):
-    return tuple(np.quantile(samples, [(1 - confidence) / 2, (1 + confidence) / 2], axis=0).T)
 
 
 @dataclass(frozen=True)
@@ -81,15 +77,15 @@ def _fit(law, estimate, B, y, replicates, confidence):
     if replicates is None:
         return law(*point)
     _, replicates = _check(B, replicates, "replicates")
-    intervals = _interval(np.array([estimate(B, r) for r in replicates]), confidence)
+    intervals = stats.percentile_interval(np.array([estimate(B, r) for r in replicates]), confidence, axis=0).T
     return law(*point, *(tuple(ci) for ci in intervals))
 
 
-def fit_power_law(B, y, replicates=None, confidence: float = 0.9) -> PowerLaw:
+def fit_power_law(B, y, replicates=None, confidence: float = stats.CONFIDENCE) -> PowerLaw:
     """Fit y = a·B^b; ``replicates`` (n_boot, len(B)) gives bootstrap intervals."""
     return _fit(PowerLaw, _power, B, y, replicates, confidence)
 
 
-def fit_saturation(B, y, replicates=None, confidence: float = 0.9) -> Saturation:
+def fit_saturation(B, y, replicates=None, confidence: float = stats.CONFIDENCE) -> Saturation:
     """Fit y = T∞·B/(B + K); ``replicates`` (n_boot, len(B)) gives bootstrap intervals."""
     return _fit(Saturation, _saturation, B, y, replicates, confidence)

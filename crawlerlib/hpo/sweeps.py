@@ -8,8 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate, agents, metrics
+from .. import _validate, agents, metrics, stats
 from ..planning._tables import start_state, tables
+from ..progress import progress_bar
 
 METRICS = ("max_v", "mean_v", "greedy_v")
 
@@ -102,21 +103,20 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         v_star = _validate.real("v_star", v_star, low=0.0, low_open=True)
     shape = (len(configs), len(seeds))
     out = {name: np.full(shape, np.nan) for name in METRICS + ("t85",)}
-    iterator = configs
-    if progress:
-        from tqdm.auto import tqdm
-
-        iterator = tqdm(configs, desc="sweep", unit="config", leave=False)
-    for i, config in enumerate(iterator):
+    bar = progress_bar(progress, len(configs), "sweep", "config")
+    for i, config in enumerate(configs):
         try:
             runs = train(mdp, seeds=seeds, **config)
-        except ValueError as error:  # the tables and seeds were checked above: the configuration is at fault
-            raise ValueError(f"configs[{i}] is invalid: {error}") from None
+        except Exception as error:  # the agent's own error and traceback, with the configuration it came from
+            error.add_note(f"(while hpo.sweep trained configs[{i}] = {config!r})")
+            raise
+        bar.update()
         out["max_v"][i], out["mean_v"][i] = metrics.population_velocities(runs.rewards)
         if greedy:
             out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
         if v_star is not None:
             out["t85"][i] = [np.nan if t is None else t for t in metrics.steps_to_fraction(runs.rewards, v_star)]
+    bar.close()
     return SweepResult(configs, seeds, **out)
 
 
@@ -150,7 +150,7 @@ def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int =
     n_boot = _validate.positive_int("n_boot", n_boot)
     _validate.memory(values.size * n_boot * 8.0, f"n_boot={n_boot}")  # every configuration's seeds, per resample
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
-    picks = rng.integers(0, values.shape[1], size=(n_boot, values.shape[1]))
+    picks = stats.resample(rng, values.shape[1], n_boot)
     # all resamples at once: means[c, b] is configuration c's mean over resample b's seeds, each summed along
     # a contiguous last axis as the resample-by-resample loop summed it (the same floats, tested)
     with warnings.catch_warnings():
@@ -162,7 +162,7 @@ def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int =
 
 
 def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0,
-                confidence: float = 0.9) -> Optimum:
+                confidence: float = stats.CONFIDENCE) -> Optimum:
     """The configuration with the best mean over seeds, not the single luckiest run, and how sure
     we are: seeds are resampled with replacement and the argmax recomputed ``n_boot`` times."""
     if not isinstance(result, SweepResult):
@@ -174,6 +174,6 @@ def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: i
     index = int(np.nanargmax(means))
     winners = bootstrap_winners(result, metric, n_boot, seed)
     keys = result.column(key).astype(float)
-    lo, hi = np.quantile(keys[winners], [(1 - confidence) / 2, (1 + confidence) / 2])
+    lo, hi = stats.percentile_interval(keys[winners], confidence)
     p_best = np.bincount(winners, minlength=len(result.configs)) / n_boot
     return Optimum(index, float(means[index]), (float(lo), float(hi)), p_best)
