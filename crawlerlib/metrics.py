@@ -221,7 +221,7 @@ class Summary:
         return f"{self.median:.3f} [IQR {self.q25:.3f}–{self.q75:.3f}, n={self.n}]"
 
 
-def summarize(values, confidence: float = 0.95, n_boot: int = 2000, seed: int = 0) -> Summary:
+def summarize(values, confidence: float = stats.CONFIDENCE, n_boot: int = 2000, seed: int = 0) -> Summary:
     """Median, interquartile range and a percentile-bootstrap CI of the median over seeds."""
     v = _validate.float_array("values", values, min_size=1).ravel()
     _validate.memory(_validate.positive_int("n_boot", n_boot) * v.size * 16.0, f"n_boot={n_boot} with {v.size} values")

@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds, stats
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
 
@@ -193,7 +193,7 @@ example_t85 = metrics.steps_to_fraction(example.rewards, v_star)
 example_greedy = metrics.greedy_velocity(mdp, example.Q)
 spread = metrics.summarize(example_max_v)
 rows = ["| metric | median over 10 seeds | spread |", "| --- | ---: | --- |",
-        f"| max_v | {spread.median:.3f} | IQR {spread.q25:.3f}–{spread.q75:.3f}; 95 % bootstrap {spread.ci_low:.3f}–{spread.ci_high:.3f} |",
+        f"| max_v | {spread.median:.3f} | IQR {spread.q25:.3f}–{spread.q75:.3f}; {stats.CONFIDENCE * 100:g} % bootstrap {spread.ci_low:.3f}–{spread.ci_high:.3f} |",
         f"| mean_v | {np.median(metrics.mean_velocity(example.rewards)):.3f} | |",
         f"| % of v\\* | {np.median(metrics.percent_of_optimum(example_max_v, v_star)):.0f} % | |",
         f"| t85 | {'never' if sum(t is not None for t in example_t85) <= 5 else f'{int(np.median([t for t in example_t85 if t])):,}'} "
