@@ -11,32 +11,16 @@ Importing the package registers its Gymnasium environments, so after ``import cr
 calling the import unused) ``gymnasium.make("crawlerlib/Crawler-v0")`` works.
 """
 
-import gc as _gc
-
-# Importing the package and the stack under it (numba, scipy, NumPy, and matplotlib before it in a
-# notebook) creates objects that live as long as the process. The cycle collector can never free
-# them, yet each of its full passes visits every one: a tenth of a second a pass, several passes a
-# notebook. So the import runs with the collector paused, and then gc.freeze moves every object that
-# exists into the permanent generation, which later passes skip (reference counting still frees
-# them as usual). The collector's state is restored.
-_collecting = _gc.isenabled()
-_gc.disable()
-try:
-    from . import (
-        _numba,  # noqa: F401  (sets numba's cache directory before numba is imported)
-        agents,
-        gym_env,  # registers crawlerlib/Crawler-v0 and crawlerlib/CrawlerCS188-v0 with Gymnasium
-        metrics,
-        physics,
-        planning,
-    )
-    from ._seeding import seed, seeds
-    from .mdp import CrawlerMDP
-finally:
-    _gc.freeze()
-    if _collecting:
-        _gc.enable()
-    del _collecting
+from . import (
+    _numba,  # noqa: F401  (sets numba's cache directory before numba is imported)
+    agents,
+    gym_env,  # registers crawlerlib/Crawler-v0 and crawlerlib/CrawlerCS188-v0 with Gymnasium
+    metrics,
+    physics,
+    planning,
+)
+from ._seeding import seed, seeds
+from .mdp import CrawlerMDP
 
 __version__ = "0.1.0"
 __all__ = ["CrawlerMDP", "seed", "seeds", "agents", "gym_env", "metrics", "physics", "planning", "__version__"]

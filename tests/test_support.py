@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from crawlerlib import drawing, physics
-from crawlerlib.agents._parallel import run_all
+from crawlerlib.parallel import run_all
 
 
 def test_drawn_tip_never_goes_below_ground_and_keeps_its_distance(mdp):
@@ -103,15 +103,19 @@ def test_a_recap_has_three_to_five_points():
         recap(["fine", "", "also fine"])
 
 
-@pytest.mark.parametrize("collecting", [True, False])
-def test_importing_the_package_freezes_what_exists_and_leaves_the_collector_as_it_was(collecting):
-    code = ("import gc\n"
-            f"{'gc.enable()' if collecting else 'gc.disable()'}\n"
-            "before = gc.get_freeze_count()\n"
+def test_importing_the_package_leaves_the_importers_objects_to_the_collector():
+    """No gc.freeze at import: a cycle the importing program made before, and dropped after, is collected
+    (frozen, it never would be)."""
+    code = ("import gc, weakref\n"
+            "class Node: pass\n"
+            "a, b = Node(), Node()\n"
+            "a.other, b.other = b, a\n"
+            "alive = weakref.ref(a)\n"
             "import crawlerlib\n"
-            "assert gc.isenabled() is " + str(collecting) + "\n"
-            "assert gc.get_freeze_count() > before + 100_000, gc.get_freeze_count()\n"
-            "assert not hasattr(crawlerlib, 'gc')\n")
+            "assert gc.get_freeze_count() == 0, gc.get_freeze_count()\n"
+            "del a, b\n"
+            "gc.collect()\n"
+            "assert alive() is None\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
 
