@@ -30,7 +30,7 @@ def generators(seed, n: int, name: str = "seed") -> list:
 
 
 def kernel_states(sequences) -> np.ndarray:
-    """One jitted-kernel generator state per sequence (the layout of :func:`crawlerlib._numba.seed_states`)."""
+    """One jitted-kernel generator state per sequence (the layout of :func:`crawlerlib.rng.seed_states`)."""
     states = np.zeros((len(sequences), 8), dtype=np.uint64)
     for k, sequence in enumerate(sequences):
         states[k, 0] = sequence.generate_state(1, dtype=np.uint64)[0]

@@ -28,10 +28,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _validate
-from ._numba import jit, randint, seed_states, uniform
+from ._numba import jit
 from .agents import policy_gradient as pg
 from .agents._core import greedy_action, row_max
-from .agents._parallel import new_stop_flag, run_all
+from .parallel import new_stop_flag, run_all
+from .rng import randint, seed_states, uniform
 
 
 @dataclass(frozen=True)

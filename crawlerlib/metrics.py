@@ -20,8 +20,9 @@ import numpy as np
 
 from . import _validate, stats
 from ._numba import jit
-from .planning._tables import start_state, tables
+from .parallel import run_chunks
 from .planning.chains import tied_greedy_velocity
+from .tables import start_state, tables
 
 #: the window of every trailing mean the course reports (max_v, t85, learning curves): 1,000 steps
 WINDOW = 1000
@@ -63,7 +64,6 @@ def _by_rows(kernel, r, args, outputs):
     if r.shape[0] < 2 or r.size < PARALLEL_SCAN:
         kernel(r, *args, *outputs)
         return
-    from .agents._parallel import run_chunks  # agents import this module
 
     def share(rows):
         part = slice(rows[0], rows[-1] + 1)

@@ -40,9 +40,9 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds
-from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import FAILS, ClaimCheck, within
+from crawlerlib.rng import randint, seed_states, uniform  # the agents' per-run random generator
 
 plotting.use_course_style()
 mdp = CrawlerMDP()

@@ -37,10 +37,10 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
-from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run random generator
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
+from crawlerlib.rng import randint, seed_states, uniform  # the agents' per-run random generator
 
 plotting.use_course_style()
 mdp = CrawlerMDP()

@@ -41,9 +41,9 @@ from IPython.display import Markdown, display
 from matplotlib.colors import ListedColormap
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
-from crawlerlib._numba import randint, seed_states, uniform  # the agents' per-run generator
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
+from crawlerlib.rng import randint, seed_states, uniform  # the agents' per-run generator
 
 plotting.use_course_style()
 mdp = CrawlerMDP()

@@ -40,9 +40,9 @@ from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, agents, metrics, physics, planning, plotting, seed, seeds, stats
-from crawlerlib._numba import randint, seed_states, uniform
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
+from crawlerlib.rng import randint, seed_states, uniform
 
 plotting.use_course_style()
 SLIPS = [0.0, 0.05, 0.1, 0.2]
@@ -309,7 +309,7 @@ display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | s
 # %% slideshow={"slide_type": "subslide"}
 def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
     """Episodic ε-greedy Q-learning on the maze; the return of every episode. ``rng`` is a generator row
-    of ``crawlerlib._numba.seed_states``."""
+    of ``crawlerlib.rng.seed_states``."""
     Q, returns = np.zeros((n_maze, 4)), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = maze.start, 0.0, 0

@@ -121,9 +121,9 @@ def test_reward_window_of_one_is_plain_q_learning(small_mdp):
 @pytest.mark.parametrize("workers", [1, 2, 3])
 def test_segments_of_a_population_are_the_segments_of_its_runs(small_mdp, workers):
     from crawlerlib import _seeding
-    from crawlerlib.agents._parallel import new_stop_flag
     from crawlerlib.agents.qlearning import q_learning_segment, q_learning_segments
-    from crawlerlib.planning._tables import tables
+    from crawlerlib.parallel import new_stop_flag
+    from crawlerlib.tables import tables
 
     T, R = tables(small_mdp)
     n, steps = 5, 700

@@ -8,7 +8,8 @@ call them, against a reference written with Python integers.
 import numpy as np
 import pytest
 
-from crawlerlib._numba import jit, randint, seed_states, uniform
+from crawlerlib._numba import jit
+from crawlerlib.rng import randint, seed_states, uniform
 
 MASK = (1 << 64) - 1
 

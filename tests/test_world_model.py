@@ -64,7 +64,7 @@ def test_model_errors_are_zero_on_the_true_tables_and_refuse_other_shapes():
 
 
 def test_imagined_updates_on_the_true_tables_solve_the_mdp():
-    from crawlerlib._numba import seed_states
+    from crawlerlib.rng import seed_states
 
     Q = np.zeros(SMALL.T.shape)
     wm.imagined_updates(Q, SMALL.T, SMALL.R, 400_000, 0.5, 0.9, seed_states([0])[0])

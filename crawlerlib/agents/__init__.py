@@ -16,9 +16,9 @@ and :data:`REGISTRY` maps each name to its function: the command line, :func:`cr
 and the course's line-ups (:mod:`crawlerlib.experiments`) all look agents up there.
 """
 
+from ..parallel import map_processes
 from . import exploration, schedules
 from ._core import TabularRuns
-from ._parallel import map_processes
 from .deep_q import dqn
 from .dyna import dyna_q
 from .policy_gradient import ppo, reinforce

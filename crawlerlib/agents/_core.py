@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _validate
-from .._numba import jit_inline, randint, seed_states, uniform
-from ..planning._tables import start_state, tables
-from ._parallel import new_stop_flag
+from .._numba import jit_inline
+from ..parallel import new_stop_flag
+from ..rng import randint, seed_states, uniform
+from ..tables import start_state, tables
 from .schedules import Schedule, linear, make
 
 

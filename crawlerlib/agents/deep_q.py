@@ -28,11 +28,11 @@ import numpy as np
 
 from .. import _validate
 from .._blas import one_blas_thread
-from ..planning._tables import start_state, tables
+from ..parallel import new_stop_flag, run_all
 from ..progress import progress_bar
+from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
 from ._dqn_kernel import dqn_segment, target_table
-from ._parallel import new_stop_flag, run_all
 
 FEATURES = ("angles", "one_hot")
 #: ``numba``: one jitted loop per network (:mod:`._dqn_kernel`), the default; ``numpy``: the

@@ -21,9 +21,10 @@ import numpy as np
 from scipy import sparse
 
 from .. import _validate
-from .._numba import jit, seed_states, uniform
-from ..planning._tables import start_state, tables
+from .._numba import jit
 from ..progress import progress_bar
+from ..rng import seed_states, uniform
+from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, firm_floor_only
 
 FEATURES = ("one_hot", "angles")

@@ -22,10 +22,11 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint
+from .._numba import jit
+from ..parallel import CHECK_MASK, run_all
+from ..rng import randint
 from . import _heap
 from ._core import Population, TabularRuns, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
-from ._parallel import CHECK_MASK, run_all
 from .schedules import schedule_value
 
 

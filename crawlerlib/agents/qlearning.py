@@ -15,10 +15,11 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, randint
+from .._numba import jit
+from ..parallel import CHECK_MASK, new_stop_flag, run_all, run_chunks
+from ..rng import randint
 from . import exploration as _exploration
 from ._core import Population, TabularRuns, carried_out, check_memory, exploration_schedule, explores, greedy_action, row_max
-from ._parallel import CHECK_MASK, new_stop_flag, run_all, run_chunks
 from .exploration import COUNT, EPSILON, directed_action, reward_bonus
 from .schedules import Schedule, constant, make, schedule_value
 
@@ -32,7 +33,7 @@ def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng,
     ``alpha`` and ``explore`` are encoded schedules; if ``every`` > 0 the state values
     max_a Q(s, a) are copied into ``values`` every ``every`` steps. If ``recent`` holds w > 1
     slots, the update learns from the mean reward of the last w steps (reward shaping). The
-    run returns early when ``stop[0]`` is set (Ctrl-C; see :mod:`._parallel`). On a slippery
+    run returns early when ``stop[0]`` is set (Ctrl-C; see :mod:`crawlerlib.parallel`). On a slippery
     floor (``slip`` > 0) the move carried out may differ from the one chosen; the agent learns
     about the one it chose.
     """

@@ -21,10 +21,11 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _validate
-from .._numba import jit, jit_inline, seed_states, uniform
-from ..planning._tables import start_state, tables
+from .._numba import jit, jit_inline
+from ..parallel import CHECK_MASK, new_stop_flag, run_all
+from ..rng import seed_states, uniform
+from ..tables import start_state, tables
 from ._core import TabularRuns, carried_out, check_memory, floor, greedy_action
-from ._parallel import CHECK_MASK, new_stop_flag, run_all
 
 
 @jit_inline

@@ -25,13 +25,14 @@ import numpy as np
 
 from .. import _validate
 from .._blas import one_blas_thread
-from .._numba import jit, randint, seed_states
+from .._numba import jit
 from ..metrics import greedy_velocity
+from ..parallel import new_stop_flag
 from ..planning import max_mean_cycle, value_iteration
-from ..planning._tables import start_state, tables
 from ..progress import progress_bar
+from ..rng import randint, seed_states
+from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, firm_floor_only, row_max
-from ._parallel import new_stop_flag
 from .deep_q import MLP, Adam
 from .qlearning import q_learning_segment
 

@@ -23,9 +23,9 @@ import numpy as np
 
 from .. import _seeding, _validate
 from ..agents._core import firm_floor_only
-from ..agents._parallel import new_stop_flag, run_all
 from ..agents.qlearning import q_learning_segments
-from ..planning._tables import start_state, tables
+from ..parallel import new_stop_flag, run_all
+from ..tables import start_state, tables
 
 VARIANTS = ("baseline", "pure", "multi", "long")
 BOUNDS = {"alpha": (0.01, 1.0), "gamma": (0.8, 0.999), "epsilon": (0.01, 1.0)}

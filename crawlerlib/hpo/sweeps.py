@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate, agents, metrics, stats
-from ..planning._tables import start_state, tables
 from ..progress import progress_bar
+from ..tables import start_state, tables
 
 METRICS = ("max_v", "mean_v", "greedy_v")
 

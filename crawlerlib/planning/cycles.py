@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit
-from ._tables import policy_array, start_state, tables
+from ..tables import policy_array, start_state, tables
 
 
 @dataclass(frozen=True)

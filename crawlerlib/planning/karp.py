@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit
-from ._tables import tables
+from ..tables import tables
 
 
 @jit

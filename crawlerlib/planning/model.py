@@ -7,8 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate, physics
-from .._numba import jit, randint, seed_states, uniform
-from ._tables import start_state
+from .._numba import jit
+from ..rng import randint, seed_states, uniform
+from ..tables import start_state
 
 
 @dataclass(frozen=True)

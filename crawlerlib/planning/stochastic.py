@@ -22,7 +22,7 @@ from scipy import sparse
 from scipy.sparse.linalg import spsolve
 
 from .. import _validate
-from ._tables import policy_array, tables
+from ..tables import policy_array, tables
 
 
 def outcome_tables(mdp) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit
-from ._tables import policy_array, tables
+from ..tables import policy_array, tables
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _seeding, _validate
-from .._numba import jit, randint, uniform
+from .._numba import jit
 from ..agents._core import greedy_action
-from ..agents._parallel import run_chunks
+from ..parallel import run_chunks
+from ..rng import randint, uniform
 
 STRATEGIES = ("ε-greedy", "UCB", "Thompson")
 
