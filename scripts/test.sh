@@ -16,8 +16,9 @@ if ! command -v chromium >/dev/null 2>&1; then
 fi
 
 started=$(date +%s)
-echo ">> lint (ruff)"
+echo ">> lint (ruff) and the package's layers (import-linter's contract in pyproject.toml)"
 ruff check --quiet .
+lint-imports --no-cache >build/lint-imports.txt 2>&1 || { cat build/lint-imports.txt; exit 1; }
 echo ">> unit and property tests (one pytest worker per core; a test file stays on one worker)"
 python -m pytest tests -q -p no:cacheprovider -n auto --dist loadfile
 echo ">> notebooks (nbval; executed once, kept in build/executed/ with cell timings)"
