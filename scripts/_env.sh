@@ -21,9 +21,8 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
     echo "!! installation failed; the full log is $log" >&2
     exit 1
   fi
-  # the course's kernel, with NumPy's huge pages off (see NUMPY_MADVISE_HUGEPAGE below)
-  "$VENV/bin/python" -m ipykernel install --sys-prefix --name crawlerlib --display-name "Python (crawlerlib)" \
-    --env NUMPY_MADVISE_HUGEPAGE 0 >/dev/null
+  # the course's kernel, defined once in scripts/common.py (KERNEL, KERNEL_ENV)
+  "$VENV/bin/python" scripts/common.py install-kernel
   echo "$want" > "$stamp"
 fi
 # The environment's JupyterLab opens the course's .py notebooks as notebooks on double-click
@@ -48,11 +47,8 @@ export PATH="$VENV/bin:$PATH"
 # environments do; compileall writes it regardless, and only for files whose source changed.
 python -m compileall -q crawlerlib >/dev/null
 export MPLBACKEND=Agg
-# NumPy asks the kernel for transparent huge pages for every array of 4 MB or more. On a virtual machine
-# that hands freed memory back to its host in 2 MB blocks (virtio-balloon free page reporting, as this
-# course's machine does), every such array is then faulted in afresh from the host: measured, 80 MB took
-# 270-300 ms to touch the first time against 37-45 ms with 4 kB pages, and act 14 ran 2 s faster. NumPy
-# documents this switch (its "global state" page); it changes no number. The kernel spec sets it too.
+# NumPy's transparent huge pages off, as in the course's kernel (the measured reason is beside KERNEL_ENV in
+# scripts/common.py): the scripts and the unit tests run NumPy outside that kernel.
 export NUMPY_MADVISE_HUGEPAGE="${NUMPY_MADVISE_HUGEPAGE:-0}"
 export PYTHONHASHSEED=0
 export CRAWLERLIB_ROOT="$ROOT"

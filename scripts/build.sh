@@ -7,7 +7,7 @@ python scripts/notebooks.py run "$@" 2>&1 | { grep -v "Kernel is running over TC
 echo ">> the student edition (build/student/)"
 python scripts/student.py build
 echo ">> README: course map and results"
-python scripts/site.py readme
+python scripts/website.py readme
 echo ">> static site"
-python scripts/site.py build
+python scripts/website.py build
 echo ">> figures in figures/, executed notebooks in build/executed/, site in build/site/_build/html/index.html"

@@ -10,45 +10,41 @@ of the session writes
 * ``build/executed/machine.json``: per notebook, how fast the machine was while it ran (Q-learning's
   speed just before its first cell, and the CPU time the host stole during its cells; see ``machine.py``).
 
-Load it with ``-p nbval_record`` (``scripts/`` on ``PYTHONPATH``); ``scripts/notebooks.py test``
-does. A notebook any of whose cells failed is still written, with the error output.
+``scripts/notebooks.py run`` passes it to pytest. A notebook any of whose cells failed is still
+written, with the error output. nbval offers no hook for a cell's outputs: they are read from the
+item it executed (``IPyNbCell.test_outputs``) into that item's cell of the notebook nbval read
+(``IPyNbCell.cell`` of ``IPyNbFile.nb``), the one place it keeps them.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import time
-from pathlib import Path
 
 import machine  # beside this plugin
 import nbformat
 import pytest
+from nbval.plugin import IPyNbCell, IPyNbFile
 
-_BASE = os.environ.get("CRAWLERLIB_SEED_BASE", "0")
-# a run on a second seed set (scripts/notebooks.py run --seed-base N) must not replace the course's own outputs
-OUT = Path(__file__).resolve().parents[1] / "build" / ("executed" if _BASE in ("", "0") else f"seeds-{_BASE}/executed")
+from crawlerlib.paths import results_dir
 
 # IPyNbFile -> {"cells": [(cell, seconds), ...] in execution order, and the machine's readings around
 # them: "probe" (Q-learning's speed before the first cell), "start" and "end" (CPU ticks)}
 _files: dict = {}
 
 
-def _is_nbval_cell(item) -> bool:
-    return type(item).__name__ == "IPyNbCell" and hasattr(item, "cell")
-
-
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_call(item):
-    if not _is_nbval_cell(item):
+    if not isinstance(item, IPyNbCell):
         yield
         return
-    if item.parent not in _files:  # before the notebook's first cell, outside its timing
-        _files[item.parent] = {"cells": [], "probe": machine.probe(), "start": machine.cpu_ticks()}
+    notebook = item.getparent(IPyNbFile)
+    if notebook not in _files:  # before the notebook's first cell, outside its timing
+        _files[notebook] = {"cells": [], "probe": machine.probe(), "start": machine.cpu_ticks()}
     started = time.perf_counter()
     yield
     seconds = time.perf_counter() - started
-    record = _files[item.parent]
+    record = _files[notebook]
     record["end"] = machine.cpu_ticks()
     entry = record["cells"]
     cell = item.cell
@@ -69,12 +65,13 @@ def pytest_runtest_call(item):
 def pytest_sessionfinish(session):
     if not _files:
         return
-    OUT.mkdir(parents=True, exist_ok=True)
+    # build/executed/, or build/seeds-N/executed/ on a second seed set: never the course's own outputs then
+    out = results_dir("executed")
     timings, cells, readings = {}, {}, {}
     for nb_file, record in _files.items():
         entry = record["cells"]
-        stem = Path(str(nb_file.fspath)).stem
-        nbformat.write(nb_file.nb, OUT / f"{stem}.ipynb")
+        stem = nb_file.path.stem
+        nbformat.write(nb_file.nb, out / f"{stem}.ipynb")
         timings[stem] = round(sum(s for _, s in entry), 3)
         cells[stem] = [{"cell": i, "seconds": round(s, 3), "first_line": (c.source.strip().splitlines() or [""])[0][:80]}
                        for i, (c, s) in enumerate(entry)]
@@ -82,6 +79,6 @@ def pytest_sessionfinish(session):
         readings[stem] = {"probe": record["probe"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
     # a run of some notebooks keeps the others' earlier timings
     for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
-        path = OUT / name
+        path = out / name
         old = json.loads(path.read_text()) if path.exists() else {}
         path.write_text(json.dumps(dict(sorted((old | new).items())), indent=2))

@@ -12,24 +12,22 @@ timings, to ``build/executed/`` for the static site and the benchmark.
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
 
 import jupytext
 import nbformat
-
-ROOT = Path(__file__).resolve().parents[1]
-SOURCES = sorted((ROOT / "notebooks").glob("[0-9A][0-9]_*.py"))
-KERNEL = "crawlerlib"
+from common import KERNEL, ROOT, Command, main, notebook_sources
 
 
 def convert(out_dir: Path) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
-    for src in SOURCES:
+    for src in notebook_sources():
         nb = jupytext.read(src)
-        nb.metadata["kernelspec"] = {"name": KERNEL, "display_name": "Python (crawlerlib)", "language": "python"}
+        nb.metadata["kernelspec"] = dict(KERNEL)
         path = out_dir / (src.stem + ".ipynb")
         nbformat.write(nb, path)
         paths.append(path)
@@ -40,46 +38,60 @@ def run(only: list[str]) -> int:
     paths = [p for p in convert(ROOT / "build" / "notebooks") if not only or any(key in p.stem for key in only)]
     if not paths:
         sys.exit(f"no notebook matches {only}")
-    import nbval_record  # beside this script; passed in-process, not on PYTHONPATH (scripts/site.py would shadow site)
+    import nbval_record  # beside this script: passed to pytest in-process, as a plugin object
     import pytest
 
     os.chdir(ROOT)
-    args = ["--nbval-lax", "--nbval-kernel-name", KERNEL, "--nbval-cell-timeout", "600", "-p", "no:cacheprovider", "-q",
-            "-W", "ignore::pytest.PytestAssertRewriteWarning",
-            "--rootdir", str(ROOT / "build"), *map(str, paths)]
+    args = ["--nbval-lax", "--nbval-kernel-name", KERNEL["name"], "--nbval-cell-timeout", "600", "-p", "no:cacheprovider",
+            "-q", "-W", "ignore::pytest.PytestAssertRewriteWarning", "--rootdir", str(ROOT / "build"), *map(str, paths)]
     return int(pytest.main(args, plugins=[nbval_record]))
 
 
-def flips(base: str) -> int:
+def flips(base: int) -> int:
     """Print every claim whose verdict differs between the main run and the run on seed base ``base``."""
-    sys.path.insert(0, str(ROOT))
     from crawlerlib.course import claims
 
-    main = claims.load_registry(ROOT / "build" / "claims" / "registry.json")
+    main_set = claims.load_registry(ROOT / "build" / "claims" / "registry.json")
     other = claims.load_registry(ROOT / "build" / f"seeds-{base}" / "claims" / "registry.json")
-    if not main or not other:
+    if not main_set or not other:
         sys.exit(f"run both seed sets first: build/claims/ and build/seeds-{base}/claims/ must hold a registry")
-    changed = claims.compare(main, other)
-    n = sum(len(entry["claims"]) for entry in main.values())
+    changed = claims.compare(main_set, other)
+    n = sum(len(entry["claims"]) for entry in main_set.values())
     print(f"{len(changed)} of {n} verdicts differ between seeds from 0 and seeds from {base}:")
     for cid, a, b in changed:
         print(f"  {cid}: {a}  →  {b}")
     return 0
 
 
+def _seed_base(text: str) -> int:
+    if not text.isdigit() or int(text) == 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive integer (e.g. 10000)")
+    return int(text)
+
+
+def _run(args) -> int:
+    if args.seed_base:
+        os.environ["CRAWLERLIB_SEED_BASE"] = str(args.seed_base)  # the kernels inherit it: every notebook's seeds move
+    return run(args.names)
+
+
+def _run_arguments(parser) -> None:
+    parser.add_argument("--seed-base", type=_seed_base, default=0, metavar="N",
+                        help="run on seeds N, N+1, … (outputs under build/seeds-N/)")
+    parser.add_argument("names", nargs="*", metavar="NAME", help="only the notebooks whose name contains NAME")
+
+
+def _print_converted(args) -> None:
+    for path in convert(ROOT / "build" / "notebooks"):
+        print(path.relative_to(ROOT))
+
+
+COMMANDS = {
+    "convert": Command(_print_converted, "write build/notebooks/*.ipynb, unexecuted"),
+    "run": Command(_run, "execute the notebooks under nbval (build/executed/)", _run_arguments),
+    "flips": Command(lambda args: flips(args.base), "the verdicts that differ between seed sets",
+                     lambda parser: parser.add_argument("base", type=_seed_base, metavar="BASE")),
+}
+
 if __name__ == "__main__":
-    command, *rest = sys.argv[1:] or ["convert"]
-    if command == "run" and rest[:1] == ["--seed-base"]:
-        if len(rest) < 2 or not rest[1].isdigit() or int(rest[1]) == 0:
-            sys.exit("--seed-base needs a positive integer, e.g. --seed-base 10000")
-        os.environ["CRAWLERLIB_SEED_BASE"] = rest[1]  # the kernels inherit it: every notebook's seeds move
-        rest = rest[2:]
-    if command == "convert":
-        for p in convert(ROOT / "build" / "notebooks"):
-            print(p.relative_to(ROOT))
-    elif command == "run":
-        sys.exit(run(rest))
-    elif command == "flips" and len(rest) == 1:
-        sys.exit(flips(rest[0]))
-    else:
-        sys.exit(f"unknown command {command!r}: expected convert, run or flips BASE")
+    sys.exit(main(__doc__, COMMANDS))

@@ -1,6 +1,6 @@
 """Give every cell of every notebook its reveal.js slide type, for presenting with RISE.
 
-    python scripts/slides.py          # rewrite the slide metadata of notebooks/*.py (from build/executed/)
+    python scripts/slides.py apply    # rewrite the slide metadata of notebooks/*.py (from build/executed/)
 
 The rules, so that each act presents as a talk of 12–30 slides with its widgets live:
 
@@ -25,8 +25,7 @@ from pathlib import Path
 
 import jupytext
 import nbformat
-
-ROOT = Path(__file__).resolve().parents[1]
+from common import ROOT, Command, main, notebook_sources
 
 
 def is_assertions(cell) -> bool:
@@ -80,7 +79,11 @@ def apply(source: Path) -> dict:
     return counts
 
 
-if __name__ == "__main__":
-    for path in sorted((ROOT / "notebooks").glob("*.py")):
+def _apply_all(args) -> None:
+    for path in notebook_sources():
         counts = apply(path)
         print(f"{path.stem:<32} slides {counts.get('slide', 0) + counts.get('subslide', 0):3d}   {counts}")
+
+
+if __name__ == "__main__":
+    sys.exit(main(__doc__, {"apply": Command(_apply_all, "rewrite the slide metadata of notebooks/*.py")}))

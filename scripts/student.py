@@ -21,10 +21,9 @@ from pathlib import Path
 
 import jupytext
 import nbformat
+from common import KERNEL, ROOT, Command, main, notebook_sources
 
-ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "build" / "student"
-KERNEL = "crawlerlib"
 REGION = re.compile(r"^([ \t]*)# BEGIN SOLUTION\n.*?^[ \t]*# END SOLUTION[ \t]*$", re.M | re.S)
 
 
@@ -47,14 +46,14 @@ def student_notebook(source: Path):
             cell.source = strip_solutions(cell.source)
         cells.append(cell)
     notebook.cells = cells
-    notebook.metadata["kernelspec"] = {"name": KERNEL, "display_name": "Python (crawlerlib)", "language": "python"}
+    notebook.metadata["kernelspec"] = dict(KERNEL)
     return notebook
 
 
 def build() -> list[Path]:
     OUT.mkdir(parents=True, exist_ok=True)
     paths = []
-    for source in sorted((ROOT / "notebooks").glob("*.py")):
+    for source in notebook_sources():
         path = OUT / f"{source.stem}.ipynb"
         nbformat.write(student_notebook(source), path)
         paths.append(path)
@@ -90,7 +89,7 @@ def _execute(path: Path) -> tuple[bool, list[str]]:
     from nbconvert.preprocessors import ExecutePreprocessor
 
     nb, whole = runnable(nbformat.read(path, as_version=4))
-    ExecutePreprocessor(timeout=900, kernel_name=KERNEL).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
+    ExecutePreprocessor(timeout=900, kernel_name=KERNEL["name"]).preprocess(nb, {"metadata": {"path": str(ROOT / "notebooks")}})
     failures = []
     for cell in nb.cells:
         if "check" in cell.metadata.get("tags", []):
@@ -117,11 +116,20 @@ def run(paths: list[Path]) -> int:
     return 1 if failures else 0
 
 
-if __name__ == "__main__":
-    command = (sys.argv[1:] or ["build"])[0]
+def _build() -> list[Path]:
     built = build()
     print(f"student edition: {len(built)} notebooks in {OUT.relative_to(ROOT)}")
-    if command == "run":
-        sys.exit(run(built))
-    elif command != "build":
-        sys.exit(f"unknown command {command!r}: expected build or run")
+    return built
+
+
+def _build_only(args) -> None:
+    _build()
+
+
+COMMANDS = {
+    "build": Command(_build_only, "write build/student/*.ipynb"),
+    "run": Command(lambda args: run(_build()), "build, then execute them: every check must report ✗ (not yet)"),
+}
+
+if __name__ == "__main__":
+    sys.exit(main(__doc__, COMMANDS))

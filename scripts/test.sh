@@ -26,9 +26,9 @@ python scripts/notebooks.py run 2>&1 | { grep -v "Kernel is running over TCP" ||
 echo ">> the student edition (solutions stripped) executes, and every check reports 'not yet'"
 python scripts/student.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> generated files (README.md results, INSTRUCTORS.md) match this run"
-python scripts/site.py check
+python scripts/website.py check
 echo ">> static site"
-python scripts/site.py build
+python scripts/website.py build
 echo ">> browser tests (screenshots in build/artifacts/)"
 python -m pytest tests/browser -q -p no:cacheprovider
 echo ">> all tests passed in $(( $(date +%s) - started )) s"

@@ -1,18 +1,27 @@
 """Small hand-made models shared by the tests, and a loader for the scripts they test."""
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_info
 
-SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+from crawlerlib import course
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPTS = ROOT / "scripts"
+#: the course's notebooks, acts then appendices, from the act registry (tests/test_scripts.py checks the folder)
+NOTEBOOKS = [ROOT / "notebooks" / f"{name}.py" for name in course.NOTEBOOKS]
 
 
 def load_script(name: str):
-    """``scripts/<name>.py`` as a module (the scripts are run, not installed)."""
+    """``scripts/<name>.py`` as a module (the scripts are run, not installed), able to import its siblings."""
+    if str(SCRIPTS) not in sys.path:
+        sys.path.insert(0, str(SCRIPTS))
     spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # as an import would (a dataclass of the script looks its module up there)
     spec.loader.exec_module(module)
     return module
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import jupytext
 import numpy as np
 import pytest
-from helpers import load_script
+from helpers import NOTEBOOKS, load_script
 
 from crawlerlib import physics
 from crawlerlib.course import exercises
@@ -29,7 +29,7 @@ def _exercise_cells():
 
     A later exercise may use an earlier one's function (9.2 uses 9.1's), as in the notebook."""
     found = {}
-    for source in sorted((ROOT / "notebooks").glob("*.py")):
+    for source in NOTEBOOKS:
         cells, earlier = jupytext.read(source).cells, []
         for k, cell in enumerate(cells):
             if "check" in cell.metadata.get("tags", []):
@@ -273,7 +273,7 @@ def test_hints_are_there_on_request_and_unknown_ids_are_refused(capsys):
 def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
     student = _student_module()
     texts = []  # each notebook converted once: the edition is a pure function of its source
-    for source in sorted((ROOT / "notebooks").glob("*.py")):
+    for source in NOTEBOOKS:
         notebook = student.student_notebook(source)
         text = "\n".join(cell.source for cell in notebook.cells)
         assert "BEGIN SOLUTION" not in text and "END SOLUTION" not in text
@@ -308,5 +308,5 @@ def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_u
     assert not whole and [c.source for c in reduced.cells] == [setup[0], exercise[0], check[0]]
     _, whole = student.runnable(notebook(setup, exercise, check, ("loop(my_step)", [])))
     assert whole
-    wholes = {p.stem for p in sorted((ROOT / "notebooks").glob("*.py")) if student.runnable(student.student_notebook(p))[1]}
+    wholes = {p.stem for p in NOTEBOOKS if student.runnable(student.student_notebook(p))[1]}
     assert {"03_first_contact", "11_reckoning"} <= wholes

@@ -11,11 +11,14 @@ from pathlib import Path
 
 import jupytext
 import pytest
+from helpers import NOTEBOOKS
 from jupyter_server.services.contents.largefilemanager import LargeFileManager
 from jupytext.sync_contentsmanager import build_sync_jupytext_contents_manager_class
 
+from crawlerlib.course import ACTS
+
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = sorted((ROOT / "notebooks").glob("*.py"))
+SOURCES = NOTEBOOKS
 
 
 @pytest.mark.parametrize("source", SOURCES, ids=[s.stem for s in SOURCES])
@@ -47,7 +50,7 @@ def test_saving_through_the_contents_manager_leaves_the_sources_unchanged(tmp_pa
         assert (folder / f"{source.stem}.ipynb").exists(), "the paired notebook is written beside it"
 
 
-@pytest.mark.parametrize("source", sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("[0-9][0-9]_*.py")),
+@pytest.mark.parametrize("source", [ROOT / "notebooks" / f"{act.notebook}.py" for act in ACTS if not act.is_appendix],
                          ids=lambda p: p.stem)
 def test_every_act_teaches_its_words_and_ends_on_a_recap_before_its_claim_check(source):
     text = source.read_text()

@@ -2,13 +2,12 @@
 no ``module._private`` of a crawlerlib module (a student copies what the notebook shows)."""
 
 import ast
-from pathlib import Path
 
 import jupytext
 import pytest
+from helpers import NOTEBOOKS
 
-ROOT = Path(__file__).resolve().parents[1]
-SOURCES = sorted((ROOT / "notebooks").glob("*.py"))
+SOURCES = NOTEBOOKS
 
 
 def _private(dotted: str) -> bool:

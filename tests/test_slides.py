@@ -4,9 +4,10 @@ from pathlib import Path
 
 import jupytext
 import pytest
+from helpers import NOTEBOOKS
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = sorted((ROOT / "notebooks").glob("*.py"))
+SOURCES = NOTEBOOKS
 TYPES = {"slide", "subslide", "fragment", "skip", "-", "notes"}
 
 

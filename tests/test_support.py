@@ -121,7 +121,7 @@ def test_importing_the_package_leaves_the_importers_objects_to_the_collector():
 
 
 def test_the_course_kernel_runs_numpy_without_huge_pages():
-    """scripts/_env.sh installs the course's kernel with NUMPY_MADVISE_HUGEPAGE=0 (the reason is beside
+    """scripts/_env.sh installs the course's kernel with NUMPY_MADVISE_HUGEPAGE=0 (scripts/common.py, the reason beside
     it), and NumPy honours the switch: its import-time setting is then off."""
     from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
 

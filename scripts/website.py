@@ -1,13 +1,14 @@
 """Build the static site of the course, and regenerate the README's generated sections.
 
-    python scripts/site.py build    # build/site/ from the executed notebooks in build/executed/
-    python scripts/site.py readme   # rewrite README.md's course map and results, and INSTRUCTORS.md
-    python scripts/site.py check    # fail if README.md's generated sections or INSTRUCTORS.md are stale
+    python scripts/website.py build    # build/site/ from the executed notebooks in build/executed/
+    python scripts/website.py readme   # rewrite README.md's course map and results, and INSTRUCTORS.md
+    python scripts/website.py check    # fail if README.md's generated sections or INSTRUCTORS.md are stale
 
 The site is a Jupyter Book (Sphinx): a home page with the course map, one page per act (the
 executed notebook, with its figures and claim tables), and a page with every claim of the course.
 It builds with no network: no execution, no remote inventories, MathJax served from the site
-itself (sphinx-mathjax-offline), and widgets shown as their static snapshots.
+itself (sphinx-mathjax-offline), and widgets shown as their static snapshots. Its configuration
+is ``website/_config.yml``, with a Sphinx extension of its own in ``website/_ext/``.
 
 Two settings matter for what a reader sees. Widget views are removed from the render priority
 (``None``), so each widget's display falls back to the snapshot it carries (``text/html``: the
@@ -23,56 +24,15 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from common import ROOT, Command, main
 
-from crawlerlib import stats  # noqa: E402
-from crawlerlib.course import ACT_NUMBERS, ACTS, claims  # noqa: E402
+from crawlerlib import stats
+from crawlerlib.course import ACT_NUMBERS, ACTS, claims
 
+CONFIGURATION = ROOT / "website"
 EXECUTED = ROOT / "build" / "executed"
 SOURCE = ROOT / "build" / "site-src"
 OUT = ROOT / "build" / "site"
-
-CONFIG = """\
-title: Teaching a Robot Arm to Crawl
-author: the crawlerlib course
-logo: ""
-only_build_toc_files: true
-execute:
-  execute_notebooks: "off"
-html:
-  favicon: favicon.png
-  use_repository_button: false
-  use_issues_button: false
-  use_edit_page_button: false
-  use_multitoc_numbering: false
-  extra_footer: "Every number on these pages was computed by the notebook it appears in."
-launch_buttons:
-  notebook_interface: ""
-  binderhub_url: ""
-  colab_url: ""
-  thebe: false
-sphinx:
-  extra_extensions:
-    - sphinx-mathjax-offline
-  local_extensions:
-    course_site: _ext
-  config:
-    intersphinx_mapping: {}
-    nb_ipywidgets_js: {}
-    nb_mime_priority_overrides:
-      - ["html", "application/vnd.jupyter.widget-view+json", null]
-      - ["html", "application/vnd.jupyter.widget-state+json", null]
-    nb_render_markdown_format: myst
-    html_show_copyright: false
-    html_context:
-      default_mode: light
-    html_theme_options:
-      navigation_with_keys: true
-      use_download_button: false
-      use_fullscreen_button: false
-"""
-
 
 GUIDE_INTRO = """\
 Each act is a 50-minute session. Before class, open the act (double-click the `.py` in JupyterLab) and
@@ -156,28 +116,6 @@ def course_map(link) -> str:
     return "\n".join(rows)
 
 
-# A Sphinx extension of the site's own. sphinx-thebe adds its inline configuration script after the
-# HTML builder has started, so Sphinx lists it twice on every page and the browser reports
-# "Identifier 'THEBE_JS_URL' has already been declared". Each page keeps one copy of each script.
-SITE_EXTENSION = '''\
-def _unique_scripts(app, pagename, templatename, context, doctree):
-    seen, scripts = set(), []
-    for script in context.get("script_files", []):
-        # the copies differ only in an empty filename: None once, "" the other time
-        key = (getattr(script, "filename", None) or "", repr(sorted(getattr(script, "attributes", {}).items())))
-        if key not in seen:
-            seen.add(key)
-            scripts.append(script)
-    # in place: the list is the builder's, and later handlers (MathJax) still add to it
-    context["script_files"][:] = scripts
-
-
-def setup(app):
-    app.connect("html-page-context", _unique_scripts, priority=100)  # before any handler that returns a template
-    return {"parallel_read_safe": True, "parallel_write_safe": True}
-'''
-
-
 def favicon(path: Path) -> None:
     """A 32 × 32 icon of the crawler (body, arm, hand), drawn here rather than shipped as a binary."""
     from PIL import Image, ImageDraw
@@ -196,11 +134,10 @@ def build() -> None:
         sys.exit(f"site: executed notebooks missing in {EXECUTED}: {', '.join(missing)} (run scripts/build.sh)")
     shutil.rmtree(SOURCE, ignore_errors=True)
     SOURCE.mkdir(parents=True)
-    (SOURCE / "_config.yml").write_text(CONFIG)
+    shutil.copy(CONFIGURATION / "_config.yml", SOURCE / "_config.yml")
     shutil.copytree(ROOT / "figures", SOURCE / "figures")
     favicon(SOURCE / "favicon.png")
-    (SOURCE / "_ext").mkdir()
-    (SOURCE / "_ext" / "course_site.py").write_text(SITE_EXTENSION)
+    shutil.copytree(CONFIGURATION / "_ext", SOURCE / "_ext", ignore=shutil.ignore_patterns("__pycache__"))
     for act in ACTS:
         shutil.copy(EXECUTED / f"{act.notebook}.ipynb", SOURCE / f"{act.notebook}.ipynb")
     home = ["# Teaching a Robot Arm to Crawl", "",
@@ -248,7 +185,7 @@ def readme_text() -> str:
     for r in rows:
         results.append(f"| {r['act']} | {r['claim_id']} {r['claim']} | {r['reported']} | {r['measured']} | {r['verdict']} |")
     results.append("")
-    results.append("This section is generated by `python scripts/site.py readme` from `build/claims/registry.json`; "
+    results.append("This section is generated by `python scripts/website.py readme` from `build/claims/registry.json`; "
                    "the site's claims page is built from the same file, and the test command fails when this "
                    "section differs from what the run's registry renders.")
     for marker, body in (("course-map", course_map(lambda act: f"notebooks/{act.notebook}.py")), ("results", "\n".join(results))):
@@ -281,10 +218,16 @@ def check() -> None:
                                         lineterm="", n=0)
             print("\n".join(list(diff)[:40]))
     if stale:
-        sys.exit(f"site: {', '.join(stale)} differ from what this run renders: run `python scripts/site.py readme` "
+        sys.exit(f"site: {', '.join(stale)} differ from what this run renders: run `python scripts/website.py readme` "
                  "(or `bash scripts/build.sh`) and commit the result")
     print("site: README.md and INSTRUCTORS.md match this run")
 
 
+COMMANDS = {
+    "build": Command(lambda args: build(), "build the static site (build/site/) from build/executed/"),
+    "readme": Command(lambda args: readme(), "regenerate README.md's generated sections and INSTRUCTORS.md"),
+    "check": Command(lambda args: check(), "fail if README.md or INSTRUCTORS.md differ from what this run renders"),
+}
+
 if __name__ == "__main__":
-    {"build": build, "readme": readme, "check": check}[(sys.argv[1:] or ["build"])[0]]()
+    sys.exit(main(__doc__, COMMANDS))
