@@ -85,12 +85,19 @@ def tied_greedy_velocity(T, R, Q, start: int) -> float:
     rows, cols = np.nonzero(m)
     P = sparse.coo_matrix((weight[rows, cols], (rows, index[T[states][rows, cols]])), shape=(len(states),) * 2).tocsr()
     mean_reward = (weight * R[states]).sum(axis=1)
+    return _long_run_reward(P, mean_reward)
+
+
+def _long_run_reward(P, mean_reward) -> float:
+    """The expected long-run reward per step, from state 0, of the chain ``P`` (sparse, over the states
+    reachable from state 0) that earns ``mean_reward[s]`` in state ``s``: each closed class's stationary
+    mean, weighted by the probability of reaching it."""
     n_classes, label = csgraph.connected_components(P, directed=True, connection="strong")
     coo = P.tocoo()
     leaves = np.zeros(n_classes, dtype=bool)
     leaves[label[coo.row[label[coo.row] != label[coo.col]]]] = True
     closed = [c for c in range(n_classes) if not leaves[c]]
-    gain = np.zeros(len(states))  # each closed class's mean reward, on its states
+    gain = np.zeros(P.shape[0])  # each closed class's mean reward, on its states
     for c in closed:
         members = np.flatnonzero(label == c)
         gain[members] = _stationary(P[members][:, members]) @ mean_reward[members]
@@ -103,3 +110,28 @@ def tied_greedy_velocity(T, R, Q, start: int) -> float:
     b = P[transient][:, recurrent] @ gain[recurrent]
     h = np.atleast_1d(spsolve(A, b))
     return float(h[np.searchsorted(transient, 0)])
+
+
+def policy_velocity(successors, probabilities, rewards, weights, start: int) -> float:
+    """Exact long-run mean reward from ``start`` of a stochastic policy on a stochastic MDP.
+
+    The MDP is given by its outcome tables (each (n_states, n_actions, K): next state, probability and
+    reward of outcome k, as :func:`crawlerlib.planning.stochastic.outcome_tables` returns them); the
+    policy by ``weights`` (n_states, n_actions), the probability of each action in each state (rows
+    sum to 1). In ``s`` the chain takes ``a`` with ``weights[s, a]`` and then outcome ``k`` with
+    ``probabilities[s, a, k]``. For a deterministic MDP (K = 1) and the uniform weights of a Q-table's
+    maximal actions this is :func:`tied_greedy_velocity`'s number.
+    """
+    nxt = np.asarray(successors, dtype=np.int64)
+    prob = np.asarray(probabilities, dtype=np.float64)
+    rew = np.asarray(rewards, dtype=np.float64)
+    w = np.asarray(weights, dtype=np.float64)
+    n_states, n_actions = w.shape
+    joint = w[:, :, None] * prob  # P(a, k | s)
+    s_idx, a_idx, k_idx = np.nonzero(joint > 0)
+    full = sparse.coo_matrix((joint[s_idx, a_idx, k_idx], (s_idx, nxt[s_idx, a_idx, k_idx])),
+                             shape=(n_states, n_states)).tocsr()
+    states = csgraph.breadth_first_order(full, start, directed=True, return_predecessors=False)
+    P = full[states][:, states]
+    mean_reward = (joint * rew).sum(axis=(1, 2))[states]
+    return _long_run_reward(P.tocsr(), mean_reward)
