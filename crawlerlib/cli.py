@@ -2,7 +2,10 @@
 
 * ``crawler solve``: the dynamic-programming facts (v*, the limit cycle, steps to a distance);
 * ``crawler train AGENT``: train an agent over several seeds and print max_v, % of v*, t85;
-* ``crawler course``: build the course (executes every notebook, writes figures/).
+* ``crawler course``: build the course (executes every notebook, writes figures/);
+* ``crawler challenge run AGENT.py [--split public|heldout]``: grade an agent against v* and add its row
+  to the leaderboard; ``crawler challenge board`` prints the board; ``crawler challenge baselines`` adds
+  the course's agents; ``crawler challenge example`` prints the example agent to start from.
 """
 
 from __future__ import annotations
@@ -79,6 +82,79 @@ def _course(args) -> int:
     return subprocess.call(["bash", str(script)])
 
 
+#: where the held-out split's secret is read from (never from the command line, which other users can see)
+SECRET_VARIABLE = "CRAWLER_CHALLENGE_SECRET"
+
+
+def _split(args):
+    from . import challenge
+
+    if args.split == "public":
+        return challenge.public_split()
+    import os
+
+    secret = os.environ.get(args.secret_env)
+    if not secret:
+        raise ValueError(f"--split heldout needs the instructor's secret in the environment variable {args.secret_env} "
+                         "(not on the command line, where other users can read it)")
+    return challenge.heldout_split(secret)
+
+
+def _executor(args):
+    """None (this machine's cores), or the executor of the dask.distributed scheduler at ``--scheduler``."""
+    if not args.scheduler:
+        return None
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ValueError(f"--scheduler={args.scheduler} needs dask.distributed: pip install 'crawlerlib[cluster]'") from None
+    return Client(args.scheduler).get_executor()
+
+
+def _challenge_run(args) -> int:
+    from . import challenge
+
+    limits = challenge.Limits(wall_seconds=args.wall_seconds, cpu_seconds=args.cpu_seconds, memory_mb=args.memory_mb,
+                              step_seconds=args.step_seconds, startup_seconds=args.startup_seconds)
+    grading = challenge.grade(args.agent, _split(args), limits=limits, executor=_executor(args), progress=True,
+                              name=args.name)
+    print(grading.report())
+    if not args.no_board:
+        path = challenge.leaderboard.append(grading.row(), args.board)
+        print(f"row added to {path}")
+    return 0 if grading.ok else 1
+
+
+def _challenge_baselines(args) -> int:
+    from . import challenge
+
+    split, executor = _split(args), _executor(args)
+    for name in challenge.baselines.BASELINES:
+        grading = challenge.grade_baseline(name, split, executor=executor, progress=True)
+        print(grading.report())
+        if not args.no_board:
+            challenge.leaderboard.append(grading.row(), args.board)
+    return 0
+
+
+def _challenge_board(args) -> int:
+    from . import challenge
+
+    rows, bad = challenge.leaderboard.read(args.board)
+    render = challenge.leaderboard.markdown if args.markdown else challenge.leaderboard.table
+    print(render(rows, args.split))
+    if bad:
+        print(f"({bad} unreadable line{'s' if bad > 1 else ''} skipped)", file=sys.stderr)
+    return 0
+
+
+def _challenge_example(args) -> int:
+    from . import challenge
+
+    print(challenge.example_path().read_text(), end="")
+    return 0
+
+
 def _positive(text):
     try:
         value = int(text)
@@ -124,6 +200,46 @@ def main(argv=None) -> int:
     course = sub.add_parser("course", help="build the course: execute every notebook and write figures/")
     course.add_argument("--dry-run", action="store_true", help="print the build command instead of running it")
     course.set_defaults(run=_course)
+
+    challenge = sub.add_parser("challenge", help="the class challenge: grade an agent against v*, show the leaderboard")
+    tasks = challenge.add_subparsers(dest="task", required=True, parser_class=_Parser)
+
+    def board_options(p):
+        p.add_argument("--board", default=None, help="the leaderboard file (default $CRAWLER_CHALLENGE_BOARD or "
+                       "build/challenge/leaderboard.jsonl)")
+
+    def grading_options(p):
+        p.add_argument("--split", choices=["public", "heldout"], default="public", help="the split (default public)")
+        p.add_argument("--secret-env", default=SECRET_VARIABLE, help=f"the variable holding the held-out split's secret "
+                       f"(default {SECRET_VARIABLE})")
+        p.add_argument("--scheduler", default=None, help="a dask.distributed scheduler's address (tcp://host:8786): "
+                       "run the tasks on its cluster")
+        p.add_argument("--no-board", action="store_true", help="do not add the row to the leaderboard")
+        board_options(p)
+
+    run = tasks.add_parser("run", help="grade an agent file on a split and add its row to the leaderboard")
+    run.add_argument("agent", help="the agent's .py file (defines make_agent; see `crawler challenge example`)")
+    run.add_argument("--name", default=None, help="its name on the board (default: the file's name)")
+    run.add_argument("--wall-seconds", type=float, default=120.0, help="wall-clock limit of one run (default 120)")
+    run.add_argument("--cpu-seconds", type=_positive, default=120, help="CPU-time limit of one run (default 120)")
+    run.add_argument("--memory-mb", type=_positive, default=2048, help="memory limit of one run, MiB (default 2048)")
+    run.add_argument("--step-seconds", type=float, default=1.0, help="wall-clock budget of one call (default 1)")
+    run.add_argument("--startup-seconds", type=float, default=10.0, help="budget of make_agent (default 10)")
+    grading_options(run)
+    run.set_defaults(run=_challenge_run)
+
+    base = tasks.add_parser("baselines", help="grade the course's agents (Q-learning, Dyna-Q, R-MAX) and add their rows")
+    grading_options(base)
+    base.set_defaults(run=_challenge_baselines)
+
+    board = tasks.add_parser("board", help="print the leaderboard, ranked")
+    board.add_argument("--split", default=None, help="only this split (e.g. public)")
+    board.add_argument("--markdown", action="store_true", help="as Markdown tables")
+    board_options(board)
+    board.set_defaults(run=_challenge_board)
+
+    example = tasks.add_parser("example", help="print the example agent (ε-greedy Q-learning) to start from")
+    example.set_defaults(run=_challenge_example)
 
     args = parser.parse_args(argv)
     try:

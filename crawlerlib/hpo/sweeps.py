@@ -57,7 +57,7 @@ class SweepResult:
 
 
 def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None = None,
-          progress: bool = True, greedy: bool = False) -> SweepResult:
+          progress: bool = True, greedy: bool = False, executor=None, seeds_per_task: int | None = None) -> SweepResult:
     """Train ``agent`` with every configuration in ``configs`` on every seed.
 
     Parameters
@@ -75,10 +75,20 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         Show a progress bar over configurations.
     greedy : bool
         Also compute every run's greedy_v.
+    executor : concurrent.futures.Executor, optional
+        Runs each configuration as a task (:func:`sweep_task`) there: a ``ProcessPoolExecutor``, a
+        dask.distributed ``Client.get_executor()``, a Ray adapter. A task returns the configuration's
+        metrics, not its reward arrays. By default the configurations train here, one after the other
+        (each on all cores). The numbers are the same either way: every run depends on its seed alone.
+    seeds_per_task : int ≥ 1, optional
+        With an executor, split each configuration's seeds into tasks of this many (default: all of
+        them in one task), so that a population of many seeds spreads over the workers too.
     """
     train = agents.get(agent)  # refuses a name outside the registry, naming agent=
     accepted = set(inspect.signature(train).parameters)
     progress, greedy = _validate.flag("progress", progress), _validate.flag("greedy", greedy)
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ValueError(f"executor={executor!r} is invalid: expected a concurrent.futures.Executor (or None)")
     if isinstance(configs, (dict, str)):
         raise ValueError(f"configs={configs!r} is invalid: expected a list of dicts of keyword arguments")
     try:
@@ -101,23 +111,46 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
     seeds = _validate.seeds(seeds)
     if v_star is not None:
         v_star = _validate.real("v_star", v_star, low=0.0, low_open=True)
+    if seeds_per_task is not None:
+        seeds_per_task = _validate.positive_int("seeds_per_task", seeds_per_task)
     shape = (len(configs), len(seeds))
     out = {name: np.full(shape, np.nan) for name in METRICS + ("t85",)}
     bar = progress_bar(progress, len(configs), "sweep", "config")
-    for i, config in enumerate(configs):
-        try:
-            runs = train(mdp, seeds=seeds, **config)
-        except Exception as error:  # the agent's own error and traceback, with the configuration it came from
-            error.add_note(f"(while hpo.sweep trained configs[{i}] = {config!r})")
-            raise
-        bar.update()
-        out["max_v"][i], out["mean_v"][i] = metrics.population_velocities(runs.rewards)
-        if greedy:
-            out["greedy_v"][i] = metrics.greedy_velocity(mdp, runs.Q)
-        if v_star is not None:
-            out["t85"][i] = [np.nan if t is None else t for t in metrics.steps_to_fraction(runs.rewards, v_star)]
-    bar.close()
+    step = len(seeds) if seeds_per_task is None else seeds_per_task
+    shares = [slice(k, k + step) for k in range(0, len(seeds), step)]
+    futures = None if executor is None else [[executor.submit(sweep_task, agent, mdp, config, seeds[part], v_star, greedy)
+                                              for part in shares] for config in configs]
+    try:
+        for i, config in enumerate(configs):
+            for j, part in enumerate(shares):
+                try:
+                    task = (sweep_task(agent, mdp, config, seeds[part], v_star, greedy) if futures is None
+                            else futures[i][j].result())
+                except Exception as error:  # the agent's own error and traceback, with the configuration it came from
+                    error.add_note(f"(while hpo.sweep trained configs[{i}] = {config!r})")
+                    raise
+                for name, values in task.items():
+                    out[name][i, part] = values
+            bar.update()
+    except BaseException:
+        for future in (f for row in futures or () for f in row):
+            future.cancel()
+        raise
+    finally:
+        bar.close()
     return SweepResult(configs, seeds, **out)
+
+
+def sweep_task(agent: str, mdp, config: dict, seeds, v_star: float | None, greedy: bool) -> dict:
+    """One configuration of a sweep: train it on ``seeds`` and return its metrics per seed
+    (``{"max_v", "mean_v", and "greedy_v" and "t85" when asked}``), not the reward arrays."""
+    runs = agents.get(agent)(mdp, seeds=seeds, **config)
+    out = dict(zip(("max_v", "mean_v"), metrics.population_velocities(runs.rewards)))
+    if greedy:
+        out["greedy_v"] = metrics.greedy_velocity(mdp, runs.Q)
+    if v_star is not None:
+        out["t85"] = np.array([np.nan if t is None else t for t in metrics.steps_to_fraction(runs.rewards, v_star)])
+    return out
 
 
 @dataclass(frozen=True)
