@@ -4,7 +4,8 @@ Each grading appends one line (one JSON object). An append is one ``write`` of t
 descriptor opened with ``O_APPEND``, under an exclusive ``flock``: the kernel places each append at
 the end of the file, the lock keeps two graders' lines from interleaving even where a large write
 could be split, and ``fsync`` puts it on disk before the grader reports success. Nothing is ever
-rewritten, so a crash can at worst leave a torn last line, which :func:`read` skips and counts.
+rewritten, so a crash can at worst leave a torn last line: the next append starts on a new line,
+and :func:`read` skips the torn one and counts it.
 
 The board ranks each split apart (a public score and a held-out score are not comparable): complete
 rows by their score (:mod:`crawlerlib.challenge.scoring`), then the rows with a failed run, unranked.
@@ -63,9 +64,12 @@ def append(row: dict, path=None) -> Path:
     line = (json.dumps(row, ensure_ascii=False, sort_keys=True, allow_nan=False) + "\n").encode("utf-8")
     path = _path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    fd = os.open(path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o644)  # read: the last byte, below
     try:
         fcntl.flock(fd, fcntl.LOCK_EX)
+        end = os.fstat(fd).st_size
+        if end and os.pread(fd, 1, end - 1) != b"\n":  # a torn last line (a crash mid-append) stays a line of its own
+            line = b"\n" + line
         view = memoryview(line)
         while view:  # one write in practice; a short write (a signal, a full disk) continues under the lock
             view = view[os.write(fd, view):]

@@ -98,6 +98,6 @@ def _name(name) -> str:
 def bundled(name: str) -> Path:
     """The path of one of the course's own agent files: ``"q_learning_example"`` or ``"reference"``."""
     folder = Path(__file__).with_name("agents")
-    if not isinstance(name, str) or name.startswith("_") or not (folder / f"{name}.py").is_file():
+    if not isinstance(name, str) or not name.isidentifier() or name.startswith("_") or not (folder / f"{name}.py").is_file():
         raise ValueError(f"name={name!r} is invalid: expected one of {sorted(p.stem for p in folder.glob('[a-z]*.py'))}")
     return folder / f"{name}.py"
