@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from crawlerlib import CrawlerMDP, agents, classic, hpo, metrics, physics, planning, seeds, stats, widgets
 from crawlerlib.agents import schedules
-from crawlerlib.course import claims
+from crawlerlib.course import ACT_NUMBERS, claims
 
 SMALL = CrawlerMDP(3, 3)
 SLIPPERY = CrawlerMDP(3, 3, slip=0.1)
@@ -129,7 +129,7 @@ CASES = [
     (stats.bootstrap_groups, dict(groups=[[1.0, 2.0]], statistic=np.median),
      dict(groups=st.sampled_from([[], [[]], [[np.nan]], [["a"]]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
           n_boot=bad_int(1), seed=bad_int(0))),
-    (claims.settled_in, dict(act=14), dict(act=bad_int(1, 15))),
+    (claims.settled_in, dict(act=14), dict(act=bad_int(ACT_NUMBERS[0], ACT_NUMBERS[-1]))),
     (seeds, dict(n=3), dict(n=bad_int(1), start=bad_int(0))),
     (agents.model_based, dict(mdp=SMALL, budget=50, seeds=[0], round_steps=25, fit_steps=2),
      dict(AGENT_COMMON, use=st.sampled_from(["dream", None, 1]), round_steps=bad_int(1, 10**9),

@@ -205,6 +205,10 @@ def _median_dropping_never(values):
     return float(np.median(kept)) if kept else None
 
 
+def _full_window_of_gait(explore_steps):
+    return explore_steps + 1000
+
+
 MISTAKES = {
     "1.1": (_index_not_count, "off by one"),
     "2.1": (_wrong_displacement, "lifting off"),
@@ -234,6 +238,7 @@ MISTAKES = {
     "A2.1": (_score_without_normaliser, "−π part is missing"),
     "A3.1": (_next_state_unclipped, "clip each angle"),
     "14.1": (_window_start, "where the window *starts*"),
+    "16.1": (_full_window_of_gait, "85 % of it is enough"),
 }
 
 

@@ -136,6 +136,12 @@ ACTS = (
     Act(15, "Synthesis", "15_synthesis", ("ladder.png",), "the ladder against v*, and every claim of the course in one table",
         discussion="Which of the study's claims did the course overturn, and which experiment would you run next?",
         then="pick one claim marked 'does not hold' and design the control that would settle it."),
+    Act(16, "The class challenge", "16_challenge", ("challenge_t85.png",),
+        "an agent file graded against v*: the protocol, the scores, the baselines, and an agent that beats the study",
+        discussion="The reference agent is told the grid and what each move does. Is that fair play or a loophole? "
+                   "Which of the study's agents could have used the same knowledge, and what would it have saved?",
+        then="the challenge itself: copy the example agent, beat the baselines on the public split, and enter the "
+             "held-out grading."),
     Act("A1", "A slippery floor", "A1_slippery_floor", ("slip_gain.png", "slip_learners.png"),
         "moves that slip: planning in expectation, the optimal gain, and learners whose models assume determinism",
         discussion="R-MAX with m = 1 was the best agent of the course on a firm floor and is among the worst on a "

@@ -20,10 +20,10 @@ title and hint; :data:`EXERCISES` gathers them by id, in the order of the acts.
 
 from __future__ import annotations
 
-from . import a1, a2, a3, act01, act02, act03, act04, act05, act06, act07, act08, act09, act10, act11, act12, act13, act14, act15
+from . import a1, a2, a3, act01, act02, act03, act04, act05, act06, act07, act08, act09, act10, act11, act12, act13, act14, act15, act16
 from .base import Exercise, Result, Wrong
 
-_BY_ACT = (act01, act02, act03, act04, act05, act06, act07, act08, act09, act10, act11, act12, act13, act14, act15, a1, a2, a3)
+_BY_ACT = (act01, act02, act03, act04, act05, act06, act07, act08, act09, act10, act11, act12, act13, act14, act15, act16, a1, a2, a3)
 
 #: every exercise by id, in the order of the acts
 EXERCISES = {e.id: e for module in _BY_ACT for e in module.EXERCISES}
