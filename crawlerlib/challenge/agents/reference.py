@@ -83,32 +83,49 @@ class ReferenceAgent:
         # maximum of four rows, 25 times faster in NumPy than a max along a short last axis
         optimism = max(OPTIMISM * self.largest, TIE_BREAK)
         rhat = np.where(self.known, self.reward, optimism)
-        mix = self.carried / self.carried.sum(axis=1, keepdims=True) if self.slipped else None
+        if self.slipped:
+            step = self._expected_step(rhat)
+        else:
+            def step(V):
+                return rhat + GAMMA * V[self.T]
         V = self.V
         for _ in range(SWEEPS):
-            V_new = self._q(rhat, V, mix).max(axis=0)
+            V_new = step(V).max(axis=0)
             if np.array_equal(V_new, V):
                 break
             V = V_new
         self.V = V
-        Q = self._q(rhat, V, mix)
+        Q = step(V)
         self.Q = Q
         self.first = Q.argmax(axis=0).tolist()
         self.tied = ((Q == Q.max(axis=0)).sum(axis=0) > 1).tolist()
         self.dirty = False
 
-    def _q(self, rhat, V, mix):
-        """Q(a, s) = r̂(s, a) + γ V(T(s, a)), or on a slippery floor Σ_c P(c | a) (r̂(s, c) + γ V(T(s, c))),
-        summed in a fixed order (no BLAS product, so the same floats on every CPU)."""
-        Qc = rhat + GAMMA * V[self.T]
-        if mix is None:
-            return Qc
-        Q = np.zeros_like(Qc)
-        for a in range(self.n_actions):
-            for c in range(self.n_actions):
-                if mix[a, c] > 0:
-                    Q[a] += mix[a, c] * Qc[c]
-        return Q
+    def _expected_step(self, rhat):
+        """V ↦ Q on a slippery floor: Q(a, s) = Σ_k p_k(a) (r̂(s, c_k) + γ V(T(s, c_k))) over the moves c_k that
+        the commanded a has been seen to become, with the odds p_k(a) counted. The reward part does not change
+        between sweeps and is summed once; each sum runs in a fixed order (no BLAS product, the same floats on
+        every CPU)."""
+        odds = self.carried / self.carried.sum(axis=1, keepdims=True)
+        outcomes = [[(c, odds[a, c]) for c in range(self.n_actions) if odds[a, c] > 0] for a in range(self.n_actions)]
+        K = max(len(o) for o in outcomes)
+        moves = np.tile(np.arange(self.n_actions), (K, 1))  # moves[k, a]: the k-th move a becomes (weight 0 if none)
+        weights = np.zeros((K, self.n_actions, 1))
+        for a, o in enumerate(outcomes):
+            for k, (c, p) in enumerate(o):
+                moves[k, a], weights[k, a] = c, p
+        reward = weights[0] * rhat[moves[0]]
+        for k in range(1, K):
+            reward = reward + weights[k] * rhat[moves[k]]
+
+        def step(V):
+            after = V[self.T]  # the value after each move; outcome k of a is the row of the move it became
+            future = weights[0] * after[moves[0]]
+            for k in range(1, K):
+                future = future + weights[k] * after[moves[k]]
+            return reward + GAMMA * future
+
+        return step
 
     # --- the protocol ------------------------------------------------------------------------------
     def greedy(self, state: int):
