@@ -47,6 +47,41 @@ project pins; later JupyterLab widget managers do not load in RISE's slide app.
 """
 
 
+CHALLENGE_GUIDE = """\
+## Running the challenge in class
+
+Act 16 introduces the challenge; this is how to run one with a class. The public split is for practice,
+the held-out split for grading: its seeds come from a secret only you know, and it adds CS188's 9 × 13
+crawler and A1's slippery floor, so an agent tuned to the public seeds gains nothing there.
+
+1. **Before class, choose a secret** and keep it in the environment only, never on a slide, in a file
+   under version control, or on a command line (other users can read command lines):
+   `export CRAWLER_CHALLENGE_SECRET="$(python -c 'import secrets; print(secrets.token_urlsafe(16))')"`.
+   Write it down somewhere safe: the same secret regrades the same split.
+2. **Students practise on the public split.** `crawler challenge example > my_agent.py` gives them the
+   example agent (ε-greedy Q-learning); `crawler challenge run my_agent.py` grades it (the example takes a
+   few seconds on two cores) and prints its medians, intervals, score and any failed run with its reason.
+   The protocol is on act 16's page: one file, `make_agent`, `act`, `observe`, optionally `greedy`.
+3. **Collect one file per student**, named as it should appear on the board, and grade them on the
+   held-out split into one board: `for f in submissions/*.py; do crawler challenge run "$f" --split heldout
+   --board class.jsonl; done`, then `crawler challenge baselines --split heldout --board class.jsonl` for the
+   course's rows. Several graders (two TAs, two terminals) may append to the same board at once on a local
+   disk (the appends are locked with `flock`, which network file systems may not honour).
+4. **Show the board**: `crawler challenge board --board class.jsonl` (or `--markdown` for a slide). Each
+   split is ranked apart; the score is the weakest variant's upper end of the median t85's 90 % interval,
+   so one lucky seed does not win. The split's name carries a commitment (a hash of the secret): rows graded
+   with the same secret share it.
+5. **After class**, publishing the secret lets anyone check the grading (its hash is the commitment in the
+   split's name); a new class needs a new secret.
+
+Each run has its own process and limits (`--wall-seconds`, `--cpu-seconds`, `--memory-mb`, `--step-seconds`,
+`--startup-seconds`), and an agent that crashes, hangs, prints too much or returns an invalid action gets a
+failed row with the reason while the others are graded. **The harness is not a security sandbox**: a
+student's file runs with your rights. Read the files first, or grade in a throwaway container or virtual
+machine. For a large class, point the same command at a dask cluster: `--scheduler tcp://host:8786`.
+"""
+
+
 def _live_cells(act, timings):
     """(section, first line, seconds) of each code cell the slides show, in order."""
     import jupytext
@@ -105,6 +140,7 @@ def instructors_guide(with_timings: bool) -> str:
             lines += [f"**Widget moment: {moment.widget}.** Ask first: *{moment.predict}* Then move the controls. "
                       f"What the room should see: {moment.observe}", ""]
         lines += [f"**Discussion.** {act.discussion}", "", f"**Assign.** {act.exercise}", ""]
+    lines += [CHALLENGE_GUIDE]
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -147,10 +183,12 @@ def build() -> None:
             "", "![The optimal gait](figures/crawler_optimal.gif)", "", "## The course map", "",
             course_map(lambda act: f"{act.notebook}.ipynb"), "",
             f"The [table of every claim](claims.md) gathers the verdicts of all {_acts_and_appendices()}; the "
-            "[instructor's guide](instructors.md) plans a 50-minute session for each. The widgets are live when the "
+            "[instructor's guide](instructors.md) plans a 50-minute session for each, and the [challenge's "
+            "leaderboard](challenge.md) ranks agents graded against v*. The widgets are live when the "
             "notebooks run in Jupyter; here they appear as static snapshots."]
     (SOURCE / "index.md").write_text("\n".join(home) + "\n")
     (SOURCE / "instructors.md").write_text(instructors_guide(with_timings=True))
+    (SOURCE / "challenge.md").write_text(challenge_page())
     (SOURCE / "claims.md").write_text(
         "# Every claim of the course\n\nRebuilt from the notebooks' claim checks (`build/claims/registry.json`) each time "
         "the course is built.\n\n## The verdict rule\n\nEvery row states its criterion: the band of values that agree "
@@ -160,7 +198,7 @@ def build() -> None:
         "asserts its verdicts, so CI fails when one changes.\n\n## The claims\n\n"
         + claims.registry_table() + "\n")
     toc = (["format: jb-book", "root: index", "chapters:"] + [f"- file: {a.notebook}" for a in ACTS]
-           + ["- file: claims", "- file: instructors"])
+           + ["- file: claims", "- file: challenge", "- file: instructors"])
     (SOURCE / "_toc.yml").write_text("\n".join(toc) + "\n")
     shutil.rmtree(OUT, ignore_errors=True)
     subprocess.run([str(Path(sys.executable).with_name("jupyter-book")), "build", str(SOURCE), "--path-output", str(OUT), "--quiet"],
@@ -171,6 +209,23 @@ def build() -> None:
 def _acts_and_appendices() -> str:
     appendices = len(ACTS) - len(ACT_NUMBERS)
     return f"{len(ACT_NUMBERS)} acts and {appendices} " + ("appendix" if appendices == 1 else "appendices")
+
+
+def challenge_page() -> str:
+    """The leaderboard page: the rows this build's code graded (act 16 adds the course's own)."""
+    from crawlerlib.challenge import leaderboard
+
+    rows, _ = leaderboard.read()
+    version = leaderboard.course_version()
+    current = [r for r in rows if r["course_version"] == version]
+    older = len({(r["name"], r["sha256"], r["split"]) for r in rows if r["course_version"] != version})
+    note = (f"\n\n{older} agent(s) graded by earlier versions of the course are left out: their scores belong to "
+            "that code." if older else "")
+    return ("# The challenge's leaderboard\n\nAgents graded against v* by `crawler challenge run` (act 16 explains the "
+            "protocol, the scores and how to enter). Each split is ranked apart, by the upper end of the median t85's "
+            "90 % interval on the agent's weakest variant; rows with a failed run come last, unranked. This page shows "
+            f"the board of the build (`build/challenge/leaderboard.jsonl`), course version `{version}`.{note}\n\n"
+            + leaderboard.markdown(current) + "\n")
 
 
 def readme_text() -> str:
