@@ -1,5 +1,6 @@
 """Benchmarks (not tests): Q-learning throughput against the C reference loop, planning
-timings, and each notebook's execution time, printed side by side in one run.
+timings, the challenge's grading times and harness cost, and each notebook's execution time,
+printed side by side in one run.
 
     bash scripts/bench.sh              # throughput, planning, widgets; cell timings of the last build
     bash scripts/bench.sh --notebooks  # ... executing every notebook first (a fresh build's timings)
@@ -102,6 +103,20 @@ def main() -> int:
     interaction("bandit explorer: new arm set", [bandit.new_arms.click] * 3)
     interaction("be the crawler: press a button", [lambda: crawler.buttons[3].click()] * 3)
     interaction("schedule explorer: move ε decay", [lambda v=v: setattr(schedule.decay, "value", v) for v in (20_000, 40_000, 60_000)])
+
+    from crawlerlib import challenge
+    from crawlerlib.challenge import harness
+
+    split = challenge.public_split()
+    example = challenge.grade(challenge.example_path(), split)
+    reference = challenge.grade(challenge.bundled("reference"), split)
+    cost = min(harness.harness_cost(mdp) for _ in range(3))
+    per_step = statistics.median(s.loop_seconds for s in example.scores) / split.variants[0].budget
+    print(f"Challenge, public split ({len(split.runs)} runs of {split.variants[0].budget:,} steps, a process each)")
+    print(f"  grading the example agent (pure Python)  {example.wall_seconds:7.1f} s   (budget: <= 60 s)")
+    print(f"  grading the reference agent              {reference.wall_seconds:7.1f} s   "
+          f"(median t85 {reference.summaries[0].t85.median:,.0f}; the study's R-MAX 7,595)")
+    print(f"  the harness's own cost per step          {cost * 1e6:7.2f} µs  (the example's loop: {per_step * 1e6:.1f} µs a step)")
 
     if args.notebooks:
         sys.stdout.flush()
