@@ -252,6 +252,17 @@ def test_the_heldout_split_comes_from_the_secret_and_cannot_be_had_without_it():
     assert slippery.v_star == pytest.approx(planning.average_reward(CrawlerMDP(slip=0.1), tol=1e-10).gain)
 
 
+def test_the_example_and_a_baseline_are_graded_on_a_heldout_split_whose_rows_keep_its_seeds_secret():
+    split = challenge.heldout_split("a test secret", seeds_per_variant=1, budget=2000)
+    for grading in (challenge.grade(EXAMPLE, split, QUICK), challenge.grade_baseline("baseline: Q-learning ε-greedy", split)):
+        assert grading.ok and [s.variant for s in grading.summaries] == [v.name for v in split.variants]
+        row = grading.row()
+        assert row["split"] == split.name and all("seed" not in run for run in row["runs"])
+        assert not any(str(seed) in json.dumps(row) for v in split.variants for seed in v.seeds)
+    public = challenge.grade(EXAMPLE, replace(TINY_SPLIT, variants=(replace(TINY, seeds=(4,)),)), QUICK).row()
+    assert public["runs"][0]["seed"] == 4  # a public split's seeds are published anyway
+
+
 @pytest.mark.parametrize("kwargs, name", [(dict(budget=999), "budget="), (dict(n_arm=1), "n_arm="), (dict(slip=1.0), "slip="),
                                           (dict(seeds=()), "seeds="), (dict(name=""), "name=")])
 def test_a_variant_checks_its_arguments(kwargs, name):
@@ -426,3 +437,30 @@ def test_the_reference_agent_learns_the_firm_and_the_slippery_crawler_fast():
 def test_the_harness_costs_little_per_step(small_mdp):
     cost = harness.harness_cost(small_mdp, budget=20_000)
     assert 0 < cost < 1e-4  # under 100 µs a step even on a loaded machine (the bench measures ~0.3 µs)
+
+
+def test_the_command_line_grades_an_agent_and_prints_the_board(tmp_path):
+    board = tmp_path / "board.jsonl"
+
+    def crawler(*args, env=None):
+        import os
+
+        return subprocess.run([sys.executable, "-m", "crawlerlib.cli", "challenge", *args], capture_output=True, text=True,
+                              timeout=300, env={**os.environ, **(env or {})})
+
+    example = crawler("example")
+    assert example.returncode == 0 and example.stdout == EXAMPLE.source
+    mine = tmp_path / "my_agent.py"
+    mine.write_text(example.stdout)
+    run = crawler("run", str(mine), "--board", str(board))
+    assert run.returncode == 0, run.stderr
+    assert "my_agent on split public: every run completed" in run.stdout and f"row added to {board}" in run.stdout
+    shown = crawler("board", "--board", str(board))
+    assert shown.returncode == 0 and "split public" in shown.stdout and "my_agent" in shown.stdout
+    broken = tmp_path / "broken.py"
+    broken.write_text(AGENT.format(act="return 9", observe="pass", make="pass"))
+    failed = crawler("run", str(broken), "--board", str(board), "--no-board")
+    assert failed.returncode == 1 and "FAILED" in failed.stdout
+    secretless = crawler("run", str(mine), "--split", "heldout", env={"CRAWLER_CHALLENGE_SECRET": ""})
+    assert secretless.returncode == 2 and len(secretless.stderr.strip().splitlines()) == 1
+    assert "CRAWLER_CHALLENGE_SECRET" in secretless.stderr

@@ -38,6 +38,21 @@ def executor():
         yield executor
 
 
+def test_any_executor_gives_the_in_process_sweep_and_a_bad_one_is_refused():
+    from concurrent.futures import ThreadPoolExecutor
+
+    mdp = CrawlerMDP(9, 13)
+    configs = [dict(budget=2000, eps_decay=d) for d in (500, 1500)]
+    here = hpo.sweep(mdp, configs, seeds=[0, 1], progress=False)
+    with ThreadPoolExecutor(2) as pool:
+        there = hpo.sweep(mdp, configs, seeds=[0, 1], progress=False, executor=pool, seeds_per_task=1)
+    assert digest(here.max_v, here.mean_v) == digest(there.max_v, there.mean_v)
+    with pytest.raises(ValueError, match="executor="):
+        hpo.sweep(mdp, configs, seeds=[0], executor="dask")
+    with pytest.raises(ValueError, match="seeds_per_task="):
+        hpo.sweep(mdp, configs, seeds=[0], executor=None, seeds_per_task=0)
+
+
 def test_a_sweep_on_the_cluster_gives_the_in_process_numbers(executor):
     mdp = CrawlerMDP(9, 13)
     configs = [dict(budget=3000, eps_decay=d) for d in (500, 2000)]

@@ -82,8 +82,8 @@ class Grading:
                          f"{scoring.never_text(s.t85.median, s.budget)} [90 % interval "
                          f"{scoring.never_text(s.t85.low, s.budget)}, {scoring.never_text(s.t85.high, s.budget)}], "
                          f"max_v {s.max_v_pct.median:.1f} % of v*{greedy}")
-        lines.append(f"  ranking score: {scoring.never_text(None if self.score == float('inf') else self.score, 10**12)} "
-                     "(the weakest variant's upper end of the median t85's interval)")
+        score = "never" if self.score == float("inf") else f"{self.score:,.0f}"
+        lines.append(f"  ranking score: {score} (the weakest variant's upper end of the median t85's interval)")
         for f in self.failures:
             lines.append(f"  FAILED {f.variant} run {f.run} ({f.kind}): {f.reason.splitlines()[0]}")
         return "\n".join(lines)

@@ -55,7 +55,8 @@ class Limits:
     cpu_seconds : int ≥ 1
         CPU time of the run's process (``RLIMIT_CPU``).
     memory_mb : int ≥ 256
-        Address space of the run's process (``RLIMIT_AS``), in MiB. Python with NumPy takes about 200.
+        Address space of the run's process (``RLIMIT_AS``), in MiB. Python with NumPy takes about 200; a JIT
+        compiler (numba) reserves far more address space than it uses, so an agent using one needs more.
     startup_seconds, step_seconds : float > 0
         Importing the file and ``make_agent``; each later call into the agent.
     output_bytes : int ≥ 0
