@@ -1,8 +1,9 @@
 """The child process of the challenge's harness: it runs one agent for one seed and writes what happened.
 
 This file is run as a script (``python -s -P _sandbox.py``), not imported from the package: it needs
-only the standard library and NumPy, so a child starts in a tenth of a second and the agent cannot
-reach the environment's tables through ``crawlerlib`` (importing it is refused here). The parent
+only the standard library (not even NumPy: a pure-Python agent's process starts in a few hundredths of
+a second), and the agent cannot reach the environment's tables through ``crawlerlib`` (importing it is
+refused here). The parent
 (:mod:`crawlerlib.challenge.harness`) sends, on standard input, one JSON line describing the run and
 then the raw tables and the floor's slips; the child
 
@@ -12,7 +13,8 @@ then the raw tables and the floor's slips; the child
 3. owns the loop: ``a = agent.act(s)``, the move (or its slip) read from the tables,
    ``agent.observe(s, a, r, s')``, for ``budget`` steps, each within the per-step budget;
 4. asks the agent's optional ``greedy(s)`` for every state;
-5. writes the rewards, the greedy actions and a JSON status to the result file (``.npz``, no pickle).
+5. writes a JSON status line, then the rewards (float64) and the greedy actions (a byte per pair) to the
+   result file, raw.
 
 A failure of the agent (an exception, an invalid action, a step over its budget, running out of
 memory) is reported in the result with its step; a failure of the whole process (a crash, the CPU
@@ -34,8 +36,7 @@ import signal
 import sys
 import time
 import traceback
-
-import numpy as np
+from array import array
 
 #: how the result file says an agent failed (the parent turns each into a sentence)
 FAILURES = ("import", "protocol", "exception", "invalid-action", "step-time", "startup-time", "memory")
@@ -147,26 +148,32 @@ def _protocol(agent):
 
 
 def _action(value, n_actions: int, step: int, what: str) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or not 0 <= value < n_actions:
+    # NumPy's integers count as integers (they register with numbers.Integral); its bool does not, nor does bool
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value < n_actions:
         text = repr(value)
         raise AgentFailure("invalid-action", f"{what} returned {text[:80]}: expected an integer action in "
                            f"[0, {n_actions - 1}]", step)
     return int(value)
 
 
-def _greedy_mask(agent, n_states: int, n_actions: int, watchdog) -> np.ndarray | None:
-    """(n_states, n_actions) uint8: the actions ``agent.greedy(s)`` names for each state, or None without it."""
+def _greedy_mask(agent, n_states: int, n_actions: int, watchdog) -> bytearray | None:
+    """A byte per (state, action), state-major: 1 for the actions ``agent.greedy(s)`` names; None without it."""
     greedy = getattr(agent, "greedy", None)
     if greedy is None:
         return None
-    mask = np.zeros((n_states, n_actions), dtype=np.uint8)
+    mask = bytearray(n_states * n_actions)
     for s in range(n_states):
         out = _call(watchdog, "step-time", f"greedy({s})", greedy, s)
-        actions = out if isinstance(out, (list, tuple, np.ndarray)) and np.ndim(out) == 1 else [out]
+        actions = [out]
+        if not isinstance(out, (numbers.Integral, str, bytes)):
+            try:
+                actions = list(out)  # several actions: any of them, uniformly
+            except TypeError:
+                pass
         if len(actions) == 0:
             raise AgentFailure("invalid-action", f"greedy({s}) returned no action", None)
         for a in actions:
-            mask[s, _action(a, n_actions, None, f"greedy({s})")] = 1
+            mask[s * n_actions + _action(a, n_actions, None, f"greedy({s})")] = 1
     return mask
 
 
@@ -211,9 +218,12 @@ def main() -> int:
     stdin = sys.stdin.buffer
     task = json.loads(stdin.readline())
     n_states, n_actions, budget = task["n_states"], task["n_actions"], task["budget"]
-    T = np.frombuffer(stdin.read(n_states * n_actions * 8), dtype=np.int64).reshape(n_states, n_actions).tolist()
-    R = np.frombuffer(stdin.read(n_states * n_actions * 8), dtype=np.float64).reshape(n_states, n_actions).tolist()
-    slipped = np.frombuffer(stdin.read(budget), dtype=np.uint8).astype(bool).tolist() if task["slip"] else [False] * budget
+    T, R = array("q"), array("d")  # little-endian, as the parent wrote them (the machine's order; both are the same machine)
+    T.frombytes(stdin.read(n_states * n_actions * 8))
+    R.frombytes(stdin.read(n_states * n_actions * 8))
+    T = [T[k:k + n_actions].tolist() for k in range(0, n_states * n_actions, n_actions)]
+    R = [R[k:k + n_actions].tolist() for k in range(0, n_states * n_actions, n_actions)]
+    slipped = [b != 0 for b in stdin.read(budget)] if task["slip"] else [False] * budget
     stdin.close()
     os.close(0)
 
@@ -223,13 +233,12 @@ def main() -> int:
         _limit(resource.RLIMIT_CPU, (task["cpu_seconds"], task["cpu_seconds"] + 2))
     sys.meta_path.insert(0, _NoCourse())
     seed = task["seed"]
-    random.seed(seed)  # an agent that forgets its seed still gives the same scores run after run
-    np.random.seed(seed % 2**32)
+    random.seed(seed)  # an agent that forgets its seed still gives the same scores run after run (NumPy's below)
 
     watchdog = _Watchdog()
     watchdog.budget = task["startup_seconds"]
     watchdog.start(task["tick_seconds"])
-    rewards = np.zeros(budget)
+    rewards = array("d", bytes(8 * budget))
     status = dict(status="ok", kind=None, reason=None, step=None, steps=0, startup_seconds=None, loop_seconds=None)
     greedy = None
     started = time.perf_counter()
@@ -243,6 +252,8 @@ def main() -> int:
         except BaseException as error:
             raise AgentFailure("import", f"the agent's file failed to import: {type(error).__name__}: {error}\n"
                                f"{_describe(error)}") from None
+        if "numpy" in sys.modules:  # the file imported NumPy: its global generator is seeded too
+            sys.modules["numpy"].random.seed(seed % 2**32)
         make = getattr(module, "make_agent", None)
         if not callable(make):
             raise AgentFailure("protocol", "the agent's file defines no make_agent(n_states, n_actions, seed)")
@@ -269,11 +280,12 @@ def main() -> int:
         watchdog.stop()
     agent = module = None  # free the agent's memory before writing (after a MemoryError especially)
     status["seconds"] = time.perf_counter() - started
-    arrays = dict(rewards=rewards[: status["steps"]], status=np.frombuffer(json.dumps(status).encode(), dtype=np.uint8))
-    if greedy is not None:
-        arrays["greedy"] = greedy
+    status["greedy"] = greedy is not None
     with open(task["result_path"], "wb") as out:
-        np.savez(out, **arrays)
+        out.write(json.dumps(status).encode() + b"\n")
+        out.write(rewards[: status["steps"]].tobytes())
+        if greedy is not None:
+            out.write(greedy)
     return 0
 
 

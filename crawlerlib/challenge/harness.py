@@ -18,7 +18,6 @@ and write its files, open sockets and start processes. Grade code you would run 
 
 from __future__ import annotations
 
-import io
 import json
 import os
 import selectors
@@ -172,12 +171,12 @@ def run(agent: AgentFile, mdp, budget: int, seed: int, limits: Limits | None = N
                     memory_bytes=limits.memory_mb * 2**20, cpu_seconds=limits.cpu_seconds,
                     startup_seconds=limits.startup_seconds, step_seconds=limits.step_seconds,
                     tick_seconds=limits.tick_seconds)
-        payload = (json.dumps(task).encode() + b"\n" + T.astype("<i8").tobytes() + R.astype("<f8").tobytes()
+        payload = (json.dumps(task).encode() + b"\n" + T.astype(np.int64).tobytes() + R.astype(np.float64).tobytes()
                    + (slipped.astype(np.uint8).tobytes() if slip > 0 else b""))
-        return _supervise(payload, result_path, limits, folder, stop)
+        return _supervise(payload, result_path, T.shape, limits, folder, stop)
 
 
-def _supervise(payload: bytes, result_path: Path, limits: Limits, folder: str, stop) -> Outcome:
+def _supervise(payload: bytes, result_path: Path, shape, limits: Limits, folder: str, stop) -> Outcome:
     started = time.monotonic()
     proc = subprocess.Popen([sys.executable, "-s", "-P", str(SANDBOX)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, cwd=folder, env=_child_environment(), start_new_session=True)
@@ -227,7 +226,7 @@ def _supervise(payload: bytes, result_path: Path, limits: Limits, folder: str, s
     common = dict(output=output, output_bytes_total=total, seconds=seconds)
     if killed is not None:
         return Outcome(False, killed[0], killed[1], None, np.zeros(0), None, **common)
-    result = _read_result(result_path)
+    result = _read_result(result_path, *shape)
     if result is None:
         kind, reason = _exit_reason(proc.returncode, limits)
         return Outcome(False, kind, reason + _tail(output), None, np.zeros(0), None, **common)
@@ -246,13 +245,19 @@ def _kill(proc) -> None:
     proc.wait()
 
 
-def _read_result(path: Path):
+def _read_result(path: Path, n_states: int, n_actions: int):
+    """(status, rewards, greedy mask or None) from the child's result file: a JSON line, then raw bytes."""
     try:
-        with np.load(io.BytesIO(path.read_bytes()), allow_pickle=False) as data:
-            status = json.loads(bytes(data["status"]).decode())
-            greedy = data["greedy"].copy() if "greedy" in data.files else None
-            return status, data["rewards"].copy(), greedy
-    except (OSError, ValueError, KeyError):
+        data = path.read_bytes()
+        head, _, body = data.partition(b"\n")
+        status = json.loads(head)
+        n = 8 * status["steps"]
+        rewards = np.frombuffer(body[:n], dtype=np.float64).copy()
+        greedy = None
+        if status["greedy"]:
+            greedy = np.frombuffer(body[n:n + n_states * n_actions], dtype=np.uint8).reshape(n_states, n_actions).copy()
+        return status, rewards, greedy
+    except (OSError, ValueError, KeyError, TypeError):
         return None
 
 

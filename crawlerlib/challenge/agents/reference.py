@@ -53,17 +53,20 @@ class ReferenceAgent:
         self.inverse = [next((b for b in range(len(deltas)) if (deltas[b] == -deltas[a]).all()), -1)
                         for a in range(len(deltas))]
         self.known = self.T == np.arange(n)  # a move past the edge stays put and pays 0
+        self.known_rows = self.known.tolist()  # the same, as lists: the per-step checks read these (no NumPy scalar)
         self.reward = np.zeros((self.n_actions, n))
         self.largest = 0.0
-        self.carried = np.eye(self.n_actions)  # counts: commanded move (row) -> move carried out (column)
+        self.carried = np.eye(self.n_actions).tolist()  # counts: commanded move (row) -> move carried out (column)
         self.slipped = False
         self.V = np.zeros(n)
         self.steps, self.next_refresh = 0, 1
+        self.decided = {}
         self.dirty = True
 
     # --- the model ---------------------------------------------------------------------------------
     def _learn(self, s: int, c: int, r: float) -> None:
-        if not self.known[c, s]:
+        if not self.known_rows[c][s]:
+            self.known_rows[c][s] = True
             self.known[c, s] = True
             self.reward[c, s] = r
             self.largest = max(self.largest, abs(r))
@@ -95,10 +98,8 @@ class ReferenceAgent:
                 break
             V = V_new
         self.V = V
-        Q = step(V)
-        self.Q = Q
-        self.first = Q.argmax(axis=0).tolist()
-        self.tied = ((Q == Q.max(axis=0)).sum(axis=0) > 1).tolist()
+        self.Q = step(V)
+        self.decided.clear()  # each state's greedy actions, worked out when the state is visited (see greedy)
         self.dirty = False
 
     def _expected_step(self, rhat):
@@ -106,7 +107,8 @@ class ReferenceAgent:
         the commanded a has been seen to become, with the odds p_k(a) counted. The reward part does not change
         between sweeps and is summed once; each sum runs in a fixed order (no BLAS product, the same floats on
         every CPU)."""
-        odds = self.carried / self.carried.sum(axis=1, keepdims=True)
+        counts = np.array(self.carried)
+        odds = counts / counts.sum(axis=1, keepdims=True)
         outcomes = [[(c, odds[a, c]) for c in range(self.n_actions) if odds[a, c] > 0] for a in range(self.n_actions)]
         K = max(len(o) for o in outcomes)
         moves = np.tile(np.arange(self.n_actions), (K, 1))  # moves[k, a]: the k-th move a becomes (weight 0 if none)
@@ -128,22 +130,23 @@ class ReferenceAgent:
         return step
 
     # --- the protocol ------------------------------------------------------------------------------
-    def greedy(self, state: int):
-        """The greedy actions in ``state`` (all of them when tied, so the harness can score the tie rule)."""
+    def greedy(self, state: int) -> list:
+        """The greedy actions in ``state``, all of them when tied (the harness scores the tie rule).
+
+        Worked out for a state when it is first visited after a plan, not for every state at every plan:
+        while the agent explores it re-plans almost every step, and visits one state in between."""
         if self.dirty:
             self._plan()
-        if not self.tied[state]:
-            return self.first[state]
-        q = self.Q[:, state]
-        return np.flatnonzero(q == q.max()).tolist()
+        ties = self.decided.get(state)
+        if ties is None:
+            q = self.Q[:, state].tolist()
+            best = max(q)
+            ties = self.decided[state] = [a for a in range(self.n_actions) if q[a] == best]
+        return ties
 
     def act(self, state: int) -> int:
-        if self.dirty:
-            self._plan()
-        if not self.tied[state]:
-            return self.first[state]
         ties = self.greedy(state)
-        return ties[int(self.rng.integers(len(ties)))]
+        return ties[0] if len(ties) == 1 else ties[int(self.rng.integers(len(ties)))]
 
     def observe(self, state: int, action: int, reward: float, next_state: int) -> None:
         c = self._carried_move(state, action, next_state)
@@ -153,7 +156,7 @@ class ReferenceAgent:
             self.slipped = True
             self.dirty = True
         if next_state != state or self.T_rows[state][action] == state:
-            self.carried[action, c] += 1  # a stay-put outcome is ambiguous unless the move was an edge move
+            self.carried[action][c] += 1  # a stay-put outcome is ambiguous unless the move was an edge move
         self.steps += 1
         if self.slipped and self.steps == self.next_refresh:  # the slip odds, re-planned at steps 2, 4, 8, …
             self.next_refresh *= 2
