@@ -89,8 +89,14 @@ SECRET_VARIABLE = "CRAWLER_CHALLENGE_SECRET"
 def _split(args):
     from . import challenge
 
+    practice = {key: value for key, value in (("seeds", getattr(args, "seeds", None)), ("budget", getattr(args, "budget", None)))
+                if value is not None}
     if args.split == "public":
-        return challenge.public_split()
+        return challenge.public_split(**({"seeds": range(practice["seeds"])} if "seeds" in practice else {}),
+                                      **({"budget": practice["budget"]} if "budget" in practice else {}))
+    if practice:
+        raise ValueError(f"--{sorted(practice)[0]} is invalid with --split heldout: the held-out split's seeds and budget "
+                         "are the grading's (a practice split is public)")
     import os
 
     secret = os.environ.get(args.secret_env)
@@ -225,6 +231,9 @@ def main(argv=None) -> int:
     run.add_argument("--memory-mb", type=_positive, default=2048, help="memory limit of one run, MiB (default 2048)")
     run.add_argument("--step-seconds", type=float, default=1.0, help="wall-clock budget of one call (default 1)")
     run.add_argument("--startup-seconds", type=float, default=10.0, help="budget of make_agent (default 10)")
+    run.add_argument("--seeds", type=_positive, default=None, help="practice: the public crawler on seeds 0..N-1 only "
+                     "(ranked apart from the public split)")
+    run.add_argument("--budget", type=_positive, default=None, help="practice: steps per seed (at least 1000; ranked apart)")
     grading_options(run)
     run.set_defaults(run=_challenge_run)
 

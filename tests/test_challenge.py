@@ -8,7 +8,6 @@ second or two; the budgets the issue sets are measured by the bench, not asserte
 from __future__ import annotations
 
 import json
-import multiprocessing
 import signal
 import subprocess
 import sys
@@ -369,20 +368,29 @@ def _row(name, score, split="public", status="ok", sha="0" * 64, tiebreak=0.0):
                 wall_seconds=1.0, timestamp="2026-01-01T00:00:00+00:00")
 
 
-def _append_many(path, writer, n):
-    for k in range(n):
-        leaderboard.append(_row(f"writer {writer} row {k}", 1000.0 + k, sha=f"{writer:02d}{k:062d}"), path)
+APPENDER = """
+import json, sys
+from crawlerlib.challenge import leaderboard
+path, writer, n = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+row = json.loads(sys.argv[4])
+print("ready", flush=True)
+sys.stdin.readline()  # every writer waits here, so that all of them append at once
+for k in range(n):
+    leaderboard.append(dict(row, name=f"writer {writer} row {k}", sha256=f"{writer:02d}{k:062d}", score=1000.0 + k), path)
+"""
 
 
 def test_concurrent_graders_lose_no_row(tmp_path):
     path = tmp_path / "board.jsonl"
-    context = multiprocessing.get_context("spawn")
-    writers = [context.Process(target=_append_many, args=(path, w, 100)) for w in range(4)]
+    writers = [subprocess.Popen([sys.executable, "-c", APPENDER, str(path), str(w), "100", json.dumps(_row("x", 1.0))],
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True) for w in range(4)]
     for w in writers:
-        w.start()
+        assert w.stdout.readline().strip() == "ready"
     for w in writers:
-        w.join(60)
-        assert w.exitcode == 0
+        w.stdin.write("go\n")
+        w.stdin.flush()
+    for w in writers:
+        assert w.wait(60) == 0
     rows, bad = leaderboard.read(path)
     assert bad == 0 and len(rows) == 400
     assert {r["name"] for r in rows} == {f"writer {w} row {k}" for w in range(4) for k in range(100)}
@@ -452,15 +460,17 @@ def test_the_command_line_grades_an_agent_and_prints_the_board(tmp_path):
     assert example.returncode == 0 and example.stdout == EXAMPLE.source
     mine = tmp_path / "my_agent.py"
     mine.write_text(example.stdout)
-    run = crawler("run", str(mine), "--board", str(board))
+    run = crawler("run", str(mine), "--board", str(board), "--seeds", "2", "--budget", "2000")
     assert run.returncode == 0, run.stderr
-    assert "my_agent on split public: every run completed" in run.stdout and f"row added to {board}" in run.stdout
+    assert "my_agent on split public-0+2-2000: every run completed" in run.stdout and f"row added to {board}" in run.stdout
     shown = crawler("board", "--board", str(board))
-    assert shown.returncode == 0 and "split public" in shown.stdout and "my_agent" in shown.stdout
+    assert shown.returncode == 0 and "split public-0+2-2000" in shown.stdout and "my_agent" in shown.stdout
     broken = tmp_path / "broken.py"
     broken.write_text(AGENT.format(act="return 9", observe="pass", make="pass"))
-    failed = crawler("run", str(broken), "--board", str(board), "--no-board")
+    failed = crawler("run", str(broken), "--no-board", "--seeds", "2", "--budget", "2000")
     assert failed.returncode == 1 and "FAILED" in failed.stdout
+    mixed = crawler("run", str(mine), "--split", "heldout", "--seeds", "2")
+    assert mixed.returncode == 2 and "--seeds" in mixed.stderr
     secretless = crawler("run", str(mine), "--split", "heldout", env={"CRAWLER_CHALLENGE_SECRET": ""})
     assert secretless.returncode == 2 and len(secretless.stderr.strip().splitlines()) == 1
     assert "CRAWLER_CHALLENGE_SECRET" in secretless.stderr
