@@ -21,7 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import __version__, agents
+from .. import agents
+from .leaderboard import package_version
 from .scoring import SeedScore, score_run
 from .splits import Variant
 
@@ -47,7 +48,7 @@ class Baseline:
     def sha256(self) -> str:
         """What identifies the baseline on the board (in place of a file's hash): its spec and the library version."""
         spec = json.dumps(dict(agent=self.agent, kwargs=self.kwargs, r_max_from_rewards=self.r_max_from_rewards,
-                               version=__version__), sort_keys=True)
+                               version=package_version()), sort_keys=True)
         return hashlib.sha256(spec.encode()).hexdigest()
 
 

@@ -31,16 +31,24 @@ REQUIRED = ("name", "kind", "sha256", "course_version", "split", "status", "scor
             "wall_seconds", "timestamp")
 
 
+def package_version() -> str:
+    """crawlerlib's installed version (from the package's metadata, not from the package's root module)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("crawlerlib")
+    except PackageNotFoundError:  # run from a source tree that was never installed
+        return "0+unknown"
+
+
 @cache
 def course_version() -> str:
     """The package's version and a hash of its source: a row's scores belong to the code that computed them."""
-    from .. import __version__
-
     digest = hashlib.sha256()
     package = Path(__file__).resolve().parents[1]
     for path in sorted(package.rglob("*.py")):
         digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes())
-    return f"{__version__}+{digest.hexdigest()[:12]}"
+    return f"{package_version()}+{digest.hexdigest()[:12]}"
 
 
 def default_path() -> Path:
