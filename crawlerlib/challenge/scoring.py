@@ -26,12 +26,12 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .. import metrics
+from .. import metrics, stats
 from ..planning.chains import policy_velocity
 from .splits import Variant
 
-#: the confidence of every interval (the course's, as :data:`crawlerlib.claims.CONFIDENCE`)
-CONFIDENCE = 0.90
+#: the confidence of every interval: the course's one default
+CONFIDENCE = stats.CONFIDENCE
 #: bootstrap resamples of a median, and the resampling's fixed seed (the same interval every time)
 N_BOOT, BOOT_SEED = 2000, 0
 #: the fraction of the optimum t85 measures the steps to
