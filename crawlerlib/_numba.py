@@ -49,6 +49,13 @@ def _cache_setting() -> bool:
 
 CACHE = _cache_setting()
 
+#: NUMBA_NUM_THREADS as set when crawlerlib was imported. numba refuses a value that is not a positive
+#: integer with a traceback from its own import; such a value is hidden from that import and refused by
+#: name instead, before any run starts (:func:`crawlerlib.parallel.check_environment`)
+NUMBA_NUM_THREADS = os.environ.get("NUMBA_NUM_THREADS")
+if NUMBA_NUM_THREADS is not None and not (NUMBA_NUM_THREADS.strip().isdigit() and int(NUMBA_NUM_THREADS) > 0):
+    del os.environ["NUMBA_NUM_THREADS"]
+
 import numba  # noqa: E402  (must follow the cache set-up)
 
 jit = numba.njit(cache=CACHE, nogil=True)

@@ -6,6 +6,7 @@ raises ``ValueError`` naming the argument, the value it got, and what is allowed
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -38,10 +39,18 @@ def _range_text(low, high) -> str:
 def real(name: str, value, *, low=None, high=None, low_open=False, high_open=False) -> float:
     """Return ``value`` as a finite float inside the given (half-)open or closed interval."""
     lo_b, hi_b = ("(" if low_open else "["), (")" if high_open else "]")
-    allowed = f"a finite number in {lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value):
+    allowed = "a finite number"
+    if low is not None or high is not None:
+        allowed += f" in {lo_b}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi_b}"
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         _fail(name, value, allowed)
-    value = float(value)
+    try:
+        as_float = float(value)  # a Fraction or a huge int too (np.isfinite takes neither)
+    except (OverflowError, ValueError):
+        _fail(name, value, allowed)
+    if not math.isfinite(as_float):
+        _fail(name, value, allowed)
+    value = as_float
     if low is not None and (value < low or (low_open and value == low)):
         _fail(name, value, allowed)
     if high is not None and (value > high or (high_open and value == high)):
@@ -77,6 +86,8 @@ def positive_int(name: str, value) -> int:
 
 #: the most runs one call may train (each run is a seed)
 MAX_SEEDS = 100_000
+#: the largest seed (a kernel's seeds are int64)
+MAX_SEED = 2**63 - 1
 
 
 def seeds(value) -> np.ndarray:
@@ -84,20 +95,45 @@ def seeds(value) -> np.ndarray:
     allowed = "an iterable of distinct non-negative integer seeds, e.g. range(5) (True and False are not seeds)"
     if isinstance(value, (numbers.Number, str, bytes, dict)) or value is None:
         _fail("seeds", value, allowed)
-    if hasattr(value, "__len__") and len(value) > MAX_SEEDS:
-        _fail("seeds", f"<{len(value)} seeds>", f"at most {MAX_SEEDS:,} seeds in one call")
+    if hasattr(value, "__len__"):
+        try:
+            count = len(value)
+        except OverflowError:  # a range longer than the machine's index type
+            count = MAX_SEEDS + 1
+        if count > MAX_SEEDS:
+            _fail("seeds", f"<{value!r}: more than {MAX_SEEDS:,} seeds>", f"at most {MAX_SEEDS:,} seeds in one call")
     try:
         items = list(value)
     except TypeError:
         _fail("seeds", value, allowed)
     if not items:
         _fail("seeds", value, "at least one seed")
-    if any(isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Integral) or x < 0 or x >= 2**63 for x in items):
+    if any(isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Integral) or x < 0 or x > MAX_SEED for x in items):
         _fail("seeds", items, allowed)
     arr = np.array([int(x) for x in items], dtype=np.int64)
     if len(np.unique(arr)) != len(arr):
         _fail("seeds", items, "distinct seeds (a repeated seed repeats the same run)")
     return arr
+
+
+def generator(name: str, value):
+    """A NumPy generator (``numpy.random.default_rng(seed)``, or a legacy ``RandomState``) to draw from."""
+    if not isinstance(value, (np.random.Generator, np.random.RandomState)):
+        _fail(name, _short(value), "a numpy.random.Generator, e.g. numpy.random.default_rng(0)")
+    return value
+
+
+def widths(name: str, value, *, high: int) -> tuple:
+    """A tuple of hidden-layer widths, each an integer in [1, high]; a bare number is refused."""
+    if isinstance(value, (numbers.Number, str, bytes, dict)) or value is None:
+        _fail(name, value, "a tuple of layer widths, e.g. (64, 64)")
+    try:
+        items = tuple(value)
+    except TypeError:
+        _fail(name, value, "a tuple of layer widths, e.g. (64, 64)")
+    if not items:
+        _fail(name, value, "at least one layer width")
+    return tuple(integer(name, h, low=1, high=high) for h in items)
 
 
 def action(value, n_actions: int = 4, name: str = "action") -> int:

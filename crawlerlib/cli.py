@@ -16,13 +16,16 @@ import subprocess
 import sys
 from pathlib import Path
 
+from ._validate import MAX_SEEDS
 from .agents import REGISTRY
 from .metrics import WINDOW
+from .parallel import check_environment
 
 #: the command line's agent names: the registry's, with dashes
 AGENTS = {name.replace("_", "-"): name for name in REGISTRY}
 #: command-line options passed to an agent when its function takes a parameter of that name
-AGENT_OPTIONS = ("alpha", "gamma", "eps_decay", "exploration", "beta", "c", "n_planning", "kappa", "r_max", "m", "sweeps")
+AGENT_OPTIONS = ("alpha", "gamma", "eps_decay", "exploration", "beta", "c", "n_planning", "kappa", "r_max", "m", "sweeps",
+                 "horizon")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -171,6 +174,13 @@ def _positive(text):
     return value
 
 
+def _seed_count(text):
+    value = _positive(text)
+    if value > MAX_SEEDS:
+        raise argparse.ArgumentTypeError(f"{text} is not an integer in [1, {MAX_SEEDS}] (seeds 0 … N − 1 of one call)")
+    return value
+
+
 def main(argv=None) -> int:
     parser = _Parser(prog="crawler", description="The CS188 crawler, solved and learned.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -189,7 +199,7 @@ def main(argv=None) -> int:
     train.add_argument("agent", choices=sorted(AGENTS), help="the agent")
     resolution(train)
     train.add_argument("--budget", type=_positive, default=100_000, help="environment steps per seed (default 100000)")
-    train.add_argument("--seeds", type=_positive, default=5, help="number of seeds, 0..N-1 (default 5)")
+    train.add_argument("--seeds", type=_seed_count, default=5, help="number of seeds, 0..N-1 (default 5)")
     train.add_argument("--alpha", type=float, default=0.5, help="learning rate (default 0.5)")
     train.add_argument("--gamma", type=float, default=0.99, help="discount (default 0.99)")
     train.add_argument("--eps-decay", type=_positive, default=None, help="ε decay length (default 60%% of the budget)")
@@ -201,6 +211,8 @@ def main(argv=None) -> int:
     train.add_argument("--r-max", type=float, default=1.0, help="R-MAX optimistic reward (default 1)")
     train.add_argument("--m", type=_positive, default=1, help="R-MAX visits to know a pair (default 1)")
     train.add_argument("--sweeps", type=_positive, default=20, help="R-MAX value-iteration sweeps (default 20)")
+    train.add_argument("--horizon", type=_positive, default=None,
+                       help="REINFORCE / PPO steps per segment (default 200 / 256)")
     train.set_defaults(run=_train)
 
     course = sub.add_parser("course", help="build the course: execute every notebook and write figures/")
@@ -252,6 +264,7 @@ def main(argv=None) -> int:
 
     args = parser.parse_args(argv)
     try:
+        check_environment()  # CRAWLERLIB_WORKERS, NUMBA_NUM_THREADS: refused by name, before anything runs
         return args.run(args)
     except KeyboardInterrupt:
         print("crawler: interrupted", file=sys.stderr)

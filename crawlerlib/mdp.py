@@ -138,7 +138,7 @@ class CrawlerMDP:
         if self.slip > 0:
             if rng is None:
                 raise ValueError(f"rng=None is invalid: a crawler with slip={self.slip} needs a generator to step")
-            if rng.random() < self.slip:
+            if _validate.generator("rng", rng).random() < self.slip:
                 a = int(physics.SLIP_ACTION[a])
         return int(self.T[s, a]), float(self.R[s, a])
 

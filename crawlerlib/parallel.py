@@ -18,6 +18,7 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
 import numpy as np
 
+from . import _numba
 from .progress import progress_bar
 
 #: kernels look at the stop flag when ``t & CHECK_MASK == 0``: every 4,096 steps
@@ -29,11 +30,37 @@ def new_stop_flag() -> np.ndarray:
     return np.zeros(1, dtype=np.int64)
 
 
+#: the most worker threads ``CRAWLERLIB_WORKERS`` may ask for
+MAX_WORKERS = 1024
+
+
+def _setting(name: str, text, high: int | None = None) -> int | None:
+    """The positive integer an environment variable holds (``None`` if it is unset or empty)."""
+    if text is None or not text.strip():
+        return None
+    try:
+        value = int(text.strip())
+    except ValueError:  # "1e3", "two"
+        value = 0
+    if value < 1 or (high is not None and value > high):
+        allowed = "a positive integer" if high is None else f"an integer in [1, {high}]"
+        raise ValueError(f"the environment variable {name}={text!r} is invalid: expected {allowed} (or leave it unset)")
+    return value
+
+
+def check_environment() -> None:
+    """Refuse, naming it, an environment variable crawlerlib reads that does not hold a positive integer:
+    ``CRAWLERLIB_WORKERS`` (at most :data:`MAX_WORKERS`) and ``NUMBA_NUM_THREADS``."""
+    _setting("CRAWLERLIB_WORKERS", os.environ.get("CRAWLERLIB_WORKERS"), MAX_WORKERS)
+    _setting("NUMBA_NUM_THREADS", _numba.NUMBA_NUM_THREADS)
+
+
 def default_workers() -> int:
     """Worker threads: ``CRAWLERLIB_WORKERS`` if set, else the number of usable cores."""
-    env = os.environ.get("CRAWLERLIB_WORKERS")
+    check_environment()
+    env = _setting("CRAWLERLIB_WORKERS", os.environ.get("CRAWLERLIB_WORKERS"), MAX_WORKERS)
     if env:
-        return max(1, int(env))
+        return env
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # not on Linux
@@ -55,6 +82,7 @@ def run_all(run_one, n_runs: int, workers: int | None = None, progress: bool | s
     stop : ndarray, optional
         The stop flag the runs' kernels poll (:func:`new_stop_flag`); raised on Ctrl-C.
     """
+    check_environment()
     workers = min(n_runs, workers or default_workers())
     bar = progress_bar(progress, n_runs, "runs", "run")
     pool = ThreadPoolExecutor(max_workers=workers)
