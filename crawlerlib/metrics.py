@@ -22,7 +22,8 @@ from . import _validate, stats
 from ._numba import jit
 from .parallel import run_chunks
 from .planning.chains import tied_greedy_velocity
-from .tables import start_state, tables
+from .planning.stochastic import deterministic_tables
+from .tables import start_state
 
 #: the window of every trailing mean the course reports (max_v, t85, learning curves): 1,000 steps
 WINDOW = 1000
@@ -194,8 +195,10 @@ def greedy_velocity(mdp, Q):
     reaching each of its closed classes times the class's mean reward (exact and seed-free,
     see :mod:`crawlerlib.planning.chains`). With no ties it is the mean reward of the one
     cycle the policy falls into. ``Q`` may be (n_states, n_actions) or (n_runs, n_states, n_actions).
+    The moves must be deterministic: on a slippery floor a policy's velocity is an expectation over the
+    slips (:func:`crawlerlib.planning.stochastic.policy_values_exact`, :func:`~crawlerlib.planning.average_reward`).
     """
-    T, R = tables(mdp)
+    T, R = deterministic_tables(mdp, "greedy_velocity")
     Q = _validate.float_array("Q", Q, ndim=(2, 3))
     if Q.shape[-2:] != T.shape:
         raise ValueError(f"Q of shape {Q.shape} is invalid: expected {T.shape} or (n_runs,) + {T.shape}")

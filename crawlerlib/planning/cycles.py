@@ -8,7 +8,8 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit
-from ..tables import policy_array, start_state, tables
+from ..tables import policy_array, start_state
+from .stochastic import deterministic_tables
 
 
 @dataclass(frozen=True)
@@ -43,7 +44,7 @@ def limit_cycle(mdp, policy, start=None) -> LimitCycle:
     Exact, because the model is deterministic: the policy's long-run velocity is the mean
     reward of the cycle found.
     """
-    T, R = tables(mdp)
+    T, R = deterministic_tables(mdp, "limit_cycle")
     policy = policy_array(policy, *T.shape)
     s = start_state(mdp, start)
     first_seen = {}
@@ -60,23 +61,30 @@ def limit_cycle(mdp, policy, start=None) -> LimitCycle:
 
 
 @jit
-def _rollout(T, R, policy, start, steps):
-    rewards = np.empty(steps)
+def _rollout(T, R, policy, start, rewards):
+    """Fill ``rewards`` with the steps of ``policy`` from ``start``; returns the state reached."""
     s = start
-    for t in range(steps):
+    for t in range(rewards.shape[0]):
         a = policy[s]
         rewards[t] = R[s, a]
         s = T[s, a]
-    return rewards
+    return s
+
+
+#: steps of a rollout per compiled call (a few milliseconds), so that Ctrl-C is seen between calls
+ROLLOUT_CHUNK = 2**22
 
 
 def rollout(mdp, policy, steps: int = 2000, start=None) -> np.ndarray:
     """Per-step rewards of ``steps`` steps of ``policy`` from ``start`` (default ``mdp.start``)."""
-    T, R = tables(mdp)
+    T, R = deterministic_tables(mdp, "rollout")
     policy = policy_array(policy, *T.shape)
     steps = _validate.positive_int("steps", steps)
     _validate.memory(steps * 8.0, f"steps={steps}")
-    return _rollout(T, R, policy, start_state(mdp, start), steps)
+    s, rewards = start_state(mdp, start), np.empty(steps)
+    for lo in range(0, steps, ROLLOUT_CHUNK):
+        s = _rollout(T, R, policy, s, rewards[lo:lo + ROLLOUT_CHUNK])
+    return rewards
 
 
 def steps_to_distance(rewards, distance: float):

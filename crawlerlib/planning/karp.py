@@ -16,16 +16,16 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _validate
 from .._numba import jit
-from ..tables import tables
+from .stochastic import deterministic_tables
 
 
 @jit
-def _karp(T, R):
+def _karp_walks(T, R, D, k_from, k_to):
+    """Rows ``k_from … k_to − 1`` of D: D_k(v), the heaviest walk of exactly k edges ending at v."""
     n, n_actions = T.shape
-    D = np.full((n + 1, n), -np.inf)
-    D[0, :] = 0.0
-    for k in range(1, n + 1):
+    for k in range(k_from, k_to):
         for u in range(n):
             if D[k - 1, u] == -np.inf:
                 continue
@@ -34,6 +34,12 @@ def _karp(T, R):
                 w = D[k - 1, u] + R[u, a]
                 if w > D[k, v]:
                     D[k, v] = w
+
+
+@jit
+def _karp_best(D):
+    """max_v min_{0 ≤ k < n} (D_n(v) − D_k(v)) / (n − k) from the filled table D."""
+    n = D.shape[1]
     best = -np.inf
     for v in range(n):
         if D[n, v] == -np.inf:
@@ -46,12 +52,17 @@ def _karp(T, R):
     return best
 
 
+#: table entries one compiled call reads (2²² entries: a few milliseconds), so that Ctrl-C is seen between calls
+WALK_WORK = 2**22
+
+
 def max_mean_cycle(mdp) -> float:
     """The maximum mean reward of any cycle of the model's transition graph (Karp 1978).
 
     Parameters
     ----------
-    mdp : CrawlerMDP or any object with ``T`` (n_states, n_actions) and ``R`` tables
+    mdp : CrawlerMDP or any object with ``T`` (n_states, n_actions) and ``R`` tables, deterministic
+        (a slippery floor is refused: its optimum is :func:`crawlerlib.planning.average_reward`'s gain)
 
     Returns
     -------
@@ -59,5 +70,12 @@ def max_mean_cycle(mdp) -> float:
         v*, the highest long-run average reward per step any policy can sustain. For the
         crawler, whose moves are all reversible, every cycle is reachable from the start state.
     """
-    T, R = tables(mdp)
-    return float(_karp(T, R))
+    T, R = deterministic_tables(mdp, "max_mean_cycle")
+    n = T.shape[0]
+    _validate.memory((n + 1.0) * n * 8, f"mdp with {n} states (Karp's table of (n + 1) × n walks)")
+    D = np.full((n + 1, n), -np.inf)
+    D[0, :] = 0.0
+    rows_per_call = max(1, WALK_WORK // T.size)
+    for k in range(1, n + 1, rows_per_call):
+        _karp_walks(T, R, D, k, min(k + rows_per_call, n + 1))
+    return float(_karp_best(D))

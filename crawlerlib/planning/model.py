@@ -70,17 +70,15 @@ def empirical_model(states, actions, next_states, rewards, n_states: int, n_acti
 
 
 @jit
-def _walk_buckets(n_arm, n_hand, start, steps, rng, slip, slip_action):
-    """Uniformly random joint moves on the bucket grid, by index arithmetic alone (no tables).
+def _walk_buckets(n_arm, n_hand, start, rng, slip, slip_action, states, actions, next_states):
+    """Uniformly random joint moves on the bucket grid, by index arithmetic alone (no tables), filling the
+    three arrays; returns the state reached.
 
     On a slippery floor the move made is, with probability ``slip``, the next one of the cycle;
     the commanded action is what gets recorded.
     """
-    states = np.empty(steps, dtype=np.int64)
-    actions = np.empty(steps, dtype=np.int64)
-    next_states = np.empty(steps, dtype=np.int64)
     s = start
-    for t in range(steps):
+    for t in range(states.shape[0]):
         a = randint(rng, 4)
         move = slip_action[a] if slip > 0.0 and uniform(rng) < slip else a
         i, j = s // n_hand, s % n_hand
@@ -95,7 +93,12 @@ def _walk_buckets(n_arm, n_hand, start, steps, rng, slip, slip_action):
         states[t], actions[t] = s, a
         s = i * n_hand + j
         next_states[t] = s
-    return states, actions, next_states
+    return s
+
+
+#: steps of a walk per compiled call and per block of rewards (a fraction of a second), so that Ctrl-C is
+#: seen between them
+WALK_CHUNK = 2**22
 
 
 def random_walk(mdp, steps: int, seed: int = 0, start=None):
@@ -114,9 +117,14 @@ def random_walk(mdp, steps: int, seed: int = 0, start=None):
     seed = _validate.integer("seed", seed, low=0)
     rng = seed_states([seed])[0]
     slip = float(getattr(mdp, "slip", 0.0))
-    s, a, s2 = _walk_buckets(mdp.n_arm, mdp.n_hand, start_state(mdp, start), steps, rng, slip, physics.SLIP_ACTION)
-    (th0, ph0), (th1, ph1) = mdp.angles(s), mdp.angles(s2)
-    r = np.where(s == s2, 0.0, physics.displacement(th0, ph0, th1, ph1))
+    s, a, s2 = (np.empty(steps, dtype=np.int64) for _ in range(3))
+    r = np.empty(steps)
+    state = start_state(mdp, start)
+    for lo in range(0, steps, WALK_CHUNK):
+        part = slice(lo, lo + WALK_CHUNK)
+        state = _walk_buckets(mdp.n_arm, mdp.n_hand, state, rng, slip, physics.SLIP_ACTION, s[part], a[part], s2[part])
+        (th0, ph0), (th1, ph1) = mdp.angles(s[part]), mdp.angles(s2[part])
+        r[part] = np.where(s[part] == s2[part], 0.0, physics.displacement(th0, ph0, th1, ph1))
     return s, a, s2, r
 
 
@@ -159,8 +167,10 @@ def determinism_probe(mdp, steps: int = 500_000, seed: int = 0) -> DeterminismRe
     for values in (s2.astype(float), r):
         lo = np.full(n_pairs, np.inf)
         hi = np.full(n_pairs, -np.inf)
-        np.minimum.at(lo, pair, values)
-        np.maximum.at(hi, pair, values)
+        for start in range(0, len(pair), WALK_CHUNK):  # in blocks, so that Ctrl-C is seen between them
+            block = slice(start, start + WALK_CHUNK)
+            np.minimum.at(lo, pair[block], values[block])
+            np.maximum.at(hi, pair[block], values[block])
         consistent &= (lo == hi) | (counts == 0)
     repeated = counts >= 2
     model = empirical_model(s, a, s2, r, mdp.n_states, mdp.n_actions, start=mdp.start)

@@ -19,27 +19,99 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import sparse
+from scipy.sparse import csgraph
 from scipy.sparse.linalg import spsolve
 
 from .. import _validate
+from ..mdp import CrawlerMDP
 from ..tables import policy_array, tables
 
 
 def outcome_tables(mdp) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(successors, probabilities, rewards)``, each (n_states, n_actions, K), of ``mdp``."""
+    """``(successors, probabilities, rewards)``, each (n_states, n_actions, K), of ``mdp``.
+
+    Checked before any solver starts: K ≥ 1 outcomes per pair, integer next states that are states,
+    probabilities ≥ 0 that sum to 1, finite rewards.
+    """
     if all(hasattr(mdp, name) for name in ("successors", "probabilities", "outcome_rewards")):
         T, _ = tables(mdp)
-        nxt = np.asarray(mdp.successors, dtype=np.int64)
-        prob = np.asarray(mdp.probabilities, dtype=np.float64)
-        rew = np.asarray(mdp.outcome_rewards, dtype=np.float64)
-        if not (nxt.shape == prob.shape == rew.shape) or nxt.shape[:2] != T.shape:
+        nxt, prob, rew = (np.asarray(getattr(mdp, name)) for name in ("successors", "probabilities", "outcome_rewards"))
+        if not (nxt.shape == prob.shape == rew.shape) or nxt.ndim != 3 or nxt.shape[:2] != T.shape or nxt.shape[2] < 1:
             raise ValueError(f"mdp's outcome tables of shapes {nxt.shape}, {prob.shape}, {rew.shape} are invalid: "
-                             f"expected (n_states, n_actions, K) with (n_states, n_actions) = {T.shape}")
-        if nxt.min() < 0 or nxt.max() >= T.shape[0] or (prob < 0).any() or not np.allclose(prob.sum(axis=2), 1.0):
-            raise ValueError("mdp's outcome tables are invalid: next states must be states and probabilities must sum to 1")
+                             f"expected (n_states, n_actions, K) with (n_states, n_actions) = {T.shape} and K >= 1")
+        if nxt.dtype == np.bool_ or not np.issubdtype(nxt.dtype, np.integer):  # 1.7 is not a state
+            raise ValueError(f"mdp.successors of dtype {nxt.dtype} is invalid: expected integer next states")
+        for name, table in (("probabilities", prob), ("outcome_rewards", rew)):
+            if not np.issubdtype(table.dtype, np.number) or np.issubdtype(table.dtype, np.complexfloating):
+                raise ValueError(f"mdp.{name} of dtype {table.dtype} is invalid: expected real numbers")
+        nxt, prob, rew = nxt.astype(np.int64), prob.astype(np.float64), rew.astype(np.float64)
+        if nxt.min() < 0 or nxt.max() >= T.shape[0]:
+            raise ValueError(f"mdp.successors is invalid: next states must lie in [0, {T.shape[0] - 1}]")
+        if not np.isfinite(prob).all() or (prob < 0).any() or not np.allclose(prob.sum(axis=2), 1.0):
+            raise ValueError("mdp.probabilities is invalid: each pair's probabilities must be >= 0 and sum to 1")
+        if not np.isfinite(rew).all():
+            raise ValueError("mdp.outcome_rewards is invalid: every reward must be a finite number (found NaN or infinity)")
         return nxt, prob, rew
     T, R = tables(mdp)
     return T[:, :, None], np.ones(T.shape + (1,)), R[:, :, None]
+
+
+def is_stochastic(mdp) -> bool:
+    """Whether a pair of ``mdp`` can have two different outcomes: a crawler with ``slip`` > 0, or outcome
+    tables in which two outcomes of positive probability differ in next state or reward."""
+    if isinstance(mdp, CrawlerMDP):
+        return mdp.slip > 0
+    if getattr(mdp, "slip", 0.0) != 0.0:
+        return _validate.real("mdp.slip", mdp.slip, low=0.0, high=1.0, high_open=True) > 0
+    if not all(hasattr(mdp, name) for name in ("successors", "probabilities", "outcome_rewards")):
+        return False
+    nxt, prob, rew = outcome_tables(mdp)
+    differs = (nxt != nxt[:, :, :1]) | (rew != rew[:, :, :1])
+    return bool((differs & (prob > 0)).any())
+
+
+def deterministic_tables(mdp, planner: str) -> tuple[np.ndarray, np.ndarray]:
+    """``tables(mdp)`` for a planner that assumes one outcome per move; a stochastic ``mdp`` is refused."""
+    T, R = tables(mdp)
+    if is_stochastic(mdp):
+        raise ValueError(f"mdp={mdp!r} is invalid for {planner}: its moves can slip (more than one outcome per pair), "
+                         f"and {planner} plans for one outcome per move; use crawlerlib.planning.stochastic "
+                         "(expected_value_iteration, policy_values_exact, average_reward)")
+    return T, R
+
+
+def _check_weakly_communicating(nxt, prob) -> None:
+    """Refuse an MDP whose optimal gain may differ from state to state (:func:`average_reward` needs it to be
+    one number). Accepted: a weakly communicating MDP, with one closed class of states and no set of other
+    states in which some policy could stay for ever."""
+    n = nxt.shape[0]
+    possible = prob > 0
+    rows = np.broadcast_to(np.arange(n)[:, None, None], nxt.shape)[possible]
+    cols = nxt[possible]
+    graph = sparse.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+    n_classes, label = csgraph.connected_components(graph, directed=True, connection="strong")
+    if n_classes == 1:  # communicating: every state reaches every other
+        return
+    leaves = np.zeros(n_classes, dtype=bool)
+    leaves[label[rows[label[rows] != label[cols]]]] = True
+    closed = np.flatnonzero(~leaves)
+    if len(closed) > 1:
+        examples = [int(np.flatnonzero(label == c)[0]) for c in closed[:2]]
+        raise ValueError(f"mdp is invalid for average_reward: it has {len(closed)} closed classes of states (states "
+                         f"{examples[0]} and {examples[1]} can never reach each other), so its optimal gain differs from "
+                         "state to state; average_reward needs a communicating MDP (every state reaches every other)")
+    # the states outside the closed class must be transient under every policy: the largest set of them in
+    # which some action keeps every outcome inside the set, shrunk to a fixed point, must be empty
+    inside = label != closed[0]
+    while True:
+        kept = inside & (inside[nxt] | ~possible).all(axis=2).any(axis=1)
+        if (kept == inside).all():
+            break
+        inside = kept
+    if inside.any():
+        raise ValueError(f"mdp is invalid for average_reward: a policy can stay for ever in states outside its closed "
+                         f"class (state {int(np.flatnonzero(inside)[0])}, for one), so its optimal gain can differ from "
+                         "state to state; average_reward needs a communicating MDP (every state reaches every other)")
 
 
 def _backup(V, nxt, prob, rew, gamma):
@@ -105,12 +177,15 @@ def average_reward(mdp, tol: float = 1e-10, tau: float = 0.5, max_iter: int = 20
     (stay put with probability 1 − τ) has the same optimal policies, gain τ·g, and is aperiodic,
     so the iteration converges even on a deterministic cycle. Stops when the span of the change
     is below ``tol``; returns the gain g and a policy greedy in h (lowest index on ties).
-    Assumes the MDP is communicating (every state can reach every other), as the crawler is.
+    Needs the optimal gain to be one number: the MDP must be communicating (every state reaches every
+    other, as the crawler's do) or at least weakly communicating; another MDP is refused before iterating.
     """
     nxt, prob, rew = outcome_tables(mdp)
     tol = _validate.real("tol", tol, low=0.0, low_open=True)
-    tau = _validate.real("tau", tau, low=0.0, high=1.0, low_open=True)
+    # τ = 1 is no transform at all: on a periodic chain (the crawler's) the iteration would never settle
+    tau = _validate.real("tau", tau, low=0.0, high=1.0, low_open=True, high_open=True)
     max_iter = _validate.positive_int("max_iter", max_iter)
+    _check_weakly_communicating(nxt, prob)
     h = np.zeros(nxt.shape[0])
     for k in range(1, max_iter + 1):
         Q = _backup(h, nxt, prob, rew, 1.0)

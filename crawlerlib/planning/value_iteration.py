@@ -9,7 +9,8 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit
-from ..tables import policy_array, tables
+from ..tables import policy_array
+from .stochastic import deterministic_tables
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,10 @@ class ValueIterationResult:
     seconds: float
     gamma: float
     tol: float
+
+
+#: table entries a compiled call of value iteration reads, in all its sweeps (2²² entries: a few milliseconds)
+SWEEP_WORK = 2**22
 
 
 @jit
@@ -85,14 +90,21 @@ def value_iteration(mdp, gamma: float = 0.99, tol: float = 1e-8, max_iter: int =
     -------
     ValueIterationResult
     """
-    T, R = tables(mdp)
+    T, R = deterministic_tables(mdp, "value_iteration")
     gamma = _validate.gamma(gamma)
     tol = _validate.real("tol", tol, low=0.0, low_open=True)
     max_iter = _validate.positive_int("max_iter", max_iter)
     V = np.zeros(T.shape[0]) if V0 is None else _validate.float_array("V0", V0, shape=(T.shape[0],)).copy()
+    if not np.isfinite((np.abs(R).max() + np.abs(V).max()) / (1.0 - gamma)):
+        raise ValueError(f"gamma={gamma} is invalid for rewards up to {np.abs(R).max():.3g}: the values "
+                         "R / (1 − γ) would overflow a float (scale the rewards down or lower gamma)")
     _bellman_sweeps(T, R, gamma, tol, 1, V.copy())  # compile (or load from cache) outside the timing
     started = time.perf_counter()
-    iterations, residual = _bellman_sweeps(T, R, gamma, tol, max_iter, V)
+    # a few milliseconds of sweeps per compiled call, so that Ctrl-C is seen between calls (the same sweeps)
+    per_call, iterations, residual = max(1, SWEEP_WORK // T.size), 0, np.inf
+    while iterations < max_iter and not residual < tol:
+        done, residual = _bellman_sweeps(T, R, gamma, tol, min(per_call, max_iter - iterations), V)
+        iterations += done
     seconds = time.perf_counter() - started
     Q = R + gamma * V[T]
     return ValueIterationResult(V, Q, _argmax_lowest(Q), int(iterations), float(residual), seconds, gamma, tol)
@@ -105,7 +117,7 @@ def _argmax_lowest(Q: np.ndarray) -> np.ndarray:
 
 def greedy_policy(mdp, V, gamma: float = 0.99) -> np.ndarray:
     """Greedy policy π(s) = argmax_a [R(s,a) + γ V(T(s,a))], lowest action index on ties."""
-    T, R = tables(mdp)
+    T, R = deterministic_tables(mdp, "greedy_policy")
     gamma = _validate.gamma(gamma)
     V = _validate.float_array("V", V, shape=(T.shape[0],))
     return _argmax_lowest(R + gamma * V[T])
@@ -113,7 +125,7 @@ def greedy_policy(mdp, V, gamma: float = 0.99) -> np.ndarray:
 
 def policy_values(mdp, policy, gamma: float = 0.99) -> np.ndarray:
     """Exact discounted values of a fixed policy, by solving (I − γ P_π) V = R_π directly."""
-    T, R = tables(mdp)
+    T, R = deterministic_tables(mdp, "policy_values")
     gamma = _validate.gamma(gamma)
     n = T.shape[0]
     policy = policy_array(policy, n, T.shape[1])

@@ -18,7 +18,7 @@ import numpy as np
 from .. import _seeding, _validate
 from .._numba import jit
 from ..agents._core import greedy_action
-from ..parallel import run_chunks
+from ..parallel import CHECK_MASK, new_stop_flag, run_chunks
 from ..rng import randint, uniform
 
 STRATEGIES = ("ε-greedy", "UCB", "Thompson")
@@ -42,7 +42,7 @@ def _normal(rng):
 
 
 @jit
-def _run(means, strategy, param, horizon, rng, regret):
+def _run(means, strategy, param, horizon, rng, regret, stop):
     n_arms = means.shape[0]
     counts = np.zeros(n_arms)
     sums = np.zeros(n_arms)
@@ -50,6 +50,8 @@ def _run(means, strategy, param, horizon, rng, regret):
     total = 0.0
     scores = np.empty((1, n_arms))  # each strategy scores the arms; the argmax breaks ties at random
     for t in range(horizon):
+        if (t & CHECK_MASK) == 0 and stop[0] != 0:  # Ctrl-C (see crawlerlib.parallel)
+            return
         if strategy == 0 and uniform(rng) < param:  # ε-greedy: explore
             a = randint(rng, n_arms)
         elif strategy == 1 and t < n_arms:  # UCB1: every arm once first
@@ -102,13 +104,16 @@ def cumulative_regrets(means, strategies=STRATEGIES, horizon: int = 1000, runs: 
     regret = np.zeros((len(strategies), runs, horizon))
     # a run takes microseconds, so each core gets one compiled call over a contiguous share of the
     # (run, strategy) pairs, run-major: every share holds the cheap and the dear strategies alike
-    run_chunks(lambda pairs: _pairs(pairs, means, codes, values, horizon, rng, regret), runs * len(strategies))
+    stop = new_stop_flag()
+    run_chunks(lambda pairs: _pairs(pairs, means, codes, values, horizon, rng, regret, stop), runs * len(strategies), stop=stop)
     return {s: regret[j].mean(axis=0) for j, s in enumerate(strategies)}
 
 
 @jit
-def _pairs(pairs, means, codes, values, horizon, rng, regret):
+def _pairs(pairs, means, codes, values, horizon, rng, regret, stop):
     n_strategies = codes.shape[0]
     for i in pairs:
+        if stop[0] != 0:
+            return
         k, j = i // n_strategies, i % n_strategies  # run k of strategy j
-        _run(means, codes[j], values[j], horizon, rng[j, k], regret[j, k])
+        _run(means, codes[j], values[j], horizon, rng[j, k], regret[j, k], stop)
