@@ -28,15 +28,48 @@ def percentile_interval(replicates, confidence: float = CONFIDENCE, axis=None) -
     return np.quantile(replicates, [(1 - confidence) / 2, (1 + confidence) / 2], axis=axis)
 
 
+#: the most bootstrap resamples one interval may draw: far more than any interval needs (the course draws
+#: 2,000), few enough that a call ends in seconds
+MAX_BOOT = 1_000_000
+
+
+def _checked_n_boot(n_boot) -> int:
+    return _validate.integer("n_boot", n_boot, low=1, high=MAX_BOOT)
+
+
+def _statistic(statistic):
+    if not callable(statistic):
+        raise ValueError(f"statistic={statistic!r} is invalid: expected a function of the values, e.g. np.median")
+    return statistic
+
+
+def _finite_result(statistic, estimate, low, high) -> tuple[float, float, float]:
+    """The triple, refused if the statistic gave NaN or an infinity (on the values or on a resample)."""
+    triple = tuple(float(x) for x in (estimate, low, high))
+    if not all(np.isfinite(triple)):
+        raise ValueError(f"statistic={getattr(statistic, '__name__', statistic)!r} is invalid for these values: it "
+                         f"returned NaN or an infinity (estimate, low, high = {triple}); expected finite numbers")
+    return triple
+
+
 def bootstrap_interval(values, statistic=np.median, confidence: float = CONFIDENCE, n_boot: int = 2000,
                        seed: int = 0) -> tuple[float, float, float]:
-    """``(estimate, low, high)``: ``statistic`` of ``values`` with a percentile-bootstrap interval over them."""
+    """``(estimate, low, high)``: ``statistic`` of ``values`` with a percentile-bootstrap interval over them.
+
+    ``statistic`` takes an array and ``axis`` (as ``np.median`` does) and must give finite numbers.
+    """
     v = _validate.float_array("values", values, min_size=1).ravel()
+    statistic = _statistic(statistic)
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
-    n_boot = _validate.positive_int("n_boot", n_boot)
+    n_boot = _checked_n_boot(n_boot)
+    _validate.memory(n_boot * v.size * 16.0, f"n_boot={n_boot} with {v.size} values")  # the indices, the values
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
-    low, high = percentile_interval(statistic(v[resample(rng, v.size, n_boot)], axis=1), confidence)
-    return float(statistic(v)), float(low), float(high)
+    replicates = np.asarray(statistic(v[resample(rng, v.size, n_boot)], axis=1), dtype=float)
+    if replicates.shape != (n_boot,):
+        raise ValueError(f"statistic={getattr(statistic, '__name__', statistic)!r} is invalid: along axis=1 of "
+                         f"({n_boot}, {v.size}) resamples it gave shape {replicates.shape}, expected ({n_boot},)")
+    low, high = percentile_interval(replicates, confidence)
+    return _finite_result(statistic, statistic(v), low, high)
 
 
 def bootstrap_groups(groups, statistic, confidence: float = CONFIDENCE, n_boot: int = 2000,
@@ -46,17 +79,20 @@ def bootstrap_groups(groups, statistic, confidence: float = CONFIDENCE, n_boot: 
     For a comparison of independent samples, e.g. a ratio of medians
     ``bootstrap_groups([a, b], lambda a, b: np.median(a) / np.median(b))``.
     """
+    if isinstance(groups, (str, bytes, dict)) or not hasattr(groups, "__iter__"):
+        raise ValueError(f"groups={groups!r} is invalid: expected a list of samples, e.g. [a, b]")
     arrays = [_validate.float_array(f"groups[{k}]", g, min_size=1).ravel() for k, g in enumerate(groups)]
     if not arrays:
         raise ValueError("groups=[] is invalid: expected at least one sample")
+    statistic = _statistic(statistic)
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
-    n_boot = _validate.positive_int("n_boot", n_boot)
+    n_boot = _checked_n_boot(n_boot)
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     # one resample of every group per replicate, in turn (the order the draws were always made in)
     replicates = [statistic(*(g[rng.integers(0, g.size, g.size)] for g in arrays)) for _ in range(n_boot)]
     low, high = percentile_interval(replicates, confidence)
     estimate = float(statistic(*arrays))
-    return estimate, float(min(low, estimate)), float(max(high, estimate))
+    return _finite_result(statistic, estimate, min(low, estimate), max(high, estimate))
 
 
 def proportion(outcomes, confidence: float = CONFIDENCE) -> tuple[float, float, float]:
@@ -95,7 +131,11 @@ def grid_optimum(grid, index: int, ci) -> tuple[float, float, float]:
     if not np.all(np.diff(g) > 0):
         raise ValueError("grid is invalid: expected strictly increasing values")
     index = _validate.integer("index", index, low=0, high=g.size - 1)
+    if isinstance(ci, (str, bytes, dict)) or not hasattr(ci, "__len__") or len(ci) != 2:
+        raise ValueError(f"ci={ci!r} is invalid: expected an interval (low, high) of two numbers")
     low, high = (_validate.real(f"ci[{k}]", x) for k, x in enumerate(ci))
+    if low > high:
+        raise ValueError(f"ci={ci!r} is invalid: expected (low, high) with low <= high")
     return float(g[index]), float(min(low, g[max(index - 1, 0)])), float(max(high, g[min(index + 1, g.size - 1)]))
 
 
@@ -118,4 +158,7 @@ def ratio_of(a, b) -> tuple[float, float, float]:
     (ae, al, ah), (be, bl, bh) = measurement("a", a), measurement("b", b)
     if min(al, bl) <= 0:
         raise ValueError(f"a={a!r}, b={b!r} is invalid: a ratio of intervals needs positive values")
-    return ae / be, al / bh, ah / bl
+    ratio = (ae / be, al / bh, ah / bl)
+    if not all(np.isfinite(ratio)):  # a b so close to 0 that a / b overflows
+        raise ValueError(f"b={b!r} is invalid for a={a!r}: the ratio a / b overflows a float (b too close to 0)")
+    return ratio

@@ -101,9 +101,15 @@ def fmt(x: float) -> str:
 
 def _bound(name: str, value) -> float:
     """A band edge: any real number, ±inf allowed, NaN refused."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or math.isnan(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"{name}={value!r} is invalid: expected a real number (±inf allowed)")
-    return float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an int beyond any float
+        raise ValueError(f"{name}={value!r} is invalid: expected a real number (±inf allowed)") from None
+    if math.isnan(value):
+        raise ValueError(f"{name}={value!r} is invalid: expected a real number (±inf allowed)")
+    return value
 
 
 def between(label: str, measured, low: float, high: float, criterion: str | None = None) -> Part:
@@ -117,6 +123,13 @@ def between(label: str, measured, low: float, high: float, criterion: str | None
     low, high = _bound("low", low), _bound("high", high)
     if low > high:
         raise ValueError(f"low={low} is invalid: it must not exceed high={high}")
+    if low == math.inf or high == -math.inf:  # no finite measurement could hold
+        raise ValueError(f"low={low}, high={high} is invalid: a band needs a finite edge on its side "
+                         "(low < inf and high > -inf)")
+    if low == -math.inf and high == math.inf:  # no measurement could fail: not a test
+        raise ValueError("low=-inf, high=inf is invalid: a band with no finite edge cannot refute the claim")
+    if criterion is not None and (not isinstance(criterion, str) or not criterion):
+        raise ValueError(f"criterion={criterion!r} is invalid: expected a non-empty string, or None")
     est, lo, hi = measurement("measured", measured)
     return Part(label, est, lo, hi, low, high, criterion or f"a value in [{fmt(low)}, {fmt(high)}]")
 
@@ -136,11 +149,19 @@ def near(label: str, measured, reported: float, *, rel: float | None = None, tol
 
 
 def at_least(label: str, measured, threshold: float, criterion: str | None = None) -> Part:
-    return between(label, measured, threshold, math.inf, criterion or f"≥ {fmt(threshold)}")
+    """The claim holds for values ≥ ``threshold`` (a finite number)."""
+    threshold = _threshold(threshold)
+    return between(label, measured, threshold, math.inf, f"≥ {fmt(threshold)}" if criterion is None else criterion)
 
 
 def at_most(label: str, measured, threshold: float, criterion: str | None = None) -> Part:
-    return between(label, measured, -math.inf, threshold, criterion or f"≤ {fmt(threshold)}")
+    """The claim holds for values ≤ ``threshold`` (a finite number)."""
+    threshold = _threshold(threshold)
+    return between(label, measured, -math.inf, threshold, f"≤ {fmt(threshold)}" if criterion is None else criterion)
+
+
+def _threshold(value) -> float:
+    return _validate.real("threshold", value)
 
 
 def combine(parts) -> str:

@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import asdict, dataclass, field
 
+import numpy as np
+
+from ..acts import ACTS
 from . import markdown, registry
-from .rule import BY_CONSTRUCTION, HOLDS, PARTLY, Part, combine, settled_in
+from .rule import BY_CONSTRUCTION, HOLDS, PARTLY, VERDICTS, Part, combine, is_verdict, settled_in
+
+
+def _text(name: str, value) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise ValueError(f"{name}={value!r} is invalid: expected a non-empty string")
+    return value
 
 
 @dataclass
@@ -37,7 +47,22 @@ class ClaimCheck:
     title: str
     rows: list = field(default_factory=list)
 
+    def __post_init__(self):
+        numbers_ = [a.number for a in ACTS]
+        act = self.act
+        if isinstance(act, numbers.Integral) and not isinstance(act, (bool, np.bool_)):
+            act = int(act)
+        elif not isinstance(act, str):
+            act = None
+        if act not in numbers_:
+            raise ValueError(f"act={self.act!r} is invalid: expected one of the course's acts, {numbers_}")
+        self.act = act
+        _text("title", self.title)
+
     def _append(self, row: Claim) -> Claim:
+        if not isinstance(row.claim_id, str) or not row.claim_id.strip() or row.claim_id != row.claim_id.strip():
+            raise ValueError(f"claim_id={row.claim_id!r} is invalid: expected a non-empty string such as 'C3.1'")
+        _text("claim", row.claim)
         if any(r.claim_id == row.claim_id for r in self.rows):
             raise ValueError(f"claim_id={row.claim_id!r} is invalid: this act already has a row with that ID")
         self.rows.append(row)
@@ -50,11 +75,19 @@ class ClaimCheck:
         ``measured`` is the text of the measurement column (by default each part's estimate and
         interval). For a "partly holds" verdict the note names the parts that hold and fail.
         """
-        parts = [parts] if isinstance(parts, Part) else list(parts)
-        if not all(isinstance(p, Part) for p in parts):
-            raise ValueError(f"parts={parts!r} is invalid: expected Part objects (from near, between, at_least, at_most)")
-        if not setup:
+        if isinstance(parts, Part):
+            parts = [parts]
+        elif isinstance(parts, (list, tuple)) and all(isinstance(p, Part) for p in parts):
+            parts = list(parts)
+        else:
+            raise ValueError(f"parts={parts!r} is invalid: expected a Part or a list of Parts (from near, between, "
+                             "at_least, at_most)")
+        if not isinstance(setup, str) or not setup.strip():
             raise ValueError(f"setup={setup!r} is invalid: state the experiment's budget, seeds and settings")
+        if measured is not None:
+            _text("measured", measured)
+        if not isinstance(note, str):
+            raise ValueError(f"note={note!r} is invalid: expected a string")
         verdict = combine(parts)
         if measured is None:
             measured = "; ".join(f"{p.label} {p.measured()}" for p in parts)
@@ -69,6 +102,8 @@ class ClaimCheck:
     def by_construction(self, claim_id: str, claim: str, reported, measured, *, holds: bool, setup: str,
                         note: str = "") -> Claim:
         """A claim true by definition of the model; ``holds`` is the shown check (it must be true)."""
+        if not isinstance(holds, (bool, np.bool_)):  # 'False' is a true string
+            raise ValueError(f"holds={holds!r} is invalid: expected True or False, the result of the shown check")
         if not holds:
             raise AssertionError(f"{claim_id}: a claim true by construction failed its check ({measured})")
         return self._append(Claim(claim_id, claim, str(reported), str(measured), BY_CONSTRUCTION,
@@ -91,6 +126,11 @@ class ClaimCheck:
         The notebooks call this after the table, so that a change anywhere in the library that
         moves a deciding measurement across its band fails CI with that measurement named.
         """
+        if not isinstance(verdicts, dict):
+            raise ValueError(f"verdicts={verdicts!r} is invalid: expected a dict {{claim ID: verdict}}")
+        wrong = [v for v in verdicts.values() if not is_verdict(v)]
+        if wrong:
+            raise ValueError(f"verdicts is invalid: {wrong[0]!r} is not a verdict (expected one of {list(VERDICTS)})")
         ids = {r.claim_id for r in self.rows}
         if set(verdicts) != ids:
             raise AssertionError(f"expect() must cover exactly this act's rows: missing {sorted(ids - set(verdicts))}, "
