@@ -160,13 +160,27 @@ def _observe(index, state, obs):
         obs[4], obs[5] = state[2], state[3]
 
 
+#: the internal states of each task, as its dynamics keep them (Gymnasium's bounds): MountainCar's position
+#: and velocity; Acrobot's two angles, wrapped into [−π, π], and two clipped angular velocities
+STATE_BOUNDS = {
+    "MountainCar-v0": ((-1.2, -0.07), (0.6, 0.07)),
+    "Acrobot-v1": ((-math.pi, -math.pi, -4 * math.pi, -9 * math.pi), (math.pi, math.pi, 4 * math.pi, 9 * math.pi)),
+}
+
+
 def step(task: str, state, action: int):
-    """One step of the jitted dynamics from ``state`` (Gymnasium's internal state, not the observation).
+    """One step of the jitted dynamics from ``state`` (Gymnasium's internal state, not the observation),
+    which must lie within the task's :data:`STATE_BOUNDS`.
 
     Returns ``(next_state, reward, terminated)``; ``state`` is not changed.
     """
     t = lookup(task)
     state = _validate.float_array("state", state, shape=(t.n_state,)).copy()
+    low, high = STATE_BOUNDS[t.name]
+    for i, (x, lo, hi) in enumerate(zip(state, low, high)):
+        if not lo <= x <= hi:  # Acrobot's angle wrap would take ~x / 2π passes: never ends at 1e300
+            raise ValueError(f"state[{i}]={x!r} is invalid: expected a value in [{lo:.6g}, {hi:.6g}] ({t.name}'s "
+                             f"states lie in {list(zip(low, high))})")
     action = _validate.action(action, t.n_actions)
     reward, terminated = _step(t.index, state, action)
     return state, reward, bool(terminated)
@@ -298,8 +312,9 @@ def greedy_returns(task: str, Q, bins: int, episodes: int = 100, seed: int = 0) 
     bins = _validate.integer("bins", bins, low=1, high=50)
     Q = _validate.float_array("Q", Q, shape=(None, bins ** t.n_obs, t.n_actions)).copy()
     episodes = _validate.integer("episodes", episodes, low=1, high=100_000)
+    seed = _validate.integer("seed", seed, low=0, high=_validate.MAX_SEED - len(Q) + 1)  # seeds seed … seed + len(Q) − 1
     low, high = np.array(t.obs_low), np.array(t.obs_high)
-    rngs = seed_states(np.arange(len(Q)) + int(seed))
+    rngs = seed_states(np.arange(len(Q)) + seed)
     out = np.zeros((len(Q), episodes))
     zeros = np.zeros(episodes)
     _episodes_per_core(t, low, high, bins, Q, zeros, zeros, 0.99, rngs, out)

@@ -157,7 +157,7 @@ class Population:
         start = start_state(mdp, None)
         budget = _validate.positive_int("budget", budget)
         seeds = _validate.seeds(seeds)
-        alpha_s = make(alpha, "alpha").check_range("alpha", 0.0, 1.0, low_open=True)
+        alpha_s = make(alpha, "alpha", low=0.0, high=1.0, low_open=True).check_range("alpha", 0.0, 1.0, low_open=True)
         gamma = _validate.gamma(gamma)
         n = len(seeds)
         check_memory(n * (budget * (8 + extra_bytes_per_step) + T.size * 24), f"budget={budget} with {n} seeds")
@@ -191,4 +191,4 @@ def exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon) -> Sche
         eps_decay = _validate.positive_int("eps_decay", eps_decay)
         epsilon = linear(_validate.real("eps_start", eps_start, low=0, high=1),
                          _validate.real("eps_end", eps_end, low=0, high=1), eps_decay)
-    return make(epsilon, "epsilon").check_range("epsilon", 0.0, 1.0)
+    return make(epsilon, "epsilon", low=0.0, high=1.0).check_range("epsilon", 0.0, 1.0)

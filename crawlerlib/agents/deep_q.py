@@ -218,6 +218,17 @@ def _huber_grad(delta, kind):
     return np.clip(delta, -1.0, 1.0) if kind == "huber" else delta
 
 
+def _precision(dtype):
+    """``dtype`` as np.float32 or np.float64, the precisions the networks compute in."""
+    try:
+        precision = np.dtype(dtype) if not isinstance(dtype, (bool, int, float)) and dtype is not None else None
+    except TypeError:
+        precision = None
+    if precision is None or precision.type not in (np.float32, np.float64):
+        raise ValueError(f"dtype={dtype!r} is invalid: expected np.float32 or np.float64")
+    return precision.type
+
+
 def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: float = 1e-3, batch: int = 32,
         buffer: int = 50_000, target_sync: int = 1_000, train_every: int = 4, warmup: int = 1_000,
         gamma: float = 0.99, loss: str = "huber", eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
@@ -279,6 +290,7 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     reward_window = _validate.integer("reward_window", reward_window, low=1, high=budget)
     loss = _validate.choice("loss", loss, ("huber", "mse"))
     progress = _validate.flag("progress", progress)
+    dtype = _precision(dtype)
     explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
     n, (n_states, n_actions) = len(seeds), T.shape
     capacity = min(buffer, budget)  # never holds more than the run's transitions: the same samples, less memory

@@ -35,6 +35,7 @@ def policy_features(mdp, kind: str = "one_hot", bumps: int = 6) -> np.ndarray:
     n_states = np.shape(mdp.R)[0]
     kind = _validate.choice("features", kind, FEATURES)
     if kind == "one_hot":
+        check_memory(8.0 * n_states * n_states, f"features='one_hot' for {n_states} states (an {n_states} × {n_states} array)")
         return np.eye(n_states)
     if not hasattr(mdp, "n_arm"):
         raise ValueError("features='angles' needs an MDP with n_arm and n_hand (a CrawlerMDP)")
@@ -123,12 +124,20 @@ def _check(mdp, budget, seeds, features, horizon, gamma):
     start = start_state(mdp, None)
     budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
-    horizon = _validate.integer("horizon", horizon, low=2, high=budget)
+    horizon = _validate.integer("horizon", horizon, low=2)  # a budget shorter than a segment is one short segment
     gamma = _validate.gamma(gamma)
-    phi = policy_features(mdp, features)
-    if features == "one_hot" and phi.shape[0] > 512:  # the same rows, stored sparse: φᵀ·w costs a segment's
-        phi = sparse.csr_matrix(phi)                      # length, not |S|² (below ~500 states dense is faster)
-    check_memory(len(seeds) * (budget * 16.0 + phi.size * 8.0), f"budget={budget} with {len(seeds)} seeds")
+    features = _validate.choice("features", features, FEATURES)
+    n_states = T.shape[0]
+    sparse_one_hot = features == "one_hot" and n_states > 512  # φᵀ·w then costs a segment's length, not |S|²
+    width = n_states if features == "one_hot" else 36  # the angles' 6 × 6 bumps
+    phi_bytes = n_states * 16.0 if sparse_one_hot else n_states * width * 8.0
+    # the runs' rewards and logits, the features, and each segment's policy over every state
+    check_memory(len(seeds) * (budget * 16.0 + T.size * 8.0) + phi_bytes + width * T.shape[1] * 32.0 + T.size * 32.0,
+                 f"budget={budget} with {len(seeds)} seeds and features={features!r} for {n_states} states")
+    if sparse_one_hot:  # the rows of np.eye, stored sparse (below ~500 states dense is faster)
+        phi = sparse.identity(n_states, format="csr")
+    else:
+        phi = policy_features(mdp, features)
     return T, R, start, budget, seeds, horizon, gamma, phi
 
 
@@ -147,29 +156,41 @@ def _segment(T, R, cumulative, s, horizon, rng, states, actions, rewards):
     return s
 
 
-def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: bool) -> TabularRuns:
+def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: bool, rates) -> TabularRuns:
     """Run every seed on consecutive segments; ``update(theta, w, phi_states, actions, rewards, phi_end)``
     changes the policy weights θ and the value weights w in place after each segment.
 
     θ is fixed within a segment, so the policy of every state is computed once per segment and the
-    walk itself is a jitted loop; the updates are a few small matrix products per segment.
+    walk itself is a jitted loop; the updates are a few small matrix products per segment. ``rates``
+    names the step sizes of θ and of w, blamed if either diverges.
     """
     rewards_all, logits = np.zeros((len(seeds), budget)), np.zeros((len(seeds),) + T.shape)
     rngs = seed_states(seeds)
-    states, actions = np.empty(horizon, np.int64), np.empty(horizon, np.int64)
+    states, actions = np.empty(min(horizon, budget), np.int64), np.empty(min(horizon, budget), np.int64)
     bar = progress_bar(progress, len(seeds) * budget, config["agent"], "step")
-    for k in range(len(seeds)):
-        theta, w, s = np.zeros((phi.shape[1], T.shape[1])), np.zeros(phi.shape[1]), start
-        for lo in range(0, budget, horizon):
-            steps = min(horizon, budget - lo)
-            cumulative = np.cumsum(policy_probabilities(theta, phi), axis=1)
-            s = _segment(T, R, cumulative, s, steps, rngs[k], states, actions, rewards_all[k, lo:lo + steps])
-            update(theta, w, phi[states[:steps]], actions[:steps], rewards_all[k, lo:lo + steps], phi[[s]])
-            bar.update(steps)
-        logits[k] = np.asarray(phi @ theta)
-    bar.close()
+    try:
+        for k in range(len(seeds)):
+            theta, w, s = np.zeros((phi.shape[1], T.shape[1])), np.zeros(phi.shape[1]), start
+            for lo in range(0, budget, horizon):
+                steps = min(horizon, budget - lo)
+                cumulative = np.cumsum(policy_probabilities(theta, phi), axis=1)
+                s = _segment(T, R, cumulative, s, steps, rngs[k], states, actions, rewards_all[k, lo:lo + steps])
+                update(theta, w, phi[states[:steps]], actions[:steps], rewards_all[k, lo:lo + steps], phi[[s]])
+                _check_finite(theta, w, rates, config)
+                bar.update(steps)
+            logits[k] = np.asarray(phi @ theta)
+    finally:  # on Ctrl-C too: the bar's line is finished before anything else is printed
+        bar.close()
     return TabularRuns(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
                        config)
+
+
+def _check_finite(theta, w, rates, config) -> None:
+    """Refuse a run whose weights have diverged, naming the step size to lower (w's first: it feeds θ's)."""
+    for name, weights in ((rates[1], w), (rates[0], theta)):
+        if not np.isfinite(weights).all():
+            raise ValueError(f"{name}={config[name]!r} is invalid: the {'value' if weights is w else 'policy'} weights "
+                             "diverged to NaN or infinity during training (lower it)")
 
 
 def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, baseline_lr: float = 0.1,
@@ -191,7 +212,7 @@ def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.
 
     return _train(T, R, start, budget, seeds, horizon, phi, update,
                   dict(agent="reinforce", budget=budget, features=features, lr=lr, baseline_lr=baseline_lr,
-                       horizon=horizon, gamma=gamma), progress)
+                       horizon=horizon, gamma=gamma), progress, ("lr", "baseline_lr"))
 
 
 def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, value_lr: float = 0.1, horizon: int = 256,
@@ -215,4 +236,4 @@ def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, val
 
     return _train(T, R, start, budget, seeds, horizon, phi, update,
                   dict(agent="ppo", budget=budget, features=features, lr=lr, value_lr=value_lr, horizon=horizon,
-                       epochs=epochs, clip=clip, gamma=gamma, lam=lam), progress)
+                       epochs=epochs, clip=clip, gamma=gamma, lam=lam), progress, ("lr", "value_lr"))

@@ -174,7 +174,7 @@ def q_learning(
     if exploration == "boltzmann":
         if tau is None:
             raise ValueError("tau=None is invalid: exploration='boltzmann' needs a temperature tau > 0")
-        explore = make(tau, "tau")
+        explore = make(tau, "tau", low=0.0, low_open=True)
         if min(explore.start, explore.end) <= 0:
             raise ValueError(f"tau={tau!r} is invalid: the temperature must stay > 0")
         constant_c = 0.0

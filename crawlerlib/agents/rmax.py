@@ -204,6 +204,11 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     m = _validate.positive_int("m", m)
     sweeps = _validate.positive_int("sweeps", sweeps)
     gamma = _validate.gamma(gamma)
+    # V_max = r_max / (1 − γ), and the sums of m values a backup adds, must stay finite floats
+    largest = np.finfo(float).max * (1.0 - gamma) / (4.0 * m)
+    if r_max_value > largest or np.abs(R).max() > largest:
+        raise ValueError(f"r_max={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
+                         f"r_max / (1 − γ) would overflow a float; expected r_max (and every reward) <= {largest:.3g}")
     tol = _validate.real("tol", tol, low=0.0)
     n_runs, (n_states, n_actions) = len(seeds), R.shape
     check_memory(n_runs * (budget * 16.0 + n_states * n_actions * (40.0 + 8 * m)), f"budget={budget} with {n_runs} seeds and m={m}")
@@ -233,10 +238,20 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
 
 
+def _run_of(runs, k) -> int:
+    """``k`` checked as the index of one of the R-MAX runs ``runs`` (a negative index is refused)."""
+    if not isinstance(runs, TabularRuns) or runs.config.get("agent") != "r_max" or "outcomes" not in runs.model:
+        raise ValueError(f"runs of agent {getattr(runs, 'config', {}).get('agent')!r} is invalid: expected the result "
+                         "of agents.r_max, R-MAX runs)")
+    return _validate.integer("k", k, low=0, high=len(runs.seeds) - 1)
+
+
 def learned_transitions(runs: TabularRuns, k: int = 0) -> np.ndarray:
     """Run ``k``'s estimated P̂(s' | s, a), shape (n_states, n_actions, n_states); zero rows where unknown."""
+    k = _run_of(runs, k)
     outcomes, known = runs.model["outcomes"][k], runs.model["known"][k]
     n_states, n_actions, m = outcomes.shape
+    check_memory(n_states * n_actions * n_states * 8.0, f"runs with {n_states} states (a dense P̂ of |S| × |A| × |S|)")
     P = np.zeros((n_states, n_actions, n_states))
     s, a = np.nonzero(known)
     for j in range(m):
@@ -250,10 +265,14 @@ def model_mismatches(runs: TabularRuns, mdp, k: int = 0) -> int:
     For a deterministic ``mdp``: a pair counts if any of its m recorded outcomes differs from
     ``mdp.T`` or its mean reward differs from ``mdp.R``.
     """
+    k = _run_of(runs, k)
     known = runs.model["known"][k]
     outcomes = runs.model["outcomes"][k]
-    wrong_next = (outcomes != np.asarray(mdp.T)[:, :, None]).any(axis=2)
-    wrong_reward = ~np.isclose(runs.model["reward"][k], np.asarray(mdp.R), rtol=0, atol=1e-12)
+    T, R = tables(mdp)
+    if T.shape != known.shape:
+        raise ValueError(f"mdp with tables of shape {T.shape} is invalid: the runs learned a model of shape {known.shape}")
+    wrong_next = (outcomes != T[:, :, None]).any(axis=2)
+    wrong_reward = ~np.isclose(runs.model["reward"][k], R, rtol=0, atol=1e-12)
     return int(((wrong_next | wrong_reward) & known).sum())
 
 
@@ -267,7 +286,8 @@ def optimistic_model(runs: TabularRuns, k: int = 0):
     """
     from ..planning import EmpiricalModel
 
-    if runs.config.get("agent") != "r_max" or runs.config["m"] != 1:
+    k = _run_of(runs, k)
+    if runs.config["m"] != 1:
         raise ValueError(f"runs of agent {runs.config.get('agent')!r} with m={runs.config.get('m')!r} are invalid: "
                          "expected R-MAX runs with m = 1")
     known = runs.model["known"][k]

@@ -46,9 +46,9 @@ class Schedule:
         return np.array([KINDS[self.kind], self.start, self.end, self.length], dtype=np.float64)
 
     def __call__(self, t):
-        """Value at step(s) ``t`` (int or array)."""
-        t = np.asarray(t)
-        out = _schedule_values(self.as_array(), t.ravel().astype(np.int64)).reshape(t.shape)
+        """Value at step(s) ``t``: a step count ≥ 0, or an array of them (whole numbers: 2.5 is no step)."""
+        t = _steps(t)
+        out = _schedule_values(self.as_array(), t.ravel()).reshape(t.shape)
         return out[()] if out.ndim == 0 else out
 
     def check_range(self, name: str, low: float, high: float, *, low_open=False) -> Schedule:
@@ -58,6 +58,23 @@ class Schedule:
                 lb = "(" if low_open else "["
                 raise ValueError(f"{name} {end_name}={v!r} is invalid: expected a value in {lb}{low}, {high}]")
         return self
+
+
+def _steps(t) -> np.ndarray:
+    """``t`` as an int64 array of step counts ≥ 0, refusing bools, fractions and negative steps."""
+    if t is None or isinstance(t, (str, bytes, dict)):
+        raise ValueError(f"t={t!r} is invalid: expected a step count >= 0 or an array of them")
+    try:
+        arr = np.asarray(t)
+    except (TypeError, ValueError):
+        raise ValueError(f"t={t!r} is invalid: expected a step count >= 0 or an array of them") from None
+    if arr.dtype == np.bool_ or not (np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)):
+        raise ValueError(f"t of dtype {arr.dtype} is invalid: expected step counts (integers >= 0)")
+    if arr.size and (not np.isfinite(arr).all() or (arr < 0).any() or (arr != np.floor(arr)).any() or arr.max() >= 2**63):
+        raise ValueError(f"t={t!r} is invalid: expected step counts, whole numbers >= 0" if arr.size < 10 else
+                         "t is invalid: expected step counts, whole numbers >= 0 (found a negative, fractional or "
+                         "non-finite value)")
+    return arr.astype(np.int64)
 
 
 def linear(start: float, end: float, length: int) -> Schedule:
@@ -75,11 +92,15 @@ def constant(value: float) -> Schedule:
     return Schedule("constant", value, value, 1)
 
 
-def make(value, name: str) -> Schedule:
-    """A number becomes a constant schedule; a Schedule passes through; anything else is an error."""
+def make(value, name: str, **bounds) -> Schedule:
+    """A number becomes a constant schedule; a Schedule passes through; anything else is an error.
+
+    ``bounds`` (``low``, ``high``, ``low_open``, ``high_open``) are the range a number must lie in, named in
+    the error; a Schedule's ends are checked by the caller (:meth:`Schedule.check_range`).
+    """
     if isinstance(value, Schedule):
         return value
-    return constant(_validate.real(name, value))
+    return constant(_validate.real(name, value, **bounds))
 
 
 @jit_inline

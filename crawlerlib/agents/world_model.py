@@ -27,7 +27,7 @@ from .. import _validate
 from .._blas import one_blas_thread
 from .._numba import jit
 from ..metrics import greedy_velocity
-from ..parallel import new_stop_flag
+from ..parallel import new_stop_flag, run_all
 from ..planning import max_mean_cycle, value_iteration
 from ..progress import progress_bar
 from ..rng import randint, seed_states
@@ -39,11 +39,21 @@ from .qlearning import q_learning_segment
 USES = ("plan", "dyna")
 
 
+def _crawler_geometry(mdp) -> None:
+    """Refuse an MDP without the crawler's joint grid (an EmpiricalModel, say): the model's inputs are its angles."""
+    if not (hasattr(mdp, "n_arm") and hasattr(mdp, "n_hand")):
+        raise ValueError(f"mdp={mdp!r} is invalid: a world model needs an MDP with n_arm and n_hand (a CrawlerMDP), "
+                         "whose joint angles are the model's inputs")
+
+
+#: the largest Adam step size the world model takes: each step moves a weight by about lr
+MAX_LR = 1.0
+
+
 def model_inputs(mdp) -> np.ndarray:
     """The model's input for every pair (s, a), row s · n_actions + a: [arm, hand] in [−1, 1], one-hot a."""
     T, _ = tables(mdp)
-    if not hasattr(mdp, "n_arm"):
-        raise ValueError("a world model needs an MDP with n_arm and n_hand (a CrawlerMDP)")
+    _crawler_geometry(mdp)
     n_states, n_actions = T.shape
     i, j = np.divmod(np.arange(n_states), mdp.n_hand)
     angles = np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
@@ -70,8 +80,13 @@ class WorldModel:
 
     def __init__(self, mdp, seeds, hidden=(64, 64), lr: float = 3e-3):
         T, _ = tables(mdp)
+        _crawler_geometry(mdp)
         seeds = _validate.seeds(seeds)
-        hidden = tuple(_validate.integer("hidden", h, low=1, high=4096) for h in np.atleast_1d(hidden))
+        hidden = _validate.widths("hidden", hidden, high=4096)
+        self.lr = _validate.real("lr", lr, low=0.0, high=MAX_LR, low_open=True)
+        sizes = (6, *hidden, 3)  # [arm, hand] and the one-hot action in; Δarm, Δhand, r out
+        n_params = sum(a * b + b for a, b in zip(sizes[:-1], sizes[1:]))
+        check_memory(len(seeds) * n_params * 4 * 4.0, f"hidden={hidden} with {len(seeds)} seeds")  # θ, its gradient, Adam's m, v
         self.n_arm, self.n_hand = mdp.n_arm, mdp.n_hand
         self.n_states, self.n_actions = T.shape
         self.inputs = model_inputs(mdp).astype(np.float32)  # single precision: the small products run twice as fast
@@ -95,6 +110,7 @@ class WorldModel:
         if len(rngs) != self.n_models or counts.shape != (self.n_models,) or (counts < 1).any():
             raise ValueError(f"rngs and counts are invalid: expected {self.n_models} generators and {self.n_models} "
                              "positive counts, one per model")
+        self._check_data(pairs, targets, counts)
         loss = 0.0
         with one_blas_thread():  # batches of 128 through 64-unit layers (see crawlerlib._blas)
             for _ in range(steps):
@@ -107,6 +123,19 @@ class WorldModel:
                 self.adam.step(self.mlp.params, self.mlp.backward(cache, error * np.float32(2 / (batch * 3))))
         return loss
 
+    def _check_data(self, pairs, targets, counts) -> None:
+        """Refuse training data a model cannot index: each model's first ``counts[k]`` pairs must be pairs of the MDP."""
+        n_pairs = self.n_states * self.n_actions
+        pairs = _validate.int_array("pairs", pairs, ndim=2)
+        if pairs.shape[0] != self.n_models or not np.issubdtype(np.asarray(counts).dtype, np.integer) \
+                or counts.max() > pairs.shape[1]:
+            raise ValueError(f"pairs of shape {pairs.shape} is invalid with counts={counts.tolist()}: expected integer "
+                             f"counts and ({self.n_models}, n) pairs with n >= every count, one row of pair indices per model")
+        used = np.arange(pairs.shape[1]) < counts[:, None]
+        if pairs[used].min() < 0 or pairs[used].max() >= n_pairs:
+            raise ValueError(f"pairs is invalid: pair indices s · n_actions + a must lie in [0, {n_pairs - 1}]")
+        _validate.float_array("targets", targets, shape=(self.n_models, pairs.shape[1], 3))
+
     def predict(self) -> np.ndarray:
         """The raw predictions (n_models, n_pairs, 3) for every pair."""
         with one_blas_thread():
@@ -116,6 +145,9 @@ class WorldModel:
     def tables(self) -> tuple[np.ndarray, np.ndarray]:
         """T̂ (n_models, n_states, n_actions) with each angle rounded to the nearest bucket in range, and R̂."""
         out = self.predict()
+        if not np.isfinite(out).all():  # the weights have diverged: a table of NaN is no model
+            raise ValueError(f"lr={self.lr!r} is invalid: the world model's training diverged (its predictions are NaN "
+                             "or infinite); lower lr")
         s = np.arange(self.n_states * self.n_actions) // self.n_actions
         i, j = np.divmod(s, self.n_hand)
         i2 = np.clip(np.rint(i + out[:, :, 0]), 0, self.n_arm - 1).astype(np.int64)
@@ -131,8 +163,12 @@ def model_errors(mdp, T_hat, R_hat, seen) -> dict:
     predicted reward, each over the seen pairs and the unseen ones (NaN where there are none).
     """
     T, R = tables(mdp)
-    T_hat, R_hat, seen = np.asarray(T_hat), np.asarray(R_hat), np.asarray(seen, dtype=bool)
-    if T_hat.shape != T.shape or R_hat.shape != T.shape or seen.shape != T.shape:
+    T_hat = _validate.int_array("T_hat", T_hat, low=0, high=T.shape[0] - 1, ndim=2)
+    R_hat = _validate.float_array("R_hat", R_hat, shape=T.shape)  # a NaN prediction is no error to measure
+    seen = np.asarray(seen)
+    if seen.dtype != np.bool_:  # 0.5 is not a yes
+        raise ValueError(f"seen of dtype {seen.dtype} is invalid: expected a boolean array (True where a pair was tried)")
+    if T_hat.shape != T.shape or seen.shape != T.shape:
         raise ValueError(f"T_hat, R_hat and seen of shapes {T_hat.shape}, {R_hat.shape}, {seen.shape} are invalid: "
                          f"expected {T.shape}")
 
@@ -153,6 +189,10 @@ def imagined_updates(Q, T_hat, R_hat, n, alpha, gamma, rng):
     for _ in range(n):
         s, a = randint(rng, n_states), randint(rng, n_actions)
         Q[s, a] += alpha * (R_hat[s, a] + gamma * row_max(Q, T_hat[s, a]) - Q[s, a])
+
+
+#: imagined updates per compiled call (a few milliseconds), so that Ctrl-C is seen between calls
+IMAGINED_CHUNK = 2**20
 
 
 def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2000, epsilon: float = 0.1,
@@ -194,6 +234,7 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
     """
     firm_floor_only(mdp, "the world-model agent")
     T, R = tables(mdp)
+    _crawler_geometry(mdp)
     start = start_state(mdp, None)
     budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
@@ -204,8 +245,12 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
     imagined = _validate.integer("imagined", imagined, low=0, high=10_000)
     fit_steps = _validate.integer("fit_steps", fit_steps, low=1, high=1_000_000)
     batch = _validate.integer("batch", batch, low=1, high=100_000)
+    hidden = _validate.widths("hidden", hidden, high=4096)
+    lr = _validate.real("lr", lr, low=0.0, high=MAX_LR, low_open=True)
     progress, trust_seen = _validate.flag("progress", progress), _validate.flag("trust_seen", trust_seen)
     check_memory(len(seeds) * (budget * 8.0 + T.size * 40.0), f"budget={budget} with {len(seeds)} seeds")
+    # a fit's minibatch through the layers: inputs, each layer's activations and their gradients, per model
+    check_memory(len(seeds) * batch * (sum(hidden) + 9) * 4 * 4.0, f"batch={batch} with hidden={hidden} for {len(seeds)} seeds")
     model = WorldModel(mdp, seeds, hidden=hidden, lr=lr)
 
     n = len(seeds)
@@ -218,34 +263,40 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
     bounds = list(range(0, budget, round_steps)) + [budget]
     bar = progress_bar(progress, len(bounds) - 1, f"world model ({use})", "round")
     values = np.zeros((n, T.shape[0]))
-    for lo, hi in zip(bounds[:-1], bounds[1:]):
-        for k in range(n):
-            states[k] = q_learning_segment(T, R, int(states[k]), hi - lo, alpha=learn_alpha, gamma=gamma, epsilon=epsilon,
-                                           rng=rngs[k], Q=Q[k], N=N[k], rewards=rewards[k, lo:hi], stop=stop)
-        # every pair tried so far, with its (deterministic) outcome, is the training set
-        seen = N > 0
-        counts, pairs = training_pairs(seen)
-        model.fit(pairs, model.targets(pairs, T.ravel()[pairs], R.ravel()[pairs]), counts, fit_steps, batch, fit_rngs)
-        T_hat, R_hat = model.tables()
-        errors = [model_errors(mdp, T_hat[k], R_hat[k], seen[k]) for k in range(n)]  # of the model itself
-        if trust_seen:
-            T_hat, R_hat = np.where(seen, T, T_hat), np.where(seen, R, R_hat)
-        believed, true_v = [], []
-        for k in range(n):
-            imagined_world = SimpleNamespace(T=T_hat[k], R=R_hat[k], start=start)
-            if use == "plan":
-                plan = value_iteration(imagined_world, gamma=gamma, tol=1e-6, V0=values[k])
-                values[k], Q[k] = plan.V, plan.Q
-            else:
-                imagined_updates(Q[k], T_hat[k], R_hat[k], imagined * (hi - lo), alpha, gamma, rngs[k])
-            believed.append(max_mean_cycle(imagined_world))
-            true_v.append(float(greedy_velocity(mdp, Q[k])))
-        history["steps"].append(hi)
-        history["errors"].append(errors)
-        history["believed_v"].append(believed)
-        history["true_v"].append(true_v)
-        bar.update(1)
-    bar.close()
+    try:
+        for lo, hi in zip(bounds[:-1], bounds[1:]):
+            def segment(k, lo=lo, hi=hi):  # on a worker thread, so that Ctrl-C raises the stop flag the segment polls
+                states[k] = q_learning_segment(T, R, int(states[k]), hi - lo, alpha=learn_alpha, gamma=gamma, epsilon=epsilon,
+                                               rng=rngs[k], Q=Q[k], N=N[k], rewards=rewards[k, lo:hi], stop=stop)
+
+            run_all(segment, n, stop=stop)
+            # every pair tried so far, with its (deterministic) outcome, is the training set
+            seen = N > 0
+            counts, pairs = training_pairs(seen)
+            model.fit(pairs, model.targets(pairs, T.ravel()[pairs], R.ravel()[pairs]), counts, fit_steps, batch, fit_rngs)
+            T_hat, R_hat = model.tables()
+            errors = [model_errors(mdp, T_hat[k], R_hat[k], seen[k]) for k in range(n)]  # of the model itself
+            if trust_seen:
+                T_hat, R_hat = np.where(seen, T, T_hat), np.where(seen, R, R_hat)
+            believed, true_v = [], []
+            for k in range(n):
+                imagined_world = SimpleNamespace(T=T_hat[k], R=R_hat[k], start=start)
+                if use == "plan":
+                    plan = value_iteration(imagined_world, gamma=gamma, tol=1e-6, V0=values[k])
+                    values[k], Q[k] = plan.V, plan.Q
+                else:
+                    total = imagined * (hi - lo)  # in chunks: the same draws and updates, one stream per run
+                    for done in range(0, total, IMAGINED_CHUNK):
+                        imagined_updates(Q[k], T_hat[k], R_hat[k], min(IMAGINED_CHUNK, total - done), alpha, gamma, rngs[k])
+                believed.append(max_mean_cycle(imagined_world))
+                true_v.append(float(greedy_velocity(mdp, Q[k])))
+            history["steps"].append(hi)
+            history["errors"].append(errors)
+            history["believed_v"].append(believed)
+            history["true_v"].append(true_v)
+            bar.update(1)
+    finally:  # on Ctrl-C too: the bar's line is finished before anything else is printed
+        bar.close()
     history["believed_v"], history["true_v"] = np.array(history["believed_v"]), np.array(history["true_v"])
     config = dict(agent=f"world_model_{use}", budget=budget, round_steps=round_steps, epsilon=epsilon, alpha=alpha,
                   gamma=gamma, imagined=imagined, fit_steps=fit_steps, batch=batch, hidden=tuple(hidden), lr=lr,

@@ -28,6 +28,20 @@ class BandTrajectory:
         return np.array([np.sqrt(lo * hi) for lo, hi in self.bands])
 
 
+def _scores(returned, population: int) -> np.ndarray:
+    """``score``'s answer checked: one finite number per value (a NaN would rank as the best)."""
+    try:
+        scores = np.asarray(returned, dtype=float)
+    except (TypeError, ValueError):
+        scores = None
+    if scores is None or scores.shape != (population,):
+        raise ValueError(f"score is invalid: it returned {np.shape(returned) if scores is not None else type(returned)}"
+                         f" for {population} values; expected one number per value, shape ({population},)")
+    if not np.isfinite(scores).all():
+        raise ValueError("score is invalid: it returned NaN or an infinity; expected a finite score for every value")
+    return scores
+
+
 def evolve_band(score, low: float, high: float, population: int = 10, generations: int = 5, keep: float = 0.3,
                 margin: float = 0.15, seed: int = 0) -> BandTrajectory:
     """Run the band loop. ``score(values) -> scores`` evaluates an array of values at once."""
@@ -45,7 +59,7 @@ def evolve_band(score, low: float, high: float, population: int = 10, generation
     out = BandTrajectory()
     for _ in range(generations):
         values = np.exp(rng.uniform(np.log(low), np.log(high), population))
-        scores = np.asarray(score(values), dtype=float)
+        scores = _scores(score(values), population)
         best = values[np.argsort(scores)[::-1][: max(1, int(round(keep * population)))]]
         out.bands.append((low, high))
         out.samples.append(values)

@@ -103,6 +103,10 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         unknown = set(config) - accepted - {"budget"}
         if unknown:
             raise ValueError(f"configs entry {config!r} is invalid: {agent} takes no {sorted(unknown)}")
+        own = {"mdp", "seeds"} & set(config)
+        if own:  # the sweep passes these itself, the same for every configuration
+            raise ValueError(f"configs entry {config!r} is invalid: {sorted(own)} are sweep's own arguments "
+                             "(pass mdp and seeds to sweep, once for every configuration)")
         budget = config["budget"]
         if isinstance(budget, bool) or not isinstance(budget, int) or budget < metrics.WINDOW:
             raise ValueError(f"configs entry {config!r} is invalid: its budget must be an integer >= {metrics.WINDOW} "
