@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from crawlerlib import CrawlerMDP, agents, classic, hpo, metrics, physics, planning, seeds, stats, widgets
-from crawlerlib.agents import schedules
+from crawlerlib.agents import schedules, world_model
 from crawlerlib.course import ACT_NUMBERS, claims
 
 SMALL = CrawlerMDP(3, 3)
@@ -92,6 +92,129 @@ def _tiny_sweep():
     return hpo.sweep(SMALL, [dict(budget=1000, eps_decay=500)], seeds=[0, 1], progress=False)
 
 
+def _tiny_rmax():
+    return agents.r_max(SMALL, 200, seeds=[0, 1])
+
+
+#: valid values too costly to build at import: computed once, by a fixture (the key of the call's dict)
+LAZY = {"result": _tiny_sweep, "runs": _tiny_rmax}
+
+#: a slippery MDP as outcome tables (K = 2) with no slip attribute: the stochastic planners' valid input
+nxt_ok, prob_ok, rew_ok = planning.stochastic.outcome_tables(SLIPPERY)
+
+
+class Outcomes:
+    """An MDP given by outcome tables (for malformed-outcome draws)."""
+
+    def __init__(self, successors, probabilities, outcome_rewards, label=""):
+        self.successors, self.probabilities, self.outcome_rewards = successors, probabilities, outcome_rewards
+        self.T, self.R = SMALL.T, SMALL.R
+        self.label = label
+
+    def __repr__(self):
+        return f"Outcomes({self.label})"
+
+
+def _with(table, index, value):
+    out = np.array(table, dtype=np.result_type(table, type(value)))
+    out[index] = value
+    return out
+
+
+#: outcome tables every stochastic planner refuses (in outcome_tables, before any solver starts)
+BAD_OUTCOMES = st.sampled_from([
+    Outcomes(nxt_ok, prob_ok, _with(rew_ok, (0, 0, 1), np.nan), "a NaN reward"),
+    Outcomes(nxt_ok, prob_ok, _with(rew_ok, (n - 1, 3, 0), np.inf), "an infinite reward"),
+    Outcomes(nxt_ok, prob_ok, _with(rew_ok, (2, 1, 1), -np.inf), "a reward of -inf"),
+    Outcomes(nxt_ok + 0.7, prob_ok, rew_ok, "successors of 1.7"),
+    Outcomes(nxt_ok.astype(bool), prob_ok, rew_ok, "boolean successors"),
+    Outcomes(_with(nxt_ok, (0, 0, 0), n), prob_ok, rew_ok, "a successor outside the states"),
+    Outcomes(nxt_ok[:, :, :0], prob_ok[:, :, :0], rew_ok[:, :, :0], "K = 0"),
+    Outcomes(nxt_ok, prob_ok * 2, rew_ok, "probabilities summing to 2"),
+    Outcomes(nxt_ok, _with(prob_ok, (0, 0, 0), np.nan), rew_ok, "a NaN probability"),
+    Outcomes(nxt_ok, np.stack([np.full((n, m), 1.5), np.full((n, m), -0.5)], axis=2), rew_ok, "a negative probability"),
+    Outcomes(nxt_ok, prob_ok, rew_ok[:, :2], "shapes disagree"),
+    Outcomes(nxt_ok, prob_ok, rew_ok.astype(complex), "complex rewards"),
+])
+def _one_outcome(successors, rewards, label):
+    """A deterministic MDP of ``n`` states and ``m`` actions as outcome tables (K = 1)."""
+    successors, rewards = np.asarray(successors)[:, :, None], np.asarray(rewards, dtype=float)[:, :, None]
+    return Outcomes(successors, np.ones(successors.shape), rewards, label)
+
+
+_states = np.arange(n)[:, None].repeat(m, axis=1)
+#: MDPs whose optimal gain differs between states: average_reward refuses them before iterating
+MULTICHAIN = st.sampled_from([
+    _one_outcome(_states, _states, "every state absorbing, each paying its index"),
+    # states 0 and 1 absorbing (paying 0 and 1); every other state moves into one of them
+    _one_outcome(np.where(_states < 2, _states, np.r_[0, 1, 1, 1][None, :]), (_states == 1), "two closed classes"),
+    # state 0 absorbing, paying 0; any other state can stay put (action 0, paying 1) for ever, or fall into 0
+    _one_outcome(np.where(np.arange(m)[None, :] == 0, _states, 0), np.where(np.arange(m)[None, :] == 0, 1.0, 0.0) * (_states > 0),
+                 "states that can stay outside the closed class"),
+])
+
+
+#: the deterministic planners also refuse a slippery floor (use planning.stochastic there)
+BAD_FIRM = st.one_of(BAD_TABLES, st.sampled_from([SLIPPERY, Outcomes(nxt_ok, prob_ok, rew_ok, "a slip as outcome tables")]))
+BAD_STATISTIC = st.sampled_from([None, 3, "median", lambda v, axis=None: np.full(np.shape(v)[:-1], np.nan),
+                                 lambda *g, axis=None: np.inf])
+#: a model with tables but no joint geometry: the world model cannot take its angles
+EMPIRICAL = planning.empirical_model([0], [0], [1], [0.0], n_states=n, start=0)
+PART = claims.at_least("v", 0.4, 0.1)
+
+
+def _add_row(claim_id="C3.1", claim="a claim", reported="0.38", parts=PART, setup="10 seeds", measured=None, note=""):
+    return claims.ClaimCheck(3, "First contact").add(claim_id, claim, reported, parts, setup=setup, measured=measured, note=note)
+
+
+def _construction_row(holds=True):
+    return claims.ClaimCheck(2, "The setup").by_construction("C2.1", "1,872 states", "1872", "1872", holds=holds, setup="s")
+
+
+def _expect(verdicts):
+    check = claims.ClaimCheck(3, "First contact")
+    check.add("C3.1", "a claim", "0.38", PART, setup="10 seeds")
+    check.expect(verdicts)
+
+
+def _settled_row(act):
+    return claims.ClaimCheck(1, "Cold open").settled("C1.2", "R-MAX", "100 %", act)
+
+
+FIT_PAIRS, FIT_TARGETS = np.zeros((1, 4), int), np.zeros((1, 4, 3))
+
+
+def _fit(pairs=FIT_PAIRS, targets=FIT_TARGETS, counts=(4,)):
+    model = world_model.WorldModel(SMALL, [0], hidden=(4,))
+    return model.fit(pairs, targets, counts, 2, 4, [np.random.default_rng(0)])
+
+
+def _schedule_at(t):
+    return schedules.linear(1.0, 0.1, 10)(t)
+
+
+def _slippery_step(rng):
+    return SLIPPERY.step(0, 0, rng)
+
+
+def _nan_score(x):
+    return np.full(len(x), np.nan)
+
+
+def _short_score(x):
+    return -x[:-1]
+
+
+def _scalar_score(x):
+    return 3.0
+
+
+def _text_score(x):
+    return ["a"] * len(x)
+
+
+BAD_RUNS = st.sampled_from([None, "runs", 3, agents.q_learning(SMALL, 20, seeds=[0, 1])])
+
 AGENT_COMMON = dict(mdp=BAD_MDPS, budget=st.one_of(bad_int(1), st.just(HUGE)), seeds=BAD_SEEDS)
 TABULAR = dict(AGENT_COMMON, alpha=BAD_ALPHA, gamma=BAD_GAMMA, eps_start=BAD_PROB, eps_end=BAD_PROB,
                eps_decay=bad_int(1), progress=BAD_BOOL)
@@ -107,13 +230,15 @@ CASES = [
     (agents.prioritized_sweeping, dict(mdp=SMALL, budget=50, seeds=[0]),
      dict(TABULAR, n_planning=bad_int(1), theta=bad_real(0.0))),
     (agents.r_max, dict(mdp=SMALL, budget=50, seeds=[0]),
-     dict(AGENT_COMMON, r_max=bad_real(0.0, low_open=True), m=st.one_of(bad_int(1), st.just(HUGE)),
+     dict(AGENT_COMMON, r_max=st.one_of(bad_real(0.0, low_open=True), st.sampled_from([1e307, 1e306, 1e300 * 1e8])),
+          m=st.one_of(bad_int(1), st.just(HUGE)),
           sweeps=bad_int(1), gamma=BAD_GAMMA, tol=bad_real(0.0), progress=BAD_BOOL)),
     (agents.dqn, dict(mdp=SMALL, budget=50, seeds=[0], hidden=(4,), warmup=10),
      dict(AGENT_COMMON, hidden=st.sampled_from([(0,), (-1,), ("a",), 4, None, (True,), (HUGE,)]),
           features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True), batch=bad_int(1, 50_000),
           buffer=bad_int(1), target_sync=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
-          gamma=BAD_GAMMA, loss=st.sampled_from(["l1", None]), reward_window=bad_int(1), progress=BAD_BOOL)),
+          gamma=BAD_GAMMA, loss=st.sampled_from(["l1", None]), reward_window=bad_int(1), progress=BAD_BOOL,
+          dtype=st.sampled_from([np.int32, "abc", None, 3, object, "float16", [np.float32]]))),
     (agents.replay_q_learning, dict(mdp=SMALL, budget=50, seeds=[0], warmup=10),
      dict(TABULAR, batch=bad_int(1, 100_000), buffer=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
           target_sync=bad_int(1))),
@@ -125,21 +250,67 @@ CASES = [
           high=st.sampled_from([None, "a", np.nan, -1.0]))),
     (stats.bootstrap_interval, dict(values=[1.0, 2.0]),
      dict(values=st.sampled_from([[], None, "ab", [np.nan]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
-          n_boot=bad_int(1), seed=bad_int(0))),
+          n_boot=st.one_of(bad_int(1, stats.MAX_BOOT), st.just(10**9)), seed=bad_int(0), statistic=BAD_STATISTIC)),
     (stats.bootstrap_groups, dict(groups=[[1.0, 2.0]], statistic=np.median),
-     dict(groups=st.sampled_from([[], [[]], [[np.nan]], [["a"]]]), confidence=bad_real(0.0, 1.0, low_open=True, high_open=True),
-          n_boot=bad_int(1), seed=bad_int(0))),
+     dict(groups=st.sampled_from([[], [[]], [[np.nan]], [["a"]], None, "ab", 3]),
+          confidence=bad_real(0.0, 1.0, low_open=True, high_open=True), n_boot=st.one_of(bad_int(1, stats.MAX_BOOT), st.just(10**9)),
+          seed=bad_int(0), statistic=BAD_STATISTIC)),
+    (stats.grid_optimum, dict(grid=[1.0, 2.0, 3.0], index=1, ci=(1.5, 2.5)),
+     dict(grid=st.sampled_from([None, [], [3.0, 2.0, 1.0], [1.0, np.nan, 3.0], "abc"]), index=bad_int(0, 2),
+          ci=st.sampled_from([(5.0, 0.5), (0, 1, 2), (1.0,), None, "ab", (np.nan, 1.0), (1.0, np.inf), 3.0]))),
+    (stats.ratio_of, dict(a=(2.0, 1.0, 3.0), b=(1.0, 0.5, 2.0)),
+     dict(a=st.sampled_from([None, "a", np.nan, (1.0, 2.0, 0.5)]), b=st.sampled_from([1e-320, 5e-324, 0.0, -1.0, np.nan, None,
+                                                                                       (1.0, 0.0, 2.0)]))),
+    (claims.at_least, dict(label="v", measured=0.4, threshold=0.1),
+     dict(label=st.sampled_from(["", None, 3]), threshold=st.sampled_from(["0", None, np.nan, np.inf, -np.inf, [1.0], True]),
+          criterion=st.sampled_from([3, "", ["≥ 0"]]), measured=st.sampled_from([None, "x", np.nan]))),
+    (claims.at_most, dict(label="v", measured=0.4, threshold=1.0),
+     dict(threshold=st.sampled_from(["0", None, np.nan, np.inf, -np.inf, [1.0], False]), criterion=st.sampled_from([3, ""]))),
+    (claims.ClaimCheck, dict(act=3, title="First contact"),
+     dict(act=st.sampled_from(["three", -1, np.nan, 0, ACT_NUMBERS[-1] + 1, None, True, 3.0, "A9", "3", [3]]),
+          title=st.sampled_from(["", None, 3, " "]))),
+    (_add_row, dict(), dict(claim_id=st.sampled_from([None, 31, "", " C3.1", 3.1]), claim=st.sampled_from(["", None, 3]),
+                            parts=st.sampled_from([None, "holds", ["holds"], [], 3, (None,)]),
+                            setup=st.sampled_from(["", None, 3, " "]), measured=st.sampled_from([3, "", [1]]),
+                            note=st.sampled_from([None, 3]))),
+    (_construction_row, dict(), dict(holds=st.sampled_from(["False", "True", 1, 0, None, np.array([True]), [True]]))),
+    (_expect, dict(verdicts={"C3.1": "holds"}),
+     dict(verdicts=st.sampled_from([None, ["holds"], "holds", {"C3.1": "maybe"}, {"C3.1": None}, {"C3.1": 3}]))),
+    (_settled_row, dict(act=14), dict(act=bad_int(ACT_NUMBERS[0], ACT_NUMBERS[-1]))),
     (claims.settled_in, dict(act=14), dict(act=bad_int(ACT_NUMBERS[0], ACT_NUMBERS[-1]))),
     (seeds, dict(n=3), dict(n=bad_int(1), start=bad_int(0))),
     (agents.model_based, dict(mdp=SMALL, budget=50, seeds=[0], round_steps=25, fit_steps=2),
-     dict(AGENT_COMMON, use=st.sampled_from(["dream", None, 1]), round_steps=bad_int(1, 10**9),
+     dict(AGENT_COMMON, mdp=st.one_of(BAD_MDPS, st.sampled_from([EMPIRICAL, SLIPPERY])), use=st.sampled_from(["dream", None, 1]),
+          round_steps=bad_int(1, 10**9),
           epsilon=BAD_PROB, alpha=BAD_ALPHA, gamma=BAD_GAMMA, imagined=bad_int(0, 10_000), fit_steps=bad_int(1, 1_000_000),
-          batch=bad_int(1, 100_000), hidden=st.sampled_from([(0,), ("a",), None, (HUGE,)]), lr=bad_real(0.0, low_open=True),
-          trust_seen=BAD_BOOL, progress=BAD_BOOL)),
+          batch=bad_int(1, 100_000), hidden=st.sampled_from([(0,), ("a",), None, (HUGE,), 16, (), "64"]),
+          lr=st.one_of(bad_real(0.0, 1.0, low_open=True), st.just(1e30)), trust_seen=BAD_BOOL, progress=BAD_BOOL)),
+    (world_model.WorldModel, dict(mdp=SMALL, seeds=[0]),
+     dict(mdp=st.one_of(BAD_TABLES, st.just(EMPIRICAL)), seeds=BAD_SEEDS, hidden=st.sampled_from([16, (0,), ("a",), None, (HUGE,), ()]),
+          lr=st.one_of(bad_real(0.0, 1.0, low_open=True), st.just(1e30)))),
+    (_fit, dict(), dict(pairs=st.sampled_from([None, np.full((1, 4), n * m), np.full((1, 4), -1), np.zeros((1, 4)), np.zeros((2, 4), int),
+                                               np.zeros((1, 2), int), np.zeros(4, int)]),
+                        targets=st.sampled_from([None, np.full((1, 4, 3), np.nan), np.zeros((1, 4, 2)), np.zeros((1, 3, 3))]),
+                        counts=st.sampled_from([[0], [5], [1, 1], None, [1.5]]))),
+    (world_model.model_errors, dict(mdp=SMALL, T_hat=SMALL.T, R_hat=SMALL.R, seen=np.ones((n, m), bool)),
+     dict(mdp=BAD_TABLES, T_hat=st.sampled_from([None, np.full((n, m), n), np.full((n, m), -1), SMALL.T + 0.5, np.zeros((n, m + 1), int),
+                                                 np.full((n, m), np.nan)]),
+          R_hat=st.sampled_from([None, np.full((n, m), np.nan), np.full((n, m), np.inf), np.zeros((n, m + 1)), "r"]),
+          seen=st.sampled_from([np.full((n, m), 0.5), np.ones((n, m)), np.ones((n, m + 1), bool), None, "all"]))),
+    (agents.learned_transitions, dict(runs=None, k=0), dict(runs=BAD_RUNS, k=bad_int(0, 1))),
+    (agents.model_mismatches, dict(runs=None, mdp=SMALL, k=0), dict(runs=BAD_RUNS, mdp=BAD_TABLES, k=bad_int(0, 1))),
+    (agents.optimistic_model, dict(runs=None, k=0), dict(runs=BAD_RUNS, k=bad_int(0, 1))),
+    (_schedule_at, dict(t=5), dict(t=st.sampled_from([-10, 2.5, -1, None, "3", True, [1, -1], np.array([0.5]), np.nan, np.inf,
+                                                      [[0, 1], [2, -3]], np.array([True])]))),
+    (_slippery_step, dict(rng=np.random.default_rng(0)), dict(rng=st.sampled_from(["abc", 3, None, [0.5], object()]))),
     (classic.step, dict(task="MountainCar-v0", state=[-0.5, 0.0], action=1),
      dict(task=st.sampled_from(["MountainCar", None, 3, "acrobot-v1"]),
-          state=st.sampled_from([None, "s", [0.0], [np.nan, 0.0], [[0.0, 0.0]], [0.0, 0.0, 0.0]]),
+          state=st.sampled_from([None, "s", [0.0], [np.nan, 0.0], [[0.0, 0.0]], [0.0, 0.0, 0.0], [1e300, 0.0], [-0.5, 1.0],
+                                 [0.7, 0.0], [-1.3, 0.0]]),
           action=st.one_of(bad_int(0, 2)))),
+    (classic.step, dict(task="Acrobot-v1", state=[0.1, -0.2, 0.3, 0.4], action=2),
+     dict(state=st.sampled_from([[1e15, 0.0, 0.0, 0.0], [1e300, 0.0, 0.0, 0.0], [0.0, -4.0, 0.0, 0.0], [0.0, 0.0, 13.0, 0.0],
+                                 [0.0, 0.0, 0.0, -29.0], [0.0, 0.0, 0.0, np.inf], [0.0, 0.0, 0.0]]))),
     (classic.q_learning, dict(task="MountainCar-v0", episodes=2, seeds=[0]),
      dict(task=st.sampled_from(["CartPole-v1", None]), episodes=st.one_of(bad_int(1, 1_000_000)), seeds=BAD_SEEDS,
           bins=bad_int(1, 50), alpha=BAD_ALPHA, epsilon=BAD_PROB, gamma=BAD_GAMMA,
@@ -147,7 +318,7 @@ CASES = [
           alpha_min=bad_real(0.0, 0.1), epsilon_min=bad_real(0.0, 0.1))),
     (classic.greedy_returns, dict(task="MountainCar-v0", Q=np.zeros((1, 4, 3)), bins=2, episodes=2),
      dict(Q=st.sampled_from([None, np.zeros((1, 5, 3)), np.zeros((4, 3)), np.full((1, 4, 3), np.nan)]),
-          bins=bad_int(1, 50), episodes=bad_int(1, 100_000))),
+          bins=bad_int(1, 50), episodes=bad_int(1, 100_000), seed=st.one_of(bad_int(0, 2**63 - 1), st.just(2**64)))),
     (classic.reinforce, dict(task="MountainCar-v0", episodes=2, seeds=[0]),
      dict(task=st.sampled_from(["CartPole-v1", None]), episodes=bad_int(1, 1_000_000), seeds=BAD_SEEDS,
           lr=bad_real(0.0, low_open=True), gamma=BAD_GAMMA, action_repeat=bad_int(1, 200),
@@ -157,24 +328,27 @@ CASES = [
           gamma=BAD_GAMMA, lam=bad_real(0.0, 1.0), clip=bad_real(0.0, 1.0, low_open=True, high_open=True),
           epochs=bad_int(1, 1000), episodes_per_batch=bad_int(1, 10_000), action_repeat=bad_int(1, 200))),
     (agents.reinforce, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10),
-     dict(AGENT_COMMON, features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True),
-          baseline_lr=bad_real(0.0), horizon=bad_int(2, 50), gamma=BAD_GAMMA, progress=BAD_BOOL)),
+     dict(AGENT_COMMON, mdp=st.one_of(BAD_MDPS, st.just(SLIPPERY)), features=st.sampled_from(["pixels", None, 1]),
+          lr=bad_real(0.0, low_open=True), baseline_lr=st.one_of(bad_real(0.0), st.just(1e300)), horizon=bad_int(2),
+          gamma=BAD_GAMMA, progress=BAD_BOOL)),
     (agents.ppo, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10),
-     dict(AGENT_COMMON, features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True),
-          value_lr=bad_real(0.0), horizon=bad_int(2, 50), epochs=bad_int(1, 1000),
+     dict(AGENT_COMMON, mdp=st.one_of(BAD_MDPS, st.just(SLIPPERY)), features=st.sampled_from(["pixels", None, 1]),
+          lr=bad_real(0.0, low_open=True), value_lr=st.one_of(bad_real(0.0), st.just(1e300)), horizon=bad_int(2),
+          epochs=bad_int(1, 1000),
           clip=bad_real(0.0, 1.0, low_open=True, high_open=True), gamma=BAD_GAMMA, lam=bad_real(0.0, 1.0),
           progress=BAD_BOOL)),
     (agents.get, dict(agent="q_learning"), dict(agent=st.sampled_from(["schedules", "exploration", "Q", None, 1]))),
     (planning.value_iteration, dict(mdp=SMALL),
-     dict(mdp=BAD_TABLES, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1), V0=BAD_V)),
-    (planning.max_mean_cycle, dict(mdp=SMALL), dict(mdp=BAD_TABLES)),
-    (planning.greedy_policy, dict(mdp=SMALL, V=np.zeros(n)), dict(mdp=BAD_TABLES, V=BAD_V, gamma=BAD_GAMMA)),
+     dict(mdp=BAD_FIRM, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1), V0=BAD_V)),
+    (planning.max_mean_cycle, dict(mdp=SMALL), dict(mdp=BAD_FIRM)),
+    (planning.greedy_policy, dict(mdp=SMALL, V=np.zeros(n)), dict(mdp=BAD_FIRM, V=BAD_V, gamma=BAD_GAMMA)),
     (planning.policy_values, dict(mdp=SMALL, policy=np.zeros(n, dtype=int)),
-     dict(mdp=BAD_TABLES, policy=BAD_POLICY, gamma=BAD_GAMMA)),
+     dict(mdp=BAD_FIRM, policy=BAD_POLICY, gamma=BAD_GAMMA)),
     (planning.limit_cycle, dict(mdp=SMALL, policy=np.zeros(n, dtype=int)),
-     dict(mdp=BAD_MDPS, policy=BAD_POLICY, start=bad_int(0, n - 1))),
+     dict(mdp=st.one_of(BAD_MDPS, st.just(SLIPPERY)), policy=BAD_POLICY, start=bad_int(0, n - 1))),
     (planning.rollout, dict(mdp=SMALL, policy=np.zeros(n, dtype=int), steps=10),
-     dict(mdp=BAD_MDPS, policy=BAD_POLICY, steps=st.one_of(bad_int(1), st.just(HUGE)), start=bad_int(0, n - 1))),
+     dict(mdp=st.one_of(BAD_MDPS, st.just(SLIPPERY)), policy=BAD_POLICY, steps=st.one_of(bad_int(1), st.just(HUGE)),
+          start=bad_int(0, n - 1))),
     (planning.steps_to_distance, dict(rewards=np.ones(10), distance=5.0),
      dict(rewards=BAD_TRACE, distance=bad_real(0.0, low_open=True))),
     (planning.random_walk, dict(mdp=SMALL, steps=10),
@@ -193,7 +367,7 @@ CASES = [
     (metrics.steps_to_fraction, dict(rewards=np.ones(20), ceiling=1.0, window=5),
      dict(rewards=BAD_TRACE, ceiling=bad_real(0.0, low_open=True), fraction=bad_real(0.0, 1.0, low_open=True),
           window=bad_int(1))),
-    (metrics.greedy_velocity, dict(mdp=SMALL, Q=np.zeros((n, m))), dict(mdp=BAD_TABLES, Q=BAD_Q)),
+    (metrics.greedy_velocity, dict(mdp=SMALL, Q=np.zeros((n, m))), dict(mdp=BAD_FIRM, Q=BAD_Q)),
     (metrics.steps_or_never, dict(steps=[1, None], budget=10), dict(budget=bad_int(1))),
     (metrics.summarize, dict(values=[1.0, 2.0]),
      dict(values=st.sampled_from([[], None, "ab", [np.nan], [[1.0], [2.0, 3.0]]]),
@@ -209,16 +383,18 @@ CASES = [
      dict(n_arm=st.one_of(bad_int(2), st.just(10**6)), n_hand=st.one_of(bad_int(2), st.just(10**6)),
           slip=bad_real(0.0, 1.0, high_open=True))),
     (planning.expected_value_iteration, dict(mdp=SLIPPERY),
-     dict(mdp=BAD_TABLES, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1))),
+     dict(mdp=st.one_of(BAD_TABLES, BAD_OUTCOMES), gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1))),
     (planning.average_reward, dict(mdp=SLIPPERY),
-     dict(mdp=BAD_TABLES, tol=bad_real(0.0, low_open=True), tau=bad_real(0.0, 1.0, low_open=True), max_iter=bad_int(1))),
+     dict(mdp=st.one_of(BAD_TABLES, BAD_OUTCOMES, MULTICHAIN), tol=bad_real(0.0, low_open=True),
+          tau=bad_real(0.0, 1.0, low_open=True, high_open=True), max_iter=bad_int(1))),
     (planning.policy_values_exact, dict(mdp=SLIPPERY, policy=np.zeros(n, dtype=int)),
-     dict(mdp=BAD_TABLES, policy=BAD_POLICY, gamma=BAD_GAMMA)),
+     dict(mdp=st.one_of(BAD_TABLES, BAD_OUTCOMES), policy=BAD_POLICY, gamma=BAD_GAMMA)),
     (schedules.linear, dict(start=1.0, end=0.1, length=10),
      dict(start=bad_real(), end=bad_real(), length=bad_int(1))),
     (hpo.sweep, dict(mdp=SMALL, configs=[dict(budget=1000)], seeds=[0], progress=False),
      dict(mdp=BAD_MDPS, configs=st.sampled_from([[], None, {}, "a", [dict()], [dict(budget=10)], [dict(budget=1000, foo=1)],
-                                                 [dict(budget=1000, alpha=2.0)], [3]]),
+                                                 [dict(budget=1000, alpha=2.0)], [3], [dict(budget=1000, seeds=[0, 1])],
+                                                 [dict(budget=1000, mdp=SMALL)]]),
           seeds=BAD_SEEDS, agent=st.sampled_from(["schedules", "exploration", None, 3, "Q"]),
           v_star=bad_real(0.0, low_open=True), progress=BAD_BOOL, greedy=BAD_BOOL)),
     (hpo.best_config, dict(result=None, key="eps_decay"),
@@ -248,7 +424,7 @@ CASES = [
      dict(B=st.sampled_from([None, [1e4], [-1.0, 2.0, 3.0], "abc"]), y=st.sampled_from([None, [1.0, 2.0], [np.nan, 1.0, 2.0]]),
           confidence=bad_real(0.0, 1.0, low_open=True, high_open=True))),
     (hpo.evolve_band, dict(score=lambda x: -abs(x - 5), low=1.0, high=10.0, population=4, generations=1),
-     dict(score=st.sampled_from([None, 3]), low=bad_real(), high=bad_real(),
+     dict(score=st.sampled_from([None, 3, _nan_score, _short_score, _scalar_score, _text_score]), low=bad_real(), high=bad_real(),
           population=bad_int(2, 100_000), generations=bad_int(1, 10_000), keep=bad_real(0.0, 1.0, low_open=True),
           margin=bad_real(0.0), seed=bad_int(0))),
     (widgets.EpsilonTauExplorer, dict(q=[1.0, 2.0, 3.0]),
@@ -280,19 +456,17 @@ def _alarm(signum, frame):
 
 
 @pytest.fixture(scope="module")
-def a_sweep():
-    return _tiny_sweep()
+def lazy():
+    return {key: make() for key, make in LAZY.items()}
 
 
 @pytest.mark.parametrize("function, valid, arg, strategy", PAIRS,
                          ids=[f"{getattr(f, '__name__', f)}-{arg}" for f, _, arg, _ in PAIRS])
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
-def test_a_bad_argument_raises_value_error_naming_it(a_sweep, function, valid, arg, strategy, data):
+def test_a_bad_argument_raises_value_error_naming_it(lazy, function, valid, arg, strategy, data):
     value = data.draw(strategy, label=arg)
-    call = dict(valid)
-    if "result" in call:
-        call["result"] = a_sweep
+    call = {key: lazy[key] if key in lazy and v is None else v for key, v in valid.items()}
     call[arg] = value
     previous = signal.signal(signal.SIGALRM, _alarm)
     signal.alarm(10)
@@ -308,8 +482,5 @@ def test_a_bad_argument_raises_value_error_naming_it(a_sweep, function, valid, a
 
 
 @pytest.mark.parametrize("function, valid", [(f, v) for f, v, _ in CASES], ids=[getattr(f, "__name__", str(f)) for f, _, _ in CASES])
-def test_the_valid_call_of_the_table_works(a_sweep, function, valid):
-    call = dict(valid)
-    if "result" in call:
-        call["result"] = a_sweep
-    function(**call)
+def test_the_valid_call_of_the_table_works(lazy, function, valid):
+    function(**{key: lazy[key] if key in lazy and v is None else v for key, v in valid.items()})
