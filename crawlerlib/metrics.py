@@ -21,9 +21,9 @@ import numpy as np
 from . import _validate, stats
 from ._numba import jit
 from .parallel import run_chunks
-from .planning.chains import tied_greedy_velocity
-from .planning.stochastic import deterministic_tables
-from .tables import start_state
+from .planning import stochastic
+from .planning.chains import policy_velocity, tied_greedy_velocity
+from .tables import start_state, tables
 
 #: the window of every trailing mean the course reports (max_v, t85, learning curves): 1,000 steps
 WINDOW = 1000
@@ -195,15 +195,21 @@ def greedy_velocity(mdp, Q):
     reaching each of its closed classes times the class's mean reward (exact and seed-free,
     see :mod:`crawlerlib.planning.chains`). With no ties it is the mean reward of the one
     cycle the policy falls into. ``Q`` may be (n_states, n_actions) or (n_runs, n_states, n_actions).
-    The moves must be deterministic: on a slippery floor a policy's velocity is an expectation over the
-    slips (:func:`crawlerlib.planning.stochastic.policy_values_exact`, :func:`~crawlerlib.planning.average_reward`).
+    On a slippery floor the chain also takes each outcome of a move with its probability
+    (:func:`crawlerlib.planning.chains.policy_velocity` on the outcome tables).
     """
-    T, R = deterministic_tables(mdp, "greedy_velocity")
+    T, R = tables(mdp)
     Q = _validate.float_array("Q", Q, ndim=(2, 3))
     if Q.shape[-2:] != T.shape:
         raise ValueError(f"Q of shape {Q.shape} is invalid: expected {T.shape} or (n_runs,) + {T.shape}")
     start = start_state(mdp, None)
-    values = [tied_greedy_velocity(T, R, q, start) for q in np.reshape(Q, (-1,) + Q.shape[-2:])]
+    tables_of_Q = np.reshape(Q, (-1,) + Q.shape[-2:])
+    if stochastic.is_stochastic(mdp):
+        nxt, prob, rew = stochastic.outcome_tables(mdp)
+        maximal = [q == q.max(axis=1, keepdims=True) for q in tables_of_Q]
+        values = [policy_velocity(nxt, prob, rew, m / m.sum(axis=1, keepdims=True), start) for m in maximal]
+    else:
+        values = [tied_greedy_velocity(T, R, q, start) for q in tables_of_Q]
     return values[0] if Q.ndim == 2 else np.array(values)
 
 

@@ -280,7 +280,6 @@ def _deterministic_planners(mdp):
         "policy_values": lambda: planning.policy_values(mdp, np.zeros(n, dtype=int)),
         "limit_cycle": lambda: planning.limit_cycle(mdp, np.zeros(n, dtype=int)),
         "rollout": lambda: planning.rollout(mdp, np.zeros(n, dtype=int), 10),
-        "greedy_velocity": lambda: metrics.greedy_velocity(mdp, np.zeros((n, 4))),
     }
 
 
@@ -291,6 +290,17 @@ def test_the_deterministic_planners_refuse_a_slippery_floor_and_say_what_to_use(
     assert "mdp" in str(error.value)
     firm = CrawlerMDP(9, 13, slip=0.0)  # slip 0 is the firm floor: every planner still answers
     _deterministic_planners(firm)[name]()
+
+
+def test_greedy_velocity_answers_for_a_slippery_floor_with_the_slips_taken_into_account():
+    gain = planning.average_reward(SLIPPERY_9x13, tol=1e-12)  # once planned as if the floor were firm
+    optimal = np.eye(4)[gain.policy]  # a Q-table whose greedy policy is the gain-optimal one, no ties
+    assert metrics.greedy_velocity(SLIPPERY_9x13, optimal) == pytest.approx(gain.gain, abs=1e-8)
+    runs = agents.q_learning(SLIPPERY_9x13, 5000, [0, 1])
+    both = metrics.greedy_velocity(SLIPPERY_9x13, runs.Q)
+    assert both.shape == (2,) and (both <= gain.gain + 1e-9).all()  # no policy beats the optimal gain
+    zeros = np.zeros((SLIPPERY_9x13.n_states, 4))  # every action tied: the uniformly random walk, with slips
+    assert metrics.greedy_velocity(SLIPPERY_9x13, zeros) == pytest.approx(0.0, abs=1e-9)  # a reversible walk gets nowhere
 
 
 def test_the_firm_floor_keeps_its_optimum_and_the_slippery_one_gets_its_own():
