@@ -199,12 +199,13 @@ def greedy_velocity(mdp, Q):
     (:func:`crawlerlib.planning.chains.policy_velocity` on the outcome tables).
     """
     T, R = tables(mdp)
+    slippery = stochastic.is_stochastic(mdp)  # (which checks the outcome tables)
     Q = _validate.float_array("Q", Q, ndim=(2, 3))
     if Q.shape[-2:] != T.shape:
         raise ValueError(f"Q of shape {Q.shape} is invalid: expected {T.shape} or (n_runs,) + {T.shape}")
     start = start_state(mdp, None)
     tables_of_Q = np.reshape(Q, (-1,) + Q.shape[-2:])
-    if stochastic.is_stochastic(mdp):
+    if slippery:
         nxt, prob, rew = stochastic.outcome_tables(mdp)
         maximal = [q == q.max(axis=1, keepdims=True) for q in tables_of_Q]
         values = [policy_velocity(nxt, prob, rew, m / m.sum(axis=1, keepdims=True), start) for m in maximal]

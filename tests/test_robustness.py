@@ -602,9 +602,10 @@ _OUTCOME_READERS = ("value_iteration", "max_mean_cycle", "expected_value_iterati
                     "policy_values", "policy_values_exact", "limit_cycle", "rollout", "greedy_velocity")
 
 
-@settings(max_examples=60, deadline=None)
-@given(name=st.sampled_from(sorted(_READERS)), s=st.integers(0, 8), a=st.integers(0, 3), k=st.integers(0, 1),
-       bad=st.sampled_from([np.nan, np.inf, -np.inf]), in_outcomes=st.booleans())
+@pytest.mark.parametrize("name", sorted(_READERS))
+@settings(max_examples=12, deadline=None)
+@given(s=st.integers(0, 8), a=st.integers(0, 3), k=st.integers(0, 1), bad=st.sampled_from([np.nan, np.inf, -np.inf]),
+       in_outcomes=st.booleans())
 def test_any_nan_or_infinite_reward_is_refused(name, s, a, k, bad, in_outcomes):
     nxt, prob, rew = stochastic.outcome_tables(CrawlerMDP(3, 3, slip=0.2))
     if in_outcomes and name in _OUTCOME_READERS:  # a slippery floor as outcome tables, one outcome's reward bad
