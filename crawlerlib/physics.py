@@ -1,6 +1,6 @@
 """The crawler's continuous geometry: joint angles, the hand's tip, and the body's displacement.
 
-Everything here is plain NumPy and works elementwise on arrays, so the MDP tables are built in
+Everything here works elementwise on arrays (NumPy, with the course's own cos, sin and hypot), so the MDP tables are built in
 one vectorised call. Lengths are in the CS188 drawing units (the body is 80 wide).
 
 The tip of the hand, relative to the body's ground corner, is
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _validate
+from . import _validate, elementary
 
 BODY_WIDTH = 80.0
 BODY_HEIGHT = 40.0
@@ -53,8 +53,9 @@ def hand_angles(n_hand: int) -> np.ndarray:
 def tip_position(theta, phi):
     """Position (x, y) of the hand's tip relative to the body's ground corner."""
     theta, phi = _validate.float_array("theta", theta), _validate.float_array("phi", phi)
-    x = ARM_LENGTH * np.cos(theta) + HAND_LENGTH * np.cos(phi) + BODY_WIDTH
-    y = ARM_LENGTH * np.sin(theta) + HAND_LENGTH * np.sin(phi) + BODY_HEIGHT
+    # the course's own correctly rounded cos and sin, so the MDP's tables are the same on every machine
+    x = ARM_LENGTH * elementary.cos(theta) + HAND_LENGTH * elementary.cos(phi) + BODY_WIDTH
+    y = ARM_LENGTH * elementary.sin(theta) + HAND_LENGTH * elementary.sin(phi) + BODY_HEIGHT
     return x, y
 
 
@@ -80,7 +81,7 @@ def displacement(theta0, phi0, theta1, phi1):
                          "(theta0, phi0, theta1, phi1)") from None
     x0, y0 = tip_position(angles[0], angles[1])
     x1, y1 = tip_position(angles[2], angles[3])
-    d0, d1 = np.hypot(x0, y0), np.hypot(x1, y1)
+    d0, d1 = elementary.hypot(x0, y0), elementary.hypot(x1, y1)
     with np.errstate(divide="ignore", invalid="ignore"):
         # where the straight segment between the two tips crosses the ground line y = 0,
         # written from the end that is in the air (the specification's two forms)

@@ -10,7 +10,8 @@ exploration schedule at this step (ε or τ) and ``c`` the strategy's constant.
 * ``count``      ε-greedy; the update adds β/√N(s,a) to the reward (``c`` = β)
 * ``ucb``        argmax Q(s,a) + c·√(ln t / N(s,a)), every untried action first
 
-Greedy ties are broken uniformly at random everywhere. The functions take the whole table
+Greedy ties are broken uniformly at random everywhere. exp and log are the course's own
+(:mod:`crawlerlib.elementary`): the platform's differ from one CPU to another in their last bits. The functions take the whole table
 and a row index rather than a row view, which also keeps the hot loop fast.
 """
 
@@ -20,6 +21,7 @@ import numpy as np
 
 from .._numba import jit, jit_inline
 from ..rng import randint, uniform
+from ..elementary import fast_exp, fast_log
 from ._core import greedy_action, row_max
 
 STRATEGIES = {"epsilon": 0, "boltzmann": 1, "count": 2, "ucb": 3}
@@ -32,10 +34,10 @@ def softmax_action(Q, s, tau, rng):
     top = row_max(Q, s)
     total = 0.0
     for a in range(Q.shape[1]):
-        total += np.exp((Q[s, a] - top) / tau)
+        total += fast_exp((Q[s, a] - top) / tau)
     u = uniform(rng) * total
     for a in range(Q.shape[1]):
-        u -= np.exp((Q[s, a] - top) / tau)
+        u -= fast_exp((Q[s, a] - top) / tau)
         if u <= 0.0:
             return a
     return Q.shape[1] - 1
@@ -59,7 +61,7 @@ def ucb_action(Q, N, s, t, c, rng, scores):
                 if pick == 0:
                     return a
                 pick -= 1
-    log_t = np.log(t)
+    log_t = fast_log(t)
     for a in range(n_actions):
         scores[0, a] = Q[s, a] + c * np.sqrt(log_t / N[s, a])
     return greedy_action(scores, 0, rng)

@@ -17,6 +17,7 @@ import numpy as np
 
 from .. import _validate
 from .._numba import jit, jit_inline
+from ..elementary import power
 
 KINDS = {"constant": 0, "linear": 1, "exponential": 2}
 
@@ -112,7 +113,7 @@ def schedule_value(params, t):
     progress = min(t / length, 1.0)
     if kind == 1:
         return start + (end - start) * progress
-    return start * (end / start) ** progress
+    return start * power(end / start, progress)  # the course's own power: the same bits on every CPU
 
 
 @jit

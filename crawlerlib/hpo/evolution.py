@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _validate
+from .. import _validate, elementary
 
 
 @dataclass
@@ -58,14 +58,15 @@ def evolve_band(score, low: float, high: float, population: int = 10, generation
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     out = BandTrajectory()
     for _ in range(generations):
-        values = np.exp(rng.uniform(np.log(low), np.log(high), population))
+        values = elementary.exp(rng.uniform(elementary.log(low), elementary.log(high), population))
         scores = _scores(score(values), population)
         best = values[np.argsort(scores)[::-1][: max(1, int(round(keep * population)))]]
         out.bands.append((low, high))
         out.samples.append(values)
         out.scores.append(scores)
         out.survivors.append(best)
-        span = np.log(best.max()) - np.log(best.min())
-        widen = margin * max(span, np.log(high) - np.log(low))
-        low, high = float(np.exp(np.log(best.min()) - widen)), float(np.exp(np.log(best.max()) + widen))
+        span = elementary.log(best.max()) - elementary.log(best.min())
+        widen = margin * max(span, elementary.log(high) - elementary.log(low))
+        low = float(elementary.exp(elementary.log(best.min()) - widen))
+        high = float(elementary.exp(elementary.log(best.max()) + widen))
     return out

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _seeding, _validate
+from .. import _seeding, _validate, elementary
 from ..agents._core import firm_floor_only
 from ..agents.qlearning import q_learning_segments
 from ..parallel import new_stop_flag, run_all
@@ -111,9 +111,9 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     stop = new_stop_flag() if stop is None else stop
     n_segments = budget // interval
     rewards = np.zeros((n, n_segments * interval))
-    hyper = [{"alpha": float(np.exp(rng.uniform(np.log(0.05), np.log(1.0)))),
-              "gamma": float(1 - np.exp(rng.uniform(np.log(0.002), np.log(0.1)))),
-              "epsilon": float(np.exp(rng.uniform(np.log(0.02), np.log(1.0))))} for _ in range(members)]
+    hyper = [{"alpha": float(elementary.exp(rng.uniform(elementary.log(0.05), elementary.log(1.0)))),
+              "gamma": float(1 - elementary.exp(rng.uniform(elementary.log(0.002), elementary.log(0.1)))),
+              "epsilon": float(elementary.exp(rng.uniform(elementary.log(0.02), elementary.log(1.0))))} for _ in range(members)]
     result = PBTResult(variant, np.zeros((members, n_segments)), [], [], None, interval)
     for k in range(n_segments):
         if stop[0]:
