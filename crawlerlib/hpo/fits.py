@@ -6,6 +6,12 @@
 
 Both take optional bootstrap replicates of y (resampled over seeds) and return percentile
 intervals of their parameters.
+
+Both fits are computed here in a fixed order of operations, with the course's own log and exp
+(:mod:`crawlerlib.elementary`), instead of LAPACK's least squares (``np.polyfit``, scipy's
+``least_squares``), whose last bits depend on the CPU's BLAS kernel: the straight line has its closed
+form, and the saturation law, for a fixed K, has a closed-form best log T∞ (the mean residual), so
+its fit is a search over log K alone.
 """
 
 from __future__ import annotations
@@ -14,7 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate, stats
+from .. import _validate, elementary, stats
+from .._numba import jit
+from ..elementary import fast_exp, fast_log
 
 
 def _check(B, y, y_name="y"):
@@ -38,7 +46,7 @@ class PowerLaw:
     b_ci: tuple = (np.nan, np.nan)
 
     def __call__(self, B):
-        return self.a * np.asarray(B, dtype=float) ** self.b
+        return self.a * elementary.power(np.asarray(B, dtype=float), self.b)
 
 
 @dataclass(frozen=True)
@@ -53,20 +61,71 @@ class Saturation:
         return self.t_inf * B / (B + self.k)
 
 
+def _line(x, y):
+    """Least-squares slope and intercept of y against x, from the centred sums (the closed form)."""
+    n = len(x)
+    x_mean, y_mean = sum(x) / n, sum(y) / n
+    sxy = sum((xi - x_mean) * (yi - y_mean) for xi, yi in zip(x, y))
+    sxx = sum((xi - x_mean) ** 2 for xi in x)
+    slope = sxy / sxx
+    return slope, y_mean - slope * x_mean
+
+
 def _power(B, y):
-    b, log_a = np.polyfit(np.log(B), np.log(y), 1)
-    return np.exp(log_a), b
+    b, log_a = _line(elementary.log(B).tolist(), elementary.log(y).tolist())
+    return float(elementary.exp(log_a)), float(b)
+
+
+#: the search over log K: a grid from 10 e-folds below the smallest budget to 10 above the largest,
+#: then golden-section steps on the best grid cell until it is narrower than 1e-12
+_GRID, _GOLDEN = 400, (5 ** 0.5 - 1) / 2
+
+
+@jit
+def _profile(log_B, B, log_y, log_k):
+    """For this K: the best log T∞ (the mean residual) and the sum of squares left."""
+    n = log_B.shape[0]
+    k = fast_exp(log_k)
+    r = np.empty(n)
+    total = 0.0
+    for i in range(n):
+        r[i] = log_y[i] - log_B[i] + fast_log(B[i] + k)
+        total += r[i]
+    log_t = total / n
+    squares = 0.0
+    for i in range(n):
+        squares += (r[i] - log_t) ** 2
+    return log_t, squares
+
+
+@jit
+def _saturation_search(B, log_B, log_y):
+    low, high = log_B.min() - 10.0, log_B.max() + 10.0
+    best, best_loss = 0, np.inf
+    for i in range(_GRID + 1):
+        loss = _profile(log_B, B, log_y, low + (high - low) * i / _GRID)[1]
+        if loss < best_loss:
+            best, best_loss = i, loss
+    a = low + (high - low) * max(best - 1, 0) / _GRID
+    b = low + (high - low) * min(best + 1, _GRID) / _GRID
+    c, d = b - _GOLDEN * (b - a), a + _GOLDEN * (b - a)
+    fc, fd = _profile(log_B, B, log_y, c)[1], _profile(log_B, B, log_y, d)[1]
+    while b - a > 1e-12:
+        if fc <= fd:
+            b, d, fd = d, c, fc
+            c = b - _GOLDEN * (b - a)
+            fc = _profile(log_B, B, log_y, c)[1]
+        else:
+            a, c, fc = c, d, fd
+            d = a + _GOLDEN * (b - a)
+            fd = _profile(log_B, B, log_y, d)[1]
+    log_k = (a + b) / 2
+    return _profile(log_B, B, log_y, log_k)[0], log_k
 
 
 def _saturation(B, y):
-    def residual(p):
-        return np.log(np.exp(p[0]) * B / (B + np.exp(p[1]))) - np.log(y)
-
-    start = np.log([2 * y.max(), np.median(B)])
-    from scipy.optimize import least_squares  # imported on first fit: it costs 0.2 s
-
-    fit = least_squares(residual, start)
-    return float(np.exp(fit.x[0])), float(np.exp(fit.x[1]))
+    log_t, log_k = _saturation_search(B, elementary.log(B), elementary.log(y))
+    return float(elementary.exp(log_t)), float(elementary.exp(log_k))
 
 
 def _fit(law, estimate, B, y, replicates, confidence):
