@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 from scipy import sparse
 from scipy.sparse import csgraph
-from scipy.sparse.linalg import spsolve
 
 from .._numba import jit
+from . import linear
 
 
 @jit
@@ -50,15 +50,25 @@ def _reachable(T, maximal, start):
 
 
 def _stationary(P):
-    """Stationary distribution of an irreducible chain (sparse P): solve π(P − I) = 0, Σπ = 1."""
+    """Stationary distribution of an irreducible chain (sparse P, states in index order).
+
+    With π_0 = 1, the other entries solve x_j − Σ_{i≥1} x_i P_ij = P_0j: the matrix (I − P without
+    state 0)ᵀ, column diagonally dominant, so :func:`.linear.solve` needs no pivoting; then π is
+    normalised.
+    """
     n = P.shape[0]
     if n == 1:
         return np.ones(1)
-    A = (P.T - sparse.identity(n, format="csr")).tolil()
-    A[0, :] = 1.0
-    b = np.zeros(n)
-    b[0] = 1.0
-    return np.atleast_1d(spsolve(A.tocsc(), b))
+    coo = P.tocoo()
+    inner = (coo.row > 0) & (coo.col > 0)
+    rows = np.r_[np.arange(n - 1), coo.col[inner] - 1]  # the transpose: equation j holds P_ij
+    cols = np.r_[np.arange(n - 1), coo.row[inner] - 1]
+    vals = np.r_[np.ones(n - 1), -coo.data[inner]]
+    rhs = np.zeros(n - 1)
+    first = (coo.row == 0) & (coo.col > 0)
+    np.add.at(rhs, coo.col[first] - 1, coo.data[first])  # P_0j
+    x = np.r_[1.0, linear.solve(n - 1, rows, cols, vals, rhs)]
+    return x / sum(x.tolist())
 
 
 def tied_greedy_velocity(T, R, Q, start: int) -> float:
@@ -78,6 +88,8 @@ def tied_greedy_velocity(T, R, Q, start: int) -> float:
             s = int(T[s, policy[s]])
         cycle = np.array(path[first_seen[s]:])
         return float(R[cycle, policy[cycle]].mean())
+    states = np.sort(states)  # in index order, the chain's matrices are banded (see .linear)
+    start_position = int(np.searchsorted(states, start))
     index = np.full(T.shape[0], -1, dtype=np.int64)
     index[states] = np.arange(len(states))
     m = maximal[states]
@@ -85,13 +97,13 @@ def tied_greedy_velocity(T, R, Q, start: int) -> float:
     rows, cols = np.nonzero(m)
     P = sparse.coo_matrix((weight[rows, cols], (rows, index[T[states][rows, cols]])), shape=(len(states),) * 2).tocsr()
     mean_reward = (weight * R[states]).sum(axis=1)
-    return _long_run_reward(P, mean_reward)
+    return _long_run_reward(P, mean_reward, start_position)
 
 
-def _long_run_reward(P, mean_reward) -> float:
-    """The expected long-run reward per step, from state 0, of the chain ``P`` (sparse, over the states
-    reachable from state 0) that earns ``mean_reward[s]`` in state ``s``: each closed class's stationary
-    mean, weighted by the probability of reaching it."""
+def _long_run_reward(P, mean_reward, start: int) -> float:
+    """The expected long-run reward per step, from state ``start``, of the chain ``P`` (sparse, over the
+    states reachable from it, in index order so that its matrices are banded) that earns ``mean_reward[s]``
+    in state ``s``: each closed class's stationary mean, weighted by the probability of reaching it."""
     n_classes, label = csgraph.connected_components(P, directed=True, connection="strong")
     coo = P.tocoo()
     leaves = np.zeros(n_classes, dtype=bool)
@@ -100,16 +112,17 @@ def _long_run_reward(P, mean_reward) -> float:
     gain = np.zeros(P.shape[0])  # each closed class's mean reward, on its states
     for c in closed:
         members = np.flatnonzero(label == c)
-        gain[members] = _stationary(P[members][:, members]) @ mean_reward[members]
+        gain[members] = linear.dot(_stationary(P[members][:, members]), mean_reward[members])
     in_closed = np.isin(label, closed)
-    if in_closed[0]:  # the start state (discovery order puts it first) is recurrent
-        return float(gain[0])
+    if in_closed[start]:  # the start state is recurrent
+        return float(gain[start])
     # h = P_tt h + P_tc g over the transient states t: the expected limiting reward from each
     transient, recurrent = np.flatnonzero(~in_closed), np.flatnonzero(in_closed)
-    A = sparse.identity(len(transient), format="csc") - P[transient][:, transient].tocsc()
-    b = P[transient][:, recurrent] @ gain[recurrent]
-    h = np.atleast_1d(spsolve(A, b))
-    return float(h[np.searchsorted(transient, 0)])
+    inner = P[transient][:, transient].tocoo()
+    b = linear.matvec(P[transient][:, recurrent], gain[recurrent])
+    m = len(transient)  # (I − P_tt) h = b, row diagonally dominant
+    h = linear.solve(m, np.r_[np.arange(m), inner.row], np.r_[np.arange(m), inner.col], np.r_[np.ones(m), -inner.data], b)
+    return float(h[np.searchsorted(transient, start)])
 
 
 def policy_velocity(successors, probabilities, rewards, weights, start: int) -> float:
@@ -131,7 +144,7 @@ def policy_velocity(successors, probabilities, rewards, weights, start: int) -> 
     s_idx, a_idx, k_idx = np.nonzero(joint > 0)
     full = sparse.coo_matrix((joint[s_idx, a_idx, k_idx], (s_idx, nxt[s_idx, a_idx, k_idx])),
                              shape=(n_states, n_states)).tocsr()
-    states = csgraph.breadth_first_order(full, start, directed=True, return_predecessors=False)
+    states = np.sort(csgraph.breadth_first_order(full, start, directed=True, return_predecessors=False))
     P = full[states][:, states]
     mean_reward = (joint * rew).sum(axis=(1, 2))[states]
-    return _long_run_reward(P.tocsr(), mean_reward)
+    return _long_run_reward(P.tocsr(), mean_reward, int(np.searchsorted(states, start)))

@@ -20,11 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import sparse
 from scipy.sparse import csgraph
-from scipy.sparse.linalg import spsolve
 
 from .. import _validate
 from ..mdp import CrawlerMDP
 from ..tables import policy_array, tables
+from . import linear
 
 
 def outcome_tables(mdp) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -152,12 +152,13 @@ def _policy_chain(nxt, prob, rew, policy):
 
 
 def policy_values_exact(mdp, policy, gamma: float = 0.99) -> np.ndarray:
-    """V^π by a direct (sparse) linear solve of (I − γ P_π) V = r_π."""
+    """V^π by a direct linear solve of (I − γ P_π) V = r_π (banded elimination, :mod:`.linear`)."""
     nxt, prob, rew = outcome_tables(mdp)
     policy = policy_array(policy, *nxt.shape[:2])
     gamma = _validate.gamma(gamma)
     P, r = _policy_chain(nxt, prob, rew, policy)
-    return np.atleast_1d(spsolve((sparse.identity(nxt.shape[0], format="csc") - gamma * P).tocsc(), r))
+    n, coo = nxt.shape[0], P.tocoo()  # (I − γ P) V = r: row diagonally dominant, banded on the crawler
+    return linear.solve(n, np.r_[np.arange(n), coo.row], np.r_[np.arange(n), coo.col], np.r_[np.ones(n), -gamma * coo.data], r)
 
 
 @dataclass(frozen=True)

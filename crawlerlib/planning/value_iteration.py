@@ -123,14 +123,57 @@ def greedy_policy(mdp, V, gamma: float = 0.99) -> np.ndarray:
     return _argmax_lowest(R + gamma * V[T])
 
 
+@jit
+def _functional_graph_values(nxt, r, gamma):
+    """V = r + γ V[nxt] for a deterministic policy: each state leads to one successor, so every path ends
+    in a cycle. On a cycle c_0 → … → c_{L−1} → c_0, V(c_0) = Σ_i γ^i r(c_i) / (1 − γ^L); every other state
+    takes its successor's value, backwards along its path. Exact up to rounding, in O(n)."""
+    n = nxt.shape[0]
+    V = np.zeros(n)
+    status = np.zeros(n, dtype=np.int64)  # 0 unseen, 1 on the path being walked, 2 done
+    path = np.empty(n, dtype=np.int64)
+    for s0 in range(n):
+        if status[s0] != 0:
+            continue
+        length, s = 0, s0
+        while status[s] == 0:
+            status[s] = 1
+            path[length] = s
+            length += 1
+            s = nxt[s]
+        end = length
+        if status[s] == 1:  # the path closed a cycle: it starts where s first appeared
+            first = 0
+            while path[first] != s:
+                first += 1
+            total, discount = 0.0, 1.0
+            for i in range(first, length):
+                total += discount * r[path[i]]
+                discount *= gamma
+            V[s] = total / (1.0 - discount)
+            status[s] = 2
+            for i in range(length - 1, first, -1):  # around the cycle backwards: V(c_i) = r(c_i) + γ V(c_{i+1})
+                c = path[i]
+                V[c] = r[c] + gamma * V[nxt[c]]
+                status[c] = 2
+            end = first
+        for i in range(end - 1, -1, -1):  # the path into the cycle (or into states already done)
+            c = path[i]
+            V[c] = r[c] + gamma * V[nxt[c]]
+            status[c] = 2
+    return V
+
+
 def policy_values(mdp, policy, gamma: float = 0.99) -> np.ndarray:
-    """Exact discounted values of a fixed policy, by solving (I − γ P_π) V = R_π directly."""
+    """Exact discounted values of a fixed deterministic policy, V = R_π + γ V[T_π].
+
+    Each state has one successor under the policy, so the values follow from the cycles its paths
+    end in (see :func:`_functional_graph_values`): the solution of (I − γ P_π) V = R_π without a
+    dense linear solve, in a fixed order of operations.
+    """
     T, R = deterministic_tables(mdp, "policy_values")
     gamma = _validate.gamma(gamma)
     n = T.shape[0]
     policy = policy_array(policy, n, T.shape[1])
-    _validate.memory(2.0 * n * n * 8, f"mdp with {n} states (a dense linear solve)")
     rows = np.arange(n)
-    P = np.zeros((n, n))
-    np.add.at(P, (rows, T[rows, policy]), 1.0)
-    return np.linalg.solve(np.eye(n) - gamma * P, R[rows, policy])
+    return _functional_graph_values(np.ascontiguousarray(T[rows, policy]), np.ascontiguousarray(R[rows, policy]), gamma)
