@@ -1,10 +1,14 @@
-"""Numba set-up shared by every jitted kernel: where the compile cache lives, and the decorators
-(``jit``, ``jit_inline``) that use it. The kernels' random generator is :mod:`crawlerlib.rng`."""
+"""Numba set-up shared by every jitted kernel: where the compile cache lives (one folder per version of
+the sources), and the decorators (``jit``, ``jit_inline``) that use it. The kernels' random generator is
+:mod:`crawlerlib.rng`."""
 
 from __future__ import annotations
 
+import hashlib
 import os
+import shutil
 import tempfile
+import time
 import warnings
 from pathlib import Path
 
@@ -20,28 +24,53 @@ def _writable(folder: Path) -> bool:
         return False
 
 
+def source_stamp() -> str:
+    """A digest of every source file of the package (16 hex digits).
+
+    numba invalidates a cached kernel when the file that defines it changes, but not when a function
+    it calls from another module does: after an update, a kernel could run the old version of a
+    helper, with other numbers. So compiled kernels are kept in a folder named by this digest, and a
+    change anywhere in the package compiles everything afresh.
+    """
+    digest = hashlib.sha256()
+    root = Path(__file__).resolve().parent
+    for path in sorted(root.rglob("*.py")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _prune(base: Path, keep: str, days: float = 7.0) -> None:
+    """Remove the cache folders of other versions of the package not used for ``days`` days (best effort)."""
+    now = time.time()
+    for folder in base.glob("crawlerlib-" + "?" * 16):
+        if folder.name != f"crawlerlib-{keep}" and now - folder.stat().st_mtime > days * 86400:
+            shutil.rmtree(folder, ignore_errors=True)
+
+
 def _cache_setting() -> bool:
     """Choose where numba caches compiled kernels; False means no cache (compile at each start).
 
-    numba caches next to the source when it can write there. For a read-only install it needs
-    a per-user folder, set through NUMBA_CACHE_DIR before numba is first imported. A folder is
-    used only after a test write succeeds; if none can be written, the kernels still run,
-    uncached, and one warning says so. (A shared temporary folder is never used: another user
-    could plant compiled code there.)
+    The cache is a folder ``crawlerlib-<source stamp>`` (see :func:`source_stamp`) inside
+    NUMBA_CACHE_DIR when it is set, else inside the package's ``__pycache__`` when that can be
+    written, else inside a per-user folder; NUMBA_CACHE_DIR is then pointed at it, before numba is
+    first imported. A folder is used only after a test write succeeds; if none can be written, the
+    kernels still run, uncached, and one warning says so. (A shared temporary folder is never used:
+    another user could plant compiled code there.)
     """
+    stamp = source_stamp()
     chosen = os.environ.get("NUMBA_CACHE_DIR")
     if chosen:
-        if _writable(Path(chosen)):
-            return True
+        candidates = [Path(chosen)]
         reason = f"NUMBA_CACHE_DIR={chosen!r} cannot be written"
     else:
-        if _writable(Path(__file__).resolve().parent / "__pycache__"):
-            return True
         per_user = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "crawlerlib-numba"
-        if _writable(per_user):
-            os.environ["NUMBA_CACHE_DIR"] = str(per_user)
-            return True
+        candidates = [Path(__file__).resolve().parent / "__pycache__", per_user]
         reason = f"neither the package folder nor {per_user} can be written"
+    for base in candidates:
+        if _writable(base / f"crawlerlib-{stamp}"):
+            os.environ["NUMBA_CACHE_DIR"] = str(base / f"crawlerlib-{stamp}")
+            _prune(base, stamp)
+            return True
     warnings.warn(f"crawlerlib: {reason}; numba kernels run without a compile cache (each start compiles them)",
                   RuntimeWarning, stacklevel=3)
     return False
