@@ -21,8 +21,8 @@ def _reference(a, b):
     return out
 
 
-@settings(max_examples=40, deadline=None)
-@given(st.integers(1, 6), st.integers(1, 9), st.integers(1, 6), st.sampled_from([np.float32, np.float64]), st.integers(0, 2**32 - 1))
+@settings(max_examples=80, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 9), st.integers(1, 12), st.sampled_from([np.float32, np.float64]), st.integers(0, 2**32 - 1))
 def test_every_product_is_the_textbook_sum_in_order(n, k, m, dtype, seed):
     rng = np.random.default_rng(seed)
     a, b = rng.normal(size=(n, k)).astype(dtype), rng.normal(size=(k, m)).astype(dtype)

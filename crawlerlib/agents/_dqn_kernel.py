@@ -7,8 +7,10 @@ steps in a numba loop instead, written as the textbook writes the pieces:
 * the parameters θ of one network are one flat vector, layer by layer ``W1, b1, W2, b2, …``
   (``w_at[k]``, ``b_at[k]`` say where layer k starts), so Adam is one loop over one vector;
 * the forward pass is z_{k+1} = relu(z_k) W_k + b_k: a loop for the one state the agent acts in,
-  matrix products (BLAS, one thread per network) for a minibatch; the backward pass is the chain
-  rule, dL/dW_k = relu(z_k)ᵀ δ, dL/db_k = Σ_j δ_j, δ ← (δ W_kᵀ) ⊙ [z_k > 0];
+  matrix products for a minibatch; the backward pass is the chain rule, dL/dW_k = relu(z_k)ᵀ δ,
+  dL/db_k = Σ_j δ_j, δ ← (δ W_kᵀ) ⊙ [z_k > 0]. Every product is :mod:`crawlerlib.products`'
+  textbook sum in a fixed order, not BLAS, whose kernels differ from one CPU to the next: a network
+  trained here is the same, bit for bit, on any machine (and as fast: the matrices are 32 × 64);
 * on one-hot states the first layer is a row lookup and its gradient touches only the rows of
   the states in the batch; Adam then moves only those rows (the "lazy" Adam of :class:`.deep_q.Adam`);
 * the target network θ⁻ is fixed between syncs, so at each sync the kernel tabulates
@@ -26,6 +28,8 @@ import numba
 import numpy as np
 
 from .._numba import CACHE
+from ..elementary import power
+from ..products import matmul_into, matmul_nt_into, matmul_tn_into
 
 # NumPy's error model: a division by zero gives inf instead of raising, so numba need not test every
 # divisor, and Adam's loop over the parameters vectorises (4x faster). No divisor here can be zero.
@@ -85,8 +89,8 @@ def _workspace(sizes, rows, one_hot, dtype_of):
     """Buffers for a batch of ``rows`` states: the inputs φ(s) (none on one-hot states), every layer's
     pre-activations z_k and activations relu(z_k), and two back-propagated errors δ (ping and pong).
 
-    The products of the forward and backward passes write into these (``np.dot(a, b, out)``, the same
-    BLAS call as ``a @ b``): a fresh array per product cost more than the product at this size.
+    The products of the forward and backward passes write into these (:func:`crawlerlib.products.matmul_into`
+    and its transposes): a fresh array per product cost more than the product at this size.
     """
     at = _layer_offsets(sizes, rows)
     inputs = np.empty(0 if one_hot else rows * sizes[0], dtype=dtype_of.dtype)
@@ -126,13 +130,13 @@ def _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, p
         for j in range(rows):
             for i in range(sizes[0]):
                 x[j, i] = phi[states[j], i]
-        np.dot(x, _weights(theta, sizes, w_at, 0), z)
+        matmul_into(x, _weights(theta, sizes, w_at, 0), z)
     _add_bias(z, theta[b_at[0]:b_at[0] + sizes[1]])
     for k in range(1, n_layers):
         h = _block(act, at[k], rows, sizes[k])
         _relu_into(z, h)
         z = _block(pre, at[k + 1], rows, sizes[k + 1])
-        np.dot(h, _weights(theta, sizes, w_at, k), z)
+        matmul_into(h, _weights(theta, sizes, w_at, k), z)
         _add_bias(z, theta[b_at[k]:b_at[k] + sizes[k + 1]])
     return z
 
@@ -185,12 +189,12 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
                 grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] += delta[j]
             break
         h = _block(inputs, 0, batch, fan_in) if k == 0 else _block(act, at[k], batch, fan_in)  # the layer's input
-        np.dot(h.T, delta, _block(grad, w_at[k], fan_in, fan_out))  # dL/dW_k = hᵀ δ
+        matmul_tn_into(h, delta, _block(grad, w_at[k], fan_in, fan_out))  # dL/dW_k = hᵀ δ
         if k > 0:
             below = _block(pre, at[k], batch, fan_in)
             ping, pong = pong, ping
             back = _block(ping, 0, batch, fan_in)
-            np.dot(delta, _weights(theta, sizes, w_at, k).T, back)  # back through W_k ...
+            matmul_nt_into(delta, _weights(theta, sizes, w_at, k), back)  # back through W_k ...
             for j in range(batch):  # ... and through the relu
                 for i in range(fan_in):
                     if below[j, i] <= 0:
@@ -199,8 +203,8 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
     # Adam, with the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ) folded into one step size.
     adam_t[0] += 1
     t = adam_t[0]
-    correction = np.sqrt(1 - beta2 ** t) / (1 - beta1 ** t)
-    step, eps_t = lr * correction, eps * np.sqrt(1 - beta2 ** t)
+    correction = np.sqrt(1 - power(beta2, float(t))) / (1 - power(beta1, float(t)))  # the course's power: the same everywhere
+    step, eps_t = lr * correction, eps * np.sqrt(1 - power(beta2, float(t)))
     dense_from = b_at[0] if one_hot else 0  # on one-hot states W1 moves only in the batch's rows
     _adam_update(theta, grad, m, v, dense_from, theta.shape[0], beta1, beta2, step, eps_t)
     for r in range(n_touched):

@@ -1,7 +1,8 @@
 """A deep Q-network in NumPy (Mnih et al. 2015), small enough to read in one sitting.
 
 Every array carries a leading *seed* axis, so a population of independent networks trains in
-one loop with batched matrix products. The pieces:
+one loop with batched matrix products (:mod:`crawlerlib.products`: the textbook sums in a fixed
+order, so a network is the same on every CPU, which BLAS's kernels would not make it). The pieces:
 
 * :class:`MLP`: a multilayer perceptron with ReLU hidden layers; ``forward`` keeps what
   ``backward`` needs, and ``backward`` is the chain rule written out layer by layer;
@@ -27,8 +28,9 @@ import numbers
 import numpy as np
 
 from .. import _validate
-from .._blas import one_blas_thread
+from ..elementary import power
 from ..parallel import new_stop_flag, run_all
+from ..products import matmul, matmul_nt, matmul_tn
 from ..progress import progress_bar
 from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
@@ -76,11 +78,11 @@ class MLP:
 
     def _input_layer(self, x):
         """The first layer's pre-activation x W1 + b1."""
-        return x @ self.params[0] + self.params[1][:, None, :]
+        return matmul(x, self.params[0]) + self.params[1][:, None, :]
 
     def _input_gradient(self, x, delta):
         """dL/dW1 = xᵀ δ."""
-        return np.swapaxes(x, 1, 2) @ delta
+        return matmul_tn(x, delta)
 
     def forward(self, x):
         """Outputs (n_nets, batch, out) for inputs (n_nets, batch, in), and the cache for backward."""
@@ -89,7 +91,7 @@ class MLP:
         cache = [x, z]
         for k in range(1, n_layers):
             W, b = self.params[2 * k], self.params[2 * k + 1]
-            z = np.maximum(z, 0.0) @ W + b[:, None, :]
+            z = matmul(np.maximum(z, 0.0), W) + b[:, None, :]
             cache.append(z)
         return z, cache
 
@@ -100,9 +102,9 @@ class MLP:
         delta = d_out
         for k in reversed(range(1, n_layers)):
             z_in = cache[k]  # the pre-activation of layer k − 1
-            grads[2 * k] = np.swapaxes(np.maximum(z_in, 0.0), 1, 2) @ delta  # dL/dW = h_inᵀ δ
+            grads[2 * k] = matmul_tn(np.maximum(z_in, 0.0), delta)            # dL/dW = h_inᵀ δ
             grads[2 * k + 1] = delta.sum(axis=1)                               # dL/db = Σ_batch δ
-            delta = (delta @ np.swapaxes(self.params[2 * k], 1, 2)) * (z_in > 0)  # back through W and ReLU
+            delta = matmul_nt(delta, self.params[2 * k]) * (z_in > 0)          # back through W and ReLU
         grads[0], grads[1] = self._input_gradient(cache[0], delta), delta.sum(axis=1)
         return grads
 
@@ -165,8 +167,8 @@ class Adam:
     def step(self, params, grads) -> None:
         self.t += 1
         # the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ), folded into one step size
-        correction = np.sqrt(1 - self.beta2 ** self.t) / (1 - self.beta1 ** self.t)
-        eps = self.eps * np.sqrt(1 - self.beta2 ** self.t)
+        correction = np.sqrt(1 - power(self.beta2, self.t)) / (1 - power(self.beta1, self.t))
+        eps = self.eps * np.sqrt(1 - power(self.beta2, self.t))
         for p, g, m, v in zip(params, grads, self.m, self.v):
             if isinstance(g, SparseRows):  # lazy: only the rows in the batch move (moments included)
                 keys, g_rows = g.combined(p.shape[1])
@@ -420,8 +422,7 @@ def _train_jitted(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batc
                         explore_u, random_a, tie_noise, batch_u, gamma, lr, Adam.BETA1, Adam.BETA2, Adam.EPS, huber, batch,
                         train_every, warmup, target_sync, z, touched, touched_rows, bs, ba, by)
 
-    with one_blas_thread():  # the products are 32 × 32 (see crawlerlib._blas)
-        run_all(run_one, n, progress="DQN" if progress else False, stop=stop)
+    run_all(run_one, n, progress="DQN" if progress else False, stop=stop)
     params, target_params = [], []
     for k in range(n_layers):
         fan_in, fan_out = sizes[k], sizes[k + 1]
