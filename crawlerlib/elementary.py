@@ -225,6 +225,36 @@ def _sin_or_cos(x, want_sin):
     return h
 
 
+@numba.vectorize(["float64(float64, float64)"], cache=CACHE, nopython=True)
+def hypot(x, y):
+    """√(x² + y²), correctly rounded: x² + y² in double-double, then one Newton step on its square root."""
+    if x != x or y != y:
+        return math.inf if abs(x) == math.inf or abs(y) == math.inf else math.nan
+    x, y = abs(x), abs(y)
+    if x < y:
+        x, y = y, x
+    if x == math.inf:
+        return x
+    if y == 0.0:
+        return x
+    # scale into a range where the squares neither overflow nor lose bits to underflow (exact: powers of 2)
+    scale = 1.0
+    if x > 1e150:
+        scale = 2.0 ** 600
+    elif x < 1e-150:
+        scale = 2.0 ** -600
+    x, y = x / scale, y / scale
+    ah, al = two_prod(x, x)
+    bh, bl = two_prod(y, y)
+    sh, sl = dd_add(ah, al, bh, bl)
+    r = math.sqrt(sh)
+    # r + (s − r²) / (2r), with s − r² exact in double-double
+    ph, pl = two_prod(r, r)
+    dh, dl = dd_add(sh, sl, -ph, -pl)
+    h, _ = fast_two_sum(r, dh / (2.0 * r))
+    return h * scale
+
+
 # --- the fast functions: fdlibm's algorithms ------------------------------------------------------
 #
 # Sun's fdlibm (1993) is the library Java's StrictMath specifies, for this very reason: its results are

@@ -144,3 +144,19 @@ def test_the_ufuncs_broadcast_and_run_inside_kernels():
     xs = np.linspace(-1, 1, 11)
     assert total(xs) == pytest.approx(2 * np.exp(xs).sum(), rel=1e-15)
     assert el.power(np.array([[2.0], [3.0]]), np.array([1.0, 2.0])).shape == (2, 2)
+
+
+def test_hypot_is_correctly_rounded():
+    """The double nearest √(x² + y²): its square is closer to x² + y² than either neighbour's."""
+    from fractions import Fraction
+
+    rng = np.random.default_rng(4)
+    xs, ys = rng.uniform(-200, 200, 400), rng.uniform(-200, 200, 400)
+    for x, y, h in zip(xs, ys, el.hypot(xs, ys)):
+        exact = Fraction(float(x)) ** 2 + Fraction(float(y)) ** 2
+        for neighbour in (np.nextafter(h, 0), np.nextafter(h, np.inf)):
+            # h is nearest iff √exact lies within half an ulp of h: compare squared midpoints
+            mid = (Fraction(float(h)) + Fraction(float(neighbour))) / 2
+            assert (mid * mid - exact) * (Fraction(float(neighbour)) - Fraction(float(h))) > 0, (x, y, h)
+    assert el.hypot(3.0, 4.0) == 5.0 and el.hypot(np.inf, np.nan) == np.inf and np.isnan(el.hypot(np.nan, 1.0))
+    assert el.hypot(1e300, 1e300) == pytest.approx(1.4142135623730951e300) and el.hypot(0.0, -2.0) == 2.0
