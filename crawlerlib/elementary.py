@@ -283,6 +283,11 @@ S1, S2, S3, S4, S5, S6 = _SIN_S
 C1, C2, C3, C4, C5, C6 = _COS_C
 
 
+#: 2^k for k = −1074 … 1023, so that scaling by 2^k is one multiplication (exact, or one rounding into
+#: the subnormals, as ldexp)
+_POWERS_OF_TWO = np.array([math.ldexp(1.0, k) for k in range(-1074, 1024)])
+
+
 @jit_inline
 def _fast_exp(x):
     if x != x:
@@ -298,7 +303,10 @@ def _fast_exp(x):
     t = r * r
     c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))))
     y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi)
-    return math.ldexp(y, int(k))
+    n = int(k)
+    if n > 1023:  # y < 1 here: y · 2^1024 = (y · 2^1023) · 2, both steps exact or overflowing
+        return y * _POWERS_OF_TWO[1023 + 1074] * 2.0
+    return y * _POWERS_OF_TWO[n + 1074]
 
 
 @jit_inline

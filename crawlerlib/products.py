@@ -144,25 +144,29 @@ def _batched(kind, a, b, out):
             matmul_nt_into(a[n], b[n], out[n])
 
 
+_INTO = (matmul_into, matmul_tn_into, matmul_nt_into)
+
+
 def _product(kind: int, a, b):
     a, b = np.asarray(a), np.asarray(b)
     if a.ndim != b.ndim or a.ndim not in (2, 3) or (a.ndim == 3 and a.shape[0] != b.shape[0]):
         raise ValueError(f"a and b of shapes {a.shape} and {b.shape} are invalid: expected two 2-D arrays, or two 3-D "
                          "arrays with the same leading (batch) size")
-    inner_a = a.shape[-1] if kind in (0, 2) else a.shape[-2]
-    inner_b = b.shape[-2] if kind in (0, 1) else b.shape[-1]
+    inner_a = a.shape[-1] if kind != 1 else a.shape[-2]
+    inner_b = b.shape[-2] if kind != 2 else b.shape[-1]
     if inner_a != inner_b:
         raise ValueError(f"a and b of shapes {a.shape} and {b.shape} are invalid: their inner sizes differ "
                          f"({inner_a} against {inner_b})")
-    rows = a.shape[-2] if kind in (0, 2) else a.shape[-1]
-    cols = b.shape[-1] if kind in (0, 1) else b.shape[-2]
-    dtype = np.result_type(a, b)
-    if dtype not in (np.float32, np.float64):
-        dtype = np.dtype(np.float64)
-    a, b = np.ascontiguousarray(a, dtype=dtype), np.ascontiguousarray(b, dtype=dtype)
+    rows = a.shape[-2] if kind != 1 else a.shape[-1]
+    cols = b.shape[-1] if kind != 2 else b.shape[-2]
+    dtype = np.float32 if a.dtype == b.dtype == np.float32 else np.float64
+    if a.dtype != dtype or not a.flags.c_contiguous:
+        a = np.ascontiguousarray(a, dtype=dtype)
+    if b.dtype != dtype or not b.flags.c_contiguous:
+        b = np.ascontiguousarray(b, dtype=dtype)
     out = np.empty(a.shape[:-2] + (rows, cols), dtype=dtype)
     if a.ndim == 2:
-        _batched(kind, a[None], b[None], out[None])
+        _INTO[kind](a, b, out)
     else:
         _batched(kind, a, b, out)
     return out

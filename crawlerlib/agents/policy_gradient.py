@@ -13,6 +13,11 @@ differences or a direct formula:
 
 The crawler never ends, so both agents learn from consecutive segments of ``horizon`` steps; REINFORCE's
 returns are truncated at the segment's end, PPO bootstraps them with its value estimate.
+
+Every product of a dense feature matrix is :mod:`crawlerlib.products`' fixed-order sum (BLAS's kernels
+differ from one CPU to the next, and a learning run amplifies the difference), and exp and log are
+fdlibm's (:mod:`crawlerlib.elementary`). One-hot features of a large MDP are kept sparse: each row has
+a single 1, so its products are exact whatever the order.
 """
 
 from __future__ import annotations
@@ -20,8 +25,10 @@ from __future__ import annotations
 import numpy as np
 from scipy import sparse
 
-from .. import _validate
+from .. import _validate, elementary
 from .._numba import jit
+from ..elementary import fast_exp, fast_log
+from ..products import matmul, matmul_tn
 from ..progress import progress_bar
 from ..rng import seed_states, uniform
 from ..tables import start_state, tables
@@ -44,16 +51,36 @@ def policy_features(mdp, kind: str = "one_hot", bumps: int = 6) -> np.ndarray:
     x, y = i / (mdp.n_arm - 1), j / (mdp.n_hand - 1)
     centres = np.linspace(0, 1, bumps)
     width = 1.0 / (bumps - 1)
-    gx = np.exp(-0.5 * ((x[:, None] - centres[None, :]) / width) ** 2)
-    gy = np.exp(-0.5 * ((y[:, None] - centres[None, :]) / width) ** 2)
+    gx = elementary.exp(-0.5 * ((x[:, None] - centres[None, :]) / width) ** 2)
+    gy = elementary.exp(-0.5 * ((y[:, None] - centres[None, :]) / width) ** 2)
     return (gx[:, :, None] * gy[:, None, :]).reshape(n_states, -1)
+
+
+def features_times(phi, weights):
+    """φ w for feature rows ``phi`` (n, d, dense or sparse one-hot) and ``weights`` (d,) or (d, k)."""
+    if sparse.issparse(phi):
+        return np.asarray(phi @ weights)
+    weights = np.asarray(weights, dtype=float)
+    if weights.ndim == 1:
+        return matmul(phi, weights[:, None])[:, 0]
+    return matmul(phi, weights)
+
+
+def features_transpose_times(phi, values):
+    """φᵀ v (d,) or (d, k): each feature's sum over the rows, for ``values`` (n,) or (n, k)."""
+    if sparse.issparse(phi):
+        return np.asarray(phi.T @ values)
+    values = np.asarray(values, dtype=float)
+    if values.ndim == 1:
+        return matmul_tn(phi, values[:, None])[:, 0]
+    return matmul_tn(phi, values)
 
 
 def policy_probabilities(theta, phi):
     """π(·|s) for feature rows ``phi`` (n, d) and weights ``theta`` (d, n_actions): (n, n_actions)."""
-    logits = phi @ theta
+    logits = features_times(phi, theta)
     logits = logits - logits.max(axis=-1, keepdims=True)
-    e = np.exp(logits)
+    e = fast_exp(logits)
     return e / e.sum(axis=-1, keepdims=True)
 
 
@@ -80,7 +107,7 @@ def reinforce_gradient(theta, phis, actions, returns, baselines):
     onehot = np.zeros_like(p)
     onehot[np.arange(len(actions)), actions] = 1.0
     weights = (np.asarray(returns) - np.asarray(baselines))[:, None] * (onehot - p)
-    return phis.T @ weights / len(actions)
+    return features_transpose_times(phis, weights) / len(actions)
 
 
 def advantages_gae(rewards, values, next_value: float, gamma: float, lam: float):
@@ -97,7 +124,7 @@ def advantages_gae(rewards, values, next_value: float, gamma: float, lam: float)
 
 def _ratios(theta, old_log_prob, phis, actions):
     p = policy_probabilities(theta, phis)
-    return p, np.exp(np.log(p[np.arange(len(actions)), actions]) - old_log_prob)
+    return p, fast_exp(fast_log(p[np.arange(len(actions)), actions]) - old_log_prob)
 
 
 def ppo_objective(theta, old_log_prob, phis, actions, advantages, clip: float = 0.2) -> float:
@@ -115,7 +142,7 @@ def ppo_gradient(theta, old_log_prob, phis, actions, advantages, clip: float = 0
     onehot = np.zeros_like(p)
     onehot[np.arange(len(actions)), actions] = 1.0
     weights = (active * A * rho)[:, None] * (onehot - p)
-    return phis.T @ weights / len(actions)
+    return features_transpose_times(phis, weights) / len(actions)
 
 
 def _check(mdp, budget, seeds, features, horizon, gamma):
@@ -178,7 +205,7 @@ def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: b
                 update(theta, w, phi[states[:steps]], actions[:steps], rewards_all[k, lo:lo + steps], phi[[s]])
                 _check_finite(theta, w, rates, config)
                 bar.update(steps)
-            logits[k] = np.asarray(phi @ theta)
+            logits[k] = features_times(phi, theta)
     finally:  # on Ctrl-C too: the bar's line is finished before anything else is printed
         bar.close()
     return TabularRuns(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
@@ -206,9 +233,9 @@ def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.
 
     def update(theta, w, phis, actions, rewards, phi_end):
         G = discounted_returns(rewards, gamma)
-        b = phis @ w
+        b = features_times(phis, w)
         theta += lr * reinforce_gradient(theta, phis, actions, G, b)
-        w += baseline_lr * phis.T @ (G - b) / len(rewards)
+        w += baseline_lr * features_transpose_times(phis, G - b) / len(rewards)
 
     return _train(T, R, start, budget, seeds, horizon, phi, update,
                   dict(agent="reinforce", budget=budget, features=features, lr=lr, baseline_lr=baseline_lr,
@@ -227,12 +254,12 @@ def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, val
     progress = _validate.flag("progress", progress)
 
     def update(theta, w, phis, actions, rewards, phi_end):
-        values = phis @ w
-        A = advantages_gae(rewards, values, float((phi_end @ w)[0]), gamma, lam)
-        old = np.log(policy_probabilities(theta, phis)[np.arange(len(actions)), actions])
+        values = features_times(phis, w)
+        A = advantages_gae(rewards, values, float(features_times(phi_end, w)[0]), gamma, lam)
+        old = fast_log(policy_probabilities(theta, phis)[np.arange(len(actions)), actions])
         for _ in range(epochs):
             theta += lr * ppo_gradient(theta, old, phis, actions, A, clip)
-        w += value_lr * phis.T @ A / len(rewards)  # towards the GAE returns A + V: the error is A
+        w += value_lr * features_transpose_times(phis, A) / len(rewards)  # towards the GAE returns A + V: the error is A
 
     return _train(T, R, start, budget, seeds, horizon, phi, update,
                   dict(agent="ppo", budget=budget, features=features, lr=lr, value_lr=value_lr, horizon=horizon,
