@@ -4,7 +4,7 @@
 spends most of its time in Python between tiny array operations. This module runs each network's
 steps in a numba loop instead, written as the textbook writes the pieces:
 
-* the parameters θ of one network are one flat vector, layer by layer ``W1, b1, W2, b2, …``
+* the network is :mod:`._mlp_kernel`'s: one flat parameter vector θ, layer by layer ``W1, b1, W2, b2, …``
   (``w_at[k]``, ``b_at[k]`` say where layer k starts), so Adam is one loop over one vector;
 * the forward pass is z_{k+1} = relu(z_k) W_k + b_k: a loop for the one state the agent acts in,
   matrix products for a minibatch; the backward pass is the chain rule, dL/dW_k = relu(z_k)ᵀ δ,
@@ -28,8 +28,7 @@ import numba
 import numpy as np
 
 from .._numba import CACHE
-from ..elementary import power
-from ..products import matmul_into, matmul_nt_into, matmul_tn_into
+from ._mlp_kernel import adam_step_sizes, adam_update, backward, block, forward_batch, new_workspace
 
 # NumPy's error model: a division by zero gives inf instead of raising, so numba need not test every
 # divisor, and Adam's loop over the parameters vectorises (4x faster). No divisor here can be zero.
@@ -63,88 +62,24 @@ def _forward_one(theta, sizes, w_at, b_at, phi, one_hot, s, z):
             out[o] += bias[o]
 
 
-@jit
-def _weights(theta, sizes, w_at, k):
-    """Layer k's weight matrix W_k (fan_in, fan_out), a view into θ."""
-    return theta[w_at[k]:w_at[k] + sizes[k] * sizes[k + 1]].reshape((sizes[k], sizes[k + 1]))
 
 
-@jit
-def _block(buffer, at, rows, cols):
-    """The (rows, cols) matrix stored from ``buffer[at]`` on, a C-ordered view."""
-    return buffer[at:at + rows * cols].reshape((rows, cols))
 
 
-@jit
-def _layer_offsets(sizes, rows):
-    """Where layer k's (rows, sizes[k]) block starts in a workspace buffer, k = 1 … L; the last entry is the size."""
-    at = np.zeros(sizes.shape[0] + 1, dtype=np.int64)
-    for k in range(1, sizes.shape[0]):
-        at[k + 1] = at[k] + rows * sizes[k]
-    return at
 
 
-@jit
-def _workspace(sizes, rows, one_hot, dtype_of):
-    """Buffers for a batch of ``rows`` states: the inputs φ(s) (none on one-hot states), every layer's
-    pre-activations z_k and activations relu(z_k), and two back-propagated errors δ (ping and pong).
-
-    The products of the forward and backward passes write into these (:func:`crawlerlib.products.matmul_into`
-    and its transposes): a fresh array per product cost more than the product at this size.
-    """
-    at = _layer_offsets(sizes, rows)
-    inputs = np.empty(0 if one_hot else rows * sizes[0], dtype=dtype_of.dtype)
-    pre, act = np.empty(at[-1], dtype=dtype_of.dtype), np.empty(at[-1], dtype=dtype_of.dtype)
-    ping, pong = np.empty(rows * sizes.max(), dtype=dtype_of.dtype), np.empty(rows * sizes.max(), dtype=dtype_of.dtype)
-    return at, inputs, pre, act, ping, pong
 
 
-@jit
-def _relu_into(z, out):
-    for j in range(z.shape[0]):
-        for i in range(z.shape[1]):
-            out[j, i] = z[j, i] if z[j, i] > 0 else 0
 
 
-@jit
-def _add_bias(z, b):
-    """z + b on every row, in place (a loop: NumPy's broadcasting is slow inside numba at this size)."""
-    for j in range(z.shape[0]):
-        for o in range(z.shape[1]):
-            z[j, o] += b[o]
 
 
-@jit
-def _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, pre, act):
-    """Pre-activations z_1 … z_L of every layer for a batch of states, in the workspace (see :func:`_workspace`):
-    z_k is ``_block(pre, at[k], …)``, relu(z_k) ``_block(act, at[k], …)``; returns z_L, the Q-values."""
-    n_layers, rows = sizes.shape[0] - 1, states.shape[0]
-    z = _block(pre, at[1], rows, sizes[1])
-    if one_hot:  # one_hot(s) W1 is row s of W1
-        for j in range(rows):
-            first = w_at[0] + states[j] * sizes[1]
-            for o in range(sizes[1]):
-                z[j, o] = theta[first + o]
-    else:
-        x = _block(inputs, 0, rows, sizes[0])
-        for j in range(rows):
-            for i in range(sizes[0]):
-                x[j, i] = phi[states[j], i]
-        matmul_into(x, _weights(theta, sizes, w_at, 0), z)
-    _add_bias(z, theta[b_at[0]:b_at[0] + sizes[1]])
-    for k in range(1, n_layers):
-        h = _block(act, at[k], rows, sizes[k])
-        _relu_into(z, h)
-        z = _block(pre, at[k + 1], rows, sizes[k + 1])
-        matmul_into(h, _weights(theta, sizes, w_at, k), z)
-        _add_bias(z, theta[b_at[k]:b_at[k] + sizes[k + 1]])
-    return z
 
 
 @jit
 def _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, states, workspace):
     at, inputs, pre, act, _, _ = workspace
-    q = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, pre, act)
+    q = forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, pre, act)
     for s in range(out.shape[0]):
         out[s] = q[s].max()
 
@@ -153,7 +88,7 @@ def _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, states, workspace
 def target_table(theta, sizes, w_at, b_at, phi, one_hot, out):
     """out[s] = max_a Q(s, a; θ) for every state: the targets' table, made at each sync."""
     _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, np.arange(out.shape[0]),
-                  _workspace(sizes, out.shape[0], one_hot, theta[:1]))
+                  new_workspace(sizes, out.shape[0], one_hot, theta[:1]))
 
 
 @jit
@@ -162,78 +97,25 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
     """One Adam step on mean_j loss(Q(s_j, a_j; θ) − y_j) over the minibatch (bs, ba, by)."""
     n_layers, batch = sizes.shape[0] - 1, bs.shape[0]
     at, inputs, pre, act, ping, pong = workspace
-    q = _forward_batch(theta, sizes, w_at, b_at, phi, one_hot, bs, at, inputs, pre, act)
-    delta = _block(ping, 0, batch, sizes[n_layers])  # dL/dQ: non-zero only at the action taken
+    q = forward_batch(theta, sizes, w_at, b_at, phi, one_hot, bs, at, inputs, pre, act)
+    delta = block(ping, 0, batch, sizes[n_layers])  # dL/dQ: non-zero only at the action taken
     delta[:] = 0
     for j in range(batch):
         error = q[j, ba[j]] - by[j]
         if huber:
             error = min(max(error, -1.0), 1.0)
         delta[j, ba[j]] = error / batch
-    n_touched = 0
-    for k in range(n_layers - 1, -1, -1):
-        fan_in, fan_out = sizes[k], sizes[k + 1]
-        bias_grad = grad[b_at[k]:b_at[k] + fan_out]  # a view, whose loops vectorise (see _forward_one)
-        bias_grad[:] = 0
-        for j in range(batch):  # dL/db_k = Σ_j δ_j
-            for o in range(fan_out):
-                bias_grad[o] += delta[j, o]
-        if k == 0 and one_hot:  # dL/dW1[s] = Σ of δ over the batch entries with state s
-            for j in range(batch):
-                row = bs[j]
-                if touched[row] == 0:
-                    touched[row] = 1
-                    touched_rows[n_touched] = row
-                    n_touched += 1
-                    grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] = 0
-                grad[w_at[0] + row * fan_out:w_at[0] + (row + 1) * fan_out] += delta[j]
-            break
-        h = _block(inputs, 0, batch, fan_in) if k == 0 else _block(act, at[k], batch, fan_in)  # the layer's input
-        matmul_tn_into(h, delta, _block(grad, w_at[k], fan_in, fan_out))  # dL/dW_k = hᵀ δ
-        if k > 0:
-            below = _block(pre, at[k], batch, fan_in)
-            ping, pong = pong, ping
-            back = _block(ping, 0, batch, fan_in)
-            matmul_nt_into(delta, _weights(theta, sizes, w_at, k), back)  # back through W_k ...
-            for j in range(batch):  # ... and through the relu
-                for i in range(fan_in):
-                    if below[j, i] <= 0:
-                        back[j, i] = 0
-            delta = back
-    # Adam, with the bias corrections m̂ = m/(1−β1ᵗ), v̂ = v/(1−β2ᵗ) folded into one step size.
-    adam_t[0] += 1
-    t = adam_t[0]
-    correction = np.sqrt(1 - power(beta2, float(t))) / (1 - power(beta1, float(t)))  # the course's power: the same everywhere
-    step, eps_t = lr * correction, eps * np.sqrt(1 - power(beta2, float(t)))
+    n_touched = backward(theta, grad, sizes, w_at, b_at, one_hot, bs, delta, workspace, touched, touched_rows)
+    step, eps_t = adam_step_sizes(adam_t, lr, beta1, beta2, eps)
     dense_from = b_at[0] if one_hot else 0  # on one-hot states W1 moves only in the batch's rows
-    _adam_update(theta, grad, m, v, dense_from, theta.shape[0], beta1, beta2, step, eps_t)
+    adam_update(theta, grad, m, v, dense_from, theta.shape[0], beta1, beta2, step, eps_t)
     for r in range(n_touched):
         row = touched_rows[r]
         touched[row] = 0
         first = w_at[0] + row * sizes[1]
-        _adam_update(theta, grad, m, v, first, first + sizes[1], beta1, beta2, step, eps_t)
+        adam_update(theta, grad, m, v, first, first + sizes[1], beta1, beta2, step, eps_t)
 
 
-@jit
-def _adam_update(theta, grad, m, v, lo, hi, beta1, beta2, step, eps_t):
-    """Adam on θ[lo:hi]: m ← β1 m + (1 − β1) g;  v ← β2 v + (1 − β2) g²;  θ ← θ − step · m / (√v + ε).
-
-    A parameter without gradient (a dead ReLU's weights) sees m shrink by β1 per step until it falls
-    below the smallest normal number of m's dtype; from there on every load and store of that m
-    takes a microcode assist, about a hundred times a normal one, and a few dozen such parameters
-    made a training step a third slower. Such an m is set to 0 instead: its step, at most
-    lr · 1e-38 / ε, is below half a unit in the last place of any parameter not itself within
-    1e-23 of zero, so the parameters come out the same (``tests/test_dqn.py`` checks it).
-    """
-    tiny = np.finfo(m.dtype).tiny
-    # views from lo on: an index from 0 cannot be negative, so numba drops its wrap-around test, which
-    # kept the loop from being vectorised (five times slower)
-    theta, grad, m, v = theta[lo:hi], grad[lo:hi], m[lo:hi], v[lo:hi]
-    for p in range(theta.shape[0]):
-        m_p = beta1 * m[p] + (1 - beta1) * grad[p]
-        m[p] = m_p if abs(m_p) >= tiny else 0.0
-        v[p] = beta2 * v[p] + (1 - beta2) * (grad[p] * grad[p])
-        theta[p] -= step * m[p] / (np.sqrt(v[p]) + eps_t)
 
 
 @jit
@@ -248,9 +130,9 @@ def dqn_segment(t_from, t_to, T, R, phi, one_hot, sizes, w_at, b_at, theta, targ
     """
     n_layers, n_actions = sizes.shape[0] - 1, sizes[-1]
     window, capacity = recent.shape[0], memory_s.shape[0]
-    batch_space = _workspace(sizes, batch, one_hot, theta[:1])
+    batch_space = new_workspace(sizes, batch, one_hot, theta[:1])
     table_states = np.arange(target_max.shape[0])
-    table_space = _workspace(sizes, target_max.shape[0], one_hot, theta[:1])
+    table_space = new_workspace(sizes, target_max.shape[0], one_hot, theta[:1])
     s = state[0]
     for t in range(t_from, t_to):
         k = t - t_from
