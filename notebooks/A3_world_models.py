@@ -88,9 +88,9 @@ picks = np.stack([np.random.default_rng(k).random(128) for k in SEEDS])  # the s
 picks = (picks * counts[:, None]).astype(np.int64)
 x = before.inputs[np.take_along_axis(pairs, picks, axis=1)]
 h = x
-for layer in range(0, len(before.mlp.params) - 2, 2):  # hidden layers: ReLU(h W + b)
-    h = np.maximum(h @ before.mlp.params[layer] + before.mlp.params[layer + 1][:, None, :], 0.0)
-prediction = h @ before.mlp.params[-2] + before.mlp.params[-1][:, None, :]
+for layer in range(0, len(before.params) - 2, 2):  # hidden layers: ReLU(h W + b)
+    h = np.maximum(h @ before.params[layer] + before.params[layer + 1][:, None, :], 0.0)
+prediction = h @ before.params[-2] + before.params[-1][:, None, :]
 by_hand = float(np.mean((prediction - np.take_along_axis(targets, picks[:, :, None], axis=1)) ** 2))
 loss_agrees = abs(by_hand - loss) < 1e-5 * max(1.0, loss)
 

@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, jit_inline
-from ..rng import randint, uniform
 from ..elementary import fast_exp, fast_log
+from ..rng import randint, uniform
 from ._core import greedy_action, row_max
 
 STRATEGIES = {"epsilon": 0, "boltzmann": 1, "count": 2, "ucb": 3}

@@ -4,9 +4,9 @@ R-MAX (act 13) keeps its model as a table: it knows exactly the pairs it has tri
 about the others. A learned model is a function: trained on the pairs tried, it predicts every
 pair, including the ones never tried, because neighbouring angles move alike. This module has
 
-* :class:`WorldModel`: one MLP per seed (the population trains in one batched loop, with the MLP
-  and Adam of :mod:`.deep_q`), inputs the two angles scaled to [−1, 1] and the action one-hot,
-  outputs the change of each angle (in buckets) and Δx; :meth:`WorldModel.tables` rounds its
+* :class:`WorldModel`: one MLP per seed (act 10's network and Adam, trained by the jitted loops of
+  :mod:`._mlp_kernel`, one model per core), inputs the two angles scaled to [−1, 1] and the action
+  one-hot, outputs the change of each angle (in buckets) and Δx; :meth:`WorldModel.tables` rounds its
   predictions to the nearest bucket, giving tables T̂, R̂ for every pair;
 * :func:`model_errors`: how far T̂, R̂ are from the true tables, on the pairs seen and the others;
 * :func:`model_based`: the learning loop. In rounds of ``round_steps`` real steps: act ε-greedily,
@@ -24,7 +24,6 @@ from types import SimpleNamespace
 import numpy as np
 
 from .. import _validate
-from .._blas import one_blas_thread
 from .._numba import jit
 from ..metrics import greedy_velocity
 from ..parallel import new_stop_flag, run_all
@@ -33,10 +32,13 @@ from ..progress import progress_bar
 from ..rng import randint, seed_states
 from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, firm_floor_only, row_max
-from .deep_q import MLP, Adam
+from ._mlp_kernel import new_workspace, predict_into, regression_steps
+from .deep_q import MLP, Adam, _flat_layout
 from .qlearning import q_learning_segment
 
 USES = ("plan", "dyna")
+#: Adam steps per compiled call of a fit (a few milliseconds), between which Ctrl-C is seen
+FIT_CHUNK = 256
 
 
 def _crawler_geometry(mdp) -> None:
@@ -75,7 +77,8 @@ class WorldModel:
     """A population of MLP dynamics models, one per seed, over the pairs of ``mdp``.
 
     The targets of pair (s, a) with outcome (s′, r) are (Δarm, Δhand, r): the change of each angle's
-    bucket and the displacement.
+    bucket and the displacement. Each model's parameters are one flat vector (the layout of
+    :mod:`._mlp_kernel`); :attr:`params` gives them layer by layer.
     """
 
     def __init__(self, mdp, seeds, hidden=(64, 64), lr: float = 3e-3):
@@ -91,9 +94,26 @@ class WorldModel:
         self.n_states, self.n_actions = T.shape
         self.inputs = model_inputs(mdp).astype(np.float32)  # single precision: the small products run twice as fast
         rngs = [np.random.default_rng(np.random.SeedSequence([int(s), 3])) for s in seeds]
-        self.mlp = MLP((self.inputs.shape[1], *hidden, 3), rngs, dtype=np.float32)
-        self.adam = Adam(self.mlp.params, lr)
+        initial = MLP((self.inputs.shape[1], *hidden, 3), rngs, dtype=np.float32)  # act 10's He initialisation
+        self.sizes = np.array(initial.sizes, dtype=np.int64)
+        self.w_at, self.b_at, n_params = _flat_layout(initial.sizes)
+        self.theta = np.empty((len(seeds), n_params), dtype=np.float32)
+        for k in range(len(self.sizes) - 1):
+            self.theta[:, self.w_at[k]:self.b_at[k]] = initial.params[2 * k].reshape(len(seeds), -1)
+            self.theta[:, self.b_at[k]:self.b_at[k] + self.sizes[k + 1]] = initial.params[2 * k + 1]
+        self.m, self.v = np.zeros_like(self.theta), np.zeros_like(self.theta)
+        self.adam_t = np.zeros((len(seeds), 1), dtype=np.int64)
         self.n_models = len(seeds)
+
+    @property
+    def params(self) -> list:
+        """``[W1, b1, W2, b2, …]``, W of shape (n_models, fan_in, fan_out), b (n_models, fan_out): views of θ."""
+        out = []
+        for k in range(len(self.sizes) - 1):
+            fan_in, fan_out = self.sizes[k], self.sizes[k + 1]
+            out.append(self.theta[:, self.w_at[k]:self.b_at[k]].reshape(self.n_models, fan_in, fan_out))
+            out.append(self.theta[:, self.b_at[k]:self.b_at[k] + fan_out])
+        return out
 
     def targets(self, pairs, next_states, rewards) -> np.ndarray:
         """(Δarm, Δhand, r) of observed transitions: pairs are rows s · n_actions + a."""
@@ -105,23 +125,34 @@ class WorldModel:
         """``steps`` Adam steps on the mean squared error, each on a minibatch of ``batch`` of each model's
         ``counts[k]`` data (rows ``pairs[k, :counts[k]]``, targets ``targets[k, :counts[k]]``), drawn with
         model k's own generator ``rngs[k]`` (so a model's training does not depend on the others').
-        Returns the last minibatch's mean loss, before its step."""
+        Returns the last minibatch's mean loss over the models, before its step."""
+        steps = _validate.integer("steps", steps, low=0, high=10**7)
+        batch = _validate.integer("batch", batch, low=1, high=10**6)
+        _validate.memory(self.n_models * steps * batch * 8.0, f"steps={steps} with batch={batch} for {self.n_models} models")
         counts = np.asarray(counts)
         if len(rngs) != self.n_models or counts.shape != (self.n_models,) or (counts < 1).any():
             raise ValueError(f"rngs and counts are invalid: expected {self.n_models} generators and {self.n_models} "
                              "positive counts, one per model")
         self._check_data(pairs, targets, counts)
-        loss = 0.0
-        with one_blas_thread():  # batches of 128 through 64-unit layers (see crawlerlib._blas)
-            for _ in range(steps):
-                picks = (np.stack([rng.random(batch) for rng in rngs]) * counts[:, None]).astype(np.int64)
-                rows = np.take_along_axis(pairs, picks, axis=1)
-                x, y = self.inputs[rows], np.take_along_axis(targets, picks[:, :, None], axis=1)
-                out, cache = self.mlp.forward(x)
-                error = out - y
-                loss = float(np.mean(error ** 2))
-                self.adam.step(self.mlp.params, self.mlp.backward(cache, error * np.float32(2 / (batch * 3))))
-        return loss
+        # each model's minibatch indices, as one draw per step would give them (the same stream)
+        picks = [(rng.random((steps, batch)) * counts[k]).astype(np.int64) for k, rng in enumerate(rngs)]
+        pairs, targets = np.ascontiguousarray(pairs, dtype=np.int64), np.ascontiguousarray(targets, dtype=np.float32)
+        losses = np.zeros(self.n_models)
+        grads = np.zeros_like(self.theta)
+        stop = new_stop_flag()
+
+        def train(k):
+            workspace = new_workspace(self.sizes, batch, False, self.theta[k, :1])
+            for lo in range(0, steps, FIT_CHUNK):  # a compiled call per chunk, so that Ctrl-C is seen between them
+                if stop[0]:
+                    return
+                losses[k] = regression_steps(self.theta[k], grads[k], self.m[k], self.v[k], self.adam_t[k], self.sizes,
+                                             self.w_at, self.b_at, self.inputs, pairs[k], targets[k],
+                                             picks[k][lo:lo + FIT_CHUNK], self.lr, Adam.BETA1, Adam.BETA2, Adam.EPS,
+                                             workspace)
+
+        run_all(train, self.n_models, stop=stop)
+        return float(losses.mean()) if steps else 0.0
 
     def _check_data(self, pairs, targets, counts) -> None:
         """Refuse training data a model cannot index: each model's first ``counts[k]`` pairs must be pairs of the MDP."""
@@ -138,8 +169,9 @@ class WorldModel:
 
     def predict(self) -> np.ndarray:
         """The raw predictions (n_models, n_pairs, 3) for every pair."""
-        with one_blas_thread():
-            out, _ = self.mlp.forward(np.broadcast_to(self.inputs, (self.n_models,) + self.inputs.shape))
+        out = np.empty((self.n_models, self.inputs.shape[0], 3), dtype=np.float32)
+        for k in range(self.n_models):
+            predict_into(self.theta[k], self.sizes, self.w_at, self.b_at, self.inputs, out[k])
         return out
 
     def tables(self) -> tuple[np.ndarray, np.ndarray]:
