@@ -27,10 +27,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _validate
+from . import _validate, elementary
 from ._numba import jit
 from .agents import policy_gradient as pg
 from .agents._core import greedy_action, row_max
+from .elementary import fast_cos, fast_exp, fast_log, fast_sin
 from .parallel import new_stop_flag, run_all
 from .rng import randint, seed_states, uniform
 
@@ -70,7 +71,7 @@ def lookup(task) -> Task:
 @jit
 def _mountain_car_step(state, action):
     position, velocity = state[0], state[1]
-    velocity += (action - 1) * 0.001 + math.cos(3 * position) * (-0.0025)
+    velocity += (action - 1) * 0.001 + fast_cos(3 * position) * (-0.0025)
     velocity = min(max(velocity, -0.07), 0.07)
     position += velocity
     position = min(max(position, -1.2), 0.6)
@@ -88,12 +89,12 @@ def _acrobot_derivatives(y, torque, out):
     inertia1 = inertia2 = 1.0
     g = 9.8
     theta1, theta2, dtheta1, dtheta2 = y[0], y[1], y[2], y[3]
-    d1 = m1 * lc1**2 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * math.cos(theta2)) + inertia1 + inertia2
-    d2 = m2 * (lc2**2 + l1 * lc2 * math.cos(theta2)) + inertia2
-    phi2 = m2 * lc2 * g * math.cos(theta1 + theta2 - math.pi / 2.0)
-    phi1 = (-m2 * l1 * lc2 * dtheta2**2 * math.sin(theta2) - 2 * m2 * l1 * lc2 * dtheta2 * dtheta1 * math.sin(theta2)
-            + (m1 * lc1 + m2 * l1) * g * math.cos(theta1 - math.pi / 2) + phi2)
-    ddtheta2 = ((torque + d2 / d1 * phi1 - m2 * l1 * lc2 * dtheta1**2 * math.sin(theta2) - phi2)
+    d1 = m1 * lc1**2 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * fast_cos(theta2)) + inertia1 + inertia2
+    d2 = m2 * (lc2**2 + l1 * lc2 * fast_cos(theta2)) + inertia2
+    phi2 = m2 * lc2 * g * fast_cos(theta1 + theta2 - math.pi / 2.0)
+    phi1 = (-m2 * l1 * lc2 * dtheta2**2 * fast_sin(theta2) - 2 * m2 * l1 * lc2 * dtheta2 * dtheta1 * fast_sin(theta2)
+            + (m1 * lc1 + m2 * l1) * g * fast_cos(theta1 - math.pi / 2) + phi2)
+    ddtheta2 = ((torque + d2 / d1 * phi1 - m2 * l1 * lc2 * dtheta1**2 * fast_sin(theta2) - phi2)
                 / (m2 * lc2**2 + inertia2 - d2**2 / d1))
     ddtheta1 = -(d2 * ddtheta2 + phi1) / d1
     out[0], out[1], out[2], out[3] = dtheta1, dtheta2, ddtheta1, ddtheta2
@@ -129,7 +130,7 @@ def _acrobot_step(state, action):
     state[1] = _wrap(state[1], -math.pi, math.pi)
     state[2] = min(max(state[2], -4 * math.pi), 4 * math.pi)
     state[3] = min(max(state[3], -9 * math.pi), 9 * math.pi)
-    terminated = -math.cos(state[0]) - math.cos(state[1] + state[0]) > 1.0
+    terminated = -fast_cos(state[0]) - fast_cos(state[1] + state[0]) > 1.0
     return (0.0 if terminated else -1.0), terminated
 
 
@@ -155,8 +156,8 @@ def _observe(index, state, obs):
     if index == 0:
         obs[0], obs[1] = state[0], state[1]
     else:
-        obs[0], obs[1] = math.cos(state[0]), math.sin(state[0])
-        obs[2], obs[3] = math.cos(state[1]), math.sin(state[1])
+        obs[0], obs[1] = fast_cos(state[0]), fast_sin(state[0])
+        obs[2], obs[3] = fast_cos(state[1]), fast_sin(state[1])
         obs[4], obs[5] = state[2], state[3]
 
 
@@ -254,7 +255,7 @@ def _q_episodes(index, max_steps, low, high, bins, Q, alphas, epsilons, gamma, r
 
 
 def _decayed(start: float, decay: float, floor: float, episodes: int) -> np.ndarray:
-    return np.maximum(floor, start * decay ** np.arange(episodes))
+    return np.maximum(floor, start * elementary.power(decay, np.arange(episodes, dtype=float)))
 
 
 _CHUNK = 50  # episodes per kernel call: Ctrl-C is seen between calls, well within a second
@@ -345,7 +346,7 @@ def _rollout(index, max_steps, low, high, theta, repeat, rng, features, actions,
             top = max(top, logits[a])
         norm = 0.0
         for a in range(n_actions):
-            logits[a] = math.exp(logits[a] - top)
+            logits[a] = fast_exp(logits[a] - top)
             norm += logits[a]
         u, a = uniform(rng) * norm, 0
         while a < n_actions - 1 and u >= logits[a]:
@@ -395,7 +396,7 @@ def reinforce(task: str, episodes: int, seeds, lr: float = 0.01, gamma: float = 
                 continue
             G = pg.discounted_returns(rews[:n], gamma)
             b = np.mean(recent) if recent else 0.0
-            weights = gamma ** np.arange(n) * (G - b)
+            weights = pg.discounts(gamma, n) * (G - b)
             theta += lr * n * pg.reinforce_gradient(theta, feats[:n], acts[:n], weights, np.zeros(n))
             recent = (recent + [float(G.mean())])[-window:]
     return EpisodeRuns(returns, thetas, seeds, dict(agent="reinforce", task=task, episodes=episodes, lr=lr, gamma=gamma,
@@ -427,17 +428,17 @@ def ppo(task: str, episodes: int, seeds, lr: float = 0.01, value_lr: float = 0.0
             n, total, terminated = _rollout(t.index, t.max_steps, low, high, theta, repeat, rngs[k], feats, acts, rews)
             returns[k, e] = total
             if n:
-                values = feats[:n] @ w
-                after = 0.0 if terminated else float(feats[n] @ w)
+                values = pg.features_times(feats[:n], w)
+                after = 0.0 if terminated else float(pg.features_times(feats[n:n + 1], w)[0])
                 A = pg.advantages_gae(rews[:n], values, after, gamma, lam)
                 batch.append((feats[:n].copy(), acts[:n].copy(), A, A + values))
             if len(batch) == per_batch or (e == episodes - 1 and batch):
                 phis, actions, A, targets = (np.concatenate(parts) for parts in zip(*batch))
                 A = (A - A.mean()) / (A.std() + 1e-8)
-                old = np.log(pg.policy_probabilities(theta, phis)[np.arange(len(actions)), actions])
+                old = fast_log(pg.policy_probabilities(theta, phis)[np.arange(len(actions)), actions])
                 for _ in range(epochs):
                     theta += lr * pg.ppo_gradient(theta, old, phis, actions, A, clip)
-                w += value_lr * phis.T @ (targets - phis @ w) / len(actions)
+                w += value_lr * pg.features_transpose_times(phis, targets - pg.features_times(phis, w)) / len(actions)
                 batch = []
     return EpisodeRuns(returns, thetas, seeds, dict(agent="ppo", task=task, episodes=episodes, lr=lr, value_lr=value_lr,
                                                     gamma=gamma, lam=lam, clip=clip, epochs=epochs,

@@ -92,6 +92,11 @@ def log_policy_gradient(theta, phi_s, a):
     return np.outer(phi_s, e - p)
 
 
+def discounts(gamma: float, n: int) -> np.ndarray:
+    """γ^t for t = 0 … n − 1, by repeated multiplication (one fixed order: the same bits everywhere)."""
+    return np.cumprod(np.r_[1.0, np.full(max(n - 1, 0), float(gamma))])[:n]
+
+
 def discounted_returns(rewards, gamma: float):
     """G_t = Σ_{k ≥ 0} γ^k r_{t+k} within the segment (truncated at its end)."""
     G, running = np.zeros(len(rewards)), 0.0
