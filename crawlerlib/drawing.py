@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import physics
+from . import elementary, physics
 
 BODY_COLOR = "#4c72b0"
 ARM_COLOR = "#dd8452"
@@ -27,18 +27,23 @@ def robot_points(theta: float, phi: float, x: float = 0.0) -> dict:
     """
     W, H, La, Lh = physics.BODY_WIDTH, physics.BODY_HEIGHT, physics.ARM_LENGTH, physics.HAND_LENGTH
     shoulder = np.array([W, H])
-    elbow = shoulder + La * np.array([np.cos(theta), np.sin(theta)])
-    tip = elbow + Lh * np.array([np.cos(phi), np.sin(phi)])
+    # the course's own cos and sin, and the rotation written out, so a frame is the same on every machine
+    elbow = shoulder + La * np.array([elementary.cos(theta), elementary.sin(theta)])
+    tip = elbow + Lh * np.array([elementary.cos(phi), elementary.sin(phi)])
     tilt = float(np.arctan2(-tip[1], tip[0])) if tip[1] < 0 else 0.0
-    c, s = np.cos(tilt), np.sin(tilt)
-    rotate = np.array([[c, -s], [s, c]])
+    c, s = float(elementary.cos(tilt)), float(elementary.sin(tilt))
+
+    def rotated(points):
+        points = np.asarray(points, dtype=float)
+        return np.stack([c * points[..., 0] - s * points[..., 1], s * points[..., 0] + c * points[..., 1]], axis=-1)
+
     body = np.array([[0, 0], [W, 0], [W, H], [0, H], [0, 0]], dtype=float)
     shift = np.array([x, 0.0])
     return {
-        "body": body @ rotate.T + shift,
-        "shoulder": rotate @ shoulder + shift,
-        "elbow": rotate @ elbow + shift,
-        "tip": rotate @ tip + shift,
+        "body": rotated(body) + shift,
+        "shoulder": rotated(shoulder) + shift,
+        "elbow": rotated(elbow) + shift,
+        "tip": rotated(tip) + shift,
         "tilt": tilt,
     }
 

@@ -18,6 +18,7 @@ import numpy as np
 from .. import _seeding, _validate
 from .._numba import jit
 from ..agents._core import greedy_action
+from ..elementary import fast_cos, fast_log
 from ..parallel import CHECK_MASK, new_stop_flag, run_chunks
 from ..rng import randint, uniform
 
@@ -38,7 +39,7 @@ def testbed(n_arms: int = 10, seed: int = 0) -> np.ndarray:
 def _normal(rng):
     # Box-Muller from two uniforms of the run's own generator
     u1 = max(uniform(rng), 1e-300)
-    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * uniform(rng))
+    return np.sqrt(-2.0 * fast_log(u1)) * fast_cos(2.0 * np.pi * uniform(rng))
 
 
 @jit
@@ -61,7 +62,7 @@ def _run(means, strategy, param, horizon, rng, regret, stop):
                 if strategy == 0:  # ε-greedy: exploit the sample means
                     scores[0, b] = sums[b] / counts[b] if counts[b] > 0 else 0.0
                 elif strategy == 1:  # UCB1
-                    scores[0, b] = sums[b] / counts[b] + param * np.sqrt(np.log(t) / counts[b])
+                    scores[0, b] = sums[b] / counts[b] + param * np.sqrt(fast_log(t) / counts[b])
                 else:  # Thompson, Gaussian posterior
                     scores[0, b] = sums[b] / (counts[b] + 1.0) + _normal(rng) / np.sqrt(counts[b] + 1.0)
             a = greedy_action(scores, 0, rng)

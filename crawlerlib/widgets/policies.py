@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate
+from .. import _validate, elementary
 
 
 def _q(q) -> np.ndarray:
@@ -18,7 +18,7 @@ def softmax_probabilities(q, tau: float) -> np.ndarray:
     """P(a) = exp(Q(a)/τ) / Σ_b exp(Q(b)/τ), computed stably; τ > 0."""
     q = _q(q)
     tau = _validate.real("tau", tau, low=0.0, low_open=True)
-    z = np.exp((q - q.max()) / tau)
+    z = elementary.exp((q - q.max()) / tau)
     return z / z.sum()
 
 
@@ -36,4 +36,4 @@ def normalized_entropy(p) -> float:
     if p.ndim != 1 or p.size < 2 or (p < 0).any() or not np.isclose(p.sum(), 1.0):
         raise ValueError(f"p={p!r} is invalid: expected a probability vector of length >= 2")
     nz = p[p > 0]
-    return float(-(nz * np.log(nz)).sum() / np.log(p.size))
+    return float(-(nz * elementary.log(nz)).sum() / elementary.log(float(p.size)))
