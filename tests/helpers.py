@@ -1,6 +1,8 @@
 """Small hand-made models shared by the tests, and a loader for the scripts they test."""
 
 import importlib.util
+import signal
+import subprocess
 import sys
 from pathlib import Path
 
@@ -24,6 +26,20 @@ def load_script(name: str):
     sys.modules[name] = module  # as an import would (a dataclass of the script looks its module up there)
     spec.loader.exec_module(module)
     return module
+
+
+def _default_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def interruptible(args, **kwargs) -> subprocess.Popen:
+    """``subprocess.Popen(args, …)`` for a child that Ctrl-C (SIGINT) must reach.
+
+    A job started in the background (``bash scripts/test.sh &``, ``nohup``, some CI runners) runs with
+    SIGINT ignored, and a child inherits that: Python then installs no KeyboardInterrupt handler at all.
+    The child gets SIGINT's default disposition back before it starts, whatever the test's own was.
+    """
+    return subprocess.Popen(args, preexec_fn=_default_sigint, **kwargs)
 
 
 def blas_threads() -> list:

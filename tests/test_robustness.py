@@ -18,10 +18,12 @@ import textwrap
 import threading
 import time
 from fractions import Fraction
+from pathlib import Path
 
 import gymnasium
 import numpy as np
 import pytest
+from helpers import interruptible
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -172,8 +174,7 @@ def test_ctrl_c_stops_a_long_run_within_two_seconds(name):
             raise
         print("finished", flush=True)
     """)
-    process = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               preexec_fn=_default_sigint)
+    process = interruptible([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert process.stdout.readline().strip() == "started"
         time.sleep(1.0)  # well inside the long run
@@ -193,9 +194,33 @@ def test_ctrl_c_stops_a_long_run_within_two_seconds(name):
     assert waited < 2.0, f"{name} took {waited:.2f} s to stop after Ctrl-C"
 
 
+def test_ctrl_c_reaches_a_child_of_a_job_started_in_the_background():
+    """A parent with SIGINT ignored (as ``bash scripts/test.sh &`` runs) still interrupts its child through
+    ``helpers.interruptible``; a plain Popen child of the same parent ignores the signal (the bug it fixes)."""
+    parent = textwrap.dedent(f"""
+        import signal, subprocess, sys, time
+        sys.path.insert(0, {str(Path(__file__).parent)!r})
+        from helpers import interruptible
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        sleeper = [sys.executable, "-c", "import time; print('up', flush=True); time.sleep(30)"]
+        for start in (interruptible, subprocess.Popen):
+            child = start(sleeper, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            child.stdout.readline()
+            child.send_signal(signal.SIGINT)
+            try:
+                child.wait(timeout=3)
+                print("stopped", "KeyboardInterrupt" in child.stderr.read())
+            except subprocess.TimeoutExpired:
+                child.kill()
+                print("ignored", False)
+    """)
+    done = subprocess.run([sys.executable, "-c", parent], capture_output=True, text=True, timeout=60)
+    assert done.stdout.split() == ["stopped", "True", "ignored", "False"], done.stdout + done.stderr
+
+
 def test_ctrl_c_on_the_command_line_exits_130_with_one_line():
-    process = subprocess.Popen([sys.executable, "-m", "crawlerlib.cli", "train", "dyna-q", "--budget", "10000000",
-                                "--n-planning", "1000", "--seeds", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = interruptible([sys.executable, "-m", "crawlerlib.cli", "train", "dyna-q", "--budget", "10000000",
+                             "--n-planning", "1000", "--seeds", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         time.sleep(6.0)  # imports and compiles, then trains
         assert process.poll() is None
@@ -551,15 +576,10 @@ def test_the_command_line_passes_the_horizon_to_the_policy_gradients():
     assert "reinforce on the 3 x 3 crawler" in out.stdout
 
 
-def _default_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_DFL)  # a test command started in the background ignores SIGINT
-
-
 @pytest.mark.parametrize("agent", ["reinforce", "ppo", "model-based"])
 def test_ctrl_c_on_the_command_line_closes_the_progress_bar_before_its_line(agent):
-    process = subprocess.Popen([sys.executable, "-m", "crawlerlib.cli", "train", agent, "--budget", "100000000", "--seeds", "1",
-                                "--n-arm", "9", "--n-hand", "13"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               preexec_fn=_default_sigint)
+    process = interruptible([sys.executable, "-m", "crawlerlib.cli", "train", agent, "--budget", "100000000", "--seeds", "1",
+                             "--n-arm", "9", "--n-hand", "13"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         time.sleep(4.0)  # imports, then trains with its bar showing
         assert process.poll() is None, process.stderr.read()
