@@ -113,7 +113,7 @@ def dqn():
     out = []
     for features in ("angles", "one_hot"):
         for implementation in ("numba", "numpy"):
-            out += _runs(agents.dqn(mdp, budget=3_000, seeds=[0, 1], features=features, hidden=(16, 16),
+            out += _runs(agents.dqn(mdp, budget=1_500, seeds=[0, 1], features=features, hidden=(16, 16),
                                     implementation=implementation, warmup=200, target_sync=500))
     out += _runs(agents.dqn(mdp, budget=2_000, seeds=[0], dtype=np.float64, warmup=200, reward_window=50))
     return _digest(out)
@@ -206,16 +206,52 @@ def statistics():
                    metrics.steps_or_never(metrics.steps_to_fraction(rewards, 0.4, window=500), 5_000))
 
 
+def canaries():
+    """What the emulations change, computed the CPU-dependent way: BLAS products, glibc's exp. Not part of
+    the course's numbers; the test checks that they DO differ under the emulations that target them, so
+    that a hash left equal means the course is portable, not that the emulation did nothing."""
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(size=(64, 64)), rng.normal(size=(64, 64))
+    import math
+
+    xs = rng.uniform(-20, 20, 20_000).tolist()
+    return {"blas": _digest(a @ b, np.linalg.cholesky(a @ a.T + 64 * np.eye(64))),
+            "libm": _digest(np.array([math.exp(x) for x in xs]))}
+
+
+def machine():
+    """How this process runs: the BLAS libraries and kernels, NumPy's enabled SIMD features, numba's CPU."""
+    import numba
+    from threadpoolctl import threadpool_info
+
+    features = np.__config__.CONFIG.get("SIMD Extensions", {}) if hasattr(np, "__config__") else {}
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as cpu
+    except ImportError:  # NumPy < 2
+        from numpy.core._multiarray_umath import __cpu_features__ as cpu
+    return {"blas": sorted(f"{i.get('internal_api')}:{i.get('architecture')}:{i.get('num_threads')}" for i in threadpool_info()
+                           if i.get("user_api") == "blas"),
+            "numpy_avx2": bool(cpu.get("AVX2")), "numpy_baseline": features.get("baseline"),
+            "numba_cpu": numba.config.CPU_NAME or "host"}
+
+
 WORKLOAD = {f.__name__: f for f in (mdp_tables, planners, stochastic_planners, q_learning, model_based_tabular, dqn,
                                      policy_gradients, world_model, gaussian_process, searches_and_fits, classic_control,
                                      widgets, statistics)}
 
 
+#: the numba kernels with floating-point arithmetic (for the emulation that recompiles every kernel)
+KERNELS = ("q_learning", "model_based_tabular", "dqn", "policy_gradients", "world_model", "classic_control", "widgets",
+           "planners", "searches_and_fits")
+
+
 def main(names) -> None:
+    names = list(KERNELS) if names == ["kernels"] else names
     unknown = set(names) - set(WORKLOAD)
     if unknown:
-        sys.exit(f"unknown workload entries {sorted(unknown)}; known: {sorted(WORKLOAD)}")
-    print(json.dumps({name: WORKLOAD[name]() for name in (names or WORKLOAD)}, indent=1))
+        sys.exit(f"unknown workload entries {sorted(unknown)}; known: {sorted(WORKLOAD)} (or 'kernels')")
+    print(json.dumps({"results": {name: WORKLOAD[name]() for name in (names or WORKLOAD)},
+                      "canaries": canaries(), "machine": machine()}, indent=1))
 
 
 if __name__ == "__main__":

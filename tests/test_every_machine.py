@@ -1,0 +1,98 @@
+"""The course's numbers depend on the seed alone: the same bits under emulations of other CPUs.
+
+Each setting runs ``tests/portability_workload.py`` (short runs of every float-heavy agent, planner,
+search and learner, hashed) in a fresh process and must give the same hashes as the default run:
+
+* OpenBLAS forced to another CPU family's kernel (``OPENBLAS_CORETYPE``), among those this CPU can run;
+* glibc's libm without its AVX2/FMA code paths (``GLIBC_TUNABLES``), as on a CPU without FMA;
+* NumPy without its AVX2/FMA loops (``NPY_DISABLE_CPU_FEATURES``);
+* one thread everywhere (numba, OpenBLAS, the course's own workers);
+* numba compiling for a generic x86-64 CPU (``NUMBA_CPU_NAME=generic``): no AVX, no FMA, other vector widths.
+
+So that an equal hash means something, the workload also computes canaries the CPU-dependent way (a
+BLAS product, glibc's exp): under the emulation that targets them they must differ from the default.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+WORKLOAD = Path(__file__).with_name("portability_workload.py")
+
+#: OpenBLAS kernels, each with the CPU flag it needs (a kernel the CPU cannot run would crash)
+OPENBLAS_KERNELS = {"Prescott": "sse3", "Nehalem": "sse4_2", "Sandybridge": "avx", "Haswell": "avx2"}
+
+
+def _cpu_flags() -> set:
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return set()
+    for line in text.splitlines():
+        if line.startswith("flags"):
+            return set(line.split(":", 1)[1].split())
+    return set()
+
+
+@cache
+def _run(settings: tuple, names: tuple = ()) -> dict:
+    env = {**os.environ, **dict(settings)}
+    done = subprocess.run([sys.executable, str(WORKLOAD), *names], env=env, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, f"the workload failed under {dict(settings)}:\n{done.stderr[-3000:]}"
+    return json.loads(done.stdout)
+
+
+def _differences(default: dict, other: dict) -> list:
+    return [name for name in default["results"] if other["results"].get(name) != default["results"][name]]
+
+
+def _settings():
+    flags = _cpu_flags()
+    out = {f"OpenBLAS {kernel} kernel": {"OPENBLAS_CORETYPE": kernel} for kernel, flag in OPENBLAS_KERNELS.items()
+           if flag in flags}
+    out["glibc without AVX2/FMA"] = {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX"}
+    out["NumPy without AVX2/FMA"] = {"NPY_DISABLE_CPU_FEATURES": "AVX2 FMA3 AVX F16C"}
+    out["one thread"] = {"NUMBA_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "CRAWLERLIB_WORKERS": "1"}
+    return out
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="the emulations are Linux's (OpenBLAS, glibc)")
+@pytest.mark.parametrize("name, settings", list(_settings().items()))
+def test_every_result_is_the_same_under(name, settings):
+    if name.startswith("NumPy") and "avx2" not in _cpu_flags():
+        pytest.skip("this CPU has no AVX2 for NumPy to leave out")
+    default, other = _run(()), _run(tuple(sorted(settings.items())))
+    assert not _differences(default, other), f"under {name} these results differ: {_differences(default, other)}"
+    if "OPENBLAS_CORETYPE" in settings:  # the emulation took: OpenBLAS reports the kernel, and BLAS's own bits moved
+        assert any(settings["OPENBLAS_CORETYPE"].lower() in b.lower() for b in other["machine"]["blas"]), other["machine"]
+    if "GLIBC_TUNABLES" in settings and "fma" in _cpu_flags():
+        assert other["canaries"]["libm"] != default["canaries"]["libm"], "glibc's exp did not change: the emulation is void"
+    if name.startswith("NumPy"):
+        assert other["machine"]["numpy_avx2"] is False
+    if name == "one thread":
+        assert all(b.endswith(":1") for b in other["machine"]["blas"])
+
+
+def test_a_blas_kernel_of_another_cpu_changes_blas_itself():
+    """The canary: BLAS's own products differ under an older kernel, so equal hashes above are evidence."""
+    flags = _cpu_flags()
+    if "avx2" not in flags or "sse3" not in flags:
+        pytest.skip("needs a CPU whose default OpenBLAS kernel differs from Prescott's")
+    assert _run(())["canaries"]["blas"] != _run((("OPENBLAS_CORETYPE", "Prescott"),))["canaries"]["blas"]
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="numba's generic x86-64 target is tested on Linux")
+def test_every_kernel_is_the_same_compiled_for_a_generic_cpu():
+    """Every numba kernel with floating-point arithmetic, compiled without AVX or FMA (a fresh compile:
+    numba caches per CPU name), gives the bits it gives compiled for this CPU."""
+    default = _run((), ("kernels",))
+    generic = _run((("NUMBA_CPU_NAME", "generic"),), ("kernels",))
+    assert generic["machine"]["numba_cpu"] == "generic"
+    assert not _differences(default, generic), f"compiled for a generic CPU these differ: {_differences(default, generic)}"
