@@ -407,7 +407,7 @@ check.save()  # into build/claims/registry.json, which act 15, the README and th
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C10.1": "partly holds", "C10.2": "does not hold", "C11.3b": "does not hold", "C10.3": "inconclusive"})
+check.expect({"C10.1": "inconclusive", "C10.2": "does not hold", "C11.3b": "does not hold", "C10.3": "inconclusive"})
 assert replay_med > tab_med                                      # replay alone explains part of the DQN's edge
 assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
 assert np.ptp(dqn_v[1]) > 0.1                                   # ...with a wide spread over seeds

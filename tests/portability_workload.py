@@ -224,15 +224,21 @@ def machine():
     import numba
     from threadpoolctl import threadpool_info
 
-    features = np.__config__.CONFIG.get("SIMD Extensions", {}) if hasattr(np, "__config__") else {}
-    try:
-        from numpy._core._multiarray_umath import __cpu_features__ as cpu
-    except ImportError:  # NumPy < 2
-        from numpy.core._multiarray_umath import __cpu_features__ as cpu
     return {"blas": sorted(f"{i.get('internal_api')}:{i.get('architecture')}:{i.get('num_threads')}" for i in threadpool_info()
                            if i.get("user_api") == "blas"),
-            "numpy_avx2": bool(cpu.get("AVX2")), "numpy_baseline": features.get("baseline"),
-            "numba_cpu": numba.config.CPU_NAME or "host"}
+            "numpy_dispatch": numpy_dispatch(), "numba_cpu": numba.config.CPU_NAME or "host"}
+
+
+def numpy_dispatch() -> list:
+    """The SIMD targets NumPy compiled in beyond its baseline that it uses on this CPU (X86_V3 … on NumPy
+    2.4, AVX2, FMA3 … before); ``NPY_DISABLE_CPU_FEATURES`` takes these names."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__ as dispatch
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # NumPy < 2
+        from numpy.core._multiarray_umath import __cpu_dispatch__ as dispatch
+        from numpy.core._multiarray_umath import __cpu_features__ as features
+    return [name for name in dispatch if features.get(name)]
 
 
 WORKLOAD = {f.__name__: f for f in (mdp_tables, planners, stochastic_planners, q_learning, model_based_tabular, dqn,

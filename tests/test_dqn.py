@@ -199,7 +199,7 @@ def test_lazy_adam_is_adam_when_every_row_has_a_gradient_and_leaves_other_rows_a
 
 
 def test_the_jitted_adam_flushes_a_vanishing_first_moment_and_the_parameters_do_not_notice():
-    from crawlerlib.agents._dqn_kernel import _adam_update
+    from crawlerlib.agents._mlp_kernel import adam_update
 
     rng = np.random.default_rng(0)
     theta = rng.normal(size=64).astype(np.float32)
@@ -211,7 +211,7 @@ def test_the_jitted_adam_flushes_a_vanishing_first_moment_and_the_parameters_do_
     v_plain = (0.999 * v.astype(np.float64)).astype(np.float32)
     theta_plain = (theta - 1e-3 * m_plain.astype(np.float64) / (np.sqrt(v_plain) + 1e-8)).astype(np.float32)
     before = theta.copy(), m.copy(), v.copy()
-    _adam_update(theta, grad, m, v, 8, 56, 0.9, 0.999, 1e-3, 1e-8)
+    adam_update(theta, grad, m, v, 8, 56, 0.9, 0.999, 1e-3, 1e-8)
     inside = slice(8, 56)
     assert (m[inside] == 0).all()
     np.testing.assert_array_equal(theta[inside], theta_plain[inside])

@@ -5,7 +5,7 @@ search and learner, hashed) in a fresh process and must give the same hashes as 
 
 * OpenBLAS forced to another CPU family's kernel (``OPENBLAS_CORETYPE``), among those this CPU can run;
 * glibc's libm without its AVX2/FMA code paths (``GLIBC_TUNABLES``), as on a CPU without FMA;
-* NumPy without its AVX2/FMA loops (``NPY_DISABLE_CPU_FEATURES``);
+* NumPy on its baseline SIMD only, its AVX2/FMA (or AVX-512) loops turned off (``NPY_DISABLE_CPU_FEATURES``);
 * one thread everywhere (numba, OpenBLAS, the course's own workers);
 * numba compiling for a generic x86-64 CPU (``NUMBA_CPU_NAME=generic``): no AVX, no FMA, other vector widths.
 
@@ -27,7 +27,7 @@ import pytest
 WORKLOAD = Path(__file__).with_name("portability_workload.py")
 
 #: OpenBLAS kernels, each with the CPU flag it needs (a kernel the CPU cannot run would crash)
-OPENBLAS_KERNELS = {"Prescott": "sse3", "Nehalem": "sse4_2", "Sandybridge": "avx", "Haswell": "avx2"}
+OPENBLAS_KERNELS = {"Prescott": "pni", "Nehalem": "sse4_2", "Sandybridge": "avx", "Haswell": "avx2"}  # pni: SSE3
 
 
 def _cpu_flags() -> set:
@@ -49,6 +49,13 @@ def _run(settings: tuple, names: tuple = ()) -> dict:
     return json.loads(done.stdout)
 
 
+def _numpy_dispatch() -> list:
+    sys.path.insert(0, str(WORKLOAD.parent))
+    from portability_workload import numpy_dispatch
+
+    return numpy_dispatch()
+
+
 def _differences(default: dict, other: dict) -> list:
     return [name for name in default["results"] if other["results"].get(name) != default["results"][name]]
 
@@ -58,7 +65,9 @@ def _settings():
     out = {f"OpenBLAS {kernel} kernel": {"OPENBLAS_CORETYPE": kernel} for kernel, flag in OPENBLAS_KERNELS.items()
            if flag in flags}
     out["glibc without AVX2/FMA"] = {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX"}
-    out["NumPy without AVX2/FMA"] = {"NPY_DISABLE_CPU_FEATURES": "AVX2 FMA3 AVX F16C"}
+    dispatch = _numpy_dispatch()
+    if dispatch:
+        out["NumPy on its baseline SIMD only"] = {"NPY_DISABLE_CPU_FEATURES": " ".join(dispatch)}
     out["one thread"] = {"NUMBA_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "CRAWLERLIB_WORKERS": "1"}
     return out
 
@@ -66,8 +75,6 @@ def _settings():
 @pytest.mark.skipif(sys.platform != "linux", reason="the emulations are Linux's (OpenBLAS, glibc)")
 @pytest.mark.parametrize("name, settings", list(_settings().items()))
 def test_every_result_is_the_same_under(name, settings):
-    if name.startswith("NumPy") and "avx2" not in _cpu_flags():
-        pytest.skip("this CPU has no AVX2 for NumPy to leave out")
     default, other = _run(()), _run(tuple(sorted(settings.items())))
     assert not _differences(default, other), f"under {name} these results differ: {_differences(default, other)}"
     if "OPENBLAS_CORETYPE" in settings:  # the emulation took: OpenBLAS reports the kernel, and BLAS's own bits moved
@@ -75,7 +82,7 @@ def test_every_result_is_the_same_under(name, settings):
     if "GLIBC_TUNABLES" in settings and "fma" in _cpu_flags():
         assert other["canaries"]["libm"] != default["canaries"]["libm"], "glibc's exp did not change: the emulation is void"
     if name.startswith("NumPy"):
-        assert other["machine"]["numpy_avx2"] is False
+        assert other["machine"]["numpy_dispatch"] == [], other["machine"]
     if name == "one thread":
         assert all(b.endswith(":1") for b in other["machine"]["blas"])
 
@@ -83,7 +90,7 @@ def test_every_result_is_the_same_under(name, settings):
 def test_a_blas_kernel_of_another_cpu_changes_blas_itself():
     """The canary: BLAS's own products differ under an older kernel, so equal hashes above are evidence."""
     flags = _cpu_flags()
-    if "avx2" not in flags or "sse3" not in flags:
+    if "avx2" not in flags or "pni" not in flags:
         pytest.skip("needs a CPU whose default OpenBLAS kernel differs from Prescott's")
     assert _run(())["canaries"]["blas"] != _run((("OPENBLAS_CORETYPE", "Prescott"),))["canaries"]["blas"]
 
