@@ -66,3 +66,87 @@ def summarize(readings: dict, names) -> dict | None:
     ticks = sum(r["ticks"] for r in rows)
     steal = None if ticks <= 0 else round(100 * sum(r["steal_ticks"] for r in rows) / ticks, 1)
     return {"notebooks": len(rows), "probe": round(statistics.median(r["probe"] for r in rows), 2), "steal_percent": steal}
+
+
+#: the environment variables that change which code paths the libraries take (the emulation test sets them)
+CODE_PATH_SETTINGS = ("OPENBLAS_CORETYPE", "OPENBLAS_NUM_THREADS", "NUMBA_CPU_NAME", "NUMBA_NUM_THREADS", "GLIBC_TUNABLES",
+                      "NPY_DISABLE_CPU_FEATURES", "CRAWLERLIB_WORKERS")
+#: the CPU flags of each x86-64 micro-architecture level beyond the first (the psABI's levels)
+X86_LEVELS = {"x86-64-v2": {"cx16", "lahf_lm", "popcnt", "pni", "sse4_1", "sse4_2", "ssse3"},
+              "x86-64-v3": {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave"},
+              "x86-64-v4": {"avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl"}}
+
+
+def _cpuinfo(text: str | None = None) -> tuple[str, set]:
+    """The CPU's model name and flags, from /proc/cpuinfo (or ``text``); ("", set()) where there is none."""
+    if text is None:
+        try:
+            text = Path("/proc/cpuinfo").read_text()
+        except OSError:
+            text = ""
+    model, flags = "", set()
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() in ("model name", "Model", "Hardware") and not model:
+            model = value.strip()
+        elif key.strip() in ("flags", "Features") and not flags:
+            flags = set(value.split())
+    return model, flags
+
+
+def simd_level(flags: set) -> str:
+    """The highest x86-64 level whose flags (and those of every level below it) are all present."""
+    level = "x86-64" if flags else "unknown"
+    for name, needed in X86_LEVELS.items():
+        if not needed <= flags:
+            break
+        level = name
+    return level
+
+
+def describe(cpuinfo: str | None = None) -> dict:
+    """What the machine is, for the build's record: the CPU, its SIMD level, the BLAS libraries and the kernel
+    each chose, the versions of Python, NumPy, SciPy and numba, and any setting that picks another code path.
+
+    The course's numbers do not depend on any of it (tests/test_every_machine.py); the record says, when
+    a build differs from the committed results, on what machine it did.
+    """
+    import os
+    import platform
+
+    import numba
+    import numpy
+    import scipy
+    import scipy.linalg  # noqa: F401  (loads SciPy's own OpenBLAS, so that the record lists it too)
+    from threadpoolctl import threadpool_info
+
+    model, flags = _cpuinfo(cpuinfo)
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:  # NumPy < 2
+        from numpy.core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    return {
+        "cpu": model or platform.processor() or platform.machine(),
+        "architecture": platform.machine(),
+        "simd_level": simd_level(flags) if platform.machine() in ("x86_64", "AMD64") else ", ".join(sorted(flags)[:12]),
+        "cores": os.cpu_count(),
+        "blas": [{"library": i.get("internal_api"), "version": i.get("version"), "kernel": i.get("architecture"),
+                  "threads": i.get("num_threads"), "file": Path(i.get("filepath", "")).name}
+                 for i in threadpool_info() if i.get("user_api") == "blas"],
+        "numpy_simd": [name for name in __cpu_dispatch__ if __cpu_features__.get(name)],
+        "versions": {"python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__,
+                     "numba": numba.__version__, "libc": " ".join(platform.libc_ver())},
+        "settings": {name: os.environ[name] for name in CODE_PATH_SETTINGS if name in os.environ},
+    }
+
+
+def record_lines(record: dict) -> list:
+    """The record of :func:`describe` as a few lines of text."""
+    blas = "; ".join(f"{b['library']} {b['version']} ({b['file']}) with its {b['kernel']} kernel, {b['threads']} threads"
+                     for b in record.get("blas", [])) or "none loaded"
+    versions = ", ".join(f"{k} {v}" for k, v in record.get("versions", {}).items())
+    settings = ", ".join(f"{k}={v}" for k, v in record.get("settings", {}).items()) or "none"
+    return [f"  CPU: {record.get('cpu')} ({record.get('architecture')}, {record.get('simd_level')}, {record.get('cores')} cores)",
+            f"  BLAS: {blas}",
+            f"  NumPy's SIMD targets in use: {', '.join(record.get('numpy_simd', [])) or 'baseline only'}",
+            f"  versions: {versions}", f"  settings that pick other code paths: {settings}"]

@@ -9,6 +9,9 @@ of the session writes
 * ``build/executed/cell_timings.json``: seconds per code cell, with the cell's first line;
 * ``build/executed/machine.json``: per notebook, how fast the machine was while it ran (Q-learning's
   speed just before its first cell, and the CPU time the host stole during its cells; see ``machine.py``).
+* ``build/executed/platform.json``: what the machine was (CPU and SIMD level, the BLAS library and its
+  kernel, the libraries' versions; ``machine.describe``), which ``website.py check`` prints beside any
+  result that differs from the committed one.
 
 ``scripts/notebooks.py run`` passes it to pytest. A notebook any of whose cells failed is still
 written, with the error output. nbval offers no hook for a cell's outputs: they are read from the
@@ -77,6 +80,7 @@ def pytest_sessionfinish(session):
                        for i, (c, s) in enumerate(entry)]
         (steal0, total0), (steal1, total1) = record["start"], record["end"]
         readings[stem] = {"probe": record["probe"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
+    (out / "platform.json").write_text(json.dumps(machine.describe(), indent=2))
     # a run of some notebooks keeps the others' earlier timings
     for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
         path = out / name

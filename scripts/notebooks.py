@@ -21,6 +21,8 @@ import jupytext
 import nbformat
 from common import KERNEL, ROOT, Command, main, notebook_sources
 
+from crawlerlib.course.claims import STRICT
+
 
 def convert(out_dir: Path) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -72,6 +74,8 @@ def _seed_base(text: str) -> int:
 def _run(args) -> int:
     if args.seed_base:
         os.environ["CRAWLERLIB_SEED_BASE"] = str(args.seed_base)  # the kernels inherit it: every notebook's seeds move
+    else:  # on the course's own seeds a changed verdict fails the run (on another set it is what `flips` compares)
+        os.environ[STRICT] = "1"
     return run(args.names)
 
 

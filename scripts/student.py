@@ -15,6 +15,7 @@ The notebooks in git are the instructor edition (the nbgrader convention of sect
 
 from __future__ import annotations
 
+import os
 import re
 import sys
 from pathlib import Path
@@ -22,6 +23,8 @@ from pathlib import Path
 import jupytext
 import nbformat
 from common import KERNEL, ROOT, Command, main, notebook_sources
+
+from crawlerlib.course.claims import STRICT
 
 OUT = ROOT / "build" / "student"
 REGION = re.compile(r"^([ \t]*)# BEGIN SOLUTION\n.*?^[ \t]*# END SOLUTION[ \t]*$", re.M | re.S)
@@ -105,6 +108,7 @@ def run(paths: list[Path]) -> int:
     starting and importing); each check cell must print a first line starting with ✗."""
     from concurrent.futures import ProcessPoolExecutor
 
+    os.environ[STRICT] = "1"  # the kernels inherit it: a changed verdict fails here, as in the course's own run
     failures = []
     with ProcessPoolExecutor(max_workers=2) as pool:
         for path, (whole, found) in zip(paths, pool.map(_execute, paths)):

@@ -19,6 +19,7 @@ markdown cells.
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -26,7 +27,7 @@ from pathlib import Path
 
 from common import ROOT, Command, main
 
-from crawlerlib import stats
+from crawlerlib import paths, stats
 from crawlerlib.course import ACT_NUMBERS, ACTS, claims
 
 CONFIGURATION = ROOT / "website"
@@ -273,6 +274,12 @@ def check() -> None:
                                         lineterm="", n=0)
             print("\n".join(list(diff)[:40]))
     if stale:
+        platform = paths.results_dir("executed") / "platform.json"
+        if platform.exists():
+            import machine  # beside this script
+
+            print("\nthe machine this run computed its results on (build/executed/platform.json):")
+            print("\n".join(machine.record_lines(json.loads(platform.read_text()))))
         sys.exit(f"site: {', '.join(stale)} differ from what this run renders: run `python scripts/website.py readme` "
                  "(or `bash scripts/build.sh`) and commit the result")
     print("site: README.md and INSTRUCTORS.md match this run")

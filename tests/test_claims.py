@@ -87,7 +87,8 @@ def test_partly_holds_names_its_parts_and_rows_carry_setup_and_criterion(tmp_pat
     assert claims.verdict_counts() == {PARTLY: 1, BY_CONSTRUCTION: 1, "settled later": 1, HOLDS: 1}
 
 
-def test_expect_fails_with_the_deciding_measurement():
+def test_expect_fails_with_the_deciding_measurement(monkeypatch):
+    monkeypatch.setenv(claims.STRICT, "1")  # as the build, the test command and CI run
     check = claims.ClaimCheck(act=5, title="BO")
     check.add("C5.4", "BO is not better than the sweep", "0.34 vs 0.38",
               claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k")
@@ -148,3 +149,31 @@ def test_a_second_seed_set_moves_seeds_and_outputs(tmp_path, monkeypatch):
     monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "minus one")
     with pytest.raises(ValueError, match="CRAWLERLIB_SEED_BASE"):
         seeds(3)
+
+
+def test_outside_the_build_a_changed_verdict_is_shown_with_its_measurement_and_the_notebook_goes_on(monkeypatch, capsys):
+    monkeypatch.delenv(claims.STRICT, raising=False)  # a person's JupyterLab
+    check = claims.ClaimCheck(act=5, title="BO")
+    check.add("C5.4", "BO is not better than the sweep", "0.34 vs 0.38",
+              claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k")
+    assert check.expect({"C5.4": FAILS}) == [] and capsys.readouterr().out == ""
+    changed = check.expect({"C5.4": HOLDS})  # no exception
+    assert [c[:3] for c in changed] == [("C5.4", HOLDS, FAILS)]
+    shown = capsys.readouterr().out
+    assert "expected *holds*, computed *does not hold*" in shown and "BO − sweep: 0.1 [0.05, 0.15]" in shown
+    with pytest.raises(AssertionError, match="missing"):  # a mistake in the notebook itself still fails at once
+        check.expect({})
+    monkeypatch.setenv(claims.STRICT, "0")
+    assert not claims.strict()
+
+
+def test_the_course_run_is_strict_and_a_run_on_another_seed_set_is_not(monkeypatch):
+    from helpers import load_script
+
+    notebooks = load_script("notebooks")
+    monkeypatch.setattr(notebooks, "run", lambda names: 0)
+    for base, strict in ((0, True), (10_000, False)):
+        monkeypatch.delenv(claims.STRICT, raising=False)
+        monkeypatch.delenv("CRAWLERLIB_SEED_BASE", raising=False)
+        notebooks._run(type("Args", (), {"seed_base": base, "names": []})())
+        assert claims.strict() is strict

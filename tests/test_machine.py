@@ -62,3 +62,34 @@ def test_the_benchmark_reports_the_machine_beside_the_acts_total(tmp_path, monke
     assert "all acts" in out and "95.0 s" in out
     assert "Q-learning at 45.0 M steps/s (median over the acts)" in out and "now 60.0, a ratio of 0.75" in out
     assert "the host stole 10.0 % of the CPU time" in out
+
+
+CPUINFO = """processor\t: 0
+vendor_id\t: AuthenticAMD
+model name\t: AMD EPYC 7B13
+flags\t\t: fpu sse sse2 pni ssse3 cx16 sse4_1 sse4_2 popcnt lahf_lm avx avx2 bmi1 bmi2 f16c fma abm movbe xsave
+processor\t: 1
+model name\t: AMD EPYC 7B13
+"""
+
+
+def test_the_simd_level_is_the_highest_whose_flags_are_all_there():
+    model, flags = machine._cpuinfo(CPUINFO)
+    assert model == "AMD EPYC 7B13" and "avx2" in flags
+    assert machine.simd_level(flags) == "x86-64-v3"
+    assert machine.simd_level(flags - {"fma"}) == "x86-64-v2"  # one flag missing drops the level
+    assert machine.simd_level(flags | machine.X86_LEVELS["x86-64-v4"]) == "x86-64-v4"
+    assert machine.simd_level({"sse2"}) == "x86-64" and machine.simd_level(set()) == "unknown"
+    assert machine._cpuinfo("") == ("", set())
+
+
+def test_the_record_names_the_cpu_the_blas_kernel_and_the_versions(monkeypatch):
+    monkeypatch.setenv("OPENBLAS_CORETYPE", "Prescott")  # recorded as a setting (the loaded library keeps its kernel)
+    record = machine.describe(CPUINFO)
+    assert record["cpu"] == "AMD EPYC 7B13" and record["simd_level"] in ("x86-64-v3", "")
+    assert record["blas"] and all({"library", "version", "kernel", "threads"} <= set(b) for b in record["blas"])
+    assert {"python", "numpy", "scipy", "numba"} <= set(record["versions"])
+    assert record["settings"] == {"OPENBLAS_CORETYPE": "Prescott"}
+    json.dumps(record)  # the build writes it as JSON
+    lines = machine.record_lines(record)
+    assert lines[0].startswith("  CPU: AMD EPYC 7B13") and "kernel" in lines[1] and "OPENBLAS_CORETYPE=Prescott" in lines[-1]

@@ -1,6 +1,7 @@
 """The built static site in a real browser, page by page, as a reader sees it.
 
-For every page of the site: no console error, no request leaving localhost, every image loaded,
+For every page of the site: no console error, no cell showing an error or a traceback (a site built
+from a run in which a cell failed must not pass), no request leaving localhost, every image loaded,
 every cell output non-empty (a widget shows its snapshot), every claim table an HTML table, and
 no raw TeX or pipe-table text left in what the reader sees. Screenshots go to build/artifacts/.
 """
@@ -25,7 +26,7 @@ EXERCISE_ACTS = [act.notebook for act in ACTS if str(act.number) in {e.split("."
 WIDGET_ACTS = [act.notebook for act in ACTS if act.widgets]  # the course registry lists every widget moment
 RAW_TEX = re.compile(r"\$[^$\n]{1,200}\$|\\(frac|sqrt|alpha|gamma|max|sum)\b")
 
-READ_PAGE = """() => {
+READ_PAGE = r"""() => {
   const outputs = Array.from(document.querySelectorAll('.cell_output')).map(o =>
       [o.innerText.trim().length, o.querySelectorAll('img, table, svg, mjx-container').length]);
   const images = Array.from(document.images).map(i => [i.getAttribute('src') || '', i.complete && i.naturalWidth > 0]);
@@ -34,7 +35,10 @@ READ_PAGE = """() => {
   document.body.appendChild(main);  // innerText needs a rendered element
   const text = main.innerText;
   main.remove();
+  const failed = Array.from(document.querySelectorAll('.cell_output')).filter(o =>
+      o.querySelector('.traceback, .output.error') || /Traceback \(most recent call last\)/.test(o.innerText));
   return {outputs, images, text, tables: document.querySelectorAll('main table').length,
+          failed: failed.map(o => o.innerText.trim().slice(0, 300)),
           claimTables: Array.from(document.querySelectorAll('main table')).filter(t => /verdict/.test(t.innerText)).length,
           snapshots: document.querySelectorAll('figure.widget-snapshot img').length,
           solutions: document.querySelectorAll('.tag_exercise').length,
@@ -83,6 +87,7 @@ def test_every_page_reads_cleanly(browser, site_url, name):
     page.screenshot(path=str(ARTIFACTS / f"site_{name}.png"), full_page=False)
 
     assert not problems["errors"], f"console errors on {name}: {problems['errors'][:3]}"
+    assert not seen["failed"], f"{name} shows a cell that failed (a traceback or an error output): {seen['failed'][:2]}"
     outside = [u for u in problems["requests"] if not u.startswith((site_url, "data:", "blob:", "about:"))]
     assert not outside, f"requests left localhost: {outside[:5]}"
     assert all(ok for _, ok in seen["images"]), [src[:80] for src, ok in seen["images"] if not ok]

@@ -19,7 +19,8 @@ In a notebook::
     check.add("C3.1", "...", "0.38", claims.near("max_v", max_v, 0.38, rel=0.2), setup="...")
     check.save()                       # build/claims/registry.json
     check.show()                       # the table
-    check.expect({"C3.1": "holds"})    # fails, naming the measurement, if a verdict changes
+    check.expect({"C3.1": "holds"})    # if a verdict changes: fails in the build and CI (CRAWLERLIB_STRICT=1),
+                                       # shows the deciding measurement in a person's JupyterLab
 """
 
 from .markdown import registry_table, vocabulary_table
@@ -42,9 +43,11 @@ from .rule import (
     settled_in,
     within,
 )
-from .table import Claim, ClaimCheck
+from .table import STRICT, Claim, ClaimCheck, strict
 
 __all__ = [
+    "STRICT",
+    "strict",
     "BY_CONSTRUCTION", "FAILS", "HOLDS", "INCONCLUSIVE", "PARTLY", "RULE", "VERDICTS", "Claim", "ClaimCheck", "Part",
     "all_claims", "at_least", "at_most", "between", "combine", "compare", "is_verdict", "load_registry", "missing_acts",
     "near", "registry_path", "registry_table", "settled_in", "verdict_counts", "vocabulary_table", "within",

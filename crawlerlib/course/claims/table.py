@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numbers
+import os
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -16,6 +17,40 @@ def _text(name: str, value) -> str:
     if not isinstance(value, str) or not value.strip():
         raise ValueError(f"{name}={value!r} is invalid: expected a non-empty string")
     return value
+
+#: set to 1 by the build, the test command and CI (scripts/notebooks.py and scripts/student.py, which the
+#: kernels inherit it from): there a verdict other than the expected one fails the run. Anywhere else (a
+#: person's JupyterLab) it is shown, with the measurement that decided it, and the notebook goes on.
+STRICT = "CRAWLERLIB_STRICT"
+
+
+def strict() -> bool:
+    """Whether a changed verdict must fail (see :data:`STRICT`)."""
+    return os.environ.get(STRICT, "") == "1"
+
+
+def _changed_notice(changed: list) -> str:
+    lines = ["> **⚠ This machine computed another verdict than the course expected** for "
+             f"{', '.join(c[0] for c in changed)}. The lesson goes on; what was expected, what was computed, and the "
+             "measurement that decided:", ">"]
+    for cid, want, got, evidence in changed:
+        lines.append(f"> * **{cid}**: expected *{want}*, computed *{got}*: {evidence}")
+    lines += [">", "> The course's numbers depend on the seed alone, so this should not happen: please report it with "
+              "the output of `python -c \"import crawlerlib; print(crawlerlib.__version__)\"` and your CPU. (The "
+              "build and CI stop here instead: they set CRAWLERLIB_STRICT=1.)"]
+    return "\n".join(lines)
+
+
+def _show(markdown_text: str) -> None:
+    try:
+        from IPython import get_ipython
+        from IPython.display import Markdown, display
+    except ImportError:
+        get_ipython = None
+    if get_ipython is not None and get_ipython() is not None:
+        display(Markdown(markdown_text))
+    else:
+        print(markdown_text)
 
 
 @dataclass
@@ -120,11 +155,13 @@ class ClaimCheck:
                 return r
         raise KeyError(claim_id)
 
-    def expect(self, verdicts: dict) -> None:
-        """Assert every row's verdict (``{claim ID: verdict}``, covering every row of the act).
+    def expect(self, verdicts: dict) -> list:
+        """Check every row's verdict (``{claim ID: verdict}``, covering every row of the act).
 
-        The notebooks call this after the table, so that a change anywhere in the library that
-        moves a deciding measurement across its band fails CI with that measurement named.
+        The notebooks call this after the table, so that a change anywhere in the library that moves a
+        deciding measurement across its band fails the build, the test command and CI with that
+        measurement named (:data:`STRICT`). In a person's JupyterLab it is shown instead, plainly, and
+        the notebook goes on. Returns the changed rows as (claim ID, expected, computed, evidence).
         """
         if not isinstance(verdicts, dict):
             raise ValueError(f"verdicts={verdicts!r} is invalid: expected a dict {{claim ID: verdict}}")
@@ -135,10 +172,14 @@ class ClaimCheck:
         if set(verdicts) != ids:
             raise AssertionError(f"expect() must cover exactly this act's rows: missing {sorted(ids - set(verdicts))}, "
                                  f"unknown {sorted(set(verdicts) - ids)}")
-        changed = [f"{cid}: expected {want!r}, computed {self[cid].verdict!r} from {self[cid].evidence()}"
+        changed = [(cid, want, self[cid].verdict, self[cid].evidence())
                    for cid, want in verdicts.items() if self[cid].verdict != want]
+        if changed and strict():
+            raise AssertionError("verdicts changed:\n" + "\n".join(f"{cid}: expected {want!r}, computed {got!r} from {why}"
+                                                                     for cid, want, got, why in changed))
         if changed:
-            raise AssertionError("verdicts changed:\n" + "\n".join(changed))
+            _show(_changed_notice(changed))
+        return changed
 
     def markdown(self) -> str:
         """The table as Markdown."""
