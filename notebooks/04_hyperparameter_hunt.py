@@ -107,7 +107,7 @@ optima = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in sc
 decay_star = np.array([fractions[optima[B].index] * B for B in budgets])
 replicates = np.array([fractions[hpo.bootstrap_winners(scaling[B], n_boot=500, seed=1)] * B for B in budgets]).T
 k_fit = np.sum(np.array(budgets) * decay_star) / np.sum(np.array(budgets) ** 2)  # least squares through the origin
-k_boot = replicates @ np.array(budgets) / np.sum(np.array(budgets) ** 2)
+k_boot = (replicates * np.array(budgets)).sum(axis=1) / np.sum(np.array(budgets) ** 2)  # the least-squares k per replicate
 k_ci = np.quantile(k_boot, [0.05, 0.95])
 rows = ["| budget B | decay* | decay*/B | 90 % interval of decay*/B |", "| ---: | ---: | ---: | --- |"]
 for B, d in zip(budgets, decay_star):

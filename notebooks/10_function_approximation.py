@@ -138,13 +138,14 @@ same_actions = np.array_equal(by_numpy.rewards, by_numba.rewards)
 q_gap = float(np.abs(by_numpy.Q - by_numba.Q).max())
 display(Markdown(
     f"Over {by_numpy.rewards.size:,} steps the two implementations "
-    f"{'earn the same reward at every step' if same_actions else 'part ways'}; their final Q-tables differ by at most "
-    f"**{q_gap:.1e}** (Q-values up to {np.abs(by_numpy.Q).max():.1f}): rounding, as the matrix products sum in a "
-    "different order. The DQNs below train in float32 with the jitted loop."
+    f"{'earn the same reward at every step' if same_actions else 'part ways'}, and their final Q-tables "
+    f"{'are identical' if q_gap == 0 else f'differ by up to {q_gap:.1e}'} (Q-values up to {np.abs(by_numpy.Q).max():.1f}): "
+    "both sum every matrix product in the same order (`crawlerlib.products`, the textbook loop; BLAS would sum in an "
+    "order of its own, one per CPU). The DQNs below train in float32 with the jitted loop."
 ))
 
 # %% slideshow={"slide_type": "skip"}
-assert same_actions and q_gap < 1e-9
+assert same_actions and q_gap == 0.0
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Tabular against DQN, same recipe

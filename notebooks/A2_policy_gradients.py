@@ -124,8 +124,8 @@ for t in range(200):
 library = pg.reinforce_gradient(theta, phi[states], np.array(actions), pg.discounted_returns(np.array(rewards), gamma),
                                 phi[states] @ baseline_weights)
 reinforce_agrees = np.allclose(gradient, library, atol=1e-12)
-display(Markdown(f"Largest difference between the loop and the library: {np.abs(gradient - library).max():.1e} "
-                 f"({'they agree' if reinforce_agrees else 'they DISAGREE'}); the gradient's largest entry is "
+display(Markdown(f"The loop and the library {'agree to within 10⁻¹²' if reinforce_agrees else 'DISAGREE'}; "
+                 f"the gradient's largest entry is "
                  f"{np.abs(gradient).max():.3f}."))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
@@ -154,8 +154,8 @@ for t in range(200):
         clipped += 1
 ppo_library = pg.ppo_gradient(newer, old_log_prob, phi[states], np.array(actions), gae, clip)
 ppo_agrees = np.allclose(ppo_loop, ppo_library, atol=1e-12)
-display(Markdown(f"{clipped} of the 200 steps are clipped and give no gradient. Largest difference between the loop and "
-                 f"the library: {np.abs(ppo_loop - ppo_library).max():.1e} ({'they agree' if ppo_agrees else 'they DISAGREE'})."))
+display(Markdown(f"{clipped} of the 200 steps are clipped and give no gradient. The loop and the library "
+                 f"{'agree to within 10⁻¹²' if ppo_agrees else 'DISAGREE'}."))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. On the crawler, against Q-learning
@@ -330,9 +330,10 @@ for name in classic.TASKS:
             if gym_done:
                 break
 dynamics_agree = all(w < 1e-12 for w in worst.values())
-display(Markdown("Largest difference from Gymnasium's next state over 5 random episodes (plain Python and jitted for "
-                 "MountainCar): " + ", ".join(f"{k} {v:.1e}" for k, v in worst.items())
-                 + (" — the same dynamics." if dynamics_agree else " — they DISAGREE.")))
+display(Markdown("Gymnasium's next state and ours over 5 random episodes (plain Python and jitted for MountainCar): "
+                 + ", ".join(f"{k} {'within 10⁻¹²' if v < 1e-12 else f'{v:.1e} apart'}" for k, v in worst.items())
+                 + (" — the same dynamics (Gymnasium's cos and sin are the platform's, ours the course's own, so the "
+                    "last bits may differ)." if dynamics_agree else " — they DISAGREE.")))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **The source's Q-learning.** Cut each observation dimension into n = 2 equal bins ("the optimal
@@ -478,8 +479,7 @@ display(Markdown(
 
 # %% slideshow={"slide_type": "subslide"}
 recap([
-    f"REINFORCE's and PPO's gradients, written as loops on the page, equal the library's (largest differences "
-    f"{np.abs(gradient - library).max():.0e} and {np.abs(ppo_loop - ppo_library).max():.0e}).",
+    "REINFORCE's and PPO's gradients, written as loops on the page, equal the library's to within 10⁻¹².",
     f"On the 9 × 13 crawler at 50,000 steps, the best policy gradient reaches "
     f"{max(np.median(score[n]) for n in PG_AGENTS):.0f} % of v\\* against Q-learning's {np.median(score['Q-learning']):.0f} %; "
     f"{len(corner)} of 40 runs park the robot in a corner, a local optimum of the return.",

@@ -101,8 +101,9 @@ arm, hand = np.divmod(s_all, crawler.n_hand)
 arm_next = np.clip(np.rint(arm + raw[:, 0]), 0, crawler.n_arm - 1)
 hand_next = np.clip(np.rint(hand + raw[:, 1]), 0, crawler.n_hand - 1)
 tables_agree = np.array_equal((arm_next * crawler.n_hand + hand_next).reshape(-1, 4), T_hat[0])
-display(Markdown(f"The first minibatch's mean squared error: {by_hand:.4f} by hand, {loss:.4f} from `fit` "
-                 f"({'the same' if loss_agrees else 'DIFFERENT'}). The rounded tables by hand and from `tables()`: "
+display(Markdown(f"The first minibatch's mean squared error from `fit`: {loss:.4f}; by hand "
+                 f"{'the same, to within 10⁻⁵' if loss_agrees else f'DIFFERENT ({by_hand:.4f})'}. The rounded tables by hand "
+                 "and from `tables()`: "
                  f"{'identical' if tables_agree else 'DIFFERENT'}, for all {T_hat[0].size:,} pairs."))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
