@@ -21,6 +21,8 @@ ruff check --quiet .
 lint-imports --no-cache >build/lint-imports.txt 2>&1 || { cat build/lint-imports.txt; exit 1; }
 echo ">> unit and property tests (one pytest worker per core; a test file stays on one worker)"
 python -m pytest tests -q -p no:cacheprovider -n auto --dist loadfile
+echo ">> evidence too long for a live cell (build/evidence/, read back by the notebooks)"
+python scripts/evidence.py run
 echo ">> notebooks (nbval; executed once, kept in build/executed/ with cell timings)"
 python scripts/notebooks.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> the student edition (solutions stripped) executes, and every check reports 'not yet'"
