@@ -193,8 +193,9 @@ def test_the_course_run_is_strict_and_a_run_on_another_seed_set_is_not(monkeypat
     notebooks = load_script("notebooks")
     monkeypatch.setattr(notebooks, "run", lambda names: 0)
     for base, strict in ((0, True), (10_000, False)):
-        monkeypatch.delenv(claims.STRICT, raising=False)
-        monkeypatch.delenv("CRAWLERLIB_SEED_BASE", raising=False)
+        # setenv first, so that monkeypatch restores both afterwards (_run sets them in os.environ itself)
+        monkeypatch.setenv(claims.STRICT, "0")
+        monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "0")
         notebooks._run(type("Args", (), {"seed_base": base, "names": []})())
         assert claims.strict() is strict
 
