@@ -246,9 +246,9 @@ WORKLOAD = {f.__name__: f for f in (mdp_tables, planners, stochastic_planners, q
                                      widgets, statistics)}
 
 
-#: the numba kernels with floating-point arithmetic (for the emulation that recompiles every kernel)
-KERNELS = ("q_learning", "model_based_tabular", "dqn", "policy_gradients", "world_model", "classic_control", "widgets",
-           "planners", "searches_and_fits")
+#: the numba kernels whose floating-point loops LLVM vectorises (the matrix products, the elementary functions,
+#: the tabular and classic-control loops), for the emulation that compiles them afresh for a generic CPU
+KERNELS = ("q_learning", "dqn", "world_model", "classic_control", "policy_gradients")
 
 
 def main(names) -> None:

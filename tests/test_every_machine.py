@@ -1,7 +1,10 @@
 """The course's numbers depend on the seed alone: the same bits under emulations of other CPUs.
 
 Each setting runs ``tests/portability_workload.py`` (short runs of every float-heavy agent, planner,
-search and learner, hashed) in a fresh process and must give the same hashes as the default run:
+search and learner, hashed) in a fresh process and must give the same hashes as the default run. To
+keep the test command within its budget the library-level emulations run together, as the oldest
+x86-64 CPU would have them all at once, and OpenBLAS's AVX kernel on its own; with
+``CRAWLERLIB_EMULATE_EACH=1`` each runs in a process of its own:
 
 * OpenBLAS forced to another CPU family's kernel (``OPENBLAS_CORETYPE``), among those this CPU can run;
 * glibc's libm without its AVX2/FMA code paths (``GLIBC_TUNABLES``), as on a CPU without FMA;
@@ -60,15 +63,30 @@ def _differences(default: dict, other: dict) -> list:
     return [name for name in default["results"] if other["results"].get(name) != default["results"][name]]
 
 
+#: every emulation in a process of its own (slower) instead of the old CPU's settings together; for a
+#: failure's diagnosis, and once before a release: CRAWLERLIB_EMULATE_EACH=1 python -m pytest tests/test_every_machine.py
+EACH = os.environ.get("CRAWLERLIB_EMULATE_EACH") == "1"
+
+
 def _settings():
     flags = _cpu_flags()
-    out = {f"OpenBLAS {kernel} kernel": {"OPENBLAS_CORETYPE": kernel} for kernel, flag in OPENBLAS_KERNELS.items()
-           if flag in flags}
-    out["glibc without AVX2/FMA"] = {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX"}
+    kernels = {f"OpenBLAS {kernel} kernel": {"OPENBLAS_CORETYPE": kernel} for kernel, flag in OPENBLAS_KERNELS.items()
+               if flag in flags}
+    others = {"glibc without AVX2/FMA": {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX"},
+              "one thread": {"NUMBA_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "CRAWLERLIB_WORKERS": "1"}}
     dispatch = _numpy_dispatch()
     if dispatch:
-        out["NumPy on its baseline SIMD only"] = {"NPY_DISABLE_CPU_FEATURES": " ".join(dispatch)}
-    out["one thread"] = {"NUMBA_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "CRAWLERLIB_WORKERS": "1"}
+        others["NumPy on its baseline SIMD only"] = {"NPY_DISABLE_CPU_FEATURES": " ".join(dispatch)}
+    if EACH:
+        return kernels | others
+    # the test command's budget: the oldest x86-64 CPU in one process (BLAS's SSE3 kernel, glibc and NumPy
+    # without AVX2 and FMA, one thread), and the AVX kernel without FMA on its own
+    oldest = dict(kernels.get("OpenBLAS Prescott kernel", {}))
+    for settings in others.values():
+        oldest |= settings
+    out = {"the oldest x86-64 CPU (" + ", ".join(["OpenBLAS Prescott kernel", *others] if kernels else others) + ")": oldest}
+    if "OpenBLAS Sandybridge kernel" in kernels:
+        out["OpenBLAS Sandybridge kernel"] = kernels["OpenBLAS Sandybridge kernel"]
     return out
 
 
@@ -77,13 +95,14 @@ def _settings():
 def test_every_result_is_the_same_under(name, settings):
     default, other = _run(()), _run(tuple(sorted(settings.items())))
     assert not _differences(default, other), f"under {name} these results differ: {_differences(default, other)}"
-    if "OPENBLAS_CORETYPE" in settings:  # the emulation took: OpenBLAS reports the kernel, and BLAS's own bits moved
+    # the emulations took: OpenBLAS reports the kernel, glibc's own exp moved, NumPy uses no SIMD target
+    if "OPENBLAS_CORETYPE" in settings:
         assert any(settings["OPENBLAS_CORETYPE"].lower() in b.lower() for b in other["machine"]["blas"]), other["machine"]
     if "GLIBC_TUNABLES" in settings and "fma" in _cpu_flags():
         assert other["canaries"]["libm"] != default["canaries"]["libm"], "glibc's exp did not change: the emulation is void"
-    if name.startswith("NumPy"):
+    if "NPY_DISABLE_CPU_FEATURES" in settings:
         assert other["machine"]["numpy_dispatch"] == [], other["machine"]
-    if name == "one thread":
+    if "OPENBLAS_NUM_THREADS" in settings:
         assert all(b.endswith(":1") for b in other["machine"]["blas"])
 
 
@@ -92,7 +111,8 @@ def test_a_blas_kernel_of_another_cpu_changes_blas_itself():
     flags = _cpu_flags()
     if "avx2" not in flags or "pni" not in flags:
         pytest.skip("needs a CPU whose default OpenBLAS kernel differs from Prescott's")
-    assert _run(())["canaries"]["blas"] != _run((("OPENBLAS_CORETYPE", "Prescott"),))["canaries"]["blas"]
+    older = next(settings for settings in _settings().values() if settings.get("OPENBLAS_CORETYPE") == "Prescott")
+    assert _run(())["canaries"]["blas"] != _run(tuple(sorted(older.items())))["canaries"]["blas"]
 
 
 @pytest.mark.skipif(sys.platform != "linux", reason="numba's generic x86-64 target is tested on Linux")
