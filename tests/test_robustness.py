@@ -458,8 +458,6 @@ def test_world_model_data_is_checked_before_the_model_indexes_it():
         model.fit(np.array([[0, 36]]), targets, [2], 1, 2, [np.random.default_rng(0)])
 
 
-@pytest.mark.xfail(reason="WorldModel.fit validates steps and batch on branch issue-26 (the jitted fit), not yet on main",
-                   strict=False)
 @pytest.mark.parametrize("steps, batch", [(-1, 4), (2, 0)])
 def test_world_model_fit_refuses_a_negative_step_count_and_an_empty_batch(steps, batch):
     model = world_model.WorldModel(CrawlerMDP(3, 3), [0], hidden=(4,))
