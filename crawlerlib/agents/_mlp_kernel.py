@@ -64,9 +64,10 @@ def new_workspace(sizes, rows, one_hot, dtype_of):
 
 @jit
 def relu_into(z, out):
+    """out = relu(z), as NumPy's maximum(z, 0): a NaN stays NaN (so that a diverged network shows)."""
     for j in range(z.shape[0]):
         for i in range(z.shape[1]):
-            out[j, i] = z[j, i] if z[j, i] > 0 else 0
+            out[j, i] = 0 if z[j, i] <= 0 else z[j, i]
 
 
 @jit

@@ -41,6 +41,13 @@ def _changed_notice(changed: list) -> str:
     return "\n".join(lines)
 
 
+def _identify(claim_id, claim) -> None:
+    """A row's ID and claim, checked before anything else about it (so an error names them first)."""
+    if not isinstance(claim_id, str) or not claim_id.strip() or claim_id != claim_id.strip():
+        raise ValueError(f"claim_id={claim_id!r} is invalid: expected a non-empty string such as 'C3.1'")
+    _text("claim", claim)
+
+
 def _check_reading(claim_id: str, quote, course_reading) -> None:
     """A row of the study quotes the sentence it tests; a row of the course's own reading says it is one."""
     if not isinstance(course_reading, (bool, np.bool_)):
@@ -120,9 +127,6 @@ class ClaimCheck:
         _text("title", self.title)
 
     def _append(self, row: Claim) -> Claim:
-        if not isinstance(row.claim_id, str) or not row.claim_id.strip() or row.claim_id != row.claim_id.strip():
-            raise ValueError(f"claim_id={row.claim_id!r} is invalid: expected a non-empty string such as 'C3.1'")
-        _text("claim", row.claim)
         if any(r.claim_id == row.claim_id for r in self.rows):
             raise ValueError(f"claim_id={row.claim_id!r} is invalid: this act already has a row with that ID")
         self.rows.append(row)
@@ -137,6 +141,7 @@ class ClaimCheck:
         ``quote`` is the study's sentence (required unless ``course_reading``); ``settle``, for a row
         that comes out inconclusive, what would decide it (required then).
         """
+        _identify(claim_id, claim)
         if isinstance(parts, Part):
             parts = [parts]
         elif isinstance(parts, (list, tuple)) and all(isinstance(p, Part) for p in parts):
@@ -176,6 +181,7 @@ class ClaimCheck:
     def by_construction(self, claim_id: str, claim: str, reported, measured, *, holds: bool, setup: str,
                         note: str = "", quote: str = "", course_reading: bool = False) -> Claim:
         """A claim true by definition of the model; ``holds`` is the shown check (it must be true)."""
+        _identify(claim_id, claim)
         if not isinstance(holds, (bool, np.bool_)):  # 'False' is a true string
             raise ValueError(f"holds={holds!r} is invalid: expected True or False, the result of the shown check")
         if not holds:
@@ -187,6 +193,7 @@ class ClaimCheck:
     def settled(self, claim_id: str, claim: str, reported, act: int, *, measured: str = "", note: str = "",
                 quote: str = "", course_reading: bool = False) -> Claim:
         """A claim this act cannot test yet."""
+        _identify(claim_id, claim)
         _check_reading(claim_id, quote, course_reading)
         return self._append(Claim(claim_id, claim, str(reported), measured or "—", settled_in(act),
                                   f"measured in act {act}", "", note, [], quote, bool(course_reading)))
