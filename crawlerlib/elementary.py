@@ -306,6 +306,8 @@ def _fast_exp(x):
     n = int(k)
     if n > 1023:  # y < 1 here: y · 2^1024 = (y · 2^1023) · 2, both steps exact or overflowing
         return y * _POWERS_OF_TWO[1023 + 1074] * 2.0
+    if n < -1021:  # a subnormal result: y · 2^(n+54) is exact and normal, then one rounding by 2^-54
+        return y * _POWERS_OF_TWO[n + 54 + 1074] * _POWERS_OF_TWO[-54 + 1074]
     return y * _POWERS_OF_TWO[n + 1074]
 
 

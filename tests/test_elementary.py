@@ -160,3 +160,14 @@ def test_hypot_is_correctly_rounded():
             assert (mid * mid - exact) * (Fraction(float(neighbour)) - Fraction(float(h))) > 0, (x, y, h)
     assert el.hypot(3.0, 4.0) == 5.0 and el.hypot(np.inf, np.nan) == np.inf and np.isnan(el.hypot(np.nan, 1.0))
     assert el.hypot(1e300, 1e300) == pytest.approx(1.4142135623730951e300) and el.hypot(0.0, -2.0) == 2.0
+
+
+@pytest.mark.parametrize("fn", [el.exp, el.fast_exp])
+def test_exp_into_the_subnormals_is_the_nearest_subnormal_or_its_neighbour(fn):
+    """Below −708 exp(x) is subnormal; from −745 to −700 every result is within one unit in the last place
+    of the exact value (in the subnormals that unit is the smallest subnormal, 5e-324)."""
+    xs = np.r_[np.linspace(-745.1, -700.0, 2001), -744.44, -745.13]
+    got = fn(xs)
+    want = np.array([_exact("exp", x) for x in xs])
+    assert np.all(np.abs(got - want) <= np.spacing(want)), xs[np.argmax(np.abs(got - want) / np.spacing(want))]
+    assert np.all(got <= 1e-300) and np.all(np.diff(got[:2001]) >= 0)  # small, and increasing with x
