@@ -23,15 +23,13 @@ In a notebook::
                                        # shows the deciding measurement in a person's JupyterLab
 """
 
-from . import markdown
-from .markdown import margin_text, registry_table, vocabulary_table
+from .markdown import registry_table, vocabulary_table
 from .registry import all_claims, compare, load_registry, missing_acts, registry_path, verdict_counts
 from .rule import (
     BY_CONSTRUCTION,
     FAILS,
     HOLDS,
     INCONCLUSIVE,
-    MARGIN,
     PARTLY,
     RULE,
     VERDICTS,
@@ -40,7 +38,6 @@ from .rule import (
     at_most,
     between,
     combine,
-    is_decided,
     is_verdict,
     near,
     settled_in,
@@ -49,9 +46,9 @@ from .rule import (
 from .table import STRICT, Claim, ClaimCheck, strict
 
 __all__ = [
-    "BY_CONSTRUCTION", "FAILS", "HOLDS", "INCONCLUSIVE", "MARGIN", "PARTLY", "RULE", "STRICT", "VERDICTS",
-    "Claim", "ClaimCheck", "Part",
-    "all_claims", "at_least", "at_most", "between", "combine", "compare", "is_decided", "is_verdict", "load_registry",
-    "margin_text", "markdown", "missing_acts", "near", "registry_path", "registry_table", "settled_in", "strict",
-    "verdict_counts", "vocabulary_table", "within",
+    "STRICT",
+    "strict",
+    "BY_CONSTRUCTION", "FAILS", "HOLDS", "INCONCLUSIVE", "PARTLY", "RULE", "VERDICTS", "Claim", "ClaimCheck", "Part",
+    "all_claims", "at_least", "at_most", "between", "combine", "compare", "is_verdict", "load_registry", "missing_acts",
+    "near", "registry_path", "registry_table", "settled_in", "verdict_counts", "vocabulary_table", "within",
 ]
