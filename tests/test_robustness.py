@@ -578,15 +578,27 @@ def test_the_command_line_passes_the_horizon_to_the_policy_gradients():
 def test_ctrl_c_on_the_command_line_closes_the_progress_bar_before_its_line(agent):
     process = interruptible([sys.executable, "-m", "crawlerlib.cli", "train", agent, "--budget", "100000000", "--seeds", "1",
                              "--n-arm", "9", "--n-hand", "13"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen, shown = [], threading.Event()
+
+    def read_stderr():  # the bar is on stderr: interrupt once it shows, however long imports and compiling took
+        for chunk in iter(lambda: process.stderr.read(1), ""):
+            seen.append(chunk)
+            if chunk == "|":
+                shown.set()
+
+    reader = threading.Thread(target=read_stderr, daemon=True)
+    reader.start()
     try:
-        time.sleep(4.0)  # imports, then trains with its bar showing
-        assert process.poll() is None, process.stderr.read()
+        assert shown.wait(timeout=120), "".join(seen)[-2000:]
+        time.sleep(0.5)  # training, bar open
+        assert process.poll() is None, "".join(seen)[-2000:]
         process.send_signal(signal.SIGINT)
         process.wait(timeout=10)
     finally:
         if process.poll() is None:
             process.kill()
-    stderr = process.stderr.read()
+    reader.join(timeout=10)
+    stderr = "".join(seen)
     assert process.returncode == 130, stderr[-2000:]
     # once the bar was left open and the message landed on its line ("ppo: 3%|...| crawler: interrupted")
     assert stderr.strip().splitlines()[-1] == "crawler: interrupted", repr(stderr[-300:])
