@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from crawlerlib.hpo import GaussianProcess, bayes_opt, expected_improvement, latin_hypercube
+from crawlerlib.hpo import GaussianProcess, _gp_numerics, bayes_opt, expected_improvement, latin_hypercube
 
 
 def test_gp_posterior_matches_scikit_learn_for_a_fixed_kernel():
@@ -201,3 +201,223 @@ def test_the_gp_step_runs_on_one_blas_thread_and_the_objective_outside_that_limi
     assert outside and len(seen["fit"]) == 3 and all(set(threads) == {1} for threads in seen["fit"])
     assert len(seen["objective"]) == 6 and all(threads == outside for threads in seen["objective"])
     assert blas_threads() == outside
+
+
+# --- the numerics in a fixed order (crawlerlib.hpo._gp_numerics) against LAPACK, scipy and exact values ---
+
+
+def _matern(X1, X2, length_scales, variance):
+    out = np.empty((len(X1), len(X2)))
+    _gp_numerics.matern52_into(X1, X2, np.asarray(length_scales, dtype=float), variance, out)
+    return out
+
+
+def _kernel_matrix(rng, n, d, noise):
+    X = rng.uniform(size=(n, d))
+    return _matern(X, X, rng.uniform(0.1, 1.0, d), 1.3) + (noise + _gp_numerics.JITTER) * np.eye(n)
+
+
+def _factor(K):
+    U = np.empty_like(K)
+    assert _gp_numerics.cholesky_into(K, U)
+    return U
+
+
+@pytest.mark.parametrize("n, d, noise", [(1, 1, 1e-2), (2, 1, 1e-2), (10, 1, 1e-3), (25, 3, 1e-2), (40, 2, 1e-3),
+                                         (70, 7, 1e-3), (130, 4, 1e-2)])
+def test_the_cholesky_factor_and_the_solves_agree_with_lapack(n, d, noise):
+    from scipy.linalg import cho_solve, cholesky
+
+    rng = np.random.default_rng(n + d)
+    K = _kernel_matrix(rng, n, d, noise)
+    U, reference = _factor(K), cholesky(K, lower=False)
+    assert np.array_equal(U, np.triu(U))  # the strict lower triangle is written as zeros
+    assert np.abs(U - reference).max() <= 1e-12 * np.abs(reference).max()
+    b = rng.normal(size=n)
+    w, x = np.empty(n), np.empty(n)
+    _gp_numerics.forward_substitute(U, b, w)
+    _gp_numerics.backward_substitute(U, w, x)
+    expected = cho_solve((reference, False), b)
+    assert np.abs(x - expected).max() <= 1e-12 * np.abs(expected).max()
+
+
+@pytest.mark.parametrize("noise", [1e-6, 1e-9])
+def test_an_ill_conditioned_kernel_matrix_is_solved_as_accurately_as_by_lapack(noise):
+    """At a condition number of 1e7 or more, two correct solvers differ by cond · ε; what must hold is the
+    backward error: the residual of our solution is no larger than LAPACK's (within a factor 4)."""
+    from scipy.linalg import cho_factor, cho_solve
+
+    rng = np.random.default_rng(7)
+    X = rng.uniform(size=(60, 2))
+    K = _matern(X, X, [1.5, 1.5], 1.3) + (noise + _gp_numerics.JITTER) * np.eye(60)  # long length scales
+    assert np.linalg.cond(K) > 1e6
+    b = rng.normal(size=60)
+    w, x = np.empty(60), np.empty(60)
+    U = _factor(K)
+    _gp_numerics.forward_substitute(U, b, w)
+    _gp_numerics.backward_substitute(U, w, x)
+    ours, theirs = np.abs(K @ x - b).max(), np.abs(K @ cho_solve(cho_factor(K), b) - b).max()
+    assert ours <= 4 * theirs + 1e-15
+
+
+def test_a_matrix_that_is_not_positive_definite_is_reported_not_factored():
+    U = np.empty((2, 2))
+    assert not _gp_numerics.cholesky_into(np.array([[1.0, 2.0], [2.0, 1.0]]), U)
+    assert not _gp_numerics.cholesky_into(np.array([[0.0, 0.0], [0.0, 1.0]]), U)
+    assert not _gp_numerics.cholesky_into(np.array([[np.nan, 0.0], [0.0, 1.0]]), U)
+    assert _gp_numerics.cholesky_into(np.array([[4.0, 2.0], [2.0, 3.0]]), U)
+    assert np.array_equal(U, [[2.0, 1.0], [0.0, np.sqrt(2.0)]])  # every step exact here
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 30), st.integers(0, 2**32 - 1))
+def test_the_factor_reproduces_its_matrix(n, seed):
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(n, n))
+    K = A @ A.T / n + 0.1 * np.eye(n)
+    U = _factor(K)
+    assert np.allclose(U.T @ U, K, rtol=0, atol=1e-12 * np.abs(K).max())
+    assert (np.diag(U) > 0).all()
+
+
+def _reference_nll(X, z, theta):
+    """The marginal likelihood and its gradient as first written, with LAPACK, NumPy's exp and log."""
+    from scipy.linalg import cho_factor, cho_solve
+
+    d, n = X.shape[1], X.shape[0]
+    ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
+    diff2 = ((X[:, None, :] - X[None, :, :]) / ell) ** 2
+    r = np.sqrt(diff2.sum(axis=2))
+    expo = np.exp(-np.sqrt(5.0) * r)
+    K_signal = var * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * expo
+    factor = cho_factor(K_signal + (noise + 1e-9) * np.eye(n), lower=True)
+    alpha = cho_solve(factor, z)
+    nll = 0.5 * z @ alpha + np.sum(np.log(np.diag(factor[0]))) + 0.5 * n * np.log(2 * np.pi)
+    W = np.outer(alpha, alpha) - cho_solve(factor, np.eye(n))
+    common = var * (5.0 / 3.0) * (1 + np.sqrt(5.0) * r) * expo
+    grad = np.array([-0.5 * np.sum(W * common * diff2[:, :, j]) for j in range(d)]
+                    + [-0.5 * np.sum(W * K_signal), -0.5 * np.trace(W) * noise])
+    return float(nll), grad
+
+
+@pytest.mark.parametrize("d, n", [(1, 5), (1, 40), (2, 40), (7, 40), (9, 40), (7, 70)])
+def test_the_likelihood_and_its_gradient_agree_with_the_plain_formulas(d, n):
+    rng = np.random.default_rng(d + n)
+    X, y = rng.random((n, d)), rng.normal(size=n)
+    z = (y - y.mean()) / y.std()
+    grad = np.empty(d + 2)
+    for _ in range(4):
+        theta = np.r_[rng.uniform(-2, 1, d), rng.uniform(-1, 1), rng.uniform(-6, -1)]
+        nll = _gp_numerics.neg_log_likelihood(X, z, theta, grad)
+        plain_nll, plain_grad = _reference_nll(X, z, theta)
+        assert nll == pytest.approx(plain_nll, rel=1e-12, abs=1e-12)
+        assert np.abs(grad - plain_grad).max() <= 1e-9 * max(1.0, np.abs(plain_grad).max())
+
+
+def test_the_likelihood_is_infinite_where_the_kernel_matrix_is_not_positive_definite():
+    X = np.array([[0.2], [0.2], [0.7]])  # two equal rows: singular without noise
+    grad = np.full(3, 7.0)
+    # σ² = 1e12: the noise and the jitter vanish in the rounding of the diagonal, and K is singular in floats
+    theta = np.array([np.log(0.3), np.log(1e12), np.log(1e-300)])
+    nll = _gp_numerics.neg_log_likelihood(X, np.array([1.0, -1.0, 0.5]), theta, grad)
+    assert nll == np.inf and np.array_equal(grad, np.zeros(3))
+
+
+def test_the_kernel_is_the_documented_formula_bit_for_bit():
+    """r² summed over the dimensions in order, then σ² (1 + √5 r + 5r²/3) · fdlibm's exp(−√5 r)."""
+    import math
+
+    from crawlerlib.elementary import fast_exp
+
+    rng = np.random.default_rng(4)
+    A, B, ls = rng.random((9, 3)), rng.random((6, 3)), rng.uniform(0.1, 2, 3)
+    expected = np.empty((9, 6))
+    for i in range(9):
+        for j in range(6):
+            r2 = 0.0
+            for k in range(3):
+                t = (A[i, k] - B[j, k]) / ls[k]
+                r2 += t * t
+            r = math.sqrt(r2)
+            expected[i, j] = 1.7 * (1.0 + math.sqrt(5.0) * r + 5.0 * (r * r) / 3.0) * float(fast_exp(-math.sqrt(5.0) * r))
+    assert np.array_equal(_matern(A, B, ls, 1.7), expected)
+    r = np.sqrt((((A[:, None, :] - B[None, :, :]) / ls) ** 2).sum(axis=2))
+    assert np.allclose(expected, 1.7 * (1 + np.sqrt(5) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5) * r), rtol=1e-15, atol=0)
+
+
+# --- the optimiser of the hyperparameters ------------------------------------------------------------
+
+
+def test_the_optimiser_finds_a_minimum_on_the_boundary_and_one_inside():
+    from crawlerlib.hpo._gp_numerics import minimize_in_box
+
+    target, weights = np.array([2.0, -0.5, 0.3, -3.0]), np.array([1.0, 10.0, 0.1, 3.0])
+
+    def bowl(x):  # minimum at target; in the box [-1, 1]^4 at clip(target)
+        return float(np.sum(weights * (x - target) ** 2)), 2 * weights * (x - target)
+
+    x, fx = minimize_in_box(bowl, np.zeros(4), -np.ones(4), np.ones(4))  # stops at a gradient below 1e-5
+    assert np.allclose(x, np.clip(target, -1, 1), atol=1e-5 / (2 * weights))
+    assert x[0] == 1.0 and x[3] == -1.0  # held exactly on the bounds
+    x, fx = minimize_in_box(bowl, np.zeros(4), -np.ones(4), np.ones(4), gradient_tolerance=1e-12, relative_tolerance=0.0)
+    assert np.allclose(x, np.clip(target, -1, 1), atol=1e-12)
+
+    def rosenbrock(x):
+        a, b = x
+        return (1 - a) ** 2 + 100 * (b - a * a) ** 2, np.array([-2 * (1 - a) - 400 * a * (b - a * a), 200 * (b - a * a)])
+
+    x, fx = minimize_in_box(rosenbrock, np.array([-1.2, 1.0]), np.array([-2.0, -2.0]), np.array([2.0, 2.0]))
+    assert np.allclose(x, [1.0, 1.0], atol=1e-4) and fx < 1e-8
+
+
+def test_the_optimiser_halves_its_step_where_the_function_is_undefined():
+    from crawlerlib.hpo._gp_numerics import minimize_in_box
+
+    def wall(x):  # defined for x < 0.5 only, decreasing towards the wall
+        return (np.inf, np.zeros(1)) if x[0] >= 0.5 else (float(-x[0]), np.array([-1.0]))
+
+    x, fx = minimize_in_box(wall, np.array([0.0]), np.array([-1.0]), np.array([1.0]))
+    assert 0.49 < x[0] < 0.5 and fx == -x[0]
+
+
+# --- Φ, φ, EI and the candidates' draws ------------------------------------------------------------------
+
+
+def _upper_tail(x: float):
+    """1 − Φ(x) for x ≥ 0 in decimal arithmetic, φ(x) R(x) with R, the Mills ratio, from the series of Φ
+    (with digits to spare for its cancellation) below 6 and from Laplace's continued fraction, 3000
+    terms deep, above."""
+    from decimal import Decimal, localcontext
+
+    with localcontext() as context:
+        context.prec = 60
+        pi = Decimal("3.14159265358979323846264338327950288419716939937510582097494459230781640628620899863")
+        d = Decimal(x)
+        density = (-(d * d) / 2).exp() / (2 * pi).sqrt()
+        if x >= 6:
+            t = d
+            for k in range(3000, 0, -1):
+                t = d + k / t
+            return density / t
+        term = total = d
+        n = 0
+        while term > Decimal(10) ** -60 * total:
+            n += 1
+            term = term * d * d / (2 * n + 1)
+            total += term
+        return Decimal("0.5") - density * total
+
+
+def test_the_normal_distribution_function_is_accurate_in_both_tails():
+    from decimal import Decimal
+
+    from crawlerlib.hpo._gp_numerics import normal_cdf
+
+    rng = np.random.default_rng(8)
+    for z in np.r_[-rng.uniform(0, 6, 60), -rng.uniform(6, 38, 30), [0.0, -0.5, -4.5, -4.49, -37.5]]:
+        exact = _upper_tail(-z)
+        tolerance = 2.2e-16 * (8 + z * z / 2)  # exp(−z²/2) carries the rounding of z²
+        assert abs(Decimal(float(normal_cdf(z))) - exact) <= Decimal(tolerance) * exact, z
+        assert abs(Decimal(float(normal_cdf(-z))) - (1 - exact)) <= Decimal(4.5e-16), -z
+    assert normal_cdf(-40.0) == 0.0 and normal_cdf(40.0) == 1.0 and np.isnan(normal_cdf(np.nan))
+    assert normal_cdf(-np.inf) == 0.0 and normal_cdf(np.inf) == 1.0
