@@ -4,6 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from crawlerlib.hpo import GaussianProcess, _gp_numerics, bayes_opt, expected_improvement, latin_hypercube
+from crawlerlib.hpo.bayesopt import matern52
 
 
 def test_gp_posterior_matches_scikit_learn_for_a_fixed_kernel():
@@ -89,85 +90,6 @@ def test_bad_bounds_raise():
         bayes_opt(lambda p: 0.0, {"x": (0.0, 1.0)}, log=("x",))
     with pytest.raises(ValueError, match="n_init"):
         bayes_opt(lambda p: 0.0, {"x": (0.0, 1.0)}, n_init=0)
-
-
-def _plain_nll(gp, theta):
-    """The marginal likelihood as first written (one (n, n, d) array, NumPy's sums): the reference the
-    faster layout must reproduce bit for bit, so that every BO trajectory of the course is unchanged."""
-    from scipy.linalg import cho_factor, cho_solve
-
-    d, n = gp.X.shape[1], gp.X.shape[0]
-    ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
-    diff2 = ((gp.X[:, None, :] - gp.X[None, :, :]) / ell) ** 2
-    r = np.sqrt(diff2.sum(axis=2))
-    expo = np.exp(-np.sqrt(5.0) * r)
-    K_signal = var * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * expo
-    factor = cho_factor(K_signal + (noise + 1e-9) * np.eye(n), lower=True)
-    alpha = cho_solve(factor, gp.z)
-    nll = 0.5 * gp.z @ alpha + np.sum(np.log(np.diag(factor[0]))) + 0.5 * n * np.log(2 * np.pi)
-    W = np.outer(alpha, alpha) - cho_solve(factor, np.eye(n))
-    common = var * (5.0 / 3.0) * (1 + np.sqrt(5.0) * r) * expo
-    grad = np.empty_like(theta)
-    for j in range(d):
-        grad[j] = -0.5 * np.sum(W * common * diff2[:, :, j])
-    grad[d] = -0.5 * np.sum(W * K_signal)
-    grad[d + 1] = -0.5 * np.trace(W) * noise
-    return float(nll), grad
-
-
-@pytest.mark.parametrize("d, n", [(1, 40), (2, 40), (7, 40), (8, 40), (11, 40), (7, 130)])  # n² > 8192 too
-def test_the_likelihood_and_the_kernel_are_bit_for_bit_the_plain_formulas(d, n):
-    from crawlerlib.hpo.bayesopt import matern52
-
-    rng = np.random.default_rng(d)
-    X, y = rng.random((n, d)), rng.normal(size=n)
-    gp = GaussianProcess(length_scales=np.full(d, 0.4)).fit(X, y, optimize=False)
-    for _ in range(3):
-        theta = np.r_[rng.uniform(-2, 1, d), rng.uniform(-1, 1), rng.uniform(-8, -1)]
-        nll, grad = gp._nll(theta)
-        plain_nll, plain_grad = _plain_nll(gp, theta)
-        assert nll == plain_nll and np.array_equal(grad, plain_grad)
-    A, B, ls = rng.random((30, d)), rng.random((20, d)), rng.uniform(0.1, 2, d)
-    r = np.sqrt(np.sum(((A[:, None, :] - B[None, :, :]) / ls) ** 2, axis=2))
-    assert np.array_equal(matern52(A, B, ls, 1.7), 1.7 * (1 + np.sqrt(5.0) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5.0) * r))
-
-
-@pytest.mark.parametrize("d", [2, 7, 9])
-def test_the_kernel_built_in_blocks_of_rows_is_the_kernel_built_at_once(d):
-    """matern52 builds a tall matrix in blocks of rows (for the cache); every entry must be the one
-    the whole (d, n1, n2) computation gives, including the last, shorter block."""
-    from crawlerlib.hpo import bayesopt
-
-    rng = np.random.default_rng(d)
-    A, B, ls = rng.random((3 * bayesopt.KERNEL_BLOCK_ROWS + 17, d)), rng.random((45, d)), rng.uniform(0.1, 2, d)
-    whole = bayesopt._matern52_block(A, B, ls, 0.8)
-    blocked = bayesopt.matern52(A, B, ls, 0.8)
-    assert blocked.shape == whole.shape and np.array_equal(blocked, whole)
-
-
-def test_the_posterior_is_bit_for_bit_scipys_cholesky_solve():
-    """The GP calls LAPACK's potrf/potrs itself; cho_factor/cho_solve are the same routines behind checks."""
-    from scipy.linalg import cho_factor, cho_solve
-
-    from crawlerlib.hpo.bayesopt import matern52
-
-    rng = np.random.default_rng(3)
-    X, y, Xs = rng.random((25, 3)), rng.normal(size=25), rng.random((50, 3))
-    gp = GaussianProcess(length_scales=np.array([0.3, 0.5, 0.8]), variance=1.3, noise=0.05).fit(X, y, optimize=False)
-    factor = cho_factor(matern52(X, X, gp.length_scales, gp.variance) + (gp.noise + 1e-9) * np.eye(25), lower=True)
-    alpha = cho_solve(factor, gp.z)
-    Ks = matern52(Xs, X, gp.length_scales, gp.variance)
-    var = np.maximum(gp.variance - np.sum(Ks * cho_solve(factor, Ks.T).T, axis=1), 1e-12)
-    mean, variance = gp.predict(Xs)
-    assert np.array_equal(mean, gp.y_mean + gp.y_std * (Ks @ alpha))
-    assert np.array_equal(variance, var * gp.y_std ** 2)
-
-
-def test_a_kernel_matrix_that_is_not_positive_definite_is_reported_not_factored():
-    from crawlerlib.hpo.bayesopt import _cholesky
-
-    assert _cholesky(np.array([[1.0, 2.0], [2.0, 1.0]])) is None
-    assert np.allclose(np.tril(_cholesky(np.array([[4.0, 2.0], [2.0, 3.0]]))), [[2.0, 0.0], [1.0, np.sqrt(2.0)]])
 
 
 def test_a_progress_bar_leaves_the_search_unchanged():
@@ -345,7 +267,75 @@ def test_the_kernel_is_the_documented_formula_bit_for_bit():
     assert np.allclose(expected, 1.7 * (1 + np.sqrt(5) * r + 5 * r ** 2 / 3) * np.exp(-np.sqrt(5) * r), rtol=1e-15, atol=0)
 
 
+def test_the_posterior_agrees_with_scipys_cholesky_solve():
+    from scipy.linalg import cho_factor, cho_solve
+
+    rng = np.random.default_rng(3)
+    X, y, Xs = rng.random((25, 3)), rng.normal(size=25), rng.random((50, 3))
+    gp = GaussianProcess(length_scales=np.array([0.3, 0.5, 0.8]), variance=1.3, noise=0.05).fit(X, y, optimize=False)
+    factor = cho_factor(matern52(X, X, gp.length_scales, gp.variance) + (gp.noise + 1e-9) * np.eye(25), lower=True)
+    Ks = matern52(Xs, X, gp.length_scales, gp.variance)
+    mean = gp.y_mean + gp.y_std * (Ks @ cho_solve(factor, gp.z))
+    var = np.maximum(gp.variance - np.sum(Ks * cho_solve(factor, Ks.T).T, axis=1), 1e-12) * gp.y_std ** 2
+    got_mean, got_var = gp.predict(Xs)
+    assert np.abs(got_mean - mean).max() <= 1e-12 * np.abs(mean).max()
+    assert np.abs(got_var - var).max() <= 1e-12 * np.abs(var).max()
+
+
+def test_the_posterior_of_a_candidate_does_not_depend_on_the_others():
+    """predict works on blocks of candidates; every candidate's floats are those it gets alone, in the
+    first block, the middle ones and the last, shorter one."""
+    rng = np.random.default_rng(5)
+    X, y = rng.random((30, 4)), rng.normal(size=30)
+    gp = GaussianProcess(length_scales=np.array([0.3, 0.5, 0.8, 0.2]), noise=0.01).fit(X, y, optimize=False)
+    Xs = rng.random((3 * _gp_numerics.POSTERIOR_BLOCK + 17, 4))
+    mean, var = gp.predict(Xs)
+    for i in (0, 1, _gp_numerics.POSTERIOR_BLOCK - 1, _gp_numerics.POSTERIOR_BLOCK, 2 * _gp_numerics.POSTERIOR_BLOCK + 5,
+              len(Xs) - 1):
+        alone_mean, alone_var = gp.predict(Xs[i])
+        assert alone_mean[0] == mean[i] and alone_var[0] == var[i]
+    with pytest.raises(ValueError, match="Xs"):
+        gp.predict(rng.random((3, 5)))
+    with pytest.raises(ValueError, match="length_scales"):
+        GaussianProcess(length_scales=[0.3, 0.5]).fit(X, y, optimize=False)
+
+
 # --- the optimiser of the hyperparameters ------------------------------------------------------------
+
+
+def _problems():
+    """(X, y) of GP fits like act 5's: 1 to 7 dimensions, 10 to 70 points, smooth to noisy outputs."""
+    for seed, (n, d, noise) in enumerate([(10, 1, 0.01), (25, 2, 0.1), (40, 3, 0.5), (70, 7, 0.1), (15, 7, 0.01),
+                                          (40, 2, 0.0), (60, 5, 0.3)]):
+        rng = np.random.default_rng(seed)
+        X = rng.uniform(size=(n, d))
+        yield X, np.sin(6 * X[:, 0]) + (X[:, 1:] ** 2).sum(axis=1) + noise * rng.normal(size=n)
+
+
+@pytest.mark.parametrize("problem", list(_problems()), ids=lambda p: f"n{p[0].shape[0]}-d{p[0].shape[1]}")
+def test_the_fit_reaches_a_likelihood_as_good_as_scipys_lbfgsb(problem):
+    """From the same starting points, the best of our projected L-BFGS's optima is no worse than the
+    best of scipy's L-BFGS-B (given the same likelihood, with 1e10 where it is undefined, as scipy needs)."""
+    from scipy.optimize import minimize
+
+    from crawlerlib.hpo.bayesopt import LOG_LENGTH_SCALE_BOUNDS, LOG_NOISE_BOUNDS, LOG_VARIANCE_BOUNDS
+
+    X, y = problem
+    d = X.shape[1]
+    gp = GaussianProcess().fit(X, y, restarts=4, seed=11)
+    ours = gp._nll(gp._theta())[0]
+    rng = np.random.default_rng(11)  # the fit's own starting points
+    starts = [np.log(np.r_[np.full(d, 0.3), 1.0, 1e-2])] + [
+        np.r_[rng.uniform(np.log(0.05), np.log(2.0), d), rng.uniform(-1, 1), rng.uniform(np.log(1e-4), np.log(0.5))]
+        for _ in range(4)]
+    bounds = [LOG_LENGTH_SCALE_BOUNDS] * d + [LOG_VARIANCE_BOUNDS, LOG_NOISE_BOUNDS]
+
+    def finite(theta):
+        value, grad = gp._nll(theta)
+        return (value, grad) if np.isfinite(value) else (1e10, np.zeros_like(grad))
+
+    theirs = min(minimize(finite, t, jac=True, method="L-BFGS-B", bounds=bounds).fun for t in starts)
+    assert ours <= theirs + 1e-7 * max(1.0, abs(theirs))
 
 
 def test_the_optimiser_finds_a_minimum_on_the_boundary_and_one_inside():

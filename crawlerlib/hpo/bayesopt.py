@@ -1,13 +1,29 @@
-"""Bayesian optimization in NumPy/SciPy: a Gaussian-process surrogate and Expected Improvement.
+"""Bayesian optimization: a Gaussian-process surrogate and Expected Improvement.
 
 * :class:`GaussianProcess`: Matérn-5/2 kernel with one length scale per dimension (ARD), a signal
   variance and a noise variance, fitted by maximising the log marginal likelihood (analytic
-  gradient, L-BFGS-B, several restarts). Inputs live in the unit cube; outputs are standardised.
+  gradient, several restarts). Inputs live in the unit cube; outputs are standardised.
 * :func:`expected_improvement`: EI(x) = (μ − f⁺ − ξ) Φ(z) + σ φ(z), z = (μ − f⁺ − ξ)/σ, for maximisation.
 * :func:`latin_hypercube`: n points, exactly one in each of the n strata of every dimension.
 * :func:`bayes_opt`: the loop. A Latin-hypercube start, then for each iteration: fit the GP, maximise
   EI over random candidates and local perturbations of the best points, evaluate. Dimensions that
   are scales (α, decay lengths) are searched on a log scale.
+
+A search's choices depend only on its seed, bit for bit, on every machine. A search amplifies a
+last-bit difference: the likelihood's optimiser walks another path, the GP's mean shifts, EI's argmax
+moves to another candidate and the run evaluates other points. So nothing here goes through code whose
+arithmetic depends on the CPU (:mod:`._gp_numerics` holds the numerics, in a fixed order):
+
+* the kernel matrix, its Cholesky factor, the solves, the likelihood's gradient and the posterior are
+  numba loops, not LAPACK and BLAS, whose blocking and fused multiply-adds change with the kernel
+  OpenBLAS picks for the CPU; exp and log are fdlibm's or the correctly rounded ones of
+  :mod:`crawlerlib.elementary`, not NumPy's (SIMD code chosen per CPU) or glibc's (another path with FMA);
+* the hyperparameters are fitted by a projected L-BFGS of our own (:func:`._gp_numerics.minimize_in_box`),
+  not scipy's L-BFGS-B, whose Fortran code takes its inner products and vector updates from BLAS
+  (``ddot``, ``daxpy``): its iterates, and so the optimum it stops at, depend on the BLAS kernel
+  (measured: on the likelihood of this module, computed in a fixed order, its optima still differ in
+  their last bits under OpenBLAS's Prescott, Nehalem and Sandybridge kernels from those under Haswell's).
+  Both reach the same likelihoods here (tests/test_bayesopt.py).
 """
 
 from __future__ import annotations
@@ -15,92 +31,39 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg.lapack import dpotrf, dpotrs
 from scipy.special import ndtr  # Φ; scipy.stats (whose norm.cdf is this) costs 0.4 s to import
 
-from .. import _seeding, _validate
+from .. import _seeding, _validate, elementary
 from .._blas import one_blas_thread
 from ..progress import progress_bar
-
-SQRT5 = np.sqrt(5.0)
-
-
-def _differences(X1, X2):
-    """x_d − x'_d for every pair of rows, one (n1, n2) slab per dimension d: shape (d, n1, n2)."""
-    return X1.T[:, :, None] - X2.T[:, None, :]
-
-
-def _scaled_squares(delta, length_scales, out=None):
-    """((x_d − x'_d)/ℓ_d)², slab by slab, from the :func:`_differences` ``delta``.
-
-    ``out``, an array of delta's shape, is written instead of allocating one: the likelihood is
-    evaluated thousands of times per search, and a fresh array this size costs more than the arithmetic.
-    """
-    out = np.divide(delta, np.asarray(length_scales)[:, None, None], out=out)
-    return np.multiply(out, out, out=out)
-
-
-def _sum_over_dimensions(slabs):
-    """Σ_d slabs[d], bit for bit what ``np.sum(diff ** 2, axis=2)`` gives on the (n1, n2, d) layout.
-
-    NumPy adds fewer than 8 numbers in order, d = 0, 1, …; adding whole slabs in that order gives the
-    same floats at a fraction of the cost. From 8 dimensions on it sums pairwise, so we let it.
-    """
-    if len(slabs) >= 8:
-        return np.ascontiguousarray(np.moveaxis(slabs, 0, -1)).sum(axis=-1)
-    total = slabs[0].copy()
-    for slab in slabs[1:]:
-        total += slab
-    return total
-
-
-def _cholesky(K):
-    """The lower Cholesky factor L of K (L Lᵀ = K), or None when K is not positive definite.
-
-    LAPACK's ``potrf``, which :func:`scipy.linalg.cho_factor` calls after checks that cost more than
-    the factorisation itself at the few dozen points a GP has here; the same routine, the same floats.
-    """
-    factor, info = dpotrf(K, lower=1, clean=0)
-    return factor if info == 0 else None
-
-
-def _solve(factor, b):
-    """K⁻¹ b from K's factor (LAPACK's ``potrs``, what :func:`scipy.linalg.cho_solve` calls)."""
-    x, info = dpotrs(factor, b, lower=1)
-    if info != 0:
-        raise ValueError(f"argument {-info} of LAPACK's potrs is invalid")
-    return x
-
-
-def _add_to_diagonal(K, value):
-    """K + value · I, in place (the same floats as adding ``value * np.eye(n)``: off the diagonal x + 0 = x)."""
-    K.flat[::K.shape[0] + 1] += value
-    return K
-
-
-#: rows of X1 per block in :func:`matern52`: (d, 256, n) differences stay in a core's cache
-KERNEL_BLOCK_ROWS = 256
-
-
-def _matern52_block(X1, X2, length_scales, variance):
-    r = np.sqrt(_sum_over_dimensions(_scaled_squares(_differences(X1, X2), length_scales)))
-    return variance * (1 + SQRT5 * r + 5 * r ** 2 / 3) * np.exp(-SQRT5 * r)
+from ._gp_numerics import (
+    JITTER,
+    backward_substitute,
+    cholesky_into,
+    forward_substitute,
+    hyperparameters,
+    matern52_into,
+    minimize_in_box,
+    neg_log_likelihood,
+    posterior_into,
+)
 
 
 def matern52(X1, X2, length_scales, variance):
-    """k(x, x') = σ² (1 + √5 r + 5r²/3) exp(−√5 r), r² = Σ_d ((x_d − x'_d)/ℓ_d)².
-
-    Each entry depends only on its own pair of rows, so the matrix is built in blocks of
-    :data:`KERNEL_BLOCK_ROWS` rows of ``X1``: the same floats, but the search's 4,000 candidates
-    against 70 points in 7 dimensions no longer pass a 16 MB array through memory at every step
-    (twice as fast, and less at the mercy of other programs' memory traffic).
-    """
-    if len(X1) <= KERNEL_BLOCK_ROWS:
-        return _matern52_block(X1, X2, length_scales, variance)
+    """k(x, x') = σ² (1 + √5 r + 5r²/3) exp(−√5 r), r² = Σ_d ((x_d − x'_d)/ℓ_d)², for every pair of rows."""
+    X1, X2 = np.ascontiguousarray(X1, dtype=float), np.ascontiguousarray(X2, dtype=float)
     out = np.empty((len(X1), len(X2)))
-    for lo in range(0, len(X1), KERNEL_BLOCK_ROWS):
-        out[lo:lo + KERNEL_BLOCK_ROWS] = _matern52_block(X1[lo:lo + KERNEL_BLOCK_ROWS], X2, length_scales, variance)
+    matern52_into(X1, X2, np.ascontiguousarray(length_scales, dtype=float), float(variance), out)
     return out
+
+
+LOG_LENGTH_SCALE_BOUNDS = (float(elementary.log(1e-3)), float(elementary.log(20.0)))
+LOG_VARIANCE_BOUNDS = (float(elementary.log(1e-2)), float(elementary.log(20.0)))
+LOG_NOISE_BOUNDS = (float(elementary.log(1e-6)), float(elementary.log(2.0)))
+#: where the random restarts begin: log ℓ, log σ² and log σ_n² uniform in these ranges
+LOG_LENGTH_SCALE_STARTS = (float(elementary.log(0.05)), float(elementary.log(2.0)))
+LOG_VARIANCE_STARTS = (-1.0, 1.0)
+LOG_NOISE_STARTS = (float(elementary.log(1e-4)), float(elementary.log(0.5)))
 
 
 @dataclass
@@ -118,73 +81,54 @@ class GaussianProcess:
         X, y = np.atleast_2d(np.asarray(X, dtype=float)), np.asarray(y, dtype=float)
         if X.shape[0] != y.shape[0] or X.shape[0] < 1:
             raise ValueError(f"X of shape {X.shape} and y of shape {y.shape} are invalid: expected n ≥ 1 matching rows")
-        self.X = X
-        self._delta = _differences(X, X)  # fixed while θ is fitted
-        self._eye = np.eye(len(X))
-        self._buffer = np.empty(self._delta.shape)  # C order (see the gradient in _nll)
+        self.X = np.ascontiguousarray(X)
         self.y_mean, self.y_std = float(y.mean()), float(y.std()) or 1.0
         self.z = (y - self.y_mean) / self.y_std
         d = X.shape[1]
-        if self.length_scales is None:
-            self.length_scales = np.full(d, 0.3)
+        self.length_scales = np.full(d, 0.3) if self.length_scales is None else np.asarray(self.length_scales, dtype=float)
+        if self.length_scales.shape != (d,):
+            raise ValueError(f"length_scales of shape {self.length_scales.shape} is invalid: expected one per dimension "
+                             f"of X, shape ({d},)")
         if optimize:
             rng = np.random.default_rng(seed)
-            starts = [self._theta()] + [np.r_[rng.uniform(np.log(0.05), np.log(2.0), d), rng.uniform(-1, 1),
-                                              rng.uniform(np.log(1e-4), np.log(0.5))] for _ in range(restarts)]
-            bounds = [(np.log(1e-3), np.log(20.0))] * d + [(np.log(1e-2), np.log(20.0)), (np.log(1e-6), np.log(2.0))]
-            from scipy.optimize import minimize  # imported on first fit: it costs 0.2 s
-
-            best = min((minimize(self._nll, t, jac=True, method="L-BFGS-B", bounds=bounds) for t in starts),
-                       key=lambda r: r.fun)
-            self._set(best.x)
+            starts = [self._theta()] + [np.r_[rng.uniform(*LOG_LENGTH_SCALE_STARTS, d), rng.uniform(*LOG_VARIANCE_STARTS),
+                                              rng.uniform(*LOG_NOISE_STARTS)] for _ in range(restarts)]
+            low, high = np.array([LOG_LENGTH_SCALE_BOUNDS] * d + [LOG_VARIANCE_BOUNDS, LOG_NOISE_BOUNDS]).T
+            best = min((minimize_in_box(self._nll, t, low, high) for t in starts), key=lambda r: r[1])
+            self._set(best[0])
         self._factor()
         return self
 
     def _theta(self):
-        return np.r_[np.log(self.length_scales), np.log(self.variance), np.log(self.noise)]
+        return elementary.log(np.r_[self.length_scales, self.variance, self.noise])
 
     def _set(self, theta):
-        d = self.X.shape[1]
-        self.length_scales, self.variance, self.noise = np.exp(theta[:d]), float(np.exp(theta[d])), float(np.exp(theta[d + 1]))
+        self.length_scales, self.variance, self.noise = hyperparameters(np.asarray(theta, dtype=float), self.X.shape[1])
 
     def _nll(self, theta):
-        """Negative log marginal likelihood of the standardised outputs, and its gradient."""
-        d, n = self.X.shape[1], self.X.shape[0]
-        ell, var, noise = np.exp(theta[:d]), np.exp(theta[d]), np.exp(theta[d + 1])
-        diff2 = _scaled_squares(self._delta, ell, out=self._buffer)
-        r = np.sqrt(_sum_over_dimensions(diff2))
-        expo = np.exp(-SQRT5 * r)
-        K_signal = var * (1 + SQRT5 * r + 5 * r ** 2 / 3) * expo
-        factor = _cholesky(_add_to_diagonal(K_signal.copy(), noise + 1e-9))
-        if factor is None:
-            return 1e10, np.zeros_like(theta)
-        alpha = _solve(factor, self.z)
-        nll = 0.5 * self.z @ alpha + np.log(np.diag(factor)).sum() + 0.5 * n * np.log(2 * np.pi)
-        W = np.outer(alpha, alpha) - _solve(factor, self._eye)  # dNLL/dθ = −½ tr(W ∂K/∂θ)
-        common = var * (5.0 / 3.0) * (1 + SQRT5 * r) * expo       # ∂k/∂log ℓ_d = common · (Δ_d/ℓ_d)²
-        grad = np.empty_like(theta)
-        # on the C-ordered buffer each slab is one row of n² floats, pairwise-summed as np.sum sums a
-        # C-ordered (n, n) product; another layout would add the same floats in another order
-        grad[:d] = -0.5 * np.multiply(diff2, W * common, out=diff2).reshape(d, n * n).sum(axis=1)
-        grad[d] = -0.5 * (W * K_signal).sum()
-        grad[d + 1] = -0.5 * np.trace(W) * noise
-        return float(nll), grad
+        """Negative log marginal likelihood of the standardised outputs, and its gradient in θ (inf where
+        the kernel matrix is not positive definite)."""
+        grad = np.empty(len(theta))
+        return neg_log_likelihood(self.X, self.z, np.asarray(theta, dtype=float), grad), grad
 
     def _factor(self):
-        K = _add_to_diagonal(matern52(self.X, self.X, self.length_scales, self.variance), self.noise + 1e-9)
-        self._chol = _cholesky(K)
-        if self._chol is None:
+        K = matern52(self.X, self.X, self.length_scales, self.variance)
+        K.flat[::len(K) + 1] += self.noise + JITTER
+        self._U = np.empty_like(K)  # the Cholesky factor L of K, transposed: K = Uᵀ U
+        if not cholesky_into(K, self._U):
             raise np.linalg.LinAlgError("the GP's kernel matrix is not positive definite at its fitted hyperparameters")
-        self._alpha = _solve(self._chol, self.z)
+        w, self._alpha = np.empty(len(K)), np.empty(len(K))
+        forward_substitute(self._U, self.z, w)
+        backward_substitute(self._U, w, self._alpha)  # K⁻¹ z
 
     def predict(self, Xs):
         """Posterior mean and variance of the latent function at ``Xs`` (in the original y units)."""
-        Xs = np.atleast_2d(np.asarray(Xs, dtype=float))
-        Ks = matern52(Xs, self.X, self.length_scales, self.variance)
-        mean = Ks @ self._alpha
-        v = _solve(self._chol, Ks.T)
-        var = np.maximum(self.variance - np.sum(Ks * v.T, axis=1), 1e-12)
-        return self.y_mean + self.y_std * mean, var * self.y_std ** 2
+        Xs = np.ascontiguousarray(np.atleast_2d(np.asarray(Xs, dtype=float)))
+        if Xs.ndim != 2 or Xs.shape[1] != self.X.shape[1]:
+            raise ValueError(f"Xs of shape {Xs.shape} is invalid: expected rows of {self.X.shape[1]} coordinates")
+        mean, var = np.empty(len(Xs)), np.empty(len(Xs))
+        posterior_into(Xs, self.X, self.length_scales, self.variance, self._U, self._alpha, mean, var)
+        return self.y_mean + self.y_std * mean, np.maximum(var, 1e-12) * (self.y_std * self.y_std)
 
 
 def normal_pdf(z):
