@@ -411,3 +411,37 @@ def test_the_normal_distribution_function_is_accurate_in_both_tails():
         assert abs(Decimal(float(normal_cdf(-z))) - (1 - exact)) <= Decimal(4.5e-16), -z
     assert normal_cdf(-40.0) == 0.0 and normal_cdf(40.0) == 1.0 and np.isnan(normal_cdf(np.nan))
     assert normal_cdf(-np.inf) == 0.0 and normal_cdf(np.inf) == 1.0
+
+
+def test_ei_agrees_with_scipys_normal_distribution():
+    from scipy.special import ndtr
+
+    from crawlerlib.hpo.bayesopt import normal_pdf
+
+    rng = np.random.default_rng(9)
+    mean, variance = rng.normal(0, 1, 5000), rng.uniform(1e-6, 2, 5000)
+    sigma = np.sqrt(variance)
+    z = (mean - 0.8) / sigma
+    expected = (mean - 0.8) * ndtr(z) + sigma * np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi)
+    assert np.allclose(expected_improvement(mean, variance, 0.8), expected, rtol=1e-11, atol=1e-13)
+    assert np.allclose(normal_pdf(z), np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi), rtol=1e-15, atol=0)
+
+
+def test_the_local_candidates_perturbations_are_standard_normal():
+    from scipy import stats
+
+    from crawlerlib.hpo.bayesopt import _normal_draws
+
+    draws = _normal_draws(np.random.default_rng(10), (200_000,))
+    assert stats.kstest(draws, "norm").pvalue > 0.01
+    assert abs(draws.mean()) < 0.01 and abs(draws.std() - 1) < 0.01
+
+
+def test_parameters_map_from_the_unit_cube_on_linear_and_log_scales():
+    from crawlerlib.hpo.bayesopt import Space
+
+    space = Space.of({"a": (-2.0, 3.0), "b": (1e2, 1e6)}, log=("b",))
+    u = np.array([[0.0, 0.0], [0.5, 0.5], [1.0, 1.0], [0.2, 0.25]])
+    params = space.to_params(u)
+    assert np.array_equal(params[:, 0], -2.0 + u[:, 0] * 5.0)
+    assert np.allclose(params[:, 1], 10 ** (2 + 4 * u[:, 1]), rtol=1e-14)

@@ -23,7 +23,13 @@ arithmetic depends on the CPU (:mod:`._gp_numerics` holds the numerics, in a fix
   (``ddot``, ``daxpy``): its iterates, and so the optimum it stops at, depend on the BLAS kernel
   (measured: on the likelihood of this module, computed in a fixed order, its optima still differ in
   their last bits under OpenBLAS's Prescott, Nehalem and Sandybridge kernels from those under Haswell's).
-  Both reach the same likelihoods here (tests/test_bayesopt.py).
+  Both reach the same likelihoods here (tests/test_bayesopt.py);
+* Φ is :func:`._gp_numerics.normal_cdf`, from elementary operations and fdlibm's exp, instead of scipy's
+  ``ndtr``, which calls the platform's libm: EI only ranks the candidates, but a last-bit difference
+  can still reorder two of them;
+* the local candidates' Gaussian perturbations are Box-Muller draws (:func:`_normal_draws`) from the
+  generator's uniform numbers, with fdlibm's log and cos: ``Generator.normal``'s ziggurat takes the
+  platform's ``log1p`` for its tail draws and its ``exp`` for its rejection tests.
 """
 
 from __future__ import annotations
@@ -31,13 +37,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.special import ndtr  # Φ; scipy.stats (whose norm.cdf is this) costs 0.4 s to import
 
 from .. import _seeding, _validate, elementary
 from .._blas import one_blas_thread
+from ..elementary import fast_cos, fast_exp, fast_log
 from ..progress import progress_bar
 from ._gp_numerics import (
     JITTER,
+    SQRT_2PI,
     backward_substitute,
     cholesky_into,
     forward_substitute,
@@ -45,6 +52,7 @@ from ._gp_numerics import (
     matern52_into,
     minimize_in_box,
     neg_log_likelihood,
+    normal_cdf,
     posterior_into,
 )
 
@@ -132,8 +140,8 @@ class GaussianProcess:
 
 
 def normal_pdf(z):
-    """φ(z) = exp(−z²/2) / √(2π), the standard normal density (as scipy.stats writes it); Φ is ``scipy.special.ndtr``."""
-    return np.exp(-z ** 2 / 2.0) / np.sqrt(2 * np.pi)
+    """φ(z) = exp(−z²/2) / √(2π), the standard normal density (as scipy.stats writes it); Φ is :func:`normal_cdf`."""
+    return fast_exp(-np.square(z) / 2.0) / SQRT_2PI
 
 
 def expected_improvement(mean, variance, best: float, xi: float = 0.0):
@@ -149,7 +157,7 @@ def expected_improvement(mean, variance, best: float, xi: float = 0.0):
     sigma = np.sqrt(np.maximum(variance, 1e-18))
     improvement = mean - best - xi
     z = improvement / sigma
-    return improvement * ndtr(z) + sigma * normal_pdf(z)
+    return improvement * normal_cdf(z) + sigma * normal_pdf(z)
 
 
 def latin_hypercube(n: int, d: int, seed: int = 0) -> np.ndarray:
@@ -201,10 +209,16 @@ class Space:
     def to_params(self, u):
         """Unit-cube points → parameter values (rows)."""
         u = np.atleast_2d(u)
-        lo = np.where(self.log, np.log(np.where(self.log, self.low, 1.0)), self.low)
-        hi = np.where(self.log, np.log(np.where(self.log, self.high, 1.0)), self.high)
+        lo = np.where(self.log, elementary.log(np.where(self.log, self.low, 1.0)), self.low)
+        hi = np.where(self.log, elementary.log(np.where(self.log, self.high, 1.0)), self.high)
         x = lo + u * (hi - lo)
-        return np.where(self.log, np.exp(x), x)
+        return np.where(self.log, elementary.exp(np.where(self.log, x, 0.0)), x)
+
+
+def _normal_draws(rng, size):
+    """Standard normal draws, √(−2 log u₁) cos(2π u₂) for independent uniforms u₁ in (0, 1], u₂ in [0, 1)."""
+    u1, u2 = 1.0 - rng.uniform(size=size), rng.uniform(size=size)
+    return np.sqrt(-2.0 * fast_log(u1)) * fast_cos(2.0 * np.pi * u2)
 
 
 @dataclass
@@ -258,9 +272,9 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
             gp.fit(U, y, restarts=restarts, seed=int(fit_seeds[it]))
             if keep_gps:
                 gps.append(gp)
-            top = U[np.argsort(y)[::-1][:5]]
-            local = np.clip(top[rng.integers(0, len(top), n_candidates // 3)] + rng.normal(0, 0.05, (n_candidates // 3, d)),
-                            0, 1)
+            top = U[np.argsort(y, kind="stable")[::-1][:5]]  # stable: ties in the same order on every machine
+            local = np.clip(top[rng.integers(0, len(top), n_candidates // 3)]
+                            + 0.05 * _normal_draws(rng, (n_candidates // 3, d)), 0, 1)
             candidates = np.vstack([rng.uniform(size=(n_candidates, d)), local])
             mean, var = gp.predict(candidates)
             best_mean = gp.predict(U)[0].max()  # the incumbent by the model's mean: robust to noise
