@@ -101,30 +101,6 @@ def test_a_progress_bar_leaves_the_search_unchanged():
         bayes_opt(objective, {"x": (0.0, 1.0)}, n_init=2, n_iter=0, progress="yes")
 
 
-def test_the_gp_step_runs_on_one_blas_thread_and_the_objective_outside_that_limit(monkeypatch):
-    """BLAS threads only wait on one another at a GP's few dozen rows, so the search caps them at one
-    around the model, and leaves the user's objective (which may multiply large matrices) alone."""
-    from helpers import blas_threads
-
-    seen = {"fit": [], "objective": []}
-    original_fit = GaussianProcess.fit
-
-    def fit(self, *args, **kwargs):
-        seen["fit"].append(blas_threads())
-        return original_fit(self, *args, **kwargs)
-
-    def objective(p):
-        seen["objective"].append(blas_threads())
-        return -(p["x"] - 0.3) ** 2
-
-    monkeypatch.setattr(GaussianProcess, "fit", fit)
-    outside = blas_threads()
-    bayes_opt(objective, {"x": (0.0, 1.0)}, n_init=3, n_iter=3, seed=1)
-    assert outside and len(seen["fit"]) == 3 and all(set(threads) == {1} for threads in seen["fit"])
-    assert len(seen["objective"]) == 6 and all(threads == outside for threads in seen["objective"])
-    assert blas_threads() == outside
-
-
 # --- the numerics in a fixed order (crawlerlib.hpo._gp_numerics) against LAPACK, scipy and exact values ---
 
 

@@ -39,7 +39,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _seeding, _validate, elementary
-from .._blas import one_blas_thread
 from ..elementary import fast_cos, fast_exp, fast_log
 from ..progress import progress_bar
 from ._gp_numerics import (
@@ -244,8 +243,7 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
               progress: bool = False) -> BayesOptResult:
     """Maximise ``objective(params: dict) -> float`` over the box ``bounds`` (name → (low, high)).
 
-    ``progress`` shows a bar over the ``n_init + n_iter`` evaluations. The model's step (fit, predict,
-    EI) runs with BLAS capped at one thread; ``objective`` runs outside that cap.
+    ``progress`` shows a bar over the ``n_init + n_iter`` evaluations.
     """
     if not callable(objective):
         raise ValueError(f"objective={objective!r} is invalid: expected a function of a dict of parameters")
@@ -267,18 +265,17 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
     gps = []
     gp = GaussianProcess()
     for it in range(n_iter):
-        with one_blas_thread():  # the model's matrices are a few dozen wide (see crawlerlib._blas); not the objective
-            gp = GaussianProcess(length_scales=gp.length_scales, variance=gp.variance, noise=gp.noise)
-            gp.fit(U, y, restarts=restarts, seed=int(fit_seeds[it]))
-            if keep_gps:
-                gps.append(gp)
-            top = U[np.argsort(y, kind="stable")[::-1][:5]]  # stable: ties in the same order on every machine
-            local = np.clip(top[rng.integers(0, len(top), n_candidates // 3)]
-                            + 0.05 * _normal_draws(rng, (n_candidates // 3, d)), 0, 1)
-            candidates = np.vstack([rng.uniform(size=(n_candidates, d)), local])
-            mean, var = gp.predict(candidates)
-            best_mean = gp.predict(U)[0].max()  # the incumbent by the model's mean: robust to noise
-            u = candidates[np.argmax(expected_improvement(mean, var, best_mean))]
+        gp = GaussianProcess(length_scales=gp.length_scales, variance=gp.variance, noise=gp.noise)
+        gp.fit(U, y, restarts=restarts, seed=int(fit_seeds[it]))
+        if keep_gps:
+            gps.append(gp)
+        top = U[np.argsort(y, kind="stable")[::-1][:5]]  # stable: ties in the same order on every machine
+        local = np.clip(top[rng.integers(0, len(top), n_candidates // 3)] + 0.05 * _normal_draws(rng, (n_candidates // 3, d)),
+                        0, 1)
+        candidates = np.vstack([rng.uniform(size=(n_candidates, d)), local])
+        mean, var = gp.predict(candidates)
+        best_mean = gp.predict(U)[0].max()  # the incumbent by the model's mean: robust to noise
+        u = candidates[np.argmax(expected_improvement(mean, var, best_mean))]
         U = np.vstack([U, u])
         y = np.append(y, objective(dict(zip(space.names, space.to_params(u)[0]))))
         bar.update()
