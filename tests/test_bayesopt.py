@@ -421,3 +421,21 @@ def test_parameters_map_from_the_unit_cube_on_linear_and_log_scales():
     params = space.to_params(u)
     assert np.array_equal(params[:, 0], -2.0 + u[:, 0] * 5.0)
     assert np.allclose(params[:, 1], 10 ** (2 + 4 * u[:, 1]), rtol=1e-14)
+
+
+def test_far_tails_and_far_points_give_zero_not_a_huge_number():
+    """exp's argument reaches −745 at a scaled distance of 333 (a length scale of 0.003 does it) and at
+    |z| = 38.6; there elementary.fast_exp returned ~1e308 (its power of two 2^−1075 read out of its
+    table's bounds), so the GP takes exp as 0 below −744."""
+    from crawlerlib.hpo.bayesopt import normal_pdf
+
+    r = np.array([[744.9 / np.sqrt(5.0)]])
+    assert _matern(np.zeros((1, 1)), r, [1.0], 1.0)[0, 0] == 0.0
+    z = np.sqrt(2 * 744.9)
+    assert normal_pdf(z) == 0.0 and normal_pdf(-z) == 0.0
+    assert _gp_numerics.normal_cdf(-z) == 0.0 and _gp_numerics.normal_cdf(z) == 1.0
+    assert expected_improvement(np.array([0.0]), np.array([1.0]), z)[0] == 0.0
+    X = np.array([[0.0], [1.0]])  # ℓ = 0.002: the two points 500 length scales apart
+    gp = GaussianProcess(length_scales=np.array([0.002]), noise=1e-4).fit(X, np.array([0.0, 1.0]), optimize=False)
+    mean, var = gp.predict(np.array([[0.5], [0.999]]))
+    assert np.isfinite(mean).all() and np.isfinite(var).all() and mean[0] == gp.y_mean

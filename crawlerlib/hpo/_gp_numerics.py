@@ -39,12 +39,24 @@ LOG_2PI = float(elementary.log(2.0 * math.pi))
 JITTER = 1e-9
 #: candidates per block in :func:`posterior_into`: their (n, block) kernel columns stay in a core's cache
 POSTERIOR_BLOCK = 256
+#: below this argument exp is taken as 0 (exp(−744) ≈ 1.4e-323, three units of the smallest subnormal):
+#: elementary.fast_exp returns ~1e308 instead of a subnormal for arguments in [−745.13, −744.79] (its
+#: table of powers of two is indexed at 2^−1075 there), which a short length scale or a far tail reaches
+EXP_FLOOR = -744.0
+
+
+@jit_inline
+def _exp(x):
+    """fdlibm's exp (:func:`crawlerlib.elementary.fast_exp`), 0 below :data:`EXP_FLOOR`."""
+    if x < EXP_FLOOR:
+        return 0.0
+    return fast_exp(x)
 
 
 @jit_inline
 def matern52_of_distance(r, variance):
     """σ² (1 + √5 r + 5r²/3) exp(−√5 r), the Matérn-5/2 covariance at scaled distance r."""
-    return variance * (1.0 + SQRT5 * r + 5.0 * (r * r) / 3.0) * fast_exp(-SQRT5 * r)
+    return variance * (1.0 + SQRT5 * r + 5.0 * (r * r) / 3.0) * _exp(-SQRT5 * r)
 
 
 @jit_inline
@@ -171,7 +183,7 @@ def neg_log_likelihood(X, z, theta, grad):
     for i in range(n):
         for j in range(i + 1):
             r = math.sqrt(_scaled_squared_distance(X, i, X, j, length_scales))
-            decay = fast_exp(-SQRT5 * r)  # shared by k (matern52_of_distance's expression) and its derivative
+            decay = _exp(-SQRT5 * r)  # shared by k (matern52_of_distance's expression) and its derivative
             K[i, j] = K[j, i] = variance * (1.0 + SQRT5 * r + 5.0 * (r * r) / 3.0) * decay
             common[i, j] = variance * (5.0 / 3.0) * (1.0 + SQRT5 * r) * decay
     signal_diagonal = K[0, 0]
@@ -319,6 +331,17 @@ def _mills_ratio(x):
     return total
 
 
+@jit_inline
+def _density(z):
+    return _exp(-(z * z) / 2.0) / SQRT_2PI
+
+
+@numba.vectorize(["float64(float64)"], cache=CACHE, nopython=True)
+def normal_pdf(z):
+    """φ(z) = exp(−z²/2) / √(2π), the standard normal density, with fdlibm's exp."""
+    return _density(z)
+
+
 @numba.vectorize(["float64(float64)"], cache=CACHE, nopython=True)
 def normal_cdf(z):
     """Φ(z), the standard normal distribution function, from elementary operations and fdlibm's exp.
@@ -329,7 +352,7 @@ def normal_cdf(z):
     if z != z:
         return z
     x = abs(z)
-    tail = fast_exp(-0.5 * (x * x)) / SQRT_2PI * _mills_ratio(x)
+    tail = _density(x) * _mills_ratio(x)
     return tail if z < 0.0 else 1.0 - tail
 
 

@@ -3,7 +3,8 @@
 * :class:`GaussianProcess`: Matérn-5/2 kernel with one length scale per dimension (ARD), a signal
   variance and a noise variance, fitted by maximising the log marginal likelihood (analytic
   gradient, several restarts). Inputs live in the unit cube; outputs are standardised.
-* :func:`expected_improvement`: EI(x) = (μ − f⁺ − ξ) Φ(z) + σ φ(z), z = (μ − f⁺ − ξ)/σ, for maximisation.
+* :func:`expected_improvement`: EI(x) = (μ − f⁺ − ξ) Φ(z) + σ φ(z), z = (μ − f⁺ − ξ)/σ, for maximisation
+  (Φ and φ: :func:`normal_cdf` and :func:`normal_pdf`).
 * :func:`latin_hypercube`: n points, exactly one in each of the n strata of every dimension.
 * :func:`bayes_opt`: the loop. A Latin-hypercube start, then for each iteration: fit the GP, maximise
   EI over random candidates and local perturbations of the best points, evaluate. Dimensions that
@@ -21,12 +22,12 @@ arithmetic depends on the CPU (:mod:`._gp_numerics` holds the numerics, in a fix
 * the hyperparameters are fitted by a projected L-BFGS of our own (:func:`._gp_numerics.minimize_in_box`),
   not scipy's L-BFGS-B, whose Fortran code takes its inner products and vector updates from BLAS
   (``ddot``, ``daxpy``): its iterates, and so the optimum it stops at, depend on the BLAS kernel
-  (measured: on the likelihood of this module, computed in a fixed order, its optima still differ in
+  (measured: on the likelihood computed in a fixed order, its optima still differ in
   their last bits under OpenBLAS's Prescott, Nehalem and Sandybridge kernels from those under Haswell's).
   Both reach the same likelihoods here (tests/test_bayesopt.py);
-* Φ is :func:`._gp_numerics.normal_cdf`, from elementary operations and fdlibm's exp, instead of scipy's
-  ``ndtr``, which calls the platform's libm: EI only ranks the candidates, but a last-bit difference
-  can still reorder two of them;
+* Φ is :func:`normal_cdf`, from elementary operations and fdlibm's exp, instead of scipy's ``ndtr``,
+  which calls the platform's libm: EI only ranks the candidates, but a last-bit difference can still
+  reorder two of them;
 * the local candidates' Gaussian perturbations are Box-Muller draws (:func:`_normal_draws`) from the
   generator's uniform numbers, with fdlibm's log and cos: ``Generator.normal``'s ziggurat takes the
   platform's ``log1p`` for its tail draws and its ``exp`` for its rejection tests.
@@ -39,11 +40,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _seeding, _validate, elementary
-from ..elementary import fast_cos, fast_exp, fast_log
+from ..elementary import fast_cos, fast_log
 from ..progress import progress_bar
 from ._gp_numerics import (
     JITTER,
-    SQRT_2PI,
     backward_substitute,
     cholesky_into,
     forward_substitute,
@@ -52,6 +52,7 @@ from ._gp_numerics import (
     minimize_in_box,
     neg_log_likelihood,
     normal_cdf,
+    normal_pdf,
     posterior_into,
 )
 
@@ -136,11 +137,6 @@ class GaussianProcess:
         mean, var = np.empty(len(Xs)), np.empty(len(Xs))
         posterior_into(Xs, self.X, self.length_scales, self.variance, self._U, self._alpha, mean, var)
         return self.y_mean + self.y_std * mean, np.maximum(var, 1e-12) * (self.y_std * self.y_std)
-
-
-def normal_pdf(z):
-    """φ(z) = exp(−z²/2) / √(2π), the standard normal density (as scipy.stats writes it); Φ is :func:`normal_cdf`."""
-    return fast_exp(-np.square(z) / 2.0) / SQRT_2PI
 
 
 def expected_improvement(mean, variance, best: float, xi: float = 0.0):
