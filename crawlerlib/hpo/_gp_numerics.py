@@ -346,8 +346,9 @@ def normal_pdf(z):
 def normal_cdf(z):
     """Φ(z), the standard normal distribution function, from elementary operations and fdlibm's exp.
 
-    1 − Φ(x) = φ(x) R(x) for x = |z|, R the Mills ratio (relative error about 1e-15 in both tails,
-    as scipy's ``ndtr`` within a few units in the last place); 0 below z ≈ −38.5, where φ underflows.
+    1 − Φ(x) = φ(x) R(x) for x = |z|, R the Mills ratio. Against 60-digit decimals its relative error
+    is below 1.2e-15 for |z| < 5 and grows with z² (the rounding of z² in exp(−z²/2)) to 6e-14 near
+    z = −38, where scipy's ``ndtr`` errs by 3.5e-15 and 1.8e-13; 0 below z = −38.57 (:data:`EXP_FLOOR`).
     """
     if z != z:
         return z
