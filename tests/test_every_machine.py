@@ -31,6 +31,9 @@ WORKLOAD = Path(__file__).with_name("portability_workload.py")
 
 #: OpenBLAS kernels, each with the CPU flag it needs (a kernel the CPU cannot run would crash)
 OPENBLAS_KERNELS = {"Prescott": "pni", "Nehalem": "sse4_2", "Sandybridge": "avx", "Haswell": "avx2"}  # pni: SSE3
+#: the name OpenBLAS reports for a forced kernel: a build without DYNAMIC_OLDER (NumPy's wheels) runs its
+#: oldest SSE kernel, Katmai, for Prescott (measured: the same products, and threadpoolctl says Katmai)
+REPORTED_AS = {"Prescott": ("prescott", "katmai")}
 
 
 def _cpu_flags() -> set:
@@ -97,7 +100,8 @@ def test_every_result_is_the_same_under(name, settings):
     assert not _differences(default, other), f"under {name} these results differ: {_differences(default, other)}"
     # the emulations took: OpenBLAS reports the kernel, glibc's own exp moved, NumPy uses no SIMD target
     if "OPENBLAS_CORETYPE" in settings:
-        assert any(settings["OPENBLAS_CORETYPE"].lower() in b.lower() for b in other["machine"]["blas"]), other["machine"]
+        names = REPORTED_AS.get(settings["OPENBLAS_CORETYPE"], (settings["OPENBLAS_CORETYPE"].lower(),))
+        assert any(n in b.lower() for n in names for b in other["machine"]["blas"]), other["machine"]
     if "GLIBC_TUNABLES" in settings and "fma" in _cpu_flags():
         assert other["canaries"]["libm"] != default["canaries"]["libm"], "glibc's exp did not change: the emulation is void"
     if "NPY_DISABLE_CPU_FEATURES" in settings:
