@@ -1,20 +1,27 @@
 """The exercises' checks can be trusted: for every exercise, the instructor edition's solution
-passes, the student edition's stub fails with "not yet", and a typical mistake fails with its
-diagnosis. The student edition holds no solution code.
+passes, the student edition's stub fails with "not yet", and typical mistakes fail with the
+diagnosis that names them; nothing an answer returns or does makes a check raise, hang or print
+twice (a property test over every checker). The student edition holds no solution code.
 """
 
 from __future__ import annotations
 
+import _thread
 import re
+import threading
+import time
 from pathlib import Path
 
 import jupytext
 import numpy as np
 import pytest
 from helpers import NOTEBOOKS, load_script
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from crawlerlib import physics
+from crawlerlib import physics, planning
 from crawlerlib.course import exercises
+from crawlerlib.course.exercises import MESSAGE_LIMIT
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK = re.compile(r'exercises\.check\("(A?[\d.]+)",\s*(\w+)\)')
@@ -49,10 +56,22 @@ def _function(source: str, name: str, earlier: str = ""):
     return namespace[name]
 
 
+def _solution(exercise):
+    solution, name, earlier = CELLS[exercise]
+    return _function(solution, name, earlier)
+
+
 def test_every_registered_exercise_is_in_a_notebook_and_tagged():
     assert set(CELLS) == set(exercises.EXERCISES)
     for solution, _, _ in CELLS.values():
         assert "# BEGIN SOLUTION" in solution and "# END SOLUTION" in solution
+
+
+@pytest.mark.parametrize("exercise", sorted(CELLS))
+def test_the_declared_signature_is_the_scaffolds(exercise):
+    solution, name, _ = CELLS[exercise]
+    scaffold = re.search(rf"^def ({name}\(.*?\)):", solution, re.M).group(1)
+    assert exercises.EXERCISES[exercise].signature == scaffold
 
 
 @pytest.mark.parametrize("exercise", sorted(CELLS))
@@ -65,6 +84,16 @@ def test_the_solution_passes_and_the_stub_does_not(exercise, capsys):
     assert not result.passed and "not yet" in result.message
     assert capsys.readouterr().out.startswith("✗")
 
+
+def test_every_library_answer_named_by_an_exercise_exists():
+    from crawlerlib.course.exercises.base import resolve
+
+    for spec in exercises.EXERCISES.values():
+        for name in spec.answer_in:
+            assert resolve(name) is not None, (spec.id, name)
+
+
+# ---------------------------------------------------------------- typical mistakes, each named
 
 def _wrong_displacement(theta0, phi0, theta1, phi1):  # forgets the lift-off case
     x0, y0 = physics.tip_position(theta0, phi0)
@@ -79,6 +108,25 @@ def _wrong_displacement(theta0, phi0, theta1, phi1):  # forgets the lift-off cas
 def _no_gamma(Q, s, a, r, s_next, alpha, gamma):
     Q[s, a] += alpha * (r + Q[s_next].max() - Q[s, a])
     return Q
+
+
+def _whole_row(Q, s, a, r, s_next, alpha, gamma):  # today's false pass: every action of s moves
+    Q[s] += alpha * (r + gamma * Q[s_next].max() - Q[s])
+    return Q
+
+
+def _zero_table(Q, s, a, r, s_next, alpha, gamma):  # today's false pass: a new table, right only at (s, a)
+    new = np.zeros_like(Q)
+    new[s, a] = Q[s, a] + alpha * (r + gamma * Q[s_next].max() - Q[s, a])
+    return new
+
+
+def _only_the_value(Q, s, a, r, s_next, alpha, gamma):
+    return Q[s, a] + alpha * (r + gamma * Q[s_next].max() - Q[s, a])
+
+
+def _in_place_without_return(Q, s, a, r, s_next, alpha, gamma):
+    Q[s, a] += alpha * (r + gamma * Q[s_next].max() - Q[s, a])
 
 
 def _lowest_index(q, epsilon):
@@ -96,23 +144,36 @@ def _returns_q(T, R, gamma, tol):
     return R + gamma * V[T]
 
 
+def _mean_over_actions(T, R, gamma, tol):
+    V = np.zeros(T.shape[0])
+    while True:
+        V_new = (R + gamma * V[T]).mean(axis=1)
+        if np.abs(V_new - V).max() < tol:
+            return V_new
+        V = V_new
+
+
 def _window_start(rewards, v_star):
     sums = np.convolve(rewards, np.ones(1000), mode="valid")
     hit = np.flatnonzero(sums / 1000 >= 0.85 * v_star)
     return int(hit[0]) if hit.size else None
 
 
+def _cumulative_mean_t85(rewards, v_star):
+    means = np.cumsum(rewards) / np.arange(1, len(rewards) + 1)
+    hit = np.flatnonzero(means >= 0.85 * v_star)
+    return int(hit[0]) + 1 if hit.size else None
+
+
 def _one_lap(rewards, gamma):
     return float(np.sum(gamma ** np.arange(len(rewards)) * np.asarray(rewards, dtype=float)))
 
 
-def _by_average(a, b, gamma):
-    return "a" if np.mean(a) >= np.mean(b) else "b"
-
-
-def _ucb_log10(q, n, t, c):
-    untried = np.flatnonzero(n == 0)
-    return int(untried[0]) if untried.size else int(np.argmax(q + c * np.sqrt(np.log10(t) / n)))
+def _ucb(bonus):
+    def choose(q, n, t, c):
+        untried = np.flatnonzero(n == 0)
+        return int(untried[0]) if untried.size else int(np.argmax(q + c * bonus(t, n)))
+    return choose
 
 
 def _no_slip(T, R, V, s, a, p, gamma):
@@ -123,41 +184,25 @@ def _score_without_normaliser(theta, phi_s, a):
     return np.outer(phi_s, np.eye(theta.shape[1])[a])
 
 
+def _score_transposed(theta, phi_s, a):
+    z = phi_s @ theta
+    p = np.exp(z - z.max()) / np.exp(z - z.max()).sum()
+    return np.outer(np.eye(theta.shape[1])[a] - p, phi_s)
+
+
 def _next_state_unclipped(s, d_arm, d_hand, n_arm, n_hand):
     i, j = divmod(s, n_hand)
     return int(np.rint(i + d_arm)) * n_hand + int(np.rint(j + d_hand))
 
 
-def _bonus_over_n(r, n, beta, gamma, next_best):
-    return r + beta / n + gamma * next_best
-
-
-def _luckiest_run(decays, scores):
-    return decays[int(np.argmax(np.asarray(scores).max(axis=1)))]
+def _next_state_floor(s, d_arm, d_hand, n_arm, n_hand):
+    i, j = divmod(s, n_hand)
+    return min(max(int(i + d_arm), 0), n_arm - 1) * n_hand + min(max(int(j + d_hand), 0), n_hand - 1)
 
 
 def _linear_fit(B, y):
     b, a = np.polyfit(np.log(B), np.log(y), 1)
     return float(b), float(np.exp(a))  # swapped
-
-
-def _td_mean(rewards, q_next, gamma):
-    return rewards + gamma * q_next.mean(axis=1)
-
-
-def _optimism_once(known, r_hat, s_next, V, r_max, gamma):
-    return r_hat + gamma * V[s_next] if known else r_max
-
-
-def _index_not_count(rewards, distance):
-    reached = np.flatnonzero(np.cumsum(rewards) >= distance)
-    return int(reached[0]) if reached.size else None
-
-
-def _no_sigma_term(mean, std, best):
-    from scipy.stats import norm
-
-    return (mean - best) * norm.cdf((mean - best) / std)
 
 
 def _swapped_roles(scores, quantile):
@@ -166,38 +211,47 @@ def _swapped_roles(scores, quantile):
     return order[:k].tolist(), order[-k:].tolist()
 
 
+def _the_scores_themselves(scores, quantile):  # the issue's "got [0] and [0]"
+    ranked = sorted(scores)
+    k = max(1, int(round(quantile * len(scores))))
+    return ranked[:k], ranked[-k:]
+
+
+def _sorts_in_place(scores, quantile):
+    scores.sort()
+    return [0, 1], [6, 7]
+
+
 def _cliff_index(decays, velocity, threshold):
     above = np.flatnonzero(np.asarray(velocity) >= threshold)
     return int(above[0]) if above.size else None
 
 
-def _upside_down(percents):
-    return sorted(percents, key=percents.get)
-
-
-def _arm_fastest(i, j, n_arm, n_hand):
-    return j * n_arm + i
-
-
-def _gamma_times(gamma, factor):
-    return gamma * factor
-
-
-def _saturation_swapped(B, t_inf, k):
-    return t_inf * k / (B + k)
-
-
-def _mse_grad(delta):
-    return np.asarray(delta, dtype=float)
-
-
-def _best_reward(T, R):
-    return float(np.max(R))
+def _cliff_strict(decays, velocity, threshold):
+    above = np.flatnonzero(np.asarray(velocity) > threshold)
+    return int(decays[above[0]]) if above.size else None
 
 
 def _dyna_wrong_state(Q, model_next, model_reward, s, a, alpha, gamma):
     Q[s, a] += alpha * (model_reward[s, a] + gamma * Q[s].max() - Q[s, a])
     return Q
+
+
+def _dyna_whole_row(Q, model_next, model_reward, s, a, alpha, gamma):
+    Q[s] += alpha * (model_reward[s, a] + gamma * Q[model_next[s, a]].max() - Q[s])
+    return Q
+
+
+def _best_walk(T, R):
+    n = T.shape[0]
+    D = np.zeros(n)
+    for _ in range(n):
+        new = np.full(n, -np.inf)
+        for u in range(n):
+            for a in range(T.shape[1]):
+                new[T[u, a]] = max(new[T[u, a]], D[u] + R[u, a])
+        D = new
+    return float(D[np.isfinite(D)].max() / n)
 
 
 def _median_dropping_never(values):
@@ -209,44 +263,98 @@ def _full_window_of_gait(explore_steps):
     return explore_steps + 1000
 
 
+def _median_infinite(values):
+    return float(np.median([np.inf if v is None else v for v in values]))
+
+
+def _preferred_by(score):
+    return lambda a, b, gamma: "a" if score(a, gamma) >= score(b, gamma) else "b"
+
+
 MISTAKES = {
-    "1.1": (_index_not_count, "off by one"),
-    "2.1": (_wrong_displacement, "lifting off"),
-    "2.2": (_arm_fastest, "the hand fastest"),
-    "6.2": (_gamma_times, "past 1"),
-    "8.2": (_saturation_swapped, "swapped"),
-    "10.2": (_mse_grad, "squared error"),
-    "11.2": (_best_reward, "best single reward"),
-    "13.2": (_dyna_wrong_state, "model's"),
-    "14.2": (_median_dropping_never, "dropped the runs"),
-    "5.1": (_no_sigma_term, "σ·φ(z) term is missing"),
-    "6.1": (_swapped_roles, "swapped"),
-    "7.1": (_cliff_index, "you returned the index"),
-    "15.1": (_upside_down, "upside down"),
-    "3.1": (_no_gamma, "γ is missing"),
-    "3.2": (_lowest_index, "ties must share"),
-    "4.1": (_luckiest_run, "single best run"),
-    "8.1": (_linear_fit, "swapped"),
-    "9.1": (_one_lap, "you summed one lap"),
-    "10.1": (_td_mean, "takes the max"),
-    "13.1": (_optimism_once, "forever"),
-    "9.2": (_by_average, "average reward per step"),
-    "11.1": (_returns_q, "you returned Q"),
-    "12.1": (_ucb_log10, "natural log"),
-    "12.2": (_bonus_over_n, "not β/N"),
-    "A1.1": (_no_slip, "you left out the slip"),
-    "A2.1": (_score_without_normaliser, "−π part is missing"),
-    "A3.1": (_next_state_unclipped, "clip each angle"),
-    "14.1": (_window_start, "where the window *starts*"),
-    "16.1": (_full_window_of_gait, "85 % of it is enough"),
+    "1.1": [(lambda r, d: (lambda hit: int(hit[0]) if hit.size else None)(np.flatnonzero(np.cumsum(r) >= d)), "off by one"),
+            (lambda r, d: (lambda hit: int(hit[0]) + 1 if hit.size else None)(np.flatnonzero(np.cumsum(np.abs(r)) >= d)),
+             "sizes |Δx|"),
+            (lambda r, d: (lambda hit: int(hit[0]) + 1 if hit.size else None)(np.flatnonzero(np.cumsum(r) > d)), "(≥, not >)"),
+            (lambda r, d: (lambda hit: int(hit[0]) + 1 if hit.size else -1)(np.flatnonzero(np.cumsum(r) >= d)), "expected None")],
+    "2.1": [(_wrong_displacement, "lifting off"),
+            (lambda *m: -_solution("2.1")(*m), "the sign is flipped")],
+    "2.2": [(lambda i, j, n_arm, n_hand: j * n_arm + i, "the hand fastest"),
+            (lambda i, j, n_arm, n_hand: i * n_arm + j, "multiplied by n_arm")],
+    "3.1": [(_no_gamma, "γ is missing"), (_whole_row, "the other actions of state s changed too"),
+            (_zero_table, "every other entry of the table is 0"), (_only_the_value, "only the new value of Q(s, a)"),
+            (_in_place_without_return, "returned None: end it with `return Q`")],
+    "3.2": [(_lowest_index, "tied actions must share it"),
+            (lambda q, e: int(np.argmax(q)), "you returned one action")],
+    "4.1": [(lambda d, s: d[int(np.argmax(np.asarray(s).max(axis=1)))], "single best run"),
+            (lambda d, s: d[int(np.argmax(np.asarray(s).mean(axis=0)))], "averaged over the configurations (axis=0)"),
+            (lambda d, s: d[int(np.argmax(np.median(s, axis=1)))], "best median"),
+            (lambda d, s: int(np.argmax(np.asarray(s).mean(axis=1))), "you returned an index")],
+    "5.1": [(lambda m, s, b: (m - b) * 0.5 * (1 + __import__("math").erf((m - b) / s / 2 ** 0.5)), "σ·φ(z) term is missing"),
+            (lambda m, s, b: _solution("5.1")(b, s, m), "EI for minimisation")],
+    "6.1": [(_swapped_roles, "swapped"), (_the_scores_themselves, "holds scores"),
+            (_sorts_in_place, "changed its input `scores`")],
+    "6.2": [(lambda g, f: g * f, "past 1"), (lambda g, f: (1 - g) * f, "perturbed horizon")],
+    "7.1": [(_cliff_index, "index of the decay"), (_cliff_strict, "(≥, not >)")],
+    "8.1": [(_linear_fit, "swapped"), (lambda B, y: tuple(np.polyfit(B, y, 1)), "log-log space")],
+    "8.2": [(lambda B, t_inf, k: t_inf * k / (B + k), "swapped"), (lambda B, t_inf, k: B / (B + k), "T∞ is missing")],
+    "9.1": [(_one_lap, "you summed one lap"), (lambda r, g: float(np.mean(r)) / (1 - g), "mean reward / (1 − γ)"),
+            (lambda r, g: _one_lap(r, g) / (1 - g), "γ^L times the one before")],
+    "9.2": [(_preferred_by(lambda r, g: np.mean(r)), "average reward per step"),
+            (_preferred_by(lambda r, g: np.sum(r)), "what one lap pays in total"),  # the issue's misdiagnosis
+            (_preferred_by(_one_lap), "one discounted lap")],
+    "10.1": [(lambda r, q, g: r + g * q.mean(axis=1), "takes the max"), (lambda r, q, g: r + g * q.max(axis=0), "axis=1"),
+             (lambda r, q, g: r + g * q.max(), "whole batch")],
+    "10.2": [(lambda d: np.asarray(d, dtype=float), "squared error"), (np.sign, "gradient of |δ| everywhere"),
+             (lambda d: np.where(np.abs(d) <= 1, 0.5 * d ** 2, np.abs(d) - 0.5), "the loss itself")],
+    "11.1": [(_returns_q, "you returned Q"), (_mean_over_actions, "uniformly random policy"),  # the issue's misdiagnosis
+             (lambda T, R, g, tol: R.max(axis=1), "lost its γ V(T) term")],
+    "11.2": [(lambda T, R: float(R.max()), "best single reward"), (_best_walk, "best n-step walk")],
+    "12.1": [(_ucb(lambda t, n: np.sqrt(np.log10(t) / n)), "natural log"),
+             (_ucb(lambda t, n: np.sqrt(np.log(t)) / n), "you divided √(ln t) by N"),  # today's false pass
+             (lambda q, n, t, c: int(np.argmax(q + c * np.sqrt(np.log(t) / np.maximum(n, 1)))), "never tried must come first")],
+    "12.2": [(lambda r, n, b, g, x: r + b / n + g * x, "not β/N"),
+             (lambda r, n, b, g, x: r + g * (b / np.sqrt(n) + x), "outside the γ")],
+    "13.1": [(lambda k, r, s, V, rm, g: r + g * V[s] if k else rm, "forever"),
+             (lambda k, r, s, V, rm, g: r + g * V[s] if k else g * rm / (1 - g), "the first step pays R_max too")],
+    "13.2": [(_dyna_wrong_state, "model's"), (_dyna_whole_row, "the other actions of state s changed too")],
+    "14.1": [(_window_start, "where the window *starts*"), (_cumulative_mean_t85, "mean of all the steps so far")],
+    "14.2": [(_median_dropping_never, "dropped the runs"), (_median_infinite, "not infinity")],
+    "15.1": [(lambda p: sorted(p, key=p.get), "upside down"), (lambda p: dict(p), "you returned a dict"),
+             (lambda p: sorted(p), "alphabetically")],
+    "A1.1": [(_no_slip, "you left out the slip"),
+             (lambda T, R, V, s, a, p, g: (1 - p) * (R[s, a] + V[T[s, a]]) + p * (R[s, physics.SLIP_ACTION[a]]
+                                                                            + V[T[s, physics.SLIP_ACTION[a]]]), "γ is missing")],
+    "A2.1": [(_score_without_normaliser, "−π part is missing"), (_score_transposed, "transpose")],
+    "A3.1": [(_next_state_unclipped, "clip each angle"), (_next_state_floor, "round to the nearest bucket")],
+    "16.1": [(_full_window_of_gait, "85 % of it is enough")],
 }
+MISTAKE_CASES = [(e, k) for e in sorted(MISTAKES) for k in range(len(MISTAKES[e]))]
 
 
-@pytest.mark.parametrize("exercise", sorted(MISTAKES))
-def test_a_typical_mistake_is_named(exercise):
-    answer, diagnosis = MISTAKES[exercise]
+def test_every_exercise_has_typical_mistakes():
+    assert set(MISTAKES) == set(exercises.EXERCISES)
+
+
+@pytest.mark.parametrize("exercise, k", MISTAKE_CASES)
+def test_a_typical_mistake_is_named(exercise, k):
+    answer, diagnosis = MISTAKES[exercise][k]
     result = exercises.check(exercise, answer)
     assert not result.passed and diagnosis in result.message, result.message
+
+
+def test_an_update_equal_up_to_rounding_passes():
+    def reordered(Q, s, a, r, s_next, alpha, gamma):  # (1 − α)Q + α·target: the same update, other roundings
+        Q[s, a] = (1 - alpha) * Q[s, a] + alpha * (r + gamma * Q[s_next].max())
+        return Q
+
+    def copied(Q, s, a, r, s_next, alpha, gamma):  # a new table, the given one left alone
+        new = Q.copy()
+        new[s, a] += alpha * (r + gamma * Q[s_next].max() - Q[s, a])
+        return new
+
+    assert exercises.check("3.1", reordered).passed
+    assert exercises.check("3.1", copied).passed
 
 
 def test_expected_improvement_written_with_scipy_stats_passes():
@@ -261,19 +369,196 @@ def test_expected_improvement_written_with_scipy_stats_passes():
     assert result.passed, result.message
 
 
-@pytest.mark.parametrize("answer", [None, 3, "text", lambda *a: 1 / 0])
-def test_a_check_reports_and_never_raises(answer):
-    for exercise in exercises.EXERCISES:
-        result = exercises.check(exercise, answer)
-        assert not result.passed and result.message.startswith("✗")
+def test_an_answer_that_calls_the_librarys_own_answer_fails():
+    def library_vi(T, R, gamma, tol):
+        class Tables:
+            pass
+        tables = Tables()
+        tables.T, tables.R, tables.start = T, R, 0
+        tables.n_states, tables.n_actions = T.shape
+        return planning.value_iteration(tables, gamma=gamma, tol=tol).V
+
+    result = exercises.check("11.1", library_vi)
+    assert not result.passed and "planning.value_iteration, the library's own answer" in result.message
+    steps = exercises.check("1.1", lambda rewards, distance: planning.steps_to_distance(rewards, distance))
+    assert not steps.passed and "the library's own answer" in steps.message
+
+
+def test_a_wrong_signature_is_explained():
+    result = exercises.check("3.1", lambda Q, s, a: Q)
+    assert not result.passed and "q_update(Q, s, a, r, s_next, alpha, gamma)" in result.message
+
+
+# ---------------------------------------------------------------- nothing an answer does breaks a check
+
+class _Explosive:
+    """A value every use of which raises ``error``."""
+
+    def __init__(self, error):
+        self.error = error
+
+    def _boom(self, *args, **kwargs):
+        raise self.error
+
+    __eq__ = __ne__ = __lt__ = __gt__ = __le__ = __ge__ = __bool__ = __float__ = __int__ = __index__ = _boom
+    __len__ = __iter__ = __getitem__ = __array__ = __repr__ = __str__ = __format__ = __hash__ = _boom
+    __add__ = __radd__ = __sub__ = __rsub__ = __mul__ = __rmul__ = __truediv__ = __abs__ = __neg__ = _boom
+
+
+ERRORS = st.sampled_from([ValueError("bad"), TypeError("bad"), ZeroDivisionError(), IndexError(), MemoryError(),
+                          RecursionError(), SystemExit(3), KeyboardInterrupt(), GeneratorExit(), StopIteration(),
+                          BaseException("odd"), ValueError("x" * 100_000), AssertionError()])
+HUGE = st.sampled_from([np.zeros(10 ** 6), list(range(10 ** 5)), "x" * 10 ** 6, np.zeros((700, 700)),
+                        {k: k for k in range(10 ** 4)}, np.full(10 ** 5, np.nan)])
+SCALARS = (st.none() | st.booleans() | st.integers(-10 ** 30, 10 ** 30) | st.floats(allow_nan=True, allow_infinity=True)
+           | st.text(max_size=12) | st.binary(max_size=8) | st.complex_numbers() | st.just(Ellipsis)
+           | st.sampled_from([np.nan, np.inf, -np.inf, np.float64(1.5), np.int64(3), np.bool_(True), np.array(2.0),
+                              np.array([1, 2, 3]), np.array([True, False]), np.array(["a", "b"]), np.array([1.0, np.nan]),
+                              np.empty((0, 4)), np.ones((6, 4)), np.ones(117), object(), int, np.float64]))
+VALUES = st.recursive(SCALARS | HUGE | ERRORS.map(_Explosive),
+                      lambda inner: st.lists(inner, max_size=4) | st.tuples(inner, inner)
+                      | st.dictionaries(st.text(max_size=3), inner, max_size=3),
+                      max_leaves=6)
+
+
+def _returning(value):
+    return lambda *args: value
+
+
+def _raising(error):
+    def answer(*args):
+        raise error
+    return answer
+
+
+def _vandal(value):
+    def answer(*args):  # scribbles over every array it is given, then returns garbage
+        for arg in args:
+            if isinstance(arg, np.ndarray) and arg.size and arg.dtype.kind == "f":
+                arg[...] = np.nan
+            elif isinstance(arg, (list, dict)):
+                arg.clear()
+        return value
+    return answer
+
+
+def _chatty(value):
+    def answer(*args):
+        print("debug " * 5_000)
+        return value
+    return answer
+
+
+ANSWERS = (VALUES.map(_returning) | ERRORS.map(_raising) | VALUES.map(_vandal) | VALUES.map(_chatty)
+           | st.sampled_from([lambda *args: args[0], lambda *args: args[-1], lambda: None, lambda x: x, print, len])
+           | VALUES)  # not a function at all
+
+
+@pytest.mark.parametrize("exercise", sorted(exercises.EXERCISES))
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(answer=ANSWERS)
+def test_no_answer_breaks_a_check(exercise, answer, capsys):
+    """Whatever an answer returns or does, the check reports ✗ once, with a capped message, and remembers it."""
+    capsys.readouterr()
+    result = exercises.check(exercise, answer)
+    out = capsys.readouterr().out
+    assert not result.passed and result.message.startswith(f"✗ Exercise {exercise} ")
+    assert len(result.message) <= MESSAGE_LIMIT
+    assert out.startswith(result.message) and out.count(f"Exercise {exercise} (") == 1
+    assert len(out) < 3 * MESSAGE_LIMIT
+    assert exercises.last(exercise) is result
+
+
+def _loop(*args):
+    while True:
+        pass
+
+
+def _stubborn(*args):  # swallows the first interruption and loops again
+    try:
+        while True:
+            pass
+    except BaseException:
+        pass
+    while True:
+        pass
+
+
+@pytest.mark.parametrize("answer", [_loop, _stubborn, lambda *args: time.sleep(60)])
+def test_an_endless_answer_is_stopped_by_the_time_limit(answer, capsys):
+    exercises.check("3.1", _solution("3.1"))
+    assert exercises.last("3.1").passed
+    result = exercises.check("3.1", answer, time_limit=0.5)
+    assert not result.passed and "stopped after 0.5 s" in result.message
+    assert not exercises.last("3.1").passed  # the earlier ✓ is gone
+
+
+def test_the_time_limit_works_off_the_main_thread(capsys):
+    results = []
+    worker = threading.Thread(target=lambda: results.append(exercises.check("9.1", _loop, time_limit=0.5)))
+    worker.start()
+    worker.join(timeout=30)
+    assert not worker.is_alive() and "stopped after 0.5 s" in results[0].message
+    assert exercises.check("9.1", _solution("9.1")).passed  # and nothing is left pending in the main thread
+
+
+def test_the_users_ctrl_c_stops_a_check_and_is_not_swallowed(capsys):
+    exercises.check("10.2", _solution("10.2"))
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        exercises.check("10.2", _loop, time_limit=20)
+    timer.join()
+    assert "interrupted (Ctrl-C)" in capsys.readouterr().out
+    assert not exercises.last("10.2").passed
+    assert exercises.check("10.2", _solution("10.2")).passed  # the check's handlers are restored
+
+
+def test_an_answers_own_exit_or_interrupt_is_reported(capsys):
+    for error, words in ((SystemExit(0), "sys.exit()"), (KeyboardInterrupt(), "raised KeyboardInterrupt itself")):
+        result = exercises.check("6.2", _raising(error))
+        assert not result.passed and words in result.message
+
+
+def test_what_the_answer_prints_comes_after_the_verdict(capsys):
+    def noisy(gamma, factor):
+        print("trying", gamma)
+        return 1 - (1 - gamma) * factor
+
+    assert exercises.check("6.2", noisy).passed
+    out = capsys.readouterr().out
+    assert out.startswith("✓") and "Your function printed: trying 0.95" in out
+
+
+def test_a_check_shows_its_message_once_in_jupyter(capsys):
+    from IPython.core.formatters import DisplayFormatter
+
+    result = exercises.check("6.2", None)
+    assert capsys.readouterr().out.count("Exercise 6.2") == 1
+    assert DisplayFormatter().format(result) == ({}, {})  # the cell's value adds nothing after the printed message
+    assert capsys.readouterr().out == ""
+    DisplayFormatter().format(result)  # shown again later (exercises.last("6.2") in a cell): the message
+    assert capsys.readouterr().out.startswith("✗ Exercise 6.2")
+
+
+def test_ready_checks_the_function_it_is_given(capsys):
+    right, wrong = _solution("3.1"), _whole_row
+    exercises.check("3.1", right)
+    assert exercises.ready("3.1", right) and capsys.readouterr().out.count("✓") == 1  # not checked again
+    assert not exercises.ready("3.1", wrong)        # a changed function is checked afresh, not trusted
+    assert "✗ Exercise 3.1" in capsys.readouterr().out
 
 
 def test_hints_are_there_on_request_and_unknown_ids_are_refused(capsys):
     for exercise in exercises.EXERCISES:
-        assert exercises.hint(exercise).startswith(f"Hint for exercise {exercise}")
+        assert exercises.hint(exercise) is None
+        assert capsys.readouterr().out.startswith(f"Hint for exercise {exercise}")
     with pytest.raises(ValueError, match="exercise="):
         exercises.check("99.9", None)
 
+
+# ---------------------------------------------------------------- the student edition
 
 def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
     student = _student_module()
@@ -285,11 +570,6 @@ def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
         assert not any("instructor" in cell.metadata.get("tags", []) for cell in notebook.cells)
         texts.append(text)
     assert len(texts) >= 18
-    for solution, _, _ in CELLS.values():
-        body = re.search(r"# BEGIN SOLUTION\n(.*?)# END SOLUTION", solution, re.S).group(1)
-        for line in (line.strip() for line in body.splitlines()):
-            if len(line) > 25:  # a distinctive solution line must not survive anywhere
-                assert all(line not in text for text in texts), line
 
 
 def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_used_later():

@@ -4,29 +4,50 @@ wrong, names the likely mistake.
 In a notebook::
 
     from crawlerlib.course import exercises
-    exercises.check("3.1", q_update)     # prints ✓ … or ✗ … with a diagnosis; never raises
+    exercises.check("3.1", q_update)     # prints ✓ … or ✗ … with a diagnosis, once; never raises
     exercises.hint("3.1")                 # a hint, only when asked for
+    exercises.ready("3.1", q_update)      # True if q_update passes (checking it if it was not checked)
 
 Each checker computes the ground truth independently of the student's code (the library, dynamic
-programming, or a closed form) on its own test cases, and tries the answer on them. The first line
-printed starts with ``✓`` when every case is right and with ``✗`` otherwise. An unfinished answer
-(a function still returning ``None``, the student edition's stub) reports "not yet"; an answer
-that raises reports the exception. :func:`last` returns the latest result of an exercise, which the
-instructor edition asserts.
+programming, or a closed form) on its own test cases, tries the answer on them, and compares the
+whole of what it returns (its type, its shape, every value) and what it did to its inputs. The first
+line printed starts with ``✓`` when every case is right and with ``✗`` otherwise. An unfinished
+answer (a function still returning ``None``, the student edition's stub) reports "not yet".
+
+A check never raises for anything the answer does: an exception of any kind (``SystemExit`` and
+``KeyboardInterrupt`` included), a value of any type, NaN, a huge array, or an endless loop, which
+the time limit (:data:`TIME_LIMIT`) stops. The user's own Ctrl-C stops a check too: it is reported,
+and then stops the notebook as an interrupt does. Output the answer prints is shown after the
+verdict, capped like the message.
+
+:func:`last` returns the latest result of an exercise, which the instructor edition asserts; a
+failed or interrupted check replaces an earlier ✓ (``last(id).passed`` is then False).
 
 Each act's exercises are in a module of their own (``act03``, …, ``a1``), each checker beside its
-title and hint; :data:`EXERCISES` gathers them by id, in the order of the acts.
+title, hint and signature; :data:`EXERCISES` gathers them by id, in the order of the acts.
 """
 
 from __future__ import annotations
 
+import contextlib
+import warnings
+
 from . import a1, a2, a3, act01, act02, act03, act04, act05, act06, act07, act08, act09, act10, act11, act12, act13, act14, act15, act16
-from .base import Exercise, Result, Wrong
+from .base import Exercise, Result, Wrong, checking, show
+from .guard import CappedText, Interrupted, TimeUp, limits
 
 _BY_ACT = (act01, act02, act03, act04, act05, act06, act07, act08, act09, act10, act11, act12, act13, act14, act15, act16, a1, a2, a3)
 
 #: every exercise by id, in the order of the acts
 EXERCISES = {e.id: e for module in _BY_ACT for e in module.EXERCISES}
+
+#: seconds a check may run. Every check of a correct answer takes well under a second, a plain-Python
+#: one written loop by loop included (the slowest measured, value iteration state by state in 11.1,
+#: about 0.5 s); ten seconds leaves room for a slow machine and a slow answer, and tells a student
+#: whose function never returns what happened before they would reach for the Interrupt button.
+TIME_LIMIT = 10.0
+#: characters of a message, and of the output an answer printed, shown at most
+MESSAGE_LIMIT = 600
 
 _last: dict = {}
 
@@ -42,24 +63,65 @@ def _get(exercise: str) -> Exercise:
     return EXERCISES[exercise]
 
 
-def check(exercise: str, answer) -> Result:
-    """Check ``answer`` for ``exercise`` (an id of :data:`EXERCISES`); print and return the result."""
+def _cap(text: str, limit: int = MESSAGE_LIMIT) -> str:
+    return text if len(text) <= limit else text[:limit - 1] + "…"
+
+
+def _judge(spec: Exercise, answer, time_limit: float) -> tuple[bool, str, list[str]]:
+    """(passed, diagnosis, notes) of one check, the notes being what the answer printed and, for a failed
+    check, the first warning it raised; raises only the user's Ctrl-C."""
+    printed = CappedText(MESSAGE_LIMIT)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            with limits(time_limit), checking(spec), contextlib.redirect_stdout(printed), \
+                    contextlib.redirect_stderr(printed):
+                passed, diagnosis = spec.checker(answer)
+        except Wrong as wrong:
+            passed, diagnosis = False, str(wrong)
+        except TimeUp:
+            passed, diagnosis = False, (f"stopped after {time_limit:g} s: your function did not return (an endless "
+                                        "loop? a while loop whose condition never changes?)")
+        except Interrupted:
+            raise
+        except BaseException as error:  # what the answer returned broke the check's own comparison
+            passed, diagnosis = False, (f"the check could not read what your function returned "
+                                        f"({type(error).__name__}: {show(str(error), 120)})")
+    notes = []
+    if printed.getvalue().strip():
+        more = f" … ({printed.dropped:,} more characters)" if printed.dropped else ""
+        notes.append(f"Your function printed: {_cap(' '.join(printed.getvalue().split()), 300)}{more}")
+    if not passed and caught:
+        notes.append(f"It warned: {caught[0].category.__name__}: {_cap(' '.join(str(caught[0].message).split()), 150)}")
+    return bool(passed), str(diagnosis), notes
+
+
+def check(exercise: str, answer, *, time_limit: float = TIME_LIMIT) -> Result:
+    """Check ``answer`` for ``exercise`` (an id of :data:`EXERCISES`); print the result once and return it.
+
+    Never raises for what the answer does. The user's Ctrl-C is reported (the exercise's :func:`last`
+    is then a ✗) and raised again, so that it stops the notebook as an interrupt does.
+    """
     spec = _get(exercise)
     try:
-        passed, diagnosis = spec.checker(answer)
-    except Wrong as wrong:
-        passed, diagnosis = False, str(wrong)
-    result = Result(exercise, passed, f"{'✓' if passed else '✗'} Exercise {exercise} ({spec.title}): {diagnosis}")
+        passed, diagnosis, notes = _judge(spec, answer, time_limit)
+    except Interrupted:
+        result = Result(exercise, False, f"✗ Exercise {exercise} ({spec.title}): interrupted (Ctrl-C); not checked",
+                        answer)
+        _last[exercise] = result
+        print(result.message)
+        raise
+    result = Result(exercise, passed, _cap(f"{'✓' if passed else '✗'} Exercise {exercise} ({spec.title}): {diagnosis}"),
+                    answer)
     _last[exercise] = result
-    print(result.message)
+    print("\n  ".join([result.message] + notes))
+    result._printed[0] = True
     return result
 
 
-def hint(exercise: str) -> str:
-    """Print and return the hint of ``exercise``."""
-    text = f"Hint for exercise {exercise}: {_get(exercise).hint}"
-    print(text)
-    return text
+def hint(exercise: str) -> None:
+    """Print the hint of ``exercise``."""
+    print(f"Hint for exercise {exercise}: {_get(exercise).hint}")
 
 
 def last(exercise: str) -> Result | None:
@@ -67,4 +129,14 @@ def last(exercise: str) -> Result | None:
     return _last.get(exercise)
 
 
-__all__ = ["EXERCISES", "Exercise", "Result", "check", "hint", "last", "of_act"]
+def ready(exercise: str, answer) -> bool:
+    """Whether ``answer`` passes ``exercise``: the latest check's verdict if it checked this very function,
+    otherwise a new check (printed). A cell that runs the student's function calls this, so that it does
+    not depend on the check cell having run, nor trust a ✓ earned by an earlier version of the function."""
+    result = _last.get(exercise)
+    if result is None or result.answer is not answer:
+        result = check(exercise, answer)
+    return result.passed
+
+
+__all__ = ["EXERCISES", "TIME_LIMIT", "Exercise", "Result", "check", "hint", "last", "of_act", "ready"]

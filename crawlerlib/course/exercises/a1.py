@@ -6,10 +6,11 @@ import numpy as np
 
 from ... import physics
 from ...mdp import CrawlerMDP
-from .base import call, close, exercise
+from .base import call, close, exercise, real
 
 
-@exercise("A1.1", "the backup of a slippery move",
+@exercise("A1.1", "the backup of a slippery move", signature="slippery_backup(T, R, V, s, a, p, gamma)",
+          answer_in=("planning.stochastic._backup",),
           hint="Two outcomes: the move a itself with probability 1 − p, and physics.SLIP_ACTION[a] with probability p. "
                "Each contributes its reward plus γ times the value of the state it leads to.")
 def slippery_backup(answer):
@@ -21,7 +22,7 @@ def slippery_backup(answer):
         s, a = int(rng.integers(mdp.n_states)), int(rng.integers(4))
         slipped = physics.SLIP_ACTION[a]
         truth = (1 - p) * (mdp.R[s, a] + gamma * V[mdp.T[s, a]]) + p * (mdp.R[s, slipped] + gamma * V[mdp.T[s, slipped]])
-        got = call(answer, mdp.T, mdp.R, V, s, a, p, gamma)
+        got = real(call(answer, mdp.T.copy(), mdp.R.copy(), V.copy(), s, a, p, gamma), "the backup, a number")
         if close(got, truth):
             continue
         if close(got, mdp.R[s, a] + gamma * V[mdp.T[s, a]]):
@@ -31,7 +32,12 @@ def slippery_backup(answer):
         inverse = physics.INVERSE_ACTION[a]
         if close(got, (1 - p) * (mdp.R[s, a] + gamma * V[mdp.T[s, a]]) + p * (mdp.R[s, inverse] + gamma * V[mdp.T[s, inverse]])):
             return False, "a slip is not the opposite move: it is the next of arm up → hand up → arm down → hand down"
-        return False, f"(s, a) = ({s}, {a}), p = {p:.2f}: expected {truth:.4f}, got {float(got):.4f}"
+        if close(got, (1 - p) * (mdp.R[s, a] + V[mdp.T[s, a]]) + p * (mdp.R[s, slipped] + V[mdp.T[s, slipped]])):
+            return False, "γ is missing: each outcome is worth its reward plus γ times the value of where it leads"
+        if close(got, (1 - p) * mdp.R[s, a] + p * mdp.R[s, slipped] + gamma * V[mdp.T[s, a]]):
+            return False, ("the slip changes where the move leads too: the slipped outcome continues from "
+                           "T[s, slipped], not T[s, a]")
+        return False, f"(s, a) = ({s}, {a}), p = {p:.2f}: expected {truth:.4f}, got {got:.4f}"
     return True, "the backup of a slippery move, (1 − p)·[r + γV(s′)] + p·[r̃ + γV(s̃′)], is right on 12 cases"
 
 

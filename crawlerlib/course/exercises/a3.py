@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import call, exercise
+from .base import call, exercise, whole
 
 
-@exercise("A3.1", "a model's prediction as a table entry",
-          hint="divmod(s, n_hand) gives (arm, hand). Add each predicted change, round with np.rint, clip to [0, n − 1], "
-               "and return arm · n_hand + hand.")
+@exercise("A3.1", "a model's prediction as a table entry", signature="predicted_next_state(s, d_arm, d_hand, n_arm, n_hand)",
+          answer_in=("agents.world_model.WorldModel.tables",),
+          forms=("np.clip(np.rint(arm + d_arm), 0, n_arm - 1)",),
+          hint="Undo the state index first: which arm and hand buckets does s stand for? Then move each by its "
+               "predicted change to the nearest bucket, keep it on the grid, and index the result again.")
 def predicted_next_state(answer):
     rng = np.random.default_rng(23)
     cases = [(0, -0.8, -0.9), (6 * 7 - 1, 0.9, 0.7)]  # corners pushed outwards: the clip matters
@@ -20,11 +22,7 @@ def predicted_next_state(answer):
         i, j = divmod(s, n_hand)
         i2, j2 = min(max(int(np.rint(i + d_arm)), 0), n_arm - 1), min(max(int(np.rint(j + d_hand)), 0), n_hand - 1)
         truth = i2 * n_hand + j2
-        got = call(answer, s, d_arm, d_hand, n_arm, n_hand)
-        try:
-            got = int(got)
-        except (TypeError, ValueError):
-            return False, f"expected a state index (an int), got {got!r}"
+        got = whole(call(answer, s, d_arm, d_hand, n_arm, n_hand), "a state index (an int)")
         if got == truth:
             continue
         raw_i, raw_j = int(np.rint(i + d_arm)), int(np.rint(j + d_hand))
@@ -32,9 +30,13 @@ def predicted_next_state(answer):
             return False, (f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): a joint cannot go past its last bucket; "
                            "clip each angle to its range before combining them")
         if got == int(np.clip(np.floor(i + d_arm), 0, n_arm - 1)) * n_hand + int(np.clip(np.floor(j + d_hand), 0, n_hand - 1)):
-            return False, f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): round to the nearest bucket, do not truncate"
+            return False, (f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): round to the nearest bucket (np.rint), do not "
+                           "truncate (int() and floor cut the fraction off)")
         if got == i2 * n_arm + j2 or got == j2 * n_arm + i2:
             return False, "the state index is arm · n_hand + hand (the hand varies fastest)"
+        k, m = divmod(s, n_arm)
+        if got == min(max(int(np.rint(k + d_arm)), 0), n_arm - 1) * n_hand + min(max(int(np.rint(m + d_hand)), 0), n_hand - 1):
+            return False, "s = arm · n_hand + hand, so divmod(s, n_hand) gives (arm, hand), not divmod(s, n_arm)"
         return False, f"s = {s}, Δ = ({d_arm:.2f}, {d_hand:.2f}): expected state {truth}, got {got}"
     return True, "the predicted next state (rounded, clipped, re-indexed) is right on 32 cases, corners included"
 

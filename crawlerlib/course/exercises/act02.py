@@ -6,7 +6,7 @@ import numpy as np
 
 from ... import physics
 from ...mdp import CrawlerMDP
-from .base import call, close, exercise
+from .base import call, close, exercise, matching, real, whole
 
 
 def _moves(n: int = 400, seed: int = 2):
@@ -16,7 +16,8 @@ def _moves(n: int = 400, seed: int = 2):
     return th[:, 0], ph[:, 0], th[:, 1], ph[:, 1]
 
 
-@exercise("2.1", "the four cases of the displacement",
+@exercise("2.1", "the four cases of the displacement", signature="my_displacement(theta0, phi0, theta1, phi1)",
+          answer_in=("physics.displacement",),
           hint="Compute the tip before and after with physics.tip_position, then d = √(x² + y²). Decide the case from "
                "the signs of y0 and y1 as in the table of section 1; the crossing point x_c comes from the end that is "
                "in the air.")
@@ -29,35 +30,42 @@ def displacement(answer):
              "coming down (y1 < 0, y0 > 0)": (y1 < 0) & (y0 > 0),
              "in the air throughout (y1 ≥ 0, y0 ≥ 0)": (y1 >= 0) & (y0 >= 0),
              "lifting off (y1 ≥ 0, y0 < 0)": (y1 >= 0) & (y0 < 0)}
-    wrong = []
-    for k in range(len(th0)):
-        got = call(answer, float(th0[k]), float(ph0[k]), float(th1[k]), float(ph1[k]))
-        if not close(got, truth[k], 1e-7):
-            wrong.append(k)
-    if not wrong:
+    answers = np.array([real(call(answer, float(th0[k]), float(ph0[k]), float(th1[k]), float(ph1[k])), "Δ, a number")
+                        for k in range(len(th0))])
+    wrong = np.flatnonzero(~np.isclose(answers, truth, rtol=0, atol=1e-7))
+    if not wrong.size:
         return True, f"all {len(th0)} moves, across the four cases, give the right Δ"
     bad_cases = [name for name, mask in cases.items() if mask[wrong].any()]
     k = wrong[0]
-    got = float(call(answer, float(th0[k]), float(ph0[k]), float(th1[k]), float(ph1[k])))
+    got = answers[k]
     sign = " (the sign is flipped: Δ is d0 − d1 when the tip pushes back)" if close(got, -truth[k], 1e-7) else ""
     return False, (f"{len(wrong)} of {len(th0)} moves are wrong, in the case(s): {'; '.join(bad_cases)}. "
                    f"For example θ0={th0[k]:.3f}, φ0={ph0[k]:.3f} → θ1={th1[k]:.3f}, φ1={ph1[k]:.3f}: "
                    f"expected {truth[k]:.4f}, got {got:.4f}{sign}")
 
-@exercise("2.2", "the state index",
-          hint="The arm bucket i changes slowest: each i covers n_hand consecutive states.")
+@exercise("2.2", "the state index", signature="encode(i, j, n_arm, n_hand)", answer_in=("mdp.CrawlerMDP.encode",),
+          hint="Count the states in order: all the hand buckets of arm bucket 0 first, then those of arm bucket 1, "
+               "and so on. How many states come before arm bucket i?")
 def encode(answer):
-    for n_arm, n_hand in ((36, 52), (9, 13), (5, 3)):
-        mdp = CrawlerMDP(n_arm, n_hand)
-        for i, j in ((0, 0), (n_arm - 1, n_hand - 1), (n_arm // 2, n_hand // 2), (1, 2 % n_hand)):
-            truth = mdp.encode(i, j)
-            got = call(answer, i, j, n_arm, n_hand)
-            if got == truth:
-                continue
-            if got == j * n_arm + i:
-                return False, f"({i}, {j}) on {n_arm} × {n_hand}: you ran the arm fastest; the spec runs the hand fastest, s = i·n_hand + j"
-            return False, f"({i}, {j}) on {n_arm} × {n_hand}: expected state {truth}, got {got}"
-    return True, "s = i·n_hand + j right at both resolutions and the corners"
+    cases = [(i, j, n_arm, n_hand) for n_arm, n_hand in ((36, 52), (9, 13), (5, 3))
+             for i, j in ((0, 0), (n_arm - 1, n_hand - 1), (n_arm // 2, n_hand // 2), (1, 2 % n_hand), (n_arm - 1, 0))]
+    answers = [whole(call(answer, *case), "a state index (an int)") for case in cases]
+    truth = [CrawlerMDP(n_arm, n_hand).encode(i, j) for i, j, n_arm, n_hand in cases]
+    if answers == truth:
+        return True, "the state index is right at three resolutions, corners included"
+    variants = {
+        "you ran the arm fastest; the course runs the hand fastest (each arm bucket covers n_hand consecutive states)":
+            [j * n_arm + i for i, j, n_arm, n_hand in cases],
+        "you multiplied by n_arm: each arm bucket covers n_hand states, one per hand bucket":
+            [i * n_arm + j for i, j, n_arm, n_hand in cases],
+        "states count from 0: the first state, arm bucket 0 and hand bucket 0, is state 0":
+            [t + 1 for t in truth],
+    }
+    likely = matching(answers, variants, lambda a, b: a == b)
+    k = next(k for k, (got, want) in enumerate(zip(answers, truth)) if got != want)
+    i, j, n_arm, n_hand = cases[k]
+    return False, (f"{likely + ': ' if likely else ''}({i}, {j}) on {n_arm} × {n_hand}: expected state {truth[k]}, "
+                   f"got {answers[k]}")
 
 
 EXERCISES = (displacement, encode)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import call, close, exercise
+from .base import Wrong, array, call, close, exercise, kind, matching, show
 
 
 def _update_cases():
@@ -15,50 +15,120 @@ def _update_cases():
             float(rng.uniform(0.1, 1)), float(rng.uniform(0.5, 0.99))
 
 
-@exercise("3.1", "the Q-learning update",
-          hint="The target is r + γ · max over a' of Q[s_next, a']. Move Q[s, a] a fraction α of the way towards it, "
-               "and return the table.")
+def judge_table_update(got, Q, given, s, a, truth, guesses: dict, what: str = "the update") -> str | None:
+    """Why ``got``, the table an answer returned after updating the pair (s, a) of the table ``Q``, is
+    wrong, or None if it is right. ``given`` is the table the answer received, after the call (it may
+    have been updated in place, or left alone); ``truth`` is the right new Q(s, a); ``guesses`` maps a
+    likely mistake to the Q(s, a) it would give."""
+    if not isinstance(got, np.ndarray) and not isinstance(got, (list, tuple)):
+        try:
+            value = float(got)
+        except BaseException:
+            value = None
+        if value is not None and close(value, truth):
+            return (f"you returned only the new value of Q(s, a) ({show(got)}); return the whole table with Q[s, a] "
+                    "updated (the loop replaces its table by what you return)")
+    if np.shape(got) == Q.shape[1:] and close(got, Q[s] + (np.arange(Q.shape[1]) == a) * (truth - Q[s, a])):
+        return "you returned the row Q[s] only; return the whole table, with Q[s, a] updated"
+    got = array(got, Q.shape, "the Q-table")
+    expected = Q.copy()
+    expected[s, a] = truth
+    if not (close(given, Q, 0) or close(given, got, 0)):
+        return ("you changed the table you were given and returned a different one: update Q[s, a] in place and "
+                "return Q, or return an updated copy and leave Q alone")
+    if not close(got[s, a], truth):
+        diagnosis = next((name for name, v in guesses.items() if close(got[s, a], v)), None)
+        return (f"Q(s, a) after {what} should be {truth:.4f}, got {got[s, a]:.4f}" + (f": {diagnosis}" if diagnosis else ""))
+    others = np.ones(Q.shape, dtype=bool)
+    others[s, a] = False
+    if close(got[others], expected[others]):
+        return None
+    if np.all(got[others] == 0) and not np.all(Q[others] == 0):
+        return ("Q[s, a] is right, but every other entry of the table is 0: you built a new table (np.zeros) "
+                "instead of updating the one you were given")
+    row = np.zeros(Q.shape, dtype=bool)
+    row[s] = True
+    if close(got[~row], expected[~row]):
+        return (f"Q[s, a] is right, but the other actions of state s changed too (Q[{s}] was "
+                f"{np.round(Q[s], 3).tolist()}, now {np.round(got[s], 3).tolist()}): only the pair (s, a) that was tried "
+                "is updated")
+    i, j = np.argwhere(others & ~np.isclose(got, expected, rtol=0, atol=1e-9))[0]
+    return (f"Q[s, a] is right, but other entries changed too (Q[{i}, {j}] was {Q[i, j]:.4f}, now {got[i, j]:.4f}): "
+            "only the pair (s, a) that was tried is updated")
+
+
+@exercise("3.1", "the Q-learning update", signature="q_update(Q, s, a, r, s_next, alpha, gamma)",
+          hint="The target is what this step paid plus the discounted value of the best action from where it led. "
+               "Move Q[s, a] a fraction α of the way towards it, leave every other entry alone, and return the table.")
 def q_update(answer):
     for Q, s, a, r, s2, alpha, gamma in _update_cases():
         truth = Q[s, a] + alpha * (r + gamma * Q[s2].max() - Q[s, a])
-        got = call(answer, Q.copy(), s, a, r, s2, alpha, gamma)
-        got = np.asarray(got, dtype=float)
-        value = float(got[s, a]) if got.ndim == 2 else float(got)
-        if close(value, truth):
-            continue
+        given = Q.copy()
+        got = call(answer, given, s, a, r, s2, alpha, gamma, may_change=("Q",))
         guesses = {"γ is missing from the target": Q[s, a] + alpha * (r + Q[s2].max() - Q[s, a]),
                    "the target uses Q(s', a) instead of max over a' of Q(s', a')": Q[s, a] + alpha * (r + gamma * Q[s2, a] - Q[s, a]),
                    "α is missing: the entry jumps to the target": r + gamma * Q[s2].max(),
                    "the error has its sign flipped": Q[s, a] - alpha * (r + gamma * Q[s2].max() - Q[s, a]),
                    "the target uses max over a' of Q(s, a'), the current state instead of the next":
-                       Q[s, a] + alpha * (r + gamma * Q[s].max() - Q[s, a])}
-        diagnosis = next((name for name, v in guesses.items() if close(value, v)), None)
-        return False, (f"Q(s, a) after the update should be {truth:.4f}, got {value:.4f}"
-                       + (f": {diagnosis}" if diagnosis else ""))
-    return True, "the update matches Q ← Q + α (r + γ max Q(s′, ·) − Q) on 20 random cases"
+                       Q[s, a] + alpha * (r + gamma * Q[s].max() - Q[s, a]),
+                   "the target uses the largest entry of the whole table, not of the next state's row":
+                       Q[s, a] + alpha * (r + gamma * Q.max() - Q[s, a]),
+                   "the target lost γ·max Q(s′, ·), the value of what follows": Q[s, a] + alpha * (r - Q[s, a]),
+                   "the update is left out: Q(s, a) did not change": Q[s, a]}
+        wrong = judge_table_update(got, Q, given, s, a, truth, guesses)
+        if wrong:
+            return False, wrong
+    return True, "the update matches Q ← Q + α (r + γ max Q(s′, ·) − Q) on 20 random tables, every other entry unchanged"
 
 
-@exercise("3.2", "ε-greedy probabilities with random ties",
-          hint="Every action gets ε/n. The remaining 1 − ε is shared equally by the actions whose Q equals the maximum.")
+@exercise("3.2", "ε-greedy probabilities with random ties", signature="epsilon_greedy_probabilities(q, epsilon)",
+          answer_in=("widgets.policies.epsilon_greedy_probabilities",),
+          hint="Two ways to pick an action: at random with probability ε (every action equally likely), or greedily "
+               "with probability 1 − ε. If several actions tie for the best, the greedy pick is one of them at random.")
 def epsilon_greedy(answer):
     cases = [(np.array([1.0, 2.0, 0.5, 2.0]), 0.1), (np.array([0.0, 0.0, 0.0, 0.0]), 0.3),
-             (np.array([3.0, 1.0, 2.0]), 0.0), (np.array([1.0, 5.0, 5.0, 5.0, -1.0]), 0.5), (np.array([2.0, 1.0]), 1.0)]
+             (np.array([3.0, 1.0, 2.0]), 0.0), (np.array([1.0, 5.0, 5.0, 5.0, -1.0]), 0.5), (np.array([2.0, 1.0]), 1.0),
+             (np.array([0.2, 0.9, 0.4, 0.1]), 0.2)]
+    answers, truths = [], []
     for q, eps in cases:
+        got = call(answer, q.copy(), eps)
+        if isinstance(got, (int, np.integer)) and not isinstance(got, bool):
+            raise Wrong(f"you returned one action ({got}); return the probability of every action, an array like q")
+        answers.append(array(got, q.shape, "one probability per action"))
         greedy = q == q.max()
-        truth = eps / q.size + (1 - eps) * greedy / greedy.sum()
-        got = np.asarray(call(answer, q.copy(), eps), dtype=float)
-        if got.shape != q.shape:
-            return False, f"expected one probability per action, shape {q.shape}; got shape {got.shape}"
-        if close(got, truth):
+        truths.append(eps / q.size + (1 - eps) * greedy / greedy.sum())
+    if all(close(g, t) for g, t in zip(answers, truths)):
+        return True, "ε-greedy probabilities right on 6 cases, ties included"
+
+    def lowest(q, eps):
+        return eps / q.size + (1 - eps) * (np.arange(q.size) == np.argmax(q))
+
+    def others(q, eps):  # ε over the non-greedy actions only
+        greedy = q == q.max()
+        rest = (~greedy).sum()
+        return np.where(greedy, (1 - eps) / greedy.sum() if rest else 1 / q.size, eps / rest if rest else 0.0)
+
+    def no_exploration_share(q, eps):  # the greedy actions get 1 − ε and nothing else
+        greedy = q == q.max()
+        return np.where(greedy, (1 - eps) / greedy.sum(), eps / q.size)
+
+    variants = {"the greedy mass goes to the lowest index only: tied actions must share it (the course's agents "
+                "break ties uniformly at random)": [lowest(q, e) for q, e in cases],
+                "the exploring share ε must be spread over every action, the greedy ones included (ε/n each)":
+                    [others(q, e) for q, e in cases],
+                "a greedy action also gets its ε/n from exploring: it is chosen when exploring picks it too":
+                    [no_exploration_share(q, e) for q, e in cases]}
+    likely = matching(answers, variants)
+    for (q, eps), got, want in zip(cases, answers, truths):
+        if close(got, want):
             continue
-        lowest = eps / q.size + (1 - eps) * (np.arange(q.size) == np.argmax(q))
-        if close(got, lowest):
-            return False, (f"for q = {q.tolist()} the greedy mass goes to the lowest index only: ties must share it "
-                           "(the course's agents break ties uniformly at random)")
+        if likely:
+            return False, f"for q = {q.tolist()}, ε = {eps}: {likely}"
         if not np.isclose(got.sum(), 1.0):
             return False, f"for q = {q.tolist()}, ε = {eps} the probabilities sum to {got.sum():.3f}, not 1"
-        return False, f"for q = {q.tolist()}, ε = {eps}: expected {np.round(truth, 3).tolist()}, got {np.round(got, 3).tolist()}"
-    return True, "ε-greedy probabilities right on 5 cases, ties included"
+        return False, (f"for q = {q.tolist()}, ε = {eps}: expected {np.round(want, 3).tolist()}, "
+                       f"got {np.round(got, 3).tolist()}")
+    raise Wrong(f"unexpected answer: {kind(answers)}")
 
 
 EXERCISES = (q_update, epsilon_greedy)

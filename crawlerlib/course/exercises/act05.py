@@ -2,34 +2,62 @@
 
 from __future__ import annotations
 
-from .base import call, close, exercise
+import math
+
+from .base import call, close, exercise, matching, real
 
 
-@exercise("5.1", "Expected Improvement at a point",
-          hint="With z = (μ − best)/σ: EI = (μ − best)·Φ(z) + σ·φ(z). Φ(z) = ½(1 + erf(z/√2)) (scipy.special.erf) and "
-               "φ(z) = exp(−z²/2)/√(2π); scipy.stats.norm's cdf and pdf are the same two functions.")
+def _cdf(z):
+    return 0.5 * (1 + math.erf(z / math.sqrt(2)))
+
+
+def _pdf(z):
+    return math.exp(-z * z / 2) / math.sqrt(2 * math.pi)
+
+
+def _ei(mean, std, best):
+    z = (mean - best) / std
+    return (mean - best) * _cdf(z) + std * _pdf(z)
+
+
+POINTS = ((0.5, 0.2, 0.4), (0.3, 0.1, 0.4), (0.2, 0.5, 0.25), (0.9, 0.05, 0.4), (0.4, 0.3, 0.4), (0.1, 0.02, 0.3))
+
+
+@exercise("5.1", "Expected Improvement at a point", signature="expected_improvement_at(mean, std, best)",
+          answer_in=("hpo.bayesopt.expected_improvement",),
+          forms=("(mean - best) * normal_cdf(z) + std * normal_pdf(z)", "(mean - best) * norm.cdf(z) + std * norm.pdf(z)",
+                 "(mean - best) * ndtr(z) + std * normal_pdf(z)"),
+          hint="Φ and φ are the standard normal's cumulative distribution and density (scipy.special has erf; "
+               "scipy.stats.norm has both). Try a point far above the incumbent and a very uncertain one below it: "
+               "what should EI be?")
 def ei(answer):
-    # Φ and φ as the library's expected_improvement computes them, not scipy.stats.norm (0.4 s to import)
-    from scipy.special import ndtr
+    answers = [real(call(answer, mean, std, best), "EI, a number") for mean, std, best in POINTS]
+    truth = [_ei(*p) for p in POINTS]
+    if all(close(g, t, 1e-9) for g, t in zip(answers, truth)):
+        return True, "EI = (μ − best)·Φ(z) + σ·φ(z) right at 6 points, z = (μ − best)/σ"
 
-    from ...hpo.bayesopt import normal_pdf
+    def z(m, s, b):
+        return (m - b) / s
 
-    for mean, std, best in ((0.5, 0.2, 0.4), (0.3, 0.1, 0.4), (0.2, 0.5, 0.25), (0.9, 0.05, 0.4), (0.4, 0.3, 0.4)):
-        z = (mean - best) / std
-        truth = (mean - best) * ndtr(z) + std * normal_pdf(z)
-        got = call(answer, mean, std, best)
-        if close(got, truth, 1e-9):
-            continue
-        if close(got, (mean - best) * ndtr(z), 1e-9):
-            return False, (f"μ = {mean}, σ = {std}: the σ·φ(z) term is missing, so a point below the incumbent but very "
-                           "uncertain gets no credit for what it might turn out to be")
-        if close(got, ndtr(z), 1e-9):
-            return False, "that is the probability of improvement, Φ(z); EI weighs it by how much is gained"
-        zv = (mean - best) / std ** 2
-        if close(got, (mean - best) * ndtr(zv) + std ** 2 * normal_pdf(zv), 1e-9):
-            return False, "you used the variance where the standard deviation σ belongs"
-        return False, f"μ = {mean}, σ = {std}, best = {best}: expected EI = {truth:.5f}, got {float(got):.5f}"
-    return True, "EI = (μ − best)·Φ(z) + σ·φ(z) right at 5 points, z = (μ − best)/σ"
+    variants = {
+        "the σ·φ(z) term is missing, so a point below the incumbent but very uncertain gets no credit for what it "
+        "might turn out to be": [(m - b) * _cdf(z(m, s, b)) for m, s, b in POINTS],
+        "that is the probability of improvement, Φ(z); EI weighs it by how much is gained":
+            [_cdf(z(m, s, b)) for m, s, b in POINTS],
+        "you used the variance where the standard deviation σ belongs":
+            [(m - b) * _cdf((m - b) / s ** 2) + s ** 2 * _pdf((m - b) / s ** 2) for m, s, b in POINTS],
+        "that is EI for minimisation (improvement = best − μ); this act's BO maximises the velocity":
+            [(b - m) * _cdf(-z(m, s, b)) + s * _pdf(-z(m, s, b)) for m, s, b in POINTS],
+        "Φ and φ are swapped: the gain (μ − best) is weighted by the probability Φ(z), the spread σ by the density φ(z)":
+            [(m - b) * _pdf(z(m, s, b)) + s * _cdf(z(m, s, b)) for m, s, b in POINTS],
+        "z is not standardised: z = (μ − best)/σ, the gain in units of the spread":
+            [(m - b) * _cdf(m - b) + s * _pdf(m - b) for m, s, b in POINTS],
+    }
+    likely = matching(answers, variants, lambda a, b: close(a, b, 1e-9))
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-9))
+    mean, std, best = POINTS[k]
+    return False, (f"μ = {mean}, σ = {std}, best = {best}: " + (likely if likely else
+                   f"expected EI = {truth[k]:.5f}, got {answers[k]:.5f}"))
 
 
 EXERCISES = (ei,)

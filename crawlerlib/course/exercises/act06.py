@@ -4,40 +4,82 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import call, close, exercise
+from .base import Wrong, call, close, exercise, kind, matching, real, show
+
+#: (scores, quantile) where n · quantile is a whole number; no ties
+TOURNAMENTS = ((np.array([0.30, 0.05, 0.70, 0.12, 0.44, 0.01, 0.66, 0.20]), 0.25),
+               (np.array([0.9, 0.1, 0.5, 0.3, 0.7, 0.2, 0.8, 0.4, 0.6, 0.05, 0.95, 0.15]), 0.25),
+               (np.array([0.4, 0.1, 0.3, 0.5, 0.2]), 0.2))
 
 
-@exercise("6.1", "PBT's truncation selection",
-          hint="Sort the members by score. With n members and quantile q, the n·q lowest are losers and the n·q highest "
-               "winners.")
+def _indices(part, scores, what):
+    """One part of the answer as a set of member indices, or Wrong."""
+    if isinstance(part, (str, bytes, dict)) or not hasattr(part, "__iter__"):
+        raise Wrong(f"{what} should be a list of member indices, got {kind(part)}: {show(part)}")
+    items = list(part)
+    if any(isinstance(x, (float, np.floating)) and not float(x).is_integer() for x in items):
+        if all(isinstance(x, (float, np.floating)) and np.any(np.isclose(scores, x)) for x in items):
+            raise Wrong(f"{what} holds scores ({show(items)}): return the members' indices (their positions in "
+                        "scores, as np.argsort gives them), not their scores")
+        raise Wrong(f"{what} should hold member indices (ints), got {show(items)}")
+    if not all(isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)) for x in items):
+        raise Wrong(f"{what} should hold member indices (ints), got {show(items)}")
+    if not all(0 <= int(x) < len(scores) for x in items):
+        raise Wrong(f"{what} holds {show(items)}: member indices run from 0 to {len(scores) - 1}")
+    if len(set(int(x) for x in items)) != len(items):
+        raise Wrong(f"{what} names a member twice: {show(items)}")
+    return set(int(x) for x in items)
+
+
+@exercise("6.1", "PBT's truncation selection", signature="truncation(scores, quantile)",
+          answer_in=("hpo.pbt.exploit_explore",),
+          hint="Rank the members by score. How many members make up a quantile q of n members? The losers are that "
+               "many from the bottom of the ranking, the winners that many from the top; return their indices.")
 def truncation(answer):
-    scores = np.array([0.30, 0.05, 0.70, 0.12, 0.44, 0.01, 0.66, 0.20])
-    order = np.argsort(scores)
-    truth = (set(order[:2].tolist()), set(order[-2:].tolist()))
-    got = call(answer, scores.copy(), 0.25)
-    try:
-        losers, winners = (set(int(i) for i in part) for part in got)
-    except (TypeError, ValueError):
-        return False, f"expected a pair (losers, winners) of index lists, got {got!r}"
-    if (losers, winners) == truth:
-        return True, "the bottom quarter (members 5 and 1) is replaced from the top quarter (members 6 and 2)"
-    if (winners, losers) == truth:
-        return False, "losers and winners are swapped: the bottom quarter copies from the top, not the other way round"
-    return False, f"expected losers {sorted(truth[0])} and winners {sorted(truth[1])}, got {sorted(losers)} and {sorted(winners)}"
-
-@exercise("6.2", "PBT's perturbation of γ",
-          hint="Perturb the horizon 1 − γ by the factor, then turn it back into a discount.")
-def perturb_gamma(answer):
-    for gamma, factor in ((0.95, 1.25), (0.99, 0.8), (0.9, 1.25), (0.999, 1.25)):
-        truth = 1 - (1 - gamma) * factor
-        got = call(answer, gamma, factor)
-        if close(got, truth, 1e-12):
+    for scores, quantile in TOURNAMENTS:
+        got = call(answer, scores.copy(), quantile)
+        if not isinstance(got, (tuple, list)) or len(got) != 2:
+            raise Wrong(f"expected a pair (losers, winners) of index lists, got {kind(got)}: {show(got)}")
+        losers, winners = _indices(got[0], scores, "losers"), _indices(got[1], scores, "winners")
+        order, k = np.argsort(scores), round(quantile * len(scores))
+        truth = set(order[:k].tolist()), set(order[-k:].tolist())
+        if (losers, winners) == truth:
             continue
-        if close(got, gamma * factor, 1e-12):
-            return False, (f"γ = {gamma} × {factor} = {gamma * factor:.4f}: multiplying γ itself can push it past 1; "
-                           "PBT perturbs the horizon, 1 − γ")
-        return False, f"γ = {gamma}, factor {factor}: expected {truth:.5f}, got {float(got):.5f}"
-    return True, "γ is perturbed through its horizon, 1 − (1 − γ)·factor, so it stays below 1"
+        n = len(scores)
+        if (winners, losers) == truth:
+            return False, "losers and winners are swapped: the bottom quarter copies from the top, not the other way round"
+        if losers == truth[0] and winners == set(range(n)) - truth[0]:
+            return False, "the winners are only the top quantile, not every member who did not lose"
+        if len(losers) != k or len(winners) != k:
+            return False, (f"with {n} members and quantile {quantile}, each side has n·q = {k} member"
+                           f"{'s' if k > 1 else ''}; you returned {len(losers)} losers and {len(winners)} winners")
+        return False, (f"scores {scores.tolist()}, quantile {quantile}: expected losers {sorted(truth[0])} and winners "
+                       f"{sorted(truth[1])}, got {sorted(losers)} and {sorted(winners)}")
+    return True, "the bottom quantile is replaced from the top quantile, on 3 populations of 5 to 12 members"
+
+
+@exercise("6.2", "PBT's perturbation of γ", signature="perturb_gamma(gamma, factor)",
+          answer_in=("hpo.pbt.exploit_explore", "hpo.pbt._perturb"),
+          hint="γ = 0.95 looks about 1/(1 − γ) = 20 steps ahead. Which quantity can safely be multiplied by 1.25 or "
+               "0.8, and how do you get γ back from it?")
+def perturb_gamma(answer):
+    cases = ((0.95, 1.25), (0.99, 0.8), (0.9, 1.25), (0.999, 1.25), (0.8, 0.8))
+    answers = [real(call(answer, gamma, factor), "the perturbed γ, a number") for gamma, factor in cases]
+    truth = [1 - (1 - gamma) * factor for gamma, factor in cases]
+    if all(close(g, t, 1e-12) for g, t in zip(answers, truth)):
+        return True, "γ is perturbed through its horizon, 1 − (1 − γ)·factor, so it stays below 1"
+    variants = {
+        "multiplying γ itself can push it past 1 (0.95 × 1.25 = 1.19); PBT perturbs the horizon, 1 − γ":
+            [gamma * factor for gamma, factor in cases],
+        "you returned the perturbed horizon (1 − γ)·factor; turn it back into a discount":
+            [(1 - gamma) * factor for gamma, factor in cases],
+        "you divided the horizon 1 − γ by the factor (that perturbs 1/(1 − γ)); multiply it, as this act's PBT does":
+            [1 - (1 - gamma) / factor for gamma, factor in cases],
+    }
+    likely = matching(answers, variants, lambda a, b: close(a, b, 1e-12))
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-12))
+    gamma, factor = cases[k]
+    return False, likely or f"γ = {gamma}, factor {factor}: expected {truth[k]:.5f}, got {answers[k]:.5f}"
 
 
 EXERCISES = (truncation, perturb_gamma)

@@ -4,39 +4,63 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import call, close, exercise
+from .base import Wrong, array, call, close, exercise, matching, show
 
 
-@exercise("10.1", "the TD targets of a batch",
-          hint="One target per transition: its reward plus γ times the largest of its next state's Q-values (axis 1).")
+@exercise("10.1", "the TD targets of a batch", signature="td_targets(rewards, q_next, gamma)",
+          forms=("rewards + gamma * np.max(q_next, axis=1)",),
+          hint="One target per transition: row j of q_next holds the target network's value of every action in "
+               "transition j's next state. Which of them does Q-learning bootstrap from?")
 def td_targets(answer):
     rng = np.random.default_rng(10)
     rewards, q_next, gamma = rng.normal(size=8), rng.normal(size=(8, 4)), 0.99
     truth = rewards + gamma * q_next.max(axis=1)
-    got = np.asarray(call(answer, rewards.copy(), q_next.copy(), gamma), dtype=float)
-    if got.shape != truth.shape:
-        return False, f"expected one target per transition, shape {truth.shape}; got {got.shape} (max over the actions, axis 1)"
+    got = call(answer, rewards.copy(), q_next.copy(), gamma)
+    shape = np.shape(got) if isinstance(got, (np.ndarray, list, tuple)) else None
+    if shape == (4,):
+        raise Wrong("you got one number per action (4), not one per transition (8): take the max over each "
+                    "row's actions, axis=1, not over the transitions, axis=0")
+    if shape == (8, 1):
+        raise Wrong("expected one target per transition, shape (8,); got (8, 1): drop keepdims")
+    if shape == (8, 4):
+        raise Wrong("expected one target per transition, shape (8,); got (8, 4), a value per action: Q-learning's "
+                    "target takes the best action of the next state (the max over axis 1)")
+    got = array(got, truth.shape, "the targets, one per transition,")
     if close(got, truth):
         return True, "y_j = r_j + γ max_a Q⁻(s′_j, a) for the 8 transitions of the batch"
-    if close(got, rewards + q_next.max(axis=1)):
-        return False, "γ is missing from the targets"
-    if close(got, rewards + gamma * q_next.mean(axis=1)):
-        return False, "you averaged over the next actions; Q-learning's target takes the max"
-    return False, f"expected {np.round(truth, 3).tolist()}, got {np.round(got, 3).tolist()}"
+    variants = {"γ is missing from the targets": [rewards + q_next.max(axis=1)],
+                "you averaged over the next actions; Q-learning's target takes the max": [rewards + gamma * q_next.mean(axis=1)],
+                "you took the largest Q-value of the whole batch; each transition bootstraps from its own next state "
+                "(the max of its row, axis=1)": [rewards + gamma * q_next.max()],
+                "you took the min over the next actions; Q-learning's target takes the max": [rewards + gamma * q_next.min(axis=1)],
+                "you added up the next state's Q-values; the target takes their max": [rewards + gamma * q_next.sum(axis=1)]}
+    likely = matching([got], variants)
+    return False, likely or f"expected {np.round(truth, 3).tolist()}, got {np.round(got, 3).tolist()}"
 
-@exercise("10.2", "the Huber loss's gradient",
-          hint="d/dδ of ½δ² is δ; of |δ| − ½ it is sign(δ). Huber switches at |δ| = 1: np.clip.")
+
+@exercise("10.2", "the Huber loss's gradient", signature="huber_grad(delta)", answer_in=("agents.deep_q._huber_grad",),
+          hint="Differentiate each piece of the loss on its own: ½δ² inside |δ| ≤ 1, |δ| − ½ outside. What does "
+               "each derivative look like, and do they meet at |δ| = 1?")
 def huber_grad(answer):
-    delta = np.array([-3.0, -1.0, -0.4, 0.0, 0.2, 0.99, 1.5, 10.0])
+    delta = np.array([-3.0, -1.0, -0.4, 0.0, 0.2, 0.99, 1.0, 1.5, 10.0])
     truth = np.clip(delta, -1.0, 1.0)
-    got = np.asarray(call(answer, delta.copy()), dtype=float)
-    if got.shape == delta.shape and close(got, truth):
+    got = call(answer, delta.copy())
+    if not isinstance(got, (np.ndarray, list, tuple)) or np.shape(got) == ():
+        raise Wrong(f"expected one gradient per error, an array of shape {delta.shape} (elementwise); got "
+                    f"{show(got)}")
+    got = array(got, delta.shape, "the gradient, one per error,")
+    if close(got, truth):
         return True, "the Huber loss's gradient is the error clipped to [−1, 1]: large errors cannot blow up a step"
-    if got.shape == delta.shape and close(got, delta):
-        return False, "that is the squared error's gradient (the error itself); Huber clips it at ±1"
-    if got.shape == delta.shape and close(got, np.where(np.abs(delta) <= 1, 0.5 * delta ** 2, np.abs(delta) - 0.5)):
-        return False, "you returned the loss itself; the exercise asks for its gradient with respect to the error"
-    return False, f"expected {truth.tolist()}, got {got.tolist()}"
+    variants = {"that is the squared error's gradient (the error itself); Huber clips it at ±1": [delta],
+                "you returned the loss itself; the exercise asks for its gradient with respect to the error":
+                    [np.where(np.abs(delta) <= 1, 0.5 * delta ** 2, np.abs(delta) - 0.5)],
+                "that is the gradient of |δ| everywhere; inside |δ| ≤ 1 the loss is ½δ², whose gradient is δ":
+                    [np.sign(delta)],
+                "beyond −1 the gradient is −1, not +1: the slope of |δ| − ½ has the sign of δ":
+                    [np.where(np.abs(delta) <= 1, delta, 1.0)],
+                "outside |δ| ≤ 1 the gradient is ±1 (the slope of |δ| − ½), not 0": [np.where(np.abs(delta) <= 1, delta, 0.0)]}
+    likely = matching([got], variants)
+    return False, likely or f"for δ = {delta.tolist()}: expected {truth.tolist()}, got {np.round(got, 4).tolist()}"
 
 
 EXERCISES = (td_targets, huber_grad)

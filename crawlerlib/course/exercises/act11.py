@@ -6,39 +6,76 @@ import numpy as np
 
 from ... import planning
 from ...mdp import CrawlerMDP
-from .base import call, close, exercise
+from .base import Wrong, array, call, close, exercise, matching, real
 
 
-@exercise("11.1", "value iteration",
-          hint="Start from V = 0. Repeat V ← max over a of (R + γ V[T]) until the largest change is below tol. R + γ "
-               "V[T] is an (n_states, 4) array: NumPy indexing does the whole sweep at once.")
+def _iterate(T, R, gamma, combine, sweeps=10_000, tol=1e-12):
+    V = np.zeros(T.shape[0])
+    for _ in range(sweeps):
+        V_new = combine(R + gamma * V[T])
+        if np.abs(V_new - V).max() < tol:
+            return V_new
+        V = V_new
+    return V
+
+
+@exercise("11.1", "value iteration", signature="my_value_iteration(T, R, gamma, tol)", answer_in=("planning.value_iteration",),
+          hint="Start from V = 0. One sweep gives every state the value of its best action: the reward now plus γ "
+               "times the value of where it leads (NumPy indexing does the whole table at once). Sweep until V stops "
+               "changing by more than tol.")
 def value_iteration(answer):
     mdp = CrawlerMDP(9, 13)
-    T, R = np.asarray(mdp.T), np.asarray(mdp.R)
-    truth = planning.value_iteration(mdp, gamma=0.9, tol=1e-10).V
-    got = np.asarray(call(answer, T.copy(), R.copy(), 0.9, 1e-10), dtype=float)
-    if got.shape == T.shape:
-        if close(got.max(axis=1), truth, 1e-6):
-            return False, "you returned Q (one value per state and action); the exercise asks for V(s) = max_a Q(s, a)"
-        return False, f"expected V of shape {truth.shape}, got Q-shaped {got.shape}"
-    if got.shape != truth.shape:
-        return False, f"expected V of shape {truth.shape}, got {got.shape}"
+    T, R, gamma = np.asarray(mdp.T), np.asarray(mdp.R), 0.9
+    truth = planning.value_iteration(mdp, gamma=gamma, tol=1e-10).V
+    got = call(answer, T.copy(), R.copy(), gamma, 1e-10)
+    if np.shape(got) == T.shape and isinstance(got, (np.ndarray, list)):
+        Q = array(got, T.shape, "Q")
+        if close(Q.max(axis=1), truth, 1e-6):
+            raise Wrong("you returned Q (one value per state and action); the exercise asks for V(s) = max_a Q(s, a)")
+        raise Wrong(f"expected V, one value per state, shape {truth.shape}; got the shape of Q, {T.shape}")
+    got = array(got, truth.shape, "V, one value per state,")
     if close(got, truth, 1e-6):
         return True, "V matches the library's value iteration on the 9 × 13 crawler (γ = 0.9, max |ΔV| ≤ 1e-6)"
-    no_gamma = planning.value_iteration(mdp, gamma=0.0, tol=1e-10).V
-    if close(got, no_gamma, 1e-6):
-        return False, "your V equals the best one-step reward: the backup R + γ V(T) lost its γ V(T) term"
-    return False, f"V differs from value iteration by up to {np.abs(got - truth).max():.4g} (did it converge to tol?)"
+    variants = {
+        "your V equals the best one-step reward: the backup R + γ V(T) lost its γ V(T) term": [R.max(axis=1)],
+        "you averaged over the actions: that is the value of the uniformly random policy; V* takes the best action "
+        "(the max over actions)": [_iterate(T, R, gamma, lambda q: q.mean(axis=1))],
+        "you took the worst action (min over actions); V* takes the best": [_iterate(T, R, gamma, lambda q: q.min(axis=1))],
+        "that is V after a single sweep: repeat the backup until the largest change is below tol":
+            [_iterate(T, R, gamma, lambda q: q.max(axis=1), sweeps=1)],
+    }
+    likely = matching([got], variants, lambda a, b: close(a, b, 1e-6))
+    if likely:
+        return False, likely
+    error = np.abs(got - truth).max()
+    stopped_early = any(close(got, _iterate(T, R, gamma, lambda q: q.max(axis=1), sweeps=k), 1e-9) for k in (2, 5, 10, 50))
+    if stopped_early:
+        return False, f"V stops short of convergence (off by up to {error:.3g}): keep sweeping until the change is below tol"
+    return False, f"V differs from value iteration by up to {error:.4g} (state {int(np.argmax(np.abs(got - truth)))})"
+
 
 def _random_graphs():
     rng = np.random.default_rng(11)
-    for n in (3, 5, 7):
+    for n in (3, 5, 7, 6):
         yield rng.integers(0, n, (n, 2)), rng.normal(size=(n, 2))
 
 
-@exercise("11.2", "Karp's recurrence",
-          hint="D_0 = 0; D_k(v) = max over edges u → v of D_{k−1}(u) + r. Then v* = max over v of min over k < n of "
-               "(D_n(v) − D_k(v)) / (n − k), skipping −∞ entries.")
+def _best_walk_mean(T, R):
+    """max over v of D_n(v)/n: the best n-step walk's mean, which need not repeat."""
+    n = T.shape[0]
+    D = np.full(n, 0.0)
+    for _ in range(n):
+        new = np.full(n, -np.inf)
+        for u in range(n):
+            for a in range(T.shape[1]):
+                new[T[u, a]] = max(new[T[u, a]], D[u] + R[u, a])
+        D = new
+    return float(D[np.isfinite(D)].max() / n)
+
+
+@exercise("11.2", "Karp's recurrence", signature="karp(T, R)", answer_in=("planning.max_mean_cycle",),
+          hint="D_0 = 0 everywhere; a walk of k steps ending in v extends one of k − 1 steps ending in a predecessor "
+               "of v. Which D entries are −∞, and which must the min over k skip?")
 def karp(answer):
     for T, R in _random_graphs():
         class Tables:
@@ -47,13 +84,17 @@ def karp(answer):
         tables = Tables()
         tables.T, tables.R = T, R
         truth = planning.max_mean_cycle(tables)
-        got = call(answer, T.copy(), R.copy())
+        got = real(call(answer, T.copy(), R.copy()), "v*, a number")
         if close(got, truth, 1e-9):
             continue
-        if close(got, R.max(), 1e-9):
-            return False, "that is the best single reward, not the best cycle's mean: a reward counts only if the walk can repeat it"
-        return False, f"on a random {T.shape[0]}-state graph: expected v* = {truth:.5f}, got {float(got):.5f}"
-    return True, "Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 3 random graphs"
+        variants = {"that is the best single reward, not the best cycle's mean: a reward counts only if the walk can "
+                    "repeat it": [R.max()],
+                    "that is the mean of the best n-step walk, D_n(v)/n, which need not come back to where it started; "
+                    "Karp's min over k compares it with every shorter walk": [_best_walk_mean(T, R)],
+                    "that is the mean of all the rewards, not the best cycle's": [R.mean()]}
+        likely = matching([got], variants, lambda a, b: close(a, b, 1e-9))
+        return False, f"on a random {T.shape[0]}-state graph: " + (likely or f"expected v* = {truth:.5f}, got {got:.5f}")
+    return True, "Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 4 random graphs"
 
 
 EXERCISES = (value_iteration, karp)

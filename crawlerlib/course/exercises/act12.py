@@ -4,51 +4,91 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import call, close, exercise
+from .base import Wrong, call, close, exercise, matching, real, whole
 
 
-@exercise("12.1", "UCB1's choice",
-          hint="First any action with N = 0. Otherwise the argmax of q + c·√(ln t / N), with the natural log.")
-def ucb1(answer):
+def _ucb_cases():
+    """Hand-made cases (an untried action; ln t against log10 t), then random ones with a clear winner."""
     cases = [(np.array([0.5, 0.2, 0.9]), np.array([3, 0, 5]), 8, 1.0),
              (np.array([0.5, 0.2, 0.9]), np.array([3, 2, 5]), 10, 1.0),
              (np.array([0.1, 0.6, 0.3, 0.2]), np.array([10, 40, 2, 8]), 60, 2.0),
-             (np.array([1.0, 1.0]), np.array([4, 4]), 8, 0.0),
-             (np.array([0.0, 1.0]), np.array([1, 10]), 100, 1.0)]  # ln t and log10 t choose differently here
+             (np.array([0.0, 1.0]), np.array([1, 10]), 100, 1.0),
+             (np.array([0.3, 0.5, 0.2]), np.array([0, 4, 0]), 4, 1.0),
+             (np.array([0.9, 0.0, 0.8]), np.array([1, 0, 1]), 2, 0.1)]   # untried, though its q is the worst
+    rng = np.random.default_rng(12)
+    while len(cases) < 30:
+        k = int(rng.integers(2, 6))
+        q, n = np.round(rng.uniform(0, 1, k), 2), rng.integers(1, 40, k)
+        t, c = int(n.sum() + rng.integers(0, 20)), float(rng.choice([0.5, 1.0, 2.0]))
+        score = np.sort(q + c * np.sqrt(np.log(t) / n))
+        if score[-1] - score[-2] > 1e-3:
+            cases.append((q, n, t, c))
+    return cases
+
+
+def _choice(score, n):
+    untried = np.flatnonzero(n == 0)
+    return set(untried.tolist()) if untried.size else {int(np.argmax(score))}
+
+
+@exercise("12.1", "UCB1's choice", signature="ucb1_action(q, n, t, c)", answer_in=("agents.exploration.ucb_action",),
+          hint="An action never tried has an unbounded bonus, so it comes first. Otherwise each action's score is its "
+               "estimate plus an exploration bonus that grows slowly with t and shrinks as the action is tried: which "
+               "root and which logarithm does UCB1 use?")
+def ucb1(answer):
+    cases = _ucb_cases()
+    answers = []
     for q, n, t, c in cases:
-        got = call(answer, q.copy(), n.copy(), t, c)
-        untried = np.flatnonzero(n == 0)
-        if untried.size:
-            if got in untried:
-                continue
-            return False, f"q = {q.tolist()}, N = {n.tolist()}: an untried action ({untried.tolist()}) must come first"
-        score = q + c * np.sqrt(np.log(t) / n)
-        best = np.flatnonzero(np.isclose(score, score.max()))
-        if got in best:
-            continue
-        log10 = q + c * np.sqrt(np.log10(t) / n)
-        if got in np.flatnonzero(np.isclose(log10, log10.max())):
-            return False, f"q = {q.tolist()}, N = {n.tolist()}, t = {t}: UCB1's bonus uses the natural log, ln t"
-        return False, f"q = {q.tolist()}, N = {n.tolist()}, t = {t}, c = {c}: expected one of {best.tolist()}, got {got}"
-    return True, "UCB1's choice right on 4 cases: untried first, then argmax Q + c·√(ln t / N)"
+        got = whole(call(answer, q.copy(), n.copy(), t, c), "an action (an int)")
+        if not 0 <= got < len(q):
+            raise Wrong(f"q = {q.tolist()}: actions are numbered 0 to {len(q) - 1}, got {got}")
+        answers.append(got)
+    truth = [_choice(q + c * np.sqrt(np.log(t) / np.maximum(n, 1)), n) for q, n, t, c in cases]
+    if all(a in t for a, t in zip(answers, truth)):
+        return True, f"UCB1's choice right on {len(cases)} cases: untried first, then argmax Q + c·√(ln t / N)"
+    variants = {
+        "UCB1's bonus uses the natural log, ln t": [_choice(q + c * np.sqrt(np.log10(t) / np.maximum(n, 1)), n)
+                                                  for q, n, t, c in cases],
+        "the bonus is c·√(ln t / N), the root of the ratio: you divided √(ln t) by N":
+            [_choice(q + c * np.sqrt(np.log(t)) / np.maximum(n, 1), n) for q, n, t, c in cases],
+        "the bonus has a square root: c·√(ln t / N), not c·ln t / N": [_choice(q + c * np.log(t) / np.maximum(n, 1), n)
+                                                                    for q, n, t, c in cases],
+        "you chose by q alone: the bonus c·√(ln t / N) is what makes UCB1 explore": [_choice(q, n) for q, n, t, c in cases],
+        "an action never tried must come first (its bonus is unbounded)":
+            [{int(np.argmax(q + c * np.sqrt(np.log(t) / np.maximum(n, 1))))} for q, n, t, c in cases],
+    }
+    likely = matching(answers, variants, lambda a, options: a in options)
+    k = next(k for k, (a, t) in enumerate(zip(answers, truth)) if a not in t)
+    q, n, t, c = cases[k]
+    return False, f"q = {q.tolist()}, N = {n.tolist()}, t = {t}, c = {c}: " + (
+        likely or f"expected {' or '.join(map(str, sorted(truth[k])))}, got {answers[k]}")
 
 
-@exercise("12.2", "the count-bonus target",
-          hint="The bonus β/√N(s, a) is added to the reward inside the target: r + bonus + γ · max Q(s′, ·).")
+@exercise("12.2", "the count-bonus target", signature="count_bonus_target(r, n, beta, gamma, next_best)",
+          answer_in=("agents.exploration.reward_bonus",),
+          hint="The bonus is part of what this step paid: add it to r, before the discounted value of what follows. "
+               "It should shrink as N grows, as slowly as a confidence interval does.")
 def count_bonus(answer):
     rng = np.random.default_rng(12)
-    for _ in range(10):
-        r, n, beta, gamma, nxt = float(rng.normal()), int(rng.integers(1, 50)), float(rng.uniform(0.1, 1)), 0.99, float(rng.normal())
-        truth = r + beta / np.sqrt(n) + gamma * nxt
-        got = call(answer, r, n, beta, gamma, nxt)
-        if close(got, truth):
-            continue
-        if close(got, r + beta / n + gamma * nxt):
-            return False, f"N = {n}: the bonus is β/√N, not β/N (it must shrink slowly, like a confidence interval)"
-        if close(got, r + gamma * nxt):
-            return False, "the bonus is missing from the target"
-        return False, f"expected r + β/√N + γ·max Q(s′) = {truth:.4f}, got {float(got):.4f}"
-    return True, "the count-bonus target r + β/√N(s,a) + γ max Q(s′, ·) is right on 10 cases"
+    cases = [(float(rng.normal()), int(rng.integers(2, 50)), float(rng.uniform(0.1, 1)), 0.99, float(rng.normal()))
+             for _ in range(10)] + [(0.3, 1, 0.5, 0.9, 1.2)]
+    answers = [real(call(answer, *case), "the target, a number") for case in cases]
+    truth = [r + beta / np.sqrt(n) + gamma * nxt for r, n, beta, gamma, nxt in cases]
+    if all(close(a, t) for a, t in zip(answers, truth)):
+        return True, "the count-bonus target r + β/√N(s,a) + γ max Q(s′, ·) is right on 11 cases"
+    variants = {"the bonus is β/√N, not β/N (it must shrink slowly, like a confidence interval)":
+                [r + beta / n + gamma * nxt for r, n, beta, gamma, nxt in cases],
+                "the bonus is missing from the target": [r + gamma * nxt for r, n, beta, gamma, nxt in cases],
+                "the bonus must shrink as N grows: β/√N, not β·√N":
+                    [r + beta * np.sqrt(n) + gamma * nxt for r, n, beta, gamma, nxt in cases],
+                "the bonus is discounted with the next value; it belongs to this step's reward, outside the γ":
+                    [r + gamma * (beta / np.sqrt(n) + nxt) for r, n, beta, gamma, nxt in cases],
+                "β is missing from the bonus": [r + 1 / np.sqrt(n) + gamma * nxt for r, n, beta, gamma, nxt in cases]}
+    likely = matching(answers, variants)
+    k = next(k for k, (a, t) in enumerate(zip(answers, truth)) if not close(a, t))
+    r, n, beta, gamma, nxt = cases[k]
+    return False, likely or (f"r = {r:.3f}, N = {n}, β = {beta:.3f}: expected r + β/√N + γ·max Q(s′) = {truth[k]:.4f}, "
+                             f"got {answers[k]:.4f}")
 
 
 EXERCISES = (ucb1, count_bonus)

@@ -6,10 +6,10 @@ import numpy as np
 
 from ... import metrics, planning
 from ...mdp import CrawlerMDP
-from .base import Wrong, call, close, exercise
+from .base import call, close, exercise, real
 
 
-@exercise("16.1", "t85 after exploring",
+@exercise("16.1", "t85 after exploring", signature="t85_after(explore_steps)", answer_in=("metrics.steps_to_fraction",),
           hint="From step E on, the agent earns v* a step. The trailing mean at step t ≥ 1000 then holds t − E steps of "
                "the gait out of 1,000; when is that 85 %? And it is not defined before step 1,000.")
 def t85_after_exploring(answer):
@@ -21,11 +21,7 @@ def t85_after_exploring(answer):
     for explore in (0, 100, 150, 400, 1000, 2500, 6745):
         gait = np.tile(lap, (explore + 3000) // len(lap) + 1)
         truth = metrics.steps_to_fraction(np.concatenate([np.zeros(explore), gait]), v_star)
-        got = call(answer, explore)
-        try:
-            got = float(got)
-        except (TypeError, ValueError):
-            raise Wrong(f"t85_after({explore}) returned {got!r}: expected a number of steps") from None
+        got = real(call(answer, explore), f"t85_after({explore}), a number of steps")
         if abs(got - truth) <= tolerance:
             continue
         if close(got, explore + 1000, tolerance):
