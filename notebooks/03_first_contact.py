@@ -114,20 +114,30 @@ def q_learning_by_hand(mdp, budget, seed, alpha, gamma, eps_start=1.0, eps_end=0
 
 
 small = CrawlerMDP(9, 13)  # CS188's resolution: plain Python is slow, so a smaller crawler and budget
-if exercises.last("3.1").passed:
+if exercises.ready("3.1", q_update):  # your q_update as it is now, checked again if it changed since the check cell
     by_hand_Q, by_hand_rewards = q_learning_by_hand(small, budget=20_000, seed=seeds(1)[0], alpha=0.5, gamma=0.95)
     fast = agents.q_learning(small, budget=20_000, seeds=seeds(1), alpha=0.5, gamma=0.95)
-    same_run = np.array_equal(by_hand_rewards, fast.rewards[0]) and np.array_equal(by_hand_Q, fast.Q[0])
+    parted = np.flatnonzero(by_hand_rewards != fast.rewards[0])
+    q_gap = float(np.abs(by_hand_Q - fast.Q[0]).max())
+    same_run = parted.size == 0 and q_gap <= 1e-9  # Q-values compared to rounding: 1e-9, as the check does
+    if same_run:
+        agreement = ("**the same run, step for step**: every reward identical, and every Q-value "
+                     + ("identical" if q_gap == 0 else f"equal to rounding (the largest difference is {q_gap:.0e}: an update "
+                        "written in another order, such as (1 − α)Q + α·target, rounds differently, so the course compares "
+                        "Q-values within 10⁻⁹)"))
+    else:
+        agreement = (f"**runs that part at step {int(parted[0]) + 1:,}**" if parted.size else "**different Q-tables**") + (
+            f" (largest Q difference {q_gap:.1e}): an update equal to the library's up to rounding can still break an "
+            "exact tie between two actions the other way, and from there the runs go different ways")
     display(Markdown(
         f"On `CrawlerMDP(9, 13)`, 20,000 steps: the plain loop, with your `q_update`, and `agents.q_learning` give "
-        f"{'**the same run, step for step**' if same_run else '**different runs**'} (every reward and every Q-value "
-        f"identical; peak velocity {metrics.max_velocity(by_hand_rewards):.3f}). The library's version is the same loop "
+        f"{agreement} (peak velocity {metrics.max_velocity(by_hand_rewards):.3f}). The library's version is the same loop "
         "compiled by numba and run on all cores, one seed per thread: fast enough to train 10 seeds of 100,000 steps "
         "on the full crawler in a fraction of a second, which is what lets every act of this course use many seeds."
     ))
 else:
-    display(Markdown("*Finish exercise 3.1 above: this loop then runs with your `q_update`, and is compared step for "
-                     "step with the library's agent.*"))
+    display(Markdown("*Finish exercise 3.1 above (its check says what is still wrong): this loop then runs with your "
+                     "`q_update`, and is compared step for step with the library's agent.*"))
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert same_run  # the loop on the page, with the solution of 3.1, is the library's agent
