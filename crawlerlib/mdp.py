@@ -46,8 +46,9 @@ class CrawlerMDP:
 
     Notes
     -----
-    State index ``s = i * n_hand + j`` for arm bucket ``i`` and hand bucket ``j``. Actions are
-    0 = arm up (i+1), 1 = arm down (i−1), 2 = hand up (j+1), 3 = hand down (j−1).
+    States are numbered row by row: all the hand buckets ``j`` of arm bucket ``i`` = 0, then of ``i`` = 1,
+    and so on (:meth:`encode`). Actions are 0 = arm up (i+1), 1 = arm down (i−1), 2 = hand up (j+1),
+    3 = hand down (j−1).
     """
 
     n_arm: int = 36

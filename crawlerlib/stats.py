@@ -139,6 +139,20 @@ def grid_optimum(grid, index: int, ci) -> tuple[float, float, float]:
     return float(g[index]), float(min(low, g[max(index - 1, 0)])), float(max(high, g[min(index + 1, g.size - 1)]))
 
 
+def first_reaching(grid, values, threshold: float):
+    """The first point of ``grid`` (in its order) whose value reaches ``threshold`` (≥), or None if none does:
+    where a sweep's curve first gets over a line (act 7's cliff is the first ε decay at which half the seeds
+    crawl)."""
+    g = _validate.float_array("grid", grid, ndim=1, min_size=1)
+    v = _validate.float_array("values", values, shape=(g.size,))
+    threshold = _validate.real("threshold", threshold)
+    reached = np.flatnonzero(v >= threshold)
+    if not reached.size:
+        return None
+    first = np.asarray(grid)[reached[0]]
+    return first.item() if isinstance(first, np.generic) else first
+
+
 def measurement(name: str, measured) -> tuple[float, float, float]:
     """``(estimate, low, high)`` of a float (exact), per-seed values (their median with a bootstrap
     interval) or an ``(estimate, low, high)`` triple (checked)."""

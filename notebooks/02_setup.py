@@ -59,8 +59,8 @@ mdp = CrawlerMDP()
 # | lifts off | y1 ≥ 0 and y0 < 0 | d0 − x_c, with x_c = x1 − y1 (x0 − x1)/(y0 − y1) |
 #
 # x_c is where the straight segment between the two tips crosses the ground line, written from the
-# end that is in the air. `crawlerlib.physics.displacement` evaluates the table on arrays; exercise
-# 2.1 asks you to write it for one move, and checks it against the library.
+# end that is in the air. Exercise 2.1 asks you to write the table for one move, and checks it against
+# the library's version.
 
 # %% slideshow={"slide_type": "subslide"}
 def labelled_robot(ax, state):
@@ -84,7 +84,7 @@ fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1
 labelled_robot(axes[0], mdp.start)
 ax = axes[1]
 ax.set(xlim=(-1, mdp.n_hand), ylim=(-1, mdp.n_arm), xlabel="hand bucket j  (φ from −5π/6 to 0)",
-       ylabel="arm bucket i  (θ from −π/6 to π/6)", title=f"{mdp.n_arm} × {mdp.n_hand} = {mdp.n_states:,} states, s = i·{mdp.n_hand} + j")
+       ylabel="arm bucket i  (θ from −π/6 to π/6)", title=f"{mdp.n_arm} × {mdp.n_hand} = {mdp.n_states:,} states, numbered row by row")
 i0, j0 = mdp.decode(mdp.start)
 ax.plot(j0, i0, "r*", ms=16, label=f"start ({i0}, {j0})")
 for a, (dj, di) in enumerate(plotting.ACTION_ARROWS):

@@ -47,6 +47,27 @@ RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe, acts 3 to 8
 SEEDS = seeds(10)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise, before the sweeps
+#
+# **Exercise 4.1: an optimum you can trust.** `scores[i, j]` is the max_v of configuration i (ε decay
+# `decays[i]`) on seed j. Return the decay with the best *seed-averaged* score, the rule this act's
+# sweeps follow. The check's sweep has one lucky seed, to see whether it fools you.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def best_decay(decays, scores):
+    """The decay whose mean score over seeds is highest."""
+    # BEGIN SOLUTION
+    return decays[int(np.argmax(np.asarray(scores).mean(axis=1)))]
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("4.1", best_decay)
+# exercises.hint("4.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("4.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's sweep at 50,000 steps
 #
 # The objective is the mean velocity over the whole run (the distance crawled divided by the
@@ -59,8 +80,8 @@ study_grid = [500, 2_000, 5_000, 15_000, 30_000, 60_000]
 grid = sorted(study_grid + [22_000, 40_000, 50_000, 75_000, 100_000, 150_000])
 sweep_50k = hpo.sweep(mdp, [dict(budget=50_000, eps_decay=d, **RECIPE) for d in grid], SEEDS, v_star=v_star)
 best_50k = hpo.best_config(sweep_50k, key="eps_decay", metric="mean_v")
-in_study_grid = [grid.index(d) for d in study_grid]
-best_study = in_study_grid[int(np.argmax(sweep_50k.mean_v[in_study_grid].mean(axis=1)))]
+study_sweep = hpo.sweep(mdp, [dict(budget=50_000, eps_decay=d, **RECIPE) for d in study_grid], SEEDS, v_star=v_star)
+best_study = grid.index(study_grid[hpo.best_config(study_sweep, key="eps_decay", metric="mean_v").index])  # the same runs
 
 rows = ["| ε decay | mean_v (mean of 10) | max_v (median) | seeds crawling (max_v > 0.3) |", "| ---: | ---: | ---: | ---: |"]
 for k, d in enumerate(grid):
@@ -171,27 +192,6 @@ recap([
     "optimal schedule does not scale with the budget (act 8 fits the laws).",
     "A seed-averaged optimum with a bootstrap interval is the only honest way to read a noisy sweep.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 4.1: an optimum you can trust.** `scores[i, j]` is the max_v of configuration i (ε decay
-# `decays[i]`) on seed j. Return the decay with the best *seed-averaged* score, the rule this act's
-# sweeps follow. The check's sweep has one lucky seed, to see whether it fools you.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def best_decay(decays, scores):
-    """The decay whose mean score over seeds is highest."""
-    # BEGIN SOLUTION
-    return decays[int(np.argmax(np.asarray(scores).mean(axis=1)))]
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("4.1", best_decay)
-# exercises.hint("4.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("4.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

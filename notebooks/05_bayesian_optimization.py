@@ -36,13 +36,11 @@
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
-from scipy import special
 
 from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting, seed, seeds, stats
 from crawlerlib.agents import schedules
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
-from crawlerlib.hpo.bayesopt import expected_improvement
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -54,6 +52,33 @@ CHECK_SEEDS = seeds(20, start=100)  # re-evaluation: 20 fresh seeds
 def max_v(seeds, **config):
     return metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds, **config).rewards)
 
+
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise
+#
+# **Exercise 5.1: Expected Improvement.** At a candidate point the GP's posterior has mean μ and
+# standard deviation σ; the incumbent is `best`. Write EI for maximisation,
+# (μ − best)·Φ(z) + σ·φ(z) with z = (μ − best)/σ, the quantity this act's BO maximises to pick the
+# next point.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def expected_improvement_at(mean, std, best):
+    """EI of a Gaussian posterior N(mean, std²) over the incumbent ``best`` (maximisation)."""
+    # BEGIN SOLUTION
+    from scipy.special import erf
+
+    z = (mean - best) / std
+    cdf = 0.5 * (1 + erf(z / np.sqrt(2)))            # Φ(z)
+    pdf = np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi)   # φ(z)
+    return (mean - best) * cdf + std * pdf
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("5.1", expected_improvement_at)
+# exercises.hint("5.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("5.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Two dimensions: (α, ε decay), γ = 0.95
@@ -70,6 +95,8 @@ display(Markdown(f"Best evaluation: α = {best2['alpha']:.2f}, decay = {best2['d
                  f"**{best2['value']:.3f}** (evaluation {best2['index'] + 1} of {len(bo2.y)})."))
 
 # %% slideshow={"slide_type": "subslide"}
+from crawlerlib.hpo.bayesopt import expected_improvement  # the library's EI, after exercise 5.1
+
 grid_u = np.linspace(0, 1, 40)
 G0, G1 = np.meshgrid(grid_u, grid_u)
 grid = np.column_stack([G0.ravel(), G1.ravel()])
@@ -162,36 +189,30 @@ def gp_posterior_by_hand(gp, x):
     return gp.y_mean + gp.y_std * mean, np.maximum(var, 1e-12) * gp.y_std ** 2
 
 
-def normal_cdf(z):
-    return 0.5 * (1 + special.erf(z / np.sqrt(2)))     # Φ(z)
-
-
-def normal_pdf(z):
-    return np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi)    # φ(z)
-
-
-def ei_by_hand(mean, var, best):
-    sigma = np.sqrt(var)
-    z = (mean - best) / sigma
-    return (mean - best) * normal_cdf(z) + sigma * normal_pdf(z)
-
-
 last_gp = bo2.gps[-1]
 mean_hand, var_hand = gp_posterior_by_hand(last_gp, grid)
 mean_lib, var_lib = last_gp.predict(grid)
 incumbent = last_gp.predict(last_gp.X)[0].max()
 gp_agrees = np.allclose(mean_hand, mean_lib, atol=1e-8) and np.allclose(var_hand, var_lib, rtol=1e-6, atol=1e-12)
-ei_agrees = np.allclose(ei_by_hand(mean_hand, var_hand, incumbent), expected_improvement(mean_lib, var_lib, incumbent), atol=1e-8)
+if exercises.ready("5.1", expected_improvement_at):  # EI by hand is your function of exercise 5.1, point by point
+    ei_hand = np.array([expected_improvement_at(m, s, incumbent) for m, s in zip(mean_hand, np.sqrt(var_hand))])
+    ei_agrees = np.allclose(ei_hand, expected_improvement(mean_lib, var_lib, incumbent), atol=1e-8)
+    ei_text = f"and so does EI, your `expected_improvement_at` against the library's ({'agrees' if ei_agrees else 'disagrees'})"
+else:
+    ei_agrees, ei_text = None, "and EI by hand waits for exercise 5.1 above"
 display(Markdown(
     f"On the {len(grid):,} grid points of the maps above, after {len(last_gp.X)} evaluations: the plain posterior and "
     f"`GaussianProcess.predict` {'agree' if gp_agrees else 'disagree'} (the means within 10⁻⁸, the variances within "
-    f"10⁻⁶ relative), and so does EI ({'agrees' if ei_agrees else 'disagrees'}). The library "
+    f"10⁻⁶ relative), {ei_text}. The library "
     "adds what the page leaves out: the kernel's length scales, variance and noise are fitted by maximising the marginal "
     "likelihood, and K is factored once (Cholesky) instead of solved twice."
 ))
 
 # %% slideshow={"slide_type": "skip"}
-assert gp_agrees and ei_agrees
+assert gp_agrees
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert ei_agrees  # with the solution of 5.1, EI by hand is the library's
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Seven dimensions: the shape of the schedule
@@ -320,33 +341,6 @@ recap([
     f"Moving α beats the α = 0.5 sweep: the 2-D winner scores {two_d:.3f} against {sweep_value:.3f}. Tuning helps a "
     "model-free agent, but within its plateau.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 5.1: Expected Improvement.** At a candidate point the GP's posterior has mean μ and
-# standard deviation σ; the incumbent is `best`. Write EI for maximisation,
-# (μ − best)·Φ(z) + σ·φ(z) with z = (μ − best)/σ, the quantity this act's BO maximises to pick the
-# next point.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def expected_improvement_at(mean, std, best):
-    """EI of a Gaussian posterior N(mean, std²) over the incumbent ``best`` (maximisation)."""
-    # BEGIN SOLUTION
-    from scipy.special import erf
-
-    z = (mean - best) / std
-    cdf = 0.5 * (1 + erf(z / np.sqrt(2)))            # Φ(z)
-    pdf = np.exp(-z ** 2 / 2) / np.sqrt(2 * np.pi)   # φ(z)
-    return (mean - best) * cdf + std * pdf
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("5.1", expected_improvement_at)
-# exercises.hint("5.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("5.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

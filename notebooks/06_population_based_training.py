@@ -50,19 +50,61 @@ REPEATS = seeds(10)  # ten independent PBT runs per variant
 SETTINGS = dict(members=16, budget=100_000, interval=5_000)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises: the two pieces of a PBT step
+#
+# **Exercise 6.1: who copies whom.** After a segment, PBT ranks the members by score; the bottom
+# `quantile` of them (the losers) each copy a member of the top `quantile` (the winners). Return the
+# two lists of member indices, `(losers, winners)`.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def truncation(scores, quantile):
+    """(losers, winners): the bottom and top ``quantile`` of the members by score."""
+    # BEGIN SOLUTION
+    order = np.argsort(scores)
+    k = max(1, int(round(quantile * len(scores))))
+    return order[:k].tolist(), order[-k:].tolist()
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("6.1", truncation)
+# exercises.hint("6.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("6.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 6.2: perturbing γ.** PBT's explore step multiplies each hyperparameter by 0.8 or 1.25.
+# Multiplying γ = 0.95 by 1.25 would give 1.19, not a discount. Write `perturb_gamma(gamma, factor)` the
+# way this act's PBT does it: perturb the horizon 1 − γ, then turn it back into a discount.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def perturb_gamma(gamma, factor):
+    """γ perturbed by ``factor`` through its horizon."""
+    # BEGIN SOLUTION
+    return 1 - (1 - gamma) * factor
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("6.2", perturb_gamma)
+# exercises.hint("6.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("6.2").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## One PBT step, on the page
 #
 # Between two training segments PBT holds a tournament. Here it is in plain Python: rank the
 # members by how fast they crawled in the last segment; each of the bottom quarter copies a random
 # member of the top quarter (*exploit*), then multiplies each copied hyperparameter by 0.8 or 1.25
-# (*explore*). γ is perturbed through its horizon 1 − γ, so that it can never pass 1.
+# (*explore*). γ is perturbed through its horizon 1 − γ, so that it can never pass 1. The two pieces
+# are your functions of exercises 6.1 and 6.2; once they pass, the step is compared with the library's.
 
 # %% slideshow={"slide_type": "subslide"}
 def pbt_step_by_hand(scores, hyper, rng, quantile=0.25):
     """[(loser, winner, new hyperparameters)] for one tournament over the members' ``scores``."""
-    ranked = np.argsort(scores)                        # worst first
-    n = max(1, round(quantile * len(scores)))
-    losers, winners = ranked[:n], ranked[-n:]
+    losers, winners = truncation(scores, quantile)     # exercise 6.1
+    losers, winners = (sorted(members, key=lambda m: scores[m]) for members in (losers, winners))  # worst first
     moves = []
     for loser in losers:
         winner = int(rng.choice(winners))              # exploit: a random member of the top quarter
@@ -70,10 +112,8 @@ def pbt_step_by_hand(scores, hyper, rng, quantile=0.25):
         for name, value in hyper[winner].items():      # explore: perturb every copied value
             factor = 1.25 if rng.random() < 0.5 else 0.8
             low, high = BOUNDS[name]
-            if name == "gamma":
-                new[name] = float(np.clip(1 - (1 - value) * factor, low, high))
-            else:
-                new[name] = float(np.clip(value * factor, low, high))
+            perturbed = perturb_gamma(value, factor) if name == "gamma" else value * factor  # exercise 6.2
+            new[name] = float(np.clip(perturbed, low, high))
         moves.append((int(loser), winner, new))
     return moves
 
@@ -81,20 +121,27 @@ def pbt_step_by_hand(scores, hyper, rng, quantile=0.25):
 toy_rng = np.random.default_rng(0)
 toy_scores = toy_rng.random(16)
 toy_hyper = [dict(alpha=float(a), gamma=float(g), epsilon=float(e)) for a, g, e in toy_rng.uniform([0.05, 0.9, 0.02], [1, 0.998, 1], (16, 3))]
-by_hand = pbt_step_by_hand(toy_scores, toy_hyper, np.random.default_rng(1))
-library = hpo.exploit_explore(toy_scores, toy_hyper, np.random.default_rng(1))
-same_step = by_hand == library
-loser, winner, new = by_hand[0]
-display(Markdown(
-    f"On 16 made-up members the plain step and `hpo.exploit_explore` make {'the same' if same_step else 'different'} "
-    f"{len(by_hand)} moves. For instance member {loser} (score {toy_scores[loser]:.2f}) copies member {winner} "
-    f"({toy_scores[winner]:.2f}): γ {toy_hyper[winner]['gamma']:.3f} → {new['gamma']:.3f}, α {toy_hyper[winner]['alpha']:.2f} → "
-    f"{new['alpha']:.2f}. `hpo.pbt` runs this between segments of its numba-compiled Q-learners; the variants differ in "
-    "what else a loser takes from its winner (the Q-table, or nothing)."
-))
+if exercises.ready("6.1", truncation) and exercises.ready("6.2", perturb_gamma):
+    by_hand = pbt_step_by_hand(toy_scores, toy_hyper, np.random.default_rng(1))
+    library = hpo.exploit_explore(toy_scores, toy_hyper, np.random.default_rng(1))
+    same_step = len(by_hand) == len(library) and all(  # the same moves, hyperparameters equal to rounding
+        (mine[:2] == theirs[:2]) and all(np.isclose(mine[2][k], theirs[2][k], rtol=0, atol=1e-12) for k in theirs[2])
+        for mine, theirs in zip(by_hand, library))
+    loser, winner, new = by_hand[0]
+    display(Markdown(
+        f"On 16 made-up members the plain step, with your two functions, and `hpo.exploit_explore` make "
+        f"{'the same' if same_step else 'different'} {len(by_hand)} moves. For instance member {loser} (score "
+        f"{toy_scores[loser]:.2f}) copies member {winner} ({toy_scores[winner]:.2f}): γ {toy_hyper[winner]['gamma']:.3f} → "
+        f"{new['gamma']:.3f}, α {toy_hyper[winner]['alpha']:.2f} → {new['alpha']:.2f}. `hpo.pbt` runs this between "
+        "segments of its numba-compiled Q-learners; the variants differ in what else a loser takes from its winner "
+        "(the Q-table, or nothing)."
+    ))
+else:
+    display(Markdown("*Finish exercises 6.1 and 6.2 above (their checks say what is still wrong): this step then runs "
+                     "with your functions, and is compared move for move with the library's.*"))
 
-# %% slideshow={"slide_type": "skip"}
-assert same_step
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert same_step  # with the solutions of 6.1 and 6.2, the step on the page is the library's
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Four variants, ten runs each
@@ -231,48 +278,6 @@ recap([
     "crawl: PBT here is a lottery over runs.",
     "Compare search methods by their distribution over repeated runs: the tightest spread can be a spread of failures.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 6.1: who copies whom.** After a segment, PBT ranks the members by score; the bottom
-# `quantile` of them (the losers) each copy a member of the top `quantile` (the winners). Return the
-# two lists of member indices, `(losers, winners)`.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def truncation(scores, quantile):
-    """(losers, winners): the bottom and top ``quantile`` of the members by score."""
-    # BEGIN SOLUTION
-    order = np.argsort(scores)
-    k = max(1, int(round(quantile * len(scores))))
-    return order[:k].tolist(), order[-k:].tolist()
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("6.1", truncation)
-# exercises.hint("6.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("6.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 6.2: perturbing γ.** PBT's explore step multiplies each hyperparameter by 0.8 or 1.25.
-# Multiplying γ = 0.95 by 1.25 would give 1.19, not a discount. Write `perturb_gamma(gamma, factor)` the
-# way this act's PBT does it: perturb the horizon 1 − γ, then turn it back into a discount.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def perturb_gamma(gamma, factor):
-    """γ perturbed through its horizon: 1 − (1 − γ)·factor."""
-    # BEGIN SOLUTION
-    return 1 - (1 - gamma) * factor
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("6.2", perturb_gamma)
-# exercises.hint("6.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("6.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

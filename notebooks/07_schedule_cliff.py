@@ -48,6 +48,28 @@ RECIPE = dict(alpha=0.5, gamma=0.95)
 BUDGET = 50_000
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercise, before the sweep
+#
+# **Exercise 7.1: where is the cliff?** Given ε decays in increasing order and the median velocity
+# each reached, return the first decay whose velocity reaches `threshold`, the edge this act's
+# gradient sweep finds, or `None` if none does.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def first_above(decays, velocity, threshold):
+    """The first decay (in increasing order) whose velocity reaches ``threshold``, or None."""
+    # BEGIN SOLUTION
+    above = np.flatnonzero(np.asarray(velocity) >= threshold)
+    return int(decays[above[0]]) if above.size else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("7.1", first_above)
+# exercises.hint("7.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("7.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. Fifty decays, five seeds each
 
 # %% slideshow={"slide_type": "subslide"}
@@ -55,7 +77,7 @@ decays = np.unique(np.geomspace(2_000, 150_000, 50).astype(int))
 gradient = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays], seeds=seeds(5))
 mean_v = gradient.mean_v
 crawling = (mean_v > 0.02).mean(axis=1)  # fraction of seeds that moved at all
-cliff = decays[np.argmax(crawling >= 0.5)] if (crawling >= 0.5).any() else None
+cliff = stats.first_reaching(decays, crawling, 0.5)  # exercise 7.1's rule: the first decay where half the seeds move
 below, above = mean_v[decays < (cliff or np.inf)], mean_v[(decays >= (cliff or np.inf)) & (decays <= 1.5 * (cliff or 0))]
 
 fig, ax = plt.subplots(figsize=(9, 4.5))
@@ -129,28 +151,6 @@ recap([
     f"The evolutionary band loop converges to {final:,.0f}, on the crawling side of the cliff.",
     "The cliff is a property of random-walk exploration on this task; act 13's directed exploration does not need it.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 7.1: where is the cliff?** Given ε decays in increasing order and the median velocity
-# each reached, return the first decay whose velocity reaches `threshold`, the edge this act's
-# gradient sweep finds, or `None` if none does.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def first_above(decays, velocity, threshold):
-    """The first decay (in increasing order) whose velocity reaches ``threshold``, or None."""
-    # BEGIN SOLUTION
-    above = np.flatnonzero(np.asarray(velocity) >= threshold)
-    return int(decays[above[0]]) if above.size else None
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("7.1", first_above)
-# exercises.hint("7.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("7.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

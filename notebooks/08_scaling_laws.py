@@ -65,6 +65,46 @@ for B in budgets:
 display(Markdown("\n".join(rows)))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises: the two laws, before fitting them
+#
+# **Exercise 8.1: a power law, by hand.** Fit y = a·B^b to budgets `B` and optimal decays `y` by least
+# squares in log-log space, and return `(a, b)`. (The library's fit, below, does this and bootstraps it; here
+# the point is to see that a power law is a straight line on log axes.)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def power_law(B, y):
+    """(a, b) of the least-squares fit of log y = log a + b log B."""
+    # BEGIN SOLUTION
+    b, log_a = np.polyfit(np.log(B), np.log(y), 1)
+    return float(np.exp(log_a)), float(b)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("8.1", power_law)
+# exercises.hint("8.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("8.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 8.2: the saturation law.** The alternative to a power law is an optimum that saturates:
+# decay\*(B) = T∞·B/(B + K). Write it, and look at what it does for B ≪ K and for B ≫ K.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def saturation_law(B, t_inf, k):
+    """The saturating optimum decay*(B) of the law above."""
+    # BEGIN SOLUTION
+    return t_inf * B / (B + k)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("8.2", saturation_law)
+# exercises.hint("8.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("8.2").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Two laws, fitted with a bootstrap
 #
 # We fit both laws to the budgets where the optimum is defined, and repeat the fits on 500
@@ -134,46 +174,6 @@ recap([
     f"{saturation.t_inf_ci[1]:,.0f}), not the study's 42,000.",
     "A handful of noisy optima pins down little: bootstrap intervals on every fitted parameter say how little.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 8.1: a power law, by hand.** Fit y = a·B^b to budgets `B` and optimal decays `y` by least
-# squares in log-log space, and return `(a, b)`. (`hpo.fit_power_law` does this and bootstraps it; here
-# the point is to see that a power law is a straight line on log axes.)
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def power_law(B, y):
-    """(a, b) of the least-squares fit of log y = log a + b log B."""
-    # BEGIN SOLUTION
-    b, log_a = np.polyfit(np.log(B), np.log(y), 1)
-    return float(np.exp(log_a)), float(b)
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("8.1", power_law)
-# exercises.hint("8.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("8.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 8.2: the saturation law.** The alternative to a power law is an optimum that saturates:
-# decay\*(B) = T∞·B/(B + K). Write it, and look at what it does for B ≪ K and for B ≫ K.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def saturation_law(B, t_inf, k):
-    """The saturating optimum T∞·B/(B + K)."""
-    # BEGIN SOLUTION
-    return t_inf * B / (B + k)
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("8.2", saturation_law)
-# exercises.hint("8.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("8.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

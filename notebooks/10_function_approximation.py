@@ -65,11 +65,52 @@ BUDGET = 100_000
 # float64), one Adam step against the formula, the buffer's overwriting, the target network's sync
 # steps, and that the DQN recovers Q\* on a small MDP.
 
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises: two pieces of a training step
+#
+# **Exercise 10.1: the targets the DQN regresses on.** For a replayed batch, `rewards[j]` is the reward
+# of transition j and `q_next[j]` the target network's Q-values of its next state (one per action).
+# Return the TD targets y_j = r_j + γ max_a Q⁻(s′_j, a), one per transition.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def td_targets(rewards, q_next, gamma):
+    """The DQN's regression targets for one batch."""
+    # BEGIN SOLUTION
+    return rewards + gamma * q_next.max(axis=1)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("10.1", td_targets)
+# exercises.hint("10.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("10.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 10.2: why Huber.** The DQN minimises the Huber loss of its TD errors δ: ½δ² for |δ| ≤ 1,
+# |δ| − ½ beyond. Write its gradient with respect to δ, elementwise: it is what makes one wild target
+# unable to wreck a step.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def huber_grad(delta):
+    """d Huber(δ) / dδ, elementwise."""
+    # BEGIN SOLUTION
+    return np.clip(delta, -1.0, 1.0)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("10.2", huber_grad)
+# exercises.hint("10.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("10.2").passed  # the instructor edition's solution passes its check
+
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **One training step, on the page.** For a replayed minibatch of transitions (s_j, a_j, r_j, s′_j):
 # the TD target y_j = r_j + γ max_a′ Q(φ(s′_j), a′; θ⁻), the TD error δ_j = Q(φ(s_j), a_j; θ) − y_j,
 # the Huber loss L = mean_j h(δ_j) with h(δ) = ½δ² for |δ| ≤ 1 and |δ| − ½ beyond, and its gradient
-# by the chain rule, written out layer by layer. Only the chosen action's output receives a gradient.
+# by the chain rule, written out layer by layer. Only the chosen action's output receives a gradient. The
+# targets and the Huber gradient are your functions of exercises 10.1 and 10.2.
 
 # %% slideshow={"slide_type": "subslide"}
 def dqn_gradient_by_hand(W, b, Wt, bt, phi_s, a, r, phi_next, gamma):
@@ -81,12 +122,12 @@ def dqn_gradient_by_hand(W, b, Wt, bt, phi_s, a, r, phi_next, gamma):
             activations.append(np.maximum(z, 0.0) if k < len(Ws) - 1 else z)
         return activations
 
-    y = r + gamma * forward(Wt, bt, phi_next)[-1].max(axis=1)        # TD targets, from the target network
+    y = td_targets(r, forward(Wt, bt, phi_next)[-1], gamma)           # exercise 10.1: from the target network
     acts = forward(W, b, phi_s)
     delta = acts[-1][np.arange(len(a)), a] - y                         # TD errors of the chosen actions
     loss = np.mean(np.where(np.abs(delta) <= 1, 0.5 * delta ** 2, np.abs(delta) - 0.5))
     grad_out = np.zeros_like(acts[-1])
-    grad_out[np.arange(len(a)), a] = np.clip(delta, -1, 1) / len(a)    # dL/dQ: the Huber gradient, averaged
+    grad_out[np.arange(len(a)), a] = huber_grad(delta) / len(a)        # dL/dQ: exercise 10.2, averaged
     grads_W, grads_b, g = [None] * len(W), [None] * len(W), grad_out
     for k in reversed(range(len(W))):                                   # chain rule, last layer first
         grads_W[k], grads_b[k] = acts[k].T @ g, g.sum(axis=0)
@@ -103,25 +144,29 @@ s_batch, a_batch = toy.integers(0, mdp.n_states, 32), toy.integers(0, 4, 32)
 r_batch, next_batch = mdp.R[s_batch, a_batch], mdp.T[s_batch, a_batch]
 W, b = [p[0] for p in net.params[::2]], [p[0] for p in net.params[1::2]]
 Wt, bt = [p[0] for p in target.params[::2]], [p[0] for p in target.params[1::2]]
-loss, grads_W, grads_b = dqn_gradient_by_hand(W, b, Wt, bt, features[s_batch], a_batch, r_batch, features[next_batch], 0.99)
+if exercises.ready("10.1", td_targets) and exercises.ready("10.2", huber_grad):
+    loss, grads_W, grads_b = dqn_gradient_by_hand(W, b, Wt, bt, features[s_batch], a_batch, r_batch, features[next_batch], 0.99)
+    # the library's forward and backward passes, fed the same targets and Huber gradient: the chain rule is compared
+    q_lib, cache = net.forward(features[s_batch][None])
+    errors = q_lib[0, np.arange(32), a_batch] - td_targets(r_batch, target.forward(features[next_batch][None])[0][0], 0.99)
+    d_out = np.zeros_like(q_lib)
+    d_out[0, np.arange(32), a_batch] = huber_grad(errors) / 32
+    lib_grads = net.backward(cache, d_out)
+    same_gradient = all(np.allclose(g, lg[0]) for g, lg in zip([x for pair in zip(grads_W, grads_b) for x in pair], lib_grads))
+    stepped = [w - 0.01 * g for w, g in zip(W, grads_W)], [c - 0.01 * g for c, g in zip(b, grads_b)]
+    loss_after = dqn_gradient_by_hand(*stepped, Wt, bt, features[s_batch], a_batch, r_batch, features[next_batch], 0.99)[0]
+    display(Markdown(
+        f"On a random minibatch of 32 transitions: Huber loss **{loss:.4f}**; the hand-written gradient and the library's "
+        f"`MLP.backward` {'agree on every weight and bias' if same_gradient else 'disagree'}; one plain gradient step "
+        f"(learning rate 0.01) lowers the loss to **{loss_after:.4f}**. The library batches this over all seeds at once "
+        "(a leading seed axis on every array) and replaces the plain step by Adam."
+    ))
+else:
+    display(Markdown("*Finish exercises 10.1 and 10.2 above (their checks say what is still wrong): this step then runs "
+                     "with your targets and Huber gradient, and its chain rule is compared with the library's.*"))
 
-y_lib = r_batch + 0.99 * target.forward(features[next_batch][None])[0][0].max(axis=1)
-q_lib, cache = net.forward(features[s_batch][None])
-d_out = np.zeros_like(q_lib)
-d_out[0, np.arange(32), a_batch] = np.clip(q_lib[0, np.arange(32), a_batch] - y_lib, -1, 1) / 32
-lib_grads = net.backward(cache, d_out)
-same_gradient = all(np.allclose(g, lg[0]) for g, lg in zip([x for pair in zip(grads_W, grads_b) for x in pair], lib_grads))
-stepped = [w - 0.01 * g for w, g in zip(W, grads_W)], [c - 0.01 * g for c, g in zip(b, grads_b)]
-loss_after = dqn_gradient_by_hand(*stepped, Wt, bt, features[s_batch], a_batch, r_batch, features[next_batch], 0.99)[0]
-display(Markdown(
-    f"On a random minibatch of 32 transitions: Huber loss **{loss:.4f}**; the hand-written gradient and the library's "
-    f"`MLP.backward` {'agree on every weight and bias' if same_gradient else 'disagree'}; one plain gradient step "
-    f"(learning rate 0.01) lowers the loss to **{loss_after:.4f}**. The library batches this over all seeds at once "
-    "(a leading seed axis on every array) and replaces the plain step by Adam."
-))
-
-# %% slideshow={"slide_type": "skip"}
-assert same_gradient and loss_after < loss
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert same_gradient and loss_after < loss  # with the solutions of 10.1 and 10.2
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **The NumPy loop beside the jitted one.** The NumPy implementation is the one to read; the jitted one
@@ -323,46 +368,6 @@ recap([
     "more than seed noise (claim C10.3).",
     f"Training on a 50-step mean of the reward collapses the DQN to {np.median(dqn_v[50]):.3f}: smoothing blurs credit.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 10.1: the targets the DQN regresses on.** For a replayed batch, `rewards[j]` is the reward
-# of transition j and `q_next[j]` the target network's Q-values of its next state (one per action).
-# Return the TD targets y_j = r_j + γ max_a Q⁻(s′_j, a), one per transition.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def td_targets(rewards, q_next, gamma):
-    """The DQN's regression targets for one batch."""
-    # BEGIN SOLUTION
-    return rewards + gamma * q_next.max(axis=1)
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("10.1", td_targets)
-# exercises.hint("10.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("10.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 10.2: why Huber.** The DQN minimises the Huber loss of its TD errors δ: ½δ² for |δ| ≤ 1,
-# |δ| − ½ beyond. Write its gradient with respect to δ, elementwise. (This is `_huber_grad` in
-# `crawlerlib.agents.deep_q`, what makes one wild target unable to wreck a step.)
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def huber_grad(delta):
-    """d Huber(δ) / dδ, elementwise."""
-    # BEGIN SOLUTION
-    return np.clip(delta, -1.0, 1.0)
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("10.2", huber_grad)
-# exercises.hint("10.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("10.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -80,17 +80,6 @@ display(Markdown(
 # sweep (the *Bellman residual*) falls below a tolerance. We run it on the model rebuilt from the
 # walk, as the study did, and on the true tables.
 
-# %% slideshow={"slide_type": "subslide"}
-GAMMA = 0.99
-vi_walk = planning.value_iteration(probe.model, gamma=GAMMA, tol=1e-8)
-vi = planning.value_iteration(mdp, gamma=GAMMA, tol=1e-8)
-same_values = np.allclose(vi_walk.V, vi.V) and (vi_walk.policy == vi.policy).all()
-display(Markdown(
-    f"Value iteration with γ = {GAMMA} and tolerance 10⁻⁸: **{vi.iterations} sweeps in "
-    f"{vi.seconds * 1000:.1f} ms**. The walk's model gives "
-    f"{'the same values and the same policy' if same_values else 'different values'}."
-))
-
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **Value iteration, on the page.** The whole algorithm is a few lines of NumPy: `R + γ V[T]` backs
 # up every (state, action) pair at once, and the maximum over actions is the new V. You write it
@@ -122,9 +111,20 @@ exercises.check("11.1", my_value_iteration)
 assert exercises.last("11.1").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "subslide"}
+GAMMA = 0.99
+vi_walk = planning.value_iteration(probe.model, gamma=GAMMA, tol=1e-8)
+vi = planning.value_iteration(mdp, gamma=GAMMA, tol=1e-8)
+same_values = np.allclose(vi_walk.V, vi.V) and (vi_walk.policy == vi.policy).all()
+display(Markdown(
+    f"Value iteration with γ = {GAMMA} and tolerance 10⁻⁸: **{vi.iterations} sweeps in "
+    f"{vi.seconds * 1000:.1f} ms**. The walk's model gives "
+    f"{'the same values and the same policy' if same_values else 'different values'}."
+))
+
+# %% slideshow={"slide_type": "subslide"}
 small = CrawlerMDP(9, 13)
 vi_small = planning.value_iteration(small, gamma=GAMMA, tol=1e-8)
-if exercises.last("11.1").passed:
+if exercises.ready("11.1", my_value_iteration):  # your function as it is now
     V_hand = my_value_iteration(small.T, small.R, GAMMA, 1e-8)
     policy_hand = (small.R + GAMMA * V_hand[small.T]).argmax(axis=1)
     vi_agrees = np.allclose(V_hand, vi_small.V, atol=1e-6) and (policy_hand == vi_small.policy).all()
@@ -184,7 +184,7 @@ display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**;
 # **Exercise 11.2: Karp's recurrence.** v\* is the best mean reward of any cycle of the transition graph.
 # Karp computes D_k(v), the largest total reward of a k-step walk ending in v (D_0 = 0), then
 # v\* = max over v of min over k < n of (D_n(v) − D_k(v))/(n − k). Write `karp(T, R)` for tables with n
-# states; the check compares it with `planning.max_mean_cycle` on random graphs.
+# states; the check compares it with the library's Karp on random graphs.
 
 # %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
 def karp(T, R):
@@ -212,7 +212,7 @@ exercises.check("11.2", karp)
 assert exercises.last("11.2").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "subslide"}
-if exercises.last("11.2").passed:
+if exercises.ready("11.2", karp):
     karp_hand = karp(small.T, small.R)
     karp_agrees = np.isclose(karp_hand, planning.max_mean_cycle(small), atol=1e-12)
     display(Markdown(f"On 117 states: **{karp_hand:.6f}** from your recurrence, {planning.max_mean_cycle(small):.6f} "

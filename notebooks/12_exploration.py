@@ -91,11 +91,56 @@ for name in conditions:
 display(Markdown("\n".join(rows)))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises: the two new pieces
+#
+# **Exercise 12.1: UCB1's choice.** Given the value estimates `q`, the visit counts `n` and the step
+# `t`, return UCB1's action: any action never tried first, otherwise the argmax of
+# q + c·√(ln t / n).
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def ucb1_action(q, n, t, c):
+    """UCB1's action for the estimates q and visit counts n of one state, at step t."""
+    # BEGIN SOLUTION
+    untried = np.flatnonzero(n == 0)
+    if untried.size:
+        return int(untried[0])
+    return int(np.argmax(q + c * np.sqrt(np.log(t) / n)))
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("12.1", ucb1_action)
+# exercises.hint("12.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("12.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 12.2: the count bonus.** The count-bonus agent of this act learns from a reward with a
+# bonus for rarely tried pairs. Write the target of its update: `r` plus β/√N(s, a) plus γ times the
+# best next value.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def count_bonus_target(r, n, beta, gamma, next_best):
+    """The count-bonus Q-learning target of one transition."""
+    # BEGIN SOLUTION
+    return r + beta / np.sqrt(n) + gamma * next_best
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("12.2", count_bonus_target)
+# exercises.hint("12.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("12.2").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## The three ways to explore, on the page
 #
 # One loop, three choices. The count bonus changes only the *update* (the reward it learns from);
-# UCB1 changes only the *choice*. Random numbers come from the run's own generator, as in act 3,
-# so each can be checked step for step against `agents.q_learning`.
+# UCB1 changes only the *choice*. Both are your functions of exercises 12.1 and 12.2. Random numbers
+# come from the run's own generator, as in act 3, so the count bonus can be checked step for step
+# against `agents.q_learning`; UCB1 can only be compared run against run, because your function breaks
+# exact ties its own way, while the library's agent breaks them at random.
 
 # %% slideshow={"slide_type": "subslide"}
 def greedy_with_random_ties(scores, rng):
@@ -110,45 +155,53 @@ def greedy_with_random_ties(scores, rng):
     return best_action
 
 
-def ucb1_choice(q_row, n_row, t, c, rng):
-    """UCB1: an untried action if there is one (at random), else argmax Q + c·√(ln t / N)."""
-    untried = [a for a in range(len(q_row)) if n_row[a] == 0]
-    if untried:
-        return untried[randint(rng, len(untried))]
-    return greedy_with_random_ties(q_row + c * np.sqrt(np.log(t) / n_row), rng)
-
-
 def explore_by_hand(mdp, budget, seed, strategy, alpha=0.5, gamma=0.99, beta=0.5, c=1.0):
-    """Q-learning with 'epsilon', 'count' (ε-greedy + β/√N in the update) or 'ucb' (UCB1) exploration."""
+    """Q-learning with 'epsilon', 'count' (ε-greedy, the target of exercise 12.2) or 'ucb' (the choice of 12.1)."""
     rng = seed_states([seed])[0]
     Q, N = np.zeros((mdp.n_states, mdp.n_actions)), np.zeros((mdp.n_states, mdp.n_actions), dtype=np.int64)
     rewards, s, decay = np.zeros(budget), mdp.start, int(round(0.6 * budget))
     for t in range(budget):
         if strategy == "ucb":
-            a = ucb1_choice(Q[s], N[s], t + 1, c, rng)
+            a = ucb1_action(Q[s], N[s], t + 1, c)                          # exercise 12.1
         else:
             epsilon = 1.0 + (0.05 - 1.0) * min(t / decay, 1.0)
             a = randint(rng, mdp.n_actions) if uniform(rng) < epsilon else greedy_with_random_ties(Q[s], rng)
         s_next, r = mdp.T[s, a], mdp.R[s, a]
         N[s, a] += 1
-        bonus = beta / np.sqrt(N[s, a]) if strategy == "count" else 0.0   # optimism for rarely tried pairs
-        Q[s, a] += alpha * (r + bonus + gamma * Q[s_next].max() - Q[s, a])
+        if strategy == "count":                                             # exercise 12.2: optimism for rare pairs
+            target = count_bonus_target(r, N[s, a], beta, gamma, Q[s_next].max())
+        else:
+            target = r + gamma * Q[s_next].max()
+        Q[s, a] += alpha * (target - Q[s, a])
         rewards[t] = r
         s = s_next
-    return Q, rewards
+    return Q, rewards, N
 
 
 small = CrawlerMDP(9, 13)
-agree = {}
-for strategy, kwargs in [("count", dict(exploration="count", beta=0.5)), ("ucb", dict(exploration="ucb", c=1.0))]:
-    Q_hand, r_hand = explore_by_hand(small, 10_000, seeds(1)[0], strategy)
-    fast = agents.q_learning(small, budget=10_000, seeds=seeds(1), alpha=0.5, gamma=0.99, **kwargs)
-    agree[strategy] = np.array_equal(r_hand, fast.rewards[0]) and np.allclose(Q_hand, fast.Q[0], rtol=0, atol=1e-12)
-display(Markdown("On `CrawlerMDP(9, 13)`, 10,000 steps, the plain loops and the library: "
-                 + ", ".join(f"{k} {'identical' if v else 'different'}" for k, v in agree.items()) + "."))
+if exercises.ready("12.1", ucb1_action) and exercises.ready("12.2", count_bonus_target):
+    by_hand, fast = {}, {}
+    for strategy, kwargs in [("count", dict(exploration="count", beta=0.5)), ("ucb", dict(exploration="ucb", c=1.0))]:
+        by_hand[strategy] = explore_by_hand(small, 10_000, seeds(1)[0], strategy)
+        fast[strategy] = agents.q_learning(small, budget=10_000, seeds=seeds(1), alpha=0.5, gamma=0.99, **kwargs)
+    Q_hand, r_hand, _ = by_hand["count"]
+    count_agrees = np.array_equal(r_hand, fast["count"].rewards[0]) and np.allclose(Q_hand, fast["count"].Q[0], rtol=0, atol=1e-9)
+    _, r_ucb, N_ucb = by_hand["ucb"]
+    parted = np.flatnonzero(r_ucb != fast["ucb"].rewards[0])
+    display(Markdown(
+        f"On `CrawlerMDP(9, 13)`, 10,000 steps: the plain loop with your count bonus and `agents.q_learning` give "
+        f"{'the same run (every reward identical, every Q-value equal to rounding)' if count_agrees else 'different runs'}. "
+        f"With your UCB1 choice the run {f'parts from the library’s at step {int(parted[0]) + 1:,}' if parted.size else 'is the library’s'}"
+        f" (tie-breaking); both stay close to the start: they try {(N_ucb > 0).mean():.0%} and "
+        f"{(fast['ucb'].visits[0] > 0).mean():.0%} of the pairs, and peak at {metrics.max_velocity(r_ucb):.3f} and "
+        f"{metrics.max_velocity(fast['ucb'].rewards[0]):.3f}."
+    ))
+else:
+    display(Markdown("*Finish exercises 12.1 and 12.2 above (their checks say what is still wrong): these loops then run "
+                     "with your functions, and are compared with the library's agents.*"))
 
-# %% slideshow={"slide_type": "skip"}
-assert all(agree.values())
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert count_agrees  # with the solution of 12.2, the count-bonus loop on the page is the library's agent
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. What the table says
@@ -277,49 +330,6 @@ recap([
     f"UCB1 spends {ucb_top:.0%} of its steps in 100 states: an untried action is tried first everywhere, and it never gets "
     "going.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercises
-#
-# **Exercise 12.1: UCB1's choice.** Given the value estimates `q`, the visit counts `n` and the step
-# `t`, return UCB1's action: any action never tried first, otherwise the argmax of
-# q + c·√(ln t / n).
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def ucb1_action(q, n, t, c):
-    """UCB1: an untried action if there is one, else argmax q + c·sqrt(ln t / n)."""
-    # BEGIN SOLUTION
-    untried = np.flatnonzero(n == 0)
-    if untried.size:
-        return int(untried[0])
-    return int(np.argmax(q + c * np.sqrt(np.log(t) / n)))
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("12.1", ucb1_action)
-# exercises.hint("12.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("12.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 12.2: the count bonus.** The count-bonus agent of this act learns from a reward with a
-# bonus for rarely tried pairs. Write the target of its update: `r` plus β/√N(s, a) plus γ times the
-# best next value.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def count_bonus_target(r, n, beta, gamma, next_best):
-    """The count-bonus Q-learning target of one transition."""
-    # BEGIN SOLUTION
-    return r + beta / np.sqrt(n) + gamma * next_best
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("12.2", count_bonus_target)
-# exercises.hint("12.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("12.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -79,10 +79,55 @@ GAMMA = 0.99
 # changes thus flow backwards along the paths that produced them.
 
 # %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises: the two updates of this act
+#
+# **Exercise 13.1: R-MAX's optimism.** Write the value R-MAX plans with for one pair: if it is known,
+# its model's reward `r_hat` plus γ times the value `V[s_next]` of the state the model predicts; if it
+# is unknown, the value of collecting `r_max` at every step forever.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def optimistic_q(known, r_hat, s_next, V, r_max, gamma):
+    """R-MAX's Q̂(s, a): the model's value if (s, a) is known, the optimistic bound if not."""
+    # BEGIN SOLUTION
+    if known:
+        return r_hat + gamma * V[s_next]
+    return r_max / (1 - gamma)
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("13.1", optimistic_q)
+# exercises.hint("13.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("13.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 13.2: one Dyna planning step.** Dyna-Q replays a remembered pair (s, a) from its model:
+# `model_next[s, a]` and `model_reward[s, a]` are what it saw there. Apply the Q-learning update to that
+# replayed transition and return Q.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def dyna_planning_update(Q, model_next, model_reward, s, a, alpha, gamma):
+    """Q after one planning update of (s, a) from the learned model."""
+    # BEGIN SOLUTION
+    target = model_reward[s, a] + gamma * Q[model_next[s, a]].max()
+    Q[s, a] += alpha * (target - Q[s, a])
+    return Q
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("13.2", dyna_planning_update)
+# exercises.hint("13.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("13.2").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "slide"}
 # ## The three agents, on the page
 #
-# Each is a few lines on top of act 3's Q-learning loop. They draw from the same per-run
-# generators as the library's agents, so Dyna-Q and R-MAX can be compared step for step.
+# Each is a few lines on top of act 3's Q-learning loop; their updates are your functions of exercises
+# 13.1 and 13.2. They draw from the same per-run generators as the library's agents, so Dyna-Q and
+# R-MAX can be compared step for step.
 # Prioritized sweeping's queue is Python's `heapq` here (the library has its own heap), which may
 # order equal priorities differently, so it is compared by its values, to a stated tolerance.
 
@@ -107,27 +152,33 @@ def epsilon_greedy(Q, s, t, decay, rng, fixed=None):
 
 def dyna_q_by_hand(mdp, budget, seed, n_planning=50, alpha=0.5, gamma=0.99):
     rng, Q = seed_states([seed])[0], np.zeros((mdp.n_states, mdp.n_actions))
-    model, seen, rewards, s, decay = {}, [], np.zeros(budget), mdp.start, int(round(0.6 * budget))
+    model_next, model_reward = np.zeros(Q.shape, dtype=np.int64), np.zeros(Q.shape)   # the model of the tried pairs
+    tried, seen = np.zeros(Q.shape, dtype=bool), []
+    rewards, s, decay = np.zeros(budget), mdp.start, int(round(0.6 * budget))
     for t in range(budget):
         a = epsilon_greedy(Q, s, t, decay, rng)
         s_next, r = mdp.T[s, a], mdp.R[s, a]
-        Q[s, a] += alpha * (r + gamma * Q[s_next].max() - Q[s, a])         # direct RL: act 3's update
-        if (s, a) not in model:
+        if not tried[s, a]:
+            tried[s, a] = True
             seen.append((s, a))
-        model[s, a] = (s_next, r)                                           # model learning
+        model_next[s, a], model_reward[s, a] = s_next, r                    # model learning
+        Q = dyna_planning_update(Q, model_next, model_reward, s, a, alpha, gamma)  # direct RL: the real step's update
         for _ in range(n_planning):                                         # planning: replay remembered pairs
             ps, pa = seen[randint(rng, len(seen))]
-            ps_next, pr = model[ps, pa]
-            Q[ps, pa] += alpha * (pr + gamma * Q[ps_next].max() - Q[ps, pa])
+            Q = dyna_planning_update(Q, model_next, model_reward, ps, pa, alpha, gamma)  # exercise 13.2
         rewards[t], s = r, s_next
     return Q, rewards
 
 
 def prioritized_sweeping_by_hand(mdp, budget, seed, n_planning=50, theta=1e-4, alpha=0.5, gamma=0.99, epsilon=None):
     rng, Q = seed_states([seed])[0], np.zeros((mdp.n_states, mdp.n_actions))
-    model, predecessors = {}, {}
+    model_next, model_reward = np.zeros(Q.shape, dtype=np.int64), np.zeros(Q.shape)
+    tried, predecessors = np.zeros(Q.shape, dtype=bool), {}
     heap, queued = [], {}                 # a max-queue: heapq keeps the smallest, so priorities go in negated
     rewards, s, decay = np.zeros(budget), mdp.start, int(round(0.6 * budget))
+
+    def bellman_error(x, b):              # |target − Q(x, b)|: the change of a full update (α = 1) of exercise 13.2
+        return abs(dyna_planning_update(Q.copy(), model_next, model_reward, x, b, 1.0, gamma)[x, b] - Q[x, b])
 
     def enqueue(pair, priority):
         if priority > theta and priority > queued.get(pair, 0.0):       # only ever raise a pair's priority
@@ -145,33 +196,34 @@ def prioritized_sweeping_by_hand(mdp, budget, seed, n_planning=50, theta=1e-4, a
     for t in range(budget):
         a = epsilon_greedy(Q, s, t, decay, rng, epsilon)
         s_next, r = mdp.T[s, a], mdp.R[s, a]
-        if (s, a) not in model:
+        if not tried[s, a]:
+            tried[s, a] = True
             predecessors.setdefault(s_next, []).append((s, a))           # (s, a) leads into s_next
-        model[s, a] = (s_next, r)
-        enqueue((s, a), abs(r + gamma * Q[s_next].max() - Q[s, a]))
+        model_next[s, a], model_reward[s, a] = s_next, r
+        enqueue((s, a), bellman_error(s, a))
         for _ in range(n_planning):
             pair = pop()                                                  # the largest Bellman error first
             if pair is None:
                 break
             ps, pa = pair
-            ps_next, pr = model[pair]
-            Q[ps, pa] += alpha * (pr + gamma * Q[ps_next].max() - Q[ps, pa])
-            target = gamma * Q[ps].max()                                  # what ps is now worth to a predecessor
-            for qs, qa in predecessors.get(ps, []):                       # its predecessors may now be wrong
-                enqueue((qs, qa), abs(model[qs, qa][1] + target - Q[qs, qa]))
+            Q = dyna_planning_update(Q, model_next, model_reward, ps, pa, alpha, gamma)  # exercise 13.2
+            for qs, qa in predecessors.get(ps, []):                       # ps changed: its predecessors may be wrong
+                enqueue((qs, qa), bellman_error(qs, qa))
         rewards[t], s = r, s_next
     return Q, rewards
 
 
 def r_max_by_hand(mdp, budget, r_max=1.0, sweeps=20, gamma=0.99, tol=1e-10, seed=0):
     """R-MAX with m = 1 on a deterministic MDP: a pair is known once tried; plan on the optimistic model."""
-    rng, v_max = seed_states([seed])[0], r_max / (1 - gamma)
+    rng = seed_states([seed])[0]
     known = np.zeros((mdp.n_states, mdp.n_actions), dtype=bool)
     next_state, reward = np.zeros_like(known, dtype=np.int64), np.zeros(known.shape)
-    V, rewards, s = np.full(mdp.n_states, v_max), np.zeros(budget), mdp.start
+    V, rewards, s = np.zeros(mdp.n_states), np.zeros(budget), mdp.start
 
-    def q_hat(x, a):                                   # the optimistic model: unknown pairs pay R_max forever
-        return reward[x, a] + gamma * V[next_state[x, a]] / 1 if known[x, a] else v_max
+    def q_hat(x, a):                                   # exercise 13.1: the model's value, or R_max forever if unknown
+        return optimistic_q(known[x, a], reward[x, a], next_state[x, a], V, r_max, gamma)
+
+    V[:] = q_hat(0, 0)                                 # nothing is known: every state is worth the optimistic bound
 
     for t in range(budget):
         a = greedy_with_random_ties([q_hat(s, b) for b in range(mdp.n_actions)], rng)
@@ -190,32 +242,36 @@ def r_max_by_hand(mdp, budget, r_max=1.0, sweeps=20, gamma=0.99, tol=1e-10, seed
 
 
 small, tiny = CrawlerMDP(9, 13), CrawlerMDP(5, 7)  # CS188's crawler, and a smaller one for the slowest loop
-seed0 = seeds(1)[0]
-Q_dyna, r_dyna = dyna_q_by_hand(small, 3_000, seed0)
-lib_dyna = agents.dyna_q(small, 3_000, seeds=seeds(1), n_planning=50, alpha=0.5, gamma=0.99)
-dyna_same = np.array_equal(r_dyna, lib_dyna.rewards[0]) and np.allclose(Q_dyna, lib_dyna.Q[0], rtol=0, atol=1e-12)
-V_rmax, known_rmax, r_rmax = r_max_by_hand(small, 3_000, seed=seed0)
-lib_rmax = agents.r_max(small, 3_000, seeds=seeds(1), r_max=1.0, m=1, sweeps=20, gamma=0.99)
-rmax_same = np.array_equal(r_rmax, lib_rmax.rewards[0]) and np.array_equal(known_rmax, lib_rmax.model["known"][0])
-# pure exploration (ε = 1), so that the actions cannot depend on how equal priorities were ordered
-Q_ps, _ = prioritized_sweeping_by_hand(tiny, 4_000, seed0, n_planning=20, epsilon=1.0)
-lib_ps = agents.prioritized_sweeping(tiny, 4_000, seeds=seeds(1), n_planning=20, alpha=0.5, gamma=0.99, epsilon=1.0)
-ps_gap = np.abs(Q_ps - lib_ps.Q[0]).max() / np.abs(lib_ps.Q[0]).max()
-display(Markdown(
-    f"* Dyna-Q (n = 50) on `CrawlerMDP(9, 13)`, 3,000 steps: {'identical to' if dyna_same else 'different from'} "
-    f"`agents.dyna_q`, reward for reward.\n"
-    f"* R-MAX (m = 1, K = 20, R_max = 1), 3,000 steps: {'identical to' if rmax_same else 'different from'} `agents.r_max`, "
-    f"with {known_rmax.sum()} of {known_rmax.size} pairs known at the end.\n"
-    f"* Prioritized sweeping (n = 20) on `CrawlerMDP(5, 7)`, 4,000 steps of pure exploration: its Q-table is within "
-    f"**{ps_gap:.0e}** of `agents.prioritized_sweeping`'s, relative to the largest Q-value (tolerance 10⁻³).\n\n"
-    "The library compiles each loop with numba; on the full crawler Dyna-Q's 51 updates per real step would take the "
-    "plain loop minutes, the compiled one a fraction of a second per seed. Its R-MAX also leaves out, in each sweep, "
-    "the states none of whose successors changed value since they were last computed: they would get the same "
-    "value again, so leaving them out changes no number."
-))
+if exercises.ready("13.1", optimistic_q) and exercises.ready("13.2", dyna_planning_update):
+    seed0 = seeds(1)[0]
+    Q_dyna, r_dyna = dyna_q_by_hand(small, 3_000, seed0)
+    lib_dyna = agents.dyna_q(small, 3_000, seeds=seeds(1), n_planning=50, alpha=0.5, gamma=0.99)
+    dyna_same = np.array_equal(r_dyna, lib_dyna.rewards[0]) and np.allclose(Q_dyna, lib_dyna.Q[0], rtol=0, atol=1e-12)
+    V_rmax, known_rmax, r_rmax = r_max_by_hand(small, 3_000, seed=seed0)
+    lib_rmax = agents.r_max(small, 3_000, seeds=seeds(1), r_max=1.0, m=1, sweeps=20, gamma=0.99)
+    rmax_same = np.array_equal(r_rmax, lib_rmax.rewards[0]) and np.array_equal(known_rmax, lib_rmax.model["known"][0])
+    # pure exploration (ε = 1), so that the actions cannot depend on how equal priorities were ordered
+    Q_ps, _ = prioritized_sweeping_by_hand(tiny, 4_000, seed0, n_planning=20, epsilon=1.0)
+    lib_ps = agents.prioritized_sweeping(tiny, 4_000, seeds=seeds(1), n_planning=20, alpha=0.5, gamma=0.99, epsilon=1.0)
+    ps_gap = np.abs(Q_ps - lib_ps.Q[0]).max() / np.abs(lib_ps.Q[0]).max()
+    display(Markdown(
+        f"* Dyna-Q (n = 50) on `CrawlerMDP(9, 13)`, 3,000 steps: {'identical to' if dyna_same else 'different from'} "
+        f"`agents.dyna_q`, reward for reward.\n"
+        f"* R-MAX (m = 1, K = 20, R_max = 1), 3,000 steps: {'identical to' if rmax_same else 'different from'} `agents.r_max`, "
+        f"with {known_rmax.sum()} of {known_rmax.size} pairs known at the end.\n"
+        f"* Prioritized sweeping (n = 20) on `CrawlerMDP(5, 7)`, 4,000 steps of pure exploration: its Q-table is within "
+        f"**{ps_gap:.0e}** of `agents.prioritized_sweeping`'s, relative to the largest Q-value (tolerance 10⁻³).\n\n"
+        "The library compiles each loop with numba; on the full crawler Dyna-Q's 51 updates per real step would take the "
+        "plain loop minutes, the compiled one a fraction of a second per seed. Its R-MAX also leaves out, in each sweep, "
+        "the states none of whose successors changed value since they were last computed: they would get the same "
+        "value again, so leaving them out changes no number."
+    ))
+else:
+    display(Markdown("*Finish exercises 13.1 and 13.2 above (their checks say what is still wrong): these three loops "
+                     "then run with your functions, and are compared with the library's agents.*"))
 
-# %% slideshow={"slide_type": "skip"}
-assert dyna_same and rmax_same and ps_gap < 1e-3
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert dyna_same and rmax_same and ps_gap < 1e-3  # with the solutions of 13.1 and 13.2
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. How far ahead does optimism reach?
@@ -367,50 +423,6 @@ recap([
     f"R_max = 1 is a heuristic: the R-MAX with a guarantee (R_max = {r_top:.2f}) reaches 85 % on "
     f"{len(reached_guaranteed)} of 10 seeds, and its bound is {bound_guaranteed:,.0f} steps.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercise
-#
-# **Exercise 13.1: R-MAX's optimism.** Write the value R-MAX plans with for one pair: if it is known,
-# its model's reward `r_hat` plus γ times the value `V[s_next]` of the state the model predicts; if it
-# is unknown, the value of collecting `r_max` at every step forever.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def optimistic_q(known, r_hat, s_next, V, r_max, gamma):
-    """R-MAX's Q̂(s, a): the model's value if (s, a) is known, the optimistic bound if not."""
-    # BEGIN SOLUTION
-    if known:
-        return r_hat + gamma * V[s_next]
-    return r_max / (1 - gamma)
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("13.1", optimistic_q)
-# exercises.hint("13.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("13.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 13.2: one Dyna planning step.** Dyna-Q replays a remembered pair (s, a) from its model:
-# `model_next[s, a]` and `model_reward[s, a]` are what it saw there. Apply the Q-learning update to that
-# replayed transition and return Q.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def dyna_planning_update(Q, model_next, model_reward, s, a, alpha, gamma):
-    """Q after one planning update of (s, a) from the learned model."""
-    # BEGIN SOLUTION
-    target = model_reward[s, a] + gamma * Q[model_next[s, a]].max()
-    Q[s, a] += alpha * (target - Q[s, a])
-    return Q
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("13.2", dyna_planning_update)
-# exercises.hint("13.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("13.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

@@ -44,6 +44,51 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 SEEDS = seeds(10)
 
+# %% [markdown] slideshow={"slide_type": "slide"}
+# ## Exercises: the yardstick of the line-up, before it runs
+#
+# **Exercise 14.1: t85.** The full arc ranks methods by t85, the first step t at which the trailing
+# 1000-step mean reward reaches 85 % of v*. Write it for one trace: return that step (counting steps
+# from 1, so the first window ends at t = 1000), or `None` if the trace never gets there.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def my_t85(rewards, v_star):
+    """First step at which the trailing 1000-step mean reaches 0.85 · v*, or None."""
+    # BEGIN SOLUTION
+    window = 1000
+    sums = np.convolve(rewards, np.ones(window), mode="valid")  # sums[c] covers steps c+1 … c+window
+    hit = np.flatnonzero(sums / window >= 0.85 * v_star)
+    return int(hit[0]) + window if hit.size else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("14.1", my_t85)
+# exercises.hint("14.1")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("14.1").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 14.2: a median with "never".** Some runs never reach 85 % of v\*, and their t85 is `None`.
+# Write the median t85 the line-up reports: a "never" counts as infinitely late, and the median is `None`
+# when most runs never get there.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def median_t85(values):
+    """Median of t85 values (None = never), None if the median run never reaches 85 %."""
+    # BEGIN SOLUTION
+    steps = np.array([np.inf if v is None else v for v in values], dtype=float)
+    median = np.median(steps)
+    return float(median) if np.isfinite(median) else None
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("14.2", median_t85)
+# exercises.hint("14.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("14.2").passed  # the instructor edition's solution passes its check
+
 # %% slideshow={"slide_type": "subslide"}
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
 runs = experiments.run_methods(mdp, methods, SEEDS, progress=True)
@@ -111,7 +156,7 @@ ax = axes[1, 0]
 never = 2e6
 for k, label in enumerate(order):
     s = results[label]
-    ts = np.array([never if t is None else t for t in s.t85], dtype=float)
+    ts = metrics.steps_or_never(s.t85, int(never) - 1)  # a run that never got there: a dot at the top
     median = s.t85_median if s.t85_median is not None else never
     ax.bar(k, median, color=colors[s.family], alpha=0.75 if s.t85_median else 0.15)
     ax.plot(k + np.linspace(-0.3, 0.3, len(ts)), ts, "k.", ms=4)
@@ -283,51 +328,6 @@ recap([
     f"R-MAX's model matches the true tables on every pair it knows ({sum(mismatches)} mismatches over {len(SEEDS)} seeds).",
     f"R_max is an exploration knob: at R_max = 4 R-MAX learns almost every pair and peaks at {np.median(metrics.max_velocity(sweep[4.0].rewards)):.3f}.",
 ])
-
-# %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercises
-#
-# **Exercise 14.1: t85.** The full arc ranks methods by t85, the first step t at which the trailing
-# 1000-step mean reward reaches 85 % of v*. Write it for one trace: return that step (counting steps
-# from 1, so the first window ends at t = 1000), or `None` if the trace never gets there.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def my_t85(rewards, v_star):
-    """First step at which the trailing 1000-step mean reaches 0.85 · v*, or None."""
-    # BEGIN SOLUTION
-    window = 1000
-    sums = np.convolve(rewards, np.ones(window), mode="valid")  # sums[c] covers steps c+1 … c+window
-    hit = np.flatnonzero(sums / window >= 0.85 * v_star)
-    return int(hit[0]) + window if hit.size else None
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("14.1", my_t85)
-# exercises.hint("14.1")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("14.1").passed  # the instructor edition's solution passes its check
-
-# %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 14.2: a median with "never".** Some runs never reach 85 % of v\*, and their t85 is `None`.
-# Write the median t85 the line-up reports: a "never" counts as infinitely late, and the median is `None`
-# when most runs never get there.
-
-# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def median_t85(values):
-    """Median of t85 values (None = never), None if the median run never reaches 85 %."""
-    # BEGIN SOLUTION
-    steps = np.array([np.inf if v is None else v for v in values], dtype=float)
-    median = np.median(steps)
-    return float(median) if np.isfinite(median) else None
-    # END SOLUTION
-
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("14.2", median_t85)
-# exercises.hint("14.2")  # uncomment for a hint
-
-# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("14.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

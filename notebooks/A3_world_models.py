@@ -81,31 +81,6 @@ for row, target in zip(pairs[0, :4], targets[0, :4]):
                 f"{crawler.decode(int(crawler.T[s, a]))} | {target[0]:+.0f}, {target[1]:+.0f} | {target[2]:+.3f} |")
 display(Markdown("\n".join(rows)))
 
-# %% slideshow={"slide_type": "subslide"}
-before = copy.deepcopy(model)
-loss = model.fit(pairs, targets, counts, steps=1, batch=128, rngs=[np.random.default_rng(k) for k in SEEDS])  # one step
-picks = np.stack([np.random.default_rng(k).random(128) for k in SEEDS])  # the same minibatch: model k draws with seed k
-picks = (picks * counts[:, None]).astype(np.int64)
-x = before.inputs[np.take_along_axis(pairs, picks, axis=1)]
-h = x
-for layer in range(0, len(before.params) - 2, 2):  # hidden layers: ReLU(h W + b)
-    h = np.maximum(h @ before.params[layer] + before.params[layer + 1][:, None, :], 0.0)
-prediction = h @ before.params[-2] + before.params[-1][:, None, :]
-by_hand = float(np.mean((prediction - np.take_along_axis(targets, picks[:, :, None], axis=1)) ** 2))
-loss_agrees = abs(by_hand - loss) < 1e-5 * max(1.0, loss)
-
-T_hat, R_hat = model.tables()
-raw = model.predict()[0]
-s_all = np.arange(crawler.n_states * 4) // 4
-arm, hand = np.divmod(s_all, crawler.n_hand)
-arm_next = np.clip(np.rint(arm + raw[:, 0]), 0, crawler.n_arm - 1)
-hand_next = np.clip(np.rint(hand + raw[:, 1]), 0, crawler.n_hand - 1)
-tables_agree = np.array_equal((arm_next * crawler.n_hand + hand_next).reshape(-1, 4), T_hat[0])
-display(Markdown(f"The first minibatch's mean squared error from `fit`: {loss:.4f}; by hand "
-                 f"{'the same, to within 10⁻⁵' if loss_agrees else f'DIFFERENT ({by_hand:.4f})'}. The rounded tables by hand "
-                 "and from `tables()`: "
-                 f"{'identical' if tables_agree else 'DIFFERENT'}, for all {T_hat[0].size:,} pairs."))
-
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **Exercise A3.1: a prediction as a table entry.** Given a state index `s` (arm · n_hand + hand), the
 # model's predicted changes of the two angles (real numbers) and the grid's size, return the index of
@@ -127,6 +102,35 @@ exercises.check("A3.1", predicted_next_state)
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("A3.1").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "subslide"}
+before = copy.deepcopy(model)
+loss = model.fit(pairs, targets, counts, steps=1, batch=128, rngs=[np.random.default_rng(k) for k in SEEDS])  # one step
+picks = np.stack([np.random.default_rng(k).random(128) for k in SEEDS])  # the same minibatch: model k draws with seed k
+picks = (picks * counts[:, None]).astype(np.int64)
+x = before.inputs[np.take_along_axis(pairs, picks, axis=1)]
+h = x
+for layer in range(0, len(before.mlp.params) - 2, 2):  # hidden layers: ReLU(h W + b)
+    h = np.maximum(h @ before.mlp.params[layer] + before.mlp.params[layer + 1][:, None, :], 0.0)
+prediction = h @ before.mlp.params[-2] + before.mlp.params[-1][:, None, :]
+by_hand = float(np.mean((prediction - np.take_along_axis(targets, picks[:, :, None], axis=1)) ** 2))
+loss_agrees = abs(by_hand - loss) < 1e-5 * max(1.0, loss)
+
+T_hat, R_hat = model.tables()
+raw = model.predict()[0]  # row s · 4 + a: the predicted changes of the two angles, and Δx
+if exercises.ready("A3.1", predicted_next_state):  # the rounding by hand is your function of exercise A3.1
+    T_by_hand = np.array([[predicted_next_state(s, raw[4 * s + a, 0], raw[4 * s + a, 1], crawler.n_arm, crawler.n_hand)
+                           for a in range(4)] for s in range(crawler.n_states)])
+    tables_agree = np.array_equal(T_by_hand, T_hat[0])
+    rounding = (f"The rounded tables by hand, with your `predicted_next_state`, and from `tables()`: "
+                f"{'identical' if tables_agree else 'DIFFERENT'}, for all {T_hat[0].size:,} pairs.")
+else:
+    tables_agree, rounding = None, "The rounding by hand waits for exercise A3.1 above."
+display(Markdown(f"The first minibatch's mean squared error from `fit`: {loss:.4f}; by hand "
+                 f"{'the same, to within 10⁻⁵' if loss_agrees else f'DIFFERENT ({by_hand:.4f})'}. {rounding}"))
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert tables_agree  # with the solution of A3.1, the rounding by hand is the library's
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. How good is the model, as data grows?
@@ -395,7 +399,7 @@ check.show()
 
 # %% slideshow={"slide_type": "skip"}
 check.expect({"A3.1": "holds", "A3.2": "holds", "A3.3": "holds", "A3.4": "holds"})
-assert loss_agrees and tables_agree
+assert loss_agrees
 assert all(med["wrong_next_seen", s] <= 0.01 for s in SIZES)  # on the pairs it trained on, the kinematics are learned
 
 # %% [markdown] slideshow={"slide_type": "slide"}

@@ -74,3 +74,14 @@ def test_the_latin_hypercube_keeps_one_point_per_stratum():
 
     points = hpo.latin_hypercube(9, 3, seed=4)
     assert all(sorted(np.floor(points[:, k] * 9).astype(int)) == list(range(9)) for k in range(3))
+
+
+def test_first_reaching_is_the_first_grid_point_at_or_over_the_line():
+    grid = [10_000, 20_000, 30_000, 40_000]
+    assert stats.first_reaching(grid, [0.0, 0.5, 0.2, 0.9], 0.5) == 20_000   # reaching counts (≥), the first one
+    assert isinstance(stats.first_reaching(np.array(grid), [0, 0, 1, 1], 0.5), int)
+    assert stats.first_reaching(grid, [0.1, 0.2, 0.3, 0.4], 0.5) is None
+    with pytest.raises(ValueError, match="values of shape"):
+        stats.first_reaching(grid, [0.1, 0.2], 0.5)
+    with pytest.raises(ValueError, match="threshold"):
+        stats.first_reaching(grid, [0.1, 0.2, 0.3, 0.4], np.nan)

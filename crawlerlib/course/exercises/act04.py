@@ -18,7 +18,7 @@ SWEEP_SCORES = np.array([[0.01, 0.02, 0.01, 0.02, 0.00],
                          [0.00, 0.00, 0.00, 0.00, 0.99]])  # one lucky seed
 
 
-@exercise("4.1", "a seed-averaged optimum", signature="best_decay(decays, scores)",
+@exercise("4.1", "a seed-averaged optimum", signature="best_decay(decays, scores)", answer_in=("hpo.best_config",),
           forms=("decays[np.argmax(scores.mean(axis=1))]", "decays[np.argmax(np.mean(scores, axis=1))]"),
           hint="Each row of scores is one configuration tried on several seeds. Summarise each row by one number, "
                "its average, before you compare the configurations.")

@@ -20,6 +20,7 @@ def _first(velocity, threshold, strict=False):
 
 
 @exercise("7.1", "locating the cliff", signature="first_above(decays, velocity, threshold)",
+          answer_in=("stats.first_reaching",),
           forms=("decays[np.argmax(velocity >= threshold)]", "decays[np.flatnonzero(velocity >= threshold)[0]]"),
           hint="Walk along the decays from the shortest. Which is the first one whose velocity is at least the "
                "threshold? And what if there is none?")

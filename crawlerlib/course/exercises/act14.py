@@ -57,6 +57,7 @@ def _median(values, drop=False):
 
 
 @exercise("14.2", "a median with 'never'", signature="median_t85(values)",
+          answer_in=("experiments.MethodSummary.t85_median",),
           hint="A run that never gets there is later than every run that does. Where does that put it when you sort "
                "the runs, and what is the median when the middle run is one of them?")
 def median_t85(answer):

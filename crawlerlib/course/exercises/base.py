@@ -282,6 +282,7 @@ def _library_codes() -> dict:
     codes = {}
     for dotted in _checking[-1].answer_in:
         obj = resolve(dotted)
+        obj = obj.fget if isinstance(obj, property) else obj
         obj = getattr(obj, "py_func", obj)   # a numba function's Python source
         code = getattr(obj, "__code__", None)
         if code is not None:
