@@ -60,8 +60,8 @@ def truncation(answer):
 
 @exercise("6.2", "PBT's perturbation of γ", signature="perturb_gamma(gamma, factor)",
           answer_in=("hpo.pbt.exploit_explore", "hpo.pbt._perturb"),
-          hint="γ = 0.95 looks about 1/(1 − γ) = 20 steps ahead. Which quantity can safely be multiplied by 1.25 or "
-               "0.8, and how do you get γ back from it?")
+          hint="Multiplying γ itself by 1.25 can push it past 1. The task names the quantity to multiply instead: "
+               "multiply it, then turn the result back into a discount. Will the new γ stay below 1?")
 def perturb_gamma(answer):
     cases = ((0.95, 1.25), (0.99, 0.8), (0.9, 1.25), (0.999, 1.25), (0.8, 0.8))
     answers = [real(call(answer, gamma, factor), "the perturbed γ, a number") for gamma, factor in cases]
