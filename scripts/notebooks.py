@@ -3,7 +3,7 @@
     python scripts/notebooks.py convert          # build/notebooks/*.ipynb, unexecuted
     python scripts/notebooks.py run [NAME ...]   # nbval over them (or those whose name contains NAME)
     python scripts/notebooks.py run --seed-base 10000 [NAME ...]   # the same on a second, disjoint seed set
-    python scripts/notebooks.py flips 10000      # which verdicts differ between the two sets
+    python scripts/notebooks.py flips 10000 20000 30000   # which verdicts differ between the seed sets
 
 ``run`` is both the notebooks' test and the course's execution: nbval executes every cell and
 fails on any error, and the ``nbval_record`` plugin writes the executed notebooks, with per-cell
@@ -49,20 +49,26 @@ def run(only: list[str]) -> int:
     return int(pytest.main(args, plugins=[nbval_record]))
 
 
-def flips(base: int) -> int:
-    """Print every claim whose verdict differs between the main run and the run on seed base ``base``."""
+def flips(bases: list[int]) -> int:
+    """Print every claim whose verdict differs between the main run (seeds from 0) and the runs on the seed
+    bases ``bases`` (each run before with ``run --seed-base N``), side by side; 1 if any differs."""
     from crawlerlib.course import claims
 
-    main_set = claims.load_registry(ROOT / "build" / "claims" / "registry.json")
-    other = claims.load_registry(ROOT / "build" / f"seeds-{base}" / "claims" / "registry.json")
-    if not main_set or not other:
-        sys.exit(f"run both seed sets first: build/claims/ and build/seeds-{base}/claims/ must hold a registry")
-    changed = claims.compare(main_set, other)
-    n = sum(len(entry["claims"]) for entry in main_set.values())
-    print(f"{len(changed)} of {n} verdicts differ between seeds from 0 and seeds from {base}:")
-    for cid, a, b in changed:
-        print(f"  {cid}: {a}  →  {b}")
-    return 0
+    runs = {0: claims.load_registry(ROOT / "build" / "claims" / "registry.json")}
+    for base in bases:
+        runs[base] = claims.load_registry(ROOT / "build" / f"seeds-{base}" / "claims" / "registry.json")
+    missing = [base for base, registry in runs.items() if not registry]
+    if missing:
+        sys.exit("run every seed set first: no registry for seeds from " + ", ".join(map(str, missing)) +
+                 " (python scripts/notebooks.py run --seed-base N)")
+    verdicts = {base: {c["claim_id"]: c["verdict"] for entry in registry.values() for c in entry["claims"]}
+                for base, registry in runs.items()}
+    ids = sorted(set().union(*verdicts.values()), key=claims.registry.claim_order)
+    differing = [cid for cid in ids if len({verdicts[base].get(cid, "missing") for base in runs}) > 1]
+    print(f"{len(differing)} of {len(ids)} verdicts differ between the seed sets from " + ", ".join(map(str, runs)) + ":")
+    for cid in differing:
+        print(f"  {cid}: " + "  |  ".join(f"{base}: {verdicts[base].get(cid, 'missing')}" for base in runs))
+    return 1 if differing else 0
 
 
 def _seed_base(text: str) -> int:
@@ -93,8 +99,8 @@ def _print_converted(args) -> None:
 COMMANDS = {
     "convert": Command(_print_converted, "write build/notebooks/*.ipynb, unexecuted"),
     "run": Command(_run, "execute the notebooks under nbval (build/executed/)", _run_arguments),
-    "flips": Command(lambda args: flips(args.base), "the verdicts that differ between seed sets",
-                     lambda parser: parser.add_argument("base", type=_seed_base, metavar="BASE")),
+    "flips": Command(lambda args: flips(args.bases), "the verdicts that differ between the main run and other seed sets",
+                     lambda parser: parser.add_argument("bases", type=_seed_base, nargs="+", metavar="BASE")),
 }
 
 if __name__ == "__main__":

@@ -22,7 +22,24 @@ def test_a_part_reaches_every_outcome_by_where_its_interval_lies(a, b, c, d):
     part = claims.between("x", ((low + high) / 2, low, high), band_low, band_high)
     inside = band_low <= low and high <= band_high
     outside = high < band_low or low > band_high
-    assert part.verdict == (HOLDS if inside else FAILS if outside else INCONCLUSIVE)
+    width = high - low
+    gap = min(max(low - e, e - high) for e in (band_low, band_high))  # from the nearest edge
+    clear = width == 0 or gap >= claims.MARGIN * width
+    assert part.verdict == (HOLDS if inside and clear else FAILS if outside and clear else INCONCLUSIVE)
+    assert part.too_close == ((inside or outside) and not clear)
+
+
+def test_the_margin_is_the_distance_from_the_nearest_edge_in_widths_of_the_interval():
+    assert claims.at_least("x", (1.0, 0.6, 1.4), 0.4).margin == pytest.approx(0.25)  # 0.2 of a width 0.8
+    assert claims.at_least("x", (1.0, 0.6, 1.4), 0.38).verdict == HOLDS  # 0.275 widths: clear
+    close = claims.at_least("x", (1.0, 0.5, 1.5), 0.4)  # 0.1 of a width 1.0: inside, too close to call
+    assert close.margin == pytest.approx(0.1) and close.too_close and close.verdict == INCONCLUSIVE
+    assert claims.at_most("x", (1.0, 0.5, 1.5), 0.45).verdict == INCONCLUSIVE  # outside by 0.05 widths
+    assert claims.at_most("x", (1.0, 0.5, 1.5), 0.2).verdict == FAILS  # outside by 0.3 widths
+    straddles = claims.near("x", (1.0, 0.5, 1.5), 1.0, tol=0.2)
+    assert straddles.margin < 0 and not straddles.too_close and straddles.verdict == INCONCLUSIVE
+    assert claims.between("n", 16, 16, 16).margin == math.inf and claims.between("n", 16, 16, 16).verdict == HOLDS
+    assert "margin 0.10 w" in close.describe() and "too close to call" in close.describe()
 
 
 def test_all_three_outcomes_of_a_part():
@@ -46,7 +63,7 @@ def test_per_seed_values_get_a_bootstrap_interval_of_their_median():
 
 @given(st.lists(st.sampled_from([HOLDS, FAILS, INCONCLUSIVE]), min_size=1, max_size=5))
 def test_combining_parts(verdicts):
-    bands = {HOLDS: (0, 2), FAILS: (5, 6), INCONCLUSIVE: (0.5, 1.5)}
+    bands = {HOLDS: (-2, 4), FAILS: (5, 6), INCONCLUSIVE: (0.5, 1.5)}
     parts = [claims.between(f"p{k}", (1.0, 0.0, 2.0) if v != INCONCLUSIVE else (1.0, 0.0, 2.0), *bands[v])
              for k, v in enumerate(verdicts)]
     assert [p.verdict for p in parts] == verdicts
@@ -66,18 +83,19 @@ def test_partly_holds_names_its_parts_and_rows_carry_setup_and_criterion(tmp_pat
     check = claims.ClaimCheck(act=3, title="First contact")
     row = check.add("C3.1", "two parts", "0.38 and 30k", [claims.near("peak", 0.38, 0.38, rel=0.1),
                                                           claims.near("budget", 60_000, 30_000, rel=0.2)],
-                    setup="100k steps, 10 seeds")
+                    setup="100k steps, 10 seeds", quote="peak ≈0.38 after 30k")
     assert row.verdict == PARTLY and "Holds: peak" in row.note and "Does not: budget" in row.note
     assert "within ±10 % of 0.38" in row.criterion and row.setup == "100k steps, 10 seeds"
-    check.by_construction("C3.2", "1872 states", "1872", "1872", holds=True, setup="the default crawler")
-    check.settled("C1.2", "R-MAX", "100 %", 14)
+    check.by_construction("C3.2", "1872 states", "1872", "1872", holds=True, setup="the default crawler", quote="1,872 states")
+    check.settled("C1.2", "R-MAX", "100 %", 14, quote="R-MAX reaches 100 %")
     md = check.markdown()
     assert "⚠️ partly holds" in md and "setup: 100k steps" in md and "settled in act 14" in md
+    assert "the study: “peak ≈0.38 after 30k”" in md and "margin: exact" in md
     saved = json.loads(check.save().read_text())
     assert [c["verdict"] for c in saved["3"]["claims"]] == [PARTLY, BY_CONSTRUCTION, "settled in act 14"]
     assert all(claims.is_verdict(c["verdict"]) for c in saved["3"]["claims"])
     other = claims.ClaimCheck(act=11, title="The reckoning")
-    other.add("C11.5", "16-step cycle", "16", claims.between("length", 16, 16, 16), setup="exact")
+    other.add("C11.5", "16-step cycle", "16", claims.between("length", 16, 16, 16), setup="exact", quote="a 16-step cycle")
     other.save()
     check.save()  # saving an act again replaces its rows
     rows = claims.all_claims()
@@ -91,7 +109,7 @@ def test_expect_fails_with_the_deciding_measurement(monkeypatch):
     monkeypatch.setenv(claims.STRICT, "1")  # as the build, the test command and CI run
     check = claims.ClaimCheck(act=5, title="BO")
     check.add("C5.4", "BO is not better than the sweep", "0.34 vs 0.38",
-              claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k")
+              claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k", quote="not better than the sweep")
     check.expect({"C5.4": FAILS})
     with pytest.raises(AssertionError, match=r"C5.4: expected 'holds', computed 'does not hold' from BO − sweep: 0.1 \[0.05, 0.15\]"):
         check.expect({"C5.4": HOLDS})
@@ -128,11 +146,13 @@ def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
         check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="")
     with pytest.raises(ValueError, match="parts"):
         check.add("C1.1", "c", 1, ["holds"], setup="s")
-    check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="s")
+    check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="s", quote="q")
     with pytest.raises(ValueError, match="claim_id"):
-        check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="s")
+        check.add("C1.1", "c", 1, claims.at_least("x", 1.0, 0.0), setup="s", quote="q")
     with pytest.raises(AssertionError):
-        check.by_construction("C1.2", "c", 1, 1, holds=False, setup="s")
+        check.by_construction("C1.2", "c", 1, 1, holds=False, setup="s", quote="q")
+    with pytest.raises(ValueError, match="holds='False'"):  # a string is not a check that passed
+        check.by_construction("C1.2", "c", 1, 1, holds="False", setup="s", quote="q")
     with pytest.raises(ValueError, match="act"):
         claims.settled_in(0)
 
@@ -155,7 +175,7 @@ def test_outside_the_build_a_changed_verdict_is_shown_with_its_measurement_and_t
     monkeypatch.delenv(claims.STRICT, raising=False)  # a person's JupyterLab
     check = claims.ClaimCheck(act=5, title="BO")
     check.add("C5.4", "BO is not better than the sweep", "0.34 vs 0.38",
-              claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k")
+              claims.at_most("BO − sweep", (0.1, 0.05, 0.15), 0.0), setup="50k", quote="not better than the sweep")
     assert check.expect({"C5.4": FAILS}) == [] and capsys.readouterr().out == ""
     changed = check.expect({"C5.4": HOLDS})  # no exception
     assert [c[:3] for c in changed] == [("C5.4", HOLDS, FAILS)]
@@ -178,3 +198,47 @@ def test_the_course_run_is_strict_and_a_run_on_another_seed_set_is_not(monkeypat
         monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "0")
         notebooks._run(type("Args", (), {"seed_base": base, "names": []})())
         assert claims.strict() is strict
+
+
+def test_a_row_quotes_the_study_or_says_it_is_the_courses_reading_and_an_inconclusive_row_says_what_would_settle_it(
+        monkeypatch):
+    monkeypatch.setenv(claims.STRICT, "1")
+    check = claims.ClaimCheck(act=4, title="t")
+    holds = claims.near("k", (0.6, 0.58, 0.62), 0.6, rel=0.2)
+    with pytest.raises(ValueError, match="quote= must give the study's sentence"):
+        check.add("C4.2", "k ≈ 0.6", "0.6", holds, setup="s")
+    with pytest.raises(ValueError, match="quotes no sentence"):
+        check.add("C4.2", "k ≈ 0.6", "0.6", holds, setup="s", quote="k ≈ 0.6", course_reading=True)
+    mine = check.add("C4.9", "a stronger reading", "—", holds, setup="s", course_reading=True)
+    assert mine.course_reading and "(the course's reading)" in check.markdown()
+    unsure = claims.near("k", (0.6, 0.3, 0.9), 0.6, rel=0.2)
+    with pytest.raises(ValueError, match="settle= must say what evidence would decide it"):
+        check.add("C4.3", "k ≈ 0.6", "0.6", unsure, setup="s", quote="k ≈ 0.6")
+    row = check.add("C4.3", "k ≈ 0.6", "0.6", unsure, setup="s", quote="k ≈ 0.6", settle="four times the seeds")
+    assert row.verdict == INCONCLUSIVE and "to settle: four times the seeds" in check.markdown()
+    monkeypatch.delenv(claims.STRICT)  # in a person's JupyterLab the lesson goes on, and the row says so
+    row = check.add("C4.4", "k ≈ 0.6", "0.6", unsure, setup="s", quote="k ≈ 0.6")
+    assert row.settle.startswith("not stated")
+    assert check["C4.9"].margin == pytest.approx(2.5)  # 0.1 from the band's edges, an interval 0.04 wide
+
+
+def test_flips_compares_the_main_run_with_every_other_seed_set(tmp_path, monkeypatch, capsys):
+    from helpers import load_script
+
+    notebooks = load_script("notebooks")
+    monkeypatch.setattr(notebooks, "ROOT", tmp_path)
+
+    def registry(path, verdicts):
+        path.mkdir(parents=True)
+        rows = [{"claim_id": cid, "verdict": v} for cid, v in verdicts.items()]
+        (path / "registry.json").write_text(json.dumps({"3": {"act": 3, "title": "t", "claims": rows}}))
+
+    registry(tmp_path / "build" / "claims", {"C3.1": HOLDS, "C3.2": FAILS})
+    registry(tmp_path / "build" / "seeds-10000" / "claims", {"C3.1": HOLDS, "C3.2": FAILS})
+    registry(tmp_path / "build" / "seeds-20000" / "claims", {"C3.1": HOLDS, "C3.2": INCONCLUSIVE})
+    assert notebooks.flips([10000]) == 0 and "0 of 2 verdicts differ" in capsys.readouterr().out
+    assert notebooks.flips([10000, 20000]) == 1
+    out = capsys.readouterr().out
+    assert "1 of 2 verdicts differ" in out and "C3.2: 0: does not hold  |  10000: does not hold  |  20000: inconclusive" in out
+    with pytest.raises(SystemExit, match="30000"):
+        notebooks.flips([30000])

@@ -163,22 +163,25 @@ EMPIRICAL = planning.empirical_model([0], [0], [1], [0.0], n_states=n, start=0)
 PART = claims.at_least("v", 0.4, 0.1)
 
 
-def _add_row(claim_id="C3.1", claim="a claim", reported="0.38", parts=PART, setup="10 seeds", measured=None, note=""):
-    return claims.ClaimCheck(3, "First contact").add(claim_id, claim, reported, parts, setup=setup, measured=measured, note=note)
+def _add_row(claim_id="C3.1", claim="a claim", reported="0.38", parts=PART, setup="10 seeds", measured=None, note="",
+             quote="the study's words", course_reading=False, settle="more seeds"):
+    return claims.ClaimCheck(3, "First contact").add(claim_id, claim, reported, parts, setup=setup, measured=measured, note=note,
+                                                     quote=quote, course_reading=course_reading, settle=settle)
 
 
-def _construction_row(holds=True):
-    return claims.ClaimCheck(2, "The setup").by_construction("C2.1", "1,872 states", "1872", "1872", holds=holds, setup="s")
+def _construction_row(holds=True, quote="1,872 states"):
+    return claims.ClaimCheck(2, "The setup").by_construction("C2.1", "1,872 states", "1872", "1872", holds=holds, setup="s",
+                                                             quote=quote)
 
 
 def _expect(verdicts):
     check = claims.ClaimCheck(3, "First contact")
-    check.add("C3.1", "a claim", "0.38", PART, setup="10 seeds")
+    check.add("C3.1", "a claim", "0.38", PART, setup="10 seeds", quote="the study's words")
     check.expect(verdicts)
 
 
 def _settled_row(act):
-    return claims.ClaimCheck(1, "Cold open").settled("C1.2", "R-MAX", "100 %", act)
+    return claims.ClaimCheck(1, "Cold open").settled("C1.2", "R-MAX", "100 %", act, quote="R-MAX reaches 100 %")
 
 
 FIT_PAIRS, FIT_TARGETS = np.zeros((1, 4), int), np.zeros((1, 4, 3))
@@ -272,8 +275,10 @@ CASES = [
     (_add_row, dict(), dict(claim_id=st.sampled_from([None, 31, "", " C3.1", 3.1]), claim=st.sampled_from(["", None, 3]),
                             parts=st.sampled_from([None, "holds", ["holds"], [], 3, (None,)]),
                             setup=st.sampled_from(["", None, 3, " "]), measured=st.sampled_from([3, "", [1]]),
-                            note=st.sampled_from([None, 3]))),
-    (_construction_row, dict(), dict(holds=st.sampled_from(["False", "True", 1, 0, None, np.array([True]), [True]]))),
+                            note=st.sampled_from([None, 3]), quote=st.sampled_from(["", " ", None, 3]),
+                            course_reading=st.sampled_from(["yes", 1, None]), settle=st.sampled_from([None, 3]))),
+    (_construction_row, dict(), dict(holds=st.sampled_from(["False", "True", 1, 0, None, np.array([True]), [True]]),
+                                     quote=st.sampled_from(["", None, 3]))),
     (_expect, dict(verdicts={"C3.1": "holds"}),
      dict(verdicts=st.sampled_from([None, ["holds"], "holds", {"C3.1": "maybe"}, {"C3.1": None}, {"C3.1": 3}]))),
     (_settled_row, dict(act=14), dict(act=bad_int(ACT_NUMBERS[0], ACT_NUMBERS[-1]))),

@@ -514,10 +514,10 @@ def test_claims_refuse_what_once_passed_or_crashed(tmp_path, monkeypatch):
         with pytest.raises(ValueError, match="claim_id"):
             check.add(claim_id, "c", 1, part, setup="s")
     with pytest.raises(ValueError, match="holds"):  # once 'False' counted as true
-        check.by_construction("C3.9", "c", 1, 1, holds="False", setup="s")
+        check.by_construction("C3.9", "c", 1, 1, holds="False", setup="s", quote="q")
     with pytest.raises(ValueError, match="parts"):  # once a TypeError
-        check.add("C3.1", "c", 1, None, setup="s")
-    check.add("C3.1", "c", 1, part, setup="s")
+        check.add("C3.1", "c", 1, None, setup="s", quote="q")
+    check.add("C3.1", "c", 1, part, setup="s", quote="q")
     for verdicts in (None, ["holds"]):  # once a TypeError and an AttributeError
         with pytest.raises(ValueError, match="verdicts"):
             check.expect(verdicts)

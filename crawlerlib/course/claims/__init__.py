@@ -23,13 +23,15 @@ In a notebook::
                                        # shows the deciding measurement in a person's JupyterLab
 """
 
-from .markdown import registry_table, vocabulary_table
+from . import markdown
+from .markdown import margin_text, registry_table, vocabulary_table
 from .registry import all_claims, compare, load_registry, missing_acts, registry_path, verdict_counts
 from .rule import (
     BY_CONSTRUCTION,
     FAILS,
     HOLDS,
     INCONCLUSIVE,
+    MARGIN,
     PARTLY,
     RULE,
     VERDICTS,
@@ -38,6 +40,7 @@ from .rule import (
     at_most,
     between,
     combine,
+    is_decided,
     is_verdict,
     near,
     settled_in,
@@ -46,9 +49,9 @@ from .rule import (
 from .table import STRICT, Claim, ClaimCheck, strict
 
 __all__ = [
-    "STRICT",
-    "strict",
-    "BY_CONSTRUCTION", "FAILS", "HOLDS", "INCONCLUSIVE", "PARTLY", "RULE", "VERDICTS", "Claim", "ClaimCheck", "Part",
-    "all_claims", "at_least", "at_most", "between", "combine", "compare", "is_verdict", "load_registry", "missing_acts",
-    "near", "registry_path", "registry_table", "settled_in", "verdict_counts", "vocabulary_table", "within",
+    "BY_CONSTRUCTION", "FAILS", "HOLDS", "INCONCLUSIVE", "MARGIN", "PARTLY", "RULE", "STRICT", "VERDICTS",
+    "Claim", "ClaimCheck", "Part",
+    "all_claims", "at_least", "at_most", "between", "combine", "compare", "is_decided", "is_verdict", "load_registry",
+    "margin_text", "markdown", "missing_acts", "near", "registry_path", "registry_table", "settled_in", "strict",
+    "verdict_counts", "vocabulary_table", "within",
 ]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..acts import ACT_NUMBERS
 from .registry import all_claims, missing_acts
-from .rule import BY_CONSTRUCTION, FAILS, HOLDS, INCONCLUSIVE, PARTLY, VERDICTS, is_decided
+from .rule import BY_CONSTRUCTION, FAILS, HOLDS, INCONCLUSIVE, MARGIN, PARTLY, VERDICTS, is_decided
 
 _ICONS = {HOLDS: "✅", PARTLY: "⚠️", FAILS: "❌", INCONCLUSIVE: "❔", BY_CONSTRUCTION: "📐"}
 
@@ -20,12 +20,25 @@ def table(rows: list[dict], with_act: bool = False) -> str:
     lines = [head, "| --- " * (5 if with_act else 4) + "|"]
     for r in rows:
         bits = [f"needs {r['criterion']}" if is_decided(r["verdict"]) and r.get("criterion") else "",
+                margin_text(r) if is_decided(r["verdict"]) else "",
+                f"to settle: {r['settle']}" if r["verdict"] == INCONCLUSIVE and r.get("settle") else "",
                 f"setup: {r['setup']}" if r.get("setup") else "", r.get("note", "")]
         small = "".join(f"<br><small>{b}</small>" for b in bits if b)
         act = f"{r['act']} | " if with_act else ""
-        lines.append(f"| {act}**{r['claim_id']}** {r['claim']} | {r['reported']} | {r['measured']} | "
+        claim = (f"*(the course's reading)* {r['claim']}" if r.get("course_reading") else r["claim"])
+        if r.get("quote"):
+            claim += f"<br><small>the study: “{r['quote']}”</small>"
+        lines.append(f"| {act}**{r['claim_id']}** {claim} | {r['reported']} | {r['measured']} | "
                      f"{icon(r['verdict'])} {r['verdict']}{small} |")
     return "\n".join(lines)
+
+
+def margin_text(row: dict) -> str:
+    """"margin 0.84 w": how far the part nearest its band's edge lies from it, in widths of its interval."""
+    margin = row.get("margin")
+    if margin is None:
+        return "margin: exact" if row.get("parts") else ""
+    return f"margin {margin:.2f} w" + (" (too close to call)" if 0 <= margin < MARGIN else "")
 
 
 def vocabulary_table() -> str:

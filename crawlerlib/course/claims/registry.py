@@ -67,10 +67,10 @@ def compare(first: dict, second: dict) -> list[tuple[str, str, str]]:
     def verdicts(registry):
         return {c["claim_id"]: c["verdict"] for entry in registry.values() for c in entry["claims"]}
     a, b = verdicts(first), verdicts(second)
-    return [(cid, a.get(cid, "missing"), b.get(cid, "missing")) for cid in sorted(set(a) | set(b), key=_claim_order)
+    return [(cid, a.get(cid, "missing"), b.get(cid, "missing")) for cid in sorted(set(a) | set(b), key=claim_order)
             if a.get(cid) != b.get(cid)]
 
 
-def _claim_order(cid: str):
+def claim_order(cid: str):
     head, _, tail = cid.partition(".")
     return (head[1:].isdigit() and int(head[1:]) or 99, head, int(tail) if tail.isdigit() else 0)

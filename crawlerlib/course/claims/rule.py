@@ -27,20 +27,30 @@ SETTLED = "settled in act "
 
 #: the vocabulary, each verdict with its definition (shown on the site's claims page)
 VERDICTS = {
-    HOLDS: "the measurement's whole uncertainty interval lies inside the row's tolerance band, "
-           "so the study's number (or its conclusion) is reproduced",
+    HOLDS: "the measurement's whole uncertainty interval lies inside the row's tolerance band, clear of its "
+           "edges by a quarter of the interval's width, so the study's number (or its conclusion) is reproduced",
     PARTLY: "the claim has parts; at least one holds and at least one does not, and the note names them",
-    FAILS: "the whole interval lies outside the band: the number is not reproduced, or the course's "
-           "evidence refutes the conclusion",
-    INCONCLUSIVE: "the interval reaches both inside and outside the band: the data cannot decide",
+    FAILS: "the whole interval lies outside the band, clear of it by a quarter width: the number is not "
+           "reproduced, or the course's evidence refutes the conclusion",
+    INCONCLUSIVE: "the interval reaches both inside and outside the band, or lies within a quarter width of its "
+                  "edge: the data cannot decide, and the row says what would",
     BY_CONSTRUCTION: "true by definition of the model (a count, the determinism of a deterministic "
                      "table); shown for completeness, not counted as evidence",
     SETTLED + "N": "a claim this act cannot test yet; the act named settles it",
 }
 
+#: how far, in widths of its own interval, a part's interval must clear the nearest edge of its band for the
+#: part to decide: a quarter width. An interval that lies inside the band (or outside it) by less is too close
+#: to call: the seeds that drew it could as well have drawn an interval across the edge (moving a 90 % bootstrap
+#: interval by a quarter of its width is well within what another set of seeds does; measured on the course's
+#: rows, the audit of issue 27 found verdicts a quarter-width shift flips, and verdicts a new seed set flipped).
+MARGIN = 0.25
+
 #: how the verdicts of a claim's parts combine into the claim's (what :func:`combine` computes)
-RULE = ("A claim of several parts holds if every part holds, partly holds if some hold and some do not "
-        "(its note names which), does not hold if none holds and one fails, and is inconclusive otherwise.")
+RULE = ("A part holds if its whole interval lies inside its band, and does not hold if its whole interval lies "
+        f"outside, in each case by at least {MARGIN:g} of the interval's width from the band's nearest edge; otherwise "
+        "it is inconclusive. A claim of several parts holds if every part holds, partly holds if some hold and some "
+        "do not (its note names which), does not hold if none holds and one fails, and is inconclusive otherwise.")
 
 
 def within(measured: float, reported: float, rel: float) -> bool:
@@ -75,19 +85,44 @@ class Part:
     criterion: str
 
     @property
+    def margin(self) -> float:
+        """How far the interval lies from the band's nearest finite edge, in widths of the interval: positive when
+        it lies wholly on one side of every edge (inside the band or outside it), negative when it straddles one.
+        An exact number (no interval) is decided wherever it lies: ∞, as is a band with no finite edge."""
+        edges = [e for e in (self.band_low, self.band_high) if math.isfinite(e)]
+        width = self.high - self.low
+        if not edges or width == 0:
+            return math.inf
+        return min(max(self.low - e, e - self.high) for e in edges) / width
+
+    @property
     def verdict(self) -> str:
-        if self.band_low <= self.low and self.high <= self.band_high:
-            return HOLDS
-        if self.high < self.band_low or self.low > self.band_high:
-            return FAILS
+        inside = self.band_low <= self.low and self.high <= self.band_high
+        outside = self.high < self.band_low or self.low > self.band_high
+        if (inside or outside) and self.margin >= MARGIN:
+            return HOLDS if inside else FAILS
         return INCONCLUSIVE
+
+    @property
+    def too_close(self) -> bool:
+        """Whether the interval lies on one side of the band's edges but within :data:`MARGIN` of one."""
+        inside = self.band_low <= self.low and self.high <= self.band_high
+        outside = self.high < self.band_low or self.low > self.band_high
+        return (inside or outside) and self.margin < MARGIN
 
     def measured(self) -> str:
         """The estimate, with its interval unless it is exact."""
         return f"{fmt(self.estimate)}" + ("" if self.low == self.high else f" [{fmt(self.low)}, {fmt(self.high)}]")
 
+    def margin_text(self) -> str:
+        """The margin as the tables print it: widths of the interval, or 'exact'."""
+        if self.low == self.high:
+            return "exact"
+        return "∞" if self.margin == math.inf else f"{self.margin:.2f} w"
+
     def describe(self) -> str:
-        return f"{self.label}: {self.measured()}, needs {self.criterion} → {self.verdict}"
+        close = f" (within {MARGIN:g} of an edge: too close to call)" if self.too_close else ""
+        return f"{self.label}: {self.measured()}, needs {self.criterion}, margin {self.margin_text()} → {self.verdict}{close}"
 
 
 def fmt(x: float) -> str:

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..acts import ACTS
 from . import markdown, registry
-from .rule import BY_CONSTRUCTION, HOLDS, PARTLY, VERDICTS, Part, combine, is_verdict, settled_in
+from .rule import BY_CONSTRUCTION, HOLDS, INCONCLUSIVE, PARTLY, VERDICTS, Part, combine, is_verdict, settled_in
 
 
 def _text(name: str, value) -> str:
@@ -48,6 +48,19 @@ def _identify(claim_id, claim) -> None:
     _text("claim", claim)
 
 
+def _check_reading(claim_id: str, quote, course_reading) -> None:
+    """A row of the study quotes the sentence it tests; a row of the course's own reading says it is one."""
+    if not isinstance(course_reading, (bool, np.bool_)):
+        raise ValueError(f"course_reading={course_reading!r} is invalid: expected True or False")
+    if not isinstance(quote, str):
+        raise ValueError(f"quote={quote!r} is invalid: expected the study's sentence, as a string")
+    if not course_reading and not quote.strip():
+        raise ValueError(f"{claim_id}: quote= must give the study's sentence this row tests (or course_reading=True "
+                         "for a reading of the course's own)")
+    if course_reading and quote.strip():
+        raise ValueError(f"{claim_id}: a row of the course's own reading quotes no sentence of the study")
+
+
 def _show(markdown_text: str) -> None:
     try:
         from IPython import get_ipython
@@ -62,6 +75,14 @@ def _show(markdown_text: str) -> None:
 
 @dataclass
 class Claim:
+    """One row of an act's claim check.
+
+    ``quote`` is the study's own sentence the row tests (its band reads that sentence); a row of the
+    course's own reading, stronger or different, has ``course_reading`` set and no quote. ``margin`` is
+    the smallest margin of its parts (see :attr:`.rule.Part.margin`); ``settle`` says, for an
+    inconclusive row, what evidence would decide it.
+    """
+
     claim_id: str
     claim: str
     reported: str
@@ -71,6 +92,10 @@ class Claim:
     setup: str = ""
     note: str = ""
     parts: list = field(default_factory=list)
+    quote: str = ""
+    course_reading: bool = False
+    settle: str = ""
+    margin: float | None = None
 
     def evidence(self) -> str:
         return "; ".join(Part(**p).describe() for p in self.parts) or self.measured
@@ -108,11 +133,13 @@ class ClaimCheck:
         return row
 
     def add(self, claim_id: str, claim: str, reported, parts, *, setup: str, measured: str | None = None,
-            note: str = "") -> Claim:
+            note: str = "", quote: str = "", course_reading: bool = False, settle: str = "") -> Claim:
         """A measured claim: its verdict is computed from ``parts`` (one :class:`Part` or a list).
 
         ``measured`` is the text of the measurement column (by default each part's estimate and
         interval). For a "partly holds" verdict the note names the parts that hold and fail.
+        ``quote`` is the study's sentence (required unless ``course_reading``); ``settle``, for a row
+        that comes out inconclusive, what would decide it (required then).
         """
         _identify(claim_id, claim)
         if isinstance(parts, Part):
@@ -136,25 +163,40 @@ class ClaimCheck:
             failed = ", ".join(p.label for p in parts if p.verdict != HOLDS)
             note = (note + " " if note else "") + f"Holds: {held}. Does not: {failed}."
         criterion = "; ".join(f"{p.label} {p.criterion}" if len(parts) > 1 else p.criterion for p in parts)
+        _check_reading(claim_id, quote, course_reading)
+        if not isinstance(settle, str):
+            raise ValueError(f"settle={settle!r} is invalid: expected a sentence saying what would decide the row")
+        if verdict == INCONCLUSIVE and not settle.strip():
+            close = [p.label for p in parts if p.too_close]
+            why = "too close to call: " + ", ".join(close) if close else "an interval straddles its band"
+            if strict():  # the course's own run: an inconclusive row must say what would decide it
+                raise ValueError(f"{claim_id} is inconclusive ({why}): settle= must say what evidence would decide it "
+                                 "(more seeds, a longer budget, a finer grid…)")
+            settle = f"not stated ({why})"
+        margin = min(p.margin for p in parts)
         return self._append(Claim(claim_id, claim, str(reported), measured, verdict, criterion, setup, note,
-                                  [asdict(p) for p in parts]))
+                                  [asdict(p) for p in parts], quote, bool(course_reading), settle,
+                                  None if margin == float("inf") else round(margin, 3)))
 
     def by_construction(self, claim_id: str, claim: str, reported, measured, *, holds: bool, setup: str,
-                        note: str = "") -> Claim:
+                        note: str = "", quote: str = "", course_reading: bool = False) -> Claim:
         """A claim true by definition of the model; ``holds`` is the shown check (it must be true)."""
         _identify(claim_id, claim)
         if not isinstance(holds, (bool, np.bool_)):  # 'False' is a true string
             raise ValueError(f"holds={holds!r} is invalid: expected True or False, the result of the shown check")
         if not holds:
             raise AssertionError(f"{claim_id}: a claim true by construction failed its check ({measured})")
+        _check_reading(claim_id, quote, course_reading)
         return self._append(Claim(claim_id, claim, str(reported), str(measured), BY_CONSTRUCTION,
-                                  "true by definition of the model", setup, note))
+                                  "true by definition of the model", setup, note, [], quote, bool(course_reading)))
 
-    def settled(self, claim_id: str, claim: str, reported, act: int, *, measured: str = "", note: str = "") -> Claim:
+    def settled(self, claim_id: str, claim: str, reported, act: int, *, measured: str = "", note: str = "",
+                quote: str = "", course_reading: bool = False) -> Claim:
         """A claim this act cannot test yet."""
         _identify(claim_id, claim)
+        _check_reading(claim_id, quote, course_reading)
         return self._append(Claim(claim_id, claim, str(reported), measured or "—", settled_in(act),
-                                  f"measured in act {act}", "", note))
+                                  f"measured in act {act}", "", note, [], quote, bool(course_reading)))
 
     def __getitem__(self, claim_id: str) -> Claim:
         for r in self.rows:
