@@ -267,6 +267,9 @@ def check() -> None:
     """Exit non-zero if a committed generated file differs from what this run renders."""
     import difflib
 
+    problems = claims.audit_registry()
+    if problems:  # the rule's every deciding part clears the margin; every row reads the study's words
+        sys.exit("site: the registry breaks the verdict rule:\n  " + "\n  ".join(problems))
     stale = []
     for name, render in GENERATED.items():
         committed, fresh = (ROOT / name).read_text(), render()

@@ -242,3 +242,20 @@ def test_flips_compares_the_main_run_with_every_other_seed_set(tmp_path, monkeyp
     assert "1 of 2 verdicts differ" in out and "C3.2: 0: does not hold  |  10000: does not hold  |  20000: inconclusive" in out
     with pytest.raises(SystemExit, match="30000"):
         notebooks.flips([30000])
+
+
+def test_the_registry_audit_recomputes_each_verdict_and_finds_unquoted_and_unsettled_rows(tmp_path):
+    close = claims.at_least("x", (1.0, 0.5, 1.5), 0.4)  # inside, but 0.1 widths from the edge: inconclusive
+    clear = claims.at_least("x", (1.0, 0.9, 1.1), 0.4)
+    rows = [
+        {"claim_id": "C3.1", "verdict": HOLDS, "parts": [clear.__dict__], "quote": "the study's words"},
+        {"claim_id": "C3.2", "verdict": HOLDS, "parts": [close.__dict__], "quote": "q"},  # an older rule's verdict
+        {"claim_id": "C3.3", "verdict": HOLDS, "parts": [clear.__dict__]},  # no quote, not the course's
+        {"claim_id": "C3.4", "verdict": INCONCLUSIVE, "parts": [close.__dict__], "quote": "q"},  # nothing settles it
+        {"claim_id": "C3.5", "verdict": INCONCLUSIVE, "parts": [close.__dict__], "course_reading": True, "settle": "more"},
+    ]
+    path = tmp_path / "registry.json"
+    path.write_text(json.dumps({"3": {"act": 3, "title": "t", "claims": rows}}))
+    problems = claims.audit_registry(path)
+    assert [p.split(":")[0] for p in problems] == ["C3.2", "C3.3", "C3.4"], problems
+    assert "the rule gives 'inconclusive'" in problems[0] and "too close to call" in problems[0]

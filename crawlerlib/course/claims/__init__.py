@@ -26,6 +26,7 @@ In a notebook::
 from . import markdown
 from .markdown import margin_text, registry_table, vocabulary_table
 from .registry import all_claims, compare, load_registry, missing_acts, registry_path, verdict_counts
+from .registry import audit as audit_registry
 from .rule import (
     BY_CONSTRUCTION,
     FAILS,
@@ -51,7 +52,7 @@ from .table import STRICT, Claim, ClaimCheck, strict
 __all__ = [
     "BY_CONSTRUCTION", "FAILS", "HOLDS", "INCONCLUSIVE", "MARGIN", "PARTLY", "RULE", "STRICT", "VERDICTS",
     "Claim", "ClaimCheck", "Part",
-    "all_claims", "at_least", "at_most", "between", "combine", "compare", "is_decided", "is_verdict", "load_registry",
+    "all_claims", "at_least", "audit_registry", "at_most", "between", "combine", "compare", "is_decided", "is_verdict", "load_registry",
     "margin_text", "markdown", "missing_acts", "near", "registry_path", "registry_table", "settled_in", "strict",
     "verdict_counts", "vocabulary_table", "within",
 ]

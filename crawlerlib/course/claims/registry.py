@@ -71,6 +71,31 @@ def compare(first: dict, second: dict) -> list[tuple[str, str, str]]:
             if a.get(cid) != b.get(cid)]
 
 
+def audit(path=None) -> list[str]:
+    """What is wrong with the recorded rows under today's verdict rule, one line each (empty when nothing is).
+
+    Each measured row's verdict is recomputed from its stored parts (so a part within
+    :data:`~crawlerlib.course.claims.rule.MARGIN` of an edge cannot decide it, even in a registry written by
+    other code or an older rule); every row quotes the study or says it is the course's own reading; an
+    inconclusive row says what would settle it.
+    """
+    from .rule import INCONCLUSIVE, Part, combine
+
+    problems = []
+    for row in all_claims(path):
+        cid = row["claim_id"]
+        if row.get("parts"):
+            parts = [Part(**p) for p in row["parts"]]
+            if combine(parts) != row["verdict"]:
+                problems.append(f"{cid}: recorded '{row['verdict']}', the rule gives '{combine(parts)}' from "
+                                + "; ".join(p.describe() for p in parts))
+        if not row.get("quote", "").strip() and not row.get("course_reading", False):
+            problems.append(f"{cid}: neither quotes the study nor says it is the course's own reading")
+        if row["verdict"] == INCONCLUSIVE and not row.get("settle", "").strip():
+            problems.append(f"{cid}: inconclusive, and nothing says what would settle it")
+    return problems
+
+
 def claim_order(cid: str):
     head, _, tail = cid.partition(".")
     return (head[1:].isdigit() and int(head[1:]) or 99, head, int(tail) if tail.isdigit() else 0)
