@@ -33,7 +33,7 @@ from IPython.display import Image, Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds
 from crawlerlib.course import claims, exercises, recap
-from crawlerlib.course.claims import PARTLY, ClaimCheck, settled_in
+from crawlerlib.course.claims import FAILS, HOLDS, ClaimCheck, settled_in
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -108,23 +108,28 @@ display(Markdown(
 SEEDS = seeds(10)
 runs_100k = agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=0.99)
 runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99)  # ε decays over 600k
+runs_1m_fixed = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99, eps_decay=60_000)
 pct_100k = metrics.percent_of_optimum(metrics.max_velocity(runs_100k.rewards), v_star)
 pct_1m = metrics.percent_of_optimum(metrics.max_velocity(runs_1m.rewards), v_star)
+pct_1m_fixed = metrics.percent_of_optimum(metrics.max_velocity(runs_1m_fixed.rewards), v_star)
 moving = metrics.steps_to_fraction(runs_100k.rewards, v_star, fraction=0.10)
 moving = metrics.steps_or_never(moving, 100_000)
 display(Markdown(
     f"* After **100,000 steps**, Q-learning peaks at a median **{np.median(pct_100k):.0f} %** of v\\* "
     f"(range {pct_100k.min():.0f}–{pct_100k.max():.0f} %): the study's plateau.\n"
-    f"* After **1,000,000 steps**, with the same recipe (the ε schedule scaled to the longer run), the median peak is "
-    f"**{np.median(pct_1m):.0f} %** of v\\* (range {pct_1m.min():.0f}–{pct_1m.max():.0f} %).\n"
+    f"* After **1,000,000 steps** with the study's setup (the same ε schedule, decaying over the first 60,000 steps), "
+    f"the median peak is **{np.median(pct_1m_fixed):.0f} %** of v\\* (range {pct_1m_fixed.min():.0f}–{pct_1m_fixed.max():.0f} %): "
+    f"ten times the experience, spent greedily, barely moves it.\n"
+    f"* After **1,000,000 steps** with the ε schedule scaled to the longer run (decaying over 600,000 steps), the median "
+    f"peak is **{np.median(pct_1m):.0f} %** of v\\* (range {pct_1m.min():.0f}–{pct_1m.max():.0f} %).\n"
     f"* Q-learning first moves at 10 % of v\\* (trailing 1000-step mean) after a median of "
     f"**{int(np.median(moving)):,} steps**."
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
-# So the plateau is real at the study's budgets, but it is not a wall: plain ε-greedy Q-learning
-# with ten times the experience and an exploration schedule stretched to match nearly reaches
-# the optimum. That changes the shape of the story. The question is not whether model-free learning
+# So the plateau is real at the study's budgets, and more steps alone do not lift it; but it is not a
+# wall: plain ε-greedy Q-learning with ten times the experience *and* an exploration schedule stretched
+# to match nearly reaches the optimum. That changes the shape of the story. The question is not whether model-free learning
 # *can* find the gait, but **how much experience it needs**. Act 12 measures this carefully, and act 14 compares
 # it with the model-based agents, which need far less.
 
@@ -171,23 +176,38 @@ check = ClaimCheck(act=1, title="Cold open")
 SETUP = ("tabular Q-learning, α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 % of the budget (the recipe of act 9; the "
          "study names no budget for this headline, so 100k steps is the course's choice), 10 seeds, median with a "
          "90 % bootstrap interval")
+QUOTE_C11 = ("every single one of the increasingly clever model-free RL techniques we throw at it — Q-learning, schedule "
+             "annealing, Bayesian optimization, population-based training, deep Q-networks, reward shaping — converges to "
+             "a policy that is about 42 % as good as the policy we can compute exactly")
 check.add("C1.1", "every model-free method plateaus at ≈42 % of DP", "≈42 %",
           [claims.near("% of v* at 100k", pct_100k, 42, tol=5),
-           claims.at_most("gain from 10× the budget (1M)", pct_1m - pct_100k, 10,
+           claims.at_most("gain from 10× the budget (1M, the same ε decay: the study's setup)", pct_1m_fixed - pct_100k, 10,
                           "≤ 10 points, for a plateau")],
-          setup=SETUP + "; 1M steps with ε decaying over 600k",
-          measured=f"Q-learning: {np.median(pct_100k):.0f} % at 100k steps, {np.median(pct_1m):.0f} % at 1M (medians of 10)",
-          note="Q-learning alone is measured here; the other model-free methods are checked in acts 4 to 12")
+          setup=SETUP + "; 1M steps with ε decaying over the same 60k steps (the study's 1M run, its 0.418: act 12)",
+          measured=f"Q-learning: {np.median(pct_100k):.0f} % at 100k steps, {np.median(pct_1m_fixed):.0f} % at 1M with the "
+                   f"same decay (medians of 10)",
+          quote=QUOTE_C11,
+          note="Q-learning alone is measured here (this act has no other learner); schedule annealing, BO, PBT, the DQN "
+               "and exploration bonuses are checked in acts 4 to 12")
+check.add("C1.1c", "10× the budget with the ε decay scaled to it still plateaus", "—",
+          claims.at_most("gain from 10× the budget (1M, ε decaying over 600k)", pct_1m - pct_100k, 10,
+                         "≤ 10 points, for a plateau"),
+          setup=SETUP + "; 1M steps with ε decaying over 600k (the course's reading: a plateau that more steps cannot lift, "
+                        "whatever the schedule)",
+          measured=f"{np.median(pct_100k):.0f} % at 100k, {np.median(pct_1m):.0f} % at 1M with the decay scaled (medians of 10)",
+          course_reading=True)
 check.settled("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving", "R-MAX < Q-learning's start", 14,
-              measured=f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)")
+              measured=f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)",
+              quote="close the gap to 100 % in fewer environment steps than vanilla Q-learning needed to start moving")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C1.1": PARTLY, "C1.2": settled_in(14)})  # the level reproduces, the plateau does not
+check.expect({"C1.1": HOLDS, "C1.1c": FAILS, "C1.2": settled_in(14)})  # the plateau holds at the study's setup
 assert abs(v_star - 0.8935) < 5e-4 and len(cycle) == 16
 assert 40 < np.median(pct_100k) < 50                  # the study's plateau, at its budget
-assert np.median(pct_1m) > 90                         # ... is not a wall for tabular Q-learning
+assert np.median(pct_1m_fixed) - np.median(pct_100k) < 10  # ... which 10× the steps, spent greedily, do not lift
+assert np.median(pct_1m) > 90                         # ... but is not a wall for tabular Q-learning
 assert 10_000 < np.median(moving) < 40_000
 assert x > 0                                          # the button demo ends ahead of where it started
 
