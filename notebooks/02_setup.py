@@ -32,7 +32,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds, stats
 from crawlerlib.course import claims, exercises, recap
-from crawlerlib.course.claims import BY_CONSTRUCTION, FAILS, ClaimCheck
+from crawlerlib.course.claims import BY_CONSTRUCTION, FAILS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -231,6 +231,7 @@ plt.show()
 
 # %% slideshow={"slide_type": "subslide"}
 zero_share = np.mean(best_step <= 1e-12)
+pair_share = np.mean(mdp.R <= 1e-12)  # (state, action) pairs whose move earns nothing or slides the body back
 big_share = np.mean(best_step > 1.0)
 ground_share = np.mean(on_ground)
 centre = np.array([np.mean(mdp.decode(cycle.states)[0]) / (mdp.n_arm - 1), np.mean(mdp.decode(cycle.states)[1]) / (mdp.n_hand - 1)])
@@ -238,7 +239,8 @@ corner_distance = min(np.hypot(*(centre - c)) for c in [(0, 0), (0, 1), (1, 0), 
 display(Markdown(
     f"* From **{zero_share:.0%}** of the states no single move earns anything: the tip is in the air, "
     f"and a move at best lowers it. Of the {np.sum(~on_ground):,} states with the tip in the air, only "
-    f"{np.sum(best_step[~on_ground] > 0)} have a paying move: a touchdown.\n"
+    f"{np.sum(best_step[~on_ground] > 0)} have a paying move: a touchdown. Counted by (state, action) pair, "
+    f"**{pair_share:.0%}** of the {mdp.n_states * mdp.n_actions:,} moves earn nothing or slide the body back.\n"
     f"* The tip is on the ground in **{ground_share:.0%}** of the states, and that region is where reward lives: "
     f"**{big_share:.0%}** of all states have a move worth more than 1 unit. It is a broad dome over the lower "
     f"half of the grid (arm lowered, hand pointing down), not a thin path.\n"
@@ -364,24 +366,43 @@ assert exercises.last("2.2").passed  # the instructor edition's solution passes 
 check = ClaimCheck(act=2, title="The setup")
 check.by_construction("C2.1", "1,872 states, 4 actions, 7,488 pairs", "1,872 / 4 / 7,488",
                       f"{mdp.n_states:,} / {mdp.n_actions} / {mdp.n_states * mdp.n_actions:,}",
-                      holds=(mdp.n_states, mdp.n_actions) == (1872, 4), setup="CrawlerMDP() (36 × 52 buckets)")
-check.add("C2.2", "reward ≈0 almost everywhere, a thin high-reward path in one corner", "≈0 almost everywhere; thin path, one corner",
-          [claims.at_least("share of states where no move pays", zero_share, 0.9, "≥ 90 % (almost everywhere)"),
-           claims.at_most("share of states that can earn > 1", big_share, 0.05, "≤ 5 % (a thin path)"),
+                      holds=(mdp.n_states, mdp.n_actions) == (1872, 4), setup="CrawlerMDP() (36 × 52 buckets)",
+                      quote="the elbow can be in one of 36 discrete positions, the wrist in one of 52. That's 1,872 "
+                            "distinct states. Four actions each. So the agent is choosing among 7,488 (state, action) pairs.")
+check.add("C2.2", "most actions do nothing useful; mostly flat, with a thin high-reward path", "most; mostly flat; thin path",
+          [claims.at_least("share of (state, action) pairs that earn ≤ 0", pair_share, 0.5, "≥ 50 % (most actions)"),
+           claims.at_least("share of states where no move pays", zero_share, 0.5, "≥ 50 % (mostly flat)"),
+           claims.at_most("share of states that can earn > 1", big_share, 0.05, "≤ 5 % (a thin path)")],
+          setup="every state and action of CrawlerMDP(), exact; 'most' read as a majority; the threshold for 'thin' is "
+                "the course's",
+          quote="Most actions, from most states, do nothing useful. The space is mostly flat — full of states where reward "
+                "is essentially zero — with a thin path through it where reward is large.",
+          note=f"{pair_share:.0%} of the moves pay nothing and {zero_share:.0%} of the states are flat, as the study says; "
+               f"but {big_share:.0%} of the states can earn more than 1: a broad band over the lower half of the grid, not a thin path")
+check.add("C2.3", "the optimal gait: about sixteen actions, in a corner of the state space", "≈16 actions, a corner",
+          [claims.near("length of the optimal cycle", len(cycle), 16, tol=2),
            claims.at_most("optimal gait's distance from the nearest corner", corner_distance, 0.25,
-                          "≤ 0.25 of the grid (in a corner)")],
-          setup="every state of CrawlerMDP(), exact; the thresholds for 'almost everywhere', 'thin' and 'corner' are the course's",
-          note="mostly flat, yes (two thirds of the states); but the reward fills a broad band and the optimal gait "
-               "sits mid-grid near the start")
+                          "≤ 0.25 of the grid (in a corner; the threshold is the course's)")],
+          setup="the exact optimal policy's limit cycle (act 11) on CrawlerMDP(); distance from the gait's centre to the "
+                "nearest corner, in units of the grid's side",
+          quote="the optimal locomotion gait is a specific repeating pattern of about sixteen actions in a particular "
+                "corner of state space",
+          note=f"a {len(cycle)}-step cycle, as the study says; but it sits {corner_distance:.2f} of the grid from the nearest "
+               "corner, near the start, not in a corner")
+check.add("C2.2c", "reward ≈ 0 almost everywhere: ≥ 90 % of states with no paying move", "—",
+          claims.at_least("share of states where no move pays", zero_share, 0.9, "≥ 90 % (almost everywhere)"),
+          setup="every state of CrawlerMDP(), exact (the course's earlier, stronger reading of 'mostly flat')",
+          course_reading=True)
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C2.1": BY_CONSTRUCTION, "C2.2": FAILS})
+check.expect({"C2.1": BY_CONSTRUCTION, "C2.2": PARTLY, "C2.3": PARTLY, "C2.2c": FAILS})
 assert mdp.n_states == 1872 and mdp.n_actions == 4 and mdp.n_states * mdp.n_actions == 7488
 assert CrawlerMDP(9, 13).n_states == 117
 assert abs(total - info["x"]) < 1e-12
 assert 0.6 < zero_share < 0.7 and 0.25 < big_share < 0.35          # flat for two thirds, a broad band elsewhere
+assert 0.8 < pair_share < 0.9                                      # most moves pay nothing
 assert np.mean(best_step[~on_ground] > 0) < 0.05                  # tip in the air: almost never a paying move
 assert corner_distance > 0.4                                       # the optimal gait is not in a corner
 
