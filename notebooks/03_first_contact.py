@@ -325,6 +325,8 @@ check.add("C3.1", "after 30,000 steps: mean velocity ≈0.23, peak ≈0.38", "me
                 "is the course's reading of it), 30,000 steps, 10 seeds",
           measured=f"30k: mean {np.median(mean):.4f}, peak {np.median(peak):.3f}; "
                    f"100k: mean {np.median(match[1]):.3f}, peak {np.median(match[0]):.3f} (medians)",
+          quote="After 30,000 environment steps the arm crawls. The mean velocity is around 0.23 units per step. The peak — "
+                "the rolling thousand-step average — is about 0.38.",
           note="not at 30k (the agent has not started crawling); the reported numbers are what the recipe gives at 100k"
           if at_100k else "")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
