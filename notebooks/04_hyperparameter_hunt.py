@@ -37,7 +37,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, hpo, planning, plotting, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import FAILS, PARTLY, ClaimCheck
 
 plotting.use_course_style()
@@ -45,6 +45,12 @@ mdp = CrawlerMDP()
 v_star = planning.max_mean_cycle(mdp)
 RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe, acts 3 to 8
 SEEDS = seeds(10)
+
+
+def stored_sweep(configs, data):
+    """A sweep the build computed (crawlerlib.course.evidence.act04), as hpo.sweep would have returned it."""
+    nan = np.full(np.shape(data["mean_v"]), np.nan)
+    return hpo.SweepResult(configs, np.array(data["seeds"]), np.array(data["max_v"]), np.array(data["mean_v"]), nan, nan)
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise, before the sweeps
@@ -113,17 +119,39 @@ fig.tight_layout()
 plotting.save(fig, "schedule_sweep.png")
 plt.show()
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **A finer look at the top.** The best point of a grid only says the optimum lies between its two
+# neighbours: here that is a factor of about 2 either way, too coarse to tell 26,000 from the budget. So the
+# build sweeps the top of the U again on twelve decays from 20,000 to 120,000, each ×1.18 from the next,
+# with twice the seeds (20), and we bootstrap the optimum over them.
+
+# %% slideshow={"slide_type": "subslide"}
+fine_data = evidence.load("act4_fine_sweep")  # computed by the build (python scripts/evidence.py), else here
+fine_grid = fine_data["grid"]
+fine = stored_sweep([dict(budget=50_000, eps_decay=d, **RECIPE) for d in fine_grid], fine_data)
+best_fine = hpo.best_config(fine, key="eps_decay", metric="mean_v")
+fine_optimum = stats.grid_optimum(fine_grid, best_fine.index, best_fine.ci)
+display(Markdown(
+    f"On the finer grid the seed-averaged optimum is **{fine_grid[best_fine.index]:,}** steps (mean_v "
+    f"{best_fine.value:.4f} over {len(fine.seeds)} seeds); with its bootstrap interval widened to its neighbours it lies between "
+    f"**{fine_optimum[1]:,.0f}** and **{fine_optimum[2]:,.0f}**. At 26,000 the mean velocity is "
+    f"{np.interp(np.log(26_000), np.log(fine_grid), fine.mean_v.mean(axis=1)):.4f} (interpolated), "
+    f"{np.interp(np.log(26_000), np.log(fine_grid), fine.mean_v.mean(axis=1)) / best_fine.value:.0%} of the optimum's."
+))
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Does the optimum scale with the budget?
 #
 # We repeat the sweep at 30k, 60k and 120k steps, on a grid of decays proportional to each budget
-# (from 0.1·B to 3·B), and bootstrap the optimum over seeds.
+# (from 0.1·B to 3·B), and bootstrap the optimum over seeds. Twenty seeds here: with ten, the optimum of a
+# budget often moves by a grid step when the seeds are resampled, and the spread of decay\*/B with it. The
+# build runs these sweeps (800 runs) and the cell reads them back.
 
 # %% slideshow={"slide_type": "subslide"}
-budgets = [30_000, 50_000, 60_000, 120_000]
-fractions = np.array([0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0])
-scaling = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(f * B), **RECIPE) for f in fractions], SEEDS, progress=False)
-           for B in budgets}
+scaling_data = evidence.load("act4_scaling")  # computed by the build, else here
+budgets, fractions = scaling_data["budgets"], np.array(scaling_data["fractions"])
+scaling = {B: stored_sweep([dict(budget=B, eps_decay=int(f * B), **RECIPE) for f in fractions],
+                           scaling_data[str(B)] | {"seeds": scaling_data["seeds"]}) for B in budgets}
 optima = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in scaling.items()}
 decay_star = np.array([fractions[optima[B].index] * B for B in budgets])
 replicates = np.array([fractions[hpo.bootstrap_winners(scaling[B], n_boot=500, seed=1)] * B for B in budgets]).T
@@ -198,25 +226,34 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=4, title="The hyperparameter hunt")
-SETUP = "α = 0.5, γ = 0.95, linear ε 1 → 0.05, objective mean_v, 10 seeds; the study's grid widened by the course"
+SETUP = "α = 0.5, γ = 0.95, linear ε 1 → 0.05, objective mean_v"
 u_shape = best_50k.index not in (0, len(grid) - 1)
 check.add("C4.1", "an inverted U with its optimum ≈26k at a 50k budget", "inverted U, ≈26,000",
           [claims.between("optimum's place in the grid (0 = first)", best_50k.index, 1, len(grid) - 2,
                           "inside the grid, not at an edge (an inverted U)"),
-           claims.near("optimal decay", stats.grid_optimum(grid, best_50k.index, best_50k.ci), 26_000, rel=0.3)],
-          setup=SETUP + "; budget 50,000; interval: 90 % bootstrap over seeds, widened to the neighbouring grid points",
+           claims.near("optimal decay (finer grid)", fine_optimum, 26_000, rel=0.3)],
+          setup=SETUP + f"; budget 50,000; the U on the study's grid widened by the course ({len(SEEDS)} seeds); the optimum on "
+                        f"a finer grid ({len(fine_grid)} decays, ×{fine_grid[1] / fine_grid[0]:.2f} apart, {len(fine.seeds)} "
+                        "seeds); interval: 90 % bootstrap over seeds, widened to the neighbouring grid points",
+          quote="the optimum sits around decay length = 26 k steps when total training is 50 k. There's a clear "
+                "inverted-U; too fast or too slow are both bad.",
           note="the top of the U is near the budget, not at half of it")
 ratio_spread = replicates / np.array(budgets)
 ratio_spread = ratio_spread.max(axis=1) / ratio_spread.min(axis=1)
-check.add("C4.2", "decay* ≈ 0.6·B", "k ≈ 0.6",
-          claims.at_most("spread of decay*/B over budgets (max / min)",
-                         (ratios.max() / ratios.min(), *np.quantile(ratio_spread, [0.05, 0.95])), 1.5,
-                         "≤ 1.5 (a proportional law: decay*/B the same at every budget)"),
-          setup=SETUP + "; budgets 30k, 50k, 60k, 120k; interval: 90 % bootstrap over seeds",
-          measured=f"decay*/B runs {ratios[0]:.2f} → {ratios[-1]:.2f}; a forced fit gives k = {k_fit:.2f} "
+check.add("C4.2", "decay* ≈ k·B with k ≈ 0.6", "k ≈ 0.6",
+          [claims.at_most("spread of decay*/B over budgets (max / min)",
+                          (ratios.max() / ratios.min(), *np.quantile(ratio_spread, [0.05, 0.95])), 1.5,
+                          "≤ 1.5 (a proportional law: decay*/B the same at every budget)"),
+           claims.near("k of the least-squares fit decay* = k·B", (k_fit, min(k_ci[0], k_fit), max(k_ci[1], k_fit)), 0.6,
+                       rel=0.2)],
+          setup=SETUP + f"; budgets 30k, 50k, 60k, 120k, {len(scaling_data['seeds'])} seeds; interval: 90 % bootstrap over seeds",
+          measured=f"decay*/B runs {ratios[0]:.2f} → {ratios[-1]:.2f}; the fit through the origin gives k = {k_fit:.2f} "
                    f"(90 % CI {k_ci[0]:.2f}–{k_ci[1]:.2f})",
-          note="a fitted k can land near 0.6, but the proportional law does not describe the optima: "
-               "decay* barely moves with the budget, it saturates (act 8)")
+          quote="The best decay scales roughly linearly with budget — decay* ≈ k × B with k ≈ 0.6.",
+          settle="the proportional law fails on its own; k's interval reaches the edge of its band: a finer grid of "
+                 "decay fractions near 0.6–1.25·B and 40 seeds per budget would pin k",
+          note="the proportional law does not describe the optima: decay* barely moves with the budget, it saturates "
+               "(act 8); a line through the origin still fits a k, pulled by the largest budget")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
@@ -224,6 +261,7 @@ check.show()
 check.expect({"C4.1": PARTLY, "C4.2": FAILS})
 assert u_shape                                                      # an inverted U, with both sides in the grid
 assert grid[best_50k.index] >= 40_000                               # the optimum is near or beyond the budget
+assert fine_optimum[1] > 33_800                                      # ... on the finer grid too, clear of 26k ± 30 %
 assert sweep_50k.mean_v[grid.index(5_000)].mean() < 0.01            # short schedules never crawl
 assert ratios.max() / ratios.min() > 3                               # decay*/B is far from constant...
 assert decay_star.max() / decay_star.min() < 1.6                     # ...because decay* itself barely moves
