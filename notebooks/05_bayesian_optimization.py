@@ -39,8 +39,9 @@ from IPython.display import Image, Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting, seed, seeds, stats
 from crawlerlib.agents import schedules
-from crawlerlib.course import claims, exercises, recap
-from crawlerlib.course.claims import ClaimCheck
+from crawlerlib.course import claims, evidence, exercises, recap
+from crawlerlib.course.claims import BY_CONSTRUCTION, HOLDS, INCONCLUSIVE, ClaimCheck
+from crawlerlib.course.evidence import act05
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -49,8 +50,8 @@ BO_SEEDS = seeds(3)     # each evaluation: the mean max_v of 3 seeds, as noisy a
 CHECK_SEEDS = seeds(20, start=100)  # re-evaluation: 20 fresh seeds
 
 
-def max_v(seeds, **config):
-    return metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds, **config).rewards)
+def max_v(seeds, budget=BUDGET, **config):
+    return metrics.max_velocity(agents.q_learning(mdp, budget=budget, seeds=seeds, **config).rewards)
 
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -218,9 +219,12 @@ assert ei_agrees  # with the solution of 5.1, EI by hand is the library's
 # ## 2. Seven dimensions: the shape of the schedule
 #
 # Now the search covers the whole recipe: a linear α schedule (start, end, length), γ, and a linear
-# ε schedule (start, end, length). Fifteen Latin-hypercube points, then 45 EI steps.
+# ε schedule (start, end, length). Fifteen Latin-hypercube points, then 45 EI steps. The study compares
+# what this search finds with the sweep's 0.38, and 0.38 is what the α = 0.5 recipe reaches at
+# **100,000 steps** (act 3), so the 7-D search runs at that budget.
 
 # %% slideshow={"slide_type": "subslide"}
+BUDGET7 = 100_000  # the budget of the study's 0.38 (act 3), which the 7-D search is compared with
 bounds7 = {"alpha_start": (0.05, 1.0), "alpha_end": (0.05, 1.0), "alpha_decay": (1_000, 100_000), "gamma": (0.8, 0.995),
            "eps_start": (0.5, 1.0), "eps_end": (0.0, 0.2), "eps_decay": (1_000, 200_000)}
 
@@ -230,11 +234,16 @@ def recipe(p):
                 epsilon=schedules.linear(p["eps_start"], p["eps_end"], int(p["eps_decay"])))
 
 
-bo7 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, **recipe(p)).mean(), bounds7,
+def top10(params, y):
+    """The indices of a search's 10 best evaluations (ties in a fixed order)."""
+    return np.argsort(y, kind="stable")[::-1][:10]
+
+
+bo7 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, BUDGET7, **recipe(p)).mean(), bounds7,
                     log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45, seed=seed(11),
                     progress=True)
 params7 = bo7.params
-top = np.argsort(bo7.y)[::-1][:10]
+top = top10(params7, bo7.y)
 rising = np.mean(params7[top, 1] > params7[top, 0])
 best7 = bo7.best
 display(Markdown(
@@ -255,18 +264,21 @@ ax.plot(params7[top, 0], params7[top, 1], "o", mfc="none", mec="r", ms=9, label=
 ax.set(xscale="log", yscale="log", xlabel="α start", ylabel="α end", title="above the line: rising α")
 ax.legend(fontsize=8)
 fig.colorbar(sc, ax=axes, label="mean max_v (3 seeds)", shrink=0.8)
-fig.suptitle("7-D Bayesian optimization of the Q-learning recipe (dotted line: end of the Latin-hypercube start)", fontweight="bold")
+fig.suptitle("7-D Bayesian optimization of the Q-learning recipe, 100,000 steps (dotted line: end of the Latin-hypercube start)",
+             fontweight="bold")
 plotting.save(fig, "bo_7d.png")
 plt.show()
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
-# One search is one draw: its top 10 are not ten independent votes. So we repeat the 7-D search
-# twice more, on independent random streams, and count rising α among the top 10 of all three.
+# One search is one draw: its top 10 are not ten independent votes, they are the neighbourhood one search
+# settled into. So the unit of "the BO picks" is the search. We repeat the 7-D search twice more here, on
+# independent random streams, and the build runs five more (`crawlerlib.course.evidence.act05`, the same search
+# on streams of its own): eight searches, each counted once.
 
 # %% slideshow={"slide_type": "-"}
 def repeat_search7(k):
     """The 7-D search again, on the k-th independent stream (its own evaluation seeds and BO seed)."""
-    return hpo.bayes_opt(lambda p: max_v(seeds(3, start=50 + 3 * k), **recipe(p)).mean(), bounds7,
+    return hpo.bayes_opt(lambda p: max_v(seeds(3, start=50 + 3 * k), BUDGET7, **recipe(p)).mean(), bounds7,
                          log=("alpha_start", "alpha_end", "alpha_decay", "eps_decay"), n_init=15, n_iter=45,
                          seed=seed(12 + k), progress=True)
 
@@ -275,54 +287,99 @@ repeats7 = [repeat_search7(0)]
 
 # %% slideshow={"slide_type": "subslide"}
 repeats7.append(repeat_search7(1))
-rising_each = [np.mean(b.params[np.argsort(b.y)[::-1][:10], 1] > b.params[np.argsort(b.y)[::-1][:10], 0])
-               for b in [bo7, *repeats7]]
-rising_pooled = np.concatenate([b.params[np.argsort(b.y)[::-1][:10], 1] > b.params[np.argsort(b.y)[::-1][:10], 0]
-                                for b in [bo7, *repeats7]])
-display(Markdown("Share of the top 10 with a rising α, by search: " + ", ".join(f"{r:.0%}" for r in rising_each)
-                 + f"; pooled over the three searches: **{rising_pooled.mean():.0%}**."))
+stored7 = evidence.load("act5_searches_7d")  # five more searches, computed by the build (else here, slowly)
+assert stored7["names"] == list(bounds7) and act05.BOUNDS7 == bounds7 and act05.BUDGET7 == BUDGET7
+searches7 = ([dict(params=b.params, y=b.y, winner={k: float(b.best[k]) for k in bounds7}, value=b.best["value"])
+              for b in [bo7, *repeats7]]
+             + [dict(params=np.array(s["params"]), y=np.array(s["y"]), winner=s["winner"], value=max(s["y"]),
+                     fresh={k: np.array(v) for k, v in s["fresh"].items()}) for s in stored7["searches"]])
+rising_each = np.array([np.mean(s["params"][top10(s["params"], s["y"]), 1] > s["params"][top10(s["params"], s["y"]), 0])
+                        for s in searches7])
+display(Markdown(f"Share of the top 10 with a rising α, search by search ({len(searches7)} searches): "
+                 + ", ".join(f"{r:.0%}" for r in rising_each)
+                 + f". The searches' winners rise in **{sum(s['winner']['alpha_end'] > s['winner']['alpha_start'] for s in searches7)}** "
+                   f"of {len(searches7)}."))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. Re-evaluating with more seeds
 #
 # Each BO evaluation averages only 3 seeds, so "the best of 60 evaluations" is partly the luckiest of
-# 60. We re-run the 7-D winner on 20 fresh seeds, and alongside it the same recipe with α held
-# *constant* (at its start and at its end value), and the sweep's best configuration.
+# 60. We re-run every search's winner on 20 fresh seeds, and alongside it the same recipe with α held
+# *constant* (at its start and at its end value); and the sweep along the decay at α = 0.5 at the same
+# budget (the build's), on the same seeds.
 
 # %% slideshow={"slide_type": "subslide"}
-winner = {k: best7[k] for k in bounds7}
-flat_start = winner | {"alpha_end": winner["alpha_start"]}
-flat_end = winner | {"alpha_start": winner["alpha_end"]}
-check_runs = {"7-D BO winner": max_v(CHECK_SEEDS, **recipe(winner)),
-              "same, α constant at its start": max_v(CHECK_SEEDS, **recipe(flat_start)),
-              "same, α constant at its end": max_v(CHECK_SEEDS, **recipe(flat_end)),
-              "2-D BO winner": max_v(CHECK_SEEDS, alpha=best2["alpha"], gamma=0.95, eps_decay=int(best2["decay"])),
-              f"sweep's best (α 0.5, decay {sweep_decay:,})": sweep.max_v[sweep_best.index]}
-rows = ["| configuration | mean max_v, 20 fresh seeds | ± s.e. |", "| --- | ---: | ---: |"]
-for name, v in check_runs.items():
-    rows.append(f"| {name} | {v.mean():.3f} | {v.std(ddof=1) / np.sqrt(len(v)):.3f} |")
-display(Markdown("\n".join(rows)))
+for s in searches7[:3]:  # the live searches' winners; the build re-evaluated its own
+    s["fresh"] = {k: np.array(v) for k, v in act05.re_evaluate(mdp, s["winner"]).items()}
+stored_sweep = evidence.load("act5_sweep_100k")
+sweep100 = np.array(stored_sweep["max_v"])
+sweep100_index = int(np.argmax(sweep100.mean(axis=1)))
+sweep100_runs, sweep100_decay = sweep100[sweep100_index], stored_sweep["decays"][sweep100_index]
+fresh_w = np.array([s["fresh"]["winner"].mean() for s in searches7])
+fresh_flat = np.array([max(s["fresh"]["flat_start"].mean(), s["fresh"]["flat_end"].mean()) for s in searches7])
+rows = ["| search | winner's 3-seed score | α | winner, 20 fresh seeds | α constant at start | α constant at end |",
+        "| ---: | ---: | --- | ---: | ---: | ---: |"]
+for k, s in enumerate(searches7):
+    up = s["winner"]["alpha_end"] > s["winner"]["alpha_start"]
+    rows.append(f"| {k + 1} | {s['value']:.3f} | {s['winner']['alpha_start']:.2f} → {s['winner']['alpha_end']:.2f} "
+                f"({'rising' if up else 'falling'}) | {fresh_w[k]:.3f} | {s['fresh']['flat_start'].mean():.3f} | "
+                f"{s['fresh']['flat_end'].mean():.3f} |")
+display(Markdown("\n".join(rows) + f"\n\nThe α = 0.5 sweep's best at {BUDGET7:,} steps (decay {sweep100_decay:,}) scores "
+                 f"**{sweep100_runs.mean():.3f}** on the same 20 seeds."))
 
 # %% slideshow={"slide_type": "subslide"}
-w = check_runs["7-D BO winner"]
-flat_best = max(check_runs["same, α constant at its start"].mean(), check_runs["same, α constant at its end"].mean())
-se = w.std(ddof=1) / np.sqrt(len(w))
-optimism = best7["value"] - w.mean()
-sweep_value = check_runs[f"sweep's best (α 0.5, decay {sweep_decay:,})"].mean()
-two_d = check_runs["2-D BO winner"].mean()
-rising_helps = w.mean() > flat_best + 2 * se
+optimism = np.array([s["value"] for s in searches7]) - fresh_w
+# the 2-D search, at its own 50,000 steps, against the 50k sweep of section 1, on the same fresh seeds
+two_d_runs = max_v(CHECK_SEEDS, alpha=best2["alpha"], gamma=0.95, eps_decay=int(best2["decay"]))
+two_d, sweep_value = two_d_runs.mean(), sweep.max_v[sweep_best.index].mean()
+crawls = fresh_w >= 0.3
 display(Markdown(
-    f"The winner's 3-seed score was {best7['value']:.3f}; on 20 fresh seeds it scores **{w.mean():.3f}** "
-    f"({abs(optimism):.3f} {'lower' if optimism > 0 else 'higher'}), the winner's curse of a noisy search. The same recipe with α "
-    f"held constant at its *end* value scores {check_runs['same, α constant at its end'].mean():.3f}, and at its start value "
-    f"{check_runs['same, α constant at its start'].mean():.3f}. "
-    + ("The rising schedule is no advantage: what the search was reaching for is a high learning rate, and α "
-       "constant at the high end does as well or better. "
-       if not rising_helps else
-       f"The rising schedule is ahead, but by {w.mean() - flat_best:.3f}, next to nothing: on fresh seeds the effect "
-       f"mostly washes out" + (", and the winner itself barely crawls. " if w.mean() < 0.15 else ". "))
-    + f"For comparison, the 2-D winner (α = {best2['alpha']:.2f}) scores {two_d:.3f} and the sweep's best (α = 0.5) {sweep_value:.3f}: "
-    f"the sweep never varied α, and α = 0.5 is not this recipe's best learning rate at 50,000 steps."
+    f"On fresh seeds the winners score a median **{np.median(fresh_w):.3f}**, {np.median(optimism):.3f} below their "
+    f"3-seed scores (median over the {len(searches7)} searches): the winner's curse of a noisy search. "
+    f"{int(crawls.sum())} of the {len(searches7)} winners crawl (max_v ≥ 0.3 on fresh seeds). Against the same recipe "
+    f"with α held constant (the better of its start and end values), a winner gains a median "
+    f"{np.median(fresh_w - fresh_flat):+.3f}. The 100,000-step sweep's best, {sweep100_runs.mean():.3f}, is "
+    + ("below" if np.median(fresh_w) > sweep100_runs.mean() else "above")
+    + f" the median winner. At 50,000 steps the 2-D winner (α = {best2['alpha']:.2f}) scores {two_d:.3f} and the "
+    f"α = 0.5 sweep's best {sweep_value:.3f}: the sweep never varied α, and α = 0.5 is not this recipe's best learning "
+    "rate at 50,000 steps."
+))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Robbins–Monro.** The study notes that a rising α contradicts the textbook's conditions for the
+# convergence of stochastic approximation: the steps must add up to infinity (Σ α = ∞, so the estimates can
+# travel anywhere) but their squares must not (Σ α² < ∞, so the noise dies out). A linear schedule that
+# rises from α_start to α_end and then stays there has α_t ≥ α_start > 0 at every step, so both sums grow
+# at least like N·α_start²: the second condition fails. So does it for a *constant* α, the course's own
+# recipe: Robbins–Monro asks for a step size that tends to zero, and no schedule of this act's does.
+
+# %% slideshow={"slide_type": "subslide"}
+import math  # partial sums by hand, exactly in order (no array reductions)
+
+rm = max((s["winner"] for s in searches7 if s["winner"]["alpha_end"] > s["winner"]["alpha_start"]),
+         key=lambda w: w["alpha_end"] - w["alpha_start"], default=None)
+rm = rm or {"alpha_start": 0.1, "alpha_end": 1.0, "alpha_decay": 10_000}  # no rising winner: a rising schedule anyway
+
+
+def alpha_at(t, w):
+    return w["alpha_start"] + (w["alpha_end"] - w["alpha_start"]) * min(t / int(w["alpha_decay"]), 1.0)
+
+
+def partial_sums(w, n):
+    """Σ α_t and Σ α_t² over the first n steps: the ramp term by term, the constant tail in closed form."""
+    ramp = min(n, int(w["alpha_decay"]))
+    s1 = math.fsum(alpha_at(t, w) for t in range(ramp)) + (n - ramp) * w["alpha_end"]
+    s2 = math.fsum(alpha_at(t, w) ** 2 for t in range(ramp)) + (n - ramp) * w["alpha_end"] ** 2
+    return s1, s2
+
+
+horizons = [10 ** 5, 10 ** 6, 10 ** 7, 10 ** 8]
+sums = [partial_sums(rm, n) for n in horizons]
+squares_grow = all(b[1] >= 9 * a[1] for a, b in zip(sums, sums[1:]))  # ×10 the steps, ≥ ×9 the sum: no limit
+display(Markdown(
+    f"For the most steeply rising winner (α {rm['alpha_start']:.2f} → {rm['alpha_end']:.2f} over {int(rm['alpha_decay']):,} "
+    "steps), Σ α² over the first 10⁵, 10⁶, 10⁷, 10⁸ steps: " + ", ".join(f"{s2:,.0f}" for _, s2 in sums)
+    + f", growing ten-fold with the steps, as N·α_end² = N·{rm['alpha_end'] ** 2:.3f} does: the sum diverges."
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
@@ -336,10 +393,12 @@ recap([
     "the posterior and EI are a few lines of linear algebra, checked against the library.",
     f"Over three 2-D searches, {late_near.mean():.0%} of EI's late choices lie within ×2 of the sweep's best decay "
     f"({sweep_decay:,}).",
-    f"The 7-D search's winner scores {best7['value']:.3f} on its 3 seeds and {w.mean():.3f} on 20 fresh ones: the "
-    "winner's curse of a noisy search.",
-    f"Moving α beats the α = 0.5 sweep: the 2-D winner scores {two_d:.3f} against {sweep_value:.3f}. Tuning helps a "
-    "model-free agent, but within its plateau.",
+    f"{len(searches7)} 7-D searches at {BUDGET7:,} steps: their winners score a median {np.median([s['value'] for s in searches7]):.3f} "
+    f"on their 3 seeds and {np.median(fresh_w):.3f} on 20 fresh ones: the winner's curse of a noisy search.",
+    f"A rising α rises in {np.mean(rising_each):.0%} of a search's top 10 on average (search by search: "
+    + ", ".join(f"{r:.0%}" for r in rising_each) + "); it breaks Robbins–Monro, as does any α that does not fall to 0.",
+    f"Moving α beats the α = 0.5 sweep at 50,000 steps: the 2-D winner scores {two_d:.3f} against {sweep_value:.3f}. "
+    "Tuning helps a model-free agent, but within its plateau.",
 ])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -347,41 +406,83 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=5, title="Bayesian optimization")
-SETUP = ("budget 50,000 steps; each BO evaluation the mean max_v of 3 seeds; re-evaluation on 20 fresh seeds "
-         "(all three the course's choices: the study states none); intervals: 90 % bootstrap")
+SETUP = ("each BO evaluation the mean max_v of 3 seeds; re-evaluation on 20 fresh seeds (the course's choices: the study "
+         "states none); intervals: 90 % bootstrap")
+SETUP7 = (f"{len(searches7)} 7-D searches (α and ε schedules, γ) at {BUDGET7:,} steps, each on its own stream (3 live, "
+          f"{len(searches7) - 3} by the build), the search as the unit; " + SETUP)
 mean_ci = lambda v: stats.bootstrap_interval(v, np.mean)  # noqa: E731
+
+
+def relative_gain(a, b):
+    """1 − mean(b) / mean(a) for paired per-seed scores, with a bootstrap over the pairs."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    index = np.arange(a.size, dtype=float)
+    gain = lambda i, axis=-1: 1 - b[i.astype(int)].mean(axis=axis) / a[i.astype(int)].mean(axis=axis)  # noqa: E731
+    return stats.bootstrap_interval(index, gain)
+
+
 check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
           claims.at_least("share of EI's last 10 choices within ×2 of the sweep's best decay, three searches pooled",
                           stats.proportion(late_near), 0.5,
                           "≥ 50 % (most of them)"),
-          setup=SETUP + f"; 2-D search (α, ε decay), γ = 0.95, run three times on independent streams; the sweep's best "
-                        f"decay {sweep_decay:,}")
-check.add("C5.2", "the 7-D BO prefers a rising α", "rising α",
-          claims.at_least("share of the 10 best evaluations with α_end > α_start, three searches pooled",
-                          stats.proportion(rising_pooled), 0.6, "≥ 60 % (a clear majority)"),
-          setup=SETUP + "; 7-D search over the α and ε schedules and γ, run three times on independent streams",
-          measured="rising α among the top 10: " + ", ".join(f"{r:.0%}" for r in rising_each) + " by search")
-flat_runs = max((check_runs["same, α constant at its start"], check_runs["same, α constant at its end"]), key=np.mean)
+          setup="budget 50,000 steps; " + SETUP + f"; 2-D search (α, ε decay), γ = 0.95, run three times on independent "
+                f"streams; the sweep's best decay {sweep_decay:,}",
+          quote="After about 40 iterations the GP has carved out a smooth posterior surface, and the EI is concentrating "
+                "right where the prior sweep said.")
+check.add("C5.2", "the 7-D BO consistently prefers a rising α", "rising α",
+          claims.at_least("share of a search's 10 best evaluations with α_end > α_start, mean over searches",
+                          mean_ci(rising_each), 0.6, "≥ 60 % (a clear majority, search after search)"),
+          setup=SETUP7, measured="rising α among the top 10: " + ", ".join(f"{r:.0%}" for r in rising_each) + " by search",
+          quote="The BO produces an interesting result — it consistently picks α schedules that go up through training, "
+                "not down.",
+          settle=f"the interval over {len(searches7)} searches is too wide to decide; about four times the searches (30 "
+                 "7-D searches, some 60 s of compute) would narrow it by half")
+up = np.array([s["winner"]["alpha_end"] > s["winner"]["alpha_start"] for s in searches7])
+chosen = up & crawls if np.any(up & crawls) else up
+if not np.any(chosen):  # no search's winner rises: the effect to wash out is every winner's schedule
+    chosen = np.ones(len(searches7), dtype=bool)
+flat_of = lambda s: max((s["fresh"]["flat_start"], s["fresh"]["flat_end"]), key=np.mean)  # noqa: E731
+gain = relative_gain(np.concatenate([s["fresh"]["winner"] for s, c in zip(searches7, chosen) if c]),
+                     np.concatenate([flat_of(s) for s, c in zip(searches7, chosen) if c]))
 check.add("C5.3", "with more seeds the rising-α effect mostly washes out", "washes out",
-          claims.at_most("winner − the same recipe with α constant (better end), per fresh seed", mean_ci(w - flat_runs), 0.02,
-                         "≤ 0.02 (no material advantage left)"),
-          setup=SETUP, measured=f"rising α {w.mean():.3f} vs best constant α {flat_best:.3f}, 20 fresh seeds")
-sweep_runs = check_runs[f"sweep's best (α 0.5, decay {sweep_decay:,})"]
-best_bo = max((w, check_runs["2-D BO winner"]), key=np.mean)
-check.add("C5.4", "BO's best ≈0.34, not better than the sweep's 0.38", "0.34 vs 0.38",
-          [claims.near("7-D BO winner", mean_ci(w), 0.34, rel=0.2),
-           claims.at_most("best BO winner − sweep's best, per fresh seed", mean_ci(best_bo - sweep_runs), 0.0,
-                          "≤ 0 (not better than the sweep)")],
-          setup=SETUP, measured=f"7-D {w.mean():.3f}, 2-D {two_d:.3f} vs sweep {sweep_value:.3f} (20 fresh seeds each)",
-          note="the 2-D search beats the sweep by varying α, which the sweep held at 0.5")
+          claims.at_most("rising α's relative gain over the same recipe with α constant (better end), fresh seeds",
+                         gain, 0.1, "≤ 10 % of the winner's score (no material advantage left; the threshold is the course's)"),
+          setup=SETUP7 + "; on the winners that rise and crawl (max_v ≥ 0.3 on fresh seeds), "
+                         "their 20 fresh seeds pooled",
+          measured=f"{int(chosen.sum())} winner(s) " + ("rising and crawling" if np.any(up & crawls) else
+                                                        "rising (none crawls)" if np.any(up) else "(none rises)")
+                   + f": relative gain {gain[0]:+.1%} [{gain[1]:+.1%}, {gain[2]:+.1%}]",
+          quote="With more seeds the rising-α effect mostly washes out.",
+          settle="too few winners crawl to decide it: more 7-D searches, until two or three winners crawl")
+vs_sweep = np.array([np.mean(s["fresh"]["winner"] - sweep100_runs) for s in searches7])  # the same 20 seeds
+check.add("C5.4", "BO's best ≈0.34, not better than the sweep's 0.38; adding dimensions hurt", "0.34 vs 0.38",
+          [claims.near("7-D winner on fresh seeds, mean over searches", mean_ci(fresh_w), 0.34, rel=0.2),
+           claims.at_most("7-D winner − the sweep's best on the same fresh seeds, mean over searches",
+                          mean_ci(vs_sweep), 0.0, "≤ 0 (not better than the sweep)")],
+          setup=SETUP7 + f"; the sweep: α = 0.5, γ = 0.95, {len(stored_sweep['decays'])} decays at {BUDGET7:,} steps "
+                         f"(its best {sweep100_runs.mean():.3f}, decay {sweep100_decay:,}) on the same fresh seeds",
+          measured=f"7-D winners {np.median(fresh_w):.3f} (median; {int(crawls.sum())} of {len(searches7)} crawl) vs the sweep's "
+                   f"{sweep100_runs.mean():.3f}",
+          quote="with BO-found hyperparameters the agent reaches max_v ≈ 0.34 — not better than the simple swept schedule's "
+                "0.38. Adding dimensions hurt us.",
+          note="what a 7-D search finds is all or nothing: its winner crawls, at about twice the sweep, or it does not "
+               "crawl at all; the mean over searches weighs how often each happens",
+          settle=f"the searches split ({int(crawls.sum())} of {len(searches7)} winners crawl): how often a search finds the "
+                 "crawling recipe decides both parts; about 30 7-D searches would pin that rate to ±15 %")
+rm_sums = "; ".join(f"N = 10^{int(math.log10(n))}: Σα {s1:,.0f}, Σα² {s2:,.0f}" for n, (s1, s2) in zip(horizons, sums))
+check.by_construction("C5.5", "a rising α violates Robbins–Monro (Σα = ∞, Σα² < ∞)", "violates Σα² < ∞",
+                      f"the most steeply rising winner, α {rm['alpha_start']:.2f} → {rm['alpha_end']:.2f}: {rm_sums}",
+                      holds=bool(rm["alpha_end"] > rm["alpha_start"] > 0 and squares_grow),
+                      setup="a linear α schedule rising to α_end and then constant: α_t ≥ α_start > 0, so Σα² ≥ N·α_start² → ∞ "
+                            "(partial sums by hand, math.fsum)",
+                      quote="A rising α violates the second condition.",
+                      note="true of any α that does not fall to 0, the constant α = 0.5 of the course's recipe included")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-assert len(bo2.y) == 40 and len(bo7.y) == 60
-assert optimism > -0.05                                  # the search's best is not an underestimate
-assert np.isfinite(w).all() and w.mean() > 0
-# This 7-D search's outcome turns on its random stream (with an earlier stream its winner crawled at
-# 0.28 and the rising α was no advantage); the verdicts are pinned so that CI notices when they flip.
-check.expect({"C5.1": "holds", "C5.2": "holds", "C5.3": "holds", "C5.4": "does not hold"})
-assert two_d > sweep_value                               # BO in 2-D beats the α = 0.5 sweep by moving α
+assert len(bo2.y) == 40 and len(bo7.y) == 60 and len(searches7) >= 5
+assert np.median(optimism) > -0.05                       # the searches' best is not an underestimate
+assert np.isfinite(fresh_w).all() and fresh_w.min() > 0
+check.expect({"C5.1": HOLDS, "C5.2": INCONCLUSIVE, "C5.3": HOLDS, "C5.4": INCONCLUSIVE, "C5.5": BY_CONSTRUCTION})
+assert two_d > sweep_value                               # BO in 2-D beats the α = 0.5 sweep at 50k by moving α
