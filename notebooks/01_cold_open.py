@@ -20,6 +20,14 @@
 # **crawl**. This course asks how an agent can discover that order from nothing but a reward
 # signal, and checks every claim a study of this problem made along the way.
 #
+# > **New words in this act:**
+# > * **crawler**: the robot of this course: a box with a two-joint arm, four actions, rewarded by how far its body moves;
+# > * **policy**: a rule that picks an action in every state;
+# > * **velocity**: how far a policy moves the body per step, in the long run;
+# > * **v\***: the largest velocity any policy can sustain, computed exactly;
+# > * **% of v\***: a learner's best 1,000-step speed as a share of v\*;
+# > * **plateau**: a level a learner stops improving at, however long it trains.
+#
 # **You will learn**
 #
 # * what the crawler is, what its four actions do, and what its reward is;
@@ -107,23 +115,50 @@ display(Markdown(
 # %% slideshow={"slide_type": "subslide"}
 SEEDS = seeds(10)
 runs_100k = agents.q_learning(mdp, budget=100_000, seeds=SEEDS, alpha=0.5, gamma=0.99)
-runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99)  # ε decays over 600k
-runs_1m_fixed = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99, eps_decay=60_000)
 pct_100k = metrics.percent_of_optimum(metrics.max_velocity(runs_100k.rewards), v_star)
-pct_1m = metrics.percent_of_optimum(metrics.max_velocity(runs_1m.rewards), v_star)
-pct_1m_fixed = metrics.percent_of_optimum(metrics.max_velocity(runs_1m_fixed.rewards), v_star)
 moving = metrics.steps_to_fraction(runs_100k.rewards, v_star, fraction=0.10)
 moving = metrics.steps_or_never(moving, 100_000)
 display(Markdown(
     f"* After **100,000 steps**, Q-learning peaks at a median **{np.median(pct_100k):.0f} %** of v\\* "
     f"(range {pct_100k.min():.0f}–{pct_100k.max():.0f} %): the study's plateau.\n"
-    f"* After **1,000,000 steps** with the study's setup (the same ε schedule, decaying over the first 60,000 steps), "
-    f"the median peak is **{np.median(pct_1m_fixed):.0f} %** of v\\* (range {pct_1m_fixed.min():.0f}–{pct_1m_fixed.max():.0f} %): "
-    f"ten times the experience, spent greedily, barely moves it.\n"
-    f"* After **1,000,000 steps** with the ε schedule scaled to the longer run (decaying over 600,000 steps), the median "
-    f"peak is **{np.median(pct_1m):.0f} %** of v\\* (range {pct_1m.min():.0f}–{pct_1m.max():.0f} %).\n"
     f"* Q-learning first moves at 10 % of v\\* (trailing 1000-step mean) after a median of "
     f"**{int(np.median(moving)):,} steps**."
+))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 1.2: predict, then run.** The study's next experiment gives the same learner ten times the
+# experience, 1,000,000 steps, with the *same* ε schedule: ε still falls from 1 to 0.05 over the first
+# 60,000 steps, and stays at 0.05 for the remaining 940,000. Before you run the next cell, predict the
+# median peak as a percentage of v\* (a number from 0 to 100), and return it from `predicted_percent()`.
+# The check runs the experiment and tells you how far off you were, and why.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_percent():
+    """Your prediction: the median peak, in % of v*, of Q-learning after 1,000,000 steps with ε decaying over 60,000."""
+    # BEGIN SOLUTION
+    return 47.0  # after 60k steps the agent is greedy 95 % of the time: it keeps polishing the gait it found
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("1.2", predicted_percent)
+# exercises.hint("1.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("1.2").passed  # the instructor edition's prediction is within the check's tolerance
+
+# %% slideshow={"slide_type": "subslide"}
+runs_1m = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99)  # ε decays over 600k
+runs_1m_fixed = agents.q_learning(mdp, budget=1_000_000, seeds=SEEDS, alpha=0.5, gamma=0.99, eps_decay=60_000)
+pct_1m = metrics.percent_of_optimum(metrics.max_velocity(runs_1m.rewards), v_star)
+pct_1m_fixed = metrics.percent_of_optimum(metrics.max_velocity(runs_1m_fixed.rewards), v_star)
+gain_fixed = np.median(pct_1m_fixed) - np.median(pct_100k)
+display(Markdown(
+    f"* After **1,000,000 steps** with the study's setup (the same ε schedule, decaying over the first 60,000 steps), "
+    f"the median peak is **{np.median(pct_1m_fixed):.0f} %** of v\\* (range {pct_1m_fixed.min():.0f}–{pct_1m_fixed.max():.0f} %): "
+    + (f"ten times the experience, spent greedily, barely moves it ({gain_fixed:+.1f} points).\n" if abs(gain_fixed) < 5 else
+       f"ten times the experience moves it by {gain_fixed:+.0f} points.\n")
+    + f"* After **1,000,000 steps** with the ε schedule scaled to the longer run (decaying over 600,000 steps), the median "
+    f"peak is **{np.median(pct_1m):.0f} %** of v\\* (range {pct_1m.min():.0f}–{pct_1m.max():.0f} %)."
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}

@@ -18,6 +18,14 @@
 # Before any learning, we look closely at the problem: the robot's geometry, how its joint
 # angles become a finite set of states, and where in that state space reward can be earned at all.
 #
+# > **New words in this act:**
+# > * **MDP**: states, actions, a transition rule and a reward: the crawler's world as a table;
+# > * **(state, action) pair**: one entry of that table: 1,872 states × 4 actions;
+# > * **γ (discount)**: how much a reward one step later is worth, here 0.95 or 0.99;
+# > * **V and Q**: the value of a state, and of an action in a state, under a policy;
+# > * **Bellman equation**: Q(s, a) = r + γ max Q(s′, ·): the consistency the optimal values satisfy;
+# > * **max_v, mean_v, t85, greedy_v**: the course's scores of a run (the glossary at the end defines each).
+#
 # **You will learn**
 #
 # * how a continuous robot becomes a finite MDP (buckets, states, actions, a transition table);
@@ -206,6 +214,26 @@ display(Markdown("\n".join(rows) + f"\n\nv\\* = {v_star:.4f}. These names are us
 #
 # From each state, what is the best Δx a single move can earn? The map below answers it for all
 # 1,872 states. The white path is the optimal gait that act 11 computes exactly.
+
+# **Exercise 2.3: predict, then look.** The study says "most actions, from most states, do nothing
+# useful". Before you see the map: of all 7,488 (state, action) pairs, what share earn nothing or slide
+# the body back (Δx ≤ 0)? Think about what each move does with the tip in the air and on the ground, and
+# return your estimate, a share between 0 and 1, from `predicted_share()`. The check compares it with the
+# exact share and says why yours differs.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_share():
+    """Your estimate of the share of (state, action) pairs with Δx ≤ 0."""
+    # BEGIN SOLUTION
+    return 0.85  # tip in the air (most states): nothing pays; on the ground, at most one or two of four moves drag forward
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("2.3", predicted_share)
+# exercises.hint("2.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("2.3").passed  # the instructor edition's estimate is within the check's tolerance
 
 # %% slideshow={"slide_type": "subslide"}
 best_step = mdp.R.max(axis=1)

@@ -27,6 +27,14 @@
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
+# > **New words in this act:**
+# > * **Q-table**: the learner's estimate of Q(s, a), one number per (state, action) pair;
+# > * **α (learning rate)**: how far one update moves an entry towards its target;
+# > * **ε-greedy**: a random action with probability ε, else the best by the table;
+# > * **bootstrapping**: updating an estimate towards a target built from other estimates;
+# > * **off-policy**: learning the value of one policy (greedy) while following another (exploring);
+# > * **SARSA**: Q-learning's on-policy sibling: its target uses the action actually taken next.
+#
 # **You will learn**
 #
 # * how the Q-table fills in as the agent explores, and how to read a learning curve;
@@ -131,7 +139,10 @@ if exercises.ready("3.1", q_update):  # your q_update as it is now, checked agai
             "exact tie between two actions the other way, and from there the runs go different ways")
     display(Markdown(
         f"On `CrawlerMDP(9, 13)`, 20,000 steps: the plain loop, with your `q_update`, and `agents.q_learning` give "
-        f"{agreement} (peak velocity {metrics.max_velocity(by_hand_rewards):.3f}). The library's version is the same loop "
+        f"{agreement} (peak velocity {metrics.max_velocity(by_hand_rewards):.3f}, "
+        f"{metrics.max_velocity(by_hand_rewards) / planning.max_mean_cycle(small):.0%} of this crawler's own "
+        f"v\\* = {planning.max_mean_cycle(small):.3f}: its buckets are {mdp.n_arm // small.n_arm} times coarser, so each step "
+        "moves the body further than on the full crawler). The library's version is the same loop "
         "compiled by numba and run on all cores, one seed per thread: fast enough to train 10 seeds of 100,000 steps "
         "on the full crawler in a fraction of a second, which is what lets every act of this course use many seeds."
     ))
@@ -142,6 +153,23 @@ else:
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert same_run  # the loop on the page, with the solution of 3.1, is the library's agent
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Why this works.** Three ideas carry the update.
+#
+# * **Bootstrapping.** The target r + γ max Q(s′, ·) uses the table's own estimate of what follows. A reward
+#   found once flows back one step to the state before it at the next visit, then one more, without waiting
+#   for the run to end: the Bellman equation of act 2, enforced one entry at a time.
+# * **The off-policy max.** The target takes the *best* next action, not the one the agent will try next. So
+#   the table learns the value of acting greedily even while the agent acts at random: exploring does not
+#   spoil what is learned. With every pair tried again and again and α small enough, Q converges to Q\*.
+# * **Zeros as optimism.** The table starts at 0. A move that pushed the body back falls below 0, so the
+#   greedy choice prefers an untried move (still 0) to one known to be bad: a mild push towards the untried.
+#
+# **SARSA**, Q-learning's sibling, differs in one term: its target is r + γ Q(s′, a′), with a′ the action the
+# agent *actually takes* next (ε-greedy). It learns the value of the exploring policy it follows (on-policy),
+# so it is more cautious where a random move is costly; Q-learning learns the greedy policy's value whatever
+# it does (off-policy). As ε falls towards 0 the two targets, and the policies they learn, come together.
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 1. The study's first run
 #
@@ -149,6 +177,27 @@ assert same_run  # the loop on the page, with the solution of 3.1, is the librar
 # training, 30,000 steps. It reports that "after 30,000 environment steps the arm crawls", with a
 # mean velocity of about 0.23 and a peak (best trailing 1000-step mean) of about 0.38. We run the
 # recipe on 10 seeds.
+#
+# **Exercise 3.3: before you run it.** How much of the run is exploration? At step t the agent draws
+# its move at random with probability ε_t (the schedule above: from 1 to 0.05 over the first 60 % of the
+# budget, then 0.05). Write `random_moves(budget)`: the *expected number* of steps at which it moves at
+# random, in a run of `budget` steps. Derive it on paper first; then ask yourself what a budget of 30,000
+# leaves for the greedy part of the run.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def random_moves(budget):
+    """Expected number of ε-draws in a run of ``budget`` steps (ε: 1 → 0.05 over 60 % of it, then 0.05)."""
+    # BEGIN SOLUTION
+    decay = 0.6 * budget
+    return decay * (1 + 0.05) / 2 + (budget - decay) * 0.05
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("3.3", random_moves)
+# exercises.hint("3.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("3.3").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "subslide"}
 RECIPE = dict(alpha=0.5, gamma=0.95)  # ε: 1 → 0.05 over 60 % of the budget, the default

@@ -23,6 +23,13 @@
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
+# > **New words in this act:**
+# > * **sweep**: the same agent trained on a grid of one setting, every point on the same seeds;
+# > * **seed-averaged optimum**: the grid point with the best mean over seeds, not the luckiest run;
+# > * **inverted U**: a score that rises and then falls along a setting: an optimum inside the grid;
+# > * **decay\***: the ε decay length that maximises the score at a given budget;
+# > * **scaling law**: how decay\* changes with the budget B (the study's: decay\* ≈ k·B).
+#
 # **You will learn**
 #
 # * how to run a sweep properly: every configuration on the same seeds, the optimum of the
@@ -146,6 +153,25 @@ display(Markdown(
 # (from 0.1·B to 3·B), and bootstrap the optimum over seeds. Twenty seeds here: with ten, the optimum of a
 # budget often moves by a grid step when the seeds are resampled, and the spread of decay\*/B with it. The
 # build runs these sweeps (800 runs) and the cell reads them back.
+
+# **Exercise 4.2: predict, then look.** At 50,000 steps the optimal decay came out longer than the budget
+# (section 1). If decay\* were a fixed share of the budget (the study's decay\* ≈ k·B), that share would be
+# the same at 120,000 steps. Before you look at the table below, predict decay\*/B at B = 120,000 and return
+# it from `predicted_ratio()`. The check compares it with the sweep and explains the gap.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_ratio():
+    """Your prediction of decay*/B at a budget of 120,000 steps."""
+    # BEGIN SOLUTION
+    return 65_000 / 120_000  # the optimum is an amount of exploration (about 60–70k steps here), not a share of the run
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("4.2", predicted_ratio)
+# exercises.hint("4.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("4.2").passed  # the instructor edition's prediction is within the check's tolerance
 
 # %% slideshow={"slide_type": "subslide"}
 scaling_data = evidence.load("act4_scaling")  # computed by the build, else here

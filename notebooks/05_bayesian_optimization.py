@@ -25,6 +25,15 @@
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
+# > **New words in this act:**
+# > * **Bayesian optimization**: a search that fits a model of the score and asks it where to look next;
+# > * **Gaussian process (GP)**: the model: a mean and an uncertainty for the score at every point;
+# > * **marginal likelihood**: how probable the observed scores are under a GP: what fits its kernel;
+# > * **Expected Improvement**: how much a point is expected to beat the incumbent, uncertainty included;
+# > * **Latin hypercube**: a start that puts one point in every slice of every axis;
+# > * **winner's curse**: the best of many noisy evaluations is partly the luckiest;
+# > * **Robbins–Monro**: Σα = ∞ and Σα² < ∞: the step sizes that guarantee convergence.
+#
 # **You will learn**
 #
 # * a GP surrogate with a Matérn-5/2 kernel whose length scales are fitted by maximum marginal likelihood;
@@ -86,6 +95,11 @@ assert exercises.last("5.1").passed  # the instructor edition's solution passes 
 #
 # Both dimensions are scales, so both are searched on a log scale: α ∈ [0.05, 1], decay ∈ [1,000, 200,000].
 # Ten Latin-hypercube points, then 30 EI steps.
+#
+# A **Latin hypercube** is how the search starts before the GP knows anything: with n points, each axis
+# is cut into n equal slices and every slice of every axis gets exactly one point (the slices paired at
+# random across axes). Ten random points can clump; ten Latin-hypercube points cover every tenth of α and
+# every tenth of the decay range once.
 
 # %% slideshow={"slide_type": "subslide"}
 bo2 = hpo.bayes_opt(lambda p: max_v(BO_SEEDS, alpha=p["alpha"], gamma=0.95, eps_decay=int(p["decay"])).mean(),
@@ -171,8 +185,11 @@ display(Markdown(
 #
 # $$\mu(x) = k_*^\top K^{-1} y, \qquad \sigma^2(x) = k(x, x) - k_*^\top K^{-1} k_* ,$$
 #
-# and Expected Improvement over the best value so far f⁺, with z = (μ − f⁺)/σ, is
-# EI(x) = (μ − f⁺) Φ(z) + σ φ(z): large where the mean is high *or* the uncertainty is. Φ and φ are the
+# and Expected Improvement over the incumbent f⁺, with z = (μ − f⁺)/σ, is
+# EI(x) = (μ − f⁺) Φ(z) + σ φ(z): large where the mean is high *or* the uncertainty is. The incumbent
+# f⁺ is the GP's highest posterior *mean* among the points evaluated so far, not the highest value
+# observed: with 3 seeds per evaluation, the best observation is partly the luckiest, and improving on
+# luck would send EI chasing noise (the code below takes `gp.predict(X)[0].max()` for this). Φ and φ are the
 # standard normal's distribution function and density, Φ(z) = ½(1 + erf(z/√2)) and φ(z) = e^(−z²/2)/√(2π).
 
 # %% slideshow={"slide_type": "subslide"}
@@ -214,6 +231,19 @@ assert gp_agrees
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert ei_agrees  # with the solution of 5.1, EI by hand is the library's
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **The marginal likelihood.** The kernel has knobs: a length scale per dimension (how far apart two
+# points may be and still have similar values), a variance (how far f strays from its mean) and a noise
+# level (how much two evaluations of one point differ). The library sets them by maximising the *marginal
+# likelihood*, the probability that a GP with those knobs gives to the values actually observed:
+#
+# $$\log p(y) = -\tfrac12\, y^\top K^{-1} y \;-\; \tfrac12 \log\det K \;-\; \tfrac n2 \log 2\pi .$$
+#
+# The first term rewards explaining the data; the second penalises a kernel so flexible that it could explain
+# anything. Too short a length scale follows every noisy wiggle and pays in log det K; too long a one smooths
+# the landscape away and pays in the first term. The fit trades the two, which is why the same code works on
+# the smooth 2-D landscape and the rugged 7-D one.
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. Seven dimensions: the shape of the schedule
@@ -333,10 +363,20 @@ optimism = np.array([s["value"] for s in searches7]) - fresh_w
 two_d_runs = max_v(CHECK_SEEDS, alpha=best2["alpha"], gamma=0.95, eps_decay=int(best2["decay"]))
 two_d, sweep_value = two_d_runs.mean(), sweep.max_v[sweep_best.index].mean()
 crawls = fresh_w >= 0.3
+start_crawls = np.array([np.any(s["y"][:15] >= 0.3) for s in searches7])  # a crawling point among the 15 Latin-hypercube starts
 display(Markdown(
     f"On fresh seeds the winners score a median **{np.median(fresh_w):.3f}**, {np.median(optimism):.3f} below their "
     f"3-seed scores (median over the {len(searches7)} searches): the winner's curse of a noisy search. "
-    f"{int(crawls.sum())} of the {len(searches7)} winners crawl (max_v ≥ 0.3 on fresh seeds). Against the same recipe "
+    f"{int(crawls.sum())} of the {len(searches7)} winners crawl (max_v ≥ 0.3 on fresh seeds), the others barely move: a "
+    f"7-D search finds the crawling recipes or it does not. "
+    + ("It finds them mostly when its start does: "
+       if (start_crawls & crawls).sum() * (~start_crawls).sum() > (~start_crawls & crawls).sum() * start_crawls.sum()
+       else "Its start does not decide which: ")
+    + f"{int((start_crawls & crawls).sum())} of the {int(start_crawls.sum())} searches with a crawling point among their 15 "
+    f"Latin-hypercube starts have a crawling winner, and {int((~start_crawls & crawls).sum())} of the "
+    f"{int((~start_crawls).sum())} without one. A search whose evaluations all lie on the flat plain at max_v ≈ "
+    f"{np.median(fresh_w[~crawls]) if np.any(~crawls) else np.nan:.2f} sees a landscape with nothing to climb, and EI "
+    "spends its budget on noise. Against the same recipe "
     f"with α held constant (the better of its start and end values), a winner gains a median "
     f"{np.median(fresh_w - fresh_flat):+.3f}. The 100,000-step sweep's best, {sweep100_runs.mean():.3f}, is "
     + ("below" if np.median(fresh_w) > sweep100_runs.mean() else "above")
@@ -381,6 +421,25 @@ display(Markdown(
     "steps), Σ α² over the first 10⁵, 10⁶, 10⁷, 10⁸ steps: " + ", ".join(f"{s2:,.0f}" for _, s2 in sums)
     + f", growing ten-fold with the steps, as N·α_end² = N·{rm['alpha_end'] ** 2:.3f} does: the sum diverges."
 ))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 5.2: which step sizes would do?** Consider the family α_t = 1/(t + 1)^p, for p ≥ 0 (p = 0
+# is a constant α). Write `satisfies_robbins_monro(p)`: True when both conditions hold, Σ α = ∞ and
+# Σ α² < ∞, else False. Derive the range of p first; the partial sums above are one way to test a guess.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def satisfies_robbins_monro(p):
+    """Whether α_t = 1/(t + 1)^p has Σ α = ∞ and Σ α² < ∞."""
+    # BEGIN SOLUTION
+    return p <= 1 and 2 * p > 1
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("5.2", satisfies_robbins_monro)
+# exercises.hint("5.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("5.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # BO is also model-free, in a different sense: the GP models the *hyperparameter landscape*, not the

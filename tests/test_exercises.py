@@ -328,6 +328,11 @@ MISTAKES = {
     "A2.1": [(_score_without_normaliser, "−π part is missing"), (_score_transposed, "transpose")],
     "A3.1": [(_next_state_unclipped, "clip each angle"), (_next_state_floor, "round to the nearest bucket")],
     "16.1": [(_full_window_of_gait, "85 % of it is enough")],
+    "1.2": [(lambda: 90.0, "more steps did not help"), (lambda: 0.47, "a fraction")],  # group a (issue 28): act 1
+    "2.3": [(lambda: 0.66, "share of *states*"), (lambda: 0.3, "fewer moves pay")],  # group a: act 2
+    "3.3": [(lambda b: 0.6 * b * 0.525, "last 40 %"), (lambda b: b * 0.525, "reaches its floor at 60 %")],  # group a: act 3
+    "4.2": [(lambda: 1.25, "proportional law"), (lambda: 65_000.0, "a decay in steps")],  # group a: act 4
+    "5.2": [(lambda p: 0.5 <= p <= 1, "p > 1/2"), (lambda p: 0.5 < p < 1, "p ≤ 1, not p < 1")],  # group a: act 5
 }
 MISTAKE_CASES = [(e, k) for e in sorted(MISTAKES) for k in range(len(MISTAKES[e]))]
 

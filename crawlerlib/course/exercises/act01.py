@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ... import planning
-from .base import NOT_YET, Wrong, call, exercise, matching, show, whole_or_none
+from .base import NOT_YET, Wrong, call, exercise, matching, real, show, whole_or_none
 
 
 def _first(sums, distance, strict=False):
@@ -58,4 +58,41 @@ def steps_to(answer):
     return False, "wrong"  # not reached: some case differs
 
 
-EXERCISES = (steps_to,)
+# ---------------------------------------------------------------- 1.2: predict, then run
+
+def _measured_at_1m() -> tuple[float, float]:
+    """The median % of v* of the act's 10 seeds at 100k steps and at 1M steps with ε decaying over 60k, as the page runs
+    them (the build stores them: evidence act1_plateau)."""
+    from ..evidence import load
+
+    data = load("act1_plateau")
+    return data["100000"], data["1000000"]
+
+
+PREDICTION_TOLERANCE = 10.0  # points of v*: a prediction, not a measurement
+
+
+@exercise("1.2", "predict the plateau at 1,000,000 steps", signature="predicted_percent()",
+          hint="After 60,000 steps ε sits at 0.05: the agent follows its table 95 % of the time. What does such an agent "
+               "do with 940,000 more steps, and can the best 1,000-step stretch it ever reached get worse?")
+def predicted_percent(answer):
+    got = real(call(answer), "a percentage of v* (0 to 100)")
+    if 0 < got <= 1:
+        return False, f"you returned {got:g}, a fraction: the question asks for a percentage (0 to 100)"
+    if not 0 <= got <= 100:
+        return False, f"a peak is between 0 and 100 % of v* (v* is the fastest any policy can go); you returned {got:g}"
+    at_100k, at_1m = _measured_at_1m()
+    gap = got - at_1m
+    if abs(gap) <= PREDICTION_TOLERANCE:
+        return True, (f"you predicted {got:.0f} %, measured {at_1m:.0f} % (at 100k: {at_100k:.0f} %): ten times the steps "
+                      "with ε at its floor add almost nothing, the plateau the study reports")
+    if gap > 0:
+        return False, (f"you predicted {got:.0f} %, measured {at_1m:.0f} % ({at_100k:.0f} % at 100k): more steps did not help. "
+                       "After 60,000 steps ε is 0.05, so the agent mostly repeats the gait it has found and rarely tries the "
+                       "moves that would lead to a better one; the extra experience is spent exploiting, not exploring")
+    return False, (f"you predicted {got:.0f} %, measured {at_1m:.0f} % ({at_100k:.0f} % at 100k): the peak cannot fall below "
+                   "the 100k run's, which is the start of the same run (the same seeds, the same schedule), and the best "
+                   "1,000-step stretch is a maximum over the run")
+
+
+EXERCISES = (steps_to, predicted_percent)

@@ -68,4 +68,41 @@ def encode(answer):
                    f"got {answers[k]}")
 
 
-EXERCISES = (displacement, encode)
+# ---------------------------------------------------------------- 2.3: predict, then look
+
+PAIR_TOLERANCE = 0.1  # a prediction, not a measurement
+
+
+def _pair_and_state_shares():
+    from ...mdp import CrawlerMDP
+
+    R = CrawlerMDP().R
+    return float(np.mean(R <= 1e-12)), float(np.mean(R.max(axis=1) <= 1e-12))
+
+
+@exercise("2.3", "predict how many moves pay nothing", signature="predicted_share()",
+          hint="Count moves, not states. From a state with the tip in the air, which of the four moves can earn anything? "
+               "From a state with the tip on the ground, how many of the four drag the body forward, and what do the others do?")
+def predicted_share(answer):
+    got = real(call(answer), "a share between 0 and 1")
+    pairs, states = _pair_and_state_shares()
+    if 1 < got <= 100:
+        return False, f"you returned {got:g}: the question asks for a share between 0 and 1 (measured {pairs:.2f})"
+    if not 0 <= got <= 1:
+        return False, f"a share is between 0 and 1; you returned {got:g}"
+    if abs(got - pairs) <= PAIR_TOLERANCE:
+        return True, (f"you predicted {got:.0%}, the map says {pairs:.0%} of the moves earn nothing or slide the body back: "
+                      f"most actions, from most states, do nothing useful, as the study says")
+    if abs(got - states) <= 0.05:
+        return False, (f"you predicted {got:.0%}, close to the share of *states* from which no move pays ({states:.0%}); "
+                       f"counted by move it is {pairs:.0%}: even where one move pays, the other three mostly do not "
+                       "(lifting the hand, or pushing back)")
+    if got < pairs:
+        return False, (f"you predicted {got:.0%}, measured {pairs:.0%}: fewer moves pay than that. Each move changes one joint "
+                       "by one bucket; with the tip in the air nothing pays, and on the ground only the moves that drag the "
+                       "body forward do, not the ones that lift or push back")
+    return False, (f"you predicted {got:.0%}, measured {pairs:.0%}: more moves pay than that. Wherever the tip is on the "
+                   "ground some move drags the body forward, and the tip is on the ground in a large part of the grid")
+
+
+EXERCISES = (displacement, encode, predicted_share)

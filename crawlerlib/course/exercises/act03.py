@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Wrong, array, call, close, exercise, kind, matching, show
+from .base import Wrong, array, call, close, exercise, kind, matching, real, show
 
 
 def _update_cases():
@@ -131,4 +131,49 @@ def epsilon_greedy(answer):
     raise Wrong(f"unexpected answer: {kind(answers)}")
 
 
-EXERCISES = (q_update, epsilon_greedy)
+# ---------------------------------------------------------------- 3.3: derive before running
+
+def _explorations(budget: int, floor: float = 0.05, share: float = 0.6) -> float:
+    """Σ ε_t over the run: ε falls linearly from 1 to ``floor`` over round(share · budget) steps, then stays."""
+    decay = int(round(share * budget))
+    ramp = sum(1.0 + (floor - 1.0) * (t / decay) for t in range(decay))
+    return ramp + (budget - decay) * floor
+
+
+EXPLORATION_BUDGETS = (30_000, 100_000, 1_000, 50_000)
+
+
+@exercise("3.3", "how many random moves, before running", signature="random_moves(budget)",
+          hint="At step t the agent moves at random with probability ε_t, so the expected count is the sum of ε_t over the "
+               "run. Split the run where ε stops falling: what is ε's average over the first part, and what is it after?")
+def random_moves(answer):
+    answers = [real(call(answer, budget), "an expected number of steps") for budget in EXPLORATION_BUDGETS]
+    truth = [_explorations(b) for b in EXPLORATION_BUDGETS]
+
+    def same(a, b):
+        return abs(a - b) <= 0.01 * abs(b)  # a derivation by hand (the ramp's average) is within 1 %
+
+    if all(same(g, t) for g, t in zip(answers, truth)):
+        tail = 30_000 - int(round(0.6 * 30_000))
+        return True, (f"right: at 30,000 steps about {truth[0]:,.0f} random moves, {truth[0] / 30_000:.0%} of the run, "
+                      f"{tail * 0.05:,.0f} of them in the last {tail:,} steps, after ε reached its floor")
+    variants = {
+        "you left out the last 40 % of the run: ε stays at 0.05 there, so one step in twenty is still random":
+            [0.6 * b * 0.525 for b in EXPLORATION_BUDGETS],
+        "you averaged ε over the whole run as if it fell all the way: it reaches its floor at 60 % of the run and stays":
+            [b * 0.525 for b in EXPLORATION_BUDGETS],
+        "you counted every step of the decay as random: ε falls from 1 to 0.05 during it, half of them on average":
+            [0.6 * b + 0.4 * b * 0.05 for b in EXPLORATION_BUDGETS],
+        "you counted only the random moves that differ from the greedy one (¾ of them): the question counts every "
+        "step at which the agent draws its move at random":
+            [0.75 * t for t in truth],
+        "you returned the share of random steps; the question asks for their number": [t / b for t, b in zip(truth, EXPLORATION_BUDGETS)],
+    }
+    likely = matching(answers, variants, same)
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not same(g, t))
+    return False, f"at {EXPLORATION_BUDGETS[k]:,} steps: " + (
+        f"{likely} (expected about {truth[k]:,.0f}, got {answers[k]:,.0f})" if likely
+        else f"expected about {truth[k]:,.0f} random moves, got {answers[k]:,.0f}")
+
+
+EXERCISES = (q_update, epsilon_greedy, random_moves)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Wrong, call, exercise, show, whole
+from .base import Wrong, call, exercise, real, show, whole
 
 #: decay × seed scores where the rules a student might use all pick different decays: the seed-averaged
 #: best (15,000), the luckiest single run (100,000), the best median (30,000), the best seed column
@@ -46,4 +46,41 @@ def best_decay(answer):
     return False, f"expected decay {truth:,}, got {got!r}"
 
 
-EXERCISES = (best_decay,)
+# ---------------------------------------------------------------- 4.2: predict, then look
+
+RATIO_TOLERANCE = 0.25
+
+
+def _measured_ratios():
+    """decay*/B at 50k and at 120k steps from the act's scaling sweeps (the evidence the page reads)."""
+    from ..evidence import load
+
+    data = load("act4_scaling")
+    ratios = {}
+    for B in (50_000, 120_000):
+        means = np.mean(np.array(data[str(B)]["mean_v"]), axis=1)
+        ratios[B] = float(data["fractions"][int(np.argmax(means))])
+    return ratios[50_000], ratios[120_000]
+
+
+@exercise("4.2", "predict the optimal decay at 120,000 steps", signature="predicted_ratio()",
+          hint="Look at where the 50,000-step optimum sits, and ask what it is for: a number of exploration steps the "
+               "task needs, or a share of the run? If the first, what share of 120,000 steps is it?")
+def predicted_ratio(answer):
+    got = real(call(answer), "decay*/B, a ratio (e.g. 0.5 for half the budget)")
+    if got <= 0:
+        return False, f"decay*/B is a positive ratio (the optimal decay over the budget); you returned {got:g}"
+    if got > 1_000:
+        return False, f"you returned {got:,.0f}, a decay in steps: return it as a share of the budget (divide by 120,000)"
+    at_50k, at_120k = _measured_ratios()
+    if abs(got - at_120k) <= RATIO_TOLERANCE:
+        return True, (f"you predicted {got:.2f}, measured {at_120k:.2f} (at 50,000 steps: {at_50k:.2f}): the optimal decay "
+                      "barely moves with the budget, so its share of the budget falls")
+    if abs(got - at_50k) <= RATIO_TOLERANCE:
+        return False, (f"you predicted {got:.2f}, about the 50,000-step ratio ({at_50k:.2f}): that is the proportional law "
+                       f"decay* = k·B. Measured at 120,000: {at_120k:.2f}. The optimum is a number of exploration steps "
+                       "that barely changes with the budget, so as the budget grows its share falls")
+    return False, f"you predicted {got:.2f}, measured {at_120k:.2f} (at 50,000 steps {at_50k:.2f})"
+
+
+EXERCISES = (best_decay, predicted_ratio)

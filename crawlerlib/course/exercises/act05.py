@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 
-from .base import call, close, exercise, matching, real
+import numpy as np
+
+from .base import call, choice, close, exercise, matching, real
 
 
 def _cdf(z):
@@ -60,4 +62,44 @@ def ei(answer):
                    f"expected EI = {truth[k]:.5f}, got {answers[k]:.5f}"))
 
 
-EXERCISES = (ei,)
+# ---------------------------------------------------------------- 5.2: Robbins–Monro, derived
+
+EXPONENTS = (0.0, 0.25, 0.5, 0.51, 0.7, 1.0, 1.2, 2.0, 3.0)
+
+
+def _robbins_monro(p: float) -> bool:
+    """Whether α_t = 1/(t + 1)^p has Σ α = ∞ (p ≤ 1) and Σ α² < ∞ (2p > 1)."""
+    return 0.5 < p <= 1.0
+
+
+@exercise("5.2", "which step sizes Robbins–Monro allows", signature="satisfies_robbins_monro(p)",
+          hint="For α_t = 1/(t + 1)^p, both sums are p-series: Σ 1/t^q diverges exactly when q ≤ 1. Which q does Σ α "
+               "have, and which does Σ α²?")
+def satisfies_robbins_monro(answer):
+    answers = [call(answer, p) for p in EXPONENTS]
+    answers = [bool(a) if isinstance(a, (bool, np.bool_)) else choice(a, (True, False), "True or False:") for a in answers]
+    truth = [_robbins_monro(p) for p in EXPONENTS]
+    if answers == truth:
+        return True, ("right: α_t = 1/t^p satisfies both conditions exactly for 1/2 < p ≤ 1; a constant or rising α (p = 0) "
+                      "fails the second, as the act's 7-D winners do")
+    variants = {
+        "at p = 1/2, α² = 1/t: the harmonic series diverges, so Σ α² = ∞ (the bound is strict: p > 1/2)":
+            [0.5 <= p <= 1.0 for p in EXPONENTS],
+        "at p = 1, Σ 1/t diverges (the harmonic series) and Σ 1/t² converges: both conditions hold (p ≤ 1, not p < 1)":
+            [0.5 < p < 1.0 for p in EXPONENTS],
+        "for p > 1, Σ α converges: the steps add up to a finite distance, and the estimate may never reach its target "
+        "(the first condition needs p ≤ 1)":
+            [p > 0.5 for p in EXPONENTS],
+        "you swapped the conditions: Σ α must diverge and Σ α² converge": [p <= 0.5 or p > 1.0 for p in EXPONENTS],
+    }
+    likely = matching(answers, variants, lambda a, b: a == b)
+    if likely:
+        return False, likely
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if g != t)
+    p = EXPONENTS[k]
+    if p == 0.0:
+        return False, "p = 0 is a constant α: it never shrinks, so Σ α² = ∞ and the second condition fails"
+    return False, f"p = {p}: expected {truth[k]}, got {answers[k]} (Σ α is the p-series with q = p, Σ α² with q = 2p)"
+
+
+EXERCISES = (ei, satisfies_robbins_monro)
