@@ -240,7 +240,8 @@ display(Markdown(
 # %% slideshow={"slide_type": "subslide"}
 recap([
     f"At a 50,000-step budget the mean velocity is an inverted U in the ε decay, with its top at **{grid[best_50k.index]:,}** "
-    f"(90 % interval {best_50k.ci[0]:,.0f}–{best_50k.ci[1]:,.0f}): near the budget, not at the study's 26,000.",
+    f"(90 % interval {best_50k.ci[0]:,.0f}–{best_50k.ci[1]:,.0f}): near the budget, not at the study's 26,000; a finer grid "
+    f"on {len(fine.seeds)} seeds puts it at {fine_grid[best_fine.index]:,} ({fine_optimum[1]:,.0f}–{fine_optimum[2]:,.0f}).",
     f"The study's own grid stopped at its best point, {grid[best_study]:,}: an optimum at the edge of a grid is not an optimum.",
     f"Across budgets from {budgets[0]:,} to {budgets[-1]:,}, decay*/B runs from {ratios[0]:.2f} to {ratios[-1]:.2f}: the "
     "optimal schedule does not scale with the budget (act 8 fits the laws).",
