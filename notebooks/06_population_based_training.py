@@ -297,26 +297,71 @@ check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×",
           claims.near("ratio of medians Pure / Baseline (best max_v per run)",
                       stats.bootstrap_groups([best["pure"], best["baseline"]], lambda a, b: np.median(a) / np.median(b)),
                       5, rel=0.4),
-          setup=SETUP)
+          setup=SETUP, quote="PBT-Pure beats Baseline PBT by about 5×.",
+          settle="more PBT runs per variant (the ratio's interval is wide with 10 runs)")
+spread_multi = stats.bootstrap_groups([final["multi"]] + [final[v] for v in others],
+                                      lambda m, *rest: iqr_of(m) - min(iqr_of(r) for r in rest))
 check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed",
-          claims.at_most("IQR of Multi-seed − smallest IQR of the others (final best member)",
-                         stats.bootstrap_groups([final["multi"]] + [final[v] for v in others],
-                                                 lambda m, *rest: iqr_of(m) - min(iqr_of(r) for r in rest)), 0.0,
+          claims.at_most("IQR of Multi-seed − smallest IQR of the others (final best member)", spread_multi, 0.0,
                          "≤ 0 (Multi-seed the tightest)"),
           setup=SETUP, measured=f"tightest: {variants[tightest]} (IQR {iqr[tightest]:.3f})",
+          quote="Multi-seed PBT (each \"agent\" is actually 3 sub-agents averaged together to reduce seed noise) achieves "
+                "the tightest outcome spread of any variant",
+          settle="several times the runs per variant (40 or more): the spreads of 10 runs differ by less than their "
+                 "bootstrap intervals' width",
           note="" if tightest == "multi" else f"{variants[tightest].split(' (')[0]} is tightest by failing consistently"
                                                + ("; Multi-seed has the best median" if top_median == "multi" else ""))
+# a maximum has no interval: "the max any method achieved is ≈ 0.38" is read as a share, that of the runs whose best
+# max_v passes 0.38 + 20 % (the row's tolerance), with its exact binomial interval over all 40 runs
+all_best = np.concatenate(list(best.values()))
+past = stats.proportion(all_best > 0.38 * 1.2)
 check.add("C6.3", "still ≈0.38 at best", "≈0.38",
-          [claims.near("best run of all 40", best_any, 0.38, rel=0.2),
+          [claims.at_most("share of the 40 runs whose best max_v passes 0.456 (0.38 + 20 %)", past, 0.1,
+                          "≤ 10 % (≈ 0.38 is the ceiling of what the runs reach)"),
            claims.near(f"median of the best variant ({variants[top_median].split(' (')[0]})", best[top_median], 0.38, rel=0.2)],
-          setup=SETUP, measured=f"best run {best_any:.3f}; medians {', '.join(f'{np.median(b):.2f}' for b in best.values())}",
+          setup=SETUP + "; the share with its exact (Clopper-Pearson) 90 % interval",
+          measured=f"best run {best_any:.3f}; {np.sum(all_best > 0.456)}/40 runs past 0.456; medians "
+                   f"{', '.join(f'{np.median(b):.2f}' for b in best.values())}",
+          quote="The max velocity any of these methods has ever achieved is still around **0.38**.",
+          settle="more PBT runs (the share's exact interval narrows as 1/√runs)",
           note="the lucky runs that evolve γ upward go well past 0.38")
+# "junk rewards": after a Baseline exploit step the loser runs the winner's table from its own posture; if the table
+# were junk there, the loser would earn much less than the winner earns with the same table in the same segment
+def junk_ratio(run):
+    """Σ loser's velocity / Σ winner's velocity over the segment after each Q-table copy whose winner crawls."""
+    pairs = [(run.velocity[e["loser"], e["step"] // run.interval], run.velocity[e["winner"], e["step"] // run.interval])
+             for e in run.lineage if e["copied_q"] and run.velocity[e["winner"], e["step"] // run.interval] >= 0.1]
+    return sum(p[0] for p in pairs) / sum(p[1] for p in pairs) if pairs else np.nan
+
+
+junk = np.array([junk_ratio(r) for r in runs["baseline"]])
+junk = junk[np.isfinite(junk)]
+check.add("C6.4", "copying the Q-table gives the loser junk rewards", "junk rewards",
+          claims.at_most("loser / winner velocity in the segment after a Q-table copy (runs whose winners crawl)",
+                         stats.bootstrap_interval(junk, np.median), 0.5, "≤ 0.5 (junk: at most half of what the table earns its winner)"),
+          setup=SETUP + f"; Baseline copies whose winner moves ≥ 0.1 in that segment, {len(junk)} runs; ratio of sums per run, "
+                        "median over runs",
+          measured=f"median ratio {np.median(junk):.2f} over {len(junk)} runs",
+          quote="So the loser inherits a policy that was correct in someone else's world, applies it in their own world, "
+                "and gets junk rewards.",
+          settle="more Baseline runs with crawling winners")
+spread_ratio = stats.bootstrap_groups([final["multi"]] + [final[v] for v in others],
+                                      lambda m, *rest: iqr_of(m) / max(min(iqr_of(r) for r in rest), 1e-9), n_boot=1000)
+check.add("C6.5", "Multi-seed's spread against the next: 260 vs 279 raw (ratio 0.93)", "260 / 279 = 0.93",
+          claims.near("IQR of Multi-seed / smallest IQR of the others (final best member)", spread_ratio, 260 / 279,
+                      rel=0.2),
+          setup=SETUP + "; the study's spreads are in its own raw units, so their ratio is what is compared",
+          measured=f"IQR ratio {iqr['multi'] / max(min(iqr[v] for v in others), 1e-9):.2f}",
+          quote="achieves the tightest outcome spread of any variant — 260 vs 279 raw",
+          settle="several times the runs per variant: a ratio of two IQRs of 10 runs is wide")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C6.1": "does not hold", "C6.2": "inconclusive", "C6.3": "does not hold"})
+check.expect({"C6.1": "does not hold", "C6.2": "inconclusive", "C6.3": "inconclusive", "C6.4": "does not hold",
+              "C6.5": "inconclusive"})
 assert all(len(r) == 10 for r in runs.values())
 assert all(not e["copied_q"] for r in runs["pure"] for e in r.lineage)         # Pure never copies a Q-table
 assert all(e["copied_q"] for r in runs["baseline"] for e in r.lineage)         # Baseline always does
 assert best_any > 0.38                                                          # some runs beat the study's ceiling
+assert np.median(junk) > 0.5                                                    # a copied table is no junk in the loser's body

@@ -37,8 +37,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting, seed, seeds, stats, widgets
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib import CrawlerMDP, agents, hpo, metrics, planning, plotting, seed, seeds, stats, widgets
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
@@ -169,22 +169,59 @@ rng = np.random.default_rng(0)
 cliff_boot = [cliff_of(rng.integers(0, mean_v.shape[1], mean_v.shape[1])) for _ in range(500)]
 check.add("C7.1", "stuck below ≈22k (mean v ≈0.002), crawling above (≈0.08): a cliff", "22,000; 0.002 / 0.08",
           [claims.near("cliff", (cliff, *np.quantile(cliff_boot, [0.05, 0.95])), 22_000, rel=0.2),
-           claims.at_most("mean v below the cliff", stats.bootstrap_interval(below.ravel(), np.mean), 0.01,
-                          "≤ 0.01 (stuck)"),
+           claims.at_most("mean v below the cliff", stats.bootstrap_interval(below.ravel(), np.mean), 0.02,
+                          "≤ 0.02 (stuck: not moving, by this act's own threshold of motion, a quarter of crawling's 0.08)"),
            claims.near("mean v above (up to 1.5× the cliff)", stats.bootstrap_interval(above.ravel(), np.mean), 0.08,
                        rel=0.5)],
           setup=SETUP + "; cliff: the first decay where half the seeds move (mean v > 0.02); 90 % bootstrap over seeds",
-          measured=f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above")
+          measured=f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above",
+          quote="Below decay = 22,000 the robot is **completely stuck** — mean velocity ≈ 0.002 … Above decay = 22,000 it "
+                "*crawls* — mean velocity ≈ 0.08. The transition is a sharp **cliff**, not a smooth curve.",
+          settle="more seeds per decay near the cliff")
+# one run of the loop is one draw: the build runs it eight more times, each on its own stream and training seeds
+loops = evidence.load("band_loops")
+centres = np.array([final] + loops["centres"])
 check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000",
-          claims.near("final band centre", final, 30_000, rel=0.25),
-          setup=SETUP + "; one run of the loop: 10 decays per generation, 5 seeds each, keep 3, 5 generations",
+          claims.near(f"final band centre, median of {len(centres)} runs of the loop",
+                      stats.bootstrap_interval(centres, np.median), 30_000, rel=0.25),
+          setup=SETUP + f"; {len(centres)} runs of the loop (this page's and {len(loops['centres'])} from the build, each "
+                        "with its own sampling stream and 5 training seeds): 10 decays per generation, keep 3, "
+                        "5 generations; 90 % bootstrap over runs",
+          measured=f"centres {', '.join(f'{c / 1000:.0f}k' for c in np.sort(centres))}",
+          quote="converging in five generations to a soft plateau around decay ≈ 30 k",
+          settle="more runs of the loop",
           note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")
+# "a property of random walks": a directed explorer (act 13's R-MAX, no ε at all) should crawl long before the cliff's
+# number of steps; crawling as the study measures it above the cliff (a trailing mean velocity of 0.08)
+directed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=1.0, m=1, sweeps=20, gamma=0.99)
+t_crawl = metrics.steps_or_never(metrics.steps_to_fraction(directed.rewards, v_star, fraction=0.08 / v_star), 10_000)
+check.add("C7.3", "the cliff is a property of random walks: directed exploration needs no 22k steps", "directed ≪ cliff",
+          claims.at_most("R-MAX's steps to crawl (trailing mean v ≥ 0.08) / the cliff",
+                         stats.ratio_of(stats.bootstrap_interval(t_crawl, np.median),
+                                        (cliff, *np.quantile(cliff_boot, [0.05, 0.95]))), 0.5,
+                         "≤ 0.5 (directed exploration crawls in well under the cliff's steps)"),
+          setup=SETUP + "; R-MAX (act 13: R_max = 1, m = 1, 20 sweeps, γ = 0.99), 10 seeds of 10,000 steps; a seed that "
+                        "never crawls counts as 10,001; the ratio's interval the widest the two intervals allow",
+          measured=f"R-MAX crawls after a median {np.median(t_crawl):,.0f} steps; the cliff at {cliff:,}",
+          quote="The cliff is at 22 k random walks. That's not a property of *the task* — that's a property of *random "
+                "walks on this task*. A directed exploration strategy that knew where to look wouldn't need 22 k steps "
+                "of coin-flipping to stumble onto the cycle.",
+          settle="more R-MAX seeds")
+check.add("C7.4", "the optimum is at decay ≈ the training budget", "decay* ≈ budget",
+          claims.near(f"the loop's final band centre / budget, median of {len(centres)} runs",
+                      tuple(x / BUDGET for x in stats.bootstrap_interval(centres, np.median)), 1.0, rel=0.25),
+          setup=SETUP + "; the optimum as the study finds it, by the evolutionary loop (C7.2's runs); 90 % bootstrap "
+                        "over runs",
+          measured=f"median centre {np.median(centres):,.0f} = {np.median(centres) / BUDGET:.2f} × budget",
+          quote="The convergence is clean. The optimum is at decay ≈ training budget.",
+          settle="more runs of the loop, or a finer reading of \"≈\" (the centres sit near 1.25 × budget, the band's edge)")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C7.1": "partly holds", "C7.2": "does not hold"})
+check.expect({"C7.1": "partly holds", "C7.2": "does not hold", "C7.3": "holds", "C7.4": "inconclusive"})
 assert cliff is not None and cliff > 30_000                     # a cliff, well above the study's 22k
 assert np.mean(below) < 0.01 and np.mean(above) > 0.05          # stuck below, crawling above
 assert trajectory.bands[-1][1] / trajectory.bands[-1][0] < (150_000 / 2_000) / 3  # the band contracted
 assert final > cliff * 0.8                                       # ... onto the crawling side
+assert np.median(t_crawl) < 0.5 * cliff                          # directed exploration crawls long before the cliff
