@@ -35,8 +35,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, plotting, seed, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib import CrawlerMDP, elementary, hpo, plotting, seed, seeds, stats
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
@@ -180,31 +180,88 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=8, title="Scaling laws")
-SETUP = (f"α = 0.5, γ = 0.95, 20 decays × {len(SEEDS)} seeds at budgets " + ", ".join(f"{B // 1000}k" for B in budgets) +
-         "; objective mean_v; fitted on the budgets where something crawls; 90 % bootstrap over seeds (an optimum on "
-         "the grid widened to its neighbouring grid points)")
+
+
+# An optimum on the grid is known only to a grid step (×1.35 here): too coarse for a ±20 % band. The claim check reads it
+# between grid points instead, as the vertex of the parabola through the best decay and its two neighbours (in log
+# decay), on this page's 10 seeds and more the build trains (evidence "scaling_seeds"); 90 % bootstrap over seeds.
+def vertex(x, y):
+    """The argmax of ``y`` over ``x``, refined by the parabola through it and its neighbours (the argmax at an edge)."""
+    i = int(np.nanargmax(y))
+    if i in (0, len(y) - 1):
+        return x[i]
+    (x0, x1, x2), (y0, y1, y2) = x[i - 1:i + 2], y[i - 1:i + 2]
+    d = (x0 - x1) * (x0 - x2) * (x1 - x2)
+    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
+    b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d
+    return min(max(-b / (2 * a), x0), x2) if a < 0 else x[i]
+
+
+extra = evidence.load("scaling_seeds")
+assert extra["decays"] == decays.tolist()
+log_decays = elementary.log(decays.astype(float))
+rng = np.random.default_rng(seed(3))
+interpolated, interpolated_reps = {}, {}
+for B in budgets:
+    v = np.hstack([sweeps[B].mean_v, np.array(extra["mean_v"][str(B)])])  # (decays, this page's seeds and the build's)
+    interpolated[B] = float(elementary.exp(vertex(log_decays, v.mean(axis=1))))
+    interpolated_reps[B] = elementary.exp(np.array([vertex(log_decays, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1))
+                                                    for _ in range(500)]))
+n_seeds = {B: len(SEEDS) + len(extra["mean_v"][str(B)][0]) for B in budgets}
+fine_star = np.array([interpolated[B] for B in fit_budgets])
+fine_reps = np.array([interpolated_reps[B] for B in fit_budgets]).T
+power_fine = hpo.fit_power_law(fit_budgets, fine_star, fine_reps)
+saturation_fine = hpo.fit_saturation(fit_budgets, fine_star, fine_reps)
+SETUP = (f"α = 0.5, γ = 0.95, 20 decays × {n_seeds[budgets[0]]} seeds ({n_seeds[50_000]} at 50k; {len(SEEDS)} on this page, "
+         "the rest from the build) at budgets "
+         + ", ".join(f"{B // 1000}k" for B in budgets) + "; objective mean_v; the optimum interpolated between grid points "
+         "(parabola in log decay through the best decay and its neighbours); fitted on the budgets where something "
+         "crawls; 90 % bootstrap over seeds")
 check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39",
-          claims.near("exponent b", (power.b, *power.b_ci), 0.39, rel=0.25),
-          setup=SETUP, measured=f"{power.a:,.0f}·B^{power.b:.2f} (exponent CI {power.b_ci[0]:.2f}–{power.b_ci[1]:.2f})",
+          claims.near("exponent b", (power_fine.b, *power_fine.b_ci), 0.39, rel=0.25),
+          setup=SETUP, measured=f"{power_fine.a:,.0f}·B^{power_fine.b:.2f} (exponent CI {power_fine.b_ci[0]:.2f}–"
+                                f"{power_fine.b_ci[1]:.2f})",
+          quote="The relationship is *sub-linear*: best fit is `decay* ≈ 645 × B^0.39`.",
+          settle="more budgets between 25k and 250k, and more seeds per decay",
           note="the prefactor trades off against the exponent, so the exponent alone is tested")
-check.add("C8.2", "T∞ ≈ 42,000", "42,000",
-          claims.near("T∞", (saturation.t_inf, *saturation.t_inf_ci), 42_000, rel=0.25),
-          setup=SETUP, measured=f"{saturation.t_inf:,.0f} (CI {saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f})")
+# T∞ "the most exploration the task will benefit from, regardless of how long you train": a saturating optimum stays
+# below its asymptote at every budget, so an optimum above 42,000 (+25 %) at the largest budget refutes it, however
+# loosely the fit pins T∞ itself down
+check.add("C8.2", "T∞ ≈ 42,000, the most exploration the task will benefit from", "42,000",
+          [claims.near("T∞ (the fitted asymptote)", (saturation_fine.t_inf, *saturation_fine.t_inf_ci), 42_000, rel=0.25),
+           claims.at_most(f"decay* at the largest budget, {budgets[-1] // 1000}k",
+                          (interpolated[budgets[-1]], *np.quantile(interpolated_reps[budgets[-1]], [0.05, 0.95])),
+                          42_000 * 1.25, "≤ 52,500 (no budget's optimum above the asymptote, ±25 %)")],
+          setup=SETUP, measured=f"T∞ {saturation_fine.t_inf:,.0f} (CI {saturation_fine.t_inf_ci[0]:,.0f}–"
+                                f"{saturation_fine.t_inf_ci[1]:,.0f}); decay* at {budgets[-1] // 1000}k "
+                                f"{interpolated[budgets[-1]]:,.0f}",
+          quote="We fit a saturation model and extract `T_∞ ≈ 42,000`. That's the asymptote — the most exploration the "
+                "task will benefit from, regardless of how long you train.",
+          settle="more seeds per decay and a budget beyond 250k (T∞ is the fit's asymptote)")
 reported = {10_000: "> 1", 50_000: 0.85, 250_000: 0.34}
-measured = ", ".join(f"{B // 1000}k: {ratios[B]:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
-ratio_parts = [(claims.at_least if B == 10_000 else claims.near)(
-                   f"decay*/B at {B // 1000}k", tuple(x / B for x in stats.grid_optimum(decays, best[B].index, best[B].ci)),
-                   *((1.0,) if B == 10_000 else (reported[B],)), **({} if B == 10_000 else dict(rel=0.2)))
+measured = ", ".join(f"{B // 1000}k: {interpolated[B] / B:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
+
+
+def ratio_interval(B):
+    return (interpolated[B] / B, *(np.quantile(interpolated_reps[B], [0.05, 0.95]) / B))
+
+
+ratio_parts = [claims.at_least("decay*/B at 10k", ratio_interval(10_000), 1.0) if B == 10_000 else
+               claims.near(f"decay*/B at {B // 1000}k", ratio_interval(B), reported[B], rel=0.2)
                for B in reported if B in ratios]
 undefined = [f"{B // 1000}k" for B in reported if B not in ratios]
 check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", ratio_parts,
           setup=SETUP, measured=measured,
+          quote="Tiny budget (B = 10 k): optimal decay is *longer* than budget itself. … Medium budget (B = 50 k): optimal "
+                "decay ≈ 0.85 × budget. … Large budget (B = 250 k): optimal decay ≈ 0.34 × budget.",
+          settle="more seeds per decay near each optimum (30 seeds narrow the 50k interval to ×1.1)",
           note=f"at {', '.join(undefined)} nothing crawls, so decay* is undefined there" if undefined else "")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C8.1": "inconclusive", "C8.2": "does not hold", "C8.3": "inconclusive"})
+check.expect({"C8.1": "inconclusive", "C8.2": "does not hold", "C8.3": "does not hold"})
 assert sum(defined.values()) >= 3                                   # enough budgets to fit a law
 assert power.b < 0.8                                                 # sub-linear, as the study says
 assert decay_star[-1] / fit_budgets[-1] < decay_star[0] / fit_budgets[0]  # decay*/B falls with the budget
+assert interpolated[budgets[-1]] > 42_000                            # the largest budget's optimum passes the study's T∞
