@@ -36,7 +36,7 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting, seeds, stats
+from crawlerlib import CrawlerMDP, elementary, hpo, planning, plotting, seed, seeds, stats
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
@@ -217,23 +217,60 @@ assert exercises.last("9.2").passed  # the instructor edition's solution passes 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=9, title="The recipe twist")
 SETUP = (f"budget {BUDGET:,} (the course's choice, long enough for α = 0.05), 14 decays × {len(SEEDS)} seeds per value, "
-         "objective mean_v; 90 % bootstrap over seeds, an optimum widened to its neighbouring grid points")
+         "objective mean_v; 90 % bootstrap over seeds; an optimum interpolated between grid points (parabola in log decay)")
 alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
-# an optimum on the 14-point grid is known only to within its neighbours: that is part of its interval
-alpha_optimum = {a: stats.grid_optimum(decays, alpha_axis[a][1].index, alpha_axis[a][1].ci) for a in alphas}
+# an optimum on the 14-point grid (×1.5 a step) is known only to a grid step: it is read between grid points, as the
+# vertex of the parabola through the best decay and its neighbours in log decay, with a 90 % bootstrap over seeds
+def vertex(x, y):
+    """The argmax of ``y`` over ``x``, refined by the parabola through it and its neighbours (the argmax at an edge)."""
+    i = int(np.nanargmax(y))
+    if i in (0, len(y) - 1):
+        return x[i]
+    (x0, x1, x2), (y0, y1, y2) = x[i - 1:i + 2], y[i - 1:i + 2]
+    d = (x0 - x1) * (x0 - x2) * (x1 - x2)
+    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
+    b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d
+    return min(max(-b / (2 * a), x0), x2) if a < 0 else x[i]
+
+
+def interpolated_optimum(result, rng, n_boot=500):
+    """(decay*, low, high): the interpolated optimum of seed-averaged mean_v, with its bootstrap interval."""
+    x, v = elementary.log(decays.astype(float)), result.mean_v
+    reps = [vertex(x, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1)) for _ in range(n_boot)]
+    low, high = np.quantile(elementary.exp(np.array(reps)), [0.05, 0.95])
+    return float(elementary.exp(vertex(x, v.mean(axis=1)))), float(low), float(high)
+
+
+boot_rng = np.random.default_rng(seed(3))
+alpha_optimum = {a: interpolated_optimum(alpha_axis[a][0], boot_rng) for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
 check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",
           [claims.near(f"decay* at α = {a}", alpha_optimum[a], reported_alpha[a], rel=0.5) for a in alphas],
-          setup=SETUP + "; γ = 0.95", measured=" / ".join(f"{alpha_star[a] / 1000:.0f}k" for a in alphas))
+          setup=SETUP + "; γ = 0.95", measured=" / ".join(f"{alpha_optimum[a][0] / 1000:.0f}k" for a in alphas),
+          quote="| α | optimal decay | … | 0.05 | 232,000 | 0.15 | 112,000 | 0.30 | 77,000 | 0.50 | 31,000 | 0.80 | 31,000 |",
+          settle="a finer decay grid near each optimum, or more seeds (the 14-point grid is ×1.5 a step)")
 low = max(gammas[:3], key=lambda g: learned[gammas.index(g)])
-check.add("C9.2", "below γ = 0.95 the task cannot be learned (credit assignment)", "cannot be learned",
+C92_QUOTE = ("Below γ = 0.95 the agent essentially *can't learn this task* — the credit-assignment horizon is too short for "
+             "reward to propagate back to the actions that caused it.")
+C92_SETUP = SETUP.replace(f"× {len(SEEDS)} seeds", f"× {len(GAMMA_SEEDS)} seeds") + "; α = 0.5"
+C92_MEASURED = (f"Q-learning peaks {', '.join(f'{x:.3f}' for x in learned[:3])} at γ 0.8/0.85/0.9; "
+                f"the γ-optimal policies there run at {', '.join(f'{at[g]:.3f}' for g in gammas[:3])}")
+# the study's words: with γ < 0.95 the discounted horizon is too short for the reward to reach the actions that set it
+# up. If so, the γ-optimal policy itself does not crawl fast: value iteration, exact, decides that part
+check.add("C9.2", "below γ = 0.95 the task cannot be learned: the credit-assignment horizon is too short", "cannot be learned",
           [claims.at_most(f"best Q-learning peak below 0.95 (γ = {low})", gamma_axis[low][0].max_v[gamma_axis[low][1].index],
                           0.2, "≤ 0.2 (not learned)"),
-           claims.at_least("fastest γ-optimal policy below 0.95 (exact)", max(at[g] for g in gammas[:3]), 0.5 * v_star,
-                           "≥ v*/2 (a credit-assignment failure: the objective still asks for a fast gait)")],
-          setup=SETUP.replace(f"× {len(SEEDS)} seeds", f"× {len(GAMMA_SEEDS)} seeds") + "; α = 0.5",
-          measured=f"Q-learning peaks {', '.join(f'{x:.3f}' for x in learned[:3])} at γ 0.8/0.85/0.9; "
-                   f"the γ-optimal policies there run at {', '.join(f'{at[g]:.3f}' for g in gammas[:3])}",
+           claims.at_most("fastest γ-optimal policy below 0.95 (exact)", max(at[g] for g in gammas[:3]), 0.5 * v_star,
+                          "≤ v*/2 (the horizon too short: even the γ-optimal policy does not crawl fast)")],
+          setup=C92_SETUP, measured=C92_MEASURED, quote=C92_QUOTE,
+          settle="more seeds at the best γ below 0.95")
+# the course's own reading of "credit assignment": a learner failing to find the γ-optimal policy (its reading until
+# issue 27): it asks the γ-optimal policy to crawl fast, and the exact values say it does not
+check.add("C9.2c", "(the course's reading) below γ = 0.95 a credit-assignment failure: the learner misses a fast γ-optimal gait",
+          "— (the course's reading)",
+          [claims.at_least("fastest γ-optimal policy below 0.95 (exact)", max(at[g] for g in gammas[:3]), 0.5 * v_star,
+                           "≥ v*/2 (the objective still asks for a fast gait)")],
+          setup=C92_SETUP, measured=C92_MEASURED, course_reading=True,
           note="the low scores are real, but the cause is the objective: even a perfect learner with that γ would not crawl fast")
 s95, s99 = gamma_axis[0.95], gamma_axis[0.99]
 v95, v99 = np.median(s95[0].max_v[s95[1].index]), np.median(s99[0].max_v[s99[1].index])
@@ -254,6 +291,9 @@ check.add("C9.3", "γ = 0.99 beats 0.95 (0.412 vs 0.377) but needs more explorat
                            stats.ratio_of(*(stats.grid_optimum(short_decays, short_best[g].index, short_best[g].ci)
                                              for g in (0.99, 0.95))), 1.0,
                            "≥ 1 (needs more exploration)")],
+          quote="γ = 0.99 actually beats γ = 0.95: max velocity 0.412 vs 0.377, the best result in the whole study. But it "
+                "costs more exploration (decay shifts from 31 k to 77 k).",
+          settle="more seeds at 100k for both γ",
           setup="the study's budget, 100,000 steps, α = 0.5, 10 seeds, max_v at each γ's best decay (by mean_v); "
                 f"90 % bootstrap over seeds; also measured at {BUDGET:,} with {len(GAMMA_SEEDS)} seeds",
           measured=f"100k: {np.median(short_v[0.99]):.3f} vs {np.median(short_v[0.95]):.3f}, decay* {short_d[0.99]:,} vs "
@@ -262,13 +302,22 @@ check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
           claims.at_least(f"decay* at α = {alphas[0]} / at α = {alphas[-1]}",
                           stats.ratio_of(alpha_optimum[alphas[0]], alpha_optimum[alphas[-1]]),
                           2.0, "≥ 2 (the optimal schedule moves with the recipe at a fixed budget)"),
-          setup=SETUP + "; γ = 0.95")
+          setup=SETUP + "; γ = 0.95", quote="**T_∞ is recipe-bound, not task-bound.**",
+          settle="a finer decay grid near the α = 0.05 and α = 0.8 optima")
+check.add("C9.5", "T∞ scales roughly as 1/α: 7.5× more exploration at α = 0.05 than at α = 0.5", "7.5×",
+          claims.near(f"decay* at α = 0.05 / at α = 0.5", stats.ratio_of(alpha_optimum[0.05], alpha_optimum[0.5]), 7.5,
+                      rel=0.4),
+          setup=SETUP + "; γ = 0.95; the ratio's interval the widest the two optima's intervals allow",
+          measured=f"{alpha_optimum[0.05][0] / alpha_optimum[0.5][0]:.1f}×",
+          quote="T_∞ scales as roughly 1/α. With α = 0.05 the agent needs **7.5× more exploration** than at α = 0.5.",
+          settle="a finer decay grid near both optima (each known to a grid step, ×1.5)")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 assert ceiling[-1] == ceiling[-1] and np.isclose(ceiling[-1], v_star)   # high γ: the γ-optimal policy is the optimal gait
 assert at[0.8] < 0.5 * v_star                                           # low γ: the objective itself asks for a slow gait
-check.expect({"C9.1": "does not hold", "C9.2": "partly holds", "C9.3": "inconclusive", "C9.4": "holds"})
+check.expect({"C9.1": "partly holds", "C9.2": "holds", "C9.2c": "does not hold", "C9.3": "inconclusive", "C9.4": "holds",
+              "C9.5": "inconclusive"})
 assert v99 > v95                                                        # γ = 0.99 beats 0.95
 assert abs(learned[3] - at[0.95]) < 0.02                                # the γ = 0.95 plateau is the γ = 0.95 optimum
