@@ -38,7 +38,7 @@ from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
 from crawlerlib.agents.deep_q import MLP, state_features
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 
@@ -377,13 +377,27 @@ check = ClaimCheck(act=10, title="The function approximation experiment")
 SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %; tabular 10 seeds, DQN 7 seeds; the DQN "
          "(angles in [−1, 1], 32-32 ReLU, Huber, Adam 1e-3, batch 32 every 4 steps, buffer 50k, target sync 1k) is the "
          "course's design; 90 % bootstrap over seeds")
+# the DQN's outcomes are bimodal in the study (0.41 or 0.07): a seed is "stuck" below the midpoint of those two modes,
+# 0.24. Seven seeds a cell are too few for a share, so the build trains 14 more (evidence "dqn_seeds"); tabular
+# Q-learning is cheap, and "every seed" is read as a failure rate over 40 seeds with its exact interval
+STUCK = (0.07 + 0.41) / 2
+dqn_all = np.concatenate([dqn_v[1], evidence.load("dqn_seeds")["max_v"]])
+tab_40 = metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds(40), **RECIPE).rewards)
+counts, edges = np.histogram(dqn_all, bins=np.linspace(0, 1, 11))
+display(Markdown(f"The angle DQN's max_v over {len(dqn_all)} seeds ({len(dqn_v[1])} on this page, {len(dqn_all) - len(dqn_v[1])} "
+                 "from the build), by tenths: " + ", ".join(f"{lo:.1f}–{lo + 0.1:.1f}: {c}" for lo, c in zip(edges, counts) if c)
+                 + f". A seed counts as stuck below {STUCK:.2f}, midway between the study's two modes."))
 check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 mostly", "0.41 / 0.41 sometimes, 0.07 mostly",
           [claims.near("tabular median", tab_v[1], 0.41, rel=0.05),
-           claims.at_least("tabular, worst seed", tab_v[1].min(), 0.38, "≥ 0.38 (every seed)"),
-           claims.at_least("share of DQN seeds below 0.15", stats.proportion(dqn_v[1] < 0.15), 0.5,
+           claims.at_most("share of 40 tabular seeds below 0.38", stats.proportion(tab_40 < 0.38), 0.1,
+                          "≤ 10 % (every seed, as a failure rate)"),
+           claims.at_least(f"share of DQN seeds stuck (max_v < {STUCK:.2f})", stats.proportion(dqn_all < STUCK), 0.5,
                            "≥ 50 % (mostly)")],
-          setup=SETUP, measured=f"tabular {np.median(tab_v[1]):.3f} (min {tab_v[1].min():.3f}); DQN median "
-                                f"{np.median(dqn_v[1]):.3f}, {np.sum(dqn_v[1] < 0.15)}/7 seeds below 0.15",
+          setup=SETUP + f"; the DQN's share over {len(dqn_all)} seeds, tabular's over 40, exact (Clopper-Pearson) intervals",
+          measured=f"tabular {np.median(tab_v[1]):.3f} ({np.sum(tab_40 < 0.38)}/40 seeds below 0.38); DQN median "
+                   f"{np.median(dqn_all):.3f}, {np.sum(dqn_all < STUCK)}/{len(dqn_all)} seeds stuck",
+          quote="Tabular Q-learning hits max_v ≈ 0.41 every seed. DQN hits 0.41 *occasionally*, 0.07 most of the time.",
+          settle="more tabular seeds (the failure rate's exact bound needs ≥ 36 clean seeds)",
           note="this DQN beats tabular at the median")
 median_change = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 check.add("C10.2", "50-step smoothing helps tabular a little, hurts DQN a little; all ≈0.4", "tabular ↑, DQN ↓, ≈0.4",
@@ -391,32 +405,47 @@ check.add("C10.2", "50-step smoothing helps tabular a little, hurts DQN a little
                            "≥ 0 (helps)"),
            claims.between("DQN: w = 50 / raw", stats.bootstrap_groups([dqn_v[50], dqn_v[1]],
                                                                       lambda a, b: np.median(a) / np.median(b)), 0.8, 1.0,
-                          "in [0.8, 1] (hurts a little)")],
-          setup=SETUP + "; trained on the mean Δx of the last 50 steps, scored on the true Δx",
+                          "in [0.8, 1] (hurts a little)")]
+          + [claims.near(f"{name} median max_v", values, 0.4, rel=0.25)
+             for name, values in [("tabular, raw", tab_v[1]), ("tabular, w = 50", tab_v[50]), ("DQN, raw", dqn_all),
+                                  ("DQN, w = 50", dqn_v[50])]],
+          setup=SETUP + "; trained on the mean Δx of the last 50 steps, scored on the true Δx; \"≈ 0.4\" read as ±25 %",
           measured=f"tabular {np.median(tab_v[1]):.3f} → {np.median(tab_v[50]):.3f}; DQN {np.median(dqn_v[1]):.3f} → "
-                   f"{np.median(dqn_v[50]):.3f}")
+                   f"{np.median(dqn_v[50]):.3f}",
+          quote="Smoothing the reward over 50 steps slightly helps tabular and slightly hurts DQN at the median, but the "
+                "picture is the same: every variant peaks around 0.4.",
+          settle="more seeds of the smoothed DQN")
+# a best-of-7 is one draw of a maximum: its distribution, from the pooled seeds, gives it an interval
+best_rng = np.random.default_rng(seeds(1, start=99)[0])
+best_of_7 = np.array([dqn_all[best_rng.integers(0, len(dqn_all), 7)].max() for _ in range(2000)])
 check.add("C11.3b", "best DQN (any of 7 seeds) 0.340 (from act 11's table)", "0.340",
-          claims.near("best of 7 DQN seeds", dqn_v[1].max(), 0.340, rel=0.1), setup=SETUP,
+          claims.near("best of 7 DQN seeds (resampled from the pooled seeds)",
+                      (float(np.median(best_of_7)), *np.quantile(best_of_7, [0.05, 0.95])), 0.340, rel=0.1),
+          setup=SETUP + f"; the best of 7 seeds drawn 2,000 times from the {len(dqn_all)} seeds; median and 90 % range",
+          measured=f"best of this page's 7: {dqn_v[1].max():.3f}",
+          quote="| best DQN (any of 7 seeds) | 0.340 | 38 % |",
+          settle="more DQN seeds",
           note="this course's DQN does better than the study's")
 check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisation, not only replay", "— (not in the study)",
           [claims.at_least("angle DQN − replayed tabular (medians)",
-                           stats.bootstrap_groups([dqn_v[1], replay_v], median_change), 0.0, "≥ 0"),
+                           stats.bootstrap_groups([dqn_all, replay_v], median_change), 0.0, "≥ 0"),
            claims.at_least("angle DQN − one-hot DQN (medians)",
-                           stats.bootstrap_groups([dqn_v[1], one_hot_v], median_change), 0.0, "≥ 0")],
-          setup=SETUP + "; controls: tabular Q-learning with the DQN's replay settings (10 seeds), the same DQN on one-hot "
-                        "states (7 seeds)",
-          measured=f"angle DQN {dqn_med:.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
+                           stats.bootstrap_groups([dqn_all, one_hot_v], median_change), 0.0, "≥ 0")],
+          setup=SETUP + f"; angle DQN {len(dqn_all)} seeds; controls: tabular Q-learning with the DQN's replay settings "
+                        "(10 seeds), the same DQN on one-hot states (7 seeds)",
+          measured=f"angle DQN {np.median(dqn_all):.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
                    f"tabular {tab_med:.3f}",
-          note=f"{np.sum(dqn_v[1] < replay_med)} of {len(dqn_v[1])} angle-DQN seeds end below the replayed table's median "
-               f"(the lowest at {dqn_v[1].min():.3f}): with {len(dqn_v[1])} seeds one stuck run decides whether the interval clears 0")
+          course_reading=True, settle="more one-hot DQN and replayed-table seeds",
+          note=f"{np.sum(dqn_all < replay_med)} of {len(dqn_all)} angle-DQN seeds end below the replayed table's median")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C10.1": "inconclusive", "C10.2": "does not hold", "C11.3b": "does not hold", "C10.3": "inconclusive"})
+check.expect({"C10.1": "partly holds", "C10.2": "partly holds", "C11.3b": "does not hold", "C10.3": "holds"})
 assert replay_med > tab_med                                      # replay alone explains part of the DQN's edge
 assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
 assert np.ptp(dqn_v[1]) > 0.1                                   # ...with a wide spread over seeds
+assert np.mean(dqn_all < STUCK) < 0.5                           # the DQN is stuck on a minority of seeds, not "mostly"
 assert np.median(tab_v[50]) < np.median(tab_v[1])                # smoothing hurts tabular
 assert np.median(dqn_v[50]) < 0.5 * np.median(dqn_v[1])          # and collapses the DQN
 assert all(np.median(tab_v[w]) >= np.median(tab_v[w2]) for w, w2 in zip(windows, windows[1:]))  # monotone in w
