@@ -217,8 +217,9 @@ display(Markdown(
     f"In this run {np.sum(winners)} of 16 members end above 0.3. Their final γ: "
     f"{', '.join(f'{g:.3f}' for g in np.sort(final_gammas[winners]))}"
     + (f"; the others' median γ is {np.median(final_gammas[~winners]):.3f}." if (~winners).any() else ".")
-    + " By the end the population has converged on γ values high enough for the fast gait to be what the objective asks "
-    "for (act 9: from about 0.975); whether a member crawls then depends on what it learned, not on its γ."
+    + f" {np.sum(final_gammas[winners] >= 0.975)} of the {np.sum(winners)} crawling members end with γ ≥ 0.975, where act 9 "
+    "finds the γ-optimal policy to be the fast gait; below that the discounted objective itself asks for a slower one, so "
+    "a crawling member with a lower γ crawls despite its objective, on what it learned while γ was higher or by luck."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -244,6 +245,7 @@ plt.show()
 
 # %% slideshow={"slide_type": "subslide"}
 ratio = np.median(best["pure"]) / np.median(best["baseline"])
+all_runs_best = np.concatenate([best[v] for v in variants])
 iqr = {v: np.subtract(*np.quantile(final[v], [0.75, 0.25])) for v in variants}
 tightest = min(iqr, key=iqr.get)
 top_median = max(best, key=lambda v: np.median(best[v]))
@@ -253,8 +255,9 @@ display(Markdown(
     f"(ratio {ratio:.1f}"
     + ("; copying the Q-table is no handicap, see below" if ratio < 1.5 else "") + "). Spread of the final best member over runs (IQR): "
     + ", ".join(f"{variants[v].split(' (')[0]} {iqr[v]:.3f}" for v in variants)
-    + f". The best any run reached is **{best_any:.3f}**, {100 * best_any / v_star:.0f} % of v\\*, but most runs of every "
-    f"variant never start crawling: PBT on this problem is a lottery over runs. The smallest spread belongs to "
+    + f". The best any run reached is **{best_any:.3f}**, {100 * best_any / v_star:.0f} % of v\\*, but runs above 0.3 are "
+    + ", ".join(f"{variants[v].split(' (')[0]} {int(np.sum(best[v] > 0.3))}/{len(best[v])}" for v in variants)
+    + ": whether a run crawls is close to a coin toss; PBT on this problem is a lottery over runs. The smallest spread belongs to "
     f"{variants[tightest].split(' (')[0]}"
     + (", and a small spread of *failures* is nothing to want. " if np.median(best[tightest]) < 0.15 else ". ")
     + "The best median belongs to "
@@ -274,8 +277,8 @@ recap([
     "PBT's step is a tournament between segments: the bottom quarter copies the top quarter and perturbs what it copied.",
     f"Pure over Baseline, ratio of medians **{ratio:.2f}**, not the study's 5: copying a Q-table is sound, since Q is "
     "indexed by state and every member faces the same MDP.",
-    f"The best run reaches {best_any:.3f} ({100 * best_any / v_star:.0f} % of v*), but most runs of every variant never "
-    "crawl: PBT here is a lottery over runs.",
+    f"The best run reaches {best_any:.3f} ({100 * best_any / v_star:.0f} % of v*), but only {int(np.sum(all_runs_best > 0.3))} "
+    f"of {all_runs_best.size} runs pass 0.3: PBT here is a lottery over runs.",
     "Compare search methods by their distribution over repeated runs: the tightest spread can be a spread of failures.",
 ])
 

@@ -35,7 +35,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, elementary, hpo, plotting, seed, seeds, stats
+from crawlerlib import CrawlerMDP, elementary, hpo, plotting, seed, seeds
 from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 

@@ -23,6 +23,15 @@
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
+# **New words in this act**
+#
+# * *decay\** — the ε decay length with the highest seed-averaged mean velocity at a given budget (act 4's optimum).
+# * *T∞* — the value decay\* levels off at as the budget grows (act 8's saturation fit).
+# * *credit assignment* — carrying a reward back to the earlier actions that set it up; with discount γ, a reward k steps
+#   ahead counts γ^k, so the horizon is about 1/(1 − γ) steps.
+# * *γ-optimal policy* — the policy with the highest discounted return for that γ; value iteration computes it exactly
+#   (act 11 explains how it works; here it is used as a tool).
+#
 # **You will learn**
 #
 # * to sweep a schedule along two other axes, at a budget large enough for the slowest setting;
@@ -37,7 +46,7 @@ from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, elementary, hpo, planning, plotting, seed, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
@@ -98,6 +107,12 @@ def axis_figure(results, label, filename, title):
 
 
 axis_figure(alpha_axis, "α", "axis_sweep_alpha.png", "The α axis: stars mark each curve's optimal decay")
+beyond = [a for a in alphas if decays[alpha_axis[a][1].index] > BUDGET]
+if beyond:
+    display(Markdown(
+        "For α = " + ", ".join(map(str, beyond)) + " the best decay on the grid ("
+        + ", ".join(f"{decays[alpha_axis[a][1].index]:,}" for a in beyond) + f") lies beyond the {BUDGET:,}-step budget: "
+        "ε is still above its floor when training ends, so the best schedule there is one that never finishes exploring."))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The γ axis (α = 0.5)
@@ -233,22 +248,28 @@ def vertex(x, y):
     return min(max(-b / (2 * a), x0), x2) if a < 0 else x[i]
 
 
-def interpolated_optimum(result, rng, n_boot=500):
-    """(decay*, low, high): the interpolated optimum of seed-averaged mean_v, with its bootstrap interval."""
-    x, v = elementary.log(decays.astype(float)), result.mean_v
+def interpolated_optimum(v, rng, n_boot=500):
+    """(decay*, low, high): the interpolated optimum of seed-averaged mean_v (decays × seeds), with its bootstrap interval."""
+    x = elementary.log(decays.astype(float))
     reps = [vertex(x, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1)) for _ in range(n_boot)]
     low, high = np.quantile(elementary.exp(np.array(reps)), [0.05, 0.95])
     return float(elementary.exp(vertex(x, v.mean(axis=1)))), float(low), float(high)
 
 
 boot_rng = np.random.default_rng(seed(3))
-alpha_optimum = {a: interpolated_optimum(alpha_axis[a][0], boot_rng) for a in alphas}
+# where the optimum lies near a band edge (α = 0.3 and 0.5) the build trains ten more seeds (evidence "alpha_seeds")
+more = evidence.load("alpha_seeds")
+assert more["decays"] == decays.tolist()
+alpha_values = {a: np.hstack([alpha_axis[a][0].mean_v] + ([np.array(more["mean_v"][str(a)])] if str(a) in more["mean_v"] else []))
+                for a in alphas}
+alpha_optimum = {a: interpolated_optimum(alpha_values[a], boot_rng) for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
 check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",
           [claims.near(f"decay* at α = {a}", alpha_optimum[a], reported_alpha[a], rel=0.5) for a in alphas],
           setup=SETUP + "; γ = 0.95", measured=" / ".join(f"{alpha_optimum[a][0] / 1000:.0f}k" for a in alphas),
           quote="| α | optimal decay | … | 0.05 | 232,000 | 0.15 | 112,000 | 0.30 | 77,000 | 0.50 | 31,000 | 0.80 | 31,000 |",
-          settle="a finer decay grid near each optimum, or more seeds (the 14-point grid is ×1.5 a step)")
+          settle="a finer decay grid near each optimum, or more seeds (the 14-point grid is ×1.5 a step)",
+          note=f"α = 0.3 and 0.5 on {alpha_values[0.3].shape[1]} seeds (the others on {len(SEEDS)}): the build adds seeds there")
 low = max(gammas[:3], key=lambda g: learned[gammas.index(g)])
 C92_QUOTE = ("Below γ = 0.95 the agent essentially *can't learn this task* — the credit-assignment horizon is too short for "
              "reward to propagate back to the actions that caused it.")
@@ -305,7 +326,7 @@ check.add("C9.4", "T∞ belongs to the recipe, not the task", "recipe-bound",
           setup=SETUP + "; γ = 0.95", quote="**T_∞ is recipe-bound, not task-bound.**",
           settle="a finer decay grid near the α = 0.05 and α = 0.8 optima")
 check.add("C9.5", "T∞ scales roughly as 1/α: 7.5× more exploration at α = 0.05 than at α = 0.5", "7.5×",
-          claims.near(f"decay* at α = 0.05 / at α = 0.5", stats.ratio_of(alpha_optimum[0.05], alpha_optimum[0.5]), 7.5,
+          claims.near("decay* at α = 0.05 / at α = 0.5", stats.ratio_of(alpha_optimum[0.05], alpha_optimum[0.5]), 7.5,
                       rel=0.4),
           setup=SETUP + "; γ = 0.95; the ratio's interval the widest the two optima's intervals allow",
           measured=f"{alpha_optimum[0.05][0] / alpha_optimum[0.5][0]:.1f}×",
@@ -317,7 +338,7 @@ check.show()
 # %% slideshow={"slide_type": "skip"}
 assert ceiling[-1] == ceiling[-1] and np.isclose(ceiling[-1], v_star)   # high γ: the γ-optimal policy is the optimal gait
 assert at[0.8] < 0.5 * v_star                                           # low γ: the objective itself asks for a slow gait
-check.expect({"C9.1": "partly holds", "C9.2": "holds", "C9.2c": "does not hold", "C9.3": "inconclusive", "C9.4": "holds",
+check.expect({"C9.1": "does not hold", "C9.2": "holds", "C9.2c": "does not hold", "C9.3": "inconclusive", "C9.4": "holds",
               "C9.5": "inconclusive"})
 assert v99 > v95                                                        # γ = 0.99 beats 0.95
 assert abs(learned[3] - at[0.95]) < 0.02                                # the γ = 0.95 plateau is the γ = 0.95 optimum

@@ -250,13 +250,13 @@ plt.show()
 # 4 steps, trains on a minibatch of 32 of them: **8 replayed updates per real step**, the very effect
 # act 14 credits to Dyna's planning. So before crediting the network, the control: tabular Q-learning
 # with the DQN's replay (same buffer, warm-up, minibatch, update period and target-table sync;
-# `agents.replay_q_learning`), 10 seeds, same recipe. And the other side of the control: the same
+# `agents.replay_q_learning`), 30 seeds, same recipe. And the other side of the control: the same
 # DQN on **one-hot** states, a network that cannot generalise from one state to another (its
 # first layer is a lookup table, one row per state), 7 seeds.
 
 # %% slideshow={"slide_type": "subslide"}
 one_hot = agents.dqn(**DQN, features="one_hot")
-replayed = agents.replay_q_learning(mdp, budget=BUDGET, seeds=seeds(10), **RECIPE)
+replayed = agents.replay_q_learning(mdp, budget=BUDGET, seeds=seeds(30), **RECIPE)  # cheap: 30 seeds
 replay_v = metrics.max_velocity(replayed.rewards)
 replay_greedy = metrics.greedy_velocity(mdp, replayed.Q)
 one_hot_v = metrics.max_velocity(one_hot.rewards)
@@ -432,7 +432,7 @@ check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisatio
            claims.at_least("angle DQN − one-hot DQN (medians)",
                            stats.bootstrap_groups([dqn_all, one_hot_v], median_change), 0.0, "≥ 0")],
           setup=SETUP + f"; angle DQN {len(dqn_all)} seeds; controls: tabular Q-learning with the DQN's replay settings "
-                        "(10 seeds), the same DQN on one-hot states (7 seeds)",
+                        f"({len(replay_v)} seeds), the same DQN on one-hot states (7 seeds)",
           measured=f"angle DQN {np.median(dqn_all):.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
                    f"tabular {tab_med:.3f}",
           course_reading=True, settle="more one-hot DQN and replayed-table seeds",

@@ -13,8 +13,8 @@ from . import declare
 RECIPE = dict(alpha=0.5, gamma=0.95)
 BUDGETS = (10_000, 25_000, 50_000, 100_000, 250_000)
 DECAYS = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))
-#: seeds added to the page's ten, by budget: 30 at 50k, whose optimum's interval straddles C8.3's band on 20
-EXTRA = {10_000: 10, 25_000: 10, 50_000: 30, 100_000: 10, 250_000: 10}
+#: seeds added to the page's ten, by budget: 60 at 50k, whose optimum's interval straddles C8.3's band on 20 and on 40
+EXTRA = {10_000: 10, 25_000: 10, 50_000: 60, 100_000: 10, 250_000: 10}
 
 
 @declare("scaling_seeds", act=8, description="the decay gradient at five budgets on more seeds (from seed 10 on)")
