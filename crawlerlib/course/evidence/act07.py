@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from ... import hpo, seed, seeds
+from ... import hpo
+from ..._seeding import seed, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 
