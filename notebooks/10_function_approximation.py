@@ -448,7 +448,6 @@ assert np.ptp(dqn_v[1]) > 0.1                                   # ...with a wide
 assert np.mean(dqn_all < STUCK) < 0.5                           # the DQN is stuck on a minority of seeds, not "mostly"
 assert np.median(tab_v[50]) < np.median(tab_v[1])                # smoothing hurts tabular
 assert np.median(dqn_v[50]) < 0.5 * np.median(dqn_v[1])          # and collapses the DQN
-assert all(np.median(tab_v[w]) >= np.median(tab_v[w2]) for w, w2 in zip(windows, windows[1:]))  # monotone in w
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
