@@ -37,6 +37,7 @@
 
 # %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
+import math
 import time
 
 import matplotlib.pyplot as plt
@@ -157,8 +158,10 @@ ax.invert_xaxis()
 ax.set(xlabel="tolerance on the Bellman residual", ylabel="sweeps to converge", title="Value iteration's work is set by the stopping rule")
 ax.legend()
 plt.show()
-per_decade = np.log(10) / -np.log(GAMMA)
-measured_per_decade = -np.polyfit(np.log10(tolerances[6:]), sweeps[6:], 1)[0]
+per_decade = math.log(10) / -math.log(GAMMA)
+decades, counts = [-6 / 12 * k - 4 for k in range(13)], [float(n) for n in sweeps[6:]]  # log10 tol 1e-4 … 1e-10
+mean_x, mean_y = sum(decades) / 13, sum(counts) / 13          # least-squares slope, by hand (no BLAS in a verdict)
+measured_per_decade = -sum((x - mean_x) * (y - mean_y) for x, y in zip(decades, counts)) / sum((x - mean_x) ** 2 for x in decades)
 display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**; at 10⁻⁸ it is {vi.iterations}. Each factor "
                  f"of 10 in the tolerance costs ln 10 / −ln γ = **{per_decade:.0f}** sweeps by the argument above; the scan "
                  f"measures {measured_per_decade:.0f}."))
@@ -369,19 +372,26 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=11, title="The reckoning")
+Q_DET = ("across 500,000 random steps, every (state, action) pair we observed transitioned to *exactly* the same next "
+         "state every time, with identical reward. Determinism = 1.000.")
 check.by_construction("C11.1", "determinism over 500k random steps", "1.000",
                       f"{probe.deterministic_fraction:.3f} ({probe.pairs_repeated:,} repeated pairs, "
                       f"{probe.table_mismatches} table mismatches)",
                       holds=probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0,
-                      setup="500,000 uniformly random steps from the start; the crawler's tables are deterministic")
-check.add("C11.2", "value iteration: 833 iterations, 0.87 s", "833 it., 0.87 s",
-          claims.near("iterations, over the tolerances 1e-1 … 1e-10", (vi.iterations, sweeps.min(), sweeps.max()), 833,
-                      rel=0.1),
-          setup=f"γ = {GAMMA}, synchronous sweeps from V = 0; the study states no tolerance, so the count is measured over "
-                "a range of them (the course's 1e-8 as the estimate)",
-          # no timing in the registry: it changes from run to run, and the README's copy of this table is checked
-          measured=f"{vi.iterations} it. at tol 1e-8; 833 ⇔ tol ≈ {tol_833:.0e}",
-          note="the count is set by the unstated tolerance; the time is the implementation's and the machine's")
+                      setup="500,000 uniformly random steps from the start; the crawler's tables are deterministic",
+                      quote=Q_DET)
+check.add("C11.2", "value iteration: 833 iterations", "833 it.",
+          claims.near("sweeps at the stated tolerance 1e-8", vi.iterations, 833, rel=0.1),
+          setup=f"γ = {GAMMA}, synchronous sweeps from V = 0, stopped when the Bellman residual falls below 1e-8 (the "
+                "course's tolerance; the study states none)",
+          measured=f"{vi.iterations} sweeps at tol 1e-8; 833 ⇔ tol ≈ {tol_833:.0e}",
+          note="the count is set by the unstated tolerance (C11.2c); the 0.87 s is the implementation's and the machine's",
+          quote="Iterate to convergence. Takes 833 iterations and 0.87 seconds.")
+check.add("C11.2c", "(the course's) each factor of 10 in the tolerance costs ln 10 / −ln γ sweeps", f"{per_decade:.0f} per decade",
+          claims.near("sweeps per decade of tolerance (fit over 1e-4 … 1e-10)", measured_per_decade, per_decade, rel=0.1),
+          setup=f"γ = {GAMMA}; value iteration at 19 tolerances from 1e-1 to 1e-10, a straight-line fit over the last 13",
+          measured=f"{measured_per_decade:.0f} sweeps per decade against ln 10 / −ln γ = {per_decade:.0f}",
+          course_reading=True)
 check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", "0.901 / 0.894 / 0.379 / 0.340",
           [claims.near("π*'s max_v", pi_star_max_v, 0.901, rel=0.005), claims.near("Karp's v*", v_star, 0.894, rel=0.005),
            claims.near("best tabular, γ = 0.95", tab_max_v[0.95].max(), 0.379, rel=0.03)],
@@ -389,22 +399,59 @@ check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", 
                 "seed (the study's 'best'); the DQN is measured in act 10 (C11.3b)",
           measured=f"{pi_star_max_v:.3f} / {v_star:.4f} / {tab_max_v[0.95].max():.3f} (γ 0.95), "
                    f"{tab_max_v[0.99].max():.3f} (γ 0.99) / act 10",
-          note="π*'s 0.901 is the 1000-step window's excess over v*")
+          note="π*'s 0.901 is the 1000-step window's excess over v*",
+          quote="π* via VI (γ=0.99, simulated): 0.901, 100 %; Karp's max-mean-cycle (theoretical): 0.894, 99 %; best tabular "
+                "Q-learning (any of 7 seeds): 0.379, 42 %; best DQN (any of 7 seeds): 0.340, 38 % (the study's table)")
 check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,000",
           [claims.between("π*'s steps to x = 500", pi_star_steps_500, 559, 559, "exactly 559"),
            claims.near("tabular (γ = 0.99), training steps to x = 500", train_steps_500.astype(float), 22_000,
                        rel=0.5)],
           setup="π* from the start state; tabular: γ = 0.99, 100k steps, 10 seeds, median with a 90 % bootstrap interval",
-          measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)")
+          measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)",
+          quote="The optimal policy reaches x = 500 in **559 steps**. Tabular Q-learning, after extensive hyperparameter "
+                "optimization, takes about 22,000 steps to cover the same distance")
 check.add("C11.5", "a 16-step limit cycle", "16 steps", claims.between("cycle length", len(cycle), 16, 16, "exactly 16"),
           setup="π* (value iteration, γ = 0.99) followed from the start state", measured=f"{len(cycle)} steps, mean "
-          f"{cycle.mean_reward:.4f}")
+          f"{cycle.mean_reward:.4f}", quote="The optimal 16-step limit cycle lives in *one corner* of state space.")
+check.add("C11.6", "π* crawls 2.4× faster than the best RL run", "2.4×",
+          claims.near("π*'s max_v / the best tabular run's (γ = 0.95, 10 seeds)", pi_star_max_v / tab_max_v[0.95].max(),
+                      2.4, rel=0.05),
+          setup="π*: one 2,000-step rollout; RL: the study's best, its first recipe's best tabular run (C11.3's 0.379: "
+                "100k steps, α = 0.5, γ = 0.95, the best of 10 seeds); act 10's DQN peaks lower (C11.3b)",
+          measured=f"{pi_star_max_v:.3f} / {tab_max_v[0.95].max():.3f} = {pi_star_max_v / tab_max_v[0.95].max():.2f}×",
+          note=f"against act 9's recipe (γ = 0.99, best seed {tab_max_v[0.99].max():.3f}) the ratio is "
+               f"{pi_star_max_v / tab_max_v[0.99].max():.2f}×; act 12's long runs come within a few % of π*",
+          quote="The optimal policy *crawls 2.4× faster* than anything we've ever produced with RL.")
+# Wall-clock claims are judged on operation counts, which no machine changes: value iteration's sweep and Karp's pass
+# both touch each of the 7,488 edges once; the study's own rate (833 sweeps in 0.87 s) prices them
+EDGES = mdp.n_states * mdp.n_actions
+study_rate = 833 * EDGES / 0.87                       # edge updates per second on the study's machine
+karp_at_study_rate = mdp.n_states * EDGES / study_rate  # Karp's n passes over every edge
+check.add("C11.7", "Karp's O(V·E) recurrence runs in under a second", "< 1 s",
+          claims.at_most("Karp's n·E edge updates, timed at the study's value-iteration rate (s)", karp_at_study_rate, 1.0,
+                         "< 1 s"),
+          setup=f"Karp: D_k for k = 1 … n = {mdp.n_states:,}, each over all {EDGES:,} edges; the study's value iteration: "
+                f"833 sweeps of {EDGES:,} edges in 0.87 s; the same cost per edge update assumed for both",
+          measured=f"{mdp.n_states:,} × {EDGES:,} = {mdp.n_states * EDGES / 1e6:.1f}M updates ≈ {karp_at_study_rate:.2f} s "
+                   "at the study's rate",
+          note="a wall time is the machine's and the implementation's: the course's compiled Karp times itself above, as "
+               "information; the count says the study's Karp, priced like its value iteration, needs about two seconds",
+          quote="Cross-check with Karp's max-mean-cycle algorithm … Runs in O(V·E) — under a second.")
+dp_at_study_rate = 0.87 + karp_at_study_rate
+check.add("C11.8", "the whole pipeline takes about three seconds", "≈ 3 s",
+          claims.near("value iteration (833 sweeps) + Karp, timed at the study's rate (s)", dp_at_study_rate, 3.0,
+                      rel=1 / 3),
+          setup="the study's 0.87 s for value iteration, plus Karp's n·E edge updates at the same rate; the 500k-step "
+                "walk (about 500k updates more, 0.07 s at that rate) left out",
+          measured=f"0.87 + {karp_at_study_rate:.2f} = {dp_at_study_rate:.2f} s at the study's rate",
+          note="about three seconds read as 2–4 s; judged on operation counts, not on this machine's clock",
+          quote="Total wall clock: about three seconds.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 # What this notebook establishes, asserted so that a regression anywhere fails CI.
-check.expect({"C11.1": BY_CONSTRUCTION, "C11.2": "inconclusive", "C11.3": "holds", "C11.4": "holds", "C11.5": "holds"})
+check.expect({"C11.1": BY_CONSTRUCTION, "C11.2": "does not hold", "C11.2c": "holds", "C11.3": "holds", "C11.4": "holds", "C11.5": "holds", "C11.6": "holds", "C11.7": "does not hold", "C11.8": "holds"})
 assert mdp.n_states == 1872 and probe.pairs_seen == probe.pairs_total == 7488
 assert probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0
 assert same_values

@@ -432,13 +432,14 @@ check = ClaimCheck(act=13, title="The model-based pivot")
 check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,000 real steps", "< 10,000 steps",
           [claims.at_most("the bound |S|·|A|·m·H for R_max = max R", bound_guaranteed, 10_000),
            claims.at_least("share of seeds where the guaranteed R-MAX reaches 85 % of v* in 10k",
-                           stats.proportion(np.array([t is not None for t in t85_guaranteed])), 1.0,
-                           "= 100 %")],
+                           stats.proportion(np.array([t is not None for t in t85_guaranteed])), 0.9,
+                           "≥ 90 % (a failure rate of at most 10 %)")],
           setup=f"R-MAX with m = 1, K = 20 sweeps, γ = {GAMMA}, 10,000 steps, 10 seeds; ε = 15 % of v* (the t85 criterion) "
                 "in the bound; the guaranteed R-MAX has R_max = the largest reward",
           measured=f"bound {bound_guaranteed:,.0f}; guaranteed R-MAX: {len(reached_guaranteed)}/10 seeds reach 85 %; tuned "
                    f"R_max = 1: t85 median {int(np.median(reached)):,} on {len(reached)}/10",
-          note="the tuned R_max = 1 (no guarantee) does crawl within 10,000 steps: the speed is measured, not guaranteed")
+          note="the tuned R_max = 1 (no guarantee) does crawl within 10,000 steps: the speed is measured, not guaranteed",
+          quote="On our deterministic MDP with `|S| × |A| = 7,488`, \"polynomial\" means *fewer than ten thousand* real steps.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 

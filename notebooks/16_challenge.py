@@ -301,15 +301,18 @@ check.add("C16.1", "(the course's) an agent that uses the crawler's structure re
           "5,000 steps, beating the study's R-MAX (7,595)", "7,595 (the study's R-MAX)",
           claims.at_most("reference agent's median t85", (ref.t85.median, ref.t85.low, ref.t85.high), GOAL),
           setup=SETUP + "; the goal of 5,000 is the course's",
-          measured=f"reference agent's median t85 {ref.t85.median:,.0f} [{ref.t85.low:,.0f}, {ref.t85.high:,.0f}]")
+          measured=f"reference agent's median t85 {ref.t85.median:,.0f} [{ref.t85.low:,.0f}, {ref.t85.high:,.0f}]",
+          course_reading=True)
 ratio = stats.bootstrap_groups(
     [[s.t85 or STANDARD.budget + 1 for s in rmax.scores], [s.t85 or STANDARD.budget + 1 for s in reference.scores]],
     lambda a, b: np.median(a) / np.median(b))
 check.add("C16.2", "(the course's) on the same seeds, the reference agent needs at most half the steps of the course's "
-          "R-MAX", "—", claims.at_least("R-MAX's median t85 / the reference agent's", ratio, 2.0), setup=SETUP)
+          "R-MAX", "—", claims.at_least("R-MAX's median t85 / the reference agent's", ratio, 2.0), setup=SETUP,
+          course_reading=True)
 all_t85 = [s.t85 for g in [example, *baseline.values(), reference] for s in g.scores if s.t85 is not None]
 check.by_construction("C16.3", "no agent scores t85 below 1,000 (the trailing window must fill)", "—",
-                      f"smallest t85 of this page: {min(all_t85):,}", holds=min(all_t85) >= 1000, setup=SETUP)
+                      f"smallest t85 of this page: {min(all_t85):,}", holds=min(all_t85) >= 1000, setup=SETUP,
+                      course_reading=True)
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
