@@ -37,7 +37,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 from crawlerlib.rng import randint, seed_states, uniform  # the agents' per-run random generator
@@ -341,13 +341,23 @@ eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(max_v[n]) for n in ("ε-greed
 check.add("C12.1", "ε-greedy 0.411 at 100k, 0.418 at 1M: more time does not help", "0.411 / 0.418",
           [claims.near("100k", max_v["ε-greedy 100k"], 0.411, rel=0.05),
            claims.near("1M with the 100k run's decay", max_v[fixed], 0.418, rel=0.05),
-           claims.at_most("gain of the best 1M run (decay scaled) over 100k",
-                          stats.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+           claims.at_most("gain of the 1M run (the 100k run's decay) over 100k",
+                          stats.bootstrap_groups([max_v[fixed], max_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.05,
                           "≤ 0.05 (more time does not help)")],
-          setup=SETUP + "; the study does not say whether its 1M run stretched the ε schedule, so both are run",
-          measured=f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay) / {eps_1m_scaled:.3f} (decay scaled)",
-          note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*")
+          setup=SETUP + "; the study's 1M run is read as the 100k run's schedule run for longer (its 0.418 is that run's); "
+                        "the scaled schedule is C12.1c",
+          measured=f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay)",
+          quote="**Just more time doesn't help.** Ten times the budget gets ε-greedy from 46 % to 47 %. The basin is *locked*.")
+check.add("C12.1c", "(the course's) more time with the ε schedule stretched to it does help", "—",
+          claims.at_least("gain of the 1M run (decay scaled) over 100k",
+                          stats.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+                                                  lambda a, b: np.median(a) - np.median(b)), 0.05,
+                          "≥ 0.05 (more time helps)"),
+          setup=SETUP + "; ε decays over 60 % of each run's own budget",
+          measured=f"{eps_100k:.3f} (100k) / {eps_1m_scaled:.3f} (1M, decay scaled)",
+          note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*",
+          course_reading=True)
 count_100k, count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 100k", "count 500k, decay of the 100k run", "count 500k, decay scaled"))
 check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
           [claims.near("100k", max_v["count 100k"], 0.475, rel=0.05),
@@ -355,11 +365,37 @@ check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
           setup=SETUP + "; bonus β/√N(s, a) with β = 0.5",
           measured=f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
           note=f"no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
-               "what helps at 500k is the longer schedule, not the bonus")
-ucb = [np.median(max_v[n]) for n in ("UCB1 100k", "UCB1 500k")]
+               "what helps at 500k is the longer schedule, not the bonus",
+          quote="count-based β = 0.5 @ 100 k: 0.475, 53 % … count-based β = 0.5 @ 500 k: 0.486, 54 % (the study's table)")
+from crawlerlib.course.evidence import act12 as act12_evidence  # noqa: E402
+
+assert act12_evidence.UCB_SETTINGS == {**RECIPE, **{k: v for k, v in conditions["UCB1 500k"].items() if k != "budget"}}
+more_ucb = evidence.load("ucb1_more_seeds")  # 30 more seeds of UCB1, computed in the build (evidence/act12.py)
+ucb_max_v = {budget: np.concatenate([max_v[f"UCB1 {budget}"], more_ucb[f"max_v_{budget}"]]) for budget in ("100k", "500k")}
+ucb = [np.median(ucb_max_v[b]) for b in ("100k", "500k")]
 check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050",
-          [claims.near("100k", max_v["UCB1 100k"], 0.050, rel=0.3), claims.near("500k", max_v["UCB1 500k"], 0.050, rel=0.3)],
-          setup=SETUP + "; UCB1 with c = 1, no ε", measured=f"{ucb[0]:.3f} / {ucb[1]:.3f}")
+          [claims.near(f"100k ({len(ucb_max_v['100k'])} seeds)", ucb_max_v["100k"], 0.050, rel=0.3),
+           claims.near(f"500k ({len(ucb_max_v['500k'])} seeds)", ucb_max_v["500k"], 0.050, rel=0.3)],
+          setup=SETUP.replace("10 seeds", "40 seeds (10 here, 30 from the build)") + "; UCB1 with c = 1, no ε",
+          measured=f"{ucb[0]:.3f} / {ucb[1]:.3f}",
+          quote="UCB1 c = 1.0 @ 100 k: 0.050, 6 %; UCB1 c = 1.0 @ 500 k: 0.050, 6 % (the study's table)")
+check.add("C12.4", "the count bonus beats ε-greedy: 46 % → 54 %", "+0.064 (0.411 → 0.475)",
+          claims.at_least("count bonus − ε-greedy at 100k (medians)",
+                          stats.bootstrap_groups([max_v["count 100k"], max_v["ε-greedy 100k"]],
+                                                  lambda a, b: np.median(a) - np.median(b)), 0.032,
+                          "≥ 0.032 (a real improvement: half the study's +0.064)"),
+          setup=SETUP + "; both at 100k steps, the same seeds; β = 0.5",
+          measured=f"{count_100k:.3f} − {eps_100k:.3f} = {count_100k - eps_100k:+.3f}",
+          quote="**Count-based exploration helps.** … Result: 46 % → 54 %. A real improvement.")
+tried = {name: (runs[name].visits > 0).mean(axis=(1, 2)) for name in ("UCB1 100k", "ε-greedy 100k")}
+check.add("C12.5", "UCB1 keeps re-trying every action everywhere", "every pair",
+          claims.at_least("share of the 7,488 pairs UCB1 tries in 100k steps (median)", tried["UCB1 100k"], 0.9,
+                          "≥ 90 % (every action, everywhere)"),
+          setup=SETUP + "; UCB1 with c = 1; a pair counts as tried once visited",
+          measured=f"UCB1 tries {np.median(tried['UCB1 100k']):.0%} of the pairs, ε-greedy {np.median(tried['ε-greedy 100k']):.0%}; "
+                   f"UCB1's 100 most visited states take {ucb_top:.0%} of its steps",
+          note="UCB1 re-tries the actions of the few states near the start, not every action everywhere",
+          quote="the agent keeps re-trying every action everywhere.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
@@ -368,10 +404,11 @@ assert abs(eps_100k - 0.411) < 0.01 and abs(eps_1m_fixed - 0.418) < 0.01   # the
 assert eps_1m_scaled > 0.95 * v_star                                        # ... and what the scaled schedule does
 assert np.sum(np.isclose(greedy_v[scaled], v_star)) >= 8                    # the learned greedy policy is optimal
 assert np.median(greedy_v["ε-greedy 100k"]) < 0.6 * v_star                  # at 100k, the learned gait is a slow one
-check.expect({"C12.1": "partly holds", "C12.2": "does not hold", "C12.3": "holds"})
+check.expect({"C12.1": "holds", "C12.1c": "holds", "C12.2": "does not hold", "C12.3": "holds", "C12.4": "does not hold", "C12.5": "does not hold"})
 assert abs(count_100k - eps_100k) < 0.05 and count_500k > 0.95 * v_star
 assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
 assert same_start
+assert np.array_equal(runs["UCB1 500k"].rewards[:, :100_000], runs["UCB1 100k"].rewards)  # what the evidence relies on
 assert late_slope["Thompson"] < late_slope["ε-greedy"] and late_slope["UCB"] < late_slope["ε-greedy"]
 
 # %% [markdown] slideshow={"slide_type": "slide"}
