@@ -36,7 +36,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, experiments, metrics, planning, plotting, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
@@ -343,38 +343,97 @@ more_rmax = [experiments.FULL_ARC[6].run(mdp, seeds(25, start=100), progress=Tru
 # %% slideshow={"slide_type": "-"}
 more_rmax.append(experiments.FULL_ARC[6].run(mdp, seeds(25, start=125), progress=True))  # seeds 125–149
 rmax_more = np.concatenate([metrics.max_velocity(r.rewards) for r in more_rmax])
+fixed_decay_budget = 1_000_000  # the study's 1M run: the 100k run's schedule (ε at 0.05 from step 60,000), run on
+fixed_decay = agents.q_learning(mdp, budget=fixed_decay_budget, seeds=SEEDS, eps_decay=60_000, progress=True,
+                                **experiments.RECIPE)
 
 # %% slideshow={"slide_type": "subslide"}
 SETUP = ("the line-up of crawlerlib.experiments: α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 %; Dyna and prioritized sweeping "
          "30k steps, R-MAX 10k, ε-greedy 100k and 1M; 10 seeds; medians with a 90 % bootstrap interval, a seed that never "
          "reaches 85 % counted as after the budget")
 check = ClaimCheck(act=14, title="The full arc")
+DYNA_QUOTE = {"C14.1": "Dyna-Q n = 50 | 30 k | 0.865 | 97 % | 23 460",
+              "C14.2": "Dyna-Q+ n = 50, κ = 1e-3 | 30 k | 0.868 | 97 % | 23 323"}
+from crawlerlib.course.evidence import act14 as act14_evidence  # noqa: E402
+
+more_dyna = evidence.load("dyna_more_seeds")  # 50 more seeds of each Dyna agent, computed in the build (evidence/act14.py)
+for key, method in zip(act14_evidence.DYNA_SETTINGS, experiments.FULL_ARC[3:5]):  # the build ran this line-up's agents
+    assert act14_evidence.DYNA_SETTINGS[key] == method.kwargs and act14_evidence.BUDGET == method.budget
+    more_dyna[method.label] = more_dyna[key]
+dyna_v = {s.label: np.concatenate([s.max_v, more_dyna[s.label]["max_v"]]) for s in (dyna, dyna_plus)}
+dyna_t85 = {s.label: metrics.steps_or_never(list(s.t85) + more_dyna[s.label]["t85"], s.budget) for s in (dyna, dyna_plus)}
 for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C14.2", dyna_plus, 0.868, 23_323)]:
     check.add(claim_id, f"{s.label}: max_v {reported_v}, t85 {reported_t:,}", f"{reported_v} / {reported_t:,}",
-              [claims.near("max_v", s.max_v, reported_v, rel=0.05),
-               claims.near("t85", metrics.steps_or_never(s.t85, s.budget), reported_t, rel=0.25)],
-              setup=SETUP, measured=f"{np.median(s.max_v):.3f} / {t85_text(s)}",
-              note=f"bimodal: {crawling_share(s.label):.0%} of seeds reach 80 % of v*")
+              [claims.near(f"max_v ({len(dyna_v[s.label])} seeds)", dyna_v[s.label], reported_v, rel=0.05),
+               claims.near("t85", dyna_t85[s.label], reported_t, rel=0.25)],
+              setup=SETUP.replace("10 seeds", "60 seeds (the line-up's 10 and 50 from the build)"),
+              measured=f"{np.median(dyna_v[s.label]):.3f} / {int(np.median(dyna_t85[s.label])):,} (medians of 60)",
+              note=f"bimodal: {np.mean(dyna_v[s.label] > 0.8 * v_star):.0%} of 60 seeds reach 80 % of v*",
+              quote=DYNA_QUOTE[claim_id].replace(" | ", ", ") + " (the study's table: budget, max_v, % of DP optimum, t85)",
+              settle="the agent is bimodal (a share of seeds crawls near 0.86, the rest stall near 0.4), so its median lies "
+                     "in whichever mode holds the majority of seeds: deciding it needs the crawling share's interval clear "
+                     "of 50 %, a few hundred seeds")
 rmax_all = np.concatenate([rmax.max_v, rmax_more])
+rmax_t85_all = list(rmax.t85) + [t for r in more_rmax for t in metrics.steps_to_fraction(r.rewards, v_star)]
+# "all three seeds reach 0.901": a failure rate. Three successes in three are the likely outcome (chance ≥ 1/2) only when
+# the failure rate is at most 1 − 0.5^(1/3) ≈ 0.21, so that is the band the study's observation supports
+FAIL_RATE = 1 - 0.5 ** (1 / 3)
 check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7,595",
           [claims.at_most(f"share of {len(rmax_all)} seeds whose max_v < 0.897", stats.proportion(rmax_all < 0.995 * 0.901),
-                          0.0, "= 0 (every seed)"),
-           claims.near("t85", metrics.steps_or_never(rmax.t85, rmax.budget), 7_595, rel=0.25)],
-          setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13)",
+                          FAIL_RATE, f"≤ {FAIL_RATE:.2f} (3 of 3 seeds the likely outcome)"),
+           claims.near(f"t85 ({len(rmax_t85_all)} seeds)", metrics.steps_or_never(rmax_t85_all, rmax.budget), 7_595, rel=0.25)],
+          setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13); "
+                        "60 seeds (the line-up's 10 and 50 more)",
           measured=f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax_all > 0.995 * 0.901)}/{len(rmax_all)} seeds ≥ 0.897 / "
-                   f"{t85_text(rmax)}",
-          note="0.901 is the 1000-step window's excess over v* = 0.8935 (act 11), not more than optimal")
+                   f"t85 median {int(np.median(metrics.steps_or_never(rmax_t85_all, rmax.budget))):,} over {len(rmax_t85_all)} seeds",
+          note="0.901 is the 1000-step window's excess over v* = 0.8935 (act 11), not more than optimal",
+          quote="All three seeds reach max_v = 0.901 … R-MAX reaches 85 % of the DP optimum in a median of "
+                "**7,595 environment steps**.")
 check.by_construction("C14.4", "zero model mismatches", "0", f"{sum(mismatches)} over {len(SEEDS)} seeds",
                       holds=sum(mismatches) == 0,
-                      setup="R-MAX with m = 1 records one visit per pair; the crawler's tables are deterministic (act 11)")
+                      setup="R-MAX with m = 1 records one visit per pair; the crawler's tables are deterministic (act 11)",
+                      quote="comparing to the offline DP oracle's `T` on shared (s, a) pairs, the number of mismatches is "
+                            "**zero**.")
 eps = results[experiments.FULL_ARC[0].label]
+count_s, ucb_s = (results[m.label] for m in experiments.FULL_ARC[1:3])
 long_eps = results[experiments.LONG_EPSILON_GREEDY.label]
-check.add("C14.5", "ε-greedy never reaches 85 %", "never",
-          [claims.at_least("t85 at 100k (median; never = after the budget)", metrics.steps_or_never(eps.t85, eps.budget),
-                           eps.budget + 1, "after the budget (never)"),
-           claims.at_least("t85 at 1M, decay scaled (median)", metrics.steps_or_never(long_eps.t85, long_eps.budget),
-                           long_eps.budget + 1, "after the budget (never)")],
-          setup=SETUP, measured=f"100k: {t85_text(eps)}; 1M, decay scaled: {t85_text(long_eps)}")
+fixed_t85 = metrics.steps_to_fraction(fixed_decay.rewards, v_star)
+never_part = lambda label, t85, budget: claims.at_least(label, metrics.steps_or_never(t85, budget), budget + 1,  # noqa: E731
+                                                          "after the budget (never)")
+check.add("C14.5", "ε-greedy (100k and 1M), count bonus and UCB1 never reach 85 %", "never",
+          [never_part("ε-greedy t85 at 100k (median; never = after the budget)", eps.t85, eps.budget),
+           never_part("ε-greedy t85 at 1M, the 100k run's decay (median)", fixed_t85, fixed_decay_budget),
+           never_part("count bonus t85 at 100k (median)", count_s.t85, count_s.budget),
+           never_part("UCB1 t85 at 100k (median)", ucb_s.t85, ucb_s.budget)],
+          setup=SETUP + "; the study's 1M run is read as its 100k run's schedule (ε reaches 0.05 at step 60,000) run on "
+                        "(its 0.418 is that run's, act 12); the scaled schedule is C14.5c",
+          measured=f"100k: {t85_text(eps)}; 1M, 100k decay: {sum(t is not None for t in fixed_t85)}/{len(SEEDS)} seeds reach; "
+                   f"count: {t85_text(count_s)}; UCB1: {t85_text(ucb_s)}",
+          quote="Vanilla Q-learning at 1,000,000 steps — 130× more environment interaction — never gets there. … ε-greedy / "
+                "count / UCB at \"never\"")
+check.add("C14.5c", "(the course's) with the ε schedule scaled to 1M steps, ε-greedy does reach 85 %", "—",
+          claims.at_most("ε-greedy t85 at 1M, decay scaled (median)", metrics.steps_or_never(long_eps.t85, long_eps.budget),
+                         long_eps.budget, "within the budget"),
+          setup=SETUP + "; ε decays over 60 % of the 1M run", measured=f"1M, decay scaled: {t85_text(long_eps)}",
+          course_reading=True)
+gap_closed = stats.bootstrap_groups([dyna_v[dyna.label], eps.max_v],
+                                    lambda d, e: (np.median(d) - np.median(e)) / (v_star - np.median(e)))
+check.add("C14.6", "Dyna-Q closes 84 % of the gap between ε-greedy and the optimum", "84 %",
+          claims.near("(Dyna-Q − ε-greedy) / (v* − ε-greedy), medians", gap_closed, 0.84, tol=0.1),
+          setup=SETUP + "; Dyna-Q on 60 seeds (30k steps), ε-greedy on 10 (100k); the study's 84 % read as ±10 points",
+          measured=f"{gap_closed[0]:.0%} [{gap_closed[1]:.0%}, {gap_closed[2]:.0%}]",
+          quote="**One: Dyna-Q alone — bare model + planning, no exploration trick — closes 84 % of the gap.**",
+          settle="Dyna-Q's median sits in whichever of its two modes holds most seeds (C14.1): the gap it closes is 80–95 % "
+                 "if most crawl and about half if most stall; deciding it needs the crawling share clear of 50 %")
+plus_gain = stats.bootstrap_groups([dyna_v[dyna_plus.label], dyna_v[dyna.label]],
+                                   lambda p, d: 100 * (np.median(p) - np.median(d)) / v_star)
+check.add("C14.7", "the staleness bonus of Dyna-Q+ adds half a percentage point", "+0.5 points",
+          claims.near("Dyna-Q+ − Dyna-Q, median % of v*", plus_gain, 0.5, tol=1.0),
+          setup=SETUP + "; both on 60 seeds (30k steps, n = 50; κ = 1e-3); half a point read as −0.5 … +1.5 points",
+          measured=f"{plus_gain[0]:+.1f} points [{plus_gain[1]:+.1f}, {plus_gain[2]:+.1f}]",
+          quote="The staleness bonus in Dyna-Q+ adds another half a percentage point.",
+          settle="both agents are bimodal (C14.1, C14.2): the difference of their medians swings by tens of points with the "
+                 "seeds; a difference of crawling peaks (seeds above 80 % of v*) on a few hundred seeds would decide it")
 rmax_full = metrics.steps_to_fraction(runs[rmax.label].rewards, v_star, fraction=0.99)
 q_moving = metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0.10)
 check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving (from act 1)",
@@ -385,12 +444,13 @@ check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to s
           setup=SETUP + "; 99 % of v* stands for the study's 100 %; the tuned R-MAX",
           measured=f"R-MAX reaches 99 % of v* after {int(np.median(metrics.steps_or_never(rmax_full, rmax.budget))):,} steps "
                    f"({sum(t is not None for t in rmax_full)}/{len(SEEDS)} seeds); ε-greedy first reaches 10 % of v* after "
-                   f"{int(np.median(metrics.steps_or_never(q_moving, eps.budget))):,} (medians)")
+                   f"{int(np.median(metrics.steps_or_never(q_moving, eps.budget))):,} (medians)",
+          quote="close the gap to **100 %** in fewer environment steps than vanilla Q-learning needed to start moving.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C14.1": "inconclusive", "C14.2": "inconclusive", "C14.3": "partly holds", "C14.4": BY_CONSTRUCTION, "C14.5": "partly holds", "C1.2": "holds"})
+check.expect({"C14.1": "inconclusive", "C14.2": "inconclusive", "C14.3": "holds", "C14.4": BY_CONSTRUCTION, "C14.5": "holds", "C14.5c": "holds", "C14.6": "inconclusive", "C14.7": "inconclusive", "C1.2": "holds"})
 assert np.median(rmax.max_v) > v_star and rmax.t85_median < 10_000                  # R-MAX: optimal and fast
 assert np.sum(rmax.max_v > 0.99 * v_star) >= 8
 assert eps.t85_median is None and long_eps.t85_median is not None                    # ε-greedy: only with 1M steps

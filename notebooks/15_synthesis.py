@@ -35,8 +35,8 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, experiments, metrics, planning, plotting, seeds, stats
-from crawlerlib.course import claims, exercises, recap
-from crawlerlib.course.claims import ClaimCheck
+from crawlerlib.course import claims, evidence, exercises, recap
+from crawlerlib.course.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
 mdp = CrawlerMDP()
@@ -141,22 +141,74 @@ check.add("C15.1", "the ladder 46 % → 53 % → 97 % → 101 %", "46 / 53 / 97 
           setup="act 14's line-up (crawlerlib.experiments), 10 seeds, median max_v as % of v* with a 90 % bootstrap "
                 "interval; the study's rungs read as within ±3 points",
           measured=" / ".join(f"{np.median(s.percent):.0f}" for s in (eps, count, dyna, rmax)) + " %",
-          note="Dyna-Q is bimodal over 10 seeds")
+          note="Dyna-Q is bimodal over 10 seeds",
+          quote="the bar chart for max_v looks like a ladder. ε-greedy at 46 %. Count-based at 53 %. … Then a "
+                "30-percentage-point cliff up to Dyna-Q at 97 %. Dyna-Q+ at 97 %. R-MAX at 101 %.")
 sensitive = agents.r_max(mdp, 10_000, seeds=seeds(5), r_max=4.0)
 sensitive_v = metrics.max_velocity(sensitive.rewards)
 rmax_high = np.median(sensitive_v)
-check.add("C15.2", "R-MAX needs no exploration hyperparameter", "none",
+import inspect  # noqa: E402  (what R-MAX's interface asks for)
+
+rmax_knobs = set(inspect.signature(agents.r_max).parameters)
+check.by_construction("C15.2", "R-MAX has no ε, no exploration schedule, no UCB constant", "none",
+                      "agents.r_max takes " + ", ".join(sorted(rmax_knobs - {"mdp", "budget", "seeds", "progress"})),
+                      holds=not rmax_knobs & {"epsilon", "eps_start", "eps_end", "eps_decay", "c", "beta"},
+                      setup="the parameters of agents.r_max: optimism (R_max, m) and planning (K sweeps, γ), nothing "
+                            "that sets an ε, a schedule or a bonus constant",
+                      quote="That's the entire algorithm. There's no ε. There's no exploration schedule. There's no UCB "
+                            "constant.")
+check.add("C15.2c", "(the course's) R-MAX needs no exploration hyperparameter: R_max does not matter", "none",
           claims.between("median max_v with R_max = 4 / with R_max = 1",
                          stats.bootstrap_groups([sensitive_v, rmax.max_v], lambda a, b: np.median(a) / np.median(b)),
                          0.95, 1.05, "in [0.95, 1.05] (R_max does not matter)"),
           setup="R-MAX m = 1, K = 20, 10,000 steps; R_max = 1 on 10 seeds (act 14), R_max = 4 on 5",
           measured=f"R_max = 1: median {np.median(rmax.max_v):.3f}; R_max = 4: median {rmax_high:.3f}",
-          note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)")
+          note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)",
+          course_reading=True)
+model_free_100k = [eps, count, by_label[experiments.FULL_ARC[2].label]]  # ε-greedy, count bonus, UCB1 at 100k
+best_tuned = max(model_free_100k, key=lambda s: np.median(s.percent))
+check.add("C15.3", "tuning within the model-free class does not close the gap", "wasted work",
+          claims.at_most("best exploration variant − ε-greedy at 100k, median % of v*",
+                         stats.bootstrap_groups([best_tuned.percent, eps.percent], lambda a, b: np.median(a) - np.median(b)),
+                         5.0, "≤ 5 points (the tuning gains nothing that matters)"),
+          setup="act 14's line-up at 100k steps, 10 seeds: ε-greedy, the count bonus and UCB1 (the study's exploration "
+                "tuning within model-free Q-learning)",
+          measured=f"best: {best_tuned.label}, {np.median(best_tuned.percent):.0f} % against ε-greedy's "
+                   f"{np.median(eps.percent):.0f} %",
+          quote="**3. Hyperparameter optimization within the wrong algorithm class is wasted work.**")
+check.add("C15.3c", "(the course's) one model-free knob, the exploration schedule's length, does close the gap", "—",
+          claims.at_least("ε-greedy, 1M steps, decay scaled: median % of v*", long_eps.percent, 85.0, "≥ 85 %"),
+          setup="act 14's line-up: ε-greedy with ε decaying over 60 % of a 1M-step run, 10 seeds",
+          measured=f"{np.median(long_eps.percent):.0f} % of v*, t85 {long_eps.t85_median:,}", course_reading=True)
+plus = by_label[experiments.FULL_ARC[4].label]
+plus_v = np.concatenate([plus.max_v, evidence.load("dyna_more_seeds")["dyna_q_plus"]["max_v"]])  # act 14's 50 more seeds
+FAIL_RATE = 1 - 0.5 ** (1 / 3)  # 3 of 3 seeds succeeding is the likely outcome (chance ≥ 1/2) only below this failure rate
+check.add("C15.4", "all three Dyna-Q+ seeds reach 0.87", "3 of 3 seeds",
+          claims.at_most(f"share of {len(plus_v)} Dyna-Q+ seeds whose max_v < 0.865", stats.proportion(plus_v < 0.865),
+                         FAIL_RATE, f"≤ {FAIL_RATE:.2f} (3 of 3 seeds the likely outcome)"),
+          setup="Dyna-Q+ n = 50, κ = 1e-3, 30k steps; the line-up's 10 seeds and act 14's 50 more (from the build); "
+                "'reach 0.87' read as a max_v that rounds to 0.87 (≥ 0.865); R-MAX's sentence before it is C14.3",
+          measured=f"{np.sum(plus_v >= 0.865)} of {len(plus_v)} seeds reach 0.865",
+          quote="All three Dyna-Q+ seeds reach 0.87.")
+EDGES = mdp.n_states * mdp.n_actions
+dp_seconds = 0.87 * (1 + mdp.n_states / 833)  # value iteration's 833 sweeps in 0.87 s, and Karp's n sweeps at that rate
+check.add("C15.5", "DP solves the crawler in three seconds", "3 s",
+          claims.near("value iteration + Karp, timed at the study's own rate (s)", dp_seconds, 3.0, rel=1 / 3),
+          setup=f"operation counts, not this machine's clock: 833 sweeps of {EDGES:,} edges took the study 0.87 s, and "
+                f"Karp makes {mdp.n_states:,} more at that rate (act 11's C11.8)",
+          measured=f"{dp_seconds:.2f} s at the study's rate", note="about three seconds read as 2–4 s",
+          quote="It's a 1,872-state deterministic MDP that DP can solve in three seconds.")
+check.add("C15.6", "0.901 is the physical maximum velocity", "0.901",
+          claims.near("the largest long-run velocity of any policy, v* (Karp, exact)", v_star, 0.901, rel=0.005),
+          setup="Karp's maximum mean cycle of the crawler's 1,872 states (act 11); 0.901 is π*'s best 1000-step window",
+          measured=f"v* = {v_star:.4f}; π*'s best window {pi_star_window:.4f}",
+          note="0.901 is a 1000-step window's excess over the maximum, which is v* = 0.8935",
+          quote="It crawls fast — 0.901 distance units per step, the physical maximum we can prove")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C15.1": "partly holds", "C15.2": "does not hold"})
+check.expect({"C15.1": "partly holds", "C15.2": BY_CONSTRUCTION, "C15.2c": "does not hold", "C15.3": "holds", "C15.3c": "holds", "C15.4": "does not hold", "C15.5": "holds", "C15.6": "does not hold"})
 assert np.median(rmax.percent) > 100 and pi_star_window > v_star           # the ">100 %" is the window's generosity
 assert abs(np.median(eps.percent) - 46) < 2
 assert long_eps.t85_median > 20 * rmax.t85_median                           # the gap is sample efficiency
