@@ -248,6 +248,32 @@ exercises.check("15.1", ranked)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("15.1").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 15.2: design the experiment.** The study saw "all three seeds" succeed; act 14 turns that
+# into a failure rate and bounds it with an exact binomial interval. Before you run anything: if
+# *none* of n seeds fails, the interval of the failure rate is [0, u]. How many seeds n are needed
+# for u to fall to `rate` at the course's `confidence` (0.9, a two-sided interval)? Write
+# `seeds_needed(rate, confidence)`; it returns the fewest such seeds, an int.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def seeds_needed(rate, confidence):
+    """The fewest failure-free seeds whose exact interval bounds the failure rate by ``rate``."""
+    # BEGIN SOLUTION
+    import math
+    return math.ceil(math.log((1 - confidence) / 2) / math.log(1 - rate))
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("15.2", seeds_needed)
+# exercises.hint("15.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("15.2").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# Compare your number with the evidence of act 14: 60 seeds for R-MAX, of which a few fall short, and
+# ten seeds for most rows of the course. What does a single failure among your n seeds do to u?
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Closing
 

@@ -322,6 +322,8 @@ MISTAKES = {
     "14.2": [(_median_dropping_never, "dropped the runs"), (_median_infinite, "not infinity")],
     "15.1": [(lambda p: sorted(p, key=p.get), "upside down"), (lambda p: dict(p), "you returned a dict"),
              (lambda p: sorted(p), "alphabetically")],
+    "15.2": [(lambda r, c: int(np.ceil(np.log(1 - c) / np.log(1 - r))), "two-sided"),  # group c (issue 28)
+             (lambda r, c: int(np.ceil(3 / r)), "rule of three")],  # group c (issue 28)
     "A1.1": [(_no_slip, "you left out the slip"),
              (lambda T, R, V, s, a, p, g: (1 - p) * (R[s, a] + V[T[s, a]]) + p * (R[s, physics.SLIP_ACTION[a]]
                                                                             + V[T[s, physics.SLIP_ACTION[a]]]), "γ is missing")],
