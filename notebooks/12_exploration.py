@@ -133,6 +133,26 @@ exercises.check("12.2", count_bonus_target)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("12.2").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 12.3: predict, then observe.** UCB1 tries every untried action of a state before it repeats
+# one, and the study says it "keeps re-trying every action everywhere". Before you read on: what share of
+# the crawler's 7,488 (state, action) pairs will UCB1 (c = 1) have tried after 100,000 steps? Return your
+# prediction, a number between 0 and 1. The check runs UCB1 and explains the gap.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_share():
+    """Your prediction: the share of the 7,488 pairs UCB1 tries in 100k steps."""
+    # BEGIN SOLUTION
+    return 0.3
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("12.3", predicted_share)
+# exercises.hint("12.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("12.3").passed  # the instructor edition's prediction is within the check's tolerance
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## The three ways to explore, on the page
 #

@@ -377,6 +377,26 @@ display(Markdown(
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 13.3: predict, then observe.** Before the next cells run R-MAX with a larger R_max: with
+# R_max = 4 instead of 1 (same m = 1, K = 20 sweeps, 10,000 steps), will R-MAX know *fewer*, the *same* or
+# *more* pairs at the end, and will it reach 85 % of v\* *sooner*, *later* or *never* within the budget?
+# Return your two words; the check runs both and explains what happened.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predict_r_max_4():
+    """Your prediction for R_max = 4: (pairs known: 'fewer'/'same'/'more', crawling: 'sooner'/'later'/'never')."""
+    # BEGIN SOLUTION
+    return ("more", "never")
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("13.3", predict_r_max_4)
+# exercises.hint("13.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("13.3").passed  # the instructor edition's prediction is what the check observes
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **But that is not the R-MAX the guarantee is about.** The bound assumes R_max is at least every
 # reward the world can pay, so that an unknown pair is never worth less than it really is. The
 # tuned R_max = 1 used so far is *below* the crawler's largest one-step reward: it is a heuristic

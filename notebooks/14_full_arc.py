@@ -89,6 +89,29 @@ exercises.check("14.2", median_t85)
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("14.2").passed  # the instructor edition's solution passes its check
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 14.3: find the planted bug.** Below is Dyna-Q in eleven lines: one real step, one Q-learning
+# update from it, the step recorded in the model, then n updates on transitions replayed from the model.
+# One line is wrong: the agent still runs, and still improves a little, which is what makes the bug hard
+# to see. Return its number.
+
+# %% slideshow={"slide_type": "subslide"}
+print(exercises.act14.DYNA_SKETCH)
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def buggy_line():
+    """The number of the wrong line of the sketch."""
+    # BEGIN SOLUTION
+    return 10
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("14.3", buggy_line)
+# exercises.hint("14.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("14.3").passed  # the instructor edition's solution passes its check
+
 # %% slideshow={"slide_type": "subslide"}
 methods = experiments.FULL_ARC + (experiments.LONG_EPSILON_GREEDY,)
 runs = experiments.run_methods(mdp, methods, SEEDS, progress=True)

@@ -315,11 +315,14 @@ MISTAKES = {
              (lambda q, n, t, c: int(np.argmax(q + c * np.sqrt(np.log(t) / np.maximum(n, 1)))), "never tried must come first")],
     "12.2": [(lambda r, n, b, g, x: r + b / n + g * x, "not β/N"),
              (lambda r, n, b, g, x: r + g * (b / np.sqrt(n) + x), "outside the γ")],
+    "12.3": [(lambda: 0.95, "sweep the state space"), (lambda: 0.01, "explores more than that")],  # group c (issue 28)
     "13.1": [(lambda k, r, s, V, rm, g: r + g * V[s] if k else rm, "forever"),
              (lambda k, r, s, V, rm, g: r + g * V[s] if k else g * rm / (1 - g), "the first step pays R_max too")],
     "13.2": [(_dyna_wrong_state, "model's"), (_dyna_whole_row, "the other actions of state s changed too")],
+    "13.3": [(lambda: ("fewer", "never"), "learns more of the world"), (lambda: ("more", "sooner"), "unfinished")],  # group c
     "14.1": [(_window_start, "where the window *starts*"), (_cumulative_mean_t85, "mean of all the steps so far")],
     "14.2": [(_median_dropping_never, "dropped the runs"), (_median_infinite, "not infinity")],
+    "14.3": [(lambda: 5, "line 5 is right"), (lambda: 9, "come from the model")],  # group c (issue 28)
     "15.1": [(lambda p: sorted(p, key=p.get), "upside down"), (lambda p: dict(p), "you returned a dict"),
              (lambda p: sorted(p), "alphabetically")],
     "15.2": [(lambda r, c: int(np.ceil(np.log(1 - c) / np.log(1 - r))), "two-sided"),  # group c (issue 28)

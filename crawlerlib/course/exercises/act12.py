@@ -91,4 +91,39 @@ def count_bonus(answer):
                              f"got {answers[k]:.4f}")
 
 
-EXERCISES = (ucb1, count_bonus)
+def _tried_shares() -> tuple[float, float]:
+    """The median share of the 7,488 pairs UCB1 (c = 1) and ε-greedy try in 100k steps, on five seeds of their own."""
+    from ...agents import q_learning
+    from ...mdp import CrawlerMDP
+
+    mdp, shares = CrawlerMDP(), []
+    for kwargs in ({"exploration": "ucb", "c": 1.0}, {}):
+        runs = q_learning(mdp, budget=100_000, seeds=[1201, 1202, 1203, 1204, 1205], alpha=0.5, gamma=0.99, **kwargs)
+        shares.append(float(np.median((runs.visits > 0).mean(axis=(1, 2)))))
+    return shares[0], shares[1]
+
+
+@exercise("12.3", "predict, then observe: how much of the crawler does UCB1 explore?", signature="predicted_share()",
+          hint="UCB1 tries every untried action of a state before anything else. Does that mean it visits every *state*? "
+               "Think of where it starts, what its Q-values are in the flat region around the start, and what "
+               "√(ln t / N) does to the pairs it has tried only a few times nearby.")
+def ucb1_share(answer):
+    guess = real(call(answer), "a share of the pairs, a number between 0 and 1")
+    if not 0 <= guess <= 1:
+        raise Wrong(f"a share lies between 0 and 1 (0.5 = half of the 7,488 pairs); got {guess:g}")
+    ucb, eps = _tried_shares()
+    seen = f"UCB1 tries {ucb:.0%} of the pairs in 100k steps (ε-greedy {eps:.0%})"
+    if abs(guess - ucb) <= 0.12:
+        return True, f"{seen}: your {guess:.0%} is within 12 points. It tries every action of the states it reaches, " \
+                     "and it reaches few"
+    if guess > ucb:
+        why = ("you expected UCB1 to sweep the state space, as 'an untried action first' suggests; but it never gets far: "
+               "near the start every Q is about 0, so the bonus decides, and it keeps returning to the least-tried pairs "
+               "nearby, whose bonus ln t keeps alive" if guess >= 0.8 else
+               "it explores less than that: the bonus keeps it among the states near the start")
+    else:
+        why = "it explores more than that: every state it reaches has all four actions tried before any is repeated"
+    return False, f"{seen}; you predicted {guess:.0%}: {why}"
+
+
+EXERCISES = (ucb1, count_bonus, ucb1_share)

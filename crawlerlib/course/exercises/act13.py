@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .act03 import judge_table_update
-from .base import call, close, exercise, matching, real
+from .base import Wrong, call, choice, close, exercise, matching, real
 
 
 @exercise("13.1", "R-MAX's optimistic value of a pair", signature="optimistic_q(known, r_hat, s_next, V, r_max, gamma)",
@@ -68,4 +68,53 @@ def dyna_step(answer):
     return True, "a planning update is a Q-learning update on a transition replayed from the model"
 
 
-EXERCISES = (optimistic_q, dyna_step)
+def _r_max_outcomes() -> dict:
+    """Median pairs known after 10k steps and median t85 (None: most seeds never) of R-MAX at R_max = 1 and 4."""
+    from ...agents import r_max
+    from ...mdp import CrawlerMDP
+    from ...metrics import steps_to_fraction
+    from ...planning import max_mean_cycle
+
+    mdp = CrawlerMDP()
+    v_star = max_mean_cycle(mdp)
+    out = {"gait": v_star / (1 - 0.99)}
+    for value in (1.0, 4.0):
+        runs = r_max(mdp, 10_000, seeds=[1301, 1302, 1303], r_max=value)
+        t85 = sorted(np.inf if t is None else t for t in steps_to_fraction(runs.rewards, v_star))[1]
+        out[value] = (float(np.median(runs.model["known"].sum(axis=(1, 2)))), None if t85 == np.inf else int(t85))
+    return out
+
+
+@exercise("13.3", "predict, then observe: R-MAX with more optimism", signature="predict_r_max_4()",
+          hint="With R_max = 4 an unknown pair is worth 4/(1 − γ) = 400, against about 89 for the optimal gait. How long "
+               "does an unknown pair stay more attractive than everything the agent knows? And what must R-MAX do "
+               "before it trusts a plan?")
+def more_optimism(answer):
+    got = call(answer)
+    if not isinstance(got, (tuple, list)) or len(got) != 2:
+        raise Wrong("return two words: (how many pairs it knows, when it starts crawling), e.g. ('fewer', 'sooner')")
+    known = choice(got[0], ("fewer", "same", "more"), "for the pairs known, one of")
+    crawl = choice(got[1], ("sooner", "later", "never"), "for when it crawls, one of")
+    out = _r_max_outcomes()
+    (k1, t1), (k4, t4) = out[1.0], out[4.0]
+    truth_known = "more" if k4 > 1.1 * k1 else "fewer" if k4 < 0.9 * k1 else "same"
+    truth_crawl = "never" if t4 is None else "sooner" if t1 is not None and t4 < t1 else "later"
+    def when(t):
+        return "never within the budget" if t is None else f"after {t:,} steps"
+
+    seen = (f"R_max = 4 knows {k4:,.0f} pairs after 10,000 steps (R_max = 1: {k1:,.0f}) and reaches 85 % of v* "
+            f"{when(t4)} (R_max = 1: {when(t1)})")
+    worth, gait = 4.0 / (1 - 0.99), out["gait"]
+    if (known, crawl) == (truth_known, truth_crawl):
+        return True, seen + ": optimism that outbids the gait sends R-MAX to try almost everything before it plans"
+    why = []
+    if known != truth_known:
+        why.append(f"every unknown pair is worth {worth:.0f} to it, far more than the gait's {gait:.0f}, so it goes on "
+                   "discovering pairs: it learns more of the world, not less")
+    if crawl != truth_crawl:
+        why.append(f"it does learn a good model, but its values start at {worth:.0f} and each discovery's 20 sweeps shrink "
+                   "them by at most a factor γ each: the plan is unfinished when the budget ends (act 14 checks this)")
+    return False, seen + "; you predicted (" + f"{known!r}, {crawl!r}): " + "; ".join(why)
+
+
+EXERCISES = (optimistic_q, dyna_step, more_optimism)

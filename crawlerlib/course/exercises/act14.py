@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ... import metrics
-from .base import NOT_YET, Wrong, call, close, exercise, matching, number_or_none, show, whole_or_none
+from .base import NOT_YET, Wrong, call, close, exercise, matching, number_or_none, show, whole, whole_or_none
 
 
 def _first(means, level, offset):
@@ -89,4 +89,45 @@ def median_t85(answer):
     return False, likely or f"for {cases[k]}: expected {truth[k]}, got {show(answers[k]) if answers[k] is not None else None}"
 
 
-EXERCISES = (t85, median_t85)
+#: the planted-bug sketch of exercise 14.3, as the notebook shows it (line numbers are the check's)
+DYNA_SKETCH = """\
+ 1  Q, model, s = np.zeros((n_states, 4)), {}, start
+ 2  for t in range(budget):
+ 3      a = epsilon_greedy(Q[s], epsilon(t))
+ 4      s2, r = T[s, a], R[s, a]                                   # one real step
+ 5      Q[s, a] += alpha * (r + gamma * Q[s2].max() - Q[s, a])      # learn from it
+ 6      model[s, a] = (s2, r)                                      # remember it
+ 7      for _ in range(n):                                         # n imagined steps
+ 8          ps, pa = pairs_seen[randint(len(pairs_seen))]
+ 9          ps2, pr = model[ps, pa]
+10          Q[ps, pa] += alpha * (pr + gamma * Q[s2].max() - Q[ps, pa])
+11      s = s2"""
+
+_NOT_THE_BUG = {
+    1: "starting from Q = 0 and an empty model is Dyna's start",
+    2: "the loop runs once per real step: the budget counts real steps",
+    3: "acting ε-greedily on Q is Dyna-Q's behaviour policy (the study's recipe)",
+    4: "this is the one real transition of the step",
+    5: "the real step's Q-learning update is right: target r + γ max Q(s2)",
+    6: "recording the real transition after learning from it is fine: m = 1 on a deterministic crawler",
+    7: "n planning updates per real step is what n counts",
+    8: "planning replays pairs it has *seen*: the model knows nothing of the others",
+    9: "the imagined next state and reward come from the model, for the replayed pair",
+    11: "moving to the real next state is right",
+}
+
+
+@exercise("14.3", "find the planted bug in a Dyna-Q sketch", signature="buggy_line()",
+          hint="Read each update as 'the value of a pair moves toward what that pair leads to'. In the planning loop, "
+               "which pair is being updated, and which next state does its target use?")
+def planted_bug(answer):
+    line = whole(call(answer), "a line number of the sketch, an int")
+    if line == 10:
+        return True, ("line 10 bootstraps the imagined pair from the *real* step's next state s2; it must use the model's "
+                      "ps2. With the bug, every replayed pair learns the value of wherever the agent happens to be")
+    if line in _NOT_THE_BUG:
+        return False, f"line {line} is right: {_NOT_THE_BUG[line]}. Look again at the planning loop's update"
+    return False, f"the sketch has lines 1–11; got {line}"
+
+
+EXERCISES = (t85, median_t85, planted_bug)
