@@ -23,6 +23,11 @@
 # reward. A problem like that is solved exactly by dynamic programming, and its best possible
 # speed is given by a graph algorithm from 1978.
 #
+# **New words in this act.**
+# * *Bellman residual*: the largest change of V in one sweep of value iteration; it stops when this is small.
+# * *limit cycle*: the loop of states a fixed policy of a deterministic MDP ends in, and repeats forever.
+# * *maximum mean cycle*: the cycle of the transition graph with the best average reward per step, v\*.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -82,6 +87,11 @@ display(Markdown(
 # walk, as the study did, and on the true tables.
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Why it works.** After k sweeps from V = 0, V(s) is the best discounted reward that k steps from s can
+# collect: each sweep looks one step further ahead. Steps beyond k are worth at most γ^k of the rest, so
+# the values settle, and the residual shrinks by a factor γ per sweep. Nothing here needs samples: the
+# tables say where every action leads.
+#
 # **Value iteration, on the page.** The whole algorithm is a few lines of NumPy: `R + γ V[T]` backs
 # up every (state, action) pair at once, and the maximum over actions is the new V. You write it
 # (exercise 11.1); it is then run on CS188's `CrawlerMDP(9, 13)` and compared with the library.
@@ -142,6 +152,25 @@ else:
 assert vi_agrees
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 11.3: predict, then observe.** You have just seen how many sweeps value iteration needs at a
+# tolerance of 10⁻⁸. How many will it need at 10⁻¹⁰, a hundred times finer? Work it out from "why it
+# works" above before running anything, and return the number. The check runs it.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_sweeps_1e10():
+    """Your prediction: value iteration's sweeps on the crawler at γ = 0.99 and tolerance 1e-10."""
+    # BEGIN SOLUTION
+    return 1851 + 2 * 229  # two more factors of 10, each γ^k = 1/10: k = 229 sweeps
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("11.3", predicted_sweeps_1e10)
+# exercises.hint("11.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("11.3").passed  # the instructor edition's prediction is within the check's tolerance
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # The study reports 833 iterations. The count depends only on γ, on the size of the rewards, and
 # on the tolerance. The residual shrinks by a factor γ per sweep, so each factor of 10 in the
 # tolerance costs about ln 10 / −ln γ sweeps. The study did not state its tolerance, so we scan it
@@ -180,6 +209,12 @@ display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**;
 # D_{k−1}(u) + r(u → v), and with n states the maximum mean cycle is
 #
 # $$v^* = \max_v \; \min_{0 \le k < n} \frac{D_n(v) - D_k(v)}{n - k} .$$
+#
+# **Why it works.** A walk of n steps through n states must visit some state twice, so it is a path with
+# at least one cycle in it. D_n(v) − D_k(v) is what the last n − k steps of the best n-step walk into v can
+# add beyond the best k-step walk; divided by n − k it is an average reward per step. The minimum over k
+# takes the least favourable split, which leaves only the part a cycle can sustain, and the maximum over v
+# picks the best cycle. No discount is involved: it is the long-run velocity itself.
 #
 # You write it (exercise 11.2), and it is checked against the library.
 
@@ -249,11 +284,13 @@ for k, (s, a, r) in enumerate(zip(cycle.states, cycle.actions, cycle.rewards)):
 display(Markdown("\n".join(rows)))
 arm_rows = sorted({int(mdp.decode(s)[0]) for s in cycle.states})
 hand_span = [int(mdp.decode(s)[1]) for s in cycle.states]
+pulls = cycle.rewards[cycle.rewards >= 0.5 * cycle.rewards.max()]  # the strokes along the ground
 display(Markdown(
     f"The gait uses arm buckets {arm_rows} and hand buckets {min(hand_span)}–{max(hand_span)}, out of "
     f"0–{mdp.n_arm - 1} and 0–{mdp.n_hand - 1}. It is a rowing stroke: the hand swings up through the air with "
     f"the arm raised (Δx = 0), the arm drops to plant the hand, and the hand pulls down along the ground, "
-    f"each step paying {cycle.rewards[cycle.rewards > 1e-9].min():.2f}–{cycle.rewards.max():.2f} units."
+    f"each of its {len(pulls)} pulling steps paying {pulls.min():.2f}–{pulls.max():.2f} units; the other "
+    f"{len(cycle) - len(pulls)} steps move the body by at most {np.abs(cycle.rewards[cycle.rewards < 0.5 * cycle.rewards.max()]).max():.0e}."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}

@@ -76,3 +76,12 @@ def test_13_3_prediction_is_graded_against_the_runs():
     assert not wrong.passed and "learns more of the world" in wrong.message
     assert "one of" in exercises.check("13.3", lambda: ("lots", "never")).message
     assert not exercises.check("13.3", lambda: None).passed
+
+
+def test_11_3_prediction_is_graded_against_value_iteration():
+    from crawlerlib import CrawlerMDP, planning
+
+    at_10 = planning.value_iteration(CrawlerMDP(), gamma=0.99, tol=1e-10).iterations
+    assert exercises.check("11.3", lambda: at_10).passed
+    assert "not in proportion" in exercises.check("11.3", lambda: 185_100).message
+    assert not exercises.check("11.3", lambda: "many").passed

@@ -97,4 +97,28 @@ def karp(answer):
     return True, "Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 4 random graphs"
 
 
-EXERCISES = (value_iteration, karp)
+@exercise("11.3", "predict, then observe: value iteration at a tolerance 100 times finer",
+          signature="predicted_sweeps_1e10()",
+          hint="The Bellman residual shrinks by a factor γ = 0.99 in every sweep. How many sweeps does it take to shrink "
+               "by a factor 10? A tolerance 100 times finer needs that twice, on top of the count at 10⁻⁸.")
+def finer_tolerance(answer):
+    guess = real(call(answer), "a number of sweeps")
+    mdp = CrawlerMDP()
+    at_8, at_10 = (planning.value_iteration(mdp, gamma=0.99, tol=tol).iterations for tol in (1e-8, 1e-10))
+    seen = f"value iteration needs {at_10:,} sweeps at 10⁻¹⁰ ({at_8:,} at 10⁻⁸)"
+    if abs(guess - at_10) <= 0.02 * at_10:
+        return True, f"{seen}: your {guess:,.0f} is within 2 %. The count grows with log(1/tol), about " \
+                     f"{(at_10 - at_8) / 2:.0f} sweeps per factor of 10"
+    if abs(guess - at_8) <= 0.02 * at_8:
+        why = "a finer tolerance costs more sweeps: the residual must shrink 100 times more"
+    elif abs(guess - (at_8 + 200)) <= 0.02 * at_10:
+        why = ("1/(1 − γ) = 100 sweeps is the horizon, not the cost of a factor 10: solve γ^k = 1/10 for k, the "
+               "residual shrinking by γ per sweep")
+    elif guess >= 10 * at_8:
+        why = "the count grows with the logarithm of 1/tol, not in proportion to it: each sweep divides the residual by 1/γ"
+    else:
+        why = "each factor of 10 costs the same number of sweeps: how many factors of γ make 1/10?"
+    return False, f"{seen}; you predicted {guess:,.0f}: {why}"
+
+
+EXERCISES = (value_iteration, karp, finer_tolerance)
