@@ -249,7 +249,23 @@ display(Markdown(
 # does not reproduce the study's 0.475. At 500k the same split appears as for ε-greedy: the bonus
 # alone does not unlock the optimum, a long enough exploration schedule does.
 #
-# **UCB1** never gets going, at either budget. Why? Look at where it spends its steps.
+# **UCB1** never gets going, at either budget. Why? Look at where it spends its steps (after a word on
+# the count bonus's greedy_v).
+
+# %% slideshow={"slide_type": "subslide"}
+count_loop = planning.limit_cycle(mdp, runs["count 100k"].Q[0].argmax(axis=1))
+display(Markdown(
+    f"The count bonus's final greedy policies crawl at a median greedy_v of **{np.median(greedy_v['count 100k']):.3f}**, "
+    f"though its runs peaked at {np.median(max_v['count 100k']):.3f}. Its Q-table learned the reward *plus* the bonus, "
+    f"and the bonus is largest on the pairs tried least. Greedy on that table, with no ε to shake it loose, the first "
+    f"seed's policy (ties to the first action) ends in a {len(count_loop)}-step loop that moves the body "
+    f"{count_loop.mean_reward:.3f} per step. The bonus was meant for exploring; left in the values, it steers the "
+    f"greedy policy. With the schedule scaled to 500k steps the bonus fades as every pair is tried often, and greedy_v "
+    f"is {np.median(greedy_v['count 500k, decay scaled']):.3f} (v\\* = {v_star:.3f})."
+))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# Now UCB1: where does it spend its steps?
 
 # %% slideshow={"slide_type": "subslide"}
 def visit_profile(name):

@@ -282,8 +282,9 @@ assert dyna_same and rmax_same and ps_gap < 1e-3  # with the solutions of 13.1 a
 # γ^k · R_max > v\*, that is k < ln(v\*/R_max)/ln γ:
 
 # %% slideshow={"slide_type": "subslide"}
-v_max = 1.0 / (1 - GAMMA)
-horizon = np.log(v_star / 1.0) / np.log(GAMMA)
+R_MAX, M = 1.0, 1  # the tuned R-MAX of this act and act 14: R_max = 1, a pair known after m = 1 visit
+v_max = R_MAX / (1 - GAMMA)
+horizon = np.log(v_star / R_MAX) / np.log(GAMMA)
 display(Markdown(
     f"V_max = {v_max:.0f}; the optimal crawl is worth {v_star / (1 - GAMMA):.1f}; optimism pulls the agent towards "
     f"unknown pairs at most **{horizon:.1f} steps** away once it knows how to crawl optimally. With R_max = 1 the agent "
@@ -355,17 +356,19 @@ display(Markdown(
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. The PAC claim
 #
-# R-MAX comes with a guarantee. With high probability, all but a polynomial number of its steps are
-# ε-optimal, polynomial in |S|, |A|, 1/ε and 1/(1 − γ). The study turns this into "on our MDP,
+# R-MAX comes with a guarantee, of the kind called PAC-MDP (*probably approximately correct*: with
+# probability at least 1 − δ, the agent is within ε of optimal on all but a bounded number of steps).
+# With high probability, all but a polynomial number of its steps are ε-optimal, polynomial in |S|, |A|, 1/ε and 1/(1 − γ). The study turns this into "on our MDP,
 # polynomial means fewer than ten thousand real steps". The guarantee says no such thing. Its
 # simplest ingredient alone already allows far more: every pair may have to become known (|S|·|A|·m
 # discoveries), each within an ε-horizon of $H = \ln\big(R_{max} / (\epsilon(1-\gamma))\big) / (1-\gamma)$ steps,
-# with ε the allowed shortfall per step (here 15 % of v\*, the course's t85 criterion).
+# with ε the allowed shortfall per step (here 15 % of v\*, the course's t85 criterion). This ε is the
+# guarantee's accuracy, not ε-greedy's exploration rate: R-MAX has no exploration rate at all.
 
 # %% slideshow={"slide_type": "subslide"}
 epsilon = 0.15 * v_star                      # allowed shortfall per step: "within 85 % of optimal"
-H = np.log(1.0 / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
-discovery_bound = mdp.n_states * 4 * 1 * H
+H = np.log(R_MAX / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
+discovery_bound = mdp.n_states * mdp.n_actions * M * H
 population = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
 t85_all = metrics.steps_to_fraction(population.rewards, v_star)
 reached = [t for t in t85_all if t is not None]
@@ -406,7 +409,7 @@ assert exercises.last("13.3").passed  # the instructor edition's prediction is w
 # %% slideshow={"slide_type": "subslide"}
 r_top = float(np.max(mdp.R))
 H_guaranteed = np.log(r_top / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
-bound_guaranteed = mdp.n_states * 4 * 1 * H_guaranteed
+bound_guaranteed = mdp.n_states * mdp.n_actions * M * H_guaranteed
 guaranteed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=r_top, m=1, sweeps=20, gamma=GAMMA)
 t85_guaranteed = metrics.steps_to_fraction(guaranteed.rewards, v_star)
 reached_guaranteed = [t for t in t85_guaranteed if t is not None]
