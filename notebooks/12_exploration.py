@@ -20,6 +20,11 @@
 # the optimal cycle, and smarter exploration only partly helps. It tries three things: more time,
 # a count bonus, and UCB1.
 #
+# **New words in this act.**
+# * *count bonus*: an extra reward β/√N(s, a) for a pair tried N times, so rarely tried pairs look better than they are.
+# * *UCB1*: choose the action with the best estimate plus an uncertainty term c·√(ln t / N(s, a)); untried actions first.
+# * *regret*: what the actions chosen cost against always taking the best one, summed over time (section 4).
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #

@@ -20,6 +20,12 @@
 # forgets it. The crawler is small and deterministic, so there is an obvious alternative: *remember*
 # every transition, and plan with what you remember.
 #
+# **New words in this act.**
+# * *model-based*: an agent that records what each (s, a) did and plans on that record, not only on Q.
+# * *Dyna*: Q-learning plus n imagined updates per real step, on transitions replayed from the model.
+# * *R-MAX*: plan as if every unknown pair paid R_max forever; a pair is known after m visits.
+# * *PAC-MDP*: a guarantee that, with high probability, all but a bounded number of steps are near-optimal.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #

@@ -20,6 +20,11 @@
 # 30,000, and R-MAX at 10,000. All the tabular learners share the recipe act 9 finds best (α = 0.5, γ = 0.99,
 # ε from 1 to 0.05 over 60 % of the run); R-MAX has no ε.
 #
+# **New words in this act.**
+# * *prioritized sweeping*: Dyna whose planning updates go first to the pairs whose values would change most.
+# * *Dyna-Q+*: Dyna-Q with a bonus κ√τ for a pair left untried for τ steps.
+# * *bimodal*: seeds that fall into two groups (crawling and stalled), so a median of few seeds lands in either.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #

@@ -20,6 +20,10 @@
 # are measured in their acts). It then gathers every claim check of every act into one table,
 # regenerated each time the course is built.
 #
+# **New words in this act.**
+# * *the ladder*: the line-up of act 14 ordered by % of v*, model-free at the bottom, model-based at the top.
+# * *failure rate*: the share of seeds on which an agent falls short; a few seeds bound it only loosely (exercise 15.2).
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -114,7 +118,7 @@ display(Markdown(f"""
 5. **Reproducibility comes from the right inductive bias, not from luck.** The study saw all three of its R-MAX seeds
    reach 0.901 and all three Dyna-Q+ seeds reach 0.87. Re-measured on more seeds: R-MAX peaks at or above 0.897 on
    {np.sum(rmax.max_v >= 0.995 * 0.901)} of {len(SEEDS)} seeds (act 14 finds the rare miss over 60), while Dyna-Q+ reaches
-   0.87 on only {np.sum(by_label[experiments.FULL_ARC[4].label].max_v >= 0.87)} of {len(SEEDS)}: the model-based agents
+   0.87 (a peak of at least 0.865) on only {np.sum(by_label[experiments.FULL_ARC[4].label].max_v >= 0.865)} of {len(SEEDS)} (C15.4 counts 60): the model-based agents
    are *bimodal*, which three seeds could not show. The right algorithm makes success likely; only many seeds show how likely.
 6. **Old papers still solve problems.** Karp (1978), Sutton (1990), Moore & Atkeson (1993), Brafman & Tennenholtz (2002):
    every exact answer and every efficient agent in this course comes from them.

@@ -22,6 +22,10 @@
 # the class sees a leaderboard.** The target is the study's own best: R-MAX, at a median of 7,595
 # steps to 85 % of v\*.
 #
+# **New words in this act.**
+# * *public and held-out split*: the seeds an entry is tuned on, and fresh seeds it is scored on once.
+# * *harness*: the code that runs each entry in its own process, with limits, and scores its t85.
+#
 # *Words used below without explanation (MDP, γ, V and Q, v\*, max_v, % of v\*, t85, greedy_v,
 # median and bootstrap interval) are defined in act 2, its glossary last.*
 #
