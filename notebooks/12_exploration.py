@@ -399,11 +399,16 @@ check.add("C12.1c", "(the course's) more time with the ε schedule stretched to 
           measured=f"{eps_100k:.3f} (100k) / {eps_1m_scaled:.3f} (1M, decay scaled)",
           note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*",
           course_reading=True)
-count_100k, count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 100k", "count 500k, decay of the 100k run", "count 500k, decay scaled"))
+# the count bonus at 100k has a long upper tail (one seed in ten near 0.47): 30 more seeds for the rows that read its median
+count_more = agents.q_learning(mdp, seeds=seeds(30, start=100), **RECIPE, **conditions["count 100k"])
+count_v = np.concatenate([max_v["count 100k"], metrics.max_velocity(count_more.rewards)])
+count_100k_fixed10 = np.median(max_v["count 100k"])
+count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 500k, decay of the 100k run", "count 500k, decay scaled"))
+count_100k = np.median(count_v)
 check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
-          [claims.near("100k", max_v["count 100k"], 0.475, rel=0.05),
+          [claims.near(f"100k ({len(count_v)} seeds)", count_v, 0.475, rel=0.05),
            claims.near("500k with the 100k run's decay", max_v["count 500k, decay of the 100k run"], 0.486, rel=0.05)],
-          setup=SETUP + "; bonus β/√N(s, a) with β = 0.5",
+          setup=SETUP + "; bonus β/√N(s, a) with β = 0.5; at 100k on 40 seeds (the 10 above and 30 more)",
           measured=f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
           note=f"no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
                "what helps at 500k is the longer schedule, not the bonus",
@@ -422,10 +427,10 @@ check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050",
           quote="UCB1 c = 1.0 @ 100 k: 0.050, 6 %; UCB1 c = 1.0 @ 500 k: 0.050, 6 % (the study's table)")
 check.add("C12.4", "the count bonus beats ε-greedy: 46 % → 54 %", "+0.064 (0.411 → 0.475)",
           claims.at_least("count bonus − ε-greedy at 100k (medians)",
-                          stats.bootstrap_groups([max_v["count 100k"], max_v["ε-greedy 100k"]],
+                          stats.bootstrap_groups([count_v, max_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.032,
                           "≥ 0.032 (a real improvement: half the study's +0.064)"),
-          setup=SETUP + "; both at 100k steps, the same seeds; β = 0.5",
+          setup=SETUP + "; both at 100k steps; β = 0.5; the count bonus on 40 seeds (the 10 above and 30 more)",
           measured=f"{count_100k:.3f} − {eps_100k:.3f} = {count_100k - eps_100k:+.3f}",
           quote="**Count-based exploration helps.** … Result: 46 % → 54 %. A real improvement.")
 tried = {name: (runs[name].visits > 0).mean(axis=(1, 2)) for name in ("UCB1 100k", "ε-greedy 100k")}
@@ -446,7 +451,7 @@ assert eps_1m_scaled > 0.95 * v_star                                        # ..
 assert np.sum(np.isclose(greedy_v[scaled], v_star)) >= 8                    # the learned greedy policy is optimal
 assert np.median(greedy_v["ε-greedy 100k"]) < 0.6 * v_star                  # at 100k, the learned gait is a slow one
 check.expect({"C12.1": "holds", "C12.1c": "holds", "C12.2": "does not hold", "C12.3": "holds", "C12.4": "does not hold", "C12.5": "does not hold"})
-assert abs(count_100k - eps_100k) < 0.05 and count_500k > 0.95 * v_star
+assert abs(count_100k - eps_100k) < 0.05 and abs(count_100k_fixed10 - eps_100k) < 0.05 and count_500k > 0.95 * v_star
 assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
 assert same_start
 assert np.array_equal(runs["UCB1 500k"].rewards[:, :100_000], runs["UCB1 100k"].rewards)  # what the evidence relies on

@@ -139,12 +139,16 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=15, title="Synthesis")
+# the count bonus at 100k has a long upper tail: 30 more seeds for the rows that read its median (C15.1, C15.3)
+count_more = experiments.FULL_ARC[1].run(mdp, seeds(30, start=100))
+count_pct = np.concatenate([count.percent, metrics.percent_of_optimum(metrics.max_velocity(count_more.rewards), v_star)])
+percents = {eps.label: eps.percent, count.label: count_pct, dyna.label: dyna.percent, rmax.label: rmax.percent}
 reported = [46, 53, 97, 101]
 check.add("C15.1", "the ladder 46 % → 53 % → 97 % → 101 %", "46 / 53 / 97 / 101 %",
-          [claims.near(f"{s.label}: % of v*", s.percent, r, tol=3) for s, r in zip((eps, count, dyna, rmax), reported)],
-          setup="act 14's line-up (crawlerlib.experiments), 10 seeds, median max_v as % of v* with a 90 % bootstrap "
-                "interval; the study's rungs read as within ±3 points",
-          measured=" / ".join(f"{np.median(s.percent):.0f}" for s in (eps, count, dyna, rmax)) + " %",
+          [claims.near(f"{s.label}: % of v*", percents[s.label], r, tol=3) for s, r in zip((eps, count, dyna, rmax), reported)],
+          setup="act 14's line-up (crawlerlib.experiments), 10 seeds (the count bonus 40: 30 more run here), median max_v "
+                "as % of v* with a 90 % bootstrap interval; the study's rungs read as within ±3 points",
+          measured=" / ".join(f"{np.median(percents[s.label]):.0f}" for s in (eps, count, dyna, rmax)) + " %",
           note="Dyna-Q is bimodal over 10 seeds",
           quote="the bar chart for max_v looks like a ladder. ε-greedy at 46 %. Count-based at 53 %. … Then a "
                 "30-percentage-point cliff up to Dyna-Q at 97 %. Dyna-Q+ at 97 %. R-MAX at 101 %.")
@@ -169,15 +173,17 @@ check.add("C15.2c", "(the course's) R-MAX needs no exploration hyperparameter: R
           measured=f"R_max = 1: median {np.median(rmax.max_v):.3f}; R_max = 4: median {rmax_high:.3f}",
           note="no ε and no schedule, but R_max (with the planning effort K) is an exploration knob (act 14)",
           course_reading=True)
-model_free_100k = [eps, count, by_label[experiments.FULL_ARC[2].label]]  # ε-greedy, count bonus, UCB1 at 100k
-best_tuned = max(model_free_100k, key=lambda s: np.median(s.percent))
+ucb_s = by_label[experiments.FULL_ARC[2].label]
+percents[ucb_s.label] = ucb_s.percent
+model_free_100k = [eps, count, ucb_s]  # ε-greedy, count bonus, UCB1 at 100k
+best_tuned = max(model_free_100k, key=lambda s: np.median(percents[s.label]))
 check.add("C15.3", "tuning within the model-free class does not close the gap", "wasted work",
           claims.at_most("best exploration variant − ε-greedy at 100k, median % of v*",
-                         stats.bootstrap_groups([best_tuned.percent, eps.percent], lambda a, b: np.median(a) - np.median(b)),
+                         stats.bootstrap_groups([percents[best_tuned.label], eps.percent], lambda a, b: np.median(a) - np.median(b)),
                          5.0, "≤ 5 points (the tuning gains nothing that matters)"),
-          setup="act 14's line-up at 100k steps, 10 seeds: ε-greedy, the count bonus and UCB1 (the study's exploration "
+          setup="act 14's line-up at 100k steps, 10 seeds (the count bonus 40): ε-greedy, the count bonus and UCB1 (the study's exploration "
                 "tuning within model-free Q-learning)",
-          measured=f"best: {best_tuned.label}, {np.median(best_tuned.percent):.0f} % against ε-greedy's "
+          measured=f"best: {best_tuned.label}, {np.median(percents[best_tuned.label]):.0f} % against ε-greedy's "
                    f"{np.median(eps.percent):.0f} %",
           quote="**3. Hyperparameter optimization within the wrong algorithm class is wasted work.**")
 check.add("C15.3c", "(the course's) one model-free knob, the exploration schedule's length, does close the gap", "—",
