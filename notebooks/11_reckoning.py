@@ -23,6 +23,11 @@
 # reward. A problem like that is solved exactly by dynamic programming, and its best possible
 # speed is given by a graph algorithm from 1978.
 #
+# **New words in this act.**
+# * *Bellman residual*: the largest change of V in one sweep of value iteration; it stops when this is small.
+# * *limit cycle*: the loop of states a fixed policy of a deterministic MDP ends in, and repeats forever.
+# * *maximum mean cycle*: the cycle of the transition graph with the best average reward per step, v\*.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -37,6 +42,7 @@
 
 # %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
+import math
 import time
 
 import matplotlib.pyplot as plt
@@ -81,6 +87,11 @@ display(Markdown(
 # walk, as the study did, and on the true tables.
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Why it works.** After k sweeps from V = 0, V(s) is the best discounted reward that k steps from s can
+# collect: each sweep looks one step further ahead. Steps beyond k are worth at most γ^k of the rest, so
+# the values settle, and the residual shrinks by a factor γ per sweep. Nothing here needs samples: the
+# tables say where every action leads.
+#
 # **Value iteration, on the page.** The whole algorithm is a few lines of NumPy: `R + γ V[T]` backs
 # up every (state, action) pair at once, and the maximum over actions is the new V. You write it
 # (exercise 11.1); it is then run on CS188's `CrawlerMDP(9, 13)` and compared with the library.
@@ -141,6 +152,25 @@ else:
 assert vi_agrees
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 11.3: predict, then observe.** You have just seen how many sweeps value iteration needs at a
+# tolerance of 10⁻⁸. How many will it need at 10⁻¹⁰, a hundred times finer? Work it out from "why it
+# works" above before running anything, and return the number. The check runs it.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_sweeps_1e10():
+    """Your prediction: value iteration's sweeps on the crawler at γ = 0.99 and tolerance 1e-10."""
+    # BEGIN SOLUTION
+    return 1851 + 2 * 229  # two more factors of 10, each γ^k = 1/10: k = 229 sweeps
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("11.3", predicted_sweeps_1e10)
+# exercises.hint("11.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("11.3").passed  # the instructor edition's prediction is within the check's tolerance
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # The study reports 833 iterations. The count depends only on γ, on the size of the rewards, and
 # on the tolerance. The residual shrinks by a factor γ per sweep, so each factor of 10 in the
 # tolerance costs about ln 10 / −ln γ sweeps. The study did not state its tolerance, so we scan it
@@ -157,8 +187,10 @@ ax.invert_xaxis()
 ax.set(xlabel="tolerance on the Bellman residual", ylabel="sweeps to converge", title="Value iteration's work is set by the stopping rule")
 ax.legend()
 plt.show()
-per_decade = np.log(10) / -np.log(GAMMA)
-measured_per_decade = -np.polyfit(np.log10(tolerances[6:]), sweeps[6:], 1)[0]
+per_decade = math.log(10) / -math.log(GAMMA)
+decades, counts = [-6 / 12 * k - 4 for k in range(13)], [float(n) for n in sweeps[6:]]  # log10 tol 1e-4 … 1e-10
+mean_x, mean_y = sum(decades) / 13, sum(counts) / 13          # least-squares slope, by hand (no BLAS in a verdict)
+measured_per_decade = -sum((x - mean_x) * (y - mean_y) for x, y in zip(decades, counts)) / sum((x - mean_x) ** 2 for x in decades)
 display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**; at 10⁻⁸ it is {vi.iterations}. Each factor "
                  f"of 10 in the tolerance costs ln 10 / −ln γ = **{per_decade:.0f}** sweeps by the argument above; the scan "
                  f"measures {measured_per_decade:.0f}."))
@@ -177,6 +209,12 @@ display(Markdown(f"833 sweeps corresponds to a tolerance near **{tol_833:.0e}**;
 # D_{k−1}(u) + r(u → v), and with n states the maximum mean cycle is
 #
 # $$v^* = \max_v \; \min_{0 \le k < n} \frac{D_n(v) - D_k(v)}{n - k} .$$
+#
+# **Why it works.** A walk of n steps through n states must visit some state twice, so it is a path with
+# at least one cycle in it. D_n(v) − D_k(v) is what the last n − k steps of the best n-step walk into v can
+# add beyond the best k-step walk; divided by n − k it is an average reward per step. The minimum over k
+# takes the least favourable split, which leaves only the part a cycle can sustain, and the maximum over v
+# picks the best cycle. No discount is involved: it is the long-run velocity itself.
 #
 # You write it (exercise 11.2), and it is checked against the library.
 
@@ -246,11 +284,13 @@ for k, (s, a, r) in enumerate(zip(cycle.states, cycle.actions, cycle.rewards)):
 display(Markdown("\n".join(rows)))
 arm_rows = sorted({int(mdp.decode(s)[0]) for s in cycle.states})
 hand_span = [int(mdp.decode(s)[1]) for s in cycle.states]
+pulls = cycle.rewards[cycle.rewards >= 0.5 * cycle.rewards.max()]  # the strokes along the ground
 display(Markdown(
     f"The gait uses arm buckets {arm_rows} and hand buckets {min(hand_span)}–{max(hand_span)}, out of "
     f"0–{mdp.n_arm - 1} and 0–{mdp.n_hand - 1}. It is a rowing stroke: the hand swings up through the air with "
     f"the arm raised (Δx = 0), the arm drops to plant the hand, and the hand pulls down along the ground, "
-    f"each step paying {cycle.rewards[cycle.rewards > 1e-9].min():.2f}–{cycle.rewards.max():.2f} units."
+    f"each of its {len(pulls)} pulling steps paying {pulls.min():.2f}–{pulls.max():.2f} units; the other "
+    f"{len(cycle) - len(pulls)} steps move the body by at most {np.abs(cycle.rewards[cycle.rewards < 0.5 * cycle.rewards.max()]).max():.0e}."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -369,19 +409,26 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=11, title="The reckoning")
+Q_DET = ("across 500,000 random steps, every (state, action) pair we observed transitioned to *exactly* the same next "
+         "state every time, with identical reward. Determinism = 1.000.")
 check.by_construction("C11.1", "determinism over 500k random steps", "1.000",
                       f"{probe.deterministic_fraction:.3f} ({probe.pairs_repeated:,} repeated pairs, "
                       f"{probe.table_mismatches} table mismatches)",
                       holds=probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0,
-                      setup="500,000 uniformly random steps from the start; the crawler's tables are deterministic")
-check.add("C11.2", "value iteration: 833 iterations, 0.87 s", "833 it., 0.87 s",
-          claims.near("iterations, over the tolerances 1e-1 … 1e-10", (vi.iterations, sweeps.min(), sweeps.max()), 833,
-                      rel=0.1),
-          setup=f"γ = {GAMMA}, synchronous sweeps from V = 0; the study states no tolerance, so the count is measured over "
-                "a range of them (the course's 1e-8 as the estimate)",
-          # no timing in the registry: it changes from run to run, and the README's copy of this table is checked
-          measured=f"{vi.iterations} it. at tol 1e-8; 833 ⇔ tol ≈ {tol_833:.0e}",
-          note="the count is set by the unstated tolerance; the time is the implementation's and the machine's")
+                      setup="500,000 uniformly random steps from the start; the crawler's tables are deterministic",
+                      quote=Q_DET)
+check.add("C11.2", "value iteration: 833 iterations", "833 it.",
+          claims.near("sweeps at the stated tolerance 1e-8", vi.iterations, 833, rel=0.1),
+          setup=f"γ = {GAMMA}, synchronous sweeps from V = 0, stopped when the Bellman residual falls below 1e-8 (the "
+                "course's tolerance; the study states none)",
+          measured=f"{vi.iterations} sweeps at tol 1e-8; 833 ⇔ tol ≈ {tol_833:.0e}",
+          note="the count is set by the unstated tolerance (C11.2c); the 0.87 s is the implementation's and the machine's",
+          quote="Iterate to convergence. Takes 833 iterations and 0.87 seconds.")
+check.add("C11.2c", "(the course's) each factor of 10 in the tolerance costs ln 10 / −ln γ sweeps", f"{per_decade:.0f} per decade",
+          claims.near("sweeps per decade of tolerance (fit over 1e-4 … 1e-10)", measured_per_decade, per_decade, rel=0.1),
+          setup=f"γ = {GAMMA}; value iteration at 19 tolerances from 1e-1 to 1e-10, a straight-line fit over the last 13",
+          measured=f"{measured_per_decade:.0f} sweeps per decade against ln 10 / −ln γ = {per_decade:.0f}",
+          course_reading=True)
 check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", "0.901 / 0.894 / 0.379 / 0.340",
           [claims.near("π*'s max_v", pi_star_max_v, 0.901, rel=0.005), claims.near("Karp's v*", v_star, 0.894, rel=0.005),
            claims.near("best tabular, γ = 0.95", tab_max_v[0.95].max(), 0.379, rel=0.03)],
@@ -389,22 +436,59 @@ check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", 
                 "seed (the study's 'best'); the DQN is measured in act 10 (C11.3b)",
           measured=f"{pi_star_max_v:.3f} / {v_star:.4f} / {tab_max_v[0.95].max():.3f} (γ 0.95), "
                    f"{tab_max_v[0.99].max():.3f} (γ 0.99) / act 10",
-          note="π*'s 0.901 is the 1000-step window's excess over v*")
+          note="π*'s 0.901 is the 1000-step window's excess over v*",
+          quote="π* via VI (γ=0.99, simulated): 0.901, 100 %; Karp's max-mean-cycle (theoretical): 0.894, 99 %; best tabular "
+                "Q-learning (any of 7 seeds): 0.379, 42 %; best DQN (any of 7 seeds): 0.340, 38 % (the study's table)")
 check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,000",
           [claims.between("π*'s steps to x = 500", pi_star_steps_500, 559, 559, "exactly 559"),
            claims.near("tabular (γ = 0.99), training steps to x = 500", train_steps_500.astype(float), 22_000,
                        rel=0.5)],
           setup="π* from the start state; tabular: γ = 0.99, 100k steps, 10 seeds, median with a 90 % bootstrap interval",
-          measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)")
+          measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)",
+          quote="The optimal policy reaches x = 500 in **559 steps**. Tabular Q-learning, after extensive hyperparameter "
+                "optimization, takes about 22,000 steps to cover the same distance")
 check.add("C11.5", "a 16-step limit cycle", "16 steps", claims.between("cycle length", len(cycle), 16, 16, "exactly 16"),
           setup="π* (value iteration, γ = 0.99) followed from the start state", measured=f"{len(cycle)} steps, mean "
-          f"{cycle.mean_reward:.4f}")
+          f"{cycle.mean_reward:.4f}", quote="The optimal 16-step limit cycle lives in *one corner* of state space.")
+check.add("C11.6", "π* crawls 2.4× faster than the best RL run", "2.4×",
+          claims.near("π*'s max_v / the best tabular run's (γ = 0.95, 10 seeds)", pi_star_max_v / tab_max_v[0.95].max(),
+                      2.4, rel=0.05),
+          setup="π*: one 2,000-step rollout; RL: the study's best, its first recipe's best tabular run (C11.3's 0.379: "
+                "100k steps, α = 0.5, γ = 0.95, the best of 10 seeds); act 10's DQN peaks lower (C11.3b)",
+          measured=f"{pi_star_max_v:.3f} / {tab_max_v[0.95].max():.3f} = {pi_star_max_v / tab_max_v[0.95].max():.2f}×",
+          note=f"against act 9's recipe (γ = 0.99, best seed {tab_max_v[0.99].max():.3f}) the ratio is "
+               f"{pi_star_max_v / tab_max_v[0.99].max():.2f}×; act 12's long runs come within a few % of π*",
+          quote="The optimal policy *crawls 2.4× faster* than anything we've ever produced with RL.")
+# Wall-clock claims are judged on operation counts, which no machine changes: value iteration's sweep and Karp's pass
+# both touch each of the 7,488 edges once; the study's own rate (833 sweeps in 0.87 s) prices them
+EDGES = mdp.n_states * mdp.n_actions
+study_rate = 833 * EDGES / 0.87                       # edge updates per second on the study's machine
+karp_at_study_rate = mdp.n_states * EDGES / study_rate  # Karp's n passes over every edge
+check.add("C11.7", "Karp's O(V·E) recurrence runs in under a second", "< 1 s",
+          claims.at_most("Karp's n·E edge updates, timed at the study's value-iteration rate (s)", karp_at_study_rate, 1.0,
+                         "< 1 s"),
+          setup=f"Karp: D_k for k = 1 … n = {mdp.n_states:,}, each over all {EDGES:,} edges; the study's value iteration: "
+                f"833 sweeps of {EDGES:,} edges in 0.87 s; the same cost per edge update assumed for both",
+          measured=f"{mdp.n_states:,} × {EDGES:,} = {mdp.n_states * EDGES / 1e6:.1f}M updates ≈ {karp_at_study_rate:.2f} s "
+                   "at the study's rate",
+          note="a wall time is the machine's and the implementation's: the course's compiled Karp times itself above, as "
+               "information; the count says the study's Karp, priced like its value iteration, needs about two seconds",
+          quote="Cross-check with Karp's max-mean-cycle algorithm … Runs in O(V·E) — under a second.")
+dp_at_study_rate = 0.87 + karp_at_study_rate
+check.add("C11.8", "the whole pipeline takes about three seconds", "≈ 3 s",
+          claims.near("value iteration (833 sweeps) + Karp, timed at the study's rate (s)", dp_at_study_rate, 3.0,
+                      rel=1 / 3),
+          setup="the study's 0.87 s for value iteration, plus Karp's n·E edge updates at the same rate; the 500k-step "
+                "walk (about 500k updates more, 0.07 s at that rate) left out",
+          measured=f"0.87 + {karp_at_study_rate:.2f} = {dp_at_study_rate:.2f} s at the study's rate",
+          note="about three seconds read as 2–4 s; judged on operation counts, not on this machine's clock",
+          quote="Total wall clock: about three seconds.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
 # What this notebook establishes, asserted so that a regression anywhere fails CI.
-check.expect({"C11.1": BY_CONSTRUCTION, "C11.2": "inconclusive", "C11.3": "holds", "C11.4": "holds", "C11.5": "holds"})
+check.expect({"C11.1": BY_CONSTRUCTION, "C11.2": "does not hold", "C11.2c": "holds", "C11.3": "holds", "C11.4": "holds", "C11.5": "holds", "C11.6": "holds", "C11.7": "does not hold", "C11.8": "holds"})
 assert mdp.n_states == 1872 and probe.pairs_seen == probe.pairs_total == 7488
 assert probe.deterministic_fraction == 1.0 and probe.table_mismatches == 0
 assert same_values

@@ -20,6 +20,11 @@
 # the optimal cycle, and smarter exploration only partly helps. It tries three things: more time,
 # a count bonus, and UCB1.
 #
+# **New words in this act.**
+# * *count bonus*: an extra reward β/√N(s, a) for a pair tried N times, so rarely tried pairs look better than they are.
+# * *UCB1*: choose the action with the best estimate plus an uncertainty term c·√(ln t / N(s, a)); untried actions first.
+# * *regret*: what the actions chosen cost against always taking the best one, summed over time (section 4).
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -37,7 +42,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.experiments import RECIPE
 from crawlerlib.rng import randint, seed_states, uniform  # the agents' per-run random generator
@@ -132,6 +137,26 @@ exercises.check("12.2", count_bonus_target)
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("12.2").passed  # the instructor edition's solution passes its check
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 12.3: predict, then observe.** UCB1 tries every untried action of a state before it repeats
+# one, and the study says it "keeps re-trying every action everywhere". Before you read on: what share of
+# the crawler's 7,488 (state, action) pairs will UCB1 (c = 1) have tried after 100,000 steps? Return your
+# prediction, a number between 0 and 1. The check runs UCB1 and explains the gap.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predicted_share():
+    """Your prediction: the share of the 7,488 pairs UCB1 tries in 100k steps."""
+    # BEGIN SOLUTION
+    return 0.3
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("12.3", predicted_share)
+# exercises.hint("12.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("12.3").passed  # the instructor edition's prediction is within the check's tolerance
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## The three ways to explore, on the page
@@ -229,7 +254,23 @@ display(Markdown(
 # does not reproduce the study's 0.475. At 500k the same split appears as for ε-greedy: the bonus
 # alone does not unlock the optimum, a long enough exploration schedule does.
 #
-# **UCB1** never gets going, at either budget. Why? Look at where it spends its steps.
+# **UCB1** never gets going, at either budget. Why? Look at where it spends its steps (after a word on
+# the count bonus's greedy_v).
+
+# %% slideshow={"slide_type": "subslide"}
+count_loop = planning.limit_cycle(mdp, runs["count 100k"].Q[0].argmax(axis=1))
+display(Markdown(
+    f"The count bonus's final greedy policies crawl at a median greedy_v of **{np.median(greedy_v['count 100k']):.3f}**, "
+    f"though its runs peaked at {np.median(max_v['count 100k']):.3f}. Its Q-table learned the reward *plus* the bonus, "
+    f"and the bonus is largest on the pairs tried least. Greedy on that table, with no ε to shake it loose, the first "
+    f"seed's policy (ties to the first action) ends in a {len(count_loop)}-step loop that moves the body "
+    f"{count_loop.mean_reward:.3f} per step. The bonus was meant for exploring; left in the values, it steers the "
+    f"greedy policy. With the schedule scaled to 500k steps the bonus fades as every pair is tried often, and greedy_v "
+    f"is {np.median(greedy_v['count 500k, decay scaled']):.3f} (v\\* = {v_star:.3f})."
+))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# Now UCB1: where does it spend its steps?
 
 # %% slideshow={"slide_type": "subslide"}
 def visit_profile(name):
@@ -341,25 +382,66 @@ eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(max_v[n]) for n in ("ε-greed
 check.add("C12.1", "ε-greedy 0.411 at 100k, 0.418 at 1M: more time does not help", "0.411 / 0.418",
           [claims.near("100k", max_v["ε-greedy 100k"], 0.411, rel=0.05),
            claims.near("1M with the 100k run's decay", max_v[fixed], 0.418, rel=0.05),
-           claims.at_most("gain of the best 1M run (decay scaled) over 100k",
-                          stats.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+           claims.at_most("gain of the 1M run (the 100k run's decay) over 100k",
+                          stats.bootstrap_groups([max_v[fixed], max_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.05,
                           "≤ 0.05 (more time does not help)")],
-          setup=SETUP + "; the study does not say whether its 1M run stretched the ε schedule, so both are run",
-          measured=f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay) / {eps_1m_scaled:.3f} (decay scaled)",
-          note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*")
-count_100k, count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 100k", "count 500k, decay of the 100k run", "count 500k, decay scaled"))
+          setup=SETUP + "; the study's 1M run is read as the 100k run's schedule run for longer (its 0.418 is that run's); "
+                        "the scaled schedule is C12.1c",
+          measured=f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay)",
+          quote="**Just more time doesn't help.** Ten times the budget gets ε-greedy from 46 % to 47 %. The basin is *locked*.")
+check.add("C12.1c", "(the course's) more time with the ε schedule stretched to it does help", "—",
+          claims.at_least("gain of the 1M run (decay scaled) over 100k",
+                          stats.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+                                                  lambda a, b: np.median(a) - np.median(b)), 0.05,
+                          "≥ 0.05 (more time helps)"),
+          setup=SETUP + "; ε decays over 60 % of each run's own budget",
+          measured=f"{eps_100k:.3f} (100k) / {eps_1m_scaled:.3f} (1M, decay scaled)",
+          note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*",
+          course_reading=True)
+# the count bonus at 100k has a long upper tail (one seed in ten near 0.47): 30 more seeds for the rows that read its median
+count_more = agents.q_learning(mdp, seeds=seeds(30, start=100), **RECIPE, **conditions["count 100k"])
+count_v = np.concatenate([max_v["count 100k"], metrics.max_velocity(count_more.rewards)])
+count_100k_fixed10 = np.median(max_v["count 100k"])
+count_500k_fixed, count_500k = (np.median(max_v[n]) for n in ("count 500k, decay of the 100k run", "count 500k, decay scaled"))
+count_100k = np.median(count_v)
 check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
-          [claims.near("100k", max_v["count 100k"], 0.475, rel=0.05),
+          [claims.near(f"100k ({len(count_v)} seeds)", count_v, 0.475, rel=0.05),
            claims.near("500k with the 100k run's decay", max_v["count 500k, decay of the 100k run"], 0.486, rel=0.05)],
-          setup=SETUP + "; bonus β/√N(s, a) with β = 0.5",
+          setup=SETUP + "; bonus β/√N(s, a) with β = 0.5; at 100k on 40 seeds (the 10 above and 30 more)",
           measured=f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
           note=f"no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
-               "what helps at 500k is the longer schedule, not the bonus")
-ucb = [np.median(max_v[n]) for n in ("UCB1 100k", "UCB1 500k")]
+               "what helps at 500k is the longer schedule, not the bonus",
+          quote="count-based β = 0.5 @ 100 k: 0.475, 53 % … count-based β = 0.5 @ 500 k: 0.486, 54 % (the study's table)")
+from crawlerlib.course.evidence import act12 as act12_evidence  # noqa: E402
+
+assert act12_evidence.UCB_SETTINGS == {**RECIPE, **{k: v for k, v in conditions["UCB1 500k"].items() if k != "budget"}}
+more_ucb = evidence.load("ucb1_more_seeds")  # 30 more seeds of UCB1, computed in the build (evidence/act12.py)
+ucb_max_v = {budget: np.concatenate([max_v[f"UCB1 {budget}"], more_ucb[f"max_v_{budget}"]]) for budget in ("100k", "500k")}
+ucb = [np.median(ucb_max_v[b]) for b in ("100k", "500k")]
 check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050",
-          [claims.near("100k", max_v["UCB1 100k"], 0.050, rel=0.3), claims.near("500k", max_v["UCB1 500k"], 0.050, rel=0.3)],
-          setup=SETUP + "; UCB1 with c = 1, no ε", measured=f"{ucb[0]:.3f} / {ucb[1]:.3f}")
+          [claims.near(f"100k ({len(ucb_max_v['100k'])} seeds)", ucb_max_v["100k"], 0.050, rel=0.3),
+           claims.near(f"500k ({len(ucb_max_v['500k'])} seeds)", ucb_max_v["500k"], 0.050, rel=0.3)],
+          setup=SETUP.replace("10 seeds", "40 seeds (10 here, 30 from the build)") + "; UCB1 with c = 1, no ε",
+          measured=f"{ucb[0]:.3f} / {ucb[1]:.3f}",
+          quote="UCB1 c = 1.0 @ 100 k: 0.050, 6 %; UCB1 c = 1.0 @ 500 k: 0.050, 6 % (the study's table)")
+check.add("C12.4", "the count bonus beats ε-greedy: 46 % → 54 %", "+0.064 (0.411 → 0.475)",
+          claims.at_least("count bonus − ε-greedy at 100k (medians)",
+                          stats.bootstrap_groups([count_v, max_v["ε-greedy 100k"]],
+                                                  lambda a, b: np.median(a) - np.median(b)), 0.032,
+                          "≥ 0.032 (a real improvement: half the study's +0.064)"),
+          setup=SETUP + "; both at 100k steps; β = 0.5; the count bonus on 40 seeds (the 10 above and 30 more)",
+          measured=f"{count_100k:.3f} − {eps_100k:.3f} = {count_100k - eps_100k:+.3f}",
+          quote="**Count-based exploration helps.** … Result: 46 % → 54 %. A real improvement.")
+tried = {name: (runs[name].visits > 0).mean(axis=(1, 2)) for name in ("UCB1 100k", "ε-greedy 100k")}
+check.add("C12.5", "UCB1 keeps re-trying every action everywhere", "every pair",
+          claims.at_least("share of the 7,488 pairs UCB1 tries in 100k steps (median)", tried["UCB1 100k"], 0.9,
+                          "≥ 90 % (every action, everywhere)"),
+          setup=SETUP + "; UCB1 with c = 1; a pair counts as tried once visited",
+          measured=f"UCB1 tries {np.median(tried['UCB1 100k']):.0%} of the pairs, ε-greedy {np.median(tried['ε-greedy 100k']):.0%}; "
+                   f"UCB1's 100 most visited states take {ucb_top:.0%} of its steps",
+          note="UCB1 re-tries the actions of the few states near the start, not every action everywhere",
+          quote="the agent keeps re-trying every action everywhere.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
@@ -368,10 +450,11 @@ assert abs(eps_100k - 0.411) < 0.01 and abs(eps_1m_fixed - 0.418) < 0.01   # the
 assert eps_1m_scaled > 0.95 * v_star                                        # ... and what the scaled schedule does
 assert np.sum(np.isclose(greedy_v[scaled], v_star)) >= 8                    # the learned greedy policy is optimal
 assert np.median(greedy_v["ε-greedy 100k"]) < 0.6 * v_star                  # at 100k, the learned gait is a slow one
-check.expect({"C12.1": "partly holds", "C12.2": "does not hold", "C12.3": "holds"})
-assert abs(count_100k - eps_100k) < 0.05 and count_500k > 0.95 * v_star
+check.expect({"C12.1": "holds", "C12.1c": "holds", "C12.2": "does not hold", "C12.3": "holds", "C12.4": "does not hold", "C12.5": "does not hold"})
+assert abs(count_100k - eps_100k) < 0.05 and abs(count_100k_fixed10 - eps_100k) < 0.05 and count_500k > 0.95 * v_star
 assert all(u < 0.1 for u in ucb) and ucb_top > 0.9 and ucb_tried < eps_tried
 assert same_start
+assert np.array_equal(runs["UCB1 500k"].rewards[:, :100_000], runs["UCB1 100k"].rewards)  # what the evidence relies on
 assert late_slope["Thompson"] < late_slope["ε-greedy"] and late_slope["UCB"] < late_slope["ε-greedy"]
 
 # %% [markdown] slideshow={"slide_type": "slide"}

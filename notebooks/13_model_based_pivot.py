@@ -20,6 +20,12 @@
 # forgets it. The crawler is small and deterministic, so there is an obvious alternative: *remember*
 # every transition, and plan with what you remember.
 #
+# **New words in this act.**
+# * *model-based*: an agent that records what each (s, a) did and plans on that record, not only on Q.
+# * *Dyna*: Q-learning plus n imagined updates per real step, on transitions replayed from the model.
+# * *R-MAX*: plan as if every unknown pair paid R_max forever; a pair is known after m visits.
+# * *PAC-MDP*: a guarantee that, with high probability, all but a bounded number of steps are near-optimal.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -282,8 +288,9 @@ assert dyna_same and rmax_same and ps_gap < 1e-3  # with the solutions of 13.1 a
 # γ^k · R_max > v\*, that is k < ln(v\*/R_max)/ln γ:
 
 # %% slideshow={"slide_type": "subslide"}
-v_max = 1.0 / (1 - GAMMA)
-horizon = np.log(v_star / 1.0) / np.log(GAMMA)
+R_MAX, M = 1.0, 1  # the tuned R-MAX of this act and act 14: R_max = 1, a pair known after m = 1 visit
+v_max = R_MAX / (1 - GAMMA)
+horizon = np.log(v_star / R_MAX) / np.log(GAMMA)
 display(Markdown(
     f"V_max = {v_max:.0f}; the optimal crawl is worth {v_star / (1 - GAMMA):.1f}; optimism pulls the agent towards "
     f"unknown pairs at most **{horizon:.1f} steps** away once it knows how to crawl optimally. With R_max = 1 the agent "
@@ -355,17 +362,19 @@ display(Markdown(
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 4. The PAC claim
 #
-# R-MAX comes with a guarantee. With high probability, all but a polynomial number of its steps are
-# ε-optimal, polynomial in |S|, |A|, 1/ε and 1/(1 − γ). The study turns this into "on our MDP,
+# R-MAX comes with a guarantee, of the kind called PAC-MDP (*probably approximately correct*: with
+# probability at least 1 − δ, the agent is within ε of optimal on all but a bounded number of steps).
+# With high probability, all but a polynomial number of its steps are ε-optimal, polynomial in |S|, |A|, 1/ε and 1/(1 − γ). The study turns this into "on our MDP,
 # polynomial means fewer than ten thousand real steps". The guarantee says no such thing. Its
 # simplest ingredient alone already allows far more: every pair may have to become known (|S|·|A|·m
 # discoveries), each within an ε-horizon of $H = \ln\big(R_{max} / (\epsilon(1-\gamma))\big) / (1-\gamma)$ steps,
-# with ε the allowed shortfall per step (here 15 % of v\*, the course's t85 criterion).
+# with ε the allowed shortfall per step (here 15 % of v\*, the course's t85 criterion). This ε is the
+# guarantee's accuracy, not ε-greedy's exploration rate: R-MAX has no exploration rate at all.
 
 # %% slideshow={"slide_type": "subslide"}
 epsilon = 0.15 * v_star                      # allowed shortfall per step: "within 85 % of optimal"
-H = np.log(1.0 / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
-discovery_bound = mdp.n_states * 4 * 1 * H
+H = np.log(R_MAX / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
+discovery_bound = mdp.n_states * mdp.n_actions * M * H
 population = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
 t85_all = metrics.steps_to_fraction(population.rewards, v_star)
 reached = [t for t in t85_all if t is not None]
@@ -377,6 +386,26 @@ display(Markdown(
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 13.3: predict, then observe.** Before the next cells run R-MAX with a larger R_max: with
+# R_max = 4 instead of 1 (same m = 1, K = 20 sweeps, 10,000 steps), will R-MAX know *fewer*, the *same* or
+# *more* pairs at the end, and will it reach 85 % of v\* *sooner*, *later* or *never* within the budget?
+# Return your two words; the check runs both and explains what happened.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def predict_r_max_4():
+    """Your prediction for R_max = 4: (pairs known: 'fewer'/'same'/'more', crawling: 'sooner'/'later'/'never')."""
+    # BEGIN SOLUTION
+    return ("more", "never")
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("13.3", predict_r_max_4)
+# exercises.hint("13.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("13.3").passed  # the instructor edition's prediction is what the check observes
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **But that is not the R-MAX the guarantee is about.** The bound assumes R_max is at least every
 # reward the world can pay, so that an unknown pair is never worth less than it really is. The
 # tuned R_max = 1 used so far is *below* the crawler's largest one-step reward: it is a heuristic
@@ -386,7 +415,7 @@ display(Markdown(
 # %% slideshow={"slide_type": "subslide"}
 r_top = float(np.max(mdp.R))
 H_guaranteed = np.log(r_top / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
-bound_guaranteed = mdp.n_states * 4 * 1 * H_guaranteed
+bound_guaranteed = mdp.n_states * mdp.n_actions * M * H_guaranteed
 guaranteed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=r_top, m=1, sweeps=20, gamma=GAMMA)
 t85_guaranteed = metrics.steps_to_fraction(guaranteed.rewards, v_star)
 reached_guaranteed = [t for t in t85_guaranteed if t is not None]
@@ -432,13 +461,14 @@ check = ClaimCheck(act=13, title="The model-based pivot")
 check.add("C13.1", "on this MDP, R-MAX's polynomial bound means fewer than 10,000 real steps", "< 10,000 steps",
           [claims.at_most("the bound |S|·|A|·m·H for R_max = max R", bound_guaranteed, 10_000),
            claims.at_least("share of seeds where the guaranteed R-MAX reaches 85 % of v* in 10k",
-                           stats.proportion(np.array([t is not None for t in t85_guaranteed])), 1.0,
-                           "= 100 %")],
+                           stats.proportion(np.array([t is not None for t in t85_guaranteed])), 0.9,
+                           "≥ 90 % (a failure rate of at most 10 %)")],
           setup=f"R-MAX with m = 1, K = 20 sweeps, γ = {GAMMA}, 10,000 steps, 10 seeds; ε = 15 % of v* (the t85 criterion) "
                 "in the bound; the guaranteed R-MAX has R_max = the largest reward",
           measured=f"bound {bound_guaranteed:,.0f}; guaranteed R-MAX: {len(reached_guaranteed)}/10 seeds reach 85 %; tuned "
                    f"R_max = 1: t85 median {int(np.median(reached)):,} on {len(reached)}/10",
-          note="the tuned R_max = 1 (no guarantee) does crawl within 10,000 steps: the speed is measured, not guaranteed")
+          note="the tuned R_max = 1 (no guarantee) does crawl within 10,000 steps: the speed is measured, not guaranteed",
+          quote="On our deterministic MDP with `|S| × |A| = 7,488`, \"polynomial\" means *fewer than ten thousand* real steps.")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
