@@ -24,6 +24,17 @@
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
+# > **New words in this appendix**
+# > * **slip**: with probability p the move carried out is not the one commanded but the next of the cycle.
+# > * **stochastic MDP**: one where a pair (s, a) has several possible outcomes, each with its probability.
+# > * **outcome table**: for every pair, its outcomes' next states, probabilities and rewards.
+# > * **expected reward**: a pair's rewards averaged over its outcomes, weighted by their probabilities.
+# > * **gain**: a policy's long-run average reward per step; on the crawler, its velocity.
+# > * **relative value iteration**: value iteration without discount, re-centred at a reference state each sweep;
+# >   the amount it re-centres by converges to the best gain.
+# > * **lazy chain**: the same MDP where every step stays put with probability 1 − τ; it has the same best policies
+# >   and the gain scaled by τ, and no cycle of fixed length, so the iteration settles.
+#
 # **You will learn**
 #
 # * to write a stochastic MDP's transition probabilities and expected rewards, and plan on them;
@@ -40,7 +51,7 @@ from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, agents, metrics, physics, planning, plotting, seed, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.rng import randint, seed_states, uniform
 
@@ -131,6 +142,32 @@ exercises.check("A1.1", slippery_backup)
 assert exercises.last("A1.1").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Relative value iteration, by hand.** The table of gains above came from `planning.average_reward`. Here is the
+# whole method on the page, on the outcome tables of section 1: back up h over every pair's outcomes without
+# discount, take the best move, make the chain lazy, and re-centre at a reference state. When h stops changing
+# but for a constant, that constant is the lazy chain's gain, τ times the real one.
+
+# %% slideshow={"slide_type": "subslide"}
+def relative_value_iteration(mdp, tau=0.5, tol=1e-9, max_sweeps=100_000):
+    """(best gain, sweeps) of ``mdp`` by relative value iteration on the lazy chain."""
+    nxt, prob, rew = planning.stochastic.outcome_tables(mdp)  # (state, move, outcome) arrays
+    h = np.zeros(nxt.shape[0])
+    for sweep in range(1, max_sweeps + 1):
+        best = (prob * (rew + h[nxt])).sum(axis=2).max(axis=1)  # max over moves of Σ over outcomes p·(r + h(next))
+        lazy = tau * best + (1 - tau) * h  # stay put with probability 1 − τ
+        change = lazy - h
+        if change.max() - change.min() < tol:  # the same change everywhere: h is settled, up to a constant
+            return (change.max() + change.min()) / 2 / tau, sweep
+        h = lazy - lazy[0]  # re-centre at the reference state 0, so that h stays bounded
+    raise RuntimeError(f"relative value iteration did not settle in {max_sweeps} sweeps")
+
+
+rvi_gain, rvi_sweeps = relative_value_iteration(slippery)
+rvi_agrees = abs(rvi_gain - gains[0.1].gain) < 1e-7
+display(Markdown(f"Slip 0.1: the gain by hand, after {rvi_sweeps:,} sweeps, and `planning.average_reward`'s "
+                 + ("agree to within 10⁻⁷." if rvi_agrees else f"DISAGREE ({rvi_gain:.6f} against {gains[0.1].gain:.6f}).")))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **Does the determinism probe of act 11 notice?** It walks at random and checks that every pair
 # always gave the same outcome.
 
@@ -148,8 +185,8 @@ display(Markdown(" ".join(
 # they learn about the move they chose. Q-learning (100,000 steps) and Dyna-Q (n = 50, 30,000 steps)
 # with the recipe of act 9; R-MAX with m = 1, the tuned R_max = 1 (30,000 steps), which trusts one
 # visit per pair, and with m = 3, which averages three. 10 seeds each (5 for R-MAX, whose planning after
-# every new pair makes it the slowest); every score as a percentage of
-# the *slippery* optimum, the gain at that p.
+# every new pair makes it the slowest; the claim check reads 100 seeds of R-MAX m = 1 and Q-learning, computed
+# in the build); every score as a percentage of the *slippery* optimum, the gain at that p.
 
 # %% slideshow={"slide_type": "-"}
 LEARNERS = {
@@ -159,6 +196,7 @@ LEARNERS = {
     "R-MAX m = 3": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), r_max=1.0, m=3),
 }
 score = {name: {} for name in LEARNERS}
+last_learned = {}  # R-MAX: per seed, the step after which its last pair became known
 
 
 def train_learners(slips):
@@ -166,7 +204,10 @@ def train_learners(slips):
     for p in tqdm(slips, desc="slips", leave=False):
         world = CrawlerMDP(slip=p)
         for name, train in LEARNERS.items():
-            score[name][p] = 100 * metrics.max_velocity(train(world).rewards) / gains[p].gain
+            run = train(world)
+            score[name][p] = 100 * metrics.max_velocity(run.rewards) / gains[p].gain
+            if name.startswith("R-MAX"):
+                last_learned[name, p] = run.model["known_at"].max(axis=(1, 2))
 
 
 train_learners(SLIPS[:1])  # one slip per cell, so that each cell runs in a couple of seconds
@@ -192,7 +233,7 @@ for name, color in zip(LEARNERS, ["#1f77b4", "#9467bd", "#d62728", "#ff7f0e"]):
     ax.fill_between(SLIPS, q25, q75, color=color, alpha=0.15)
 ax.axhline(100, color="k", ls="--", lw=1, label="the optimum at each p")
 ax.set(xlabel="slip probability p", ylabel="max_v, % of the slippery optimum (median, IQR)", ylim=(0, 110),
-       title="Model-based agents lose most when their model assumes determinism")
+       title="Learners on a slippery floor: who loses what")
 ax.legend(fontsize=8, loc="lower left")
 fig.tight_layout()
 plotting.save(fig, "slip_learners.png")
@@ -201,14 +242,20 @@ plt.show()
 # %% slideshow={"slide_type": "subslide"}
 drop = {name: np.median(score[name][0.0]) - np.median(score[name][0.2]) for name in LEARNERS}
 most = max(drop, key=drop.get)
+three_agree = (1 - SLIPS[-1]) ** 3  # the share of pairs whose three outcomes at p = 0.2 show no slip at all
 display(Markdown(
     "From p = 0 to p = 0.2 the median score, as a share of each floor's own optimum, changes by "
     + ", ".join(f"{-d:+.0f} points for {name}" for name, d in drop.items()) + f". {most} loses most. "
-    "The model-based agents plan as if their model were the world: Dyna-Q's model keeps the latest outcome of each "
-    "pair and replays it fifty times a step as if it were certain, and R-MAX with m = 1 fixes a pair's outcome at its "
-    "first visit. R-MAX with m = 3 averages three outcomes, but must visit every pair it learns three times. "
-    "Q-learning never trusted a model: its step size α averages the outcomes it sees, and its score (low, for the "
-    "reasons of acts 3 to 12) hardly moves."
+    "Two different things go wrong. Dyna-Q's model keeps the latest outcome of each pair and replays it fifty times a "
+    "step as if it were certain, and R-MAX with m = 1 fixes a pair's outcome at its first visit: both plan on a model "
+    "that is wrong, by construction, on the pairs whose one recorded outcome was a slip. R-MAX with m = 3 does not "
+    "assume determinism: it averages three outcomes. Its trouble is the price of that average. Three draws are a "
+    f"coarse estimate of a 20 % slip (on {100 * three_agree:.0f} % of pairs, (1 − p)³, all three show none), and every "
+    "pair must be *chosen* three times before it is trusted, with the floor sending the robot elsewhere one time in "
+    f"five: at p = 0.2 its last pair becomes known at step {np.median(last_learned['R-MAX m = 3', 0.2]):,.0f} of 30,000 "
+    f"(median), against {np.median(last_learned['R-MAX m = 3', 0.0]):,.0f} at p = 0, so it is still exploring, by "
+    "design, when the budget ends. Q-learning never trusted a model: its step size α averages the outcomes it sees, and "
+    "its score (low, for the reasons of acts 3 to 12) hardly moves."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -298,19 +345,20 @@ display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | s
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **Q-learning in the maze, and what ε and α do.** An episodic Q-learner on the same maze: ε-greedy
-# with random ties, 1,500 episodes, γ = 0.99. We measure how much the return of an episode still
-# swings at the end of training, the standard deviation of the last 300 episodes' returns, for a
-# small and a large ε and a small and a large learning rate, over 100 seeds. The learner is written
+# with random ties, 1,500 episodes, γ = 0.99. We measure how much an episode still swings at the end
+# of training: the standard deviation over the last 300 episodes of its return and of its number of
+# steps to the goal (the source's two measures), for a small and a large ε and a small and a large
+# learning rate, over 400 seeds. The learner is written
 # twice: in plain Python, as it reads in a textbook, and jitted with numba (the same steps, the tie
-# among the best moves picked by a loop instead of an array), which makes the 450,000 episodes of 100
+# among the best moves picked by a loop instead of an array), which makes the 1,800,000 episodes of 400
 # seeds affordable; both draw from the course's seeded generator, and they are checked to give the
 # same returns, bit for bit, before the fast one is used.
 
 # %% slideshow={"slide_type": "subslide"}
 def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
-    """Episodic ε-greedy Q-learning on the maze; the return of every episode. ``rng`` is a generator row
-    of ``crawlerlib.rng.seed_states``."""
-    Q, returns = np.zeros((n_maze, 4)), np.zeros(episodes_n)
+    """Episodic ε-greedy Q-learning on the maze; the return and the number of steps of every episode.
+    ``rng`` is a generator row of ``crawlerlib.rng.seed_states``."""
+    Q, returns, lengths = np.zeros((n_maze, 4)), np.zeros(episodes_n), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = maze.start, 0.0, 0
         while s != END and steps < 200:
@@ -324,14 +372,14 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
             td_error = r + (0.0 if s_next == END else gamma * Q[s_next].max()) - Q[s, a]
             Q[s, a] += alpha * td_error
             s, total, steps = s_next, total + r, steps + 1
-        returns[e] = total
-    return returns
+        returns[e], lengths[e] = total, steps
+    return returns, lengths
 
 
 @numba.njit
 def maze_q_learning_jit(successors, outcome_rewards, slip, start, end, episodes_n, alpha, epsilon, gamma, rng):
     """``maze_q_learning`` on the maze's arrays (numba compiles loops over arrays), the same draws in the same order."""
-    Q, returns = np.zeros((successors.shape[0], 4)), np.zeros(episodes_n)
+    Q, returns, lengths = np.zeros((successors.shape[0], 4)), np.zeros(episodes_n), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = start, 0.0, 0
         while s != end and steps < 200:
@@ -350,8 +398,11 @@ def maze_q_learning_jit(successors, outcome_rewards, slip, start, end, episodes_
             td_error = r + (0.0 if s_next == end else gamma * Q[s_next].max()) - Q[s, a]
             Q[s, a] += alpha * td_error
             s, total, steps = s_next, total + r, steps + 1
-        returns[e] = total
-    return returns
+        returns[e], lengths[e] = total, steps
+    return returns, lengths
+
+
+MAZE_RUNS = 400
 
 
 def train_maze(episodes_n, alpha, epsilon, seed_value):
@@ -360,13 +411,21 @@ def train_maze(episodes_n, alpha, epsilon, seed_value):
                                maze.start, END, episodes_n, alpha, epsilon, 0.99, rng)
 
 
-same = np.array_equal(maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0]), train_maze(60, 0.6, 0.5, seed(5)))
+same = all(np.array_equal(plain, fast) for plain, fast in zip(maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0]),
+                                                              train_maze(60, 0.6, 0.5, seed(5))))
 SETTINGS = {"ε 0.05, α 0.1": (0.1, 0.05), "ε 0.5, α 0.1": (0.1, 0.5), "ε 0.05, α 0.6": (0.6, 0.05)}
-late_swing = {name: np.array([train_maze(1500, alpha, eps, k)[-300:].std() for k in seeds(100)])
-              for name, (alpha, eps) in tqdm(SETTINGS.items(), desc="100 seeds a setting", leave=False)}
-display(Markdown(f"Plain Python and jitted, 60 episodes from the same seed: {'the same returns' if same else 'DIFFERENT returns'}. "
-                 "Standard deviation of the return over the last 300 episodes (median of 100 seeds): "
-                 + ", ".join(f"{name}: **{np.median(v):.2f}**" for name, v in late_swing.items()) + "."))
+MAZE_SEEDS = seeds(MAZE_RUNS)
+late_swing, step_swing = {}, {}  # per seed: the std of the last 300 episodes' returns, and of their steps
+for name, (alpha, eps) in tqdm(SETTINGS.items(), desc=f"{MAZE_RUNS} seeds a setting", leave=False):
+    runs_maze = [train_maze(1500, alpha, eps, k) for k in MAZE_SEEDS]
+    late_swing[name] = np.array([returns[-300:].std() for returns, _ in runs_maze])
+    step_swing[name] = np.array([lengths[-300:].std() for _, lengths in runs_maze])
+display(Markdown(f"Plain Python and jitted, 60 episodes from the same seed: "
+                 f"{'the same returns and steps' if same else 'DIFFERENT returns'}. Standard deviation over the last 300 "
+                 f"episodes (median of {MAZE_RUNS} seeds), of the return: "
+                 + ", ".join(f"{name}: **{np.median(v):.2f}**" for name, v in late_swing.items())
+                 + "; of the number of steps: " + ", ".join(f"{name}: **{np.median(v):.1f}**" for name, v in step_swing.items())
+                 + "."))
 
 # %% slideshow={"slide_type": "subslide"}
 recap([
@@ -377,8 +436,10 @@ recap([
     f"R-MAX with m = 1 falls from {np.median(score['R-MAX m = 1'][0.0]):.0f} % to {np.median(score['R-MAX m = 1'][0.2]):.0f} % "
     "of the optimum: a model that trusts one visit is wrong on a stochastic floor.",
     f"In the maze, γ = 0.99 collects {outcome[0.99][:, 0].mean():.2f} flags on average against {outcome[0.9][:, 0].mean():.2f} "
-    f"for γ = 0.9. Late in training the returns swing with a spread of {np.median(late_swing['ε 0.5, α 0.1']):.2f} at ε = 0.5, "
-    f"{np.median(late_swing['ε 0.05, α 0.1']):.2f} at ε = 0.05 and {np.median(late_swing['ε 0.05, α 0.6']):.2f} at α = 0.6.",
+    f"for γ = 0.9. Late in training the steps to the goal swing with a spread of "
+    f"{np.median(step_swing['ε 0.5, α 0.1']):.1f} at ε = 0.5, {np.median(step_swing['ε 0.05, α 0.1']):.1f} at ε = 0.05 and "
+    f"{np.median(step_swing['ε 0.05, α 0.6']):.1f} at α = 0.6; the returns with {np.median(late_swing['ε 0.5, α 0.1']):.2f}, "
+    f"{np.median(late_swing['ε 0.05, α 0.1']):.2f} and {np.median(late_swing['ε 0.05, α 0.6']):.2f}.",
 ])
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -394,35 +455,62 @@ flag_gap = stats.bootstrap_groups([outcome[0.99][:, 0], outcome[0.9][:, 0]], lam
 check.add("A1.1", "a γ of 0.9 collects fewer flags than 0.99 (2 against 3)", "2 vs 3 flags",
           claims.at_least("flags at γ = 0.99 − at γ = 0.9 (mean of 2,000 episodes each)", flag_gap, 0.5, "≥ 0.5"),
           setup=MAZE_SETUP + "; the γ-optimal policies by value iteration in expectation",
-          measured=f"{outcome[0.9][:, 0].mean():.2f} vs {outcome[0.99][:, 0].mean():.2f} flags")
+          measured=f"{outcome[0.9][:, 0].mean():.2f} vs {outcome[0.99][:, 0].mean():.2f} flags",
+          quote="we used γ = 0.9, and the corresponding trajectory captured 2 flags … choosing a less aggressive discount "
+                "γ = 0.99 will yield a trajectory that captures all 3 flags")
 swing_gap = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
-check.add("A1.2", "a large ε makes Q-learning oscillate", "large oscillation",
-          claims.at_least("late-return spread, ε 0.5 − ε 0.05",
-                          stats.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
-                          0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, α = 0.1, 100 seeds; spread = std of the last 300 returns",
-          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "α 0.1" in k))
-check.add("A1.3", "a large learning rate makes Q-learning oscillate", "larger variance",
+swing_setup = f"; 1,500 episodes, γ = 0.99, {MAZE_RUNS} seeds; spread = std over the last 300 episodes"
+check.add("A1.2", "a large ε makes Q-learning oscillate, in its return and in its steps to the goal", "large oscillation",
+          [claims.at_least("late-return spread, ε 0.5 − ε 0.05",
+                           stats.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
+           claims.at_least("late spread of the steps to the goal, ε 0.5 − ε 0.05",
+                           stats.bootstrap_groups([step_swing["ε 0.5, α 0.1"], step_swing["ε 0.05, α 0.1"]], swing_gap),
+                           1.0, "≥ 1 step")],
+          setup=MAZE_SETUP + swing_setup + "; α = 0.1",
+          measured=", ".join(f"{k}: {np.median(v):.2f} (return), {np.median(step_swing[k]):.1f} (steps)"
+                             for k, v in late_swing.items() if "α 0.1" in k),
+          quote="When ε is set too large, Q-learning has difficulty reaching convergence and there is a large oscillation "
+                "in average reward, and number of steps taken to reach the goal.",
+          settle="the return part sits at its band's edge (a gap of a tenth of a flag's reward): about sixteen times the "
+                 "seeds (6,400 runs a setting) would narrow its interval four times and decide it; the steps part is "
+                 "decided")
+check.add("A1.3", "a large learning rate makes the number of steps to the goal vary more", "larger variance in the number of steps",
+          claims.at_least("late spread of the steps to the goal, α 0.6 − α 0.1",
+                          stats.bootstrap_groups([step_swing["ε 0.05, α 0.6"], step_swing["ε 0.05, α 0.1"]], swing_gap),
+                          0.0, "≥ 0 (larger, by any amount: the study gives none)"),
+          setup=MAZE_SETUP + swing_setup + "; ε = 0.05",
+          measured=", ".join(f"{k}: {np.median(v):.1f}" for k, v in step_swing.items() if "ε 0.05" in k),
+          quote="In general, when learning rate increases, there is a larger variance in the number of steps taken to reach "
+                "the goal.")
+check.add("A1.3c", "a large learning rate makes the return oscillate", "—",
           claims.at_least("late-return spread, α 0.6 − α 0.1",
                           stats.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-          setup=MAZE_SETUP + "; 1,500 episodes, γ = 0.99, ε = 0.05, 100 seeds",
-          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k))
-check.add("A1.4", "(the course's) a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
+          setup=MAZE_SETUP + swing_setup + "; ε = 0.05",
+          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k),
+          course_reading=True)
+one_visit = evidence.load("a1_one_visit_drop")  # 100 seeds a learner and a slip, computed in the build
+drop_groups = [np.array(one_visit["scores"][f"{name}|{p}"]) for name in ("R-MAX m = 1", "Q-learning") for p in (0.0, 0.2)]
+mean_drop = {name: np.mean(drop_groups[2 * k]) - np.mean(drop_groups[2 * k + 1]) for k, name in enumerate(("R-MAX m = 1", "Q-learning"))}
+check.add("A1.4", "a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
           "— (not in the sources)",
-          claims.at_least("drop from p = 0 to 0.2, R-MAX m = 1 − Q-learning (points of the optimum)",
-                          stats.bootstrap_groups([score["R-MAX m = 1"][0.0], score["R-MAX m = 1"][0.2], score["Q-learning"][0.0],
-                                                   score["Q-learning"][0.2]],
-                                                  lambda a, b, c, d: (np.median(a) - np.median(b)) - (np.median(c) - np.median(d))),
+          claims.at_least("mean drop from p = 0 to 0.2, R-MAX m = 1 − Q-learning (points of the optimum)",
+                          stats.bootstrap_groups(drop_groups, lambda a, b, c, d: (a.mean() - b.mean()) - (c.mean() - d.mean())),
                           10.0, "≥ 10 points"),
-          setup="the crawler with slip 0 and 0.2; R-MAX 30,000 steps (5 seeds), Q-learning 100,000 (10 seeds)",
-          measured=f"R-MAX m = 1 {-drop['R-MAX m = 1']:+.0f}, Q-learning {-drop['Q-learning']:+.0f} points")
+          setup=f"the crawler with slip 0 and 0.2; R-MAX 30,000 steps, Q-learning 100,000; {one_visit['runs']} seeds each; "
+                "means, not medians: Q-learning's scores have two modes (about half of the optimum, or nearly nothing), "
+                "and a median jumps between them",
+          measured=f"R-MAX m = 1 {-mean_drop['R-MAX m = 1']:+.0f}, Q-learning {-mean_drop['Q-learning']:+.0f} points",
+          course_reading=True,
+          settle="four times the seeds (400 runs of each learner at each slip) would halve the interval's width and decide "
+                 "whether the extra loss reaches 10 points")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "does not hold", "A1.4": "inconclusive"})
-assert same  # the jitted maze learner is the plain one
+check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "holds", "A1.3c": "does not hold", "A1.4": "inconclusive"})
+assert same and rvi_agrees  # the jitted maze learner is the plain one
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
 assert probes[0.0].deterministic_fraction == 1.0 and probes[0.1].deterministic_fraction < 0.5

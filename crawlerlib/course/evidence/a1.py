@@ -1,0 +1,27 @@
+"""Appendix A1's evidence: the drop of R-MAX (m = 1) and Q-learning from a firm floor to a slippery one.
+
+Claim A1.4 compares two medians of bimodal scores (Q-learning either crawls at about half of v* or not at
+all), which the 5 and 10 seeds a live cell can afford leave undecided; 100 seeds each decide it.
+"""
+
+from __future__ import annotations
+
+from ... import agents, metrics, planning, seeds
+from ...mdp import CrawlerMDP
+from . import declare
+
+#: the slips compared, the seeds of each learner, and the learners' budgets (those of the appendix's table)
+SLIPS, RUNS = (0.0, 0.2), 100
+
+
+@declare("a1_one_visit_drop", act="A1", description="R-MAX m = 1 and Q-learning at slip 0 and 0.2, 100 seeds each")
+def one_visit_drop() -> dict:
+    scores = {}
+    for p in SLIPS:
+        world = CrawlerMDP(slip=p)
+        gain = planning.average_reward(world, tol=1e-9).gain
+        runs = {"R-MAX m = 1": agents.r_max(world, 30_000, seeds=seeds(RUNS), r_max=1.0, m=1),
+                "Q-learning": agents.q_learning(world, 100_000, seeds=seeds(RUNS), alpha=0.5, gamma=0.99)}
+        for name, run in runs.items():
+            scores[f"{name}|{p}"] = (100 * metrics.max_velocity(run.rewards) / gain).tolist()
+    return {"slips": list(SLIPS), "runs": RUNS, "scores": scores}
