@@ -26,6 +26,23 @@
 # *Words used below without explanation (MDP, γ, V and Q, v\*, max_v, mean_v, % of v\*, greedy_v,
 # median and bootstrap interval) are defined in act 2, its glossary last.*
 #
+# > **New words in this appendix**
+# > * **policy π_θ(a | s)**: the probability of each move in each state, written as a function of parameters θ.
+# > * **softmax policy**: probabilities proportional to exp(score), one score per move.
+# > * **score function**: ∇_θ log π_θ(a | s), the direction that makes the move taken more likely.
+# > * **policy gradient**: the gradient of the expected return with respect to θ; its estimate from runs moves θ.
+# > * **return G_t**: the discounted sum of the rewards from step t on, r_t + γ r_{t+1} + ….
+# > * **baseline b(s)**: a number subtracted from G_t that does not depend on the move; it changes no expectation,
+# >   only the noise.
+# > * **advantage A_t**: how much better the move taken at step t turned out than the state's expected value:
+# >   G_t − V(s_t), or its GAE estimate; positive makes the move more likely, negative less.
+# > * **critic**: a learned estimate V(s) of a state's value under the current policy (here linear in the features),
+# >   used to compute advantages; the policy it serves is the **actor**.
+# > * **TD error δ_t**: r_t + γ V(s_{t+1}) − V(s_t), the surprise of one step by the critic's lights.
+# > * **GAE(λ)**: the advantage Σ_k (γλ)^k δ_{t+k}; λ = 0 trusts the critic (one step), λ = 1 is G_t − V(s_t).
+# > * **PPO's clipped surrogate**: the objective that re-uses a segment for several steps without moving the policy
+# >   far from the one that collected it.
+#
 # **You will learn**
 #
 # * what a softmax policy is and why ∇ log π is all a policy gradient needs;
@@ -92,9 +109,11 @@ assert exercises.last("A2.1").passed  # the instructor edition's solution passes
 #
 # **REINFORCE with a baseline.** Run the policy for a segment of H steps, compute each step's
 # discounted return G_t = r_t + γ r_{t+1} + …, and move θ along
-# mean_t ∇ log π(a_t | s_t) (G_t − b(s_t)). The baseline b, here a linear estimate of the value
-# learned alongside, changes no expectation (it does not depend on the action) but removes much
-# of the variance. The crawler never ends, so a segment's returns are cut at its end.
+# mean_t ∇ log π(a_t | s_t) (G_t − b(s_t)). The difference G_t − b(s_t) is the step's **advantage**: how much
+# better the move turned out than the state usually goes, so a move is made more likely when it beat that
+# and less likely when it fell short. The baseline b, here a linear estimate of the state's value
+# learned alongside (a **critic**: it judges states, the policy acts), changes no expectation (it does not
+# depend on the action) but removes much of the variance. The crawler never ends, so a segment's returns are cut at its end.
 #
 # Below, one segment of a random policy on the 9 × 13 crawler, the gradient written with plain
 # loops, beside the library's vectorised `policy_gradient.reinforce_gradient`. The loop calls
@@ -137,13 +156,22 @@ display(Markdown(f"The loop and the library {'agree to within 10⁻¹²' if rein
 #
 # Its advantage A_t is **GAE**: A_t = Σ_k (γλ)^k δ_{t+k}, the discounted sum of one-step errors
 # δ_t = r_t + γV(s_{t+1}) − V(s_t); λ trades the bias of V for the variance of the returns. Where the
-# clipped term is the smaller, it is constant in θ and contributes no gradient. The loop below
-# computes the gradient sample by sample and compares it with `policy_gradient.ppo_gradient`.
+# clipped term is the smaller, it is constant in θ and contributes no gradient. Below, GAE written out as
+# the backward recursion A_t = δ_t + γλ A_{t+1} (the sum above, one term at a time, from the segment's end,
+# where the critic's value of the next state closes the sum) and compared with `policy_gradient.advantages_gae`;
+# then the gradient sample by sample, compared with `policy_gradient.ppo_gradient`.
 
 # %% slideshow={"slide_type": "subslide"}
 old_log_prob = np.log(pg.policy_probabilities(theta, phi[states])[np.arange(200), actions])
-values = phi[states] @ baseline_weights
-gae = pg.advantages_gae(np.array(rewards), values, float(phi[s] @ baseline_weights), gamma, 0.95)
+values = phi[states] @ baseline_weights  # the critic's V(s_t) (here the random baseline of the cell above)
+lam, after = 0.95, float(phi[s] @ baseline_weights)  # V of the state the segment ends in
+gae, running = np.zeros(200), 0.0
+for t in reversed(range(200)):
+    next_value = values[t + 1] if t + 1 < 200 else after
+    td_error = rewards[t] + gamma * next_value - values[t]  # δ_t: the step's surprise by the critic's lights
+    running = td_error + gamma * lam * running  # A_t = δ_t + γλ A_{t+1}
+    gae[t] = running
+gae_agrees = np.allclose(gae, pg.advantages_gae(np.array(rewards), values, after, gamma, lam), atol=1e-12)
 newer = theta + 0.5 * rng.normal(size=theta.shape)  # a policy some steps later: ratios on both sides of the clip
 clip, ppo_loop, clipped = 0.2, np.zeros_like(theta), 0
 for t in range(200):
@@ -154,7 +182,8 @@ for t in range(200):
         clipped += 1
 ppo_library = pg.ppo_gradient(newer, old_log_prob, phi[states], np.array(actions), gae, clip)
 ppo_agrees = np.allclose(ppo_loop, ppo_library, atol=1e-12)
-display(Markdown(f"{clipped} of the 200 steps are clipped and give no gradient. The loop and the library "
+display(Markdown(f"GAE by hand and `advantages_gae`: {'the same to within 10⁻¹²' if gae_agrees else 'DIFFERENT'}. "
+                 f"{clipped} of the 200 steps are clipped and give no gradient. The loop and the library "
                  f"{'agree to within 10⁻¹²' if ppo_agrees else 'DISAGREE'}."))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -245,25 +274,57 @@ at_5000 = [100 * metrics.trailing_mean(runs[name].rewards[k:k + 1])[0, 5000 - 10
 
 
 def exits(state):
-    """The moves out of ``state`` (arm, hand), with their rewards, and the moves that stay, with theirs."""
+    """The rewards of the moves out of ``state`` (arm, hand) and of the moves that stay, by move name."""
     s = int(np.ravel_multi_index(state, (small.n_arm, small.n_hand)))
-    leave = [f"{physics.ACTION_NAMES[a]} {small.R[s, a]:+.1f}" for a in range(4) if small.T[s, a] != s]
-    stay = [f"{physics.ACTION_NAMES[a]} {small.R[s, a]:+.1f}" for a in range(4) if small.T[s, a] == s]
-    return ", ".join(leave), ", ".join(stay)
+    leave = {physics.ACTION_NAMES[a]: small.R[s, a] for a in range(4) if small.T[s, a] != s}
+    stay = {physics.ACTION_NAMES[a]: small.R[s, a] for a in range(4) if small.T[s, a] == s}
+    return leave, stay
+
+
+def listed(moves):
+    return ", ".join(f"{name} {reward:+.3f}" for name, reward in moves.items())
+
+
+def why_it_stays(state):
+    """What the rewards around ``state`` tell a policy gradient: the sentence is chosen by the printed numbers."""
+    leave, stay = exits(state)
+    text = f"From {state}, the moves that leave pay {listed(leave)}; the moves that push a joint against its limit " \
+           f"({listed(stay)}) stay put. "
+    if max(leave.values()) < -5e-4:
+        return text + ("Leaving costs at once, staying costs nothing: a policy that climbs the gradient of the return "
+                       "learns, correctly for what it has just seen, to stay.")
+    if max(abs(r) for r in leave.values()) < 5e-4:
+        return text + ("Leaving pays nothing at once, exactly what staying pays: in the corner the returns of the moves "
+                       "differ only by what comes later, which a collapsed policy rarely sees, so the gradient has "
+                       "almost nothing to push it out with.")
+    return text + "One move out pays at once; what holds the policy there is what it learned elsewhere, not this state's reward."
 
 
 display(Markdown(
     f"{len(stuck)} of the 40 policy-gradient runs end below 10 % of v\\*. "
     + (f"Of these, {len(corner)} park the robot: more than half of their last 1,000 steps are spent in one state ("
        + ", ".join(map(str, sorted(parked))) + " as (arm, hand) buckets). "
-       + " ".join(f"From {state}, the moves that leave pay {exits(state)[0]}; the moves that push a joint against its "
-                  f"limit ({exits(state)[1]}) stay put." for state in sorted(parked))
+       + " ".join(why_it_stays(state) for state in sorted(parked))
        + f" The collapse comes early: at step 5,000 these runs already crawl at a median {np.median(at_5000):.0f} % of v\\* "
-       "over their last 1,000 steps. A policy that climbs the gradient of the return learns, correctly for what it has "
-       "just seen, that the moves out of the corner cost and the bumps do not; with angle bumps, what it learns in the "
-       "corner spreads to the states around it, and the policy leaves less and less often: a local optimum the gradient "
-       "cannot leave, because near it every direction looks worse. Q-learning's ε keeps trying every move, and its "
-       "values, unlike a policy's probabilities, remember that a costly move led somewhere better." if stuck else "")))
+       "over their last 1,000 steps. With angle bumps, what the policy learns in the corner spreads to the states around "
+       "it, and it leaves less and less often: a local optimum the gradient cannot leave, because near it every direction "
+       "looks worse. Q-learning's ε keeps trying every move, and its values, unlike a policy's probabilities, remember "
+       "that a move led somewhere better." if corner else "")))
+
+# %% slideshow={"slide_type": "subslide"}
+tuned_ppo = sweep["PPO, angle bumps"][STEP_SIZES.index(best_lr["PPO, angle bumps"])]
+fresh_ppo = score["PPO, angle bumps"] / 100
+fresh_ok = float(np.mean(late["PPO, angle bumps"] >= 10))  # the share of fresh seeds that do not collapse
+lucky = 3 * fresh_ok ** 2 * (1 - fresh_ok) + fresh_ok ** 3  # P(at least 2 of 3 tuning seeds avoid the collapse)
+display(Markdown(
+    f"**Tuning seeds and fresh ones.** PPO with angle bumps scored a median {100 * tuned_ppo:.0f} % of v\\* on its 3 "
+    f"tuning seeds at step size {best_lr['PPO, angle bumps']}, the best of the sweep, and {100 * np.median(fresh_ppo):.0f} % "
+    "on the 10 fresh seeds. " + ("The two agree. " if abs(tuned_ppo - np.median(fresh_ppo)) < 0.2 else
+    "The sweep did not measure that step size wrongly; it measured it on too few seeds. ") + "At this "
+    f"step size {100 * fresh_ok:.0f} % of fresh runs escape the collapse, and a median of 3 seeds shows an escape "
+    f"whenever 2 of the 3 escape: a chance of {100 * lucky:.0f} %. A choice made on 3 seeds is a choice made on the "
+    "luck of those seeds, and picking the best of four such choices picks the luckiest: this is why every score of "
+    "the course comes from seeds that did not take part in choosing."))
 
 # %% slideshow={"slide_type": "-"}
 big = CrawlerMDP()
@@ -479,7 +540,8 @@ display(Markdown(
 
 # %% slideshow={"slide_type": "subslide"}
 recap([
-    "REINFORCE's and PPO's gradients, written as loops on the page, equal the library's to within 10⁻¹².",
+    "REINFORCE's and PPO's gradients and GAE's advantages, written as loops on the page, equal the library's to within "
+    "10⁻¹².",
     f"On the 9 × 13 crawler at 50,000 steps, the best policy gradient reaches "
     f"{max(np.median(score[n]) for n in PG_AGENTS):.0f} % of v\\* against Q-learning's {np.median(score['Q-learning']):.0f} %; "
     f"{len(corner)} of 40 runs park the robot in a corner, a local optimum of the return.",
@@ -500,12 +562,13 @@ recap([
 check = ClaimCheck(act="A2", title="Policy gradients")
 diff_median = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 best_pg = max(PG_AGENTS, key=lambda n: np.median(score[n]))
-check.add("A2.1", "(the course's) at equal real steps a policy gradient learns the crawler more slowly than Q-learning",
+check.add("A2.1", "at equal real steps a policy gradient learns the crawler more slowly than Q-learning",
           "— (not in the sources)",
           claims.at_least(f"max_v, Q-learning − the best policy gradient ({best_pg}), % of v*",
                           stats.bootstrap_groups([score["Q-learning"], score[best_pg]], diff_median), 5.0, "≥ 5 points"),
           setup="9 × 13 crawler, 50,000 steps, 10 seeds; each policy gradient at the best of 4 step sizes (3 tuning seeds)",
-          measured=f"Q-learning {np.median(score['Q-learning']):.0f} %, {best_pg} {np.median(score[best_pg]):.0f} %")
+          measured=f"Q-learning {np.median(score['Q-learning']):.0f} %, {best_pg} {np.median(score[best_pg]):.0f} %",
+          course_reading=True)
 decay_gain = {name: stats.bootstrap_groups([greedy[name, "decaying α, ε"], greedy[name, "constant α, ε"]],
                                             lambda a, b: a.mean() - b.mean()) for name in classic.TASKS}
 check.add("A2.2", "a learning-rate and ε decay schedule helps the discretised Q-learner converge", "helpful",
@@ -515,13 +578,15 @@ check.add("A2.2", "a learning-rate and ε decay schedule helps the discretised Q
                 "choice: the source gives no schedule); 1,000 episodes, 100 seeds (MountainCar) and 10 (Acrobot); greedy "
                 "policy over 100 episodes",
           measured=", ".join(f"{n}: {greedy[n, 'constant α, ε'].mean():.0f} → {greedy[n, 'decaying α, ε'].mean():.0f}"
-                             for n in classic.TASKS))
+                             for n in classic.TASKS),
+          quote="I found that a learning rate decay and ε decay schedule is helpful for encouraging the policy to converge")
 mc_reinforce = pg_runs["MountainCar-v0", "REINFORCE"].returns[:, -100:].mean(axis=1)
 check.add("A2.3", "REINFORCE struggles to converge on MountainCar-v0 (its sparse reward)", "difficult to converge",
           claims.at_most("REINFORCE's return over the last 100 of 1,000 episodes", stats.bootstrap_interval(mc_reinforce),
                          -180.0, "≤ −180 (within 10 % of never reaching the flag)"),
           setup="the source's update, baseline and 5-step action repeat; step size the best of 3; 5 seeds",
-          measured=f"{np.median(mc_reinforce):.0f}")
+          measured=f"{np.median(mc_reinforce):.0f}",
+          quote="it was difficult to get MountainCar-v0 to converge to a good policy")
 acrobot_reinforce = pg_runs["Acrobot-v1", "REINFORCE"].returns
 acrobot_gain = acrobot_reinforce[:, -100:].mean(axis=1) - acrobot_reinforce[:, :100].mean(axis=1)
 check.add("A2.4", "REINFORCE converges on Acrobot-v1 (the source's curve, unlike MountainCar's)", "converges",
@@ -529,23 +594,31 @@ check.add("A2.4", "REINFORCE converges on Acrobot-v1 (the source's curve, unlike
                           50.0, "≥ 50 (fifty steps sooner)"),
           setup="the source's update and baseline, no action repeat; step size the best of 3; 5 seeds",
           measured=f"{np.median(acrobot_reinforce[:, :100].mean(axis=1)):.0f} → {np.median(acrobot_reinforce[:, -100:].mean(axis=1)):.0f}"
-                   f" (PPO: {acrobot_pg['PPO']:.0f})")
+                   f" (PPO: {acrobot_pg['PPO']:.0f})",
+          quote="The optimal learning curves for each environment is below. However, it was difficult to get MountainCar-v0 "
+                "to converge to a good policy")
 mc_q = greedy["MountainCar-v0", "decaying α, ε"]
 check.add("A2.5", "n = 2 bins suffice, since the best force depends only on the signs of position and velocity",
           "n = 2 chosen",
-          [claims.at_least("MountainCar: the best of the 81 two-bin policies, mean return on 200 fresh episodes",
-                           stats.bootstrap_interval(best_sign_returns, np.mean),
-                           1.1 * threshold, f"≥ {1.1 * threshold:.0f} (within 10 % of Gymnasium's 'solved')"),
-           claims.at_least("MountainCar: 2-bin Q-learning's greedy return", stats.bootstrap_interval(mc_q),
-                           1.1 * threshold, f"≥ {1.1 * threshold:.0f}")],
-          setup="exhaustive search over the 3⁴ policies (100 episodes each); Q-learning with decay, 100 seeds",
-          measured=f"best 2-bin policy {best_sign_returns.mean():.0f}, Q-learning {np.median(mc_q):.0f}")
+          claims.at_least("MountainCar: the best of the 81 two-bin policies, mean return on 200 fresh episodes",
+                          stats.bootstrap_interval(best_sign_returns, np.mean),
+                          1.1 * threshold, f"≥ {1.1 * threshold:.0f} (within 10 % of Gymnasium's 'solved')"),
+          setup="exhaustive search over the 3⁴ policies (100 episodes each), the winner re-played on 200 fresh episodes; "
+                "Acrobot's 3⁶⁴ two-bin policies cannot be searched so",
+          measured=f"best 2-bin policy {best_sign_returns.mean():.0f}",
+          quote="I chose n = 2 for both problems since the the optimal policy for appling force/acceleration is only "
+                "dependent on the sign of the position and velocity in each problem")
+check.add("A2.5c", "2-bin Q-learning finds a policy that drives up the hill", "—",
+          claims.at_least("MountainCar: 2-bin Q-learning's greedy return", stats.bootstrap_interval(mc_q),
+                          1.1 * threshold, f"≥ {1.1 * threshold:.0f} (within 10 % of Gymnasium's 'solved')"),
+          setup="Q-learning with decay, 100 seeds, greedy policy over 100 episodes",
+          measured=f"Q-learning {np.median(mc_q):.0f}", course_reading=True)
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"A2.1": "holds", "A2.2": "holds", "A2.3": "holds", "A2.4": "does not hold", "A2.5": "partly holds"})
-assert reinforce_agrees and ppo_agrees and dynamics_agree
+check.expect({"A2.1": "holds", "A2.2": "holds", "A2.3": "holds", "A2.4": "does not hold", "A2.5": "holds", "A2.5c": "does not hold"})
+assert reinforce_agrees and gae_agrees and ppo_agrees and dynamics_agree
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
