@@ -197,6 +197,7 @@ LEARNERS = {
 }
 score = {name: {} for name in LEARNERS}
 last_learned = {}  # R-MAX: per seed, the step after which its last pair became known
+recorded = {}  # R-MAX m = 3 at each slip: the m outcomes it recorded of every pair, and which pairs it knows
 
 
 def train_learners(slips):
@@ -208,6 +209,8 @@ def train_learners(slips):
             score[name][p] = 100 * metrics.max_velocity(run.rewards) / gains[p].gain
             if name.startswith("R-MAX"):
                 last_learned[name, p] = run.model["known_at"].max(axis=(1, 2))
+            if name == "R-MAX m = 3":
+                recorded[p] = run.model["outcomes"], run.model["known"]
 
 
 train_learners(SLIPS[:1])  # one slip per cell, so that each cell runs in a couple of seconds
@@ -240,9 +243,51 @@ plotting.save(fig, "slip_learners.png")
 plt.show()
 
 # %% slideshow={"slide_type": "subslide"}
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise A1.2: how often does a model of m visits miss the slip?** R-MAX with m = 3 records three outcomes
+# of a pair before it trusts it. On a floor that slips with probability p, independently at every step, what is
+# the chance that all m recorded outcomes are the commanded move, so that the model has seen no slip at all for
+# that pair? Predict it on paper for p = 0.2 and m = 3 before you write the function; the cell after the check
+# compares it with what R-MAX actually recorded.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def none_slipped(p, m):
+    """The chance that m independent visits of a pair, each slipping with probability p, show no slip."""
+    # BEGIN SOLUTION
+    return (1 - p) ** m
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("A1.2", none_slipped)
+# exercises.hint("A1.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("A1.2").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "subslide"}
+outcomes, known = recorded[SLIPS[-1]]
+floor = CrawlerMDP(slip=SLIPS[-1])
+commanded, slipped_to = floor.T, floor.T[:, physics.SLIP_ACTION]
+telling = known & (commanded != slipped_to)[None]  # known pairs whose slip lands elsewhere: a slip can be seen
+unslipped = (outcomes == commanded[None, :, :, None]).all(axis=3)
+observed_share = unslipped[telling].mean()
+if exercises.ready("A1.2", none_slipped):  # your function of exercise A1.2
+    three_agree = none_slipped(SLIPS[-1], 3)
+    prediction = (f"Your `none_slipped({SLIPS[-1]}, 3)` predicts {100 * three_agree:.1f} % of pairs with no slip among "
+                  f"their three outcomes; R-MAX recorded none on {100 * observed_share:.1f} % of the "
+                  f"{int(telling.sum()):,} known pairs whose slip lands elsewhere (5 seeds), "
+                  + ("the prediction within the sampling noise of that many pairs."
+                     if abs(three_agree - observed_share) < 3 * np.sqrt(three_agree * (1 - three_agree) / telling.sum())
+                     else "further apart than the sampling noise of that many pairs: the visits are not independent "
+                          "draws, or the pairs R-MAX came to know are not a fair sample."))
+else:
+    three_agree, prediction = None, "Exercise A1.2 predicts how many pairs that is."
+display(Markdown(f"At p = {SLIPS[-1]}, R-MAX with m = 3 recorded three outcomes with no slip on "
+                 f"{100 * observed_share:.1f} % of the pairs it knows (those whose slip lands elsewhere). " + prediction))
+
+# %% slideshow={"slide_type": "subslide"}
 drop = {name: np.median(score[name][0.0]) - np.median(score[name][0.2]) for name in LEARNERS}
 most = max(drop, key=drop.get)
-three_agree = (1 - SLIPS[-1]) ** 3  # the share of pairs whose three outcomes at p = 0.2 show no slip at all
 display(Markdown(
     "From p = 0 to p = 0.2 the median score, as a share of each floor's own optimum, changes by "
     + ", ".join(f"{-d:+.0f} points for {name}" for name, d in drop.items()) + f". {most} loses most. "
@@ -250,7 +295,7 @@ display(Markdown(
     "step as if it were certain, and R-MAX with m = 1 fixes a pair's outcome at its first visit: both plan on a model "
     "that is wrong, by construction, on the pairs whose one recorded outcome was a slip. R-MAX with m = 3 does not "
     "assume determinism: it averages three outcomes. Its trouble is the price of that average. Three draws are a "
-    f"coarse estimate of a 20 % slip (on {100 * three_agree:.0f} % of pairs, (1 − p)³, all three show none), and every "
+    f"coarse estimate of a 20 % slip (on {100 * observed_share:.0f} % of the pairs it knows, all three show none), and every "
     "pair must be *chosen* three times before it is trusted, with the floor sending the robot elsewhere one time in "
     f"five: at p = 0.2 its last pair becomes known at step {np.median(last_learned['R-MAX m = 3', 0.2]):,.0f} of 30,000 "
     f"(median), against {np.median(last_learned['R-MAX m = 3', 0.0]):,.0f} at p = 0, so it is still exploring, by "

@@ -41,4 +41,31 @@ def slippery_backup(answer):
     return True, "the backup of a slippery move, (1 − p)·[r + γV(s′)] + p·[r̃ + γV(s̃′)], is right on 12 cases"
 
 
-EXERCISES = (slippery_backup,)
+@exercise("A1.2", "how often m visits show no slip", signature="none_slipped(p, m)",
+          hint="Each visit of a pair slips with probability p, independently of the others. What must happen on every "
+               "one of the m visits for the model to have seen no slip at all, and how do the chances of independent "
+               "events combine?")
+def none_slipped(answer):
+    for p in (0.05, 0.1, 0.2, 0.3, 0.5):
+        for m in (3, 5, 2, 1):  # m = 1 last: there several mistakes give the right number
+            truth = (1 - p) ** m
+            got = real(call(answer, p, m), "a probability (a number)")
+            if close(got, truth, 1e-12):
+                continue
+            ways = [(p ** m, "that is the chance that all m visits slipped: the model needs all m not to"),
+                    (1 - (1 - p) ** m, "that is the chance that at least one visit slipped: the question is the opposite"),
+                    (1 - p * m, "the m visits are independent: their chances multiply, they do not add"),
+                    ((1 - p) * m, "the m visits are independent: their chances multiply, they do not add"),
+                    (1 - p, "that is one visit: the model averages m, and every one of them must show no slip"),
+                    ((1 - p) ** (m - 1), "off by one: m visits, each without a slip, is (1 − p) taken m times"),
+                    (m * p * (1 - p) ** (m - 1), "that is the chance that exactly one of the m visits slipped")]
+            for value, why in ways:
+                if close(got, value, 1e-12) and not close(value, truth, 1e-12):
+                    return False, f"p = {p}, m = {m}: {why}"
+            if not 0 <= got <= 1:
+                return False, f"p = {p}, m = {m}: got {got:.4g}, which is not a probability (it must lie in [0, 1])"
+            return False, f"p = {p}, m = {m}: expected {truth:.4f}, got {got:.4f}"
+    return True, "right on 20 cases: m independent visits show no slip with probability (1 − p)^m"
+
+
+EXERCISES = (slippery_backup, none_slipped)
