@@ -110,9 +110,9 @@ picks = np.stack([np.random.default_rng(k).random(128) for k in SEEDS])  # the s
 picks = (picks * counts[:, None]).astype(np.int64)
 x = before.inputs[np.take_along_axis(pairs, picks, axis=1)]
 h = x
-for layer in range(0, len(before.mlp.params) - 2, 2):  # hidden layers: ReLU(h W + b)
-    h = np.maximum(h @ before.mlp.params[layer] + before.mlp.params[layer + 1][:, None, :], 0.0)
-prediction = h @ before.mlp.params[-2] + before.mlp.params[-1][:, None, :]
+for layer in range(0, len(before.params) - 2, 2):  # hidden layers: ReLU(h W + b)
+    h = np.maximum(h @ before.params[layer] + before.params[layer + 1][:, None, :], 0.0)
+prediction = h @ before.params[-2] + before.params[-1][:, None, :]
 by_hand = float(np.mean((prediction - np.take_along_axis(targets, picks[:, :, None], axis=1)) ** 2))
 loss_agrees = abs(by_hand - loss) < 1e-5 * max(1.0, loss)
 
@@ -191,6 +191,46 @@ for size in SIZES:
     rows.append(f"| {size:,} | " + " | ".join(f"{np.median(planned[name, size]):.0f} %" for name in WORLDS) + " |")
 display(Markdown("Medians of 5 seeds (Δx is in the crawler's units; v\\* is " + f"{v_star:.3f}" + " per step):\n\n"
                  + "\n".join(rows)))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise A3.2: predict how much a random walk sees.** The column "pairs seen" above is what the model had to
+# learn from. Predict it before looking closely: if every step of the walk tried one of the K = 4 × 1,872 pairs at
+# random, each as likely and independently of the other steps, what share of the pairs would N steps try at least
+# once? Write it as a function; the cell after the check sets your prediction beside the walks' share and asks
+# where the gap comes from.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def expected_share_seen(n_steps, n_pairs):
+    """The expected share of n_pairs pairs tried at least once by n_steps independent, uniform draws."""
+    # BEGIN SOLUTION
+    return 1 - (1 - 1 / n_pairs) ** n_steps
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("A3.2", expected_share_seen)
+# exercises.hint("A3.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("A3.2").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "subslide"}
+n_pairs = crawler.n_states * 4
+if exercises.ready("A3.2", expected_share_seen):  # your function of exercise A3.2
+    predicted_seen = {size: expected_share_seen(size, n_pairs) for size in SIZES}
+    display(Markdown(
+        "| random steps N | pairs seen (median of 5 walks) | your prediction (independent draws) |\n| ---: | ---: | ---: |\n"
+        + "\n".join(f"| {size:,} | {100 * med['share_seen', size]:.1f} % | {100 * predicted_seen[size]:.1f} % |" for size in SIZES)
+        + "\n\nA walk of random moves is not a sequence of independent draws: each step starts where the last one ended, "
+        "so it re-tries the pairs near where it has been. In the long run it does spend as much time in every state (each "
+        "move has an opposite move, equally likely, so the walk is as likely to go from s to s′ as back, and the even "
+        "spread is its equilibrium), which is why the independent-draws law is the right yardstick"
+        + (": the walks see fewer pairs than independent draws would at every N, and the gap between the columns is the "
+           "cost of starting in one place and spreading from there."
+           if all(med["share_seen", size] < predicted_seen[size] for size in SIZES) else
+           "; here the walks do not fall short of it at every N, so the start's cost is not what separates the columns.")))
+else:
+    predicted_seen = None
+    display(Markdown("Exercise A3.2 predicts the column \"pairs seen\" from the number of steps alone."))
 
 # %% slideshow={"slide_type": "subslide"}
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
@@ -314,8 +354,9 @@ display(Markdown("| real steps | " + " | ".join(f"{s:,}" for s in history["steps
 # DreamerV3 771.7, WM-PPO 403.7 (medians 19.2, 12.9, 151.7, 847.5, 286.0). Its conclusions:
 #
 # 1. **A world model buys sample efficiency**: WM-PPO beats PPO by a wide margin at the same steps. *The
-#    crawler can test this*, with its own world model against model-free learners at equal real steps
-#    (section 3): claim A3.1.
+#    crawler can test this*: WM-PPO is PPO plus a learned model's imagined rollouts, so its peer here is the same
+#    Q-learner with and without the learned model's imagined updates, at equal real steps (section 3): claim A3.1.
+#    The course's stronger reading, the model as a simulator against the best model-free learner, is claim A3.1c.
 # 2. **An immature model gets exploited**: the imagined rewards are spiky until about 100K steps. *The
 #    crawler can test this* through the gap between what the model believes and what its plan achieves
 #    (section 3's last table): claim A3.2.
@@ -358,12 +399,21 @@ diff_median = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 model_free = max(["DQN (angles)", "Q-learning"], key=lambda n: np.median(score[n]))
 LOOP_SETUP = (f"the crawler (1,872 states), {BUDGET:,} real steps, 5 seeds; the model learned where unseen, observed where "
               "seen; rounds of 3,000 steps, ε = 0.1")
-check.add("A3.1", "a learned world model makes an agent far more sample-efficient than a model-free one",
+check.add("A3.1", "a learned world model used for imagined experience beats the same learner without it, at equal real steps",
           "WM-PPO 403.7 vs PPO 212.3 (mean of 18 tasks)",
+          claims.at_least("max_v, Q-learning with the learned model's imagined updates − Q-learning alone, % of v*",
+                          stats.bootstrap_groups([score[LABELS["dyna"]], score["Q-learning"]], diff_median), 10.0,
+                          "≥ 10 points (by a large margin)"),
+          setup=LOOP_SETUP + "; the same Q-learner (α = 0.5, γ = 0.99), with 10 imagined updates a real step from the model "
+                "or none: WM-PPO is PPO trained on a learned model's rollouts, against PPO alone",
+          measured=f"{np.median(score[LABELS['dyna']]):.0f} % vs {np.median(score['Q-learning']):.0f} %",
+          quote="WM-PPO does not match the peak performance of DreamerV3, it outperforms the PPO baseline by large margins")
+check.add("A3.1c", "the learned model as a simulator beats the better model-free agent at equal real steps", "—",
           claims.at_least(f"max_v, learned model as a simulator − the better model-free agent ({model_free}), % of v*",
                           stats.bootstrap_groups([score[LABELS["plan"]], score[model_free]], diff_median), 10.0,
                           "≥ 10 points"),
-          setup=LOOP_SETUP, measured=f"{np.median(score[LABELS['plan']]):.0f} % vs {np.median(score[model_free]):.0f} %")
+          setup=LOOP_SETUP, measured=f"{np.median(score[LABELS['plan']]):.0f} % vs {np.median(score[model_free]):.0f} %",
+          course_reading=True)
 first_gap = (history["believed_v"][0] - history["true_v"][0]) / v_star
 last_gap = (history["believed_v"][-1] - history["true_v"][-1]) / v_star
 check.add("A3.2", "early in training the agent exploits an immature world model (imagined rewards spiky, settling later)",
@@ -373,18 +423,21 @@ check.add("A3.2", "early in training the agent exploits an immature world model 
            claims.at_least("that gap, first round − last round", stats.bootstrap_interval(first_gap - last_gap), 0.0,
                            "≥ 0 (it shrinks)")],
           setup=LOOP_SETUP + "; belief = Karp on the model's tables, true = greedy_v of the plan",
-          measured=f"gap {np.median(first_gap):.2f} → {np.median(last_gap):.2f} of v*")
+          measured=f"gap {np.median(first_gap):.2f} → {np.median(last_gap):.2f} of v*",
+          quote="a spiky imagined reward values during early stage of training, that gradually converges after 100K "
+                "environment steps, suggesting that the PPO agent might be exploiting an immature world model")
 rmax_t85, plan_t85 = t85["R-MAX (exact table)"], t85[LABELS["plan"]]
-check.add("A3.3", "(the course's) on the crawler an exact tabular model beats the learned one: R-MAX reaches 85 % of v* sooner",
+check.add("A3.3", "on the crawler an exact tabular model beats the learned one: R-MAX reaches 85 % of v* sooner",
           "— (not in the sources)",
           claims.at_most("t85, R-MAX − learned model as a simulator (steps; 'never' counts as past the budget)",
                          stats.bootstrap_groups([rmax_t85, plan_t85], diff_median), 0.0, "≤ 0"),
           setup=LOOP_SETUP + "; R-MAX m = 1, R_max = 1 (tuned, act 14)",
           measured=f"R-MAX {np.median(rmax_t85):,.0f}, learned model "
-                   + (f"{np.median(plan_t85):,.0f}" if np.median(plan_t85) <= BUDGET else "never"))
+                   + (f"{np.median(plan_t85):,.0f}" if np.median(plan_t85) <= BUDGET else "never"),
+          course_reading=True)
 size = SIZES[-1]
 unseen_wrong = np.array([e["wrong_next_unseen"] for e in errors[size]])
-check.add("A3.4", "(the course's) the model generalises the kinematics but not the reward: planned on offline, it loses to "
+check.add("A3.4", "the model generalises the kinematics but not the reward: planned on offline, it loses to "
           "the table of what was seen", "— (not in the sources)",
           [claims.at_most(f"wrong next state on unseen pairs after {size:,} random steps",
                           stats.bootstrap_interval(unseen_wrong), 0.05, "≤ 5 %"),
@@ -393,12 +446,13 @@ check.add("A3.4", "(the course's) the model generalises the kinematics but not t
                                                    diff_median), 10.0, "≥ 10 points")],
           setup="random-walk data, 5 seeds; 1,000 Adam steps on the pairs seen; value iteration (γ = 0.99) on each table",
           measured=f"{100 * np.median(unseen_wrong):.1f} % wrong; {np.median(planned['table of what was seen', size]):.0f} % "
-                   f"vs {np.median(planned['learned model', size]):.0f} %")
+                   f"vs {np.median(planned['learned model', size]):.0f} %",
+          course_reading=True)
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"A3.1": "holds", "A3.2": "holds", "A3.3": "holds", "A3.4": "holds"})
+check.expect({"A3.1": "holds", "A3.1c": "holds", "A3.2": "holds", "A3.3": "holds", "A3.4": "holds"})
 assert loss_agrees
 assert all(med["wrong_next_seen", s] <= 0.01 for s in SIZES)  # on the pairs it trained on, the kinematics are learned
 

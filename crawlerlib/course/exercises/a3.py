@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import call, exercise, whole
+from .base import call, close, exercise, real, whole
 
 
 @exercise("A3.1", "a model's prediction as a table entry", signature="predicted_next_state(s, d_arm, d_hand, n_arm, n_hand)",
@@ -41,4 +41,32 @@ def predicted_next_state(answer):
     return True, "the predicted next state (rounded, clipped, re-indexed) is right on 32 cases, corners included"
 
 
-EXERCISES = (predicted_next_state,)
+@exercise("A3.2", "how many pairs a random walk tries", signature="expected_share_seen(n_steps, n_pairs)",
+          hint="Pretend every step tries one of the n_pairs pairs at random, each as likely, independently of the "
+               "other steps. What is the chance that one given pair is missed by every one of the n_steps steps? "
+               "And what share of the pairs is then tried at least once?")
+def expected_share_seen(answer):
+    cases = [(300, 7488), (3000, 7488), (10_000, 7488), (30_000, 7488), (1000, 468), (5000, 1872), (200, 500)]
+    for n_steps, n_pairs in cases:
+        truth = 1 - (1 - 1 / n_pairs) ** n_steps
+        got = real(call(answer, n_steps, n_pairs), "a share (a number between 0 and 1)")
+        if close(got, truth, 1e-9 * max(1.0, truth)):
+            continue
+        exponential = 1 - np.exp(-n_steps / n_pairs)
+        if abs(got - exponential) <= 1e-12 + 1e-3 * truth and abs(exponential - truth) <= 1e-3 * truth:
+            continue  # the same law written with e: exact to within the walk's own uncertainty
+        ways = [(min(1.0, n_steps / n_pairs), "no repeats: that counts every step as a new pair, but random steps "
+                                              "re-try pairs they have tried; count the pairs never tried instead"),
+                (n_steps / n_pairs, "no repeats: that counts every step as a new pair; count the pairs never tried instead"),
+                ((1 - 1 / n_pairs) ** n_steps, "that is the share of pairs *never* tried: the question asks for the rest"),
+                (1 - (1 / n_pairs) ** n_steps, "(1/n_pairs)^n_steps is the chance that every step hits one given pair; a "
+                                               "pair is missed by a step with probability 1 − 1/n_pairs")]
+        for value, why in ways:
+            if close(got, value, 1e-12) and not close(value, truth, 1e-12):
+                return False, f"n_steps = {n_steps:,}, n_pairs = {n_pairs:,}: {why}"
+        return False, f"n_steps = {n_steps:,}, n_pairs = {n_pairs:,}: expected {truth:.4f}, got {got:.4f}"
+    return True, ("right on 7 cases: each pair is missed by a step with probability 1 − 1/K, by all N steps with "
+                  "(1 − 1/K)^N, so a share 1 − (1 − 1/K)^N is tried")
+
+
+EXERCISES = (predicted_next_state, expected_share_seen)
