@@ -311,18 +311,43 @@ display(Markdown(
        "looks worse. Q-learning's ε keeps trying every move, and its values, unlike a policy's probabilities, remember "
        "that a move led somewhere better." if corner else "")))
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise A2.2: what a median of a few seeds can show.** The step sizes above were chosen on the median of 3
+# tuning seeds. Suppose a learner escapes the collapse on a share q of seeds, independently from seed to seed.
+# Derive, on paper first, the chance that the median of n seeds (n odd) is an escape, and write it as a function.
+# The next cell uses it to read the sweep's choice for PPO with angle bumps.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def median_escapes(q, n):
+    """The chance that the median of n independent seeds (n odd) escapes, each escaping with probability q."""
+    # BEGIN SOLUTION
+    from math import comb
+
+    return sum(comb(n, k) * q ** k * (1 - q) ** (n - k) for k in range((n + 1) // 2, n + 1))
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("A2.2", median_escapes)
+# exercises.hint("A2.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("A2.2").passed  # the instructor edition's solution passes its check
+
 # %% slideshow={"slide_type": "subslide"}
 tuned_ppo = sweep["PPO, angle bumps"][STEP_SIZES.index(best_lr["PPO, angle bumps"])]
 fresh_ppo = score["PPO, angle bumps"] / 100
 fresh_ok = float(np.mean(late["PPO, angle bumps"] >= 10))  # the share of fresh seeds that do not collapse
-lucky = 3 * fresh_ok ** 2 * (1 - fresh_ok) + fresh_ok ** 3  # P(at least 2 of 3 tuning seeds avoid the collapse)
+if exercises.ready("A2.2", median_escapes):  # your function of exercise A2.2
+    chance = f"a chance of {100 * median_escapes(fresh_ok, 3):.0f} % (your `median_escapes`)"
+else:
+    chance = "a chance exercise A2.2 computes"
 display(Markdown(
     f"**Tuning seeds and fresh ones.** PPO with angle bumps scored a median {100 * tuned_ppo:.0f} % of v\\* on its 3 "
     f"tuning seeds at step size {best_lr['PPO, angle bumps']}, the best of the sweep, and {100 * np.median(fresh_ppo):.0f} % "
     "on the 10 fresh seeds. " + ("The two agree. " if abs(tuned_ppo - np.median(fresh_ppo)) < 0.2 else
     "The sweep did not measure that step size wrongly; it measured it on too few seeds. ") + "At this "
     f"step size {100 * fresh_ok:.0f} % of fresh runs escape the collapse, and a median of 3 seeds shows an escape "
-    f"whenever 2 of the 3 escape: a chance of {100 * lucky:.0f} %. A choice made on 3 seeds is a choice made on the "
+    f"whenever 2 of the 3 escape: {chance}. A choice made on 3 seeds is a choice made on the "
     "luck of those seeds, and picking the best of four such choices picks the luckiest: this is why every score of "
     "the course comes from seeds that did not take part in choosing."))
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...agents.policy_gradient import log_policy_gradient, policy_probabilities
-from .base import Wrong, array, call, close, exercise
+from .base import Wrong, array, call, close, exercise, real
 
 
 @exercise("A2.1", "the score function of a softmax policy", signature="score_function(theta, phi_s, a)",
@@ -42,4 +42,43 @@ def log_softmax_gradient(answer):
     return True, "∇_θ log π(a|s) = φ(s)(e_a − π(·|s))ᵀ is right on 10 random cases"
 
 
-EXERCISES = (log_softmax_gradient,)
+def _majority(q, n, low):
+    """P(at least ``low`` of n independent seeds escape), each with probability q."""
+    from math import comb
+
+    return sum(comb(n, k) * q ** k * (1 - q) ** (n - k) for k in range(low, n + 1))
+
+
+@exercise("A2.2", "the chance that a median of n seeds escapes", signature="median_escapes(q, n)",
+          hint="The median of n seeds (n odd) is an escape exactly when more than half of them escape. How many seeds "
+               "is that, and in how many ways can k of the n seeds be the ones that escape?")
+def median_escapes(answer):
+    from math import comb
+
+    for n in (3, 5, 7, 9, 1):  # n = 1 last: there several mistakes give the right number
+        for q in (0.2, 0.1, 0.5, 0.8):
+            need = (n + 1) // 2
+            truth = _majority(q, n, need)
+            got = real(call(answer, q, n), "a probability (a number)")
+            if close(got, truth, 1e-12):
+                continue
+            ways = [(q ** n, "that is the chance that all n escape: the median needs only more than half"),
+                    (1 - (1 - q) ** n, "that is the chance that at least one escapes: the median needs more than half"),
+                    (q, "that is one seed: the median of n is an escape when more than half of the n are"),
+                    (comb(n, need) * q ** need * (1 - q) ** (n - need),
+                     "that counts exactly (n + 1)/2 escapes; more than that is a majority too: sum k from (n + 1)/2 to n"),
+                    (_majority(q, n, need + 1), "off by one: (n + 1)/2 escapes out of n are already a majority"),
+                    (_majority(q, n, need - 1), "off by one: (n − 1)/2 escapes are not a majority"),
+                    (sum(q ** k * (1 - q) ** (n - k) for k in range(need, n + 1)),
+                     "each count k of escapes happens in C(n, k) ways (which seeds escape): multiply by comb(n, k)")]
+            for value, why in ways:
+                if close(got, value, 1e-12) and not close(value, truth, 1e-12):
+                    return False, f"q = {q}, n = {n}: {why}"
+            if not 0 <= got <= 1:
+                return False, f"q = {q}, n = {n}: got {got:.4g}, which is not a probability (it must lie in [0, 1])"
+            return False, f"q = {q}, n = {n}: expected {truth:.4f}, got {got:.4f}"
+    return True, ("right on 20 cases: the median of n seeds escapes when at least (n + 1)/2 do, "
+                  "Σ_k C(n, k) q^k (1 − q)^(n − k)")
+
+
+EXERCISES = (log_softmax_gradient, median_escapes)
