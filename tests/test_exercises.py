@@ -271,6 +271,14 @@ def _preferred_by(score):
     return lambda a, b, gamma: "a" if score(a, gamma) >= score(b, gamma) else "b"
 
 
+def _median_count(q, n, exactly=False, ways=True):
+    """A2.2's sum, with its typical mistakes: only k = (n + 1)/2, or without the C(n, k) ways."""
+    from math import comb
+
+    ks = [(n + 1) // 2] if exactly else range((n + 1) // 2, n + 1)
+    return sum((comb(n, k) if ways else 1) * q ** k * (1 - q) ** (n - k) for k in ks)
+
+
 MISTAKES = {
     "1.1": [(lambda r, d: (lambda hit: int(hit[0]) if hit.size else None)(np.flatnonzero(np.cumsum(r) >= d)), "off by one"),
             (lambda r, d: (lambda hit: int(hit[0]) + 1 if hit.size else None)(np.flatnonzero(np.cumsum(np.abs(r)) >= d)),
@@ -327,6 +335,11 @@ MISTAKES = {
                                                                             + V[T[s, physics.SLIP_ACTION[a]]]), "γ is missing")],
     "A2.1": [(_score_without_normaliser, "−π part is missing"), (_score_transposed, "transpose")],
     "A3.1": [(_next_state_unclipped, "clip each angle"), (_next_state_floor, "round to the nearest bucket")],
+    "A1.2": [(lambda p, m: 1 - (1 - p) ** m, "at least one visit slipped"), (lambda p, m: 1 - p * m, "they do not add"),
+             (lambda p, m: 1 - p, "that is one visit")],
+    "A2.2": [(lambda q, n: q ** n, "all n escape"), (lambda q, n: _median_count(q, n, exactly=True), "exactly (n + 1)/2"),
+             (lambda q, n: _median_count(q, n, ways=False), "C(n, k) ways")],
+    "A3.2": [(lambda n, k: n / k, "no repeats"), (lambda n, k: (1 - 1 / k) ** n, "*never* tried")],
     "16.1": [(_full_window_of_gait, "85 % of it is enough")],
 }
 MISTAKE_CASES = [(e, k) for e in sorted(MISTAKES) for k in range(len(MISTAKES[e]))]
