@@ -58,7 +58,7 @@ import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
-from crawlerlib import CrawlerMDP, agents, classic, metrics, physics, planning, plotting, seeds, stats
+from crawlerlib import CrawlerMDP, agents, classic, metrics, physics, planning, plotting, seed, seeds, stats
 from crawlerlib.agents import policy_gradient as pg
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
@@ -442,7 +442,8 @@ q_runs, greedy = {}, {}
 def train_q(name):
     for setting, kwargs in tqdm(Q_SETTINGS.items(), desc=f"Q-learning on {name}", leave=False):
         q_runs[name, setting] = classic.q_learning(name, EPISODES, GYM_SEEDS[name], bins=2, **kwargs)
-        greedy[name, setting] = classic.greedy_returns(name, q_runs[name, setting].policy, bins=2, episodes=100).mean(axis=1)
+        greedy[name, setting] = classic.greedy_returns(name, q_runs[name, setting].policy, bins=2, episodes=100,
+                                                       seed=seed(3000)).mean(axis=1)
 
 
 def q_table(name):
@@ -465,10 +466,10 @@ q_table("Acrobot-v1")
 
 # %% slideshow={"slide_type": "subslide"}
 tables = np.array([np.eye(3)[list(np.unravel_index(k, (3, 3, 3, 3)))] for k in range(81)])  # Q = one-hot of the action
-policy_returns = classic.greedy_returns("MountainCar-v0", tables, bins=2, episodes=100).mean(axis=1)
+policy_returns = classic.greedy_returns("MountainCar-v0", tables, bins=2, episodes=100, seed=seed(2000)).mean(axis=1)
 best_sign = int(np.argmax(policy_returns))
 # the winner of 81 is re-played on 200 fresh episodes: its score on the episodes that chose it is biased upwards
-best_sign_returns = classic.greedy_returns("MountainCar-v0", tables[[best_sign]], bins=2, episodes=200, seed=1000)[0]
+best_sign_returns = classic.greedy_returns("MountainCar-v0", tables[[best_sign]], bins=2, episodes=200, seed=seed(1000))[0]
 cells = ["left & slower", "left & faster", "right & slower", "right & faster"]  # position bin × velocity bin
 ACTION_WORDS = ["push left", "coast", "push right"]
 best_moves = ", ".join(f"{c}: {ACTION_WORDS[a]}" for c, a in zip(["x < −0.3, v < 0", "x < −0.3, v ≥ 0", "x ≥ −0.3, v < 0",
