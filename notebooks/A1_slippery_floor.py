@@ -281,9 +281,10 @@ if exercises.ready("A1.2", none_slipped):  # your function of exercise A1.2
                      else "further apart than the sampling noise of that many pairs: the visits are not independent "
                           "draws, or the pairs R-MAX came to know are not a fair sample."))
 else:
-    three_agree, prediction = None, "Exercise A1.2 predicts how many pairs that is."
-display(Markdown(f"At p = {SLIPS[-1]}, R-MAX with m = 3 recorded three outcomes with no slip on "
-                 f"{100 * observed_share:.1f} % of the pairs it knows (those whose slip lands elsewhere). " + prediction))
+    three_agree = None
+    prediction = (f"At p = {SLIPS[-1]}, R-MAX with m = 3 recorded three outcomes with no slip on {100 * observed_share:.1f} % "
+                  "of the pairs it knows (those whose slip lands elsewhere); exercise A1.2 predicts that share.")
+display(Markdown(prediction))
 
 # %% slideshow={"slide_type": "subslide"}
 drop = {name: np.median(score[name][0.0]) - np.median(score[name][0.2]) for name in LEARNERS}

@@ -27,6 +27,16 @@
 # median and bootstrap interval) are defined in act 2, its glossary last; the MLP and Adam are
 # act 10's.*
 #
+# > **New words in this appendix**
+# > * **world model** (learned dynamics model): a function, here a network, trained to predict a move's next state
+# >   and reward from the state and the move.
+# > * **seen / unseen pairs**: the (s, a) pairs the training data tried, and the rest, which the model must guess.
+# > * **imagined experience**: transitions the model predicts instead of the world, used for learning updates.
+# > * **model exploitation**: a planner heading for the pairs whose reward the model overestimates.
+# > * **sample efficiency**: how much a learner achieves per *real* step of experience.
+# > * **latent model, contrastive learning** (the source's): a model of a learned encoding of the observation, trained
+# >   to tell the true next encoding from others rather than to reconstruct the observation.
+#
 # **You will learn**
 #
 # * what a learned dynamics model predicts, how it is trained, and how its predictions become tables;
