@@ -155,6 +155,7 @@ def gaussian_process():
 
 def searches_and_fits():
     from crawlerlib import CrawlerMDP, hpo
+    from crawlerlib.hpo.pbt import exploit_explore
 
     mdp = CrawlerMDP(9, 13)
     configs = [dict(budget=6_000, eps_decay=d) for d in (500, 2_000, 5_000)]
@@ -165,8 +166,14 @@ def searches_and_fits():
     power, saturation = hpo.fit_power_law(B, y, replicates=reps), hpo.fit_saturation(B, y, replicates=reps)
     band = hpo.evolve_band(lambda v: -np.abs(np.log(v / 30_000.0)), 1_000.0, 100_000.0, population=8, generations=3, seed=2)
     pbt = hpo.pbt(mdp, variant="pure", members=4, budget=4_000, interval=1_000, seed=5)
+    # rankings with ties among many members (PBT's tournament, the band's survivors): NumPy's default
+    # argsort is SIMD code per CPU and orders ties differently from 20 elements on (seen in act 6)
+    tied = np.repeat(np.arange(8.0), 8)[np.random.default_rng(0).permutation(64)]
+    tournament = exploit_explore(tied, [dict(alpha=0.5, gamma=0.9)] * 64, np.random.default_rng(1))
+    tied_band = hpo.evolve_band(lambda v: np.floor(4 * v / 100_000.0), 1_000.0, 100_000.0, population=40, generations=2,
+                                seed=3)
     return _digest(result.values("mean_v"), result.values("max_v"), [vars(power), vars(saturation)], vars(band),
-                   pbt.velocity, pbt.rewards)
+                   pbt.velocity, pbt.rewards, repr(tournament), vars(tied_band))
 
 
 def classic_control():

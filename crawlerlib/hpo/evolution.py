@@ -60,7 +60,7 @@ def evolve_band(score, low: float, high: float, population: int = 10, generation
     for _ in range(generations):
         values = elementary.exp(rng.uniform(elementary.log(low), elementary.log(high), population))
         scores = _scores(score(values), population)
-        best = values[np.argsort(scores)[::-1][: max(1, int(round(keep * population)))]]
+        best = values[np.argsort(scores, kind="stable")[::-1][: max(1, int(round(keep * population)))]]
         out.bands.append((low, high))
         out.samples.append(values)
         out.scores.append(scores)

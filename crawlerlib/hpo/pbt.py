@@ -55,7 +55,7 @@ def exploit_explore(scores, hyper, rng, quantile: float = 0.25) -> list:
     the highest ``quantile`` (exploit) and takes its hyperparameters, each multiplied by 0.8 or
     1.25, γ through 1 − γ (explore). ``rng`` is a NumPy generator; ``hyper`` a list of dicts.
     """
-    order = np.argsort(scores)
+    order = np.argsort(scores, kind="stable")  # ties in a fixed order: the default sort is SIMD code per CPU
     n_swap = max(1, int(round(quantile * len(scores))))
     moves = []
     for loser in order[:n_swap]:

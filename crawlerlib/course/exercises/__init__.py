@@ -41,13 +41,13 @@ _BY_ACT = (act01, act02, act03, act04, act05, act06, act07, act08, act09, act10,
 #: every exercise by id, in the order of the acts
 EXERCISES = {e.id: e for module in _BY_ACT for e in module.EXERCISES}
 
-#: seconds a check may run. Measured on the course's 2-core machine, under load: the 28 instructor
-#: solutions take 0.53 s in all, the slowest 0.25 s (2.1, 400 calls); a plain-Python answer written
-#: loop by loop is the slowest a student is likely to write, and 11.1's (value iteration state by
-#: state and action by action) takes 0.40 s. Ten seconds is 25 times that, room for a slower machine
-#: and a slower answer, and still tells a student whose function never returns what happened before
-#: they would reach for the Interrupt button.
-TIME_LIMIT = 10.0
+#: seconds a check may run. Measured on the course's 2-core machine: the instructor solutions take
+#: well under a second each, and 11.1's plain-Python value iteration (the slowest answer a student is
+#: likely to write) 0.40 s; but a check's first call may compile the library kernels it compares with
+#: (numba, a few seconds on a cold cache), and at a load of 10-20 on two cores 11.1, 16.1 and A2.1 ran
+#: past 10 s. Thirty seconds leaves room for both and still tells a student whose function never
+#: returns what happened (and Ctrl-C stops a check at once).
+TIME_LIMIT = 30.0
 #: characters of a message, and of the output an answer printed, shown at most
 MESSAGE_LIMIT = 600
 

@@ -41,7 +41,7 @@ def truncation(answer):
         if not isinstance(got, (tuple, list)) or len(got) != 2:
             raise Wrong(f"expected a pair (losers, winners) of index lists, got {kind(got)}: {show(got)}")
         losers, winners = _indices(got[0], scores, "losers"), _indices(got[1], scores, "winners")
-        order, k = np.argsort(scores), round(quantile * len(scores))
+        order, k = np.argsort(scores, kind="stable"), round(quantile * len(scores))
         truth = set(order[:k].tolist()), set(order[-k:].tolist())
         if (losers, winners) == truth:
             continue
