@@ -46,7 +46,8 @@ class EpsilonTauExplorer(Shows):
         controls = [self.tau, self.epsilon]
         if Q is not None:
             visited = np.flatnonzero(np.abs(Q).sum(axis=1) > 0)
-            options = [(f"state {s} {mdp.decode(int(s))}", int(s)) for s in visited[np.argsort(-Q[visited].max(axis=1), kind="stable")][:40]]
+            best_first = visited[np.argsort(-Q[visited].max(axis=1), kind="stable")]
+            options = [(f"state {s} {mdp.decode(int(s))}", int(s)) for s in best_first[:40]]
             self.state = w.Dropdown(options=options, description="state")
             self.state.observe(lambda _: self.update(), names="value")
             controls.append(self.state)
