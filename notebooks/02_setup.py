@@ -214,7 +214,7 @@ display(Markdown("\n".join(rows) + f"\n\nv\\* = {v_star:.4f}. These names are us
 #
 # From each state, what is the best Δx a single move can earn? The map below answers it for all
 # 1,872 states. The white path is the optimal gait that act 11 computes exactly.
-
+#
 # **Exercise 2.3: predict, then look.** The study says "most actions, from most states, do nothing
 # useful". Before you see the map: of all 7,488 (state, action) pairs, what share earn nothing or slide
 # the body back (Δx ≤ 0)? Think about what each move does with the tip in the air and on the ground, and

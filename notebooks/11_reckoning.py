@@ -114,7 +114,7 @@ def my_value_iteration(T, R, gamma, tol):
         V = V_new
     # END SOLUTION
 
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
+# %% slideshow={"slide_type": "-"} tags=["check"]
 exercises.check("11.1", my_value_iteration)
 # exercises.hint("11.1")  # uncomment for a hint
 
@@ -163,7 +163,7 @@ def predicted_sweeps_1e10():
     return 1851 + 2 * 229  # two more factors of 10, each γ^k = 1/10: k = 229 sweeps
     # END SOLUTION
 
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
+# %% slideshow={"slide_type": "-"} tags=["check"]
 exercises.check("11.3", predicted_sweeps_1e10)
 # exercises.hint("11.3")  # uncomment for a hint
 

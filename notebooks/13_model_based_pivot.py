@@ -289,7 +289,12 @@ assert dyna_same and rmax_same and ps_gap < 1e-3  # with the solutions of 13.1 a
 
 # %% slideshow={"slide_type": "subslide"}
 R_MAX, M = 1.0, 1  # the tuned R-MAX of this act and act 14: R_max = 1, a pair known after m = 1 visit
-v_max = R_MAX / (1 - GAMMA)
+# an unknown pair's value, from your optimistic_q of exercise 13.1 once it passes (its arguments but
+# r_max and γ do not matter for an unknown pair), else from R-MAX's own run: the value it gives a pair it has never tried
+if exercises.ready("13.1", optimistic_q):
+    v_max = optimistic_q(False, 0.0, 0, np.zeros(1), R_MAX, GAMMA)
+else:
+    v_max = float(agents.r_max(mdp, 1, [0], r_max=R_MAX, m=M, gamma=GAMMA).Q[0].max())
 horizon = np.log(v_star / R_MAX) / np.log(GAMMA)
 display(Markdown(
     f"V_max = {v_max:.0f}; the optimal crawl is worth {v_star / (1 - GAMMA):.1f}; optimism pulls the agent towards "

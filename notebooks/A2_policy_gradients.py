@@ -97,7 +97,7 @@ def score_function(theta, phi_s, a):
     return np.outer(phi_s, chosen - probabilities)
     # END SOLUTION
 
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
+# %% slideshow={"slide_type": "-"} tags=["check"]
 exercises.check("A2.1", score_function)
 # exercises.hint("A2.1")  # uncomment for a hint
 
@@ -326,7 +326,7 @@ def median_escapes(q, n):
     return sum(comb(n, k) * q ** k * (1 - q) ** (n - k) for k in range((n + 1) // 2, n + 1))
     # END SOLUTION
 
-# %% slideshow={"slide_type": "subslide"} tags=["check"]
+# %% slideshow={"slide_type": "-"} tags=["check"]
 exercises.check("A2.2", median_escapes)
 # exercises.hint("A2.2")  # uncomment for a hint
 
