@@ -11,13 +11,16 @@
 * :func:`reinforce` and :func:`ppo`: policy gradients with a linear softmax policy (:mod:`.policy_gradient`);
 * :func:`model_based`: a learned MLP world model, used to plan or to imagine updates (:mod:`.world_model`).
 
-Every agent has the one signature ``agent(mdp, budget, seeds, *, progress=False, **hyperparameters)``,
-and :data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
-and the course's line-ups (:mod:`crawlerlib.experiments`) all look agents up there.
+Every agent has the one signature ``agent(mdp, budget, seeds, *, progress=False, **hyperparameters)``:
+its hyperparameters are keyword only, declared once with their defaults and allowed values in its spec
+(``q_learning.spec`` is :class:`~.qlearning.QLearning`; see :mod:`.spec`), and checked once per call.
+:data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
+and the course's line-ups (:mod:`crawlerlib.experiments`) all look agents up there, and read the
+hyperparameters from ``REGISTRY[name].spec``.
 """
 
 from ..parallel import map_processes
-from . import exploration, schedules
+from . import exploration, schedules, spec
 from ._core import TabularRuns
 from .deep_q import dqn
 from .dyna import dyna_q
@@ -70,4 +73,5 @@ __all__ = [
     "r_max",
     "reinforce",
     "schedules",
+    "spec",
 ]

@@ -183,12 +183,9 @@ class Population:
         return TabularRuns(self.rewards, self.Q, self.N, self.seeds, values, config, model or {})
 
 
-def exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon) -> Schedule:
-    """The ε schedule of an ε-greedy agent: ``epsilon`` if given, else linear ε_start → ε_end
-    over ``eps_decay`` steps (default 60 % of the budget)."""
-    if epsilon is None:
-        eps_decay = int(round(0.6 * budget)) if eps_decay is None else eps_decay
-        eps_decay = _validate.positive_int("eps_decay", eps_decay)
-        epsilon = linear(_validate.real("eps_start", eps_start, low=0, high=1),
-                         _validate.real("eps_end", eps_end, low=0, high=1), eps_decay)
-    return make(epsilon, "epsilon", low=0.0, high=1.0).check_range("epsilon", 0.0, 1.0)
+def exploration_schedule(budget: int, hp) -> Schedule:
+    """The ε schedule of an ε-greedy agent's checked hyperparameters ``hp``: ``hp.epsilon`` if given, else
+    linear ε_start → ε_end over ``eps_decay`` steps (default 60 % of the budget)."""
+    if hp.epsilon is not None:
+        return hp.epsilon
+    return linear(hp.eps_start, hp.eps_end, int(round(0.6 * budget)) if hp.eps_decay is None else hp.eps_decay)

@@ -23,11 +23,12 @@ networks on all cores: several times faster, and in float64 equal to the referen
 
 from __future__ import annotations
 
-import numbers
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import _validate
+from ..constraints import FloatType, Interval, Optional, Options, Widths
 from ..elementary import power
 from ..parallel import new_stop_flag, run_all
 from ..products import matmul, matmul_nt, matmul_tn
@@ -35,6 +36,8 @@ from ..progress import progress_bar
 from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
 from ._dqn_kernel import dqn_segment, target_table
+from .schedules import Schedule
+from .spec import Hyperparameters, ScheduleIn, agent, discount, hyperparameter, probability
 
 FEATURES = ("angles", "one_hot")
 #: ``numba``: one jitted loop per network (:mod:`._dqn_kernel`), the default; ``numpy``: the
@@ -220,23 +223,34 @@ def _huber_grad(delta, kind):
     return np.clip(delta, -1.0, 1.0) if kind == "huber" else delta
 
 
-def _precision(dtype):
-    """``dtype`` as np.float32 or np.float64, the precisions the networks compute in."""
-    try:
-        precision = np.dtype(dtype) if not isinstance(dtype, (bool, int, float)) and dtype is not None else None
-    except TypeError:
-        precision = None
-    if precision is None or precision.type not in (np.float32, np.float64):
-        raise ValueError(f"dtype={dtype!r} is invalid: expected np.float32 or np.float64")
-    return precision.type
+@dataclass(frozen=True, kw_only=True)
+class DQN(Hyperparameters):
+    """The DQN's hyperparameters (see :func:`dqn`)."""
+
+    hidden: tuple = hyperparameter((64, 64), Widths(4096, empty=True))
+    features: str = hyperparameter("angles", Options(FEATURES))
+    lr: float = hyperparameter(1e-3, Interval(float, 0.0, None, closed="right"))
+    batch: int = hyperparameter(32, Interval(int, 1, ("buffer", 50_000)))
+    buffer: int = hyperparameter(50_000, Interval(int, 1))
+    target_sync: int = hyperparameter(1_000, Interval(int, 1))
+    train_every: int = hyperparameter(4, Interval(int, 1))
+    warmup: int = hyperparameter(1_000, Interval(int, 1))
+    gamma: float = discount()
+    loss: str = hyperparameter("huber", Options(("huber", "mse")))
+    eps_start: float = probability(1.0)
+    eps_end: float = probability(0.05)
+    eps_decay: int | None = hyperparameter(None, Optional(Interval(int, 1)))
+    epsilon: Schedule | None = hyperparameter(None, Optional(ScheduleIn(Interval(float, 0.0, 1.0))))
+    reward_window: int = hyperparameter(1, Interval(int, 1, "budget"))
+    dtype: type = hyperparameter(np.float32, FloatType())
+    implementation: str = hyperparameter("numba", Options(IMPLEMENTATIONS))
 
 
-def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: float = 1e-3, batch: int = 32,
-        buffer: int = 50_000, target_sync: int = 1_000, train_every: int = 4, warmup: int = 1_000,
-        gamma: float = 0.99, loss: str = "huber", eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
-        epsilon=None, reward_window: int = 1, dtype=np.float32, progress: bool = False,
-        implementation: str = "numba") -> TabularRuns:
+@agent(DQN)
+def dqn(mdp, budget: int, seeds, hp: DQN, progress: bool) -> TabularRuns:
     """Train one DQN per seed on ``mdp``; returns per-step rewards and each network's final Q-table.
+
+    Every hyperparameter (``hidden`` … ``implementation``) is keyword only, declared in :class:`DQN`.
 
     Parameters
     ----------
@@ -276,31 +290,16 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     firm_floor_only(mdp, "dqn")
     T, R = tables(mdp)
     start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
-    if isinstance(hidden, (numbers.Number, str)) or hidden is None:
-        raise ValueError(f"hidden={hidden!r} is invalid: expected a tuple of layer widths, e.g. (32, 32)")
-    hidden = tuple(_validate.integer("hidden", h, low=1, high=4096) for h in hidden)
-    features = _validate.choice("features", features, FEATURES)
-    lr = _validate.real("lr", lr, low=0.0, low_open=True)
-    buffer = _validate.positive_int("buffer", buffer)
-    batch = _validate.integer("batch", batch, low=1, high=min(buffer, 50_000))
-    target_sync = _validate.positive_int("target_sync", target_sync)
-    train_every = _validate.positive_int("train_every", train_every)
-    warmup = _validate.integer("warmup", warmup, low=1)
-    gamma = _validate.gamma(gamma)
-    reward_window = _validate.integer("reward_window", reward_window, low=1, high=budget)
-    loss = _validate.choice("loss", loss, ("huber", "mse"))
-    progress = _validate.flag("progress", progress)
-    dtype = _precision(dtype)
-    explore = exploration_schedule(budget, eps_start, eps_end, eps_decay, epsilon)
+    hidden, features, lr, buffer, batch = hp.hidden, hp.features, hp.lr, hp.buffer, hp.batch
+    target_sync, train_every, warmup, gamma, dtype = hp.target_sync, hp.train_every, hp.warmup, hp.gamma, hp.dtype
+    explore = exploration_schedule(budget, hp)
     n, (n_states, n_actions) = len(seeds), T.shape
     capacity = min(buffer, budget)  # never holds more than the run's transitions: the same samples, less memory
     widest = max((n_states if features == "one_hot" else 2, *hidden, n_actions))
     check_memory(n * (budget * 16.0 + capacity * 32.0 + 4096 * batch * 8.0 / train_every + 4 * batch * widest * 8.0)
                  + (n * n_states * max(hidden[0], 1) * 24.0 if features == "one_hot" else 0),
                  f"budget={budget} with {n} seeds, buffer and batch={batch}")
-    implementation = _validate.choice("implementation", implementation, IMPLEMENTATIONS)
     one_hot = features == "one_hot"
     # a one-hot input is a state index: the network looks rows up instead of multiplying by zeros
     phi = np.arange(n_states) if one_hot else state_features(mdp, features).astype(dtype)
@@ -310,13 +309,11 @@ def dqn(mdp, budget: int, seeds, hidden=(64, 64), features: str = "angles", lr: 
     epsilons = explore(np.arange(budget))
     settings = dict(T=T, R=R, start=start, phi=phi, one_hot=one_hot, rngs=rngs, epsilons=epsilons, capacity=capacity,
                     batch=batch, train_every=train_every, warmup=warmup, target_sync=target_sync, gamma=gamma,
-                    lr=lr, loss=loss, reward_window=reward_window, progress=progress)
-    train = _train_numpy if implementation == "numpy" else _train_jitted
+                    lr=lr, loss=hp.loss, reward_window=hp.reward_window, progress=progress)
+    train = _train_numpy if hp.implementation == "numpy" else _train_jitted
     rewards, target_params = train(net, **settings)
     q_table, _ = net.forward(np.broadcast_to(phi, (n, *phi.shape)))
-    config = dict(agent="dqn", budget=budget, hidden=hidden, features=features, lr=lr, batch=batch, buffer=buffer,
-                  target_sync=target_sync, train_every=train_every, warmup=warmup, gamma=gamma, loss=loss,
-                  schedule=explore, reward_window=reward_window, implementation=implementation,
+    config = dict(agent="dqn", budget=budget, **hp.as_dict(), schedule=explore,
                   sync_steps=list(range(target_sync, budget + 1, target_sync)))
     visits = np.zeros((n, n_states, n_actions), dtype=np.int64)
     return TabularRuns(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,

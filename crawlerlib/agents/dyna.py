@@ -18,14 +18,17 @@ is exactly Q-learning (same seed, same trace).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from .. import _validate
 from .._numba import jit
+from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
 from ._core import Population, TabularRuns, carried_out, exploration_schedule, explores, greedy_action, row_max
 from .schedules import schedule_value
+from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
@@ -59,9 +62,22 @@ def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rn
         s = s_next
 
 
-def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, alpha=0.5, gamma: float = 0.99,
-           eps_start: float = 1.0, eps_end: float = 0.05, eps_decay: int | None = None, epsilon=None,
-           progress: bool = False) -> TabularRuns:
+@dataclass(frozen=True, kw_only=True)
+class DynaQ(EpsilonGreedy):
+    """Dyna-Q's hyperparameters: :class:`EpsilonGreedy`'s, and
+
+    n_planning : int ≥ 0
+        Planning updates per real step, replayed from the learned model.
+    kappa : float ≥ 0
+        Dyna-Q+ exploration bonus κ√τ in planning updates.
+    """
+
+    n_planning: int = hyperparameter(50, Interval(int, 0))
+    kappa: float = hyperparameter(0.0, Interval(float, 0.0))
+
+
+@agent(DynaQ)
+def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> TabularRuns:
     """Train one Dyna-Q (``kappa = 0``) or Dyna-Q+ (``kappa > 0``) agent per seed.
 
     Parameters
@@ -70,22 +86,20 @@ def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, al
     budget : int ≥ 1
         Real environment steps per run.
     seeds : iterable of distinct non-negative ints
-    n_planning : int ≥ 0
-        Planning updates per real step, replayed from the learned model.
-    kappa : float ≥ 0
-        Dyna-Q+ exploration bonus κ√τ in planning updates.
-    alpha, gamma, eps_start, eps_end, eps_decay, epsilon
-        As in :func:`crawlerlib.agents.q_learning` (ε-greedy only).
+    **hyperparameters
+        Keyword only, see :class:`DynaQ`: n_planning, kappa, and alpha, gamma, eps_start, eps_end,
+        eps_decay, epsilon as in :func:`crawlerlib.agents.q_learning` (ε-greedy only).
+    progress : bool
+        Show a progress bar over the runs.
 
     Returns
     -------
     TabularRuns
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
-    pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    n_planning = _validate.integer("n_planning", n_planning, low=0)
-    kappa = _validate.real("kappa", kappa, low=0.0)
-    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
+    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    n_planning, kappa = hp.n_planning, hp.kappa
+    explore = exploration_schedule(pop.budget, hp)
     model_next, model_reward = pop.empty_model()
     last_tried = np.zeros_like(pop.N)
     seen = np.zeros((pop.n_runs, pop.N[0].size), dtype=np.int64)
@@ -96,7 +110,6 @@ def dyna_q(mdp, budget: int, seeds, n_planning: int = 50, kappa: float = 0.0, al
                    pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k], pop.stop,
                    pop.slip, pop.slip_action)
 
-    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
-    config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=pop.budget, n_planning=n_planning, kappa=kappa,
-                  alpha=pop.alpha, gamma=pop.gamma, schedule=explore)
+    run_all(run, pop.n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
+    config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=pop.budget, **hp.as_dict(), schedule=explore)
     return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

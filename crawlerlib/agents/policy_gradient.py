@@ -22,17 +22,21 @@ a single 1, so its products are exact whatever the order.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy import sparse
 
 from .. import _validate, elementary
 from .._numba import jit
+from ..constraints import Interval, Options
 from ..elementary import fast_exp, fast_log
 from ..products import matmul, matmul_tn
 from ..progress import progress_bar
 from ..rng import seed_states, uniform
 from ..tables import start_state, tables
 from ._core import TabularRuns, check_memory, firm_floor_only
+from .spec import Hyperparameters, agent, discount, hyperparameter
 
 FEATURES = ("one_hot", "angles")
 
@@ -150,15 +154,11 @@ def ppo_gradient(theta, old_log_prob, phis, actions, advantages, clip: float = 0
     return features_transpose_times(phis, weights) / len(actions)
 
 
-def _check(mdp, budget, seeds, features, horizon, gamma):
+def _check(mdp, budget, seeds, features):
     firm_floor_only(mdp, "the policy-gradient agents")
     T, R = tables(mdp)
     start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
-    horizon = _validate.integer("horizon", horizon, low=2)  # a budget shorter than a segment is one short segment
-    gamma = _validate.gamma(gamma)
-    features = _validate.choice("features", features, FEATURES)
     n_states = T.shape[0]
     sparse_one_hot = features == "one_hot" and n_states > 512  # φᵀ·w then costs a segment's length, not |S|²
     width = n_states if features == "one_hot" else 36  # the angles' 6 × 6 bumps
@@ -170,7 +170,7 @@ def _check(mdp, budget, seeds, features, horizon, gamma):
         phi = sparse.identity(n_states, format="csr")
     else:
         phi = policy_features(mdp, features)
-    return T, R, start, budget, seeds, horizon, gamma, phi
+    return T, R, start, seeds, phi
 
 
 @jit
@@ -225,16 +225,55 @@ def _check_finite(theta, w, rates, config) -> None:
                              "diverged to NaN or infinity during training (lower it)")
 
 
-def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, baseline_lr: float = 0.1,
-              horizon: int = 200, gamma: float = 0.99, progress: bool = False) -> TabularRuns:
+def _features():
+    return hyperparameter("one_hot", Options(FEATURES))
+
+
+def _step_size(default, low_open=True):
+    return hyperparameter(default, Interval(float, 0.0, None, closed="right" if low_open else "both"))
+
+
+def _horizon(default):  # a budget shorter than a segment is one short segment
+    return hyperparameter(default, Interval(int, 2))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Reinforce(Hyperparameters):
+    """REINFORCE's hyperparameters: the ``features`` φ, the policy's step size ``lr`` (> 0), the
+    baseline's ``baseline_lr`` (≥ 0), the segment length ``horizon`` (≥ 2) and the discount ``gamma``."""
+
+    features: str = _features()
+    lr: float = _step_size(0.5)
+    baseline_lr: float = _step_size(0.1, low_open=False)
+    horizon: int = _horizon(200)
+    gamma: float = discount()
+
+
+@dataclass(frozen=True, kw_only=True)
+class PPO(Hyperparameters):
+    """PPO's hyperparameters: ``features``, ``lr``, ``value_lr`` and ``horizon`` as for :class:`Reinforce`
+    (``value_lr`` the value function's), ``epochs`` gradient steps per segment, the ``clip`` ε in (0, 1),
+    the discount ``gamma`` and GAE's ``lam`` in [0, 1]."""
+
+    features: str = _features()
+    lr: float = _step_size(0.5)
+    value_lr: float = _step_size(0.1, low_open=False)
+    horizon: int = _horizon(256)
+    epochs: int = hyperparameter(4, Interval(int, 1, 1000))
+    clip: float = hyperparameter(0.2, Interval(float, 0.0, 1.0, closed="neither"))
+    gamma: float = discount()
+    lam: float = hyperparameter(0.95, Interval(float, 0.0, 1.0))
+
+
+@agent(Reinforce)
+def reinforce(mdp, budget: int, seeds, hp: Reinforce, progress: bool) -> TabularRuns:
     """REINFORCE with a learned linear baseline, one run per seed, on consecutive segments of ``horizon`` steps.
 
-    ``Q`` of the result holds the final policy's logits φ(s)ᵀθ (its greedy action is the policy's mode).
+    The hyperparameters are keyword only (:class:`Reinforce`). ``Q`` of the result holds the final
+    policy's logits φ(s)ᵀθ (its greedy action is the policy's mode).
     """
-    T, R, start, budget, seeds, horizon, gamma, phi = _check(mdp, budget, seeds, features, horizon, gamma)
-    lr = _validate.real("lr", lr, low=0.0, low_open=True)
-    baseline_lr = _validate.real("baseline_lr", baseline_lr, low=0.0)
-    progress = _validate.flag("progress", progress)
+    T, R, start, seeds, phi = _check(mdp, budget, seeds, hp.features)
+    lr, baseline_lr, horizon, gamma = hp.lr, hp.baseline_lr, hp.horizon, hp.gamma
 
     def update(theta, w, phis, actions, rewards, phi_end):
         G = discounted_returns(rewards, gamma)
@@ -242,21 +281,18 @@ def reinforce(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.
         theta += lr * reinforce_gradient(theta, phis, actions, G, b)
         w += baseline_lr * features_transpose_times(phis, G - b) / len(rewards)
 
-    return _train(T, R, start, budget, seeds, horizon, phi, update,
-                  dict(agent="reinforce", budget=budget, features=features, lr=lr, baseline_lr=baseline_lr,
-                       horizon=horizon, gamma=gamma), progress, ("lr", "baseline_lr"))
+    return _train(T, R, start, budget, seeds, horizon, phi, update, dict(agent="reinforce", budget=budget, **hp.as_dict()),
+                  progress, ("lr", "baseline_lr"))
 
 
-def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, value_lr: float = 0.1, horizon: int = 256,
-        epochs: int = 4, clip: float = 0.2, gamma: float = 0.99, lam: float = 0.95, progress: bool = False) -> TabularRuns:
-    """PPO with the clipped surrogate and GAE, a linear value function, full-batch steps over each segment."""
-    T, R, start, budget, seeds, horizon, gamma, phi = _check(mdp, budget, seeds, features, horizon, gamma)
-    lr = _validate.real("lr", lr, low=0.0, low_open=True)
-    value_lr = _validate.real("value_lr", value_lr, low=0.0)
-    epochs = _validate.integer("epochs", epochs, low=1, high=1000)
-    clip = _validate.real("clip", clip, low=0.0, high=1.0, low_open=True, high_open=True)
-    lam = _validate.real("lam", lam, low=0.0, high=1.0)
-    progress = _validate.flag("progress", progress)
+@agent(PPO)
+def ppo(mdp, budget: int, seeds, hp: PPO, progress: bool) -> TabularRuns:
+    """PPO with the clipped surrogate and GAE, a linear value function, full-batch steps over each segment.
+
+    The hyperparameters are keyword only (:class:`PPO`).
+    """
+    T, R, start, seeds, phi = _check(mdp, budget, seeds, hp.features)
+    lr, value_lr, horizon, epochs, clip, gamma, lam = hp.lr, hp.value_lr, hp.horizon, hp.epochs, hp.clip, hp.gamma, hp.lam
 
     def update(theta, w, phis, actions, rewards, phi_end):
         values = features_times(phis, w)
@@ -266,6 +302,5 @@ def ppo(mdp, budget: int, seeds, features: str = "one_hot", lr: float = 0.5, val
             theta += lr * ppo_gradient(theta, old, phis, actions, A, clip)
         w += value_lr * features_transpose_times(phis, A) / len(rewards)  # towards the GAE returns A + V: the error is A
 
-    return _train(T, R, start, budget, seeds, horizon, phi, update,
-                  dict(agent="ppo", budget=budget, features=features, lr=lr, value_lr=value_lr, horizon=horizon,
-                       epochs=epochs, clip=clip, gamma=gamma, lam=lam), progress, ("lr", "value_lr"))
+    return _train(T, R, start, budget, seeds, horizon, phi, update, dict(agent="ppo", budget=budget, **hp.as_dict()),
+                  progress, ("lr", "value_lr"))

@@ -19,15 +19,18 @@ needed to learn at all. The model stores one outcome per pair: it assumes a dete
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from .. import _validate
 from .._numba import jit
+from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
 from . import _heap
 from ._core import Population, TabularRuns, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
 from .schedules import schedule_value
+from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
@@ -71,9 +74,22 @@ def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_plann
         s = s_next
 
 
-def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: float = 1e-4, alpha=0.5,
-                         gamma: float = 0.99, eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
-                         epsilon=None, progress: bool = False) -> TabularRuns:
+@dataclass(frozen=True, kw_only=True)
+class PrioritizedSweeping(EpsilonGreedy):
+    """Prioritized sweeping's hyperparameters: :class:`EpsilonGreedy`'s, and
+
+    n_planning : int ≥ 1
+        Queue updates per real step (fewer if the queue empties).
+    theta : float ≥ 0
+        Priority threshold θ: smaller Bellman errors are not queued.
+    """
+
+    n_planning: int = hyperparameter(50, Interval(int, 1))
+    theta: float = hyperparameter(1e-4, Interval(float, 0.0))
+
+
+@agent(PrioritizedSweeping)
+def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progress: bool) -> TabularRuns:
     """Train one prioritized-sweeping agent per seed.
 
     Parameters
@@ -82,12 +98,11 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
     budget : int ≥ 1
         Real environment steps per run.
     seeds : iterable of distinct non-negative ints
-    n_planning : int ≥ 1
-        Queue updates per real step (fewer if the queue empties).
-    theta : float ≥ 0
-        Priority threshold θ: smaller Bellman errors are not queued.
-    alpha, gamma, eps_start, eps_end, eps_decay, epsilon
-        The step size, discount and ε-greedy schedule, as for Q-learning.
+    **hyperparameters
+        Keyword only, see :class:`PrioritizedSweeping`: n_planning, theta, and the step size, discount
+        and ε-greedy schedule as for Q-learning (alpha, gamma, eps_start, eps_end, eps_decay, epsilon).
+    progress : bool
+        Show a progress bar over the runs.
 
     Returns
     -------
@@ -96,10 +111,9 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
         ``reward`` of every pair) and the ``known`` mask of pairs tried at least once.
     """
     firm_floor_only(mdp, "prioritized_sweeping")
-    pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    n_planning = _validate.integer("n_planning", n_planning, low=1)
-    theta = _validate.real("theta", theta, low=0.0)
-    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
+    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    n_planning, theta = hp.n_planning, hp.theta
+    explore = exploration_schedule(pop.budget, hp)
     n_states = pop.T.shape[0]
     n_pairs = pop.T.size
     model_next, model_reward = pop.empty_model()
@@ -111,7 +125,6 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
                                  pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], first, nxt,
                                  *_heap.new_heap(n_pairs), pop.stop)
 
-    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "prioritized sweeping", stop=pop.stop)
-    config = dict(agent="prioritized_sweeping", budget=pop.budget, n_planning=n_planning, theta=theta, alpha=pop.alpha,
-                  gamma=pop.gamma, schedule=explore)
+    run_all(run, pop.n_runs, progress=progress and "prioritized sweeping", stop=pop.stop)
+    config = dict(agent="prioritized_sweeping", budget=pop.budget, **hp.as_dict(), schedule=explore)
     return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

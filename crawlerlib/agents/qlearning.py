@@ -12,16 +12,19 @@ The loop, for every run of the population::
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from .. import _validate
 from .._numba import jit
+from ..constraints import Interval, Optional, Options
 from ..parallel import CHECK_MASK, new_stop_flag, run_all, run_chunks
 from ..rng import randint
 from . import exploration as _exploration
 from ._core import Population, TabularRuns, carried_out, check_memory, exploration_schedule, explores, greedy_action, row_max
 from .exploration import COUNT, EPSILON, directed_action, reward_bonus
-from .schedules import Schedule, constant, make, schedule_value
+from .schedules import Schedule, constant, schedule_value
+from .spec import EpsilonGreedy, ScheduleIn, agent, hyperparameter
 
 
 @jit
@@ -112,24 +115,34 @@ def q_learning_segments(T, R, states, steps: int, *, alphas, gammas, epsilons, r
                                          0.0, slip_action), len(states), workers=workers, stop=stop)
 
 
-def q_learning(
-    mdp,
-    budget: int,
-    seeds,
-    alpha=0.5,
-    gamma: float = 0.99,
-    eps_start: float = 1.0,
-    eps_end: float = 0.05,
-    eps_decay: int | None = None,
-    epsilon: Schedule | None = None,
-    exploration: str = "epsilon",
-    tau=None,
-    beta: float = 0.5,
-    c: float = 1.0,
-    record_every: int = 0,
-    reward_window: int = 1,
-    progress: bool = False,
-) -> TabularRuns:
+@dataclass(frozen=True, kw_only=True)
+class QLearning(EpsilonGreedy):
+    """Q-learning's hyperparameters: :class:`EpsilonGreedy`'s, and
+
+    exploration : {'epsilon', 'boltzmann', 'count', 'ucb'}
+        Action selection (see :mod:`crawlerlib.agents.exploration`). ``count`` is ε-greedy plus
+        the bonus β/√N(s,a) in the update; ``ucb`` is UCB1 with constant ``c``.
+    tau : float > 0 or Schedule
+        Softmax temperature for ``boltzmann`` (required there).
+    beta, c : float ≥ 0
+        Constants of ``count`` and ``ucb``.
+    record_every : int ≥ 0
+        If positive, keep max_a Q(s, a) every ``record_every`` steps (for animations).
+    reward_window : int in [1, budget]
+        Learn from the mean Δx of the last ``reward_window`` steps instead of Δx (reward
+        shaping); ``rewards`` always records the true Δx.
+    """
+
+    exploration: str = hyperparameter("epsilon", Options(tuple(_exploration.STRATEGIES)))
+    tau: float | Schedule | None = hyperparameter(None, Optional(ScheduleIn(Interval(float, 0.0, None, closed="neither"))))
+    beta: float = hyperparameter(0.5, Interval(float, 0.0))
+    c: float = hyperparameter(1.0, Interval(float, 0.0))
+    record_every: int = hyperparameter(0, Interval(int, 0))
+    reward_window: int = hyperparameter(1, Interval(int, 1, "budget"))
+
+
+@agent(QLearning)
+def q_learning(mdp, budget: int, seeds, hp: QLearning, progress: bool) -> TabularRuns:
     """Train one tabular Q-learner per seed on ``mdp`` and return every run's rewards.
 
     Parameters
@@ -139,27 +152,9 @@ def q_learning(
         Environment steps per run.
     seeds : iterable of distinct non-negative ints
         One run per seed; a run's numbers depend only on its seed.
-    alpha : float in (0, 1] or Schedule
-        Learning rate.
-    gamma : float in [0, 1)
-        Discount factor.
-    eps_start, eps_end, eps_decay : float, float, int
-        The linear ε schedule, ε_start → ε_end over ``eps_decay`` steps (default 60 % of the
-        budget), then constant. Ignored if ``epsilon`` is given.
-    epsilon : Schedule, optional
-        Any ε schedule (see :mod:`crawlerlib.agents.schedules`).
-    exploration : {'epsilon', 'boltzmann', 'count', 'ucb'}
-        Action selection (see :mod:`crawlerlib.agents.exploration`). ``count`` is ε-greedy plus
-        the bonus β/√N(s,a) in the update; ``ucb`` is UCB1 with constant ``c``.
-    tau : float or Schedule
-        Softmax temperature for ``boltzmann`` (required there).
-    beta, c : float ≥ 0
-        Constants of ``count`` and ``ucb``.
-    record_every : int ≥ 0
-        If positive, keep max_a Q(s, a) every ``record_every`` steps (for animations).
-    reward_window : int ≥ 1
-        Learn from the mean Δx of the last ``reward_window`` steps instead of Δx (reward
-        shaping); ``rewards`` always records the true Δx.
+    **hyperparameters
+        Keyword only, see :class:`QLearning` (and :class:`EpsilonGreedy`): alpha, gamma, eps_start,
+        eps_end, eps_decay, epsilon, exploration, tau, beta, c, record_every, reward_window.
     progress : bool
         Show a progress bar over the runs.
 
@@ -167,22 +162,16 @@ def q_learning(
     -------
     TabularRuns
     """
-    pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    if not isinstance(exploration, str) or exploration not in _exploration.STRATEGIES:
-        raise ValueError(f"exploration={exploration!r} is invalid: expected one of {sorted(_exploration.STRATEGIES)}")
+    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    exploration, record_every = hp.exploration, hp.record_every
     strategy = _exploration.STRATEGIES[exploration]
     if exploration == "boltzmann":
-        if tau is None:
+        if hp.tau is None:
             raise ValueError("tau=None is invalid: exploration='boltzmann' needs a temperature tau > 0")
-        explore = make(tau, "tau", low=0.0, low_open=True)
-        if min(explore.start, explore.end) <= 0:
-            raise ValueError(f"tau={tau!r} is invalid: the temperature must stay > 0")
-        constant_c = 0.0
+        explore, constant_c = hp.tau, 0.0
     else:
-        explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
-        constant_c = {"count": _validate.real("beta", beta, low=0), "ucb": _validate.real("c", c, low=0)}.get(exploration, 0.0)
-    record_every = _validate.integer("record_every", record_every, low=0)
-    reward_window = _validate.integer("reward_window", reward_window, low=1, high=pop.budget)
+        explore = exploration_schedule(pop.budget, hp)
+        constant_c = {"count": hp.beta, "ucb": hp.c}.get(exploration, 0.0)
     n_snapshots = pop.budget // record_every if record_every else 0
     check_memory(pop.n_runs * n_snapshots * pop.T.shape[0] * 8.0, f"record_every={record_every} with budget={pop.budget}")
     values = np.zeros((pop.n_runs, n_snapshots, pop.T.shape[0]))
@@ -190,11 +179,9 @@ def q_learning(
 
     def run(k):
         q_learning_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, strategy, constant_c,
-                       pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(reward_window),
+                       pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(hp.reward_window),
                        pop.stop, pop.slip, pop.slip_action)
 
-    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "Q-learning", stop=pop.stop)
-    config = dict(agent="q_learning", budget=pop.budget, alpha=pop.alpha, gamma=pop.gamma, exploration=exploration,
-                  schedule=explore, constant=constant_c, record_every=record_every, reward_window=reward_window,
-                  slip=pop.slip)
+    run_all(run, pop.n_runs, progress=progress and "Q-learning", stop=pop.stop)
+    config = dict(agent="q_learning", budget=pop.budget, **hp.as_dict(), schedule=explore, constant=constant_c, slip=pop.slip)
     return pop.result(config, values=values)

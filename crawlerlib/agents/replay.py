@@ -22,14 +22,17 @@ For every run::
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from .. import _validate
 from .._numba import jit
+from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, check_memory, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
+from ._core import Population, TabularRuns, check_memory, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
 from .schedules import schedule_value
+from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
@@ -57,32 +60,41 @@ def replay_q_learning_run(T, R, start, budget, alpha, gamma, explore, batch, cap
         s = s_next
 
 
-def replay_q_learning(mdp, budget: int, seeds, alpha=0.5, gamma: float = 0.99, batch: int = 32, buffer: int = 50_000,
-                      train_every: int = 4, warmup: int = 1_000, target_sync: int = 1_000, eps_start: float = 1.0,
-                      eps_end: float = 0.05, eps_decay: int | None = None, epsilon=None, progress: bool = False):
+@dataclass(frozen=True, kw_only=True)
+class ReplayQLearning(EpsilonGreedy):
+    """Replayed Q-learning's hyperparameters: :class:`EpsilonGreedy`'s, and, as for
+    :func:`crawlerlib.agents.dqn` (same defaults): ``batch`` updates every ``train_every`` steps once
+    ``warmup`` transitions are stored, from a ring buffer of ``buffer`` transitions, with targets from a
+    table copied every ``target_sync`` steps."""
+
+    batch: int = hyperparameter(32, Interval(int, 1, 100_000))
+    buffer: int = hyperparameter(50_000, Interval(int, 1))
+    train_every: int = hyperparameter(4, Interval(int, 1))
+    warmup: int = hyperparameter(1_000, Interval(int, 1))
+    target_sync: int = hyperparameter(1_000, Interval(int, 1))
+
+
+@agent(ReplayQLearning)
+def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bool) -> TabularRuns:
     """Tabular Q-learning that learns only from replayed minibatches, as the DQN does.
 
     Parameters
     ----------
-    mdp, budget, seeds, alpha, gamma, eps_start, eps_end, eps_decay, epsilon, progress
+    mdp, budget, seeds, progress
         As for :func:`crawlerlib.agents.q_learning`.
-    batch, buffer, train_every, warmup, target_sync
-        As for :func:`crawlerlib.agents.dqn` (same defaults): ``batch`` updates every
-        ``train_every`` steps once ``warmup`` transitions are stored, from a ring buffer of
-        ``buffer`` transitions, with targets from a table copied every ``target_sync`` steps.
+    **hyperparameters
+        Keyword only, see :class:`ReplayQLearning`: alpha, gamma, eps_start, eps_end, eps_decay, epsilon
+        as for :func:`crawlerlib.agents.q_learning`; batch, buffer, train_every, warmup, target_sync as
+        for :func:`crawlerlib.agents.dqn`.
 
     Returns
     -------
     TabularRuns
     """
-    buffer = _validate.positive_int("buffer", buffer)
-    batch = _validate.integer("batch", batch, low=1, high=100_000)
-    train_every = _validate.positive_int("train_every", train_every)
-    warmup = _validate.integer("warmup", warmup, low=1)
-    target_sync = _validate.positive_int("target_sync", target_sync)
+    buffer, batch, train_every, warmup, target_sync = hp.buffer, hp.batch, hp.train_every, hp.warmup, hp.target_sync
     firm_floor_only(mdp, "replay_q_learning")
-    pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
+    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    explore = exploration_schedule(pop.budget, hp)
     capacity = min(buffer, pop.budget)
     check_memory(pop.n_runs * (capacity * 32.0 + pop.T.size * 8.0), f"buffer={buffer} with {pop.n_runs} seeds")
     alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
@@ -93,7 +105,6 @@ def replay_q_learning(mdp, budget: int, seeds, alpha=0.5, gamma: float = 0.99, b
                               pop.rewards[k], np.zeros(capacity, np.int64), np.zeros(capacity, np.int64),
                               np.zeros(capacity), np.zeros(capacity, np.int64), pop.stop)
 
-    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "replayed Q-learning", stop=pop.stop)
-    config = dict(agent="replay_q_learning", budget=pop.budget, alpha=pop.alpha, gamma=pop.gamma, schedule=explore,
-                  batch=batch, buffer=capacity, train_every=train_every, warmup=warmup, target_sync=target_sync)
+    run_all(run, pop.n_runs, progress=progress and "replayed Q-learning", stop=pop.stop)
+    config = dict(agent="replay_q_learning", budget=pop.budget, **hp.as_dict(), schedule=explore, capacity=capacity)
     return pop.result(config)

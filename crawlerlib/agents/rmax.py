@@ -18,14 +18,18 @@ There is no ε and no schedule: the optimism *is* the exploration.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import _validate
 from .._numba import jit, jit_inline
+from ..constraints import Interval
 from ..parallel import CHECK_MASK, new_stop_flag, run_all
 from ..rng import seed_states, uniform
 from ..tables import start_state, tables
 from ._core import TabularRuns, carried_out, check_memory, floor, greedy_action
+from .spec import Hyperparameters, agent, discount, hyperparameter
 
 
 @jit_inline
@@ -169,9 +173,20 @@ def _environment(mdp):
     return next_states, np.cumsum(P, axis=2), R
 
 
-def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int = 20, gamma: float = 0.99,
-          tol: float = 1e-10, progress: bool = False) -> TabularRuns:
-    """Train one R-MAX agent per seed.
+@dataclass(frozen=True, kw_only=True)
+class RMax(Hyperparameters):
+    """R-MAX's hyperparameters (see :func:`r_max`)."""
+
+    r_max: float = hyperparameter(1.0, Interval(float, 0.0, None, closed="right"))
+    m: int = hyperparameter(1, Interval(int, 1))
+    sweeps: int = hyperparameter(20, Interval(int, 1))
+    gamma: float = discount()
+    tol: float = hyperparameter(1e-10, Interval(float, 0.0))
+
+
+@agent(RMax)
+def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
+    """Train one R-MAX agent per seed (the hyperparameters are keyword only, declared in :class:`RMax`).
 
     Parameters
     ----------
@@ -187,6 +202,10 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     sweeps : int ≥ 1
         K, the value-iteration sweeps after each pair becomes known (they stop early below ``tol``).
     gamma : float in [0, 1)
+    tol : float ≥ 0
+        The sweeps stop once no value changes by more than ``tol``.
+    progress : bool
+        Show a progress bar over the runs.
 
     Returns
     -------
@@ -198,18 +217,13 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     """
     next_states, cum_probs, R = _environment(mdp)
     start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
-    r_max_value = _validate.real("r_max", r_max, low=0.0, low_open=True)
-    m = _validate.positive_int("m", m)
-    sweeps = _validate.positive_int("sweeps", sweeps)
-    gamma = _validate.gamma(gamma)
+    r_max_value, m, sweeps, gamma, tol = hp.r_max, hp.m, hp.sweeps, hp.gamma, hp.tol
     # V_max = r_max / (1 − γ), and the sums of m values a backup adds, must stay finite floats
     largest = np.finfo(float).max * (1.0 - gamma) / (4.0 * m)
     if r_max_value > largest or np.abs(R).max() > largest:
         raise ValueError(f"r_max={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
                          f"r_max / (1 − γ) would overflow a float; expected r_max (and every reward) <= {largest:.3g}")
-    tol = _validate.real("tol", tol, low=0.0)
     n_runs, (n_states, n_actions) = len(seeds), R.shape
     check_memory(n_runs * (budget * 16.0 + n_states * n_actions * (40.0 + 8 * m)), f"budget={budget} with {n_runs} seeds and m={m}")
     v_max = r_max_value / (1.0 - gamma)
@@ -230,10 +244,10 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
                   rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop, slip,
                   slip_action)
 
-    run_all(run, n_runs, progress=_validate.flag("progress", progress) and "R-MAX", stop=stop)
+    run_all(run, n_runs, progress=progress and "R-MAX", stop=stop)
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
     Q = np.where(known, reward_mean + gamma * expected_next, v_max)
-    config = dict(agent="r_max", budget=budget, r_max=r_max_value, m=m, sweeps=sweeps, gamma=gamma)
+    config = dict(agent="r_max", budget=budget, **hp.as_dict())
     model = dict(V=V, known=known, known_at=known_at, states=states, counts=N, outcomes=outcomes, reward=reward_mean)
     return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
 

@@ -19,12 +19,14 @@ The floor must be firm: a pair's outcome, observed once, is then its outcome for
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
 
 from .. import _validate
 from .._numba import jit
+from ..constraints import Flag, Interval, Options, Widths
 from ..metrics import greedy_velocity
 from ..parallel import new_stop_flag, run_all
 from ..planning import max_mean_cycle, value_iteration
@@ -35,6 +37,7 @@ from ._core import TabularRuns, check_memory, firm_floor_only, row_max
 from ._mlp_kernel import new_workspace, predict_into, regression_steps
 from .deep_q import MLP, Adam, _flat_layout
 from .qlearning import q_learning_segment
+from .spec import Hyperparameters, agent, discount, hyperparameter, probability
 
 USES = ("plan", "dyna")
 #: Adam steps per compiled call of a fit (a few milliseconds), between which Ctrl-C is seen
@@ -227,10 +230,28 @@ def imagined_updates(Q, T_hat, R_hat, n, alpha, gamma, rng):
 IMAGINED_CHUNK = 2**20
 
 
-def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2000, epsilon: float = 0.1,
-                alpha: float = 0.5, gamma: float = 0.99, imagined: int = 10, fit_steps: int = 300, batch: int = 128,
-                hidden=(64, 64), lr: float = 3e-3, trust_seen: bool = False, progress: bool = False) -> TabularRuns:
+@dataclass(frozen=True, kw_only=True)
+class ModelBased(Hyperparameters):
+    """The world-model agent's hyperparameters (see :func:`model_based`)."""
+
+    use: str = hyperparameter("plan", Options(USES))
+    round_steps: int = hyperparameter(2000, Interval(int, 1, 10**9))
+    epsilon: float = probability(0.1)
+    alpha: float = hyperparameter(0.5, Interval(float, 0.0, 1.0, closed="right"))
+    gamma: float = discount()
+    imagined: int = hyperparameter(10, Interval(int, 0, 10_000))
+    fit_steps: int = hyperparameter(300, Interval(int, 1, 1_000_000))
+    batch: int = hyperparameter(128, Interval(int, 1, 100_000))
+    hidden: tuple = hyperparameter((64, 64), Widths(4096))
+    lr: float = hyperparameter(3e-3, Interval(float, 0.0, MAX_LR, closed="right"))
+    trust_seen: bool = hyperparameter(False, Flag())
+
+
+@agent(ModelBased)
+def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> TabularRuns:
     """Learn the crawler with an MLP world model, one run per seed (the models train together).
+
+    The hyperparameters (``use`` … ``trust_seen``) are keyword only, declared in :class:`ModelBased`.
 
     Parameters
     ----------
@@ -268,18 +289,9 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
     T, R = tables(mdp)
     _crawler_geometry(mdp)
     start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
     seeds = _validate.seeds(seeds)
-    use = _validate.choice("use", use, USES)
-    round_steps = _validate.integer("round_steps", round_steps, low=1, high=10**9)
-    epsilon = _validate.real("epsilon", epsilon, low=0.0, high=1.0)
-    alpha, gamma = _validate.alpha(alpha), _validate.gamma(gamma)
-    imagined = _validate.integer("imagined", imagined, low=0, high=10_000)
-    fit_steps = _validate.integer("fit_steps", fit_steps, low=1, high=1_000_000)
-    batch = _validate.integer("batch", batch, low=1, high=100_000)
-    hidden = _validate.widths("hidden", hidden, high=4096)
-    lr = _validate.real("lr", lr, low=0.0, high=MAX_LR, low_open=True)
-    progress, trust_seen = _validate.flag("progress", progress), _validate.flag("trust_seen", trust_seen)
+    use, round_steps, epsilon, alpha, gamma, imagined = hp.use, hp.round_steps, hp.epsilon, hp.alpha, hp.gamma, hp.imagined
+    fit_steps, batch, hidden, lr, trust_seen = hp.fit_steps, hp.batch, hp.hidden, hp.lr, hp.trust_seen
     check_memory(len(seeds) * (budget * 8.0 + T.size * 40.0), f"budget={budget} with {len(seeds)} seeds")
     # a fit's minibatch through the layers: inputs, each layer's activations and their gradients, per model
     check_memory(len(seeds) * batch * (sum(hidden) + 9) * 4 * 4.0, f"batch={batch} with hidden={hidden} for {len(seeds)} seeds")
@@ -330,7 +342,5 @@ def model_based(mdp, budget: int, seeds, use: str = "plan", round_steps: int = 2
     finally:  # on Ctrl-C too: the bar's line is finished before anything else is printed
         bar.close()
     history["believed_v"], history["true_v"] = np.array(history["believed_v"]), np.array(history["true_v"])
-    config = dict(agent=f"world_model_{use}", budget=budget, round_steps=round_steps, epsilon=epsilon, alpha=alpha,
-                  gamma=gamma, imagined=imagined, fit_steps=fit_steps, batch=batch, hidden=tuple(hidden), lr=lr,
-                  trust_seen=trust_seen)
+    config = dict(agent=f"world_model_{use}", budget=budget, **hp.as_dict())
     return TabularRuns(rewards, Q, N, seeds, np.zeros((n, 0, T.shape[0])), config, history)
