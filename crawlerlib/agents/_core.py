@@ -18,7 +18,7 @@ from .._numba import jit_inline
 from ..parallel import new_stop_flag
 from ..rng import randint, seed_states, uniform
 from ..tables import start_state, tables
-from .schedules import Schedule, linear, make
+from .schedules import Schedule, linear
 
 
 @jit_inline
@@ -131,10 +131,64 @@ class TabularRuns:
 check_memory = _validate.memory
 
 
+@dataclass(frozen=True)
+class Environment:
+    """An MDP as the learners read it: its checked tables (``T`` is None for a learner that reads its
+    own, R-MAX), its start state and its floor (``slip``, and the move a slip makes, ``slip_action``)."""
+
+    T: np.ndarray | None
+    R: np.ndarray
+    start: int
+    slip: float
+    slip_action: np.ndarray
+
+    @classmethod
+    def of(cls, mdp, *, firm_floor: str | None = None, read_tables: bool = True) -> Environment:
+        """``mdp`` checked; ``firm_floor`` names the learner that refuses a slippery one (its model keeps one
+        outcome per pair), ``read_tables=False`` leaves ``T`` to a learner that reads ``mdp`` itself."""
+        if firm_floor is not None:
+            firm_floor_only(mdp, firm_floor)
+        T, R = tables(mdp) if read_tables else (None, np.asarray(getattr(mdp, "R", None)))
+        start = start_state(mdp, None)
+        n_actions = R.shape[1] if R.ndim == 2 else 0
+        if firm_floor is not None:
+            slip, slip_action = 0.0, np.arange(n_actions, dtype=np.int64)
+        else:
+            slip, slip_action = floor(mdp, n_actions)
+        return cls(T, R, start, slip, slip_action)
+
+
+@dataclass(frozen=True)
+class Setup(Environment):
+    """What every agent prepares from its call before it allocates (:func:`prepare`): the :class:`Environment`,
+    the checked ``budget`` and ``seeds``, and the ``stop`` flag its runs poll (Ctrl-C)."""
+
+    budget: int = 1
+    seeds: np.ndarray = None
+    stop: np.ndarray = None
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.seeds)
+
+    def check_memory(self, bytes_per_run: float, what: str | None = None, shared: float = 0.0) -> None:
+        """Refuse, before allocating, ``n_runs × bytes_per_run + shared`` bytes that would not fit;
+        ``what`` names the arguments to blame (by default the budget and the seeds)."""
+        check_memory(self.n_runs * bytes_per_run + shared, what or f"budget={self.budget} with {self.n_runs} seeds")
+
+
+def prepare(mdp, budget: int, seeds, *, firm_floor: str | None = None, read_tables: bool = True) -> Setup:
+    """The one preparation step of every agent: ``mdp`` read as an :class:`Environment`, ``budget``
+    and ``seeds`` checked, a fresh stop flag."""
+    environment = Environment.of(mdp, firm_floor=firm_floor, read_tables=read_tables)
+    return Setup(**vars(environment), budget=_validate.positive_int("budget", budget), seeds=_validate.seeds(seeds),
+                 stop=new_stop_flag())
+
+
 @dataclass
 class Population:
-    """What every tabular agent sets up: checked tables and arguments, and one row per run of the
-    Q-table, visit counts, reward trace and random generator."""
+    """What every tabular agent sets up: its :class:`Setup`, and one row per run of the Q-table, visit
+    counts, reward trace and random generator."""
 
     T: np.ndarray
     R: np.ndarray
@@ -152,19 +206,14 @@ class Population:
     slip_action: np.ndarray = None
 
     @classmethod
-    def create(cls, mdp, budget, seeds, alpha, gamma, extra_bytes_per_step: int = 0) -> Population:
-        T, R = tables(mdp)
-        start = start_state(mdp, None)
-        budget = _validate.positive_int("budget", budget)
-        seeds = _validate.seeds(seeds)
-        alpha_s = make(alpha, "alpha", low=0.0, high=1.0, low_open=True).check_range("alpha", 0.0, 1.0, low_open=True)
-        gamma = _validate.gamma(gamma)
-        n = len(seeds)
-        check_memory(n * (budget * (8 + extra_bytes_per_step) + T.size * 24), f"budget={budget} with {n} seeds")
+    def create(cls, setup: Setup, hp, extra_bytes_per_step: int = 0) -> Population:
+        """The population of ``setup``'s runs, learning with the checked ``hp.alpha`` and ``hp.gamma``."""
+        T, n = setup.T, setup.n_runs
+        setup.check_memory(setup.budget * (8 + extra_bytes_per_step) + T.size * 24)
         shape = (n,) + T.shape
-        slip, slip_action = floor(mdp, T.shape[1])
-        return cls(T, R, start, budget, seeds, alpha_s, gamma, np.zeros(shape), np.zeros(shape, dtype=np.int64),
-                   np.empty((n, budget)), seed_states(seeds), new_stop_flag(), slip, slip_action)
+        return cls(T, setup.R, setup.start, setup.budget, setup.seeds, hp.alpha, hp.gamma, np.zeros(shape),
+                   np.zeros(shape, dtype=np.int64), np.empty((n, setup.budget)), seed_states(setup.seeds), setup.stop,
+                   setup.slip, setup.slip_action)
 
     @property
     def n_runs(self) -> int:

@@ -33,8 +33,7 @@ from ..elementary import power
 from ..parallel import new_stop_flag, run_all
 from ..products import matmul, matmul_nt, matmul_tn
 from ..progress import progress_bar
-from ..tables import start_state, tables
-from ._core import TabularRuns, check_memory, exploration_schedule, firm_floor_only
+from ._core import TabularRuns, exploration_schedule, prepare
 from ._dqn_kernel import dqn_segment, target_table
 from .schedules import Schedule
 from .spec import Hyperparameters, ScheduleIn, agent, discount, hyperparameter, probability
@@ -287,19 +286,17 @@ def dqn(mdp, budget: int, seeds, hp: DQN, progress: bool) -> TabularRuns:
         ``Q`` is every network's Q(φ(s), ·) over all states at the end; ``config['sync_steps']``
         lists the steps at which the target network was synced.
     """
-    firm_floor_only(mdp, "dqn")
-    T, R = tables(mdp)
-    start = start_state(mdp, None)
-    seeds = _validate.seeds(seeds)
+    setup = prepare(mdp, budget, seeds, firm_floor="dqn")
+    T, R, start, seeds = setup.T, setup.R, setup.start, setup.seeds
     hidden, features, lr, buffer, batch = hp.hidden, hp.features, hp.lr, hp.buffer, hp.batch
     target_sync, train_every, warmup, gamma, dtype = hp.target_sync, hp.train_every, hp.warmup, hp.gamma, hp.dtype
     explore = exploration_schedule(budget, hp)
     n, (n_states, n_actions) = len(seeds), T.shape
     capacity = min(buffer, budget)  # never holds more than the run's transitions: the same samples, less memory
     widest = max((n_states if features == "one_hot" else 2, *hidden, n_actions))
-    check_memory(n * (budget * 16.0 + capacity * 32.0 + 4096 * batch * 8.0 / train_every + 4 * batch * widest * 8.0)
-                 + (n * n_states * max(hidden[0], 1) * 24.0 if features == "one_hot" else 0),
-                 f"budget={budget} with {n} seeds, buffer and batch={batch}")
+    setup.check_memory(budget * 16.0 + capacity * 32.0 + 4096 * batch * 8.0 / train_every + 4 * batch * widest * 8.0
+                       + (n_states * max(hidden[0], 1) * 24.0 if features == "one_hot" else 0),
+                       f"budget={budget} with {n} seeds, buffer and batch={batch}")
     one_hot = features == "one_hot"
     # a one-hot input is a state index: the network looks rows up instead of multiplying by zeros
     phi = np.arange(n_states) if one_hot else state_features(mdp, features).astype(dtype)

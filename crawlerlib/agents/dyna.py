@@ -26,7 +26,7 @@ from .._numba import jit
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, TabularRuns, carried_out, exploration_schedule, explores, greedy_action, row_max
+from ._core import Population, TabularRuns, carried_out, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -97,7 +97,7 @@ def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> TabularRuns:
     TabularRuns
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
-    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    pop = Population.create(prepare(mdp, budget, seeds), hp)
     n_planning, kappa = hp.n_planning, hp.kappa
     explore = exploration_schedule(pop.budget, hp)
     model_next, model_reward = pop.empty_model()

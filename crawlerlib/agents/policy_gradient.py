@@ -34,8 +34,7 @@ from ..elementary import fast_exp, fast_log
 from ..products import matmul, matmul_tn
 from ..progress import progress_bar
 from ..rng import seed_states, uniform
-from ..tables import start_state, tables
-from ._core import TabularRuns, check_memory, firm_floor_only
+from ._core import TabularRuns, check_memory, prepare
 from .spec import Hyperparameters, agent, discount, hyperparameter
 
 FEATURES = ("one_hot", "angles")
@@ -155,17 +154,15 @@ def ppo_gradient(theta, old_log_prob, phis, actions, advantages, clip: float = 0
 
 
 def _check(mdp, budget, seeds, features):
-    firm_floor_only(mdp, "the policy-gradient agents")
-    T, R = tables(mdp)
-    start = start_state(mdp, None)
-    seeds = _validate.seeds(seeds)
+    setup = prepare(mdp, budget, seeds, firm_floor="the policy-gradient agents")
+    T, R, start, seeds = setup.T, setup.R, setup.start, setup.seeds
     n_states = T.shape[0]
     sparse_one_hot = features == "one_hot" and n_states > 512  # φᵀ·w then costs a segment's length, not |S|²
     width = n_states if features == "one_hot" else 36  # the angles' 6 × 6 bumps
     phi_bytes = n_states * 16.0 if sparse_one_hot else n_states * width * 8.0
     # the runs' rewards and logits, the features, and each segment's policy over every state
-    check_memory(len(seeds) * (budget * 16.0 + T.size * 8.0) + phi_bytes + width * T.shape[1] * 32.0 + T.size * 32.0,
-                 f"budget={budget} with {len(seeds)} seeds and features={features!r} for {n_states} states")
+    setup.check_memory(budget * 16.0 + T.size * 8.0, f"budget={budget} with {len(seeds)} seeds and features={features!r} for "
+                       f"{n_states} states", shared=phi_bytes + width * T.shape[1] * 32.0 + T.size * 32.0)
     if sparse_one_hot:  # the rows of np.eye, stored sparse (below ~500 states dense is faster)
         phi = sparse.identity(n_states, format="csr")
     else:

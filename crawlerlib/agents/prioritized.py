@@ -28,7 +28,7 @@ from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
 from . import _heap
-from ._core import Population, TabularRuns, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
+from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -110,8 +110,7 @@ def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progr
         ``model``: per run, the deterministic model the queue replays from (``next`` state and
         ``reward`` of every pair) and the ``known`` mask of pairs tried at least once.
     """
-    firm_floor_only(mdp, "prioritized_sweeping")
-    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    pop = Population.create(prepare(mdp, budget, seeds, firm_floor="prioritized_sweeping"), hp)
     n_planning, theta = hp.n_planning, hp.theta
     explore = exploration_schedule(pop.budget, hp)
     n_states = pop.T.shape[0]

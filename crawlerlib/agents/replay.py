@@ -30,7 +30,7 @@ from .._numba import jit
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, TabularRuns, check_memory, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
+from ._core import Population, TabularRuns, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -92,8 +92,7 @@ def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bo
     TabularRuns
     """
     buffer, batch, train_every, warmup, target_sync = hp.buffer, hp.batch, hp.train_every, hp.warmup, hp.target_sync
-    firm_floor_only(mdp, "replay_q_learning")
-    pop = Population.create(mdp, budget, seeds, hp.alpha, hp.gamma)
+    pop = Population.create(prepare(mdp, budget, seeds, firm_floor="replay_q_learning"), hp)
     explore = exploration_schedule(pop.budget, hp)
     capacity = min(buffer, pop.budget)
     check_memory(pop.n_runs * (capacity * 32.0 + pop.T.size * 8.0), f"buffer={buffer} with {pop.n_runs} seeds")

@@ -25,10 +25,10 @@ import numpy as np
 from .. import _validate
 from .._numba import jit, jit_inline
 from ..constraints import Interval
-from ..parallel import CHECK_MASK, new_stop_flag, run_all
+from ..parallel import CHECK_MASK, run_all
 from ..rng import seed_states, uniform
-from ..tables import start_state, tables
-from ._core import TabularRuns, carried_out, check_memory, floor, greedy_action
+from ..tables import tables
+from ._core import TabularRuns, carried_out, check_memory, greedy_action, prepare
 from .spec import Hyperparameters, agent, discount, hyperparameter
 
 
@@ -215,9 +215,9 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
         visited, visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward``
         (mean of those m rewards). See :func:`learned_transitions` and :func:`model_mismatches`.
     """
-    next_states, cum_probs, R = _environment(mdp)
-    start = start_state(mdp, None)
-    seeds = _validate.seeds(seeds)
+    next_states, cum_probs, R = _environment(mdp)  # T or a dense P: R-MAX reads its own tables
+    setup = prepare(mdp, budget, seeds, read_tables=False)
+    start, seeds, stop, slip, slip_action = setup.start, setup.seeds, setup.stop, setup.slip, setup.slip_action
     r_max_value, m, sweeps, gamma, tol = hp.r_max, hp.m, hp.sweeps, hp.gamma, hp.tol
     # V_max = r_max / (1 − γ), and the sums of m values a backup adds, must stay finite floats
     largest = np.finfo(float).max * (1.0 - gamma) / (4.0 * m)
@@ -225,7 +225,7 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
         raise ValueError(f"r_max={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
                          f"r_max / (1 − γ) would overflow a float; expected r_max (and every reward) <= {largest:.3g}")
     n_runs, (n_states, n_actions) = len(seeds), R.shape
-    check_memory(n_runs * (budget * 16.0 + n_states * n_actions * (40.0 + 8 * m)), f"budget={budget} with {n_runs} seeds and m={m}")
+    setup.check_memory(budget * 16.0 + n_states * n_actions * (40.0 + 8 * m), f"budget={budget} with {n_runs} seeds and m={m}")
     v_max = r_max_value / (1.0 - gamma)
     V = np.full((n_runs, n_states), v_max)
     N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
@@ -236,8 +236,7 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
     known = np.zeros((n_runs, n_states, n_actions), dtype=np.bool_)
     known_at = np.full((n_runs, n_states, n_actions), -1, dtype=np.int64)
     states = np.zeros((n_runs, budget), dtype=np.int64)
-    rng, stop = seed_states(seeds), new_stop_flag()
-    slip, slip_action = floor(mdp, n_actions)
+    rng = seed_states(seeds)
 
     def run(k):
         r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],

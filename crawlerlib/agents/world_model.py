@@ -32,8 +32,8 @@ from ..parallel import new_stop_flag, run_all
 from ..planning import max_mean_cycle, value_iteration
 from ..progress import progress_bar
 from ..rng import randint, seed_states
-from ..tables import start_state, tables
-from ._core import TabularRuns, check_memory, firm_floor_only, row_max
+from ..tables import tables
+from ._core import TabularRuns, check_memory, prepare, row_max
 from ._mlp_kernel import new_workspace, predict_into, regression_steps
 from .deep_q import MLP, Adam, _flat_layout
 from .qlearning import q_learning_segment
@@ -285,21 +285,19 @@ def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> Tabu
         per run (``errors``, a list of lists of dicts), the model's own v̂* by Karp on its tables
         (``believed_v``) and the true velocity of its greedy policy (``true_v``), each (n_rounds, n_runs).
     """
-    firm_floor_only(mdp, "the world-model agent")
-    T, R = tables(mdp)
+    setup = prepare(mdp, budget, seeds, firm_floor="the world-model agent")
     _crawler_geometry(mdp)
-    start = start_state(mdp, None)
-    seeds = _validate.seeds(seeds)
+    T, R, start, seeds, stop = setup.T, setup.R, setup.start, setup.seeds, setup.stop
     use, round_steps, epsilon, alpha, gamma, imagined = hp.use, hp.round_steps, hp.epsilon, hp.alpha, hp.gamma, hp.imagined
     fit_steps, batch, hidden, lr, trust_seen = hp.fit_steps, hp.batch, hp.hidden, hp.lr, hp.trust_seen
-    check_memory(len(seeds) * (budget * 8.0 + T.size * 40.0), f"budget={budget} with {len(seeds)} seeds")
+    setup.check_memory(budget * 8.0 + T.size * 40.0)
     # a fit's minibatch through the layers: inputs, each layer's activations and their gradients, per model
-    check_memory(len(seeds) * batch * (sum(hidden) + 9) * 4 * 4.0, f"batch={batch} with hidden={hidden} for {len(seeds)} seeds")
+    setup.check_memory(batch * (sum(hidden) + 9) * 4 * 4.0, f"batch={batch} with hidden={hidden} for {len(seeds)} seeds")
     model = WorldModel(mdp, seeds, hidden=hidden, lr=lr)
 
     n = len(seeds)
     rewards, Q, N = np.zeros((n, budget)), np.zeros((n,) + T.shape), np.zeros((n,) + T.shape, np.int64)
-    rngs, stop = seed_states(seeds), new_stop_flag()
+    rngs = seed_states(seeds)
     fit_rngs = [np.random.default_rng(np.random.SeedSequence([int(seed), 4])) for seed in seeds]
     states = np.full(n, start)
     history = dict(steps=[], errors=[], believed_v=[], true_v=[])

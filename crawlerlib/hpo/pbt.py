@@ -22,10 +22,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _seeding, _validate, elementary
-from ..agents._core import firm_floor_only
+from ..agents._core import Environment, check_memory
 from ..agents.qlearning import q_learning_segments
 from ..parallel import new_stop_flag, run_all
-from ..tables import start_state, tables
 
 VARIANTS = ("baseline", "pure", "multi", "long")
 BOUNDS = {"alpha": (0.01, 1.0), "gamma": (0.8, 0.999), "epsilon": (0.01, 1.0)}
@@ -83,9 +82,8 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     """
     if not isinstance(variant, str) or variant not in VARIANTS:
         raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
-    firm_floor_only(mdp, "pbt")
-    T, R = tables(mdp)
-    start = start_state(mdp, None)
+    environment = Environment.of(mdp, firm_floor="pbt")  # the agents' preparation (PBT's seeds are its own)
+    T, R, start = environment.T, environment.R, environment.start
     members = _validate.integer("members", members, low=4, high=10_000)
     long_factor = _validate.integer("long_factor", long_factor, low=1, high=1000)
     budget = _validate.positive_int("budget", budget) * (long_factor if variant == "long" else 1)
@@ -99,8 +97,6 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     subs = subs if variant == "multi" else 1
     n_states, n_actions = T.shape
     n = members * subs
-    from ..agents._core import check_memory
-
     check_memory(n * (budget * 8.0 + T.size * 16.0), f"budget={budget} with members={members} and sub_agents={subs}")
     tournament, *member_streams = _seeding.spawn(seed, n + 1)  # one stream for PBT's choices, one per learner
     rng = np.random.default_rng(tournament)
