@@ -11,21 +11,66 @@
 from __future__ import annotations
 
 import argparse
-import inspect
 import subprocess
 import sys
 from pathlib import Path
 
 from ._validate import MAX_SEEDS
 from .agents import REGISTRY
+from .agents.spec import ScheduleIn
+from .constraints import Interval, Optional, Options
 from .metrics import WINDOW
 from .parallel import check_environment
 
 #: the command line's agent names: the registry's, with dashes
 AGENTS = {name.replace("_", "-"): name for name in REGISTRY}
-#: command-line options passed to an agent when its function takes a parameter of that name
-AGENT_OPTIONS = ("alpha", "gamma", "eps_decay", "exploration", "beta", "c", "n_planning", "kappa", "r_max", "m", "sweeps",
-                 "horizon")
+
+
+def _on_the_command_line(constraint):
+    """What a hyperparameter's constraint asks of a command-line value: a number (a schedule is Python's,
+    and an absent option is the agent's default, so neither a Schedule nor None is typed)."""
+    while isinstance(constraint, (Optional, ScheduleIn)):
+        constraint = constraint.inner if isinstance(constraint, Optional) else constraint.interval
+    return constraint
+
+
+def _option_type(constraint):
+    """argparse's ``type`` or ``choices`` for a constraint; None for one the command line does not take
+    (layer widths, a precision, a switch)."""
+    constraint = _on_the_command_line(constraint)
+    if isinstance(constraint, Interval):
+        return dict(type=constraint.kind)
+    if isinstance(constraint, Options):
+        return dict(choices=sorted({*constraint.values}))
+    return None
+
+
+def agent_options() -> dict:
+    """``{hyperparameter: {agent: (its constraint, its default)}}`` for every hyperparameter the command line
+    takes, read from the agents' specs (an option absent from the command line leaves the agent's default)."""
+    options = {}
+    for name, train in REGISTRY.items():
+        for field in train.spec.fields():
+            constraint = field.metadata["constraint"]
+            if _option_type(constraint) is not None:
+                options.setdefault(field.name, {})[name.replace("_", "-")] = (constraint, field.default)
+    return options
+
+
+#: what a default of None stands for, in the command line's help
+NONE_MEANS = {"eps_decay": "60% of the budget", "epsilon": "the --eps-start … --eps-end schedule",
+              "tau": "none (--exploration boltzmann needs one)"}
+
+
+def _option_help(key: str, by_agent: dict) -> str:
+    """The allowed values (where every agent allows the same) and each agent's default."""
+    allowed = {_on_the_command_line(constraint).describe() for constraint, _ in by_agent.values()}
+    defaults = {}
+    for who, (_, value) in by_agent.items():
+        shown = NONE_MEANS.get(key, "none") if value is None else repr(value)
+        defaults.setdefault(shown, []).append(who)
+    text = "; ".join(f"{value} for {', '.join(who)}" for value, who in defaults.items())
+    return (f"{allowed.pop()} " if len(allowed) == 1 else "") + f"(default {text})"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -59,8 +104,12 @@ def _train(args) -> int:
     mdp = CrawlerMDP(n_arm=args.n_arm, n_hand=args.n_hand)
     v_star = planning.max_mean_cycle(mdp)
     train = agents.get(AGENTS[args.agent])
-    accepted = inspect.signature(train).parameters
-    options = {key: getattr(args, key) for key in AGENT_OPTIONS if key in accepted and getattr(args, key) is not None}
+    accepted = train.spec.constraints()
+    options = {key: getattr(args, key) for key in agent_options() if getattr(args, key) is not None}
+    foreign = sorted(set(options) - set(accepted))
+    if foreign:
+        raise ValueError(f"--{foreign[0].replace('_', '-')} is invalid for {args.agent}: its options are "
+                         + ", ".join(f"--{key.replace('_', '-')}" for key in accepted if key in agent_options()))
     runs = train(mdp, budget=args.budget, seeds=range(args.seeds), progress=True, **options)
     long_enough = args.budget >= WINDOW
     max_v = metrics.max_velocity(runs.rewards) if long_enough else np.full(args.seeds, np.nan)
@@ -200,19 +249,10 @@ def main(argv=None) -> int:
     resolution(train)
     train.add_argument("--budget", type=_positive, default=100_000, help="environment steps per seed (default 100000)")
     train.add_argument("--seeds", type=_seed_count, default=5, help="number of seeds, 0..N-1 (default 5)")
-    train.add_argument("--alpha", type=float, default=0.5, help="learning rate (default 0.5)")
-    train.add_argument("--gamma", type=float, default=0.99, help="discount (default 0.99)")
-    train.add_argument("--eps-decay", type=_positive, default=None, help="ε decay length (default 60%% of the budget)")
-    train.add_argument("--exploration", choices=["epsilon", "count", "ucb"], default="epsilon", help="Q-learning exploration")
-    train.add_argument("--beta", type=float, default=0.5, help="count bonus β (default 0.5)")
-    train.add_argument("--c", type=float, default=1.0, help="UCB1 constant (default 1)")
-    train.add_argument("--n-planning", type=int, default=50, help="Dyna / prioritized sweeping updates per step (default 50)")
-    train.add_argument("--kappa", type=float, default=0.0, help="Dyna-Q+ bonus κ (default 0)")
-    train.add_argument("--r-max", type=float, default=1.0, help="R-MAX optimistic reward (default 1)")
-    train.add_argument("--m", type=_positive, default=1, help="R-MAX visits to know a pair (default 1)")
-    train.add_argument("--sweeps", type=_positive, default=20, help="R-MAX value-iteration sweeps (default 20)")
-    train.add_argument("--horizon", type=_positive, default=None,
-                       help="REINFORCE / PPO steps per segment (default 200 / 256)")
+    for key, by_agent in agent_options().items():  # every agent's hyperparameters, from its spec
+        constraint = next(iter(by_agent.values()))[0]
+        train.add_argument(f"--{key.replace('_', '-')}", default=None, **_option_type(constraint),
+                           help=_option_help(key, by_agent).replace("%", "%%"))
     train.set_defaults(run=_train)
 
     course = sub.add_parser("course", help="build the course: execute every notebook and write figures/")

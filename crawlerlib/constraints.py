@@ -104,6 +104,10 @@ class Interval:
         what = "an integer" if self.kind is int else "a number"
         if self.low is None and self.high is None:
             return what
+        if self.high is None:
+            return f"{what} {'>' if self.low_open else '≥'} {_show(self.low, '')}"
+        if self.low is None:
+            return f"{what} {'<' if self.high_open else '≤'} {_show(self.high, '')}"
         return f"{what} in {lo_b}{_show(self.low, '-inf')}, {_show(self.high, 'inf')}{hi_b}"
 
 

@@ -18,6 +18,8 @@ from hypothesis import strategies as st
 
 from crawlerlib import CrawlerMDP, agents, classic, hpo, metrics, physics, planning, seeds, stats, widgets
 from crawlerlib.agents import schedules, world_model
+from crawlerlib.agents.spec import ScheduleIn
+from crawlerlib.constraints import Interval, Optional
 from crawlerlib.course import ACT_NUMBERS, claims
 
 SMALL = CrawlerMDP(3, 3)
@@ -218,33 +220,50 @@ def _text_score(x):
 
 BAD_RUNS = st.sampled_from([None, "runs", 3, agents.q_learning(SMALL, 20, seeds=[0, 1])])
 
-AGENT_COMMON = dict(mdp=BAD_MDPS, budget=st.one_of(bad_int(1), st.just(HUGE)), seeds=BAD_SEEDS)
-TABULAR = dict(AGENT_COMMON, alpha=BAD_ALPHA, gamma=BAD_GAMMA, eps_start=BAD_PROB, eps_end=BAD_PROB,
-               eps_decay=bad_int(1), progress=BAD_BOOL)
+AGENT_COMMON = dict(mdp=BAD_MDPS, budget=st.one_of(bad_int(1), st.just(HUGE)), seeds=BAD_SEEDS, progress=BAD_BOOL)
+
+
+def _number_constraint(constraint):
+    """The interval inside a constraint (through Optional and ScheduleIn), or None."""
+    while isinstance(constraint, (Optional, ScheduleIn)):
+        constraint = constraint.inner if isinstance(constraint, Optional) else constraint.interval
+    return constraint if isinstance(constraint, Interval) else None
+
+
+def bad_values(constraint, context):
+    """What ``constraint`` refuses: its own list of invalid values, and for an interval hypothesis's draws
+    beyond its ends (of the right type or not); never None where None is allowed."""
+    options = [st.sampled_from(constraint.invalid(context))]
+    interval = _number_constraint(constraint)
+    if interval is not None:
+        low, high = interval.bounds(context)
+        options.append(bad_int(low, high) if interval.kind is int else bad_real(low, high, interval.low_open, interval.high_open))
+    strategy = st.one_of(options)
+    return strategy.filter(lambda v: v is not None) if isinstance(constraint, Optional) else strategy
+
+
+def agent_case(function, valid, **beyond):
+    """An agent's row of the table: every hyperparameter's bad values from its spec's constraint (the bounds
+    that name another argument read the valid call's), the common arguments', and ``beyond`` what the spec
+    declares (values refused by a later check: an overflow, a divergence, an MDP the agent cannot read)."""
+    spec = function.spec
+    context = {**spec.defaults(), **{key: value for key, value in valid.items() if key in spec.constraints()},
+               "budget": valid["budget"]}
+    bad = {**AGENT_COMMON, **{name: bad_values(c, context) for name, c in spec.constraints().items()}}
+    for name, extra in beyond.items():
+        bad[name] = st.one_of(bad[name], extra)
+    return function, valid, bad
+
 
 #: (function, a valid call, {argument: strategy of bad values})
 CASES = [
-    (agents.q_learning, dict(mdp=SMALL, budget=50, seeds=[0]),
-     dict(TABULAR, exploration=st.sampled_from(["greedy", None, 3, "EPSILON"]), beta=bad_real(0.0), c=bad_real(0.0),
-          record_every=st.one_of(bad_int(0), st.just(True)), reward_window=st.one_of(bad_int(1), st.just(10**9)),
-          epsilon=st.sampled_from(["0.1", [0.1], np.nan, 2.0, -0.5]))),
-    (agents.dyna_q, dict(mdp=SMALL, budget=50, seeds=[0]),
-     dict(TABULAR, n_planning=bad_int(0), kappa=bad_real(0.0))),
-    (agents.prioritized_sweeping, dict(mdp=SMALL, budget=50, seeds=[0]),
-     dict(TABULAR, n_planning=bad_int(1), theta=bad_real(0.0))),
-    (agents.r_max, dict(mdp=SMALL, budget=50, seeds=[0]),
-     dict(AGENT_COMMON, r_max=st.one_of(bad_real(0.0, low_open=True), st.sampled_from([1e307, 1e306, 1e300 * 1e8])),
-          m=st.one_of(bad_int(1), st.just(HUGE)),
-          sweeps=bad_int(1), gamma=BAD_GAMMA, tol=bad_real(0.0), progress=BAD_BOOL)),
-    (agents.dqn, dict(mdp=SMALL, budget=50, seeds=[0], hidden=(4,), warmup=10),
-     dict(AGENT_COMMON, hidden=st.sampled_from([(0,), (-1,), ("a",), 4, None, (True,), (HUGE,)]),
-          features=st.sampled_from(["pixels", None, 1]), lr=bad_real(0.0, low_open=True), batch=bad_int(1, 50_000),
-          buffer=bad_int(1), target_sync=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
-          gamma=BAD_GAMMA, loss=st.sampled_from(["l1", None]), reward_window=bad_int(1), progress=BAD_BOOL,
-          dtype=st.sampled_from([np.int32, "abc", None, 3, object, "float16", [np.float32]]))),
-    (agents.replay_q_learning, dict(mdp=SMALL, budget=50, seeds=[0], warmup=10),
-     dict(TABULAR, batch=bad_int(1, 100_000), buffer=bad_int(1), train_every=bad_int(1), warmup=bad_int(1),
-          target_sync=bad_int(1))),
+    agent_case(agents.q_learning, dict(mdp=SMALL, budget=50, seeds=[0])),
+    agent_case(agents.dyna_q, dict(mdp=SMALL, budget=50, seeds=[0])),
+    agent_case(agents.prioritized_sweeping, dict(mdp=SMALL, budget=50, seeds=[0])),
+    agent_case(agents.r_max, dict(mdp=SMALL, budget=50, seeds=[0]),  # beyond the spec: a value r_max / (1 − γ) overflows
+               r_max=st.sampled_from([1e307, 1e306, 1e300 * 1e8]), m=st.just(HUGE)),
+    agent_case(agents.dqn, dict(mdp=SMALL, budget=50, seeds=[0], hidden=(4,), warmup=10)),
+    agent_case(agents.replay_q_learning, dict(mdp=SMALL, budget=50, seeds=[0], warmup=10)),
     (claims.near, dict(label="v", measured=0.4, reported=0.41, rel=0.1),
      dict(label=st.sampled_from(["", None, 3]), measured=st.sampled_from([None, "a", np.nan, [], (1.0, 2.0, 0.0), (np.inf, 0, 1)]),
           reported=bad_real(), rel=bad_real(0.0, low_open=True), tol=st.just(0.1))),
@@ -284,12 +303,8 @@ CASES = [
     (_settled_row, dict(act=14), dict(act=bad_int(ACT_NUMBERS[0], ACT_NUMBERS[-1]))),
     (claims.settled_in, dict(act=14), dict(act=bad_int(ACT_NUMBERS[0], ACT_NUMBERS[-1]))),
     (seeds, dict(n=3), dict(n=bad_int(1), start=bad_int(0))),
-    (agents.model_based, dict(mdp=SMALL, budget=50, seeds=[0], round_steps=25, fit_steps=2),
-     dict(AGENT_COMMON, mdp=st.one_of(BAD_MDPS, st.sampled_from([EMPIRICAL, SLIPPERY])), use=st.sampled_from(["dream", None, 1]),
-          round_steps=bad_int(1, 10**9),
-          epsilon=BAD_PROB, alpha=BAD_ALPHA, gamma=BAD_GAMMA, imagined=bad_int(0, 10_000), fit_steps=bad_int(1, 1_000_000),
-          batch=bad_int(1, 100_000), hidden=st.sampled_from([(0,), ("a",), None, (HUGE,), 16, (), "64"]),
-          lr=st.one_of(bad_real(0.0, 1.0, low_open=True), st.just(1e30)), trust_seen=BAD_BOOL, progress=BAD_BOOL)),
+    agent_case(agents.model_based, dict(mdp=SMALL, budget=50, seeds=[0], round_steps=25, fit_steps=2),
+               mdp=st.sampled_from([EMPIRICAL, SLIPPERY])),
     (world_model.WorldModel, dict(mdp=SMALL, seeds=[0]),
      dict(mdp=st.one_of(BAD_TABLES, st.just(EMPIRICAL)), seeds=BAD_SEEDS, hidden=st.sampled_from([16, (0,), ("a",), None, (HUGE,), ()]),
           lr=st.one_of(bad_real(0.0, 1.0, low_open=True), st.just(1e30)))),
@@ -332,16 +347,9 @@ CASES = [
      dict(episodes=bad_int(1, 1_000_000), seeds=BAD_SEEDS, lr=bad_real(0.0, low_open=True), value_lr=bad_real(0.0),
           gamma=BAD_GAMMA, lam=bad_real(0.0, 1.0), clip=bad_real(0.0, 1.0, low_open=True, high_open=True),
           epochs=bad_int(1, 1000), episodes_per_batch=bad_int(1, 10_000), action_repeat=bad_int(1, 200))),
-    (agents.reinforce, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10),
-     dict(AGENT_COMMON, mdp=st.one_of(BAD_MDPS, st.just(SLIPPERY)), features=st.sampled_from(["pixels", None, 1]),
-          lr=bad_real(0.0, low_open=True), baseline_lr=st.one_of(bad_real(0.0), st.just(1e300)), horizon=bad_int(2),
-          gamma=BAD_GAMMA, progress=BAD_BOOL)),
-    (agents.ppo, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10),
-     dict(AGENT_COMMON, mdp=st.one_of(BAD_MDPS, st.just(SLIPPERY)), features=st.sampled_from(["pixels", None, 1]),
-          lr=bad_real(0.0, low_open=True), value_lr=st.one_of(bad_real(0.0), st.just(1e300)), horizon=bad_int(2),
-          epochs=bad_int(1, 1000),
-          clip=bad_real(0.0, 1.0, low_open=True, high_open=True), gamma=BAD_GAMMA, lam=bad_real(0.0, 1.0),
-          progress=BAD_BOOL)),
+    agent_case(agents.reinforce, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10),
+               mdp=st.just(SLIPPERY), baseline_lr=st.just(1e300)),  # beyond the spec: weights that diverge
+    agent_case(agents.ppo, dict(mdp=SMALL, budget=50, seeds=[0], horizon=10), mdp=st.just(SLIPPERY), value_lr=st.just(1e300)),
     (agents.get, dict(agent="q_learning"), dict(agent=st.sampled_from(["schedules", "exploration", "Q", None, 1]))),
     (planning.value_iteration, dict(mdp=SMALL),
      dict(mdp=BAD_FIRM, gamma=BAD_GAMMA, tol=bad_real(0.0, low_open=True), max_iter=bad_int(1), V0=BAD_V)),

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import warnings
 from dataclasses import dataclass
 
@@ -84,8 +83,7 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
         With an executor, split each configuration's seeds into tasks of this many (default: all of
         them in one task), so that a population of many seeds spreads over the workers too.
     """
-    train = agents.get(agent)  # refuses a name outside the registry, naming agent=
-    accepted = set(inspect.signature(train).parameters)
+    spec = agents.get(agent).spec  # refuses a name outside the registry, naming agent=
     progress, greedy = _validate.flag("progress", progress), _validate.flag("greedy", greedy)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ValueError(f"executor={executor!r} is invalid: expected a concurrent.futures.Executor (or None)")
@@ -100,17 +98,22 @@ def sweep(mdp, configs, seeds, agent: str = "q_learning", v_star: float | None =
     for config in configs:
         if not isinstance(config, dict) or "budget" not in config:
             raise ValueError(f"configs entry {config!r} is invalid: expected a dict of keyword arguments with a 'budget'")
-        unknown = set(config) - accepted - {"budget"}
-        if unknown:
-            raise ValueError(f"configs entry {config!r} is invalid: {agent} takes no {sorted(unknown)}")
         own = {"mdp", "seeds"} & set(config)
         if own:  # the sweep passes these itself, the same for every configuration
             raise ValueError(f"configs entry {config!r} is invalid: {sorted(own)} are sweep's own arguments "
                              "(pass mdp and seeds to sweep, once for every configuration)")
+        hyperparameters = {key: value for key, value in config.items() if key not in ("budget", "progress")}
+        unknown = set(hyperparameters) - set(spec.constraints())
+        if unknown:
+            raise ValueError(f"configs entry {config!r} is invalid: {agent} takes no {sorted(unknown)}")
         budget = config["budget"]
         if isinstance(budget, bool) or not isinstance(budget, int) or budget < metrics.WINDOW:
             raise ValueError(f"configs entry {config!r} is invalid: its budget must be an integer >= {metrics.WINDOW} "
                              "(a sweep's metrics need that many steps)")
+        try:  # every configuration checked against the agent's spec before any trains
+            spec.validate(hyperparameters, agent=agent, budget=budget)
+        except ValueError as error:
+            raise ValueError(f"configs entry {config!r} is invalid: {error}") from None
     tables(mdp), start_state(mdp, None)
     seeds = _validate.seeds(seeds)
     if v_star is not None:
