@@ -70,6 +70,7 @@ def lookup(task) -> Task:
 
 @jit
 def _mountain_car_step(state, action):
+    """One step of Mountain Car in place on ``state`` = [position, velocity]; returns (reward −1, done)."""
     position, velocity = state[0], state[1]
     velocity += (action - 1) * 0.001 + fast_cos(3 * position) * (-0.0025)
     velocity = min(max(velocity, -0.07), 0.07)
@@ -102,6 +103,7 @@ def _acrobot_derivatives(y, torque, out):
 
 @jit
 def _wrap(x, low, high):
+    """``x`` moved by whole periods ``high − low`` into [low, high] (the acrobot's angles)."""
     while x > high:
         x -= high - low
     while x < low:
@@ -111,6 +113,9 @@ def _wrap(x, low, high):
 
 @jit
 def _acrobot_step(state, action):
+    """One step of the acrobot in place on ``state`` (θ1, θ2, θ̇1, θ̇2): a fourth-order Runge-Kutta step of
+    0.2 s with torque ``action − 1``, angles wrapped, velocities clipped; returns (reward, done).
+    """
     dt = 0.2
     torque = action - 1.0
     k1, k2, k3, k4, y = np.empty(4), np.empty(4), np.empty(4), np.empty(4), np.empty(4)
@@ -144,6 +149,7 @@ def _step(index, state, action):
 
 @jit
 def _reset(index, state, rng):
+    """A new episode's start in ``state``, drawn from ``rng``: task ``index`` 0 is Mountain Car, 1 the acrobot."""
     if index == 0:
         state[0], state[1] = -0.6 + 0.2 * uniform(rng), 0.0
     else:
@@ -153,6 +159,9 @@ def _reset(index, state, rng):
 
 @jit
 def _observe(index, state, obs):
+    """The observation of ``state`` into ``obs``: Mountain Car's (position, velocity), the acrobot's
+    (cos θ1, sin θ1, cos θ2, sin θ2, θ̇1, θ̇2) as Gymnasium gives them.
+    """
     if index == 0:
         obs[0], obs[1] = state[0], state[1]
     else:

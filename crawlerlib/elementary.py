@@ -88,6 +88,7 @@ def fast_two_sum(a, b):
 
 @jit_inline
 def _split(a):
+    """Veltkamp's split: (hi, lo) with hi + lo = a exactly, each with half of a's significand bits."""
     c = _SPLITTER * a
     hi = c - (c - a)
     return hi, a - hi
@@ -198,6 +199,9 @@ def _sin_cos_reduced(rh, rl, want_sin):
 
 @numba.njit(cache=CACHE, nogil=True)
 def _sin_or_cos(x, want_sin):
+    """sin x (``want_sin``) or cos x, correctly rounded (see the module docstring): x reduced by k·π/2 in double-double arithmetic,
+    then the reduced argument's series in the quadrant's sine or cosine.
+    """
     if abs(x) <= PI_OVER_4:
         h, _ = _sin_cos_reduced(x, 0.0, want_sin)
         return h
@@ -290,6 +294,9 @@ _POWERS_OF_TWO = np.array([math.ldexp(1.0, k) for k in range(-1074, 1024)])
 
 @jit_inline
 def _fast_exp(x):
+    """fdlibm's exp: x = k ln 2 + r, e^r by its rational approximation, scaled by 2^k (the same bits on
+    every CPU: no platform libm).
+    """
     if x != x:
         return x
     if x > EXP_OVERFLOW:
@@ -313,6 +320,7 @@ def _fast_exp(x):
 
 @jit_inline
 def _fast_log(x):
+    """fdlibm's log: x = 2^k (1 + f), log(1 + f) by its series in s = f / (2 + f), plus k ln 2."""
     if x != x or x < 0.0:
         return math.nan
     if x == 0.0:
@@ -367,6 +375,9 @@ _MEDIUM = 2.0 ** 19 * (math.pi / 2)
 
 @jit_inline
 def _fast_sin_or_cos(x, want_sin):
+    """fdlibm's sin x (``want_sin``) or cos x: the medium-argument reduction by π/2 in up to three rounds,
+    then fdlibm's kernels; very large arguments take the correctly rounded :func:`sin`/:func:`cos`.
+    """
     if x != x or abs(x) == math.inf:
         return math.nan
     if abs(x) > _MEDIUM:

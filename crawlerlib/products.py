@@ -27,6 +27,7 @@ from ._numba import jit
 
 @jit
 def _left(a, transposed, i, k):
+    """Element (i, k) of the left factor: ``a[i, k]``, or ``a[k, i]`` when it enters transposed."""
     return a[k, i] if transposed else a[i, k]
 
 
@@ -91,6 +92,7 @@ NARROW = 8
 
 @jit
 def _transpose_into(tmp, out):
+    """``out`` ← ``tmp``ᵀ."""
     for i in range(out.shape[0]):
         for j in range(out.shape[1]):
             out[i, j] = tmp[j, i]
@@ -135,6 +137,7 @@ def matmul_nt_into(a, b, out):
 
 @jit
 def _batched(kind, a, b, out):
+    """The fixed-order product of each pair ``a[n]``, ``b[n]`` into ``out[n]``: kind 0 is a·b, 1 aᵀ·b, 2 a·bᵀ."""
     for n in range(a.shape[0]):
         if kind == 0:
             matmul_into(a[n], b[n], out[n])

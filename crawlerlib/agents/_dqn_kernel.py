@@ -78,6 +78,12 @@ def _forward_one(theta, sizes, w_at, b_at, phi, one_hot, s, z):
 
 @jit
 def _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, states, workspace):
+    """The target network's max_a Q(φ(s), a; θ⁻) of every state, into ``out`` (n_states,).
+
+    ``theta`` is the flat parameter vector (layers at ``w_at``/``b_at``, widths ``sizes``), ``phi`` the
+    (n_states, d) features (unused when ``one_hot``: the state index is the input), ``states`` the
+    (n_states,) indices to evaluate and ``workspace`` the forward pass's scratch arrays.
+    """
     at, inputs, pre, act, _, _ = workspace
     q = forward_batch(theta, sizes, w_at, b_at, phi, one_hot, states, at, inputs, pre, act)
     for s in range(out.shape[0]):

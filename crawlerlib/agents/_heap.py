@@ -14,6 +14,7 @@ from .._numba import jit
 
 @jit
 def _sift_up(prio, item, i):
+    """Move entry ``i`` of the max-heap (``prio`` keys, ``item`` payloads) up until its parent is not smaller."""
     while i > 0:
         parent = (i - 1) // 2
         if prio[parent] >= prio[i]:
@@ -25,6 +26,7 @@ def _sift_up(prio, item, i):
 
 @jit
 def _sift_down(prio, item, size, i):
+    """Move entry ``i`` of the max-heap of ``size`` entries down until neither child is larger."""
     while True:
         left, right, top = 2 * i + 1, 2 * i + 2, i
         if left < size and prio[left] > prio[top]:

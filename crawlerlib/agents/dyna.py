@@ -34,6 +34,18 @@ from .spec import EpsilonGreedy, agent, hyperparameter
 @jit
 def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rng, Q, N, rewards,
                model_next, model_reward, last_tried, seen_pairs, stop, slip, slip_action):
+    """One Dyna-Q(+) run (see the module docstring); writes ``Q``, ``N`` and ``rewards`` (budget,) in place.
+
+    Parameters
+    ----------
+    T, R : (n_states, n_actions) next states and rewards;  start : the first state;  budget : real steps
+    alpha, explore : encoded schedules of α and ε (:mod:`.schedules`);  gamma : the discount
+    n_planning, kappa : planning updates per real step, and the Dyna-Q+ bonus (0: plain Dyna-Q)
+    rng : the run's generator state;  Q, N : (n_states, n_actions) values and visit counts
+    model_next, model_reward, last_tried : (n_states, n_actions) the learned model and the step of each
+        pair's last real try;  seen_pairs : (n_states · n_actions,) scratch, the pairs tried in order
+    stop : the stop flag (Ctrl-C);  slip, slip_action : the floor (see :func:`._core.carried_out`)
+    """
     n_actions = Q.shape[1]
     n_seen = 0
     s = start

@@ -36,6 +36,19 @@ from .spec import EpsilonGreedy, agent, hyperparameter
 @jit
 def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_planning, theta, rng, Q, N, rewards,
                              model_next, model_reward, first_predecessor, next_predecessor, prio, item, queued, stop):
+    """One prioritized-sweeping run (see the module docstring); writes ``Q``, ``N``, ``rewards`` in place.
+
+    Parameters
+    ----------
+    T, R : (n_states, n_actions) next states and rewards;  start, budget : the first state, real steps
+    alpha, explore : encoded schedules of α and ε;  gamma : the discount
+    n_planning, theta : queue updates per real step, and the priority threshold θ
+    rng : the run's generator state;  Q, N : (n_states, n_actions);  rewards : (budget,)
+    model_next, model_reward : (n_states, n_actions) the learned deterministic model
+    first_predecessor, next_predecessor : (n_states,) and (n_pairs,) linked lists of each state's
+        predecessor pairs (−1 ends a list);  prio, item, queued : the priority queue (:mod:`._heap`)
+    stop : the stop flag
+    """
     n_actions = Q.shape[1]
     size = 0
     s = start

@@ -38,6 +38,19 @@ from .spec import EpsilonGreedy, agent, hyperparameter
 @jit
 def replay_q_learning_run(T, R, start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup,
                           target_sync, rng, Q, Q_target, N, rewards, buf_s, buf_a, buf_r, buf_next, stop):
+    """One run of replayed tabular Q-learning (see the module docstring); writes ``Q``, ``N``, ``rewards``.
+
+    Parameters
+    ----------
+    T, R : (n_states, n_actions);  start, budget : the first state, environment steps
+    alpha, explore : encoded schedules of α and ε;  gamma : the discount
+    batch, capacity, train_every, warmup, target_sync : minibatch size, ring-buffer size, steps between
+        replays, transitions stored before the first, steps between target-table copies
+    rng : the run's generator state;  Q, Q_target : (n_states, n_actions) the table and its target copy
+    N : (n_states, n_actions) visits;  rewards : (budget,)
+    buf_s, buf_a, buf_r, buf_next : (capacity,) the ring buffer's states, actions, rewards, next states
+    stop : the stop flag
+    """
     s, size, head = start, 0, 0
     for t in range(budget):
         if (t & CHECK_MASK) == 0 and stop[0] != 0:

@@ -34,6 +34,9 @@ from .spec import Hyperparameters, agent, discount, hyperparameter
 
 @jit_inline
 def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
+    """R-MAX's optimistic Q̂(x, a): V_max for a pair tried fewer than m times, else its mean reward plus γ times
+    the mean value of its m recorded next states (``outcomes`` (n_states, n_actions, m)).
+    """
     if not known[x, a]:
         return v_max
     if m == 1:  # the deterministic case: the loop below, without its loop (the same number)
@@ -106,6 +109,9 @@ def _insert_sorted(values, size, x):
 
 @jit
 def _sample_next(next_states, cum_probs, s, a, rng):
+    """The environment's next state of (s, a): its only candidate on a deterministic MDP, else the candidate
+    ``next_states[s, a, k]`` picked by one uniform against the cumulative probabilities ``cum_probs[s, a]``.
+    """
     if next_states.shape[2] == 1:
         return next_states[s, a, 0]
     u = uniform(rng)
@@ -118,6 +124,21 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 @jit
 def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
               outcomes, reward_sum, reward_mean, known, known_at, states, stop, slip, slip_action):
+    """One R-MAX run (see the module docstring); writes the model arrays, ``V``, ``N``, ``rewards`` in place.
+
+    Parameters
+    ----------
+    next_states, cum_probs : (n_states, n_actions, K) the environment's candidate next states and their
+        cumulative probabilities (K = 1: deterministic);  R : (n_states, n_actions) rewards
+    start, budget : the first state, real steps;  gamma, r_max : the discount and the optimistic reward
+    m, n_sweeps, tol : visits to know a pair, value-iteration sweeps after each new one, their tolerance
+    rng : the run's generator state;  V : (n_states,) values (start at V_max);  N : (n_states, n_actions)
+    rewards, states : (budget,) each step's reward and state
+    outcomes : (n_states, n_actions, m) the first m next states of each pair
+    reward_sum, reward_mean : (n_states, n_actions);  known : bool (n_states, n_actions)
+    known_at : (n_states, n_actions) the step after which each pair was known (−1: never)
+    stop : the stop flag;  slip, slip_action : the floor (see :func:`._core.carried_out`)
+    """
     n_states, n_actions = R.shape
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))

@@ -333,6 +333,7 @@ def _mills_ratio(x):
 
 @jit_inline
 def _density(z):
+    """The standard normal density at ``z``."""
     return _exp(-(z * z) / 2.0) / SQRT_2PI
 
 

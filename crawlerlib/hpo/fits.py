@@ -100,6 +100,9 @@ def _profile(log_B, B, log_y, log_k):
 
 @jit
 def _saturation_search(B, log_B, log_y):
+    """The saturation fit's best log-scale: a grid over log B ± 10, then a golden-section search between the
+    grid's best point's neighbours on the profiled squared error (:func:`_profile`).
+    """
     low, high = log_B.min() - 10.0, log_B.max() + 10.0
     best, best_loss = 0, np.inf
     for i in range(_GRID + 1):

@@ -27,6 +27,10 @@ from .._numba import jit
 
 @jit
 def _solve(n, rows, cols, vals, b):
+    """Solve A x = b for a banded (n, n) A given by COO entries (``rows``, ``cols``, ``vals``; repeated entries
+    add up in order), by Gaussian elimination without pivoting inside the band; returns (x, ok), ok False
+    on a zero pivot.
+    """
     lower, upper = 0, 0
     for e in range(rows.shape[0]):
         lower = max(lower, rows[e] - cols[e])
@@ -76,6 +80,7 @@ def dot(a, b):
 
 @jit
 def _csr_matvec(indptr, indices, data, x):
+    """A x for A in CSR form (``indptr``, ``indices``, ``data``), each row summed in the stored order."""
     out = np.zeros(indptr.shape[0] - 1)
     for i in range(out.shape[0]):
         for e in range(indptr[i], indptr[i + 1]):

@@ -37,13 +37,17 @@ def testbed(n_arms: int = 10, seed: int = 0) -> np.ndarray:
 
 @jit
 def _normal(rng):
-    # Box-Muller from two uniforms of the run's own generator
+    """A standard normal draw from two uniforms of the run's own generator (Box-Muller)."""
     u1 = max(uniform(rng), 1e-300)
     return np.sqrt(-2.0 * fast_log(u1)) * fast_cos(2.0 * np.pi * uniform(rng))
 
 
 @jit
 def _run(means, strategy, param, horizon, rng, regret, stop):
+    """One bandit run of ``horizon`` pulls with strategy code ``strategy`` (0 ε-greedy, 1 UCB1, 2 Thompson)
+    and its constant ``param``, on arms of mean ``means`` with unit-variance Gaussian rewards; writes the
+    cumulative regret after every pull into ``regret`` (horizon,).
+    """
     n_arms = means.shape[0]
     counts = np.zeros(n_arms)
     sums = np.zeros(n_arms)
@@ -112,6 +116,9 @@ def cumulative_regrets(means, strategies=STRATEGIES, horizon: int = 1000, runs: 
 
 @jit
 def _pairs(pairs, means, codes, values, horizon, rng, regret, stop):
+    """:func:`_run` for each index of ``pairs`` (i = run · n_strategies + strategy), into ``regret``
+    (n_strategies, runs, horizon), each with its own generator ``rng[strategy, run]``.
+    """
     n_strategies = codes.shape[0]
     for i in pairs:
         if stop[0] != 0:
