@@ -94,15 +94,13 @@ def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> TabularRuns:
 
     Parameters
     ----------
-    mdp : CrawlerMDP or any object with ``T``, ``R`` and ``start``
     budget : int ≥ 1
         Real environment steps per run.
-    seeds : iterable of distinct non-negative ints
     **hyperparameters
         Keyword only, see :class:`DynaQ`: n_planning, kappa, and alpha, gamma, eps_start, eps_end,
         eps_decay, epsilon as in :func:`crawlerlib.agents.q_learning` (ε-greedy only).
-    progress : bool
-        Show a progress bar over the runs.
+    mdp, seeds, progress
+        As for :func:`crawlerlib.agents.q_learning`.
 
     Returns
     -------

@@ -107,15 +107,13 @@ def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progr
 
     Parameters
     ----------
-    mdp : CrawlerMDP or any object with ``T``, ``R`` and ``start``
     budget : int ≥ 1
         Real environment steps per run.
-    seeds : iterable of distinct non-negative ints
+    mdp, seeds, progress
+        As for :func:`crawlerlib.agents.q_learning`.
     **hyperparameters
         Keyword only, see :class:`PrioritizedSweeping`: n_planning, theta, and the step size, discount
         and ε-greedy schedule as for Q-learning (alpha, gamma, eps_start, eps_end, eps_decay, epsilon).
-    progress : bool
-        Show a progress bar over the runs.
 
     Returns
     -------
