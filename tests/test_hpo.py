@@ -92,12 +92,14 @@ def test_sweep_rejects_bad_input(small_mdp):
 
 
 def test_an_error_while_training_keeps_its_own_message_and_names_the_configuration(small_mdp):
-    configs = [dict(budget=2000), dict(budget=2000, alpha=1.5)]
-    with pytest.raises(ValueError, match="alpha") as raised:
-        hpo.sweep(small_mdp, configs, seeds=[0], progress=False)
+    # a step size the spec allows but training diverges with (a value outside the spec is refused before any
+    # configuration trains: tests/test_spec.py)
+    configs = [dict(budget=2000, horizon=10), dict(budget=2000, horizon=10, baseline_lr=1e300)]
+    with pytest.raises(ValueError, match="baseline_lr") as raised:
+        hpo.sweep(small_mdp, configs, seeds=[0], agent="reinforce", progress=False)
     assert "configs" not in str(raised.value)  # the agent's message, not a sweep's verdict on it
     assert raised.value.__notes__ == [f"(while hpo.sweep trained configs[1] = {configs[1]!r})"]
-    assert any(entry.name == "q_learning" for entry in raised.traceback)  # the traceback reaches into the agent
+    assert any(entry.name == "reinforce" for entry in raised.traceback)  # the traceback reaches into the agent
     with pytest.raises(ValueError, match="metric"):
         _result([[1.0]]).values("reward")
 
