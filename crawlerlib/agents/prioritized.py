@@ -19,20 +19,36 @@ needed to learn at all. The model stores one outcome per pair: it assumes a dete
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from .. import _validate
 from .._numba import jit
+from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
 from . import _heap
-from ._core import Population, TabularRuns, exploration_schedule, explores, firm_floor_only, greedy_action, row_max
+from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
+from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
 def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_planning, theta, rng, Q, N, rewards,
                              model_next, model_reward, first_predecessor, next_predecessor, prio, item, queued, stop):
+    """One prioritized-sweeping run (see the module docstring); writes ``Q``, ``N``, ``rewards`` in place.
+
+    Parameters
+    ----------
+    T, R : (n_states, n_actions) next states and rewards;  start, budget : the first state, real steps
+    alpha, explore : encoded schedules of α and ε;  gamma : the discount
+    n_planning, theta : queue updates per real step, and the priority threshold θ
+    rng : the run's generator state;  Q, N : (n_states, n_actions);  rewards : (budget,)
+    model_next, model_reward : (n_states, n_actions) the learned deterministic model
+    first_predecessor, next_predecessor : (n_states,) and (n_pairs,) linked lists of each state's
+        predecessor pairs (−1 ends a list);  prio, item, queued : the priority queue (:mod:`._heap`)
+    stop : the stop flag
+    """
     n_actions = Q.shape[1]
     size = 0
     s = start
@@ -71,23 +87,33 @@ def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_plann
         s = s_next
 
 
-def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: float = 1e-4, alpha=0.5,
-                         gamma: float = 0.99, eps_start: float = 1.0, eps_end: float = 0.05, eps_decay=None,
-                         epsilon=None, progress: bool = False) -> TabularRuns:
-    """Train one prioritized-sweeping agent per seed.
+@dataclass(frozen=True, kw_only=True)
+class PrioritizedSweeping(EpsilonGreedy):
+    """Prioritized sweeping's hyperparameters: :class:`EpsilonGreedy`'s, and
 
-    Parameters
-    ----------
-    mdp : CrawlerMDP or any object with ``T``, ``R`` and ``start``
-    budget : int ≥ 1
-        Real environment steps per run.
-    seeds : iterable of distinct non-negative ints
     n_planning : int ≥ 1
         Queue updates per real step (fewer if the queue empties).
     theta : float ≥ 0
         Priority threshold θ: smaller Bellman errors are not queued.
-    alpha, gamma, eps_start, eps_end, eps_decay, epsilon
-        The step size, discount and ε-greedy schedule, as for Q-learning.
+    """
+
+    n_planning: int = hyperparameter(50, Interval(int, 1))
+    theta: float = hyperparameter(1e-4, Interval(float, 0.0))
+
+
+@agent(PrioritizedSweeping)
+def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progress: bool) -> TabularRuns:
+    """Train one prioritized-sweeping agent per seed.
+
+    Parameters
+    ----------
+    budget : int ≥ 1
+        Real environment steps per run.
+    mdp, seeds, progress
+        As for :func:`crawlerlib.agents.q_learning`.
+    **hyperparameters
+        Keyword only, see :class:`PrioritizedSweeping`: n_planning, theta, and the step size, discount
+        and ε-greedy schedule as for Q-learning (alpha, gamma, eps_start, eps_end, eps_decay, epsilon).
 
     Returns
     -------
@@ -95,11 +121,9 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
         ``model``: per run, the deterministic model the queue replays from (``next`` state and
         ``reward`` of every pair) and the ``known`` mask of pairs tried at least once.
     """
-    firm_floor_only(mdp, "prioritized_sweeping")
-    pop = Population.create(mdp, budget, seeds, alpha, gamma)
-    n_planning = _validate.integer("n_planning", n_planning, low=1)
-    theta = _validate.real("theta", theta, low=0.0)
-    explore = exploration_schedule(pop.budget, eps_start, eps_end, eps_decay, epsilon)
+    pop = Population.create(prepare(mdp, budget, seeds, firm_floor="prioritized_sweeping"), hp)
+    n_planning, theta = hp.n_planning, hp.theta
+    explore = exploration_schedule(pop.budget, hp)
     n_states = pop.T.shape[0]
     n_pairs = pop.T.size
     model_next, model_reward = pop.empty_model()
@@ -111,7 +135,6 @@ def prioritized_sweeping(mdp, budget: int, seeds, n_planning: int = 50, theta: f
                                  pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], first, nxt,
                                  *_heap.new_heap(n_pairs), pop.stop)
 
-    run_all(run, pop.n_runs, progress=_validate.flag("progress", progress) and "prioritized sweeping", stop=pop.stop)
-    config = dict(agent="prioritized_sweeping", budget=pop.budget, n_planning=n_planning, theta=theta, alpha=pop.alpha,
-                  gamma=pop.gamma, schedule=explore)
+    run_all(run, pop.n_runs, progress=progress and "prioritized sweeping", stop=pop.stop)
+    config = dict(agent="prioritized_sweeping", budget=pop.budget, **hp.as_dict(), schedule=explore)
     return pop.result(config, dict(next=model_next, reward=model_reward, known=pop.N > 0))

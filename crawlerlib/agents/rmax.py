@@ -18,18 +18,25 @@ There is no ε and no schedule: the optimism *is* the exploration.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import _validate
 from .._numba import jit, jit_inline
-from ..parallel import CHECK_MASK, new_stop_flag, run_all
+from ..constraints import Interval
+from ..parallel import CHECK_MASK, run_all
 from ..rng import seed_states, uniform
-from ..tables import start_state, tables
-from ._core import TabularRuns, carried_out, check_memory, floor, greedy_action
+from ..tables import tables
+from ._core import TabularRuns, carried_out, check_memory, greedy_action, prepare
+from .spec import Hyperparameters, agent, discount, hyperparameter
 
 
 @jit_inline
 def _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, x, a):
+    """R-MAX's optimistic Q̂(x, a): V_max for a pair tried fewer than m times, else its mean reward plus γ times
+    the mean value of its m recorded next states (``outcomes`` (n_states, n_actions, m)).
+    """
     if not known[x, a]:
         return v_max
     if m == 1:  # the deterministic case: the loop below, without its loop (the same number)
@@ -102,6 +109,9 @@ def _insert_sorted(values, size, x):
 
 @jit
 def _sample_next(next_states, cum_probs, s, a, rng):
+    """The environment's next state of (s, a): its only candidate on a deterministic MDP, else the candidate
+    ``next_states[s, a, k]`` picked by one uniform against the cumulative probabilities ``cum_probs[s, a]``.
+    """
     if next_states.shape[2] == 1:
         return next_states[s, a, 0]
     u = uniform(rng)
@@ -114,6 +124,21 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 @jit
 def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
               outcomes, reward_sum, reward_mean, known, known_at, states, stop, slip, slip_action):
+    """One R-MAX run (see the module docstring); writes the model arrays, ``V``, ``N``, ``rewards`` in place.
+
+    Parameters
+    ----------
+    next_states, cum_probs : (n_states, n_actions, K) the environment's candidate next states and their
+        cumulative probabilities (K = 1: deterministic);  R : (n_states, n_actions) rewards
+    start, budget : the first state, real steps;  gamma, r_max : the discount and the optimistic reward
+    m, n_sweeps, tol : visits to know a pair, value-iteration sweeps after each new one, their tolerance
+    rng : the run's generator state;  V : (n_states,) values (start at V_max);  N : (n_states, n_actions)
+    rewards, states : (budget,) each step's reward and state
+    outcomes : (n_states, n_actions, m) the first m next states of each pair
+    reward_sum, reward_mean : (n_states, n_actions);  known : bool (n_states, n_actions)
+    known_at : (n_states, n_actions) the step after which each pair was known (−1: never)
+    stop : the stop flag;  slip, slip_action : the floor (see :func:`._core.carried_out`)
+    """
     n_states, n_actions = R.shape
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))
@@ -169,9 +194,20 @@ def _environment(mdp):
     return next_states, np.cumsum(P, axis=2), R
 
 
-def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int = 20, gamma: float = 0.99,
-          tol: float = 1e-10, progress: bool = False) -> TabularRuns:
-    """Train one R-MAX agent per seed.
+@dataclass(frozen=True, kw_only=True)
+class RMax(Hyperparameters):
+    """R-MAX's hyperparameters (see :func:`r_max`)."""
+
+    r_max: float = hyperparameter(1.0, Interval(float, 0.0, None, closed="right"))
+    m: int = hyperparameter(1, Interval(int, 1))
+    sweeps: int = hyperparameter(20, Interval(int, 1))
+    gamma: float = discount()
+    tol: float = hyperparameter(1e-10, Interval(float, 0.0))
+
+
+@agent(RMax)
+def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
+    """Train one R-MAX agent per seed (the hyperparameters are keyword only, declared in :class:`RMax`).
 
     Parameters
     ----------
@@ -187,6 +223,10 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     sweeps : int ≥ 1
         K, the value-iteration sweeps after each pair becomes known (they stop early below ``tol``).
     gamma : float in [0, 1)
+    tol : float ≥ 0
+        The sweeps stop once no value changes by more than ``tol``.
+    progress : bool
+        Show a progress bar over the runs.
 
     Returns
     -------
@@ -196,22 +236,17 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
         visited, visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward``
         (mean of those m rewards). See :func:`learned_transitions` and :func:`model_mismatches`.
     """
-    next_states, cum_probs, R = _environment(mdp)
-    start = start_state(mdp, None)
-    budget = _validate.positive_int("budget", budget)
-    seeds = _validate.seeds(seeds)
-    r_max_value = _validate.real("r_max", r_max, low=0.0, low_open=True)
-    m = _validate.positive_int("m", m)
-    sweeps = _validate.positive_int("sweeps", sweeps)
-    gamma = _validate.gamma(gamma)
+    next_states, cum_probs, R = _environment(mdp)  # T or a dense P: R-MAX reads its own tables
+    setup = prepare(mdp, budget, seeds, read_tables=False)
+    start, seeds, stop, slip, slip_action = setup.start, setup.seeds, setup.stop, setup.slip, setup.slip_action
+    r_max_value, m, sweeps, gamma, tol = hp.r_max, hp.m, hp.sweeps, hp.gamma, hp.tol
     # V_max = r_max / (1 − γ), and the sums of m values a backup adds, must stay finite floats
     largest = np.finfo(float).max * (1.0 - gamma) / (4.0 * m)
     if r_max_value > largest or np.abs(R).max() > largest:
         raise ValueError(f"r_max={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
                          f"r_max / (1 − γ) would overflow a float; expected r_max (and every reward) <= {largest:.3g}")
-    tol = _validate.real("tol", tol, low=0.0)
     n_runs, (n_states, n_actions) = len(seeds), R.shape
-    check_memory(n_runs * (budget * 16.0 + n_states * n_actions * (40.0 + 8 * m)), f"budget={budget} with {n_runs} seeds and m={m}")
+    setup.check_memory(budget * 16.0 + n_states * n_actions * (40.0 + 8 * m), f"budget={budget} with {n_runs} seeds and m={m}")
     v_max = r_max_value / (1.0 - gamma)
     V = np.full((n_runs, n_states), v_max)
     N = np.zeros((n_runs, n_states, n_actions), dtype=np.int64)
@@ -222,18 +257,17 @@ def r_max(mdp, budget: int, seeds, r_max: float = 1.0, m: int = 1, sweeps: int =
     known = np.zeros((n_runs, n_states, n_actions), dtype=np.bool_)
     known_at = np.full((n_runs, n_states, n_actions), -1, dtype=np.int64)
     states = np.zeros((n_runs, budget), dtype=np.int64)
-    rng, stop = seed_states(seeds), new_stop_flag()
-    slip, slip_action = floor(mdp, n_actions)
+    rng = seed_states(seeds)
 
     def run(k):
         r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
                   rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop, slip,
                   slip_action)
 
-    run_all(run, n_runs, progress=_validate.flag("progress", progress) and "R-MAX", stop=stop)
+    run_all(run, n_runs, progress=progress and "R-MAX", stop=stop)
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
     Q = np.where(known, reward_mean + gamma * expected_next, v_max)
-    config = dict(agent="r_max", budget=budget, r_max=r_max_value, m=m, sweeps=sweeps, gamma=gamma)
+    config = dict(agent="r_max", budget=budget, **hp.as_dict())
     model = dict(V=V, known=known, known_at=known_at, states=states, counts=N, outcomes=outcomes, reward=reward_mean)
     return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
 
