@@ -14,6 +14,7 @@ import sys
 import textwrap
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -213,7 +214,8 @@ def test_ctrl_c_stops_a_grading_within_two_seconds_and_leaves_no_run_behind(tmp_
     try:
         assert process.stdout.readline().strip() == "started"
         time.sleep(2.0)  # the runs' processes are up and hanging
-        children = subprocess.run(["pgrep", "-f", "_sandbox.py"], capture_output=True, text=True).stdout.split()
+        children = subprocess.run(["pgrep", "-P", str(process.pid), "-f", "_sandbox.py"],  # this grading's runs only
+                                  capture_output=True, text=True).stdout.split()
         sent = time.perf_counter()
         process.send_signal(signal.SIGINT)
         process.wait(timeout=10)
@@ -224,8 +226,8 @@ def test_ctrl_c_stops_a_grading_within_two_seconds_and_leaves_no_run_behind(tmp_
     assert "KeyboardInterrupt" in process.stderr.read() and waited < 2.0
     assert children, "no run was running"
     time.sleep(0.2)
-    alive = subprocess.run(["pgrep", "-f", "_sandbox.py"], capture_output=True, text=True).stdout.split()
-    assert not set(children) & set(alive)
+    alive = [pid for pid in children if Path(f"/proc/{pid}").exists()]
+    assert not alive, f"runs left behind: {alive}"
 
 
 # --- splits ------------------------------------------------------------------------------------------
