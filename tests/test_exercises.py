@@ -318,7 +318,8 @@ MISTAKES = {
     "11.1": [(_returns_q, "you returned Q"), (_mean_over_actions, "uniformly random policy"),  # the issue's misdiagnosis
              (lambda T, R, g, tol: R.max(axis=1), "lost its γ V(T) term")],
     "11.2": [(lambda T, R: float(R.max()), "best single reward"), (_best_walk, "best n-step walk")],
-    "11.3": [(lambda: 1851, "costs more sweeps"), (lambda: 2051, "not the cost of a factor 10")],  # group c (issue 28)
+    "11.3": [(lambda: 1851, "costs more sweeps"), (lambda: 2051, "not the cost of a factor 10"),
+             (lambda: 2080, "two factors of 10")],  # group c (issue 28)
     "12.1": [(_ucb(lambda t, n: np.sqrt(np.log10(t) / n)), "natural log"),
              (_ucb(lambda t, n: np.sqrt(np.log(t)) / n), "you divided √(ln t) by N"),  # today's false pass
              (lambda q, n, t, c: int(np.argmax(q + c * np.sqrt(np.log(t) / np.maximum(n, 1)))), "never tried must come first")],

@@ -109,9 +109,13 @@ def finer_tolerance(answer):
     if abs(guess - at_10) <= 0.02 * at_10:
         return True, f"{seen}: your {guess:,.0f} is within 2 %. The count grows with log(1/tol), about " \
                      f"{(at_10 - at_8) / 2:.0f} sweeps per factor of 10"
+    one_decade, horizon = at_8 + (at_10 - at_8) / 2, at_8 + 200  # ln 10 / −ln γ ≈ 229 sweeps a decade, or 2 × 100
     if abs(guess - at_8) <= 0.02 * at_8:
         why = "a finer tolerance costs more sweeps: the residual must shrink 100 times more"
-    elif abs(guess - (at_8 + 200)) <= 0.02 * at_10:
+    elif abs(guess - one_decade) <= 0.02 * at_10 and abs(guess - one_decade) <= abs(guess - horizon):
+        why = ("your cost of a factor 10 is right, but 10⁻¹⁰ is 100 times finer than 10⁻⁸: two factors of 10, "
+               "so that cost twice")
+    elif abs(guess - horizon) <= 0.02 * at_10:
         why = ("1/(1 − γ) = 100 sweeps is the horizon, not the cost of a factor 10: solve γ^k = 1/10 for k, the "
                "residual shrinking by γ per sweep")
     elif guess >= 10 * at_8:

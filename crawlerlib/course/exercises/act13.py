@@ -102,8 +102,8 @@ def more_optimism(answer):
     def when(t):
         return "never within the budget" if t is None else f"after {t:,} steps"
 
-    seen = (f"R_max = 4 knows {k4:,.0f} pairs after 10,000 steps (R_max = 1: {k1:,.0f}) and reaches 85 % of v* "
-            f"{when(t4)} (R_max = 1: {when(t1)})")
+    seen = (f"on three runs of this check's own (medians; the page's single run differs), R_max = 4 knows {k4:,.0f} "
+            f"pairs after 10,000 steps (R_max = 1: {k1:,.0f}) and reaches 85 % of v* {when(t4)} (R_max = 1: {when(t1)})")
     worth, gait = 4.0 / (1 - 0.99), out["gait"]
     if (known, crawl) == (truth_known, truth_crawl):
         return True, seen + ": optimism that outbids the gait sends R-MAX to try almost everything before it plans"
