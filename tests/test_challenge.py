@@ -213,9 +213,12 @@ def test_ctrl_c_stops_a_grading_within_two_seconds_and_leaves_no_run_behind(tmp_
     process = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert process.stdout.readline().strip() == "started"
-        time.sleep(2.0)  # the runs' processes are up and hanging
-        children = subprocess.run(["pgrep", "-P", str(process.pid), "-f", "_sandbox.py"],  # this grading's runs only
-                                  capture_output=True, text=True).stdout.split()
+        children, waiting_since = [], time.monotonic()
+        while not children and time.monotonic() - waiting_since < 60:  # the runs' processes are up and hanging
+            time.sleep(0.5)
+            children = subprocess.run(["pgrep", "-P", str(process.pid), "-f", "_sandbox.py"],  # this grading's runs only
+                                      capture_output=True, text=True).stdout.split()
+        time.sleep(0.5)
         sent = time.perf_counter()
         process.send_signal(signal.SIGINT)
         process.wait(timeout=10)

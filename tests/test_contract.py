@@ -461,6 +461,10 @@ PAIRS = [(f, valid, arg, strategy.filter(lambda v: v is not None) if arg in NONE
          for f, valid, bad in CASES for arg, strategy in bad.items()]
 
 
+#: (agent, argument) pairs whose bad value is beyond the spec's constraints: the training run itself refuses it
+REFUSED_BY_THE_RUN = {(agents.reinforce, "baseline_lr"), (agents.ppo, "value_lr")}
+
+
 class TookTooLong(Exception):
     pass
 
@@ -483,7 +487,8 @@ def test_a_bad_argument_raises_value_error_naming_it(lazy, function, valid, arg,
     call = {key: lazy[key] if key in lazy and v is None else v for key, v in valid.items()}
     call[arg] = value
     previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(10)
+    # a value that only the run can refuse (weights that diverge) runs, and on a cold numba cache compiles first
+    signal.alarm(120 if (function, arg) in REFUSED_BY_THE_RUN else 10)
     try:
         with pytest.raises(ValueError) as error:
             function(**call)

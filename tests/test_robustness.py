@@ -222,16 +222,34 @@ def test_ctrl_c_on_the_command_line_exits_130_with_one_line():
     process = interruptible([sys.executable, "-m", "crawlerlib.cli", "train", "dyna-q", "--budget", "10000000",
                              "--n-planning", "1000", "--seeds", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        time.sleep(6.0)  # imports and compiles, then trains
-        assert process.poll() is None
-        process.send_signal(signal.SIGINT)
-        process.wait(timeout=10)
+        seen = _interrupt_once_the_bar_shows(process)
     finally:
         if process.poll() is None:
             process.kill()
-    stderr = process.stderr.read()
-    assert process.returncode == 130, stderr
+    stderr = "".join(seen)
+    assert process.returncode == 130, stderr[-2000:]
     assert "Traceback" not in stderr and stderr.strip().splitlines()[-1] == "crawler: interrupted"
+
+
+def _interrupt_once_the_bar_shows(process) -> list:
+    """Send SIGINT once the progress bar (on stderr) shows, however long imports and compiling took; the text seen."""
+    seen, shown = [], threading.Event()
+
+    def read_stderr():
+        for chunk in iter(lambda: process.stderr.read(1), ""):
+            seen.append(chunk)
+            if chunk == "|":
+                shown.set()
+
+    reader = threading.Thread(target=read_stderr, daemon=True)
+    reader.start()
+    assert shown.wait(timeout=120), "".join(seen)[-2000:]
+    time.sleep(0.5)  # training, bar open
+    assert process.poll() is None, "".join(seen)[-2000:]
+    process.send_signal(signal.SIGINT)
+    process.wait(timeout=10)
+    reader.join(timeout=10)
+    return seen
 
 
 # --- one registry, modules not shadowed -----------------------------------------------------------
@@ -578,26 +596,11 @@ def test_the_command_line_passes_the_horizon_to_the_policy_gradients():
 def test_ctrl_c_on_the_command_line_closes_the_progress_bar_before_its_line(agent):
     process = interruptible([sys.executable, "-m", "crawlerlib.cli", "train", agent, "--budget", "100000000", "--seeds", "1",
                              "--n-arm", "9", "--n-hand", "13"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    seen, shown = [], threading.Event()
-
-    def read_stderr():  # the bar is on stderr: interrupt once it shows, however long imports and compiling took
-        for chunk in iter(lambda: process.stderr.read(1), ""):
-            seen.append(chunk)
-            if chunk == "|":
-                shown.set()
-
-    reader = threading.Thread(target=read_stderr, daemon=True)
-    reader.start()
     try:
-        assert shown.wait(timeout=120), "".join(seen)[-2000:]
-        time.sleep(0.5)  # training, bar open
-        assert process.poll() is None, "".join(seen)[-2000:]
-        process.send_signal(signal.SIGINT)
-        process.wait(timeout=10)
+        seen = _interrupt_once_the_bar_shows(process)
     finally:
         if process.poll() is None:
             process.kill()
-    reader.join(timeout=10)
     stderr = "".join(seen)
     assert process.returncode == 130, stderr[-2000:]
     # once the bar was left open and the message landed on its line ("ppo: 3%|...| crawler: interrupted")

@@ -110,8 +110,9 @@ def _gather(submit, tasks, executor, progress, label):
     own = executor is None
     pool = ThreadPoolExecutor(max_workers=_workers()) if own else executor
     bar = tqdm(total=len(tasks), desc=label, unit="run", leave=False, disable=not progress)
-    futures = [submit(pool, task, stop if own else None) for task in tasks]
-    try:
+    futures = []
+    try:  # submitting is inside: a Ctrl-C between two submissions stops the runs already submitted
+        futures += [submit(pool, task, stop if own else None) for task in tasks]
         results = []
         for future in futures:
             results.append(future.result())
