@@ -507,3 +507,24 @@ def fast_sin(x):
 def fast_cos(x):
     """cos x by fdlibm's kernel, on the exact functions' argument reduction."""
     return _fast_sin_or_cos(x, False)
+
+
+def geomspace(start: float, stop: float, num: int) -> np.ndarray:
+    """``num`` numbers from ``start`` to ``stop`` (both > 0), evenly spaced on a log scale, as ``np.geomspace``.
+
+    NumPy's goes through its SIMD ``log10`` and ``power``, whose last bits depend on the CPU (its AVX-512
+    loops differ from its AVX2 ones); a grid of decays cut to integers could then differ by one step from
+    one machine to another. This one is ``exp`` of evenly spaced ``log`` values, both correctly rounded,
+    with the endpoints exactly ``start`` and ``stop``: the same bits everywhere.
+    """
+    for name, value in (("start", start), ("stop", stop)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                or not math.isfinite(value) or value <= 0:
+            raise ValueError(f"{name}={value!r} is invalid: expected a finite number > 0")
+    if isinstance(num, bool) or not isinstance(num, (int, np.integer)) or not 1 <= num <= 10_000_000:
+        raise ValueError(f"num={num!r} is invalid: expected an integer in [1, 10000000]")
+    out = exp(np.linspace(float(log(float(start))), float(log(float(stop))), int(num)))
+    out[0] = start
+    if num > 1:
+        out[-1] = stop
+    return out

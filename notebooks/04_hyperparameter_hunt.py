@@ -43,7 +43,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, hpo, planning, plotting, seeds, stats
+from crawlerlib import CrawlerMDP, elementary, hpo, planning, plotting, seeds, stats
 from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import FAILS, PARTLY, ClaimCheck
 
@@ -196,7 +196,7 @@ lo = [optima[B].ci[0] for B in budgets]
 hi = [optima[B].ci[1] for B in budgets]
 ax.errorbar(budgets, decay_star, yerr=[decay_star - lo, np.array(hi) - decay_star], fmt="o", capsize=4,
             label="seed-averaged optimum, 90 % bootstrap interval")
-Bs = np.geomspace(2e4, 2e5, 50)
+Bs = elementary.geomspace(2e4, 2e5, 50)
 ax.plot(Bs, k_fit * Bs, color="#d62728", label=f"fit: decay* = {k_fit:.2f}·B")
 ax.plot(Bs, 0.6 * Bs, color="gray", ls=":", label="study: decay* ≈ 0.6·B")
 ax.plot(Bs, Bs, color="k", lw=0.6, alpha=0.5, label="decay = budget")

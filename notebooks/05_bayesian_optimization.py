@@ -46,7 +46,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, hpo, metrics, plotting, seed, seeds, stats
+from crawlerlib import CrawlerMDP, agents, elementary, hpo, metrics, plotting, seed, seeds, stats
 from crawlerlib.agents import schedules
 from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import BY_CONSTRUCTION, HOLDS, INCONCLUSIVE, ClaimCheck
@@ -156,7 +156,7 @@ display(Image(filename=str(path)))
 # We run the sweep along the decay axis at α = 0.5 (act 4's recipe), with fresh seeds.
 
 # %% slideshow={"slide_type": "subslide"}
-sweep_decays = np.unique(np.geomspace(5_000, 200_000, 12).astype(int))
+sweep_decays = np.unique(elementary.geomspace(5_000, 200_000, 12).astype(int))
 sweep = hpo.sweep(mdp, [dict(budget=BUDGET, alpha=0.5, gamma=0.95, eps_decay=int(d)) for d in sweep_decays],
                   CHECK_SEEDS, progress=True)
 sweep_best = hpo.best_config(sweep, key="eps_decay", metric="max_v")

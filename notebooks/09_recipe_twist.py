@@ -55,7 +55,7 @@ v_star = planning.max_mean_cycle(mdp)
 BUDGET = 300_000          # long enough for the slowest learner (α = 0.05)
 SEEDS = seeds(10)        # the α axis: C9.1 compares five optima with the study's
 GAMMA_SEEDS = seeds(6)   # the γ axis: its claims rest on exact values and on act 12's 100k runs
-decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
+decays = np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int))
 
 
 def axis_sweep(name, values, base, seeds_=None):

@@ -49,7 +49,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, metrics, planning, plotting, seeds
+from crawlerlib import CrawlerMDP, agents, elementary, metrics, planning, plotting, seeds
 from crawlerlib.course import claims, exercises, recap
 from crawlerlib.course.claims import BY_CONSTRUCTION, ClaimCheck
 
@@ -177,7 +177,7 @@ assert exercises.last("11.3").passed  # the instructor edition's prediction is w
 # and find which one gives 833.
 
 # %% slideshow={"slide_type": "subslide"}
-tolerances = np.logspace(-1, -10, 19)
+tolerances = elementary.geomspace(1e-1, 1e-10, 19)
 sweeps = np.array([planning.value_iteration(mdp, gamma=GAMMA, tol=t).iterations for t in tolerances])
 tol_833 = tolerances[np.argmin(np.abs(sweeps - 833))]
 fig, ax = plt.subplots(figsize=(6, 3))

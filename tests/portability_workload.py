@@ -140,14 +140,18 @@ def world_model():
 
 
 def gaussian_process():
-    from crawlerlib import hpo
+    from crawlerlib import elementary, hpo
 
     rng = np.random.default_rng(0)
     X = rng.uniform(size=(25, 3))
     y = np.sin(6 * X[:, 0]) + X[:, 1] ** 2 - X[:, 2] + 0.05 * rng.normal(size=25)
     gp = hpo.GaussianProcess().fit(X, y, restarts=2, seed=1)
     mean, var = gp.predict(rng.uniform(size=(300, 3)))
-    result = hpo.bayes_opt(lambda p: -(p["a"] - 0.3) ** 2 - (np.log10(p["b"]) - 1) ** 2, {"a": (0, 1), "b": (1, 1000)},
+    # the objective's own logarithm is the correctly rounded one: NumPy's log10 is SIMD code chosen per CPU (its
+    # AVX-512 loop gives other last bits than its AVX2 one), and this hashes the search, not the objective
+    log10 = float(elementary.log(10.0))
+    result = hpo.bayes_opt(lambda p: -(p["a"] - 0.3) ** 2 - (float(elementary.log(p["b"])) / log10 - 1) ** 2,
+                           {"a": (0, 1), "b": (1, 1000)},
                            log=("b",), n_init=5, n_iter=6, seed=3, n_candidates=300, restarts=2)
     return _digest(gp.length_scales, gp.variance, gp.noise, mean, var, result.U, result.y,
                    hpo.latin_hypercube(10, 3, seed=4))
@@ -214,7 +218,8 @@ def statistics():
 
 
 def canaries():
-    """What the emulations change, computed the CPU-dependent way: BLAS products, glibc's exp. Not part of
+    """What the emulations change, computed the CPU-dependent way: BLAS products, glibc's exp, NumPy's SIMD exp
+    (its AVX-512 loop differs from its AVX2 one in the last bits; on an AVX2 CPU its baseline agrees). Not part of
     the course's numbers; the test checks that they DO differ under the emulations that target them, so
     that a hash left equal means the course is portable, not that the emulation did nothing."""
     rng = np.random.default_rng(0)
@@ -223,7 +228,7 @@ def canaries():
 
     xs = rng.uniform(-20, 20, 20_000).tolist()
     return {"blas": _digest(a @ b, np.linalg.cholesky(a @ a.T + 64 * np.eye(64))),
-            "libm": _digest(np.array([math.exp(x) for x in xs]))}
+            "libm": _digest(np.array([math.exp(x) for x in xs])), "numpy_simd": _digest(np.exp(np.array(xs)))}
 
 
 def machine():

@@ -171,3 +171,15 @@ def test_exp_into_the_subnormals_is_the_nearest_subnormal_or_its_neighbour(fn):
     want = np.array([_exact("exp", x) for x in xs])
     assert np.all(np.abs(got - want) <= np.spacing(want)), xs[np.argmax(np.abs(got - want) / np.spacing(want))]
     assert np.all(got <= 1e-300) and np.all(np.diff(got[:2001]) >= 0)  # small, and increasing with x
+
+
+def test_geomspace_is_numpys_grid_with_exact_endpoints_and_refuses_bad_input():
+    for start, stop, num in ((5_000, 200_000, 12), (2_000, 150_000, 50), (1e-1, 1e-10, 19), (3.0, 3.0, 4), (7.0, 9.0, 1)):
+        grid = el.geomspace(start, stop, num)
+        assert grid.shape == (num,) and grid[0] == start and (num == 1 or grid[-1] == stop)
+        assert np.allclose(grid, np.geomspace(start, stop, num), rtol=1e-14, atol=0)
+    # the course's integer grids of decays are NumPy's own (cut to whole steps)
+    assert np.array_equal(el.geomspace(1_000, 400_000, 20).astype(int), np.geomspace(1_000, 400_000, 20).astype(int))
+    for bad in (dict(start=0.0), dict(stop=-1.0), dict(start=np.nan), dict(num=0), dict(num=2.5), dict(stop=True)):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            el.geomspace(**{**dict(start=1.0, stop=10.0, num=5), **bad})

@@ -106,6 +106,8 @@ def test_every_result_is_the_same_under(name, settings):
         assert other["canaries"]["libm"] != default["canaries"]["libm"], "glibc's exp did not change: the emulation is void"
     if "NPY_DISABLE_CPU_FEATURES" in settings:
         assert other["machine"]["numpy_dispatch"] == [], other["machine"]
+        if "avx512f" in _cpu_flags():  # NumPy's AVX-512 exp differs from its baseline one (its AVX2 one does not)
+            assert other["canaries"]["numpy_simd"] != default["canaries"]["numpy_simd"], "NumPy's exp did not change"
     if "OPENBLAS_NUM_THREADS" in settings:
         assert all(b.endswith(":1") for b in other["machine"]["blas"])
 

@@ -11,16 +11,14 @@ Both are per-seed mean velocities (and peaks), from which the notebook computes 
 
 from __future__ import annotations
 
-import numpy as np
-
-from ... import hpo
+from ... import elementary, hpo
 from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 
 RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe (acts 3 to 8)
 N_SEEDS = 20
-FINE_GRID = [int(d) for d in np.geomspace(20_000, 120_000, 12).round(-2)]
+FINE_GRID = [int(d) for d in elementary.geomspace(20_000, 120_000, 12).round(-2)]
 BUDGETS = [30_000, 50_000, 60_000, 120_000]
 FRACTIONS = [0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0]
 

@@ -17,7 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ... import agents, hpo, metrics
+from ... import agents, elementary, hpo, metrics
 from ..._seeding import seed, seeds
 from ...agents import schedules
 from ...mdp import CrawlerMDP
@@ -28,7 +28,7 @@ N_EXTRA = 5
 BOUNDS7 = {"alpha_start": (0.05, 1.0), "alpha_end": (0.05, 1.0), "alpha_decay": (1_000, 100_000), "gamma": (0.8, 0.995),
            "eps_start": (0.5, 1.0), "eps_end": (0.0, 0.2), "eps_decay": (1_000, 200_000)}
 LOG7 = ("alpha_start", "alpha_end", "alpha_decay", "eps_decay")
-SWEEP_DECAYS = [int(d) for d in np.unique(np.geomspace(5_000, 200_000, 12).astype(int))]
+SWEEP_DECAYS = [int(d) for d in np.unique(elementary.geomspace(5_000, 200_000, 12).astype(int))]
 
 
 def check_seeds():

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import hpo
+from ... import elementary, hpo
 from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
@@ -13,7 +13,7 @@ from . import declare
 #: the act's recipe, budgets and grid (notebooks/08_scaling_laws.py)
 RECIPE = dict(alpha=0.5, gamma=0.95)
 BUDGETS = (10_000, 25_000, 50_000, 100_000, 250_000)
-DECAYS = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))
+DECAYS = np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int))
 #: seeds added to the page's ten, by budget: 60 at 50k, whose optimum's interval straddles C8.3's band on 20 and on 40
 EXTRA = {10_000: 10, 25_000: 10, 50_000: 60, 100_000: 10, 250_000: 10}
 

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import hpo
+from ... import elementary, hpo
 from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 
 #: the act's budget and decay grid (notebooks/09_recipe_twist.py), γ = 0.95 on the α axis
 BUDGET = 300_000
-DECAYS = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))
+DECAYS = np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int))
 #: the α values whose optima sit near C9.1's band edges, and the seeds added to the page's ten
 ALPHAS = (0.3, 0.5)
 EXTRA = 10
