@@ -22,6 +22,13 @@
 # say which α, γ or budget; the course uses its first recipe (α = 0.5, γ = 0.95) and a 50,000-step
 # budget, the budget of its sweeps in act 4.
 #
+# > **New words in this act:**
+# > * **cliff**: a decay below which (almost) no seed learns to crawl and above which most do: a sharp step
+# >   in the landscape, not a slope;
+# > * **landscape**: the score as a function of a hyperparameter, here mean_v against the ε decay;
+# > * **evolutionary search**: sample candidates, keep the best (the *survivors*), sample again near them;
+# > * **band**: the interval of decays the evolutionary loop samples from, contracted around its survivors.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -37,7 +44,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, agents, hpo, metrics, planning, plotting, seed, seeds, stats, widgets
+from crawlerlib import CrawlerMDP, agents, elementary, hpo, metrics, planning, plotting, seed, seeds, stats, widgets
 from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
@@ -73,7 +80,7 @@ assert exercises.last("7.1").passed  # the instructor edition's solution passes 
 # ## 1. Fifty decays, five seeds each
 
 # %% slideshow={"slide_type": "subslide"}
-decays = np.unique(np.geomspace(2_000, 150_000, 50).astype(int))
+decays = np.unique(elementary.geomspace(2_000, 150_000, 50).astype(int))
 gradient = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays], seeds=seeds(5))
 mean_v = gradient.mean_v
 crawling = (mean_v > 0.02).mean(axis=1)  # fraction of seeds that moved at all

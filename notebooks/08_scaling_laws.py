@@ -20,6 +20,13 @@
 # and a saturation model with an asymptote T∞ ≈ 42,000, "the most exploration the task will benefit
 # from".
 #
+# > **New words in this act:**
+# > * **scaling law**: how an optimum moves with the budget B, written as a formula with fitted parameters;
+# > * **power law**: decay\* as a constant times a power of B: it grows without bound;
+# > * **saturation law**: an optimum that grows in proportion to B at small budgets and levels off at large ones;
+# > * **T∞**: the saturation law's asymptote, the study's "most exploration the task will benefit from";
+# > * **residual**: what a fitted law misses at a budget (here on log scale, so a factor, not a difference).
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
@@ -51,7 +58,7 @@ SEEDS = seeds(10)
 
 # %% slideshow={"slide_type": "subslide"}
 budgets = [10_000, 25_000, 50_000, 100_000, 250_000]
-decays = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))
+decays = np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int))
 sweeps = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(d), **RECIPE) for d in decays], SEEDS, progress=True)
           for B in budgets}
 best = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in sweeps.items()}
@@ -132,10 +139,10 @@ for B in budgets:
     if not defined[B]:
         ax.axvline(B, color="gray", ls=":", lw=1)
         ax.annotate(f"B = {B:,}:\nnothing crawls", (B * 1.08, 1.2e4), fontsize=8, ha="left", va="bottom")
-Bs = np.geomspace(8e3, 4e5, 100)
+Bs = elementary.geomspace(8e3, 4e5, 100)
 ax.plot(Bs, power(Bs), color="#1f77b4", label=f"power law {power.a:,.0f}·B^{power.b:.2f}")
 ax.plot(Bs, saturation(Bs), color="#d62728", label=f"saturation, T∞ = {saturation.t_inf:,.0f}")
-ax.plot(Bs, 645 * Bs ** 0.39, color="#1f77b4", ls=":", label="study: 645·B^0.39")
+ax.plot(Bs, 645 * elementary.power(Bs, 0.39), color="#1f77b4", ls=":", label="study: 645·B^0.39")
 ax.axhline(42_000, color="#d62728", ls=":", label="study: T∞ ≈ 42,000")
 ax.plot(Bs, Bs, color="k", lw=0.6, alpha=0.4, label="decay = budget")
 ax.set(xscale="log", yscale="log", xlabel="training budget B (steps)", ylabel="optimal ε decay (steps)",
