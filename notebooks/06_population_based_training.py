@@ -22,6 +22,14 @@
 # only hyperparameters and beats it about 5×. Multi-seed PBT (each member three sub-agents) has the
 # tightest spread. And the best any variant reaches is still about 0.38.
 #
+# > **New words in this act:**
+# > * **population**: several agents trained side by side, each a *member* with its own hyperparameters;
+# > * **tournament**: the pause between two training segments where the members are ranked by score;
+# > * **exploit**: a loser copies a winner (its hyperparameters, and in the standard recipe its Q-table too);
+# > * **explore**: the copy is perturbed (each hyperparameter multiplied by 0.8 or 1.25) so the search goes on;
+# > * **truncation selection**: the bottom quantile of the ranking copies from the top quantile;
+# > * **lineage**: the chain of members a final member's hyperparameters were copied from.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #

@@ -21,6 +21,18 @@
 # reports that this *hurts*: tabular Q-learning reaches about 0.41 on every seed, the DQN 0.41 only
 # sometimes and about 0.07 mostly. It then tries reward shaping. We re-run both.
 #
+# > **New words in this act:**
+# > * **function approximation**: Q computed by a function of the state's features instead of looked up in a table;
+# > * **DQN** (deep Q-network): Q-learning whose Q is a neural network, trained on minibatches;
+# > * **MLP**: a multi-layer perceptron, layers of weighted sums each followed by a nonlinearity (ReLU here);
+# > * **experience replay**: a buffer of past transitions from which minibatches are drawn at random;
+# > * **target network**: a copy of the network, synced every few thousand steps, that computes the TD targets;
+# > * **TD target**: the value Q(s, a) is moved towards, built from the reward and the next state's best Q
+# >   (act 3's update, written for a network); **Huber loss**: a loss that treats large errors gently, so one
+# >   large error cannot blow up a step;
+# > * **Adam**: a gradient step scaled per weight by running averages of the gradient and its square;
+# > * **reward shaping**: changing the reward the agent learns from (here smoothing it), not the one it is scored on.
+#
 # *Words used below without explanation (MDP, γ, V and Q, Bellman's equation, v\*, max_v, mean_v,
 # % of v\*, t85, greedy_v, median and bootstrap interval) are defined in act 2, its glossary last.*
 #
