@@ -242,6 +242,16 @@ def _dyna_whole_row(Q, model_next, model_reward, s, a, alpha, gamma):
     return Q
 
 
+def _max_over_states(T, R, gamma, tol):  # the max over axis 0: V gets one entry per action
+    V = np.zeros(T.shape[0])
+    for _ in range(1000):
+        V_new = (R + gamma * V[T]).max(axis=0)
+        if np.abs(V_new[:len(V)] - V[:len(V_new)]).max() < tol:
+            return V_new
+        V = V_new
+    return V
+
+
 def _best_walk(T, R):
     n = T.shape[0]
     D = np.zeros(n)
@@ -293,7 +303,8 @@ MISTAKES = {
             (_zero_table, "every other entry of the table is 0"), (_only_the_value, "only the new value of Q(s, a)"),
             (_in_place_without_return, "returned None: end it with `return Q`")],
     "3.2": [(_lowest_index, "tied actions must share it"),
-            (lambda q, e: int(np.argmax(q)), "you returned one action")],
+            (lambda q, e: int(np.argmax(q)), "you returned one action"),
+            (lambda q, e: (1 - e) / q.size + e * (q == q.max()) / (q == q.max()).sum(), "ε and 1 − ε are swapped")],
     "4.1": [(lambda d, s: d[int(np.argmax(np.asarray(s).max(axis=1)))], "single best run"),
             (lambda d, s: d[int(np.argmax(np.asarray(s).mean(axis=0)))], "averaged over the configurations (axis=0)"),
             (lambda d, s: d[int(np.argmax(np.median(s, axis=1)))], "best median"),
@@ -316,7 +327,8 @@ MISTAKES = {
     "10.2": [(lambda d: np.asarray(d, dtype=float), "squared error"), (np.sign, "gradient of |δ| everywhere"),
              (lambda d: np.where(np.abs(d) <= 1, 0.5 * d ** 2, np.abs(d) - 0.5), "the loss itself")],
     "11.1": [(_returns_q, "you returned Q"), (_mean_over_actions, "uniformly random policy"),  # the issue's misdiagnosis
-             (lambda T, R, g, tol: R.max(axis=1), "lost its γ V(T) term")],
+             (lambda T, R, g, tol: R.max(axis=1), "lost its γ V(T) term"),
+             (_max_over_states, "the max over the actions, axis=1")],
     "11.2": [(lambda T, R: float(R.max()), "best single reward"), (_best_walk, "best n-step walk")],
     "11.3": [(lambda: 1851, "costs more sweeps"), (lambda: 2051, "not the cost of a factor 10"),
              (lambda: 2080, "two factors of 10")],  # group c (issue 28)
@@ -350,7 +362,8 @@ MISTAKES = {
     "16.1": [(_full_window_of_gait, "85 % of it is enough")],
     "1.2": [(lambda: 90.0, "more steps did not help"), (lambda: 0.47, "a fraction")],  # group a (issue 28): act 1
     "2.3": [(lambda: 0.66, "share of *states*"), (lambda: 0.3, "fewer moves pay")],  # group a: act 2
-    "3.3": [(lambda b: 0.6 * b * 0.525, "last 40 %"), (lambda b: b * 0.525, "reaches its floor at 60 %")],  # group a: act 3
+    "3.3": [(lambda b: 0.6 * b * 0.525, "last 40 %"), (lambda b: b * 0.525, "reaches its floor at 60 %"),
+            (lambda b: 0.3 * b, "you let ε fall to 0")],  # group a: act 3
     "4.2": [(lambda: 1.25, "proportional law"), (lambda: 65_000.0, "a decay in steps")],  # group a: act 4
     "5.2": [(lambda p: 0.5 <= p <= 1, "p > 1/2"), (lambda p: 0.5 < p < 1, "p ≤ 1, not p < 1")],  # group a: act 5
 }
@@ -620,3 +633,14 @@ def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_u
     assert whole
     wholes = {p.stem for p in NOTEBOOKS if student.runnable(student.student_notebook(p))[1]}
     assert {"03_first_contact", "11_reckoning"} <= wholes
+
+
+def test_a_word_answer_is_read_without_regard_to_case_or_spaces():
+    from crawlerlib.course.exercises.base import Wrong, choice
+
+    assert choice(" More ", ("fewer", "same", "more")) == "more"
+    assert choice("SOONER", ("sooner", "later")) == "sooner"
+    with pytest.raises(Wrong, match="expected"):
+        choice("mor", ("fewer", "same", "more"))
+    with pytest.raises(Wrong):
+        choice(1, ("1", "2"))  # a number is not the word

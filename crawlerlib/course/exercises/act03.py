@@ -117,7 +117,9 @@ def epsilon_greedy(answer):
                 "the exploring share ε must be spread over every action, the greedy ones included (ε/n each)":
                     [others(q, e) for q, e in cases],
                 "a greedy action also gets its ε/n from exploring: it is chosen when exploring picks it too":
-                    [no_exploration_share(q, e) for q, e in cases]}
+                    [no_exploration_share(q, e) for q, e in cases],
+                "ε and 1 − ε are swapped: the agent explores (uniformly) with probability ε and is greedy with 1 − ε":
+                    [(1 - e) / q.size + e * (q == q.max()) / (q == q.max()).sum() for q, e in cases]}
     likely = matching(answers, variants)
     for (q, eps), got, want in zip(cases, answers, truths):
         if close(got, want):
@@ -168,6 +170,8 @@ def random_moves(answer):
         "step at which the agent draws its move at random":
             [0.75 * t for t in truth],
         "you returned the share of random steps; the question asks for their number": [t / b for t, b in zip(truth, EXPLORATION_BUDGETS)],
+        "you let ε fall to 0 and stop there: it falls to its floor, 0.05, and stays there for the last 40 % of the run":
+            [0.3 * b for b in EXPLORATION_BUDGETS],
     }
     likely = matching(answers, variants, same)
     k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not same(g, t))

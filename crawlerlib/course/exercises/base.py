@@ -205,10 +205,13 @@ def array(got, shape: tuple, what: str = "an array") -> np.ndarray:
 
 
 def choice(got, options, what: str = "one of") -> object:
-    """``got`` if it is one of ``options`` (compared by type and value); otherwise :class:`Wrong`."""
+    """``got`` if it is one of ``options`` (compared by type and value; a word without regard to case or the
+    spaces around it, so "More" is "more"), as the option itself; otherwise :class:`Wrong`."""
     for option in options:
         if type(got) is type(option) and got == option:
             return got
+        if isinstance(got, str) and isinstance(option, str) and got.strip().casefold() == option.casefold():
+            return option
     raise Wrong(f"expected {what} {', '.join(map(repr, options))}; got {kind(got)}: {show(got)}")
 
 
