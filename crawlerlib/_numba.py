@@ -39,6 +39,12 @@ def source_stamp() -> str:
     return digest.hexdigest()[:16]
 
 
+def _is_version_folder(folder: Path) -> bool:
+    """Whether ``folder`` is a cache folder of some version of the package (``crawlerlib-`` and 16 hex digits)."""
+    name = folder.name
+    return name.startswith("crawlerlib-") and len(name) == 27 and all(c in "0123456789abcdef" for c in name[11:])
+
+
 def _prune(base: Path, keep: str, days: float = 7.0) -> None:
     """Remove the cache folders of other versions of the package not used for ``days`` days (best effort)."""
     now = time.time()
@@ -59,6 +65,11 @@ def _cache_setting() -> bool:
     """
     stamp = source_stamp()
     chosen = os.environ.get("NUMBA_CACHE_DIR")
+    if chosen and _is_version_folder(Path(chosen)):
+        # a child of a process that imported crawlerlib inherits the folder chosen there (a pytest worker's
+        # subprocesses, the notebooks' kernels, the parallel runner's workers): its base is the folder above, not
+        # the folder itself, or every child would compile every kernel again into a folder of its own inside it
+        chosen = str(Path(chosen).parent)
     if chosen:
         candidates = [Path(chosen)]
         reason = f"NUMBA_CACHE_DIR={chosen!r} cannot be written"

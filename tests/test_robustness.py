@@ -300,6 +300,22 @@ def test_an_unwritable_numba_cache_means_no_cache_and_one_warning_not_a_failed_i
     assert out.stderr.count("without a compile cache") == 1, out.stderr
 
 
+def test_a_child_process_uses_its_parents_cache_folder_not_one_inside_it(tmp_path):
+    """A process that imported crawlerlib points NUMBA_CACHE_DIR at its version's folder; a child inherits that
+    (a pytest worker's subprocesses, the notebooks' kernels) and must use the same folder, not nest a cold one in it."""
+    import os
+
+    script = "import os, crawlerlib._numba; print(os.environ['NUMBA_CACHE_DIR'])"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    parent = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=120)
+    folder = parent.stdout.strip()
+    assert parent.returncode == 0 and Path(folder).parent == tmp_path, parent.stderr
+    child = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                           env={**env, "NUMBA_CACHE_DIR": folder}, timeout=120)
+    assert child.returncode == 0 and child.stdout.strip() == folder, child.stderr
+    assert [p.name for p in tmp_path.rglob("crawlerlib-*")] == [Path(folder).name]
+
+
 # --- issue 31: no silent wrong answers, no loop that ignores Ctrl-C, no allocation before the check ---------------
 
 SLIPPERY_9x13 = CrawlerMDP(9, 13, slip=0.3)
