@@ -2,6 +2,8 @@
 # Build the course: set up the environment, execute every notebook (writing figures/ and the
 # claims registry), regenerate the README's course map and results, and build the static site.
 source "$(dirname "$0")/_env.sh"
+echo ">> numba kernels compiled once into the cache, two processes side by side (scripts/compile_kernels.py)"
+python scripts/compile_kernels.py
 echo ">> evidence too long for a live cell (build/evidence/, read back by the notebooks)"
 python scripts/evidence.py run
 echo ">> executing the notebooks (under nbval, so a failing cell fails the build)"

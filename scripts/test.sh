@@ -19,6 +19,8 @@ started=$(date +%s)
 echo ">> lint (ruff) and the package's layers (import-linter's contract in pyproject.toml)"
 ruff check --quiet .
 lint-imports --no-cache >build/lint-imports.txt 2>&1 || { cat build/lint-imports.txt; exit 1; }
+echo ">> numba kernels compiled once into the cache, two processes side by side (scripts/compile_kernels.py)"
+python scripts/compile_kernels.py
 echo ">> unit and property tests (one pytest worker per core; a test file stays on one worker)"
 python -m pytest tests -q -p no:cacheprovider -n auto --dist loadfile
 echo ">> evidence too long for a live cell (build/evidence/, read back by the notebooks)"
