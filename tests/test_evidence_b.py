@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 
+from crawlerlib import elementary
 from crawlerlib.course import evidence
 from crawlerlib.course.evidence import act07, act08, act09, act10
 
@@ -26,12 +27,12 @@ def test_the_evidence_trains_what_its_page_trains():
     assert "RECIPE = dict(alpha=0.5, gamma=0.95)" in page7 and "BUDGET = 50_000" in page7
     assert act07.RECIPE == dict(alpha=0.5, gamma=0.95) and act07.BUDGET == 50_000
     page8 = _page("08_scaling_laws.py")
-    assert "decays = np.unique(np.geomspace(1_000, 400_000, 20).astype(int))" in page8
-    assert np.array_equal(act08.DECAYS, np.unique(np.geomspace(1_000, 400_000, 20).astype(int)))
+    assert "decays = np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int))" in page8
+    assert np.array_equal(act08.DECAYS, np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int)))
     assert "budgets = [10_000, 25_000, 50_000, 100_000, 250_000]" in page8 and set(act08.EXTRA) == set(act08.BUDGETS)
     page9 = _page("09_recipe_twist.py")
-    assert "decays = np.unique(np.geomspace(5_000, 900_000, 14).astype(int))" in page9 and "BUDGET = 300_000" in page9
-    assert np.array_equal(act09.DECAYS, np.unique(np.geomspace(5_000, 900_000, 14).astype(int)))
+    assert "decays = np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int))" in page9 and "BUDGET = 300_000" in page9
+    assert np.array_equal(act09.DECAYS, np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int)))
     page10 = _page("10_function_approximation.py")
     assert "DQN = dict(mdp=mdp, budget=BUDGET, seeds=seeds(7), hidden=(32, 32), gamma=0.99" in page10
     assert act10.BUDGET == 100_000
