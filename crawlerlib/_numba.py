@@ -48,8 +48,8 @@ def _is_version_folder(folder: Path) -> bool:
 def _prune(base: Path, keep: str, days: float = 7.0) -> None:
     """Remove the cache folders of other versions of the package not used for ``days`` days (best effort)."""
     now = time.time()
-    for folder in base.glob("crawlerlib-" + "?" * 16):
-        if folder.name != f"crawlerlib-{keep}" and now - folder.stat().st_mtime > days * 86400:
+    for folder in base.glob("crawlerlib-*"):
+        if _is_version_folder(folder) and folder.name != f"crawlerlib-{keep}" and now - folder.stat().st_mtime > days * 86400:
             shutil.rmtree(folder, ignore_errors=True)
 
 

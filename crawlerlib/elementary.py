@@ -36,6 +36,7 @@ from decimal import Decimal, getcontext
 import numba
 import numpy as np
 
+from . import _validate
 from ._numba import CACHE, jit_inline
 
 # --- constants, as double-double pairs (hi, lo) computed from exact decimals -------------------------
@@ -517,13 +518,10 @@ def geomspace(start: float, stop: float, num: int) -> np.ndarray:
     one machine to another. This one is ``exp`` of evenly spaced ``log`` values, both correctly rounded,
     with the endpoints exactly ``start`` and ``stop``: the same bits everywhere.
     """
-    for name, value in (("start", start), ("stop", stop)):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-                or not math.isfinite(value) or value <= 0:
-            raise ValueError(f"{name}={value!r} is invalid: expected a finite number > 0")
-    if isinstance(num, bool) or not isinstance(num, (int, np.integer)) or not 1 <= num <= 10_000_000:
-        raise ValueError(f"num={num!r} is invalid: expected an integer in [1, 10000000]")
-    out = exp(np.linspace(float(log(float(start))), float(log(float(stop))), int(num)))
+    start = _validate.real("start", start, low=0.0, low_open=True)
+    stop = _validate.real("stop", stop, low=0.0, low_open=True)
+    num = _validate.integer("num", num, low=1, high=10_000_000)
+    out = exp(np.linspace(float(log(start)), float(log(stop)), num))
     out[0] = start
     if num > 1:
         out[-1] = stop

@@ -26,7 +26,7 @@
 # > * **population**: several agents trained side by side, each a *member* with its own hyperparameters;
 # > * **tournament**: the pause between two training segments where the members are ranked by score;
 # > * **exploit**: a loser copies a winner (its hyperparameters, and in the standard recipe its Q-table too);
-# > * **explore**: the copy is perturbed (each hyperparameter multiplied by 0.8 or 1.25) so the search goes on;
+# > * **explore**: the copied hyperparameters are perturbed, nudged up or down, so the search goes on;
 # > * **truncation selection**: the bottom quantile of the ranking copies from the top quantile;
 # > * **lineage**: the chain of members a final member's hyperparameters were copied from.
 #

@@ -26,7 +26,7 @@
 # > * **DQN** (deep Q-network): Q-learning whose Q is a neural network, trained on minibatches;
 # > * **MLP**: a multi-layer perceptron, layers of weighted sums each followed by a nonlinearity (ReLU here);
 # > * **experience replay**: a buffer of past transitions from which minibatches are drawn at random;
-# > * **target network**: a copy of the network, synced every few thousand steps, that computes the TD targets;
+# > * **target network**: a copy of the network, synced every `target_sync` steps, that computes the TD targets;
 # > * **TD target**: the value Q(s, a) is moved towards, built from the reward and the next state's best Q
 # >   (act 3's update, written for a network); **Huber loss**: a loss that treats large errors gently, so one
 # >   large error cannot blow up a step;

@@ -20,16 +20,22 @@ from concurrent.futures import ThreadPoolExecutor
 from common import ROOT
 
 WORKLOAD = ROOT / "tests" / "portability_workload.py"
-#: the workload's entries in two groups of about equal compile time (the DQN's kernels are the largest)
-GROUPS = (("dqn", "statistics", "widgets"),
-          ("mdp_tables", "planners", "stochastic_planners", "q_learning", "model_based_tabular", "policy_gradients",
-           "world_model", "gaussian_process", "searches_and_fits", "classic_control"))
+#: the workload's entries that go in the first process; the second takes every other entry, so that an entry added
+#: to the workload is compiled too. The groups take about equal compile time (the DQN's kernels are the largest)
+FIRST = ("dqn", "statistics", "widgets")
+
+
+def _groups() -> tuple:
+    sys.path.insert(0, str(WORKLOAD.parent))
+    from portability_workload import WORKLOAD as ENTRIES
+
+    return FIRST, tuple(name for name in ENTRIES if name not in FIRST)
 
 
 def main() -> int:
     started = time.perf_counter()
     processes = [subprocess.Popen([sys.executable, str(WORKLOAD), *group], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                  text=True) for group in GROUPS]
+                                  text=True) for group in _groups()]
 
     def finish(process):
         stderr = process.communicate()[1]

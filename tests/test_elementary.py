@@ -178,8 +178,11 @@ def test_geomspace_is_numpys_grid_with_exact_endpoints_and_refuses_bad_input():
         grid = el.geomspace(start, stop, num)
         assert grid.shape == (num,) and grid[0] == start and (num == 1 or grid[-1] == stop)
         assert np.allclose(grid, np.geomspace(start, stop, num), rtol=1e-14, atol=0)
-    # the course's integer grids of decays are NumPy's own (cut to whole steps)
-    assert np.array_equal(el.geomspace(1_000, 400_000, 20).astype(int), np.geomspace(1_000, 400_000, 20).astype(int))
+    # act 8's grid of decays cut to whole steps, as NumPy drew it on the machines the course was built on (written
+    # out: NumPy's own grid is what may move on another CPU)
+    assert el.geomspace(1_000, 400_000, 20).astype(int).tolist() == [
+        1000, 1370, 1878, 2575, 3530, 4838, 6632, 9091, 12462, 17082, 23415, 32096, 43995, 60305, 82662, 113307, 155313,
+        212891, 291816, 400000]
     for bad in (dict(start=0.0), dict(stop=-1.0), dict(start=np.nan), dict(num=0), dict(num=2.5), dict(stop=True)):
         with pytest.raises(ValueError, match=next(iter(bad))):
             el.geomspace(**{**dict(start=1.0, stop=10.0, num=5), **bad})

@@ -111,8 +111,9 @@ def _gather(submit, tasks, executor, progress, label):
     pool = ThreadPoolExecutor(max_workers=_workers()) if own else executor
     bar = tqdm(total=len(tasks), desc=label, unit="run", leave=False, disable=not progress)
     futures = []
-    try:  # submitting is inside: a Ctrl-C between two submissions stops the runs already submitted
-        futures += [submit(pool, task, stop if own else None) for task in tasks]
+    try:  # submitting is inside: a Ctrl-C between two submissions stops (and cancels) the runs already submitted
+        for task in tasks:
+            futures.append(submit(pool, task, stop if own else None))
         results = []
         for future in futures:
             results.append(future.result())

@@ -27,16 +27,16 @@ def value_iteration(answer):
     mdp = CrawlerMDP(9, 13)
     T, R, gamma = np.asarray(mdp.T), np.asarray(mdp.R), 0.9
     truth = planning.value_iteration(mdp, gamma=gamma, tol=1e-10).V
+    per_action = (f"V has {T.shape[1]} entries, one per action: the max over axis 0 runs over the states; "
+                  "V(s) = max_a Q(s, a) is the max over the actions, axis=1")
     try:
         got = call(answer, T.copy(), R.copy(), gamma, 1e-10)
-    except Wrong as error:
+    except Wrong as error:  # the next sweep's V[T] indexes a V of one entry per action
         if "IndexError" in str(error) and f"size {T.shape[1]}" in str(error):
-            raise Wrong(f"{error}. Your V has {T.shape[1]} entries, one per action: the max over axis 0 runs over the "
-                        "states; V(s) = max_a Q(s, a) is the max over the actions, axis=1") from None
+            raise Wrong(f"{error}. Your {per_action}") from None
         raise
     if np.shape(got) == (T.shape[1],):
-        raise Wrong(f"V has {T.shape[1]} entries, one per action: the max over axis 0 runs over the states; V(s) = "
-                    "max_a Q(s, a) is the max over the actions, axis=1")
+        raise Wrong(per_action)
     if np.shape(got) == T.shape and isinstance(got, (np.ndarray, list)):
         Q = array(got, T.shape, "Q")
         if close(Q.max(axis=1), truth, 1e-6):
