@@ -99,10 +99,38 @@ def _transpose_into(tmp, out):
 
 
 @jit
+def _row_dots(a, b, out):
+    """out = a b for one column b (k, 1): each row's dot product, summed over k in increasing order, four
+    rows at a time so that their four sums (independent of each other) overlap in the pipeline."""
+    n, k_size = a.shape
+    i0 = 0
+    while i0 + 4 <= n:
+        out[i0, 0] = 0  # the zero of out's dtype, so that the sums below stay in it
+        s0 = s1 = s2 = s3 = out[i0, 0]
+        r0, r1, r2, r3 = a[i0], a[i0 + 1], a[i0 + 2], a[i0 + 3]
+        for k in range(k_size):
+            x = b[k, 0]
+            s0 += r0[k] * x
+            s1 += r1[k] * x
+            s2 += r2[k] * x
+            s3 += r3[k] * x
+        out[i0, 0], out[i0 + 1, 0], out[i0 + 2, 0], out[i0 + 3, 0] = s0, s1, s2, s3
+        i0 += 4
+    for i in range(i0, n):
+        out[i, 0] = 0
+        total = out[i, 0]
+        for k in range(k_size):
+            total += a[i, k] * b[k, 0]
+        out[i, 0] = total
+
+
+@jit
 def matmul_into(a, b, out):
     """out = a b for a (n, k) and b (k, m), summing over k in increasing order."""
     n, m = out.shape
-    if m < NARROW <= n:  # outᵀ[j, i] = Σ_k b[k, j] a[i, k]
+    if m == 1:  # a matrix times a vector: no transposed copy of a (the sums are the same)
+        _row_dots(a, b, out)
+    elif m < NARROW <= n:  # outᵀ[j, i] = Σ_k b[k, j] a[i, k]
         tmp = np.empty((m, n), dtype=out.dtype)
         _rows_times(b, True, np.ascontiguousarray(a.T), tmp)
         _transpose_into(tmp, out)

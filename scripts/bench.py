@@ -1,4 +1,4 @@
-"""Benchmarks (not tests): Q-learning throughput against the C reference loop, planning
+"""Benchmarks (not tests): Q-learning throughput against the C reference loop, the neural agents, planning
 timings, the challenge's grading times and harness cost, and each notebook's execution time,
 printed side by side in one run.
 
@@ -46,14 +46,48 @@ def c_loop(steps: int):
     return float(match.group(1)), float(match.group(2))
 
 
+#: the neural and policy-gradient agents of acts 10, 14 and A3 (DQN, the world model) and A2 (REINFORCE, PPO),
+#: each a short run of two seeds on the workload its act uses; every one is public API, so the same lines time
+#: an older checkout (``PYTHONPATH=<its tree> python scripts/bench.py --only-neural``)
+NEURAL = {
+    "DQN, angles, (64, 64), 20k steps": lambda big, small: agents.dqn(big, 20_000, [0, 1]),
+    "DQN, angles, (32, 32), 20k steps": lambda big, small: agents.dqn(big, 20_000, [0, 1], hidden=(32, 32)),
+    "DQN, one-hot, (32, 32), 20k steps": lambda big, small: agents.dqn(big, 20_000, [0, 1], hidden=(32, 32),
+                                                                       features="one_hot"),
+    "world model as simulator, 6k steps": lambda big, small: agents.world_model.model_based(
+        big, 6000, [0, 1], use="plan", round_steps=3000, fit_steps=200, trust_seen=True),
+    "REINFORCE, angles, 9×13, 50k steps": lambda big, small: agents.reinforce(small, 50_000, [0, 1], features="angles",
+                                                                             lr=0.2),
+    "PPO, angles, 9×13, 50k steps": lambda big, small: agents.ppo(small, 50_000, [0, 1], features="angles", lr=0.2),
+    "PPO, one-hot, 9×13, 50k steps": lambda big, small: agents.ppo(small, 50_000, [0, 1], features="one_hot", lr=0.2),
+}
+
+
+def neural(c_steps_per_second: float | None) -> None:
+    """Best of three of each :data:`NEURAL` run, in seconds and in C-loop steps (the time the C loop takes for
+    that many steps, measured in the same run): the second is the number to compare across machines."""
+    big, small = CrawlerMDP(), CrawlerMDP(9, 13)
+    print("Neural and policy-gradient agents, two seeds each (acts 10, 14, A2, A3)")
+    for name, run in NEURAL.items():
+        run(big, small)  # compile or load the cache
+        seconds = best_of(3, lambda: run(big, small))
+        unit = f"   {seconds * c_steps_per_second / 1e6:7.1f} M C-loop steps" if c_steps_per_second else ""
+        print(f"  {name:<40} {seconds:7.3f} s{unit}")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=2_000_000, help="Q-learning steps per run (default 2M)")
     parser.add_argument("--notebooks", action="store_true", help="also execute and time every notebook")
+    parser.add_argument("--only-neural", action="store_true", help="only the neural agents' timings (see NEURAL)")
     args = parser.parse_args()
 
     mdp = CrawlerMDP()
     B = args.steps
+    if args.only_neural:
+        reference = c_loop(B)
+        neural(reference[0] if reference else None)
+        return 0
     recipe = dict(alpha=0.5, gamma=0.99)  # the C loop's recipe: ε 1 → 0.05 over 60 %, random ties
     agents.q_learning(mdp, 1000, seeds=[0], **recipe)  # compile or load the cache
     # ours and the C loop take turns, so a drift in the machine's speed (it is shared) affects both alike;
@@ -83,6 +117,8 @@ def main() -> int:
     vi = planning.value_iteration(mdp, gamma=0.99, tol=1e-8)
     karp = best_of(3, lambda: planning.max_mean_cycle(mdp))
     probe = best_of(3, lambda: planning.determinism_probe(mdp, 500_000))
+    neural(reference[0] if reference else None)
+
     print("Planning, 36×52 crawler")
     print(f"  value iteration γ=0.99 tol 1e-8   {vi.iterations} sweeps   {vi.seconds * 1000:7.1f} ms")
     print(f"  Karp maximum mean cycle           {karp * 1000:7.1f} ms")

@@ -3,9 +3,12 @@ case by case, GAE against its definition, and the agents on small crawlers."""
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from crawlerlib import CrawlerMDP, metrics
 from crawlerlib.agents import policy_gradient as pg
+from crawlerlib.elementary import fast_exp
 
 RNG = np.random.default_rng(0)
 PHI = RNG.normal(size=(12, 5))
@@ -102,3 +105,34 @@ def test_bad_arguments_raise(kwargs, name):
         pg.ppo(CrawlerMDP(5, 7), 500, [0], clip=1.5)
     with pytest.raises(ValueError, match="slip"):
         pg.ppo(CrawlerMDP(5, 7, slip=0.1), 500, [0])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 40), st.integers(1, 7), st.floats(0.0, 1.0), st.floats(-30.0, 30.0), st.integers(0, 2**32 - 1))
+def test_the_jitted_pieces_give_the_bits_of_their_numpy_formulas(n, n_actions, gamma, scale, seed):
+    """The softmax, the returns and GAE run as jitted loops; each is the formula it replaced, bit for bit
+    (so the course's policy-gradient runs did not move), on rows of fewer than 8 actions."""
+    rng = np.random.default_rng(seed)
+    phi, theta = rng.normal(size=(n, 5)), scale * rng.normal(size=(5, n_actions))
+    logits = pg.features_times(phi, theta)
+    e = fast_exp(logits - logits.max(axis=-1, keepdims=True))
+    assert np.array_equal(pg.policy_probabilities(theta, phi), e / e.sum(axis=-1, keepdims=True))
+    rewards, values = rng.normal(size=n), rng.normal(size=n)
+    G, running = np.zeros(n), 0.0
+    for t in range(n - 1, -1, -1):
+        running = rewards[t] + gamma * running
+        G[t] = running
+    assert np.array_equal(pg.discounted_returns(rewards, gamma), G)
+    deltas = rewards + gamma * np.r_[values[1:], 0.5] - values
+    A, running = np.zeros(n), 0.0
+    for t in range(n - 1, -1, -1):
+        running = deltas[t] + gamma * 0.9 * running
+        A[t] = running
+    assert np.array_equal(pg.advantages_gae(rewards, values, 0.5, gamma, 0.9), A)
+
+
+def test_a_nan_logit_makes_its_row_nan_and_a_one_dimensional_theta_is_refused():
+    theta = np.array([[0.0, np.nan, 1.0], [1.0, 2.0, 3.0]])  # the NaN reaches every row (0 · NaN is NaN)
+    assert np.isnan(pg.policy_probabilities(theta, np.array([[1.0, 0.0], [0.0, 1.0]]))).all()
+    with pytest.raises(ValueError, match="theta of shape"):
+        pg.policy_probabilities(np.ones(2), np.ones((3, 2)))

@@ -30,7 +30,7 @@ from scipy import sparse
 from .. import _validate, elementary
 from .._numba import jit
 from ..constraints import Interval, Options
-from ..elementary import fast_exp, fast_log
+from ..elementary import _fast_exp, fast_exp, fast_log
 from ..products import matmul, matmul_tn
 from ..progress import progress_bar
 from ..rng import seed_states, uniform
@@ -79,12 +79,38 @@ def features_transpose_times(phi, values):
     return matmul_tn(phi, values)
 
 
+@jit
+def _softmax_rows(logits):
+    """Each row of ``logits`` (n, k) replaced, in place, by its softmax: e^(x − max) / Σ e^(x − max).
+
+    The exponentials are fdlibm's; each row's sum is added left to right, the order of NumPy's
+    ``e.sum(axis=-1)`` on rows of fewer than 8 entries (every action set of the course); a NaN logit
+    makes its row NaN.
+    """
+    for i in range(logits.shape[0]):
+        row = logits[i]
+        top = row[0]
+        for j in range(1, row.shape[0]):
+            if row[j] > top or row[j] != row[j]:
+                top = row[j]
+                if top != top:
+                    break
+        total = 0.0
+        for j in range(row.shape[0]):
+            row[j] = _fast_exp(row[j] - top)
+            total += row[j]
+        for j in range(row.shape[0]):
+            row[j] = row[j] / total
+
+
 def policy_probabilities(theta, phi):
     """π(·|s) for feature rows ``phi`` (n, d) and weights ``theta`` (d, n_actions): (n, n_actions)."""
-    logits = features_times(phi, theta)
-    logits = logits - logits.max(axis=-1, keepdims=True)
-    e = fast_exp(logits)
-    return e / e.sum(axis=-1, keepdims=True)
+    logits = np.ascontiguousarray(features_times(phi, theta), dtype=float)  # a new array: softmaxed in place
+    if logits.ndim != 2:
+        raise ValueError(f"theta of shape {np.shape(theta)} and phi of shape {np.shape(phi)} are invalid: expected phi "
+                         "(n, d) and theta (d, n_actions)")
+    _softmax_rows(logits)
+    return logits
 
 
 def log_policy_gradient(theta, phi_s, a):
@@ -100,12 +126,20 @@ def discounts(gamma: float, n: int) -> np.ndarray:
     return np.cumprod(np.r_[1.0, np.full(max(n - 1, 0), float(gamma))])[:n]
 
 
+@jit
+def _backward_sums(terms, factor, out):
+    """out[t] = terms[t] + factor · out[t + 1], from the end (out past the end is 0)."""
+    running = 0.0
+    for t in range(terms.shape[0] - 1, -1, -1):
+        running = terms[t] + factor * running
+        out[t] = running
+
+
 def discounted_returns(rewards, gamma: float):
-    """G_t = Σ_{k ≥ 0} γ^k r_{t+k} within the segment (truncated at its end)."""
-    G, running = np.zeros(len(rewards)), 0.0
-    for t in range(len(rewards) - 1, -1, -1):
-        running = rewards[t] + gamma * running
-        G[t] = running
+    """G_t = Σ_{k ≥ 0} γ^k r_{t+k} within the segment (truncated at its end), as G_t = r_t + γ G_{t+1}."""
+    rewards = np.ascontiguousarray(rewards, dtype=float)
+    G = np.zeros(len(rewards))
+    _backward_sums(rewards, float(gamma), G)
     return G
 
 
@@ -122,11 +156,9 @@ def advantages_gae(rewards, values, next_value: float, gamma: float, lam: float)
     """A_t = Σ_k (γλ)^k δ_{t+k}, δ_t = r_t + γ V(s_{t+1}) − V(s_t), with V(s_H) = ``next_value``."""
     values = np.asarray(values, dtype=float)
     following = np.r_[values[1:], next_value]
-    deltas = np.asarray(rewards) + gamma * following - values
-    A, running = np.zeros(len(deltas)), 0.0
-    for t in range(len(deltas) - 1, -1, -1):
-        running = deltas[t] + gamma * lam * running
-        A[t] = running
+    deltas = np.ascontiguousarray(np.asarray(rewards) + gamma * following - values, dtype=float)
+    A = np.zeros(len(deltas))
+    _backward_sums(deltas, gamma * lam, A)  # A_t = δ_t + γλ A_{t+1}
     return A
 
 
