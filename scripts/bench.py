@@ -70,7 +70,7 @@ def neural(c_steps_per_second: float | None) -> None:
     print("Neural and policy-gradient agents, two seeds each (acts 10, 14, A2, A3)")
     for name, run in NEURAL.items():
         run(big, small)  # compile or load the cache
-        seconds = best_of(3, lambda: run(big, small))
+        seconds = best_of(3, functools.partial(run, big, small))
         unit = f"   {seconds * c_steps_per_second / 1e6:7.1f} M C-loop steps" if c_steps_per_second else ""
         print(f"  {name:<40} {seconds:7.3f} s{unit}")
 
