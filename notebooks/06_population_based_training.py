@@ -230,6 +230,49 @@ display(Markdown(
     "a crawling member with a lower γ crawls despite its objective, on what it learned while γ was higher or by luck."
 ))
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 6.3: how far can γ climb?** An explore step that raises γ multiplies its horizon 1 − γ by
+# 0.8 (exercise 6.2); one that lowers it multiplies the horizon by 1.25. Write
+# `perturbations_needed(gamma_from, gamma_to)`: the fewest raising steps that take γ from `gamma_from`
+# to at least `gamma_to` (0 if it is there already). Derive the count on paper first, then ask: a run
+# of this act holds one tournament between each two of its segments; could a member that starts at
+# γ = 0.9 climb to 0.975 within one run?
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def perturbations_needed(gamma_from, gamma_to):
+    """The fewest explore steps that raise γ (×0.8 on the horizon 1 − γ) from ``gamma_from`` to ``gamma_to``."""
+    # BEGIN SOLUTION
+    horizon, steps = 1 - gamma_from, 0
+    while 1 - horizon < gamma_to:
+        horizon *= 0.8
+        steps += 1
+    return steps
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("6.3", perturbations_needed)
+# exercises.hint("6.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("6.3").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "-"}
+tournaments = SETTINGS["budget"] // SETTINGS["interval"] - 1
+dealt_high = sum(h["gamma"] >= 0.975 for h in example.hyper[0])
+if exercises.ready("6.3", perturbations_needed):
+    climb = perturbations_needed(0.9, 0.975)
+    display(Markdown(
+        f"From the lowest start, γ = 0.9, reaching 0.975 takes **{climb}** raising steps. A run has {tournaments} "
+        "tournaments; a member's γ moves only in those it loses (it then copies a winner's γ and perturbs it), and "
+        "half of the perturbations lower γ. In the run above, **"
+        f"{dealt_high} of the 16 members were dealt γ ≥ 0.975 at the start** (γ is drawn log-uniformly on the horizon, "
+        "0.002 to 0.1). Which route to a high final γ do these numbers make likelier: climbing to it, or keeping "
+        "what the draw dealt?"
+    ))
+else:
+    display(Markdown(f"*Finish exercise 6.3 above: the count it gives is then set beside the run's {tournaments} "
+                     "tournaments and the γ its members were dealt.*"))
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 3. The comparison: `pbt_comparison.png`
 

@@ -110,6 +110,45 @@ display(Markdown(
     f"still be exploring when training ends."
 ))
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 7.2: how many seeds does a decay need?** Five seeds per decay is few near a cliff, where only
+# some seeds crawl. Write `seeds_needed(p, miss)`: the fewest independent seeds for which the chance that
+# *none* of them crawls, when each crawls with chance `p`, is at most `miss`. Derive it before you
+# code it; the cell after the check applies it to this sweep.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def seeds_needed(p, miss):
+    """The fewest seeds for which all of them fail to crawl with chance at most ``miss``."""
+    # BEGIN SOLUTION
+    n, all_fail = 0, 1.0
+    while all_fail > miss:
+        all_fail *= 1 - p
+        n += 1
+    return n
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("7.2", seeds_needed)
+# exercises.hint("7.2")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("7.2").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "-"}
+near = (decays >= (cliff or np.inf)) & (decays <= 1.5 * (cliff or 0))  # the decays just above the cliff
+share_near = float(crawling[near].mean()) if near.any() else float("nan")
+if exercises.ready("7.2", seeds_needed) and 0 < share_near < 1:
+    display(Markdown(
+        f"Just above the cliff (decays {cliff:,} to {int(1.5 * cliff):,}) a share **{share_near:.2f}** of the seeds "
+        f"move. For a 95 % chance that at least one seed of a decay there moves takes **{seeds_needed(share_near, 0.05)} "
+        "seeds**, against this sweep's 5: a decay read alone can look stuck by chance, and the first decay where half "
+        "the seeds move can shift. That is why the claim check below resamples the seeds to put an interval on the "
+        "cliff, and names more seeds per decay near the cliff as what would settle it."
+    ))
+elif not exercises.ready("7.2", seeds_needed):
+    display(Markdown("*Finish exercise 7.2 above: the count it gives is then applied to the decays just above the "
+                     "cliff.*"))
+
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The evolutionary band loop
 #

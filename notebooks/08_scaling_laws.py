@@ -129,6 +129,42 @@ display(Markdown(
     f"{saturation.t_inf_ci[0]:,.0f}–{saturation.t_inf_ci[1]:,.0f}), K = {saturation.k:,.0f}"
 ))
 
+# %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 8.3: where does a power law outgrow its budget?** With b < 1, a law decay\*(B) = a·B^b grows
+# more slowly than the budget B, so at small budgets it asks for more than the budget holds. Write
+# `budget_where_decay_fills_it(a, b)`: the budget at which the law's decay equals the budget. Work it
+# out by hand first, and say which side of that budget the law asks for a decay longer than the run.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def budget_where_decay_fills_it(a, b):
+    """The budget B at which a·B^b = B, for b < 1."""
+    # BEGIN SOLUTION
+    return a ** (1 / (1 - b))
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("8.3", budget_where_decay_fills_it)
+# exercises.hint("8.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("8.3").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "-"}
+if exercises.ready("8.3", budget_where_decay_fills_it) and power.b < 1:
+    filled = {"the study's law, 645·B^0.39": budget_where_decay_fills_it(645, 0.39),
+              f"this act's fit, {power.a:,.0f}·B^{power.b:.2f}": budget_where_decay_fills_it(power.a, power.b)}
+    longer = [f"{B:,}" for B in fit_budgets if decays[best[B].index] > B]
+    display(Markdown(
+        "The decay fills the budget at " + " and at ".join(f"**B = {B:,.0f}** for {name}" for name, B in filled.items())
+        + ". Below such a budget a power law asks for ε to be still decaying when the run ends. The table of section 1 "
+        "measured decay\\*/B directly: " + (f"above 1 at budget{'s' if len(longer) > 1 else ''} {', '.join(longer)}"
+                                              if longer else "at most 1 at every budget where the optimum is defined")
+        + ". Does a law that cannot keep the decay inside the run describe small budgets, or only extrapolate from large ones?"
+    ))
+elif not exercises.ready("8.3", budget_where_decay_fills_it):
+    display(Markdown("*Finish exercise 8.3 above: the budget it gives is then computed for the study's law and for "
+                     "this act's fit, and set beside the measured decay\\*/B.*"))
+
 # %% slideshow={"slide_type": "subslide"}
 fig, ax = plt.subplots(figsize=(8, 5))
 lo = np.array([best[B].ci[0] for B in fit_budgets])

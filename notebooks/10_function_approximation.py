@@ -118,6 +118,52 @@ exercises.check("10.2", huber_grad)
 assert exercises.last("10.2").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
+# **Exercise 10.3: how often is a transition replayed?** The buffer is a ring of `capacity` transitions:
+# each new one overwrites the oldest. Every `train_every` steps a minibatch of `batch` transitions is drawn
+# uniformly from the buffer. Write `replays_per_transition(batch, train_every, capacity)`: the expected
+# number of minibatches a transition appears in while it is stored, once the buffer is full. Predict
+# first: does a bigger buffer replay each transition more often, or less? The cell after the check
+# simulates the buffer and counts.
+
+# %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
+def replays_per_transition(batch, train_every, capacity):
+    """Expected number of draws of one transition during its stay in a full ring buffer."""
+    # BEGIN SOLUTION
+    stay = capacity                           # steps until it is overwritten
+    draws = (stay / train_every) * batch      # minibatch draws made meanwhile
+    return draws / capacity                   # each picks this transition with chance 1/capacity
+    # END SOLUTION
+
+# %% slideshow={"slide_type": "subslide"} tags=["check"]
+exercises.check("10.3", replays_per_transition)
+# exercises.hint("10.3")  # uncomment for a hint
+
+# %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
+assert exercises.last("10.3").passed  # the instructor edition's solution passes its check
+
+# %% slideshow={"slide_type": "-"}
+def count_replays(capacity, batch=32, train_every=4, stays=4, rng_seed=10):
+    """Simulate the DQN's ring buffer for ``stays``·capacity steps (store, then every train_every steps draw
+    ``batch`` positions uniformly, as agents.dqn does) and count the draws of each transition; returns the
+    counts of the transitions that spent their whole stay in a full buffer."""
+    rng = np.random.default_rng(rng_seed)
+    steps = stays * capacity
+    counts = np.zeros(steps, dtype=np.int64)
+    for t in range(0, steps, train_every):  # transition t has just been stored at ring position t % capacity
+        positions = rng.integers(0, min(t + 1, capacity), batch)
+        np.add.at(counts, t - (t - positions) % capacity, 1)  # the transition each position holds at step t
+    return counts[capacity:steps - capacity]
+
+
+replay_counts = {c: count_replays(c) for c in (1_000, 10_000)}
+prediction = ({c: replays_per_transition(32, 4, c) for c in replay_counts}
+              if exercises.ready("10.3", replays_per_transition) else None)
+display(Markdown("Simulated ring buffers, minibatches of 32 every 4 steps: " + "; ".join(
+    f"capacity {c:,}: a transition is drawn **{n.mean():.2f}** times on average ({np.mean(n == 0):.2%} never)"
+    + (f", your prediction {prediction[c]:g}" if prediction else "") for c, n in replay_counts.items())
+    + ("." if prediction else ". *(Finish exercise 10.3 to set your prediction beside them.)*")))
+
+# %% [markdown] slideshow={"slide_type": "subslide"}
 # **One training step, on the page.** For a replayed minibatch of transitions (s_j, a_j, r_j, s′_j):
 # the TD target y_j = r_j + γ max_a′ Q(φ(s′_j), a′; θ⁻), the TD error δ_j = Q(φ(s_j), a_j; θ) − y_j,
 # the Huber loss L = mean_j h(δ_j) with h(δ) = ½δ² for |δ| ≤ 1 and |δ| − ½ beyond, and its gradient

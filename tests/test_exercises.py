@@ -7,6 +7,7 @@ twice (a property test over every checker). The student edition holds no solutio
 from __future__ import annotations
 
 import _thread
+import math
 import re
 import threading
 import time
@@ -264,6 +265,22 @@ def _best_walk(T, R):
     return float(D[np.isfinite(D)].max() / n)
 
 
+def _karp_variant(T, R, skip_zero=False, steps_short=0):
+    """A student's Karp with an off-by-one: k from 1, or walks of n − 1 steps in place of n."""
+    n = T.shape[0]
+    last = n - steps_short
+    D = [np.zeros(n)]
+    for _ in range(n):
+        new = np.full(n, -np.inf)
+        for u in range(n):
+            for a in range(T.shape[1]):
+                new[T[u, a]] = max(new[T[u, a]], D[-1][u] + R[u, a])
+        D.append(new)
+    candidates = [min((D[last][v] - D[k][v]) / (last - k) for k in range(int(skip_zero), last) if np.isfinite(D[k][v]))
+                  for v in range(n) if np.isfinite(D[last][v])]
+    return float(max(candidates))
+
+
 def _median_dropping_never(values):
     kept = [v for v in values if v is not None]
     return float(np.median(kept)) if kept else None
@@ -314,7 +331,16 @@ MISTAKES = {
     "6.1": [(_swapped_roles, "swapped"), (_the_scores_themselves, "holds scores"),
             (_sorts_in_place, "changed its input `scores`")],
     "6.2": [(lambda g, f: g * f, "past 1"), (lambda g, f: (1 - g) * f, "perturbed horizon")],
+    "6.3": [(lambda a, b: math.floor(math.log((1 - b) / (1 - a)) / math.log(0.8)), "rounded down"),
+            (lambda a, b: math.ceil(math.log((1 - b) / (1 - a)) / math.log(0.8)), "not a negative count"),
+            (lambda a, b: int(b > a), "perturbs γ itself"),
+            (lambda a, b: math.log((1 - b) / (1 - a)) / math.log(0.8), "(an int)")],
     "7.1": [(_cliff_index, "index of the decay"), (_cliff_strict, "(≥, not >)")],
+    "7.2": [(lambda p, m: math.floor(math.log(m) / math.log(1 - p)), "rounded down"),
+            (lambda p, m: math.ceil(math.log(m) / math.log(p)), "every seed crawls"),
+            (lambda p, m: math.ceil(1 / p), "expected number of seeds until the first")],
+    "8.3": [(lambda a, b: a ** (1 / b), "solves B^b = a"), (lambda a, b: a ** (1 / (b - 1)), "sign is flipped"),
+            (lambda a, b: math.log(a) / (1 - b), "returned log B")],
     "8.1": [(_linear_fit, "swapped"), (lambda B, y: tuple(np.polyfit(B, y, 1)), "log-log space")],
     "8.2": [(lambda B, t_inf, k: t_inf * k / (B + k), "swapped"), (lambda B, t_inf, k: B / (B + k), "T∞ is missing")],
     "9.1": [(_one_lap, "you summed one lap"), (lambda r, g: float(np.mean(r)) / (1 - g), "mean reward / (1 − γ)"),
@@ -326,10 +352,14 @@ MISTAKES = {
              (lambda r, q, g: r + g * q.max(), "whole batch")],
     "10.2": [(lambda d: np.asarray(d, dtype=float), "squared error"), (np.sign, "gradient of |δ| everywhere"),
              (lambda d: np.where(np.abs(d) <= 1, 0.5 * d ** 2, np.abs(d) - 0.5), "the loss itself")],
+    "10.3": [(lambda b, t, c: b * c / t, "only with chance 1/capacity"), (lambda b, t, c: b * t, "not multiply"),
+             (lambda b, t, c: c / t, "how many training steps"), (lambda b, t, c: b, "batch size alone")],
     "11.1": [(_returns_q, "you returned Q"), (_mean_over_actions, "uniformly random policy"),  # the issue's misdiagnosis
              (lambda T, R, g, tol: R.max(axis=1), "lost its γ V(T) term"),
              (_max_over_states, "the max over the actions, axis=1")],
-    "11.2": [(lambda T, R: float(R.max()), "best single reward"), (_best_walk, "best n-step walk")],
+    "11.2": [(lambda T, R: float(R.max()), "best single reward"), (_best_walk, "best n-step walk"),
+             (lambda T, R: _karp_variant(T, R, skip_zero=True), "off-by-one in k"),
+             (lambda T, R: _karp_variant(T, R, steps_short=1), "off-by-one in k")],
     "11.3": [(lambda: 1851, "costs more sweeps"), (lambda: 2051, "not the cost of a factor 10"),
              (lambda: 2080, "two factors of 10")],  # group c (issue 28)
     "12.1": [(_ucb(lambda t, n: np.sqrt(np.log10(t) / n)), "natural log"),

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .base import Wrong, call, close, exercise, kind, matching, real, show
+from .base import Wrong, call, close, exercise, kind, matching, real, show, whole
 
 #: (scores, quantile) where n · quantile is a whole number; no ties
 TOURNAMENTS = ((np.array([0.30, 0.05, 0.70, 0.12, 0.44, 0.01, 0.66, 0.20]), 0.25),
@@ -82,4 +84,51 @@ def perturb_gamma(answer):
     return False, likely or f"γ = {gamma}, factor {factor}: expected {truth[k]:.5f}, got {answers[k]:.5f}"
 
 
-EXERCISES = (truncation, perturb_gamma)
+# ---------------------------------------------------------------- 6.3: how far γ can climb, derived
+
+#: (γ from, γ to): none on a boundary (the exact count k is at least 0.1 from a whole number)
+CLIMBS = ((0.9, 0.99), (0.95, 0.99), (0.9, 0.95), (0.9, 0.998), (0.8, 0.97), (0.99, 0.95))
+
+
+def _climb(gamma_from: float, gamma_to: float, factor: float = 0.8) -> int:
+    """The fewest explore steps by ``factor`` on the horizon 1 − γ that take γ from ``gamma_from`` to ``gamma_to``."""
+    horizon, k = 1 - gamma_from, 0
+    while 1 - horizon < gamma_to:
+        horizon *= factor
+        k += 1
+    return k
+
+
+@exercise("6.3", "how many explore steps raise γ", signature="perturbations_needed(gamma_from, gamma_to)",
+          forms=("math.ceil(math.log((1 - gamma_to) / (1 - gamma_from)) / math.log(0.8))",
+                 "np.ceil(np.log((1 - gamma_to) / (1 - gamma_from)) / np.log(0.8))"),
+          hint="One explore step that raises γ multiplies the horizon 1 − γ by 0.8. After k such steps, what is the "
+               "horizon? Solve for the smallest whole k whose γ reaches gamma_to, and think about a γ that is already "
+               "there.")
+def perturbations_needed(answer):
+    answers = [whole(call(answer, a, b), "a number of explore steps (an int)") for a, b in CLIMBS]
+    truth = [_climb(a, b) for a, b in CLIMBS]
+    if answers == truth:
+        return True, ("right: each step shrinks the horizon 1 − γ by 0.8, so γ climbs from 0.9 to 0.99 in "
+                      f"{truth[0]} steps, each a tournament that the member loses and whose draw goes its way")
+    exact = [math.log((1 - b) / (1 - a)) / math.log(0.8) for a, b in CLIMBS]
+    variants = {
+        "rounded down: after the whole part of k steps γ is still short of the target; round up (the fewest steps "
+        "that get there)": [max(0, math.floor(k)) for k in exact],
+        "rounded down: after the whole part of k steps γ is still short of the target; round up (the fewest steps "
+        "that get there; and where γ is already above the target, no step is needed: 0)": [math.floor(k) for k in exact],
+        "γ is already above the target in one case: no step is needed, 0, not a negative count":
+            [math.ceil(k) for k in exact],
+        "×1.25 on the horizon lowers γ; the steps that raise it multiply the horizon 1 − γ by 0.8":
+            [max(0, math.ceil(math.log((1 - b) / (1 - a)) / math.log(1.25))) for a, b in CLIMBS],
+        "that perturbs γ itself (γ·1.25 passes 1 in one step); PBT perturbs the horizon 1 − γ (exercise 6.2)":
+            [1 if b > a else 0 for a, b in CLIMBS],
+    }
+    likely = matching(answers, variants, lambda x, y: x == y)
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if g != t)
+    where = f"from γ = {CLIMBS[k][0]} to {CLIMBS[k][1]}"
+    return False, f"{likely} ({where}: expected {truth[k]}, got {answers[k]})" if likely else (
+        f"{where}: expected {truth[k]} steps, got {answers[k]} (after k steps the horizon is (1 − γ)·0.8^k)")
+
+
+EXERCISES = (truncation, perturb_gamma, perturbations_needed)

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .base import NOT_YET, Wrong, call, exercise, matching, show, whole_or_none
+from .base import NOT_YET, Wrong, call, exercise, matching, show, whole, whole_or_none
 
 DECAYS = np.array([10_000, 20_000, 30_000, 40_000, 50_000, 60_000, 70_000])
 SWEEPS = ((np.array([0.0, 0.0, 0.01, 0.02, 0.31, 0.35, 0.36]), 0.15),
@@ -56,4 +58,48 @@ def cliff(answer):
     return False, f"{where}: expected {truth[k]:,}, got {answers[k]}"
 
 
-EXERCISES = (cliff,)
+# ---------------------------------------------------------------- 7.2: how many seeds a decay needs, derived
+
+#: (share of seeds that crawl p, accepted chance of missing): none on a boundary (the exact n is at least
+#: 0.2 from a whole number)
+MISSES = ((0.5, 0.01), (0.2, 0.05), (0.1, 0.01), (0.9, 0.002), (0.3, 0.1), (0.6, 0.05))
+
+
+def _seeds(p: float, miss: float) -> int:
+    """The fewest seeds n for which all n fail to crawl, chance (1 − p)^n, with at most ``miss``."""
+    n, all_fail = 0, 1.0
+    while all_fail > miss:
+        all_fail *= 1 - p
+        n += 1
+    return n
+
+
+@exercise("7.2", "how many seeds a decay needs", signature="seeds_needed(p, miss)",
+          forms=("math.ceil(math.log(miss) / math.log(1 - p))", "np.ceil(np.log(miss) / np.log(1 - p))"),
+          hint="Seeds are independent. A decay looks stuck when every one of its n seeds fails to crawl: what is the "
+               "chance of that, if each crawls with chance p? Find the smallest whole n that brings it down to miss.")
+def seeds_needed(answer):
+    answers = [whole(call(answer, p, miss), "a number of seeds (an int)") for p, miss in MISSES]
+    truth = [_seeds(p, miss) for p, miss in MISSES]
+    if answers == truth:
+        return True, (f"right: (1 − p)^n ≤ miss; at the cliff's p = 1/2 a 1 % chance of missing needs {truth[0]} "
+                      "seeds, and a decay where one seed in ten crawls needs " + f"{truth[2]}")
+    exact = [math.log(miss) / math.log(1 - p) for p, miss in MISSES]
+    variants = {
+        "rounded down: with that many seeds the chance of missing is still above miss; round up":
+            [math.floor(n) for n in exact],
+        "p^n is the chance that every seed crawls; the decay is missed when every seed fails, (1 − p)^n":
+            [math.ceil(math.log(miss) / math.log(p)) for p, miss in MISSES],
+        "1/p is the expected number of seeds until the first one crawls, not the number that makes missing "
+        "unlikely": [math.ceil(1 / p) for p, _ in MISSES],
+        "miss/p seeds? The chances multiply over independent seeds: all n fail with chance (1 − p)^n":
+            [math.ceil(miss / p) for p, miss in MISSES],
+    }
+    likely = matching(answers, variants, lambda x, y: x == y)
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if g != t)
+    where = f"p = {MISSES[k][0]}, miss = {MISSES[k][1]}"
+    return False, f"{likely} ({where}: expected {truth[k]}, got {answers[k]})" if likely else (
+        f"{where}: expected {truth[k]} seeds, got {answers[k]}")
+
+
+EXERCISES = (cliff, seeds_needed)

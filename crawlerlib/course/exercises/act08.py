@@ -69,4 +69,35 @@ def saturation(answer):
     return False, likely or f"B = {cases[k][0]:,}: expected {truth[k]:,.0f}, got {answers[k]:,.0f}"
 
 
-EXERCISES = (power_law, saturation)
+# ---------------------------------------------------------------- 8.3: where the power law outgrows its budget
+
+#: (a, b) of a power law decay*(B) = a·B^b
+LAWS = ((645.0, 0.39), (100.0, 0.5), (2.0, 0.9), (1000.0, 0.2), (30.0, 0.7))
+
+
+@exercise("8.3", "where a power law's decay outgrows its budget", signature="budget_where_decay_fills_it(a, b)",
+          forms=("a ** (1 / (1 - b))",),
+          hint="The decay fills the budget where a·B^b = B. Divide both sides by B^b and solve for B. Then ask which "
+               "side of that budget the law asks for a decay longer than the run.")
+def budget_where_decay_fills_it(answer):
+    answers = [real(call(answer, a, b), "a budget, a number") for a, b in LAWS]
+    truth = [a ** (1 / (1 - b)) for a, b in LAWS]
+    if all(close(g, t, 1e-6 * t) for g, t in zip(answers, truth)):
+        return True, (f"right: a·B^b = B at B = a^(1/(1 − b)); the study's 645·B^0.39 fills its budget at "
+                      f"B = {truth[0]:,.0f}, and below that it asks for a decay longer than the run")
+    variants = {
+        "a^(1/b) solves B^b = a, not a·B^b = B: divide by B^b, which leaves B^(1 − b) = a":
+            [a ** (1 / b) for a, b in LAWS],
+        "the exponent's sign is flipped: B^(1 − b) = a gives B = a^(1/(1 − b)), not a^(1/(b − 1))":
+            [a ** (1 / (b - 1)) for a, b in LAWS],
+        "a^(1 − b) raises a to the power instead of taking its (1 − b)-th root": [a ** (1 - b) for a, b in LAWS],
+        "you returned log B; return the budget itself": [np.log(a) / (1 - b) for a, b in LAWS],
+    }
+    likely = matching(answers, variants, lambda x, y: close(x, y, 1e-6 * abs(y)))
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-6 * t))
+    where = f"a = {LAWS[k][0]}, b = {LAWS[k][1]}"
+    return False, f"{likely} ({where}: expected {truth[k]:,.1f}, got {show(answers[k])})" if likely else (
+        f"{where}: expected {truth[k]:,.1f}, got {show(answers[k])}")
+
+
+EXERCISES = (power_law, saturation, budget_where_decay_fills_it)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Wrong, array, call, close, exercise, matching, show
+from .base import Wrong, array, call, close, exercise, matching, real, show
 
 
 @exercise("10.1", "the TD targets of a batch", signature="td_targets(rewards, q_next, gamma)",
@@ -63,4 +63,41 @@ def huber_grad(answer):
     return False, likely or f"for δ = {delta.tolist()}: expected {truth.tolist()}, got {np.round(got, 4).tolist()}"
 
 
-EXERCISES = (td_targets, huber_grad)
+# ---------------------------------------------------------------- 10.3: how often a transition is replayed, derived
+
+#: (batch, train_every, capacity) of a replay buffer that is full
+BUFFERS = ((32, 4, 50_000), (32, 4, 1_000), (64, 1, 10_000), (16, 8, 5_000), (128, 2, 100_000))
+
+
+@exercise("10.3", "how often a stored transition is replayed", signature="replays_per_transition(batch, train_every, capacity)",
+          forms=("batch / train_every",),
+          hint="Follow one transition. How many steps does it stay in a full ring buffer of `capacity` before it is "
+               "overwritten? How many training steps happen meanwhile, how many draws does each make, and what is "
+               "the chance that one draw picks this transition?")
+def replays_per_transition(answer):
+    answers = [real(call(answer, *case), "the expected number of replays, a number") for case in BUFFERS]
+    truth = [batch / train_every for batch, train_every, _ in BUFFERS]
+    if all(close(g, t, 1e-9) for g, t in zip(answers, truth)):
+        return True, ("right: a transition stays `capacity` steps, meets capacity/train_every training steps of "
+                      "`batch` draws, each picking it with chance 1/capacity; the capacity cancels: batch/train_every "
+                      "replays, whatever the buffer's size")
+    variants = {
+        "that counts the draws made while it is stored, but each draw picks this transition only with chance "
+        "1/capacity": [batch * capacity / train_every for batch, train_every, capacity in BUFFERS],
+        "that is the chance that one training step's draws pick it, times one step; it meets capacity/train_every "
+        "training steps before it is overwritten": [batch / (train_every * capacity) for batch, train_every, capacity in BUFFERS],
+        "a training step comes every train_every steps, so divide by train_every, not multiply":
+            [batch * train_every for batch, train_every, _ in BUFFERS],
+        "that is how many training steps it stays for; each draws `batch` transitions out of `capacity`":
+            [capacity / train_every for _, train_every, capacity in BUFFERS],
+        "that is the batch size alone: a training step comes only every train_every steps":
+            [batch for batch, _, _ in BUFFERS],
+    }
+    likely = matching(answers, variants, lambda x, y: close(x, y, 1e-9 * max(1.0, abs(y))))
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-9))
+    where = "batch {}, train_every {}, capacity {:,}".format(*BUFFERS[k])
+    return False, f"{likely} ({where}: expected {truth[k]:g}, got {show(answers[k])})" if likely else (
+        f"{where}: expected {truth[k]:g} replays, got {show(answers[k])}")
+
+
+EXERCISES = (td_targets, huber_grad, replays_per_transition)

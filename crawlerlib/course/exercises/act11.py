@@ -64,9 +64,33 @@ def value_iteration(answer):
 
 
 def _random_graphs():
+    """Four random graphs, then a ring whose one cycle passes through all n states: on it an off-by-one in k
+    (a min that skips k = 0, or walks of n − 1 steps) gives another number, where on the random graphs,
+    whose best cycles are short, it does not."""
     rng = np.random.default_rng(11)
     for n in (3, 5, 7, 6):
         yield rng.integers(0, n, (n, 2)), rng.normal(size=(n, 2))
+    ring = np.array([2.0, -1.0, 0.5, 1.5, -2.0, 0.8])  # action 1 follows the ring too, for 1 less
+    yield np.array([[(i + 1) % 6] * 2 for i in range(6)]), np.stack([ring, ring - 1], axis=1)
+
+
+def _karp_variant(T, R, skip_zero=False):
+    """Karp's formula with an off-by-one, the min over k without k = 0 (on the ring, the same number as walks of
+    n − 1 steps in place of n)."""
+    n = T.shape[0]
+    last = n
+    D = np.full((n + 1, n), -np.inf)
+    D[0] = 0.0
+    for k in range(1, n + 1):
+        for u in range(n):
+            for a in range(T.shape[1]):
+                D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
+    best = -np.inf
+    for v in range(n):
+        ks = [k for k in range(1 if skip_zero else 0, last) if np.isfinite(D[k, v])]
+        if np.isfinite(D[last, v]) and ks:
+            best = max(best, min((D[last, v] - D[k, v]) / (last - k) for k in ks))
+    return float(best)
 
 
 def _best_walk_mean(T, R):
@@ -100,10 +124,16 @@ def karp(answer):
                     "repeat it": [R.max()],
                     "that is the mean of the best n-step walk, D_n(v)/n, which need not come back to where it started; "
                     "Karp's min over k compares it with every shorter walk": [_best_walk_mean(T, R)],
-                    "that is the mean of all the rewards, not the best cycle's": [R.mean()]}
+                    "that is the mean of all the rewards, not the best cycle's": [R.mean()],
+                    "an off-by-one in k: Karp compares the n-step walks D_n with every shorter one, k = 0 (D_0 = 0) "
+                    "included; skip k = 0, or stop at D_(n − 1), and a cycle through all n states, as on this ring, "
+                    "is never closed": [_karp_variant(T, R, skip_zero=True)]}
         likely = matching([got], variants, lambda a, b: close(a, b, 1e-9))
-        return False, f"on a random {T.shape[0]}-state graph: " + (likely or f"expected v* = {truth:.5f}, got {got:.5f}")
-    return True, "Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 4 random graphs"
+        where = "on a ring of 6 states" if T.shape[0] == 6 and (T[:, 0] == (np.arange(6) + 1) % 6).all() else \
+            f"on a random {T.shape[0]}-state graph"
+        return False, f"{where}: " + (likely or f"expected v* = {truth:.5f}, got {got:.5f}")
+    return True, ("Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 4 random graphs "
+                  "and on a ring whose one cycle passes through every state")
 
 
 @exercise("11.3", "predict, then observe: value iteration at a tolerance 100 times finer",
