@@ -26,6 +26,15 @@ from ._numba import jit
 
 
 @jit
+def dot(a, b):
+    """Σ_i a[i] b[i] of two vectors, added for i = 0, 1, … in order (NumPy's ``a @ b`` on vectors is a BLAS call)."""
+    total = 0.0
+    for i in range(a.shape[0]):
+        total += a[i] * b[i]
+    return total
+
+
+@jit
 def _left(a, transposed, i, k):
     """Element (i, k) of the left factor: ``a[i, k]``, or ``a[k, i]`` when it enters transposed."""
     return a[k, i] if transposed else a[i, k]

@@ -238,7 +238,8 @@ display(Markdown(
     f"the study's 0.38 and 0.23. The reported numbers describe a 100k-step run, not a 30k one. Most seeds start "
     f"crawling only from a budget of {first_crawling:,} (ε decaying over {int(0.6 * first_crawling):,} steps). Below that, "
     f"the agent stops exploring before it has found a stroke worth repeating. This is the exploration \"cliff\" "
-    f"that act 7 studies; the study places it near a 22,000-step decay."
+    f"that act 7 studies. The study places it near a 22,000-step decay; here the decay grows with the budget "
+    f"(60 % of it), so budget and decay move together, and act 7 separates them: one budget, fifty decays."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
@@ -293,7 +294,7 @@ for ax, B, color in [(axes[0], 30_000, "#d62728"), (axes[1], 100_000, "#1f77b4")
     ax.axvline(0.6 * B, color="k", lw=0.8, alpha=0.5)
     ax.annotate("ε reaches 0.05", (0.6 * B, 0.55), xytext=(4, 0), textcoords="offset points", fontsize=8)
     ax.set(xlabel="training step", title=f"Budget {B:,}: α = 0.5, γ = 0.95, ε 1 → 0.05 over 60 %")
-    ax.legend(loc="center left", fontsize=8)
+    ax.legend(loc="center left", bbox_to_anchor=(0.0, 0.72), fontsize=8)  # clear of the v* and study lines
 axes[0].set_ylabel("velocity: trailing 1000-step mean Δx")
 pct_100k = 100 * np.median(scan_peak[100_000]) / v_star
 fig.suptitle(f"First contact: Q-learning does not crawl after 30k steps; after 100k it peaks at {pct_100k:.0f} % of v*", fontweight="bold")
@@ -309,7 +310,7 @@ display(Markdown(
     f"({np.sum(crawling)} of {len(SEEDS)}) all flatten at almost the same height, "
     f"{scan_peak[100_000][crawling].min():.3f}–{scan_peak[100_000][crawling].max():.3f}, far below the dashed line: "
     f"they agree on a gait, and it is not the best one. The other {np.sum(~crawling)} never start. Act 11 computes the best "
-    f"gait, and acts 4 to 10 try to push this plateau up."
+    f"gait, and acts 4 to 12 try to push this plateau up."
 ))
 
 # %% [markdown] slideshow={"slide_type": "slide"}

@@ -386,8 +386,8 @@ values = [pi_star_max_v, v_star, tab_max_v[0.95].max(), tab_max_v[0.99].max()]
 bars = ax.bar(labels, values, color=[plotting.OPTIMUM_COLOR, plotting.OPTIMUM_COLOR, "#1f77b4", "#1f77b4"])
 ax.bar_label(bars, fmt="%.3f")
 plotting.optimum_line(ax, v_star)
-ax.set(ylabel="velocity (distance per step)", title="Ground truth against learning")
-ax.legend(loc="upper right")
+ax.set(ylabel="velocity (distance per step)", title="Ground truth against learning", ylim=(0, 1.15))
+ax.legend(loc="upper right")  # above the v* line and the bars' labels
 fig.suptitle("Act 11 · The reckoning: the crawler solved exactly", fontsize=14, fontweight="bold")
 fig.tight_layout()
 plotting.save(fig, "optimal_policy.png")

@@ -344,7 +344,7 @@ plt.show()
 known_end = int(run.model["known"][0].sum())
 visited_end = int((run.model["known"][0].sum(axis=1) > 0).sum())
 t85 = metrics.steps_to_fraction(run.rewards[0], v_star)
-idle = metrics.trailing_mean(run.rewards[0], 1000)[[1500, 4000]]
+idle = np.round(metrics.trailing_mean(run.rewards[0], 1000)[[1500, 4000]], 2) + 0.0  # as printed; + 0.0: no '−0.00'
 # how long each visited state stays half-known: from its first known action to its last (or to the end)
 first_known = np.where(known_at > 0, known_at, np.inf).min(axis=1)
 all_known = np.where((known_at > 0).all(axis=1), known_at.max(axis=1), run.rewards.shape[1])
@@ -435,7 +435,7 @@ for runs_, color, label in [(population, "#2ca02c", "R_max = 1 (tuned, no guaran
 plotting.optimum_line(ax, v_star)
 ax.set(xlabel="real steps", ylabel="velocity (trailing 1000-step mean): median, IQR", ylim=(-0.02, 1.0),
        title="R-MAX with and without its guarantee, 10 seeds")
-ax.legend(fontsize=8, loc="upper left")
+ax.legend(fontsize=8, loc="center left")  # between the v* line and the curves' start
 fig.tight_layout()
 plotting.save(fig, "rmax_guarantee.png")
 plt.show()

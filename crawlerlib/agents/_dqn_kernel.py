@@ -62,20 +62,6 @@ def _forward_one(theta, sizes, w_at, b_at, phi, one_hot, s, z):
             out[o] += bias[o]
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 @jit
 def _target_table(theta, sizes, w_at, b_at, phi, one_hot, out, states, workspace):
     """The target network's max_a Q(φ(s), a; θ⁻) of every state, into ``out`` (n_states,).
@@ -120,8 +106,6 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
         touched[row] = 0
         first = w_at[0] + row * sizes[1]
         adam_update(theta, grad, m, v, first, first + sizes[1], beta1, beta2, step, eps_t)
-
-
 
 
 @jit

@@ -31,6 +31,7 @@ import numpy as np
 from .. import elementary
 from .._numba import CACHE, jit, jit_inline
 from ..elementary import exp, fast_exp, fast_log
+from ..products import dot
 
 SQRT5 = math.sqrt(5.0)  # a square root is correctly rounded on every IEEE 754 machine
 SQRT_2PI = math.sqrt(2.0 * math.pi)
@@ -359,15 +360,6 @@ def normal_cdf(z):
 
 
 # --- the optimiser of the hyperparameters ---------------------------------------------------------
-
-@jit
-def dot(a, b):
-    """Σ_i a_i b_i, added for i = 0, 1, … in order."""
-    total = 0.0
-    for i in range(a.shape[0]):
-        total += a[i] * b[i]
-    return total
-
 
 @jit
 def lbfgs_direction(g, held, S, Y, count, out):

@@ -20,6 +20,7 @@ from scipy import sparse
 from scipy.sparse import csgraph
 
 from .._numba import jit
+from ..products import dot
 from . import linear
 
 
@@ -112,7 +113,7 @@ def _long_run_reward(P, mean_reward, start: int) -> float:
     gain = np.zeros(P.shape[0])  # each closed class's mean reward, on its states
     for c in closed:
         members = np.flatnonzero(label == c)
-        gain[members] = linear.dot(_stationary(P[members][:, members]), mean_reward[members])
+        gain[members] = dot(_stationary(P[members][:, members]), mean_reward[members])
     in_closed = np.isin(label, closed)
     if in_closed[start]:  # the start state is recurrent
         return float(gain[start])

@@ -70,15 +70,6 @@ def solve(n: int, rows, cols, vals, b) -> np.ndarray:
 
 
 @jit
-def dot(a, b):
-    """Σ_i a[i] b[i], added in order (NumPy's ``a @ b`` on vectors is a BLAS call)."""
-    total = 0.0
-    for i in range(a.shape[0]):
-        total += a[i] * b[i]
-    return total
-
-
-@jit
 def _csr_matvec(indptr, indices, data, x):
     """A x for A in CSR form (``indptr``, ``indices``, ``data``), each row summed in the stored order."""
     out = np.zeros(indptr.shape[0] - 1)

@@ -64,8 +64,10 @@ class EpsilonTauExplorer(Shows):
             ax.set_xticks(x, self.labels, fontsize=7, rotation=30)
         self.axes[0].set_title("Q-values", fontsize=9)
         zero = self.axes[0].axhline(0, color="k", lw=0.5)
+        self.axes[0].set_ylabel("Q(s, a)", fontsize=8)
         for ax in self.axes[1:]:
             ax.set_ylim(0, 1)
+            ax.set_ylabel("π(a | s), probability", fontsize=8)
         for ax in self.axes:
             ax.set_axisbelow(True)  # grid and ticks behind the bars, as bar charts draw them
         self.titles = [ax.set_title("\n", fontsize=9) for ax in self.axes[1:]]

@@ -30,7 +30,15 @@ def table(rows: list[dict], with_act: bool = False) -> str:
             claim += f"<br><small>the study: “{r['quote']}”</small>"
         lines.append(f"| {act}**{r['claim_id']}** {claim} | {r['reported']} | {r['measured']} | "
                      f"{icon(r['verdict'])} {r['verdict']}{small} |")
+    if any(r.get("margin") is not None for r in rows):
+        lines += ["", MARGIN_NOTE]
     return "\n".join(lines)
+
+
+#: what the tables' "margin … w" means, printed under every table that shows one
+MARGIN_NOTE = (f"*margin x w*: how far the deciding interval lies from its band's nearest edge, in widths w of that "
+               f"interval (a 90 % interval 0.2 wide whose end is 0.1 inside the band has margin 0.5 w). Below {MARGIN:g} w "
+               "an interval is too close to its edge to decide: that part is then inconclusive (the course's one verdict rule).")
 
 
 def margin_text(row: dict) -> str:

@@ -6,8 +6,7 @@ all), which the 5 and 10 seeds a live cell can afford leave undecided; 100 seeds
 
 from __future__ import annotations
 
-from ... import agents, metrics, planning
-from ..._seeding import seeds
+from ... import agents, metrics, planning, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

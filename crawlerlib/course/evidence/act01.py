@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import agents, metrics, planning
-from ..._seeding import seeds
+from ... import agents, metrics, planning, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

@@ -11,8 +11,7 @@ Both are per-seed mean velocities (and peaks), from which the notebook computes 
 
 from __future__ import annotations
 
-from ... import elementary, hpo
-from ..._seeding import seeds
+from ... import elementary, hpo, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

@@ -17,8 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ... import agents, elementary, hpo, metrics
-from ..._seeding import seed, seeds
+from ... import agents, elementary, hpo, metrics, seed, seeds
 from ...agents import schedules
 from ...mdp import CrawlerMDP
 from . import declare

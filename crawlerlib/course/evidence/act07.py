@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from ... import hpo
-from ..._seeding import seed, seeds
+from ... import hpo, seed, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 
