@@ -139,6 +139,30 @@ def grid_optimum(grid, index: int, ci) -> tuple[float, float, float]:
     return float(g[index]), float(min(low, g[max(index - 1, 0)])), float(max(high, g[min(index + 1, g.size - 1)]))
 
 
+def parabola_vertex(grid, values) -> float:
+    """The argmax of ``values`` over ``grid``, read between grid points: the vertex of the parabola through
+    the best point and its two neighbours (the best point itself at an edge of the grid, or where the three
+    points do not bend down). NaN values are skipped by the argmax.
+
+    An optimum on a grid is known only to a grid step; where the curve is smooth near its top, the vertex
+    places it between the points (acts 8 and 9 read their optimal decays so, on a log-decay grid).
+    """
+    x = _validate.float_array("grid", grid, ndim=1, min_size=1)
+    if not np.all(np.diff(x) > 0):
+        raise ValueError("grid is invalid: expected strictly increasing values")
+    y = _validate.float_array("values", values, shape=(x.size,), finite=False)
+    if np.isnan(y).all() or np.isinf(y).any():
+        raise ValueError("values is invalid: expected finite numbers (NaN allowed, not all of them)")
+    i = int(np.nanargmax(y))
+    if i in (0, len(y) - 1):
+        return float(x[i])
+    (x0, x1, x2), (y0, y1, y2) = x[i - 1:i + 2], y[i - 1:i + 2]
+    d = (x0 - x1) * (x0 - x2) * (x1 - x2)
+    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
+    b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d
+    return float(min(max(-b / (2 * a), x0), x2)) if a < 0 else float(x[i])
+
+
 def first_reaching(grid, values, threshold: float):
     """The first point of ``grid`` (in its order) whose value reaches ``threshold`` (≥), or None if none does:
     where a sweep's curve first gets over a line (act 7's cliff is the first ε decay at which half the seeds

@@ -111,43 +111,48 @@ display(Markdown(
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
-# **Exercise 7.2: how many seeds does a decay need?** Five seeds per decay is few near a cliff, where only
-# some seeds crawl. Write `seeds_needed(p, miss)`: the fewest independent seeds for which the chance that
-# *none* of them crawls, when each crawls with chance `p`, is at most `miss`. Derive it before you
-# code it; the cell after the check applies it to this sweep.
+# **Exercise 7.2: locating the cliff by bisection.** The sweep above spends 5 seeds on each of 50
+# decays. A cliff is a single edge, so it can be hunted instead: probe the decay at the geometric
+# midpoint of a bracket [low, high] that holds the cliff, and keep the half where the seeds' behaviour
+# changes. Write `probes_needed(low, high, ratio)`: the fewest probes that shrink the bracket until
+# high/low ≤ `ratio` (0 if it is that narrow already). Design it on paper first; the cell after the
+# check prices both experiments.
 
 # %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
-def seeds_needed(p, miss):
-    """The fewest seeds for which all of them fail to crawl with chance at most ``miss``."""
+def probes_needed(low, high, ratio):
+    """The fewest probes at the geometric midpoint that shrink [low, high] until high / low ≤ ratio."""
     # BEGIN SOLUTION
-    n, all_fail = 0, 1.0
-    while all_fail > miss:
-        all_fail *= 1 - p
-        n += 1
-    return n
+    probes = 0
+    while high / low > ratio:
+        low = (low * high) ** 0.5  # either half: both are the same ratio wide
+        probes += 1
+    return probes
     # END SOLUTION
 
 # %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("7.2", seeds_needed)
+exercises.check("7.2", probes_needed)
 # exercises.hint("7.2")  # uncomment for a hint
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
 assert exercises.last("7.2").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "-"}
+grid_step = float(decays[-1] / decays[0]) ** (1 / (len(decays) - 1))  # the sweep's ratio between neighbouring decays
 near = (decays >= (cliff or np.inf)) & (decays <= 1.5 * (cliff or 0))  # the decays just above the cliff
 share_near = float(crawling[near].mean()) if near.any() else float("nan")
-if exercises.ready("7.2", seeds_needed) and 0 < share_near < 1:
+if exercises.ready("7.2", probes_needed):
+    probes = probes_needed(int(decays[0]), int(decays[-1]), grid_step)
     display(Markdown(
-        f"Just above the cliff (decays {cliff:,} to {int(1.5 * cliff):,}) a share **{share_near:.2f}** of the seeds "
-        f"move. For a 95 % chance that at least one seed of a decay there moves takes **{seeds_needed(share_near, 0.05)} "
-        "seeds**, against this sweep's 5: a decay read alone can look stuck by chance, and the first decay where half "
-        "the seeds move can shift. That is why the claim check below resamples the seeds to put an interval on the "
-        "cliff, and names more seeds per decay near the cliff as what would settle it."
-    ))
-elif not exercises.ready("7.2", seeds_needed):
-    display(Markdown("*Finish exercise 7.2 above: the count it gives is then applied to the decays just above the "
-                     "cliff.*"))
+        f"To place the cliff within one grid step (×{grid_step:.3f}) between {decays[0]:,} and {decays[-1]:,}, bisection "
+        f"needs **{probes} probes**, {5 * probes} runs at 5 seeds a probe, against the sweep's {5 * len(decays)}. The "
+        "catch is that every probe must decide which half holds the cliff from its seeds alone. Just above the cliff "
+        f"(decays {cliff:,} to {int(1.5 * cliff):,}) a share **{share_near:.2f}** of the seeds move, so a probe there "
+        "can read 'stuck' by chance and send the search into the wrong half, for good. The sweep's many neighbouring "
+        "decays are what let the claim check below resample the seeds and put an interval on the cliff."
+    ) if cliff else Markdown(f"Bisection would need {probes} probes; this sweep found no cliff to locate."))
+else:
+    display(Markdown(f"*Finish exercise 7.2 above: the count it gives is then set beside the sweep's {5 * len(decays)} "
+                     "runs.*"))
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## 2. The evolutionary band loop

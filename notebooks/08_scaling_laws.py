@@ -42,7 +42,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from crawlerlib import CrawlerMDP, elementary, hpo, plotting, seed, seeds
+from crawlerlib import CrawlerMDP, elementary, hpo, plotting, seed, seeds, stats
 from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
@@ -228,18 +228,6 @@ check = ClaimCheck(act=8, title="Scaling laws")
 # An optimum on the grid is known only to a grid step (×1.35 here): too coarse for a ±20 % band. The claim check reads it
 # between grid points instead, as the vertex of the parabola through the best decay and its two neighbours (in log
 # decay), on this page's 10 seeds and more the build trains (evidence "scaling_seeds"); 90 % bootstrap over seeds.
-def vertex(x, y):
-    """The argmax of ``y`` over ``x``, refined by the parabola through it and its neighbours (the argmax at an edge)."""
-    i = int(np.nanargmax(y))
-    if i in (0, len(y) - 1):
-        return x[i]
-    (x0, x1, x2), (y0, y1, y2) = x[i - 1:i + 2], y[i - 1:i + 2]
-    d = (x0 - x1) * (x0 - x2) * (x1 - x2)
-    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
-    b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d
-    return min(max(-b / (2 * a), x0), x2) if a < 0 else x[i]
-
-
 extra = evidence.load("scaling_seeds")
 assert extra["decays"] == decays.tolist()
 log_decays = elementary.log(decays.astype(float))
@@ -247,8 +235,8 @@ rng = np.random.default_rng(seed(3))
 interpolated, interpolated_reps = {}, {}
 for B in budgets:
     v = np.hstack([sweeps[B].mean_v, np.array(extra["mean_v"][str(B)])])  # (decays, this page's seeds and the build's)
-    interpolated[B] = float(elementary.exp(vertex(log_decays, v.mean(axis=1))))
-    interpolated_reps[B] = elementary.exp(np.array([vertex(log_decays, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1))
+    interpolated[B] = float(elementary.exp(stats.parabola_vertex(log_decays, v.mean(axis=1))))
+    interpolated_reps[B] = elementary.exp(np.array([stats.parabola_vertex(log_decays, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1))
                                                     for _ in range(500)]))
 n_seeds = {B: len(SEEDS) + len(extra["mean_v"][str(B)][0]) for B in budgets}
 fine_star = np.array([interpolated[B] for B in fit_budgets])

@@ -127,8 +127,11 @@ axis_figure(gamma_axis, "γ", "axis_sweep_gamma.png", "The γ axis: stars mark e
 # ## 3. What does γ ask for? The exact answer
 #
 # A learner with discount γ is trying to find the *γ-optimal* policy. Whether that policy crawls fast is
-# a property of the MDP and γ alone, and value iteration computes it exactly. For a fine grid of γ we solve
-# the crawler, follow the greedy policy from the start state into its limit cycle, and record the cycle's velocity.
+# a property of the MDP and γ alone, and value iteration computes it exactly. In one sentence (act 11
+# writes it out): start from V = 0 and sweep every state, V(s) ← max_a [R(s, a) + γ V(T(s, a))], until a sweep
+# changes nothing; the action achieving each max is the γ-optimal policy. No exploration, no seeds: the
+# model is known. For a fine grid of γ we solve the crawler, follow the greedy policy from the start state
+# into its limit cycle, and record the cycle's velocity.
 
 # %% slideshow={"slide_type": "subslide"}
 gamma_grid = np.r_[np.linspace(0.5, 0.9, 17), np.linspace(0.91, 0.995, 18)]
@@ -236,24 +239,12 @@ SETUP = (f"budget {BUDGET:,} (the course's choice, long enough for α = 0.05), 1
 alpha_star = {a: decays[alpha_axis[a][1].index] for a in alphas}
 # an optimum on the 14-point grid (×1.5 a step) is known only to a grid step: it is read between grid points, as the
 # vertex of the parabola through the best decay and its neighbours in log decay, with a 90 % bootstrap over seeds
-def vertex(x, y):
-    """The argmax of ``y`` over ``x``, refined by the parabola through it and its neighbours (the argmax at an edge)."""
-    i = int(np.nanargmax(y))
-    if i in (0, len(y) - 1):
-        return x[i]
-    (x0, x1, x2), (y0, y1, y2) = x[i - 1:i + 2], y[i - 1:i + 2]
-    d = (x0 - x1) * (x0 - x2) * (x1 - x2)
-    a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
-    b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d
-    return min(max(-b / (2 * a), x0), x2) if a < 0 else x[i]
-
-
 def interpolated_optimum(v, rng, n_boot=500):
     """(decay*, low, high): the interpolated optimum of seed-averaged mean_v (decays × seeds), with its bootstrap interval."""
     x = elementary.log(decays.astype(float))
-    reps = [vertex(x, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1)) for _ in range(n_boot)]
+    reps = [stats.parabola_vertex(x, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1)) for _ in range(n_boot)]
     low, high = np.quantile(elementary.exp(np.array(reps)), [0.05, 0.95])
-    return float(elementary.exp(vertex(x, v.mean(axis=1)))), float(low), float(high)
+    return float(elementary.exp(stats.parabola_vertex(x, v.mean(axis=1)))), float(low), float(high)
 
 
 boot_rng = np.random.default_rng(seed(3))

@@ -64,7 +64,9 @@ SEEDS = seeds(10)
 #   where $N(s,a)$ counts the tries of the pair: rarely tried pairs look better than they are
 #   ("optimism under uncertainty").
 # * **UCB1** (c = 1): always pick $\arg\max_a Q(s,a) + c\sqrt{\ln t / N(s,a)}$, trying every
-#   untried action of a state first. No ε.
+#   untried action of a state first. No ε. Here t is the run's step count, the same in every state, as in
+#   the bandit UCB1 comes from (a per-state variant would use the state's own visits, Σ_a N(s, a)). So in a
+#   state the agent rarely visits, ln t is large against that state's counts, and its bonuses stay high.
 #
 # The study ran each at 100k steps and then with much more time: 1M steps for ε-greedy, 500k for the
 # others. It did not say whether the ε schedule was stretched with the budget. That turns out to be
@@ -75,6 +77,7 @@ conditions = {
     "ε-greedy 100k": dict(budget=100_000),
     "ε-greedy 1M, decay of the 100k run": dict(budget=1_000_000, eps_decay=60_000),
     "ε-greedy 1M, decay scaled": dict(budget=1_000_000),
+    "ε-greedy 500k, decay scaled": dict(budget=500_000),  # the count bonus's and UCB1's budget: their control
     "count 100k": dict(budget=100_000, exploration="count", beta=0.5),
     "count 500k, decay of the 100k run": dict(budget=500_000, eps_decay=60_000, exploration="count", beta=0.5),
     "count 500k, decay scaled": dict(budget=500_000, exploration="count", beta=0.5),
@@ -335,7 +338,10 @@ display(Markdown(
 # sampling. The testbed below has ten arms (the best with mean 1.0, the others uniform in [0, 1),
 # Gaussian noise of σ = 1). Regret is what the arms chosen cost against always pulling the best.
 # Watch which curves bend (learning) and which stay straight (a fixed fraction of mistakes forever).
-# Thompson sampling uses a Gaussian posterior with known noise σ = 1 and prior N(0, 1) per arm.
+# Thompson sampling keeps a belief about each arm's mean, a Gaussian posterior (prior N(0, 1), known noise
+# σ = 1): at every pull it draws one plausible mean per arm from its belief and pulls the arm whose draw is
+# largest. An arm is then pulled about as often as it is likely to be the best, given the pulls so far: a
+# well-known bad arm is almost never drawn highest, an arm tried little often is.
 
 # %% slideshow={"slide_type": "subslide"}
 from crawlerlib import widgets
@@ -410,8 +416,9 @@ check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
            claims.near("500k with the 100k run's decay", max_v["count 500k, decay of the 100k run"], 0.486, rel=0.05)],
           setup=SETUP + "; bonus β/√N(s, a) with β = 0.5; at 100k on 40 seeds (the 10 above and 30 more)",
           measured=f"{count_100k:.3f} / {count_500k_fixed:.3f} (100k decay) / {count_500k:.3f} (decay scaled)",
-          note=f"no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); "
-               "what helps at 500k is the longer schedule, not the bonus",
+          note=f"no better than ε-greedy (best seed {max_v['count 100k'].max():.3f}); what helps at 500k is the longer "
+               f"schedule: with it the count bonus peaks at {count_500k:.3f}, ε-greedy on the same schedule at "
+               f"{np.median(max_v['ε-greedy 500k, decay scaled']):.3f}",
           quote="count-based β = 0.5 @ 100 k: 0.475, 53 % … count-based β = 0.5 @ 500 k: 0.486, 54 % (the study's table)")
 from crawlerlib.course.evidence import act12 as act12_evidence  # noqa: E402
 

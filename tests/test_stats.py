@@ -85,3 +85,18 @@ def test_first_reaching_is_the_first_grid_point_at_or_over_the_line():
         stats.first_reaching(grid, [0.1, 0.2], 0.5)
     with pytest.raises(ValueError, match="threshold"):
         stats.first_reaching(grid, [0.1, 0.2, 0.3, 0.4], np.nan)
+
+
+def test_parabola_vertex_reads_the_optimum_between_grid_points():
+    x = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    assert stats.parabola_vertex(x, -(x - 2.3) ** 2) == pytest.approx(2.3)  # exact on a parabola
+    assert stats.parabola_vertex(x, x) == 4.0                                # the best point at an edge
+    assert stats.parabola_vertex(x, [0, 1, np.nan, 1.5, 0]) == 3.0          # a NaN neighbour: the argmax itself
+    assert stats.parabola_vertex(x, [0, 1, 1, 1, 0]) == 1.5                  # first of a flat top: between it and the next
+    assert stats.parabola_vertex(x, [0, 1, 3, 5, 0]) == pytest.approx(39 / 14)  # through (2, 3), (3, 5), (4, 0)
+    with pytest.raises(ValueError, match="grid is invalid"):
+        stats.parabola_vertex([1.0, 0.5, 2.0], [0, 1, 0])
+    with pytest.raises(ValueError, match="values of shape"):
+        stats.parabola_vertex(x, [0, 1])
+    with pytest.raises(ValueError, match="values is invalid"):
+        stats.parabola_vertex(x, [np.nan] * 5)

@@ -58,48 +58,51 @@ def cliff(answer):
     return False, f"{where}: expected {truth[k]:,}, got {answers[k]}"
 
 
-# ---------------------------------------------------------------- 7.2: how many seeds a decay needs, derived
+# ---------------------------------------------------------------- 7.2: locating the cliff by bisection, designed
 
-#: (share of seeds that crawl p, accepted chance of missing): none on a boundary (the exact n is at least
-#: 0.2 from a whole number)
-MISSES = ((0.5, 0.01), (0.2, 0.05), (0.1, 0.01), (0.9, 0.002), (0.3, 0.1), (0.6, 0.05))
-
-
-def _seeds(p: float, miss: float) -> int:
-    """The fewest seeds n for which all n fail to crawl, chance (1 − p)^n, with at most ``miss``."""
-    n, all_fail = 0, 1.0
-    while all_fail > miss:
-        all_fail *= 1 - p
-        n += 1
-    return n
+#: (low, high, ratio): a cliff known to lie between decays low and high, to be located within a factor ratio;
+#: none on a boundary (the exact count is at least 0.1 from a whole number)
+BRACKETS = ((2_000, 150_000, 1.1), (2_000, 150_000, 1.5), (10_000, 20_000, 1.05), (1_000, 400_000, 2.0),
+            (5_000, 6_000, 1.5), (1_000, 1_000_000, 1.01))
 
 
-@exercise("7.2", "how many seeds a decay needs", signature="seeds_needed(p, miss)",
-          forms=("math.ceil(math.log(miss) / math.log(1 - p))", "np.ceil(np.log(miss) / np.log(1 - p))"),
-          hint="Seeds are independent. A decay looks stuck when every one of its n seeds fails to crawl: what is the "
-               "chance of that, if each crawls with chance p? Find the smallest whole n that brings it down to miss.")
-def seeds_needed(answer):
-    answers = [whole(call(answer, p, miss), "a number of seeds (an int)") for p, miss in MISSES]
-    truth = [_seeds(p, miss) for p, miss in MISSES]
+def _probes(low: float, high: float, ratio: float) -> int:
+    """The fewest probes at the geometric midpoint, each keeping the half that holds the cliff, until high/low ≤ ratio."""
+    k = 0
+    while high / low > ratio:
+        middle = math.sqrt(low * high)
+        low, high = (middle, high) if k % 2 else (low, middle)  # which half is kept does not change the count
+        k += 1
+    return k
+
+
+@exercise("7.2", "locating the cliff by bisection", signature="probes_needed(low, high, ratio)",
+          forms=("math.ceil(math.log2(math.log(high / low) / math.log(ratio)))",
+                 "np.ceil(np.log2(np.log(high / low) / np.log(ratio)))"),
+          hint="Measure the bracket in log decay: it is log(high/low) wide, and a probe at the geometric midpoint "
+               "halves that width. How many halvings bring it down to log(ratio)? And if the bracket is already that "
+               "narrow?")
+def probes_needed(answer):
+    answers = [whole(call(answer, low, high, ratio), "a number of probes (an int)") for low, high, ratio in BRACKETS]
+    truth = [_probes(*case) for case in BRACKETS]
     if answers == truth:
-        return True, (f"right: (1 − p)^n ≤ miss; at the cliff's p = 1/2 a 1 % chance of missing needs {truth[0]} "
-                      "seeds, and a decay where one seed in ten crawls needs " + f"{truth[2]}")
-    exact = [math.log(miss) / math.log(1 - p) for p, miss in MISSES]
+        return True, (f"right: each probe halves the bracket's width in log decay, so {truth[0]} probes locate a cliff "
+                      "between 2,000 and 150,000 to within 10 %, where a grid needs a decay every 10 %")
+    exact = [math.log2(math.log(high / low) / math.log(ratio)) if high / low > ratio else -1.0
+             for low, high, ratio in BRACKETS]
     variants = {
-        "rounded down: with that many seeds the chance of missing is still above miss; round up":
-            [math.floor(n) for n in exact],
-        "p^n is the chance that every seed crawls; the decay is missed when every seed fails, (1 − p)^n":
-            [math.ceil(math.log(miss) / math.log(p)) for p, miss in MISSES],
-        "1/p is the expected number of seeds until the first one crawls, not the number that makes missing "
-        "unlikely": [math.ceil(1 / p) for p, _ in MISSES],
-        "miss/p seeds? The chances multiply over independent seeds: all n fail with chance (1 − p)^n":
-            [math.ceil(miss / p) for p, miss in MISSES],
+        "rounded down: after that many probes the bracket is still wider than the ratio; round up":
+            [max(0, math.floor(k)) for k in exact],
+        "a bracket already within the ratio needs no probe: 0, not a negative count":
+            [math.ceil(math.log2(math.log(high / low) / math.log(ratio))) for low, high, ratio in BRACKETS],
+        "that counts the grid points a sweep needs, one per factor of the ratio; a probe halves the bracket, so the "
+        "count is the base-2 logarithm of that": [math.ceil(math.log(high / low) / math.log(ratio)) for low, high, ratio in BRACKETS],
     }
     likely = matching(answers, variants, lambda x, y: x == y)
     k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if g != t)
-    where = f"p = {MISSES[k][0]}, miss = {MISSES[k][1]}"
+    where = "between {:,} and {:,}, to within ×{}".format(*BRACKETS[k])
     return False, f"{likely} ({where}: expected {truth[k]}, got {answers[k]})" if likely else (
-        f"{where}: expected {truth[k]} seeds, got {answers[k]}")
+        f"{where}: expected {truth[k]} probes, got {answers[k]}")
 
 
-EXERCISES = (cliff, seeds_needed)
+EXERCISES = (cliff, probes_needed)

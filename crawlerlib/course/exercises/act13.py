@@ -68,6 +68,11 @@ def dyna_step(answer):
     return True, "a planning update is a Q-learning update on a transition replayed from the model"
 
 
+#: the check's own R-MAX runs: fixed, not shifted by the course's seed base, so that a prediction gets the same
+#: verdict in every run of the course (the page's runs, which do shift, are what the student reads)
+CHECK_SEEDS = range(1301, 1304)
+
+
 def _r_max_outcomes() -> dict:
     """Median pairs known after 10k steps and median t85 (None: most seeds never) of R-MAX at R_max = 1 and 4."""
     from ...agents import r_max
@@ -79,7 +84,7 @@ def _r_max_outcomes() -> dict:
     v_star = max_mean_cycle(mdp)
     out = {"gait": v_star / (1 - 0.99)}
     for value in (1.0, 4.0):
-        runs = r_max(mdp, 10_000, seeds=[1301, 1302, 1303], r_max=value)
+        runs = r_max(mdp, 10_000, seeds=CHECK_SEEDS, r_max=value)
         t85 = sorted(np.inf if t is None else t for t in steps_to_fraction(runs.rewards, v_star))[1]
         out[value] = (float(np.median(runs.model["known"].sum(axis=(1, 2)))), None if t85 == np.inf else int(t85))
     return out
