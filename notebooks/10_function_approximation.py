@@ -78,7 +78,7 @@ BUDGET = 100_000
 # steps, and that the DQN recovers Q\* on a small MDP.
 
 # %% [markdown] slideshow={"slide_type": "slide"}
-# ## Exercises: two pieces of a training step
+# ## Exercises: two pieces of a training step, and the replay that feeds it
 #
 # **Exercise 10.1: the targets the DQN regresses on.** For a replayed batch, `rewards[j]` is the reward
 # of transition j and `q_next[j]` the target network's Q-values of its next state (one per action).

@@ -301,7 +301,8 @@ display(Markdown(
 fig, axes = plt.subplots(1, 2, figsize=(14, 5), gridspec_kw=dict(width_ratios=[1.5, 1]))
 ax = axes[0]
 names = list(conditions)
-colors = ["#1f77b4"] * 3 + ["#ff7f0e"] * 3 + ["#8c564b"] * 2
+family_color = {"ε-greedy": "#1f77b4", "count": "#ff7f0e", "UCB1": "#8c564b"}
+colors = [family_color[name.split()[0]] for name in names]
 for k, name in enumerate(names):
     ax.bar(k, np.median(max_v[name]), color=colors[k], alpha=0.8)
     ax.plot(np.full(len(SEEDS), k) + np.linspace(-0.25, 0.25, len(SEEDS)), max_v[name], "k.", ms=4)
