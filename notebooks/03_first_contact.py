@@ -178,7 +178,7 @@ assert same_run  # the loop on the page, with the solution of 3.1, is the librar
 # mean velocity of about 0.23 and a peak (best trailing 1000-step mean) of about 0.38. We run the
 # recipe on 10 seeds.
 #
-# **Exercise 3.3: before you run it.** How much of the run is exploration? At step t the agent draws
+# **Exercise 3.2: before you run it.** How much of the run is exploration? At step t the agent draws
 # its move at random with probability ε_t (the schedule above: from 1 to 0.05 over the first 60 % of the
 # budget, then 0.05). Write `random_moves(budget)`: the *expected number* of steps at which it moves at
 # random, in a run of `budget` steps. Derive it on paper first; then ask yourself what a budget of 30,000
@@ -193,11 +193,11 @@ def random_moves(budget):
     # END SOLUTION
 
 # %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("3.3", random_moves)
-# exercises.hint("3.3")  # uncomment for a hint
+exercises.check("3.2", random_moves)
+# exercises.hint("3.2")  # uncomment for a hint
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("3.3").passed  # the instructor edition's solution passes its check
+assert exercises.last("3.2").passed  # the instructor edition's solution passes its check
 
 # %% slideshow={"slide_type": "subslide"}
 RECIPE = dict(alpha=0.5, gamma=0.95)  # ε: 1 → 0.05 over 60 % of the budget, the default
@@ -342,7 +342,7 @@ recap([
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercises
 #
-# **Exercise 3.2: ε-greedy, as a distribution.** Return the probability of each action under ε-greedy
+# **Exercise 3.3: ε-greedy, as a distribution.** Return the probability of each action under ε-greedy
 # for Q-values `q`: every action gets ε/n, and the greedy share 1 − ε is split equally among the
 # actions tied for the maximum, because the course's agents break ties at random. (The ε/τ explorer
 # above draws exactly this.)
@@ -357,11 +357,11 @@ def epsilon_greedy_probabilities(q, epsilon):
     # END SOLUTION
 
 # %% slideshow={"slide_type": "subslide"} tags=["check"]
-exercises.check("3.2", epsilon_greedy_probabilities)
-# exercises.hint("3.2")  # uncomment for a hint
+exercises.check("3.3", epsilon_greedy_probabilities)
+# exercises.hint("3.3")  # uncomment for a hint
 
 # %% slideshow={"slide_type": "skip"} tags=["remove-input", "instructor"]
-assert exercises.last("3.2").passed  # the instructor edition's solution passes its check
+assert exercises.last("3.3").passed  # the instructor edition's solution passes its check
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Claim check

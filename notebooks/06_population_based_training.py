@@ -47,7 +47,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, hpo, metrics, planning, plotting, seeds, stats
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.hpo.pbt import BOUNDS
 
@@ -347,12 +347,22 @@ def iqr_of(v):
 
 
 others = [v for v in variants if v != "multi"]
+# the ratio of two medians of 10 runs is wide: 30 more runs of each variant, computed in the build (evidence/act06.py)
+from crawlerlib.course.evidence import act06 as act06_evidence  # noqa: E402
+
+assert act06_evidence.SETTINGS == SETTINGS
+more_pbt = evidence.load("pbt_more_runs")
+best40 = {v: np.concatenate([best[v], more_pbt[v]]) for v in ("baseline", "pure")}
+ratio40 = np.median(best40["pure"]) / np.median(best40["baseline"])
 check.add("C6.1", "Pure beats Baseline ≈5×", "≈5×",
-          claims.near("ratio of medians Pure / Baseline (best max_v per run)",
-                      stats.bootstrap_groups([best["pure"], best["baseline"]], lambda a, b: np.median(a) / np.median(b)),
+          claims.near(f"ratio of medians Pure / Baseline (best max_v per run, {len(best40['pure'])} runs each)",
+                      stats.bootstrap_groups([best40["pure"], best40["baseline"]], lambda a, b: np.median(a) / np.median(b)),
                       5, rel=0.4),
-          setup=SETUP, quote="PBT-Pure beats Baseline PBT by about 5×.",
-          settle="more PBT runs per variant (the ratio's interval is wide with 10 runs)")
+          setup=SETUP.replace("10 independent PBT runs per variant", "10 PBT runs per variant on the page, 30 more of "
+                              "Baseline and Pure in the build"),
+          measured=f"ratio {ratio40:.2f} over {len(best40['pure'])} runs each (the page's 10: {ratio:.2f})",
+          quote="PBT-Pure beats Baseline PBT by about 5×.",
+          settle="more PBT runs per variant")
 spread_multi = stats.bootstrap_groups([final["multi"]] + [final[v] for v in others],
                                       lambda m, *rest: iqr_of(m) - min(iqr_of(r) for r in rest))
 check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed",

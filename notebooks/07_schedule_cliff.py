@@ -211,24 +211,39 @@ check = ClaimCheck(act=7, title="The schedule cliff")
 SETUP = "α = 0.5, γ = 0.95, budget 50,000, 50 decays × 5 seeds (α, γ and the budget are the course's choices)"
 
 
+# five seeds a decay decide "half the seeds move" by one seed: the claim reads the cliff on 30 seeds a decay, the
+# page's 5 and 25 more computed in the build (evidence/act07.py)
+from crawlerlib.course.evidence import act07 as act07_evidence  # noqa: E402
+
+more_cliff = evidence.load("cliff_more_seeds")
+assert more_cliff["decays"] == decays.tolist() and act07_evidence.RECIPE == RECIPE and act07_evidence.BUDGET == BUDGET
+mean_v30 = np.hstack([mean_v, np.array(more_cliff["mean_v"])])
+
+
 def cliff_of(columns):
-    moving = (mean_v[:, columns] > 0.02).mean(axis=1) >= 0.5
+    moving = (mean_v30[:, columns] > 0.02).mean(axis=1) >= 0.5
     return decays[np.argmax(moving)] if moving.any() else decays[-1]
 
 
+cliff30 = cliff_of(np.arange(mean_v30.shape[1]))
+below30 = mean_v30[decays < cliff30]
+above30 = mean_v30[(decays >= cliff30) & (decays <= 1.5 * cliff30)]
 rng = np.random.default_rng(0)
-cliff_boot = [cliff_of(rng.integers(0, mean_v.shape[1], mean_v.shape[1])) for _ in range(500)]
+cliff_boot = [cliff_of(rng.integers(0, mean_v30.shape[1], mean_v30.shape[1])) for _ in range(500)]
 check.add("C7.1", "stuck below ≈22k (mean v ≈0.002), crawling above (≈0.08): a cliff", "22,000; 0.002 / 0.08",
-          [claims.near("cliff", (cliff, *np.quantile(cliff_boot, [0.05, 0.95])), 22_000, rel=0.2),
-           claims.at_most("mean v below the cliff", stats.bootstrap_interval(below.ravel(), np.mean), 0.02,
+          [claims.near("cliff", (cliff30, *np.quantile(cliff_boot, [0.05, 0.95])), 22_000, rel=0.2),
+           claims.at_most("mean v below the cliff", stats.bootstrap_interval(below30.ravel(), np.mean), 0.02,
                           "≤ 0.02 (stuck: not moving, by this act's own threshold of motion, a quarter of crawling's 0.08)"),
-           claims.near("mean v above (up to 1.5× the cliff)", stats.bootstrap_interval(above.ravel(), np.mean), 0.08,
+           claims.near("mean v above (up to 1.5× the cliff)", stats.bootstrap_interval(above30.ravel(), np.mean), 0.08,
                        rel=0.5)],
-          setup=SETUP + "; cliff: the first decay where half the seeds move (mean v > 0.02); 90 % bootstrap over seeds",
-          measured=f"cliff at {cliff:,}; mean v {np.mean(below):.4f} below, {np.mean(above):.3f} above",
+          setup=SETUP.replace("50 decays × 5 seeds", f"50 decays × {mean_v30.shape[1]} seeds (the page's 5 and "
+                              f"{mean_v30.shape[1] - mean_v.shape[1]} more in the build)")
+                + "; cliff: the first decay where half the seeds move (mean v > 0.02); 90 % bootstrap over seeds",
+          measured=f"cliff at {cliff30:,} (the page's 5 seeds: {cliff:,}); mean v {np.mean(below30):.4f} below, "
+                   f"{np.mean(above30):.3f} above",
           quote="Below decay = 22,000 the robot is **completely stuck** — mean velocity ≈ 0.002 … Above decay = 22,000 it "
                 "*crawls* — mean velocity ≈ 0.08. The transition is a sharp **cliff**, not a smooth curve.",
-          settle="more seeds per decay near the cliff")
+          settle="more seeds per decay near the cliff than 30")
 # one run of the loop is one draw: the build runs it eight more times, each on its own stream and training seeds
 loops = evidence.load("band_loops")
 centres = np.array([final] + loops["centres"])
@@ -249,11 +264,11 @@ t_crawl = metrics.steps_or_never(metrics.steps_to_fraction(directed.rewards, v_s
 check.add("C7.3", "the cliff is a property of random walks: directed exploration needs no 22k steps", "directed ≪ cliff",
           claims.at_most("R-MAX's steps to crawl (trailing mean v ≥ 0.08) / the cliff",
                          stats.ratio_of(stats.bootstrap_interval(t_crawl, np.median),
-                                        (cliff, *np.quantile(cliff_boot, [0.05, 0.95]))), 0.5,
+                                        (cliff30, *np.quantile(cliff_boot, [0.05, 0.95]))), 0.5,
                          "≤ 0.5 (directed exploration crawls in well under the cliff's steps)"),
           setup=SETUP + "; R-MAX (act 13: R_max = 1, m = 1, 20 sweeps, γ = 0.99), 10 seeds of 10,000 steps; a seed that "
                         "never crawls counts as 10,001; the ratio's interval the widest the two intervals allow",
-          measured=f"R-MAX crawls after a median {np.median(t_crawl):,.0f} steps; the cliff at {cliff:,}",
+          measured=f"R-MAX crawls after a median {np.median(t_crawl):,.0f} steps; the cliff at {cliff30:,} ({mean_v30.shape[1]} seeds a decay)",
           quote="The cliff is at 22 k random walks. That's not a property of *the task* — that's a property of *random "
                 "walks on this task*. A directed exploration strategy that knew where to look wouldn't need 22 k steps "
                 "of coin-flipping to stumble onto the cycle.",

@@ -131,9 +131,9 @@ display(Markdown(
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **Exercise 8.3: where does a power law outgrow its budget?** With b < 1, a law decay\*(B) = a·B^b grows
-# more slowly than the budget B, so at small budgets it asks for more than the budget holds. Write
-# `budget_where_decay_fills_it(a, b)`: the budget at which the law's decay equals the budget. Work it
-# out by hand first, and say which side of that budget the law asks for a decay longer than the run.
+# more slowly than the budget B itself. Write `budget_where_decay_fills_it(a, b)`: the budget at which the
+# law's decay equals the budget. Work it out by hand first, and say on which side of that budget the law
+# asks for a decay longer than the run.
 
 # %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
 def budget_where_decay_fills_it(a, b):
@@ -164,6 +164,9 @@ if exercises.ready("8.3", budget_where_decay_fills_it) and power.b < 1:
 elif not exercises.ready("8.3", budget_where_decay_fills_it):
     display(Markdown("*Finish exercise 8.3 above: the budget it gives is then computed for the study's law and for "
                      "this act's fit, and set beside the measured decay\\*/B.*"))
+else:
+    display(Markdown(f"This act's fit has an exponent of {power.b:.2f}, not below 1: its decay\\* grows at least as fast "
+                     "as the budget, and never fills it from below."))
 
 # %% slideshow={"slide_type": "subslide"}
 fig, ax = plt.subplots(figsize=(8, 5))

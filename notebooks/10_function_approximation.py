@@ -120,10 +120,10 @@ assert exercises.last("10.2").passed  # the instructor edition's solution passes
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **Exercise 10.3: how often is a transition replayed?** The buffer is a ring of `capacity` transitions:
 # each new one overwrites the oldest. Every `train_every` steps a minibatch of `batch` transitions is drawn
-# uniformly from the buffer. Write `replays_per_transition(batch, train_every, capacity)`: the expected
-# number of minibatches a transition appears in while it is stored, once the buffer is full. Predict
-# first: does a bigger buffer replay each transition more often, or less? The cell after the check
-# simulates the buffer and counts.
+# uniformly from the buffer, with replacement. Write `replays_per_transition(batch, train_every, capacity)`:
+# the expected number of times a transition is drawn while it is stored, once the buffer is full (drawn
+# twice in one minibatch counts twice). Predict first: does a bigger buffer replay each transition more
+# often, or less? Once your function passes, the cell after the check simulates the buffer and counts.
 
 # %% slideshow={"slide_type": "skip"} tags=["exercise", "hide-input"]
 def replays_per_transition(batch, train_every, capacity):
@@ -155,13 +155,13 @@ def count_replays(capacity, batch=32, train_every=4, stays=4, rng_seed=10):
     return counts[capacity:steps - capacity]
 
 
-replay_counts = {c: count_replays(c) for c in (1_000, 10_000)}
-prediction = ({c: replays_per_transition(32, 4, c) for c in replay_counts}
-              if exercises.ready("10.3", replays_per_transition) else None)
-display(Markdown("Simulated ring buffers, minibatches of 32 every 4 steps: " + "; ".join(
-    f"capacity {c:,}: a transition is drawn **{n.mean():.2f}** times on average ({np.mean(n == 0):.2%} never)"
-    + (f", your prediction {prediction[c]:g}" if prediction else "") for c, n in replay_counts.items())
-    + ("." if prediction else ". *(Finish exercise 10.3 to set your prediction beside them.)*")))
+if exercises.ready("10.3", replays_per_transition):  # the counts would give the prediction away before it is made
+    replay_counts = {c: count_replays(c) for c in (1_000, 10_000)}
+    display(Markdown("Simulated ring buffers, minibatches of 32 every 4 steps: " + "; ".join(
+        f"capacity {c:,}: a transition is drawn **{n.mean():.2f}** times on average ({np.mean(n == 0):.2%} never), "
+        f"your prediction {replays_per_transition(32, 4, c):g}" for c, n in replay_counts.items()) + "."))
+else:
+    display(Markdown("*Finish exercise 10.3 above: a simulated buffer then counts the draws, beside your prediction.*"))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **One training step, on the page.** For a replayed minibatch of transitions (s_j, a_j, r_j, s′_j):

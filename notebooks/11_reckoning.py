@@ -351,7 +351,8 @@ display(Markdown(
     f"{np.median(train_steps_500) / pi_star_steps_500:.0f}× longer. Their final greedy "
     f"policies, with exploration switched off, crawl at a median long-run **{np.median(greedy_v_99):.3f}** per step "
     f"(greedy_v, exact; range {greedy_v_99.min():.3f}–{greedy_v_99.max():.3f}), so once under way they need about "
-    f"{500 / np.median(greedy_v_99):,.0f} steps per 500 units against π\\*'s {500 / v_star:.0f}."
+    f"{500 / np.median(greedy_v_99):,.0f} steps per 500 units, against {500 / v_star:.1f} at the pace of π\\*'s gait "
+    f"(v\\*; from the start state, with the steps into the gait, π\\* takes the {pi_star_steps_500} above)."
 ))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}

@@ -299,17 +299,24 @@ for r, result in sweep.items():
         plan = planning.value_iteration(model, gamma=0.99, tol=1e-8).policy
         cycle = planning.limit_cycle(model, plan, start=int(result.model["states"][k][-1]))
         velocities.append(cycle.mean_reward if cycle.states.max() < mdp.n_states else float("nan"))
-    converged[r], residual[r] = np.nanmedian(velocities), np.median(residuals)
+    converged[r] = np.nanmedian(velocities) if np.isfinite(velocities).any() else float("nan")  # NaN: no run's plan has a gait
+    residual[r] = np.median(residuals)
     rows.append(f"| {r:g} | {residual[r]:.3g} | {converged[r]:.3f} |")
 display(Markdown("\n".join(rows)))
 
 # %% slideshow={"slide_type": "subslide"}
+# a converged plan that heads for a still-unknown pair has no gait on the model (NaN): those R_max are named apart
+solved = [r for r in (1.5, 2.1, 4.0) if np.isfinite(converged[r])]
+unsolved = [r for r in (1.5, 2.1, 4.0) if not np.isfinite(converged[r])]
 display(Markdown(
     f"With R_max ≥ 1.5 the values R-MAX acted on are far from consistent with its own model: median Bellman residuals of "
     f"{min(residual[r] for r in (1.5, 2.1, 4.0)):.1f}–{max(residual[r] for r in (1.5, 2.1, 4.0)):.1f}, against "
     f"{residual[1.0]:.2f} at R_max = 1 and one-step rewards of at most {mdp.R.max():.2f}. "
-    f"Solved to convergence, the same learned model yields a gait at {converged[4.0]:.3f} (R_max = 4) against v\\* = {v_star:.3f}: "
-    f"the agent had learned the world and simply had not finished thinking about it. R_max = 1 works with K = 20 because "
+    "Solved to convergence, the same learned model yields a gait at "
+    + ", ".join(f"{converged[r]:.3f} (R_max = {r:g})" for r in solved) + f" against v\\* = {v_star:.3f}"
+    + (f"; at R_max = {', '.join(f'{r:g}' for r in unsolved)} the converged optimistic plan of every run heads for a "
+       "pair still unknown, so it has no gait on the model" if unsolved else "")
+    + ": the agent had learned the world and simply had not finished thinking about it. R_max = 1 works with K = 20 because "
     f"V_max = {1.0 / (1 - 0.99):.0f} is already close to what the optimal gait is worth, {v_star / (1 - 0.99):.1f}. So R-MAX does have exploration hyperparameters: "
     f"R_max, and the planning effort K that must match it."
 ))
@@ -384,19 +391,21 @@ DYNA_QUOTE = {"C14.1": "Dyna-Q n = 50 | 30 k | 0.865 | 97 % | 23 460",
               "C14.2": "Dyna-Q+ n = 50, κ = 1e-3 | 30 k | 0.868 | 97 % | 23 323"}
 from crawlerlib.course.evidence import act14 as act14_evidence  # noqa: E402
 
-more_dyna = evidence.load("dyna_more_seeds")  # 50 more seeds of each Dyna agent, computed in the build (evidence/act14.py)
+more_dyna = evidence.load("dyna_more_seeds")  # more seeds of each Dyna agent, computed in the build (evidence/act14.py)
 for key, method in zip(act14_evidence.DYNA_SETTINGS, experiments.FULL_ARC[3:5]):  # the build ran this line-up's agents
     assert act14_evidence.DYNA_SETTINGS[key] == method.kwargs and act14_evidence.BUDGET == method.budget
     more_dyna[method.label] = more_dyna[key]
 dyna_v = {s.label: np.concatenate([s.max_v, more_dyna[s.label]["max_v"]]) for s in (dyna, dyna_plus)}
 dyna_t85 = {s.label: metrics.steps_or_never(list(s.t85) + more_dyna[s.label]["t85"], s.budget) for s in (dyna, dyna_plus)}
+n_dyna = len(dyna_v[dyna.label])
+DYNA_SEEDS = f"{n_dyna} seeds (the line-up's {len(dyna.max_v)} and {n_dyna - len(dyna.max_v)} from the build)"
 for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C14.2", dyna_plus, 0.868, 23_323)]:
     check.add(claim_id, f"{s.label}: max_v {reported_v}, t85 {reported_t:,}", f"{reported_v} / {reported_t:,}",
               [claims.near(f"max_v ({len(dyna_v[s.label])} seeds)", dyna_v[s.label], reported_v, rel=0.05),
                claims.near("t85", dyna_t85[s.label], reported_t, rel=0.25)],
-              setup=SETUP.replace("10 seeds", "60 seeds (the line-up's 10 and 50 from the build)"),
-              measured=f"{np.median(dyna_v[s.label]):.3f} / {int(np.median(dyna_t85[s.label])):,} (medians of 60)",
-              note=f"bimodal: {np.mean(dyna_v[s.label] > 0.8 * v_star):.0%} of 60 seeds reach 80 % of v*",
+              setup=SETUP.replace("10 seeds", DYNA_SEEDS),
+              measured=f"{np.median(dyna_v[s.label]):.3f} / {int(np.median(dyna_t85[s.label])):,} (medians of {n_dyna})",
+              note=f"bimodal: {np.mean(dyna_v[s.label] > 0.8 * v_star):.0%} of {n_dyna} seeds reach 80 % of v*",
               quote=DYNA_QUOTE[claim_id].replace(" | ", ", ") + " (the study's table: budget, max_v, % of DP optimum, t85)",
               settle="the agent is bimodal (a share of seeds crawls near 0.86, the rest stall near 0.4), so its median lies "
                      "in whichever mode holds the majority of seeds: deciding it needs the crawling share's interval clear "
@@ -411,7 +420,7 @@ check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7
                           FAIL_RATE, f"≤ {FAIL_RATE:.2f} (3 of 3 seeds the likely outcome)"),
            claims.near(f"t85 ({len(rmax_t85_all)} seeds)", metrics.steps_or_never(rmax_t85_all, rmax.budget), 7_595, rel=0.25)],
           setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13); "
-                        "60 seeds (the line-up's 10 and 50 more)",
+                        f"{len(rmax_all)} seeds (the line-up's {len(rmax.max_v)} and {len(rmax_more)} more)",
           measured=f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax_all > 0.995 * 0.901)}/{len(rmax_all)} seeds ≥ 0.897 / "
                    f"t85 median {int(np.median(metrics.steps_or_never(rmax_t85_all, rmax.budget))):,} over {len(rmax_t85_all)} seeds",
           note="0.901 is the 1000-step window's excess over v* = 0.8935 (act 11), not more than optimal",
@@ -448,7 +457,7 @@ gap_closed = stats.bootstrap_groups([dyna_v[dyna.label], eps.max_v],
                                     lambda d, e: (np.median(d) - np.median(e)) / (v_star - np.median(e)))
 check.add("C14.6", "Dyna-Q closes 84 % of the gap between ε-greedy and the optimum", "84 %",
           claims.near("(Dyna-Q − ε-greedy) / (v* − ε-greedy), medians", gap_closed, 0.84, tol=0.1),
-          setup=SETUP + "; Dyna-Q on 60 seeds (30k steps), ε-greedy on 10 (100k); the study's 84 % read as ±10 points",
+          setup=SETUP + f"; Dyna-Q on {DYNA_SEEDS} (30k steps), ε-greedy on 10 (100k); the study's 84 % read as ±10 points",
           measured=f"{gap_closed[0]:.0%} [{gap_closed[1]:.0%}, {gap_closed[2]:.0%}]",
           quote="**One: Dyna-Q alone — bare model + planning, no exploration trick — closes 84 % of the gap.**",
           settle="Dyna-Q's median sits in whichever of its two modes holds most seeds (C14.1): the gap it closes is 80–95 % "
@@ -457,7 +466,7 @@ plus_gain = stats.bootstrap_groups([dyna_v[dyna_plus.label], dyna_v[dyna.label]]
                                    lambda p, d: 100 * (np.median(p) - np.median(d)) / v_star)
 check.add("C14.7", "the staleness bonus of Dyna-Q+ adds half a percentage point", "+0.5 points",
           claims.near("Dyna-Q+ − Dyna-Q, median % of v*", plus_gain, 0.5, tol=1.0),
-          setup=SETUP + "; both on 60 seeds (30k steps, n = 50; κ = 1e-3); half a point read as −0.5 … +1.5 points",
+          setup=SETUP + f"; both on {DYNA_SEEDS} (30k steps, n = 50; κ = 1e-3); half a point read as −0.5 … +1.5 points",
           measured=f"{plus_gain[0]:+.1f} points [{plus_gain[1]:+.1f}, {plus_gain[2]:+.1f}]",
           quote="The staleness bonus in Dyna-Q+ adds another half a percentage point.",
           settle="both agents are bimodal (C14.1, C14.2): the difference of their medians swings by tens of points with the "
@@ -489,7 +498,8 @@ assert np.median(kappa_sweep[1e-2]) < np.median(kappa_sweep[0.0])               
 assert ps.t85_median is not None and (dyna.t85_median is None or ps.t85_median < dyna.t85_median)  # priorities beat random replay
 r_low, r_high = (np.median(metrics.max_velocity(sweep[r].rewards)) for r in (0.25, 4.0))
 assert r_low < 0.9 * v_star                                                          # too little optimism settles early
-assert r_high < 0.5 * v_star and converged[4.0] > 0.99 * v_star                      # too much: right model, unfinished plan
+assert r_high < 0.5 * v_star and solved and min(converged[r] for r in solved) > 0.99 * v_star  # too much: right model,
+#                                                                                    unfinished plan
 assert residual[4.0] > 10 * residual[1.0]
 
 # %% [markdown] slideshow={"slide_type": "slide"}

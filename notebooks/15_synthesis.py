@@ -191,12 +191,13 @@ check.add("C15.3c", "(the course's) one model-free knob, the exploration schedul
           setup="act 14's line-up: ε-greedy with ε decaying over 60 % of a 1M-step run, 10 seeds",
           measured=f"{np.median(long_eps.percent):.0f} % of v*, t85 {long_eps.t85_median:,}", course_reading=True)
 plus = by_label[experiments.FULL_ARC[4].label]
-plus_v = np.concatenate([plus.max_v, evidence.load("dyna_more_seeds")["dyna_q_plus"]["max_v"]])  # act 14's 50 more seeds
+plus_v = np.concatenate([plus.max_v, evidence.load("dyna_more_seeds")["dyna_q_plus"]["max_v"]])  # and act 14's more seeds
 FAIL_RATE = 1 - 0.5 ** (1 / 3)  # 3 of 3 seeds succeeding is the likely outcome (chance ≥ 1/2) only below this failure rate
 check.add("C15.4", "all three Dyna-Q+ seeds reach 0.87", "3 of 3 seeds",
           claims.at_most(f"share of {len(plus_v)} Dyna-Q+ seeds whose max_v < 0.865", stats.proportion(plus_v < 0.865),
                          FAIL_RATE, f"≤ {FAIL_RATE:.2f} (3 of 3 seeds the likely outcome)"),
-          setup="Dyna-Q+ n = 50, κ = 1e-3, 30k steps; the line-up's 10 seeds and act 14's 50 more (from the build); "
+          setup=f"Dyna-Q+ n = 50, κ = 1e-3, 30k steps; the line-up's {len(plus.max_v)} seeds and act 14's "
+                f"{len(plus_v) - len(plus.max_v)} more (from the build); "
                 "'reach 0.87' read as a max_v that rounds to 0.87 (≥ 0.865); R-MAX's sentence before it is C14.3",
           measured=f"{np.sum(plus_v >= 0.865)} of {len(plus_v)} seeds reach 0.865",
           quote="All three Dyna-Q+ seeds reach 0.87.")

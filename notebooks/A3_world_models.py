@@ -56,7 +56,7 @@ from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, agents, metrics, physics, planning, plotting, seeds, stats
 from crawlerlib.agents import world_model as wm
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
@@ -436,12 +436,20 @@ check.add("A3.2", "early in training the agent exploits an immature world model 
           measured=f"gap {np.median(first_gap):.2f} → {np.median(last_gap):.2f} of v*",
           quote="a spiky imagined reward values during early stage of training, that gradually converges after 100K "
                 "environment steps, suggesting that the PPO agent might be exploiting an immature world model")
-rmax_t85, plan_t85 = t85["R-MAX (exact table)"], t85[LABELS["plan"]]
+# a difference of two medians of 5 seeds is wide: 15 more seeds of each agent, computed in the build (evidence/a3.py)
+from crawlerlib.course.evidence import a3 as a3_evidence  # noqa: E402
+
+assert a3_evidence.BUDGET == BUDGET and a3_evidence.PLAN == dict(use="plan", round_steps=3000, fit_steps=200, trust_seen=True)
+more_a3 = evidence.load("a3_more_seeds")
+rmax_t85 = np.concatenate([t85["R-MAX (exact table)"], more_a3["rmax"]])
+plan_t85 = np.concatenate([t85[LABELS["plan"]], more_a3["plan"]])
 check.add("A3.3", "on the crawler an exact tabular model beats the learned one: R-MAX reaches 85 % of v* sooner",
           "— (not in the sources)",
-          claims.at_most("t85, R-MAX − learned model as a simulator (steps; 'never' counts as past the budget)",
+          claims.at_most(f"t85, R-MAX − learned model as a simulator (steps; 'never' counts as past the budget; "
+                         f"{len(rmax_t85)} seeds each)",
                          stats.bootstrap_groups([rmax_t85, plan_t85], diff_median), 0.0, "≤ 0"),
-          setup=LOOP_SETUP + "; R-MAX m = 1, R_max = 1 (tuned, act 14)",
+          setup=LOOP_SETUP.replace("5 seeds", f"{len(rmax_t85)} seeds for this row (the page's 5 and 15 more in the build)")
+                + "; R-MAX m = 1, R_max = 1 (tuned, act 14)",
           measured=f"R-MAX {np.median(rmax_t85):,.0f}, learned model "
                    + (f"{np.median(plan_t85):,.0f}" if np.median(plan_t85) <= BUDGET else "never"),
           course_reading=True)

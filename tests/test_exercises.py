@@ -265,8 +265,28 @@ def _best_walk(T, R):
     return float(D[np.isfinite(D)].max() / n)
 
 
-def _karp_variant(T, R, skip_zero=False, steps_short=0):
-    """A student's Karp with an off-by-one: k from 1, or walks of n − 1 steps in place of n."""
+def _arithmetic_bisection(low, high, ratio):
+    probes = 0
+    while high / low > ratio:
+        low, probes = (low + high) / 2, probes + 1
+    return probes
+
+
+def _karp_without_minus_infinity(T, R):
+    """Karp in NumPy with no care for −∞ entries (a state no walk of k steps reaches)."""
+    n = T.shape[0]
+    D = np.full((n + 1, n), -np.inf)
+    D[0] = 0.0
+    for k in range(1, n + 1):
+        for u in range(n):
+            for a in range(T.shape[1]):
+                D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
+    with np.errstate(invalid="ignore"):
+        return float(np.max(np.min((D[n][None, :] - D[:n]) / (n - np.arange(n))[:, None], axis=0)))
+
+
+def _karp_variant(T, R, skip_zero=False, steps_short=0, stop_early=False):
+    """A student's Karp with an off-by-one: k from 1, walks of n − 1 steps in place of n, or k only to n − 2."""
     n = T.shape[0]
     last = n - steps_short
     D = [np.zeros(n)]
@@ -276,7 +296,8 @@ def _karp_variant(T, R, skip_zero=False, steps_short=0):
             for a in range(T.shape[1]):
                 new[T[u, a]] = max(new[T[u, a]], D[-1][u] + R[u, a])
         D.append(new)
-    candidates = [min((D[last][v] - D[k][v]) / (last - k) for k in range(int(skip_zero), last) if np.isfinite(D[k][v]))
+    candidates = [min([(D[last][v] - D[k][v]) / (last - k) for k in range(int(skip_zero), last - int(stop_early))
+                       if np.isfinite(D[k][v])] or [np.inf])
                   for v in range(n) if np.isfinite(D[last][v])]
     return float(max(candidates))
 
@@ -319,7 +340,7 @@ MISTAKES = {
     "3.1": [(_no_gamma, "γ is missing"), (_whole_row, "the other actions of state s changed too"),
             (_zero_table, "every other entry of the table is 0"), (_only_the_value, "only the new value of Q(s, a)"),
             (_in_place_without_return, "returned None: end it with `return Q`")],
-    "3.2": [(_lowest_index, "tied actions must share it"),
+    "3.3": [(_lowest_index, "tied actions must share it"),
             (lambda q, e: int(np.argmax(q)), "you returned one action"),
             (lambda q, e: (1 - e) / q.size + e * (q == q.max()) / (q == q.max()).sum(), "ε and 1 − ε are swapped")],
     "4.1": [(lambda d, s: d[int(np.argmax(np.asarray(s).max(axis=1)))], "single best run"),
@@ -334,13 +355,16 @@ MISTAKES = {
     "6.3": [(lambda a, b: math.floor(math.log((1 - b) / (1 - a)) / math.log(0.8)), "rounded down"),
             (lambda a, b: math.ceil(math.log((1 - b) / (1 - a)) / math.log(0.8)), "not a negative count"),
             (lambda a, b: int(b > a), "perturbs γ itself"),
+            (lambda a, b: max(0, math.ceil(math.log((1 - a) / (1 - b)) / math.log(0.8))), "swapped"),
+            (lambda a, b: math.ceil(math.log((1 - b) / (1 - a)) / math.log(1.25)), "a negative count"),
             (lambda a, b: math.log((1 - b) / (1 - a)) / math.log(0.8), "(an int)")],
     "7.1": [(_cliff_index, "index of the decay"), (_cliff_strict, "(≥, not >)")],
     "7.2": [(lambda lo, hi, r: max(0, math.floor(math.log2(math.log(hi / lo) / math.log(r)))), "rounded down"),
             (lambda lo, hi, r: math.ceil(math.log2(math.log(hi / lo) / math.log(r))), "not a negative count"),
-            (lambda lo, hi, r: math.ceil(math.log(hi / lo) / math.log(r)), "grid points a sweep needs")],
+            (lambda lo, hi, r: max(0, math.ceil(math.log(hi / lo) / math.log(r))), "grid points a sweep needs"),
+            (_arithmetic_bisection, "arithmetic midpoint")],
     "8.3": [(lambda a, b: a ** (1 / b), "solves B^b = a"), (lambda a, b: a ** (1 / (b - 1)), "sign is flipped"),
-            (lambda a, b: math.log(a) / (1 - b), "returned log B")],
+            (lambda a, b: math.log(a) / (1 - b), "returned log B"), (lambda a, b: a / (1 - b), "divides where")],
     "8.1": [(_linear_fit, "swapped"), (lambda B, y: tuple(np.polyfit(B, y, 1)), "log-log space")],
     "8.2": [(lambda B, t_inf, k: t_inf * k / (B + k), "swapped"), (lambda B, t_inf, k: B / (B + k), "T∞ is missing")],
     "9.1": [(_one_lap, "you summed one lap"), (lambda r, g: float(np.mean(r)) / (1 - g), "mean reward / (1 − γ)"),
@@ -353,13 +377,17 @@ MISTAKES = {
     "10.2": [(lambda d: np.asarray(d, dtype=float), "squared error"), (np.sign, "gradient of |δ| everywhere"),
              (lambda d: np.where(np.abs(d) <= 1, 0.5 * d ** 2, np.abs(d) - 0.5), "the loss itself")],
     "10.3": [(lambda b, t, c: b * c / t, "only with chance 1/capacity"), (lambda b, t, c: b * t, "not multiply"),
-             (lambda b, t, c: c / t, "how many training steps"), (lambda b, t, c: b, "batch size alone")],
+             (lambda b, t, c: c / t, "how many training steps"), (lambda b, t, c: b, "batch size alone"),
+             (lambda b, t, c: b // t, "integer division"),
+             (lambda b, t, c: c / t * (1 - (1 - 1 / c) ** b), "with replacement")],
     "11.1": [(_returns_q, "you returned Q"), (_mean_over_actions, "uniformly random policy"),  # the issue's misdiagnosis
              (lambda T, R, g, tol: R.max(axis=1), "lost its γ V(T) term"),
              (_max_over_states, "the max over the actions, axis=1")],
     "11.2": [(lambda T, R: float(R.max()), "best single reward"), (_best_walk, "best n-step walk"),
              (lambda T, R: _karp_variant(T, R, skip_zero=True), "off-by-one in k"),
-             (lambda T, R: _karp_variant(T, R, steps_short=1), "off-by-one in k")],
+             (lambda T, R: _karp_variant(T, R, steps_short=1), "off-by-one in k"),
+             (lambda T, R: _karp_variant(T, R, stop_early=True), "stopping before k = n − 1"),
+             (_karp_without_minus_infinity, "got NaN")],
     "11.3": [(lambda: 1851, "costs more sweeps"), (lambda: 2051, "not the cost of a factor 10"),
              (lambda: 2080, "two factors of 10")],  # group c (issue 28)
     "12.1": [(_ucb(lambda t, n: np.sqrt(np.log10(t) / n)), "natural log"),
@@ -392,7 +420,7 @@ MISTAKES = {
     "16.1": [(_full_window_of_gait, "85 % of it is enough")],
     "1.2": [(lambda: 90.0, "more steps did not help"), (lambda: 0.47, "a fraction")],  # group a (issue 28): act 1
     "2.3": [(lambda: 0.66, "share of *states*"), (lambda: 0.3, "fewer moves pay")],  # group a: act 2
-    "3.3": [(lambda b: 0.6 * b * 0.525, "last 40 %"), (lambda b: b * 0.525, "reaches its floor at 60 %"),
+    "3.2": [(lambda b: 0.6 * b * 0.525, "last 40 %"), (lambda b: b * 0.525, "reaches its floor at 60 %"),
             (lambda b: 0.3 * b, "you let ε fall to 0")],  # group a: act 3
     "4.2": [(lambda: 1.25, "proportional law"), (lambda: 65_000.0, "a decay in steps")],  # group a: act 4
     "5.2": [(lambda p: 0.5 <= p <= 1, "p > 1/2"), (lambda p: 0.5 < p < 1, "p ≤ 1, not p < 1")],  # group a: act 5

@@ -29,7 +29,7 @@ def _random_moves_exactly(budget):
 
 @pytest.mark.parametrize("answer", [_random_moves_by_hand, _random_moves_exactly])
 def test_random_moves_derived_or_summed_passes(answer):
-    result = exercises.check("3.3", answer)
+    result = exercises.check("3.2", answer)
     assert result.passed, result.message
 
 
@@ -42,7 +42,7 @@ def test_random_moves_derived_or_summed_passes(answer):
     (lambda budget: 2 * _random_moves_by_hand(budget), "expected about"),
 ])
 def test_random_moves_mistakes_are_named(answer, diagnosis):
-    result = exercises.check("3.3", answer)
+    result = exercises.check("3.2", answer)
     assert not result.passed and diagnosis in result.message, result.message
 
 

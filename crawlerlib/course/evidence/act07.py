@@ -1,8 +1,9 @@
-"""Act 7's evidence: repeated runs of the evolutionary band loop (claims C7.2 and C7.4 rest on more than one run)."""
+"""Act 7's evidence: repeated runs of the evolutionary band loop (claims C7.2 and C7.4 rest on more than one run), and
+more seeds at every decay of the gradient sweep (claim C7.1's cliff is decided by half the seeds of one decay)."""
 
 from __future__ import annotations
 
-from ... import hpo, seed, seeds
+from ... import elementary, hpo, seed, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 
@@ -29,3 +30,22 @@ def _band_loops() -> dict:
     runs = [_loop(k) for k in range(LOOPS)]
     return {"centres": [float(r.centre[-1]) for r in runs],
             "bands": [[float(r.bands[-1][0]), float(r.bands[-1][1])] for r in runs]}
+
+
+#: seeds per decay besides the page's 5, at every decay of its gradient sweep
+MORE_SEEDS = 25
+
+
+def sweep_decays():
+    """The page's 50-point grid of ε decays (section 1)."""
+    import numpy as np
+
+    return np.unique(elementary.geomspace(2_000, 150_000, 50).astype(int))
+
+
+@declare("cliff_more_seeds", act=7, description=f"{MORE_SEEDS} more seeds at each of the gradient sweep's decays")
+def _cliff_more_seeds() -> dict:
+    decays = sweep_decays()
+    result = hpo.sweep(CrawlerMDP(), [dict(budget=BUDGET, eps_decay=int(d), **RECIPE) for d in decays],
+                       seeds=seeds(MORE_SEEDS, start=300), progress=False)
+    return {"decays": decays.tolist(), "mean_v": result.mean_v.tolist()}

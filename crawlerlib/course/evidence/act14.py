@@ -12,8 +12,10 @@ from ...metrics import max_velocity, steps_to_fraction
 from ...planning import max_mean_cycle
 from . import declare
 
-#: the extra seeds (beyond the line-up's 10), from seed 100 on the course's base
-DYNA_EXTRA = 50
+#: the extra seeds (beyond the line-up's 10), from seed 100 on the course's base: Dyna's median sits in whichever of its
+#: two modes holds most seeds, so the seeds must pin the crawling share away from one half (on 60 seeds a fourth seed
+#: base moved C14.2's median into the other mode)
+DYNA_EXTRA = 250
 #: the line-up's two Dyna agents (crawlerlib.experiments.FULL_ARC[3:5]; the notebook checks they are the same)
 DYNA_SETTINGS = {"dyna_q": {"alpha": 0.5, "gamma": 0.99, "n_planning": 50},
                  "dyna_q_plus": {"alpha": 0.5, "gamma": 0.99, "n_planning": 50, "kappa": 0.001}}

@@ -81,7 +81,7 @@ def q_update(answer):
     return True, "the update matches Q ← Q + α (r + γ max Q(s′, ·) − Q) on 20 random tables, every other entry unchanged"
 
 
-@exercise("3.2", "ε-greedy probabilities with random ties", signature="epsilon_greedy_probabilities(q, epsilon)",
+@exercise("3.3", "ε-greedy probabilities with random ties", signature="epsilon_greedy_probabilities(q, epsilon)",
           answer_in=("widgets.policies.epsilon_greedy_probabilities",),
           hint="Two ways to pick an action: at random with probability ε (every action equally likely), or greedily "
                "with probability 1 − ε. If several actions tie for the best, the greedy pick is one of them at random.")
@@ -133,7 +133,7 @@ def epsilon_greedy(answer):
     raise Wrong(f"unexpected answer: {kind(answers)}")
 
 
-# ---------------------------------------------------------------- 3.3: derive before running
+# ---------------------------------------------------------------- 3.2: derive before running
 
 def _explorations(budget: int, floor: float = 0.05, share: float = 0.6) -> float:
     """Σ ε_t over the run: ε falls linearly from 1 to ``floor`` over round(share · budget) steps, then stays."""
@@ -145,7 +145,7 @@ def _explorations(budget: int, floor: float = 0.05, share: float = 0.6) -> float
 EXPLORATION_BUDGETS = (30_000, 100_000, 1_000, 50_000)
 
 
-@exercise("3.3", "how many random moves, before running", signature="random_moves(budget)",
+@exercise("3.2", "how many random moves, before running", signature="random_moves(budget)",
           hint="At step t the agent moves at random with probability ε_t, so the expected count is the sum of ε_t over the "
                "run. Split the run where ε stops falling: what is ε's average over the first part, and what is it after?")
 def random_moves(answer):
@@ -180,4 +180,4 @@ def random_moves(answer):
         else f"expected about {truth[k]:,.0f} random moves, got {answers[k]:,.0f}")
 
 
-EXERCISES = (q_update, epsilon_greedy, random_moves)
+EXERCISES = (q_update, random_moves, epsilon_greedy)  # in the page's order

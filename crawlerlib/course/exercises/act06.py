@@ -119,8 +119,12 @@ def perturbations_needed(answer):
         "that get there; and where γ is already above the target, no step is needed: 0)": [math.floor(k) for k in exact],
         "γ is already above the target in one case: no step is needed, 0, not a negative count":
             [math.ceil(k) for k in exact],
-        "×1.25 on the horizon lowers γ; the steps that raise it multiply the horizon 1 − γ by 0.8":
+        "×1.25 on the horizon lowers γ; the steps that raise it multiply the horizon 1 − γ by 0.8 (or are "
+        "gamma_from and gamma_to swapped?)":
             [max(0, math.ceil(math.log((1 - b) / (1 - a)) / math.log(1.25))) for a, b in CLIMBS],
+        "a negative count: the steps that raise γ multiply the horizon by 0.8, not 1.25 (and where γ is already "
+        "above the target, the answer is 0)":
+            [math.ceil(math.log((1 - b) / (1 - a)) / math.log(1.25)) for a, b in CLIMBS],
         "that perturbs γ itself (γ·1.25 passes 1 in one step); PBT perturbs the horizon 1 − γ (exercise 6.2)":
             [1 if b > a else 0 for a, b in CLIMBS],
     }

@@ -63,7 +63,15 @@ def cliff(answer):
 #: (low, high, ratio): a cliff known to lie between decays low and high, to be located within a factor ratio;
 #: none on a boundary (the exact count is at least 0.1 from a whole number)
 BRACKETS = ((2_000, 150_000, 1.1), (2_000, 150_000, 1.5), (10_000, 20_000, 1.05), (1_000, 400_000, 2.0),
-            (5_000, 6_000, 1.5), (1_000, 1_000_000, 1.01))
+            (5_000, 6_000, 1.5), (1_000, 1_000_000, 1.01), (1, 16, 4.0))  # the last: one probe leaves exactly ×4
+
+
+def _arithmetic_probes(low: float, high: float, ratio: float) -> int:
+    """The count with the arithmetic midpoint, keeping the upper half (the mistake of halving the decays, not their log)."""
+    k = 0
+    while high / low > ratio:
+        low, k = (low + high) / 2, k + 1
+    return k
 
 
 def _probes(low: float, high: float, ratio: float) -> int:
@@ -79,9 +87,9 @@ def _probes(low: float, high: float, ratio: float) -> int:
 @exercise("7.2", "locating the cliff by bisection", signature="probes_needed(low, high, ratio)",
           forms=("math.ceil(math.log2(math.log(high / low) / math.log(ratio)))",
                  "np.ceil(np.log2(np.log(high / low) / np.log(ratio)))"),
-          hint="Measure the bracket in log decay: it is log(high/low) wide, and a probe at the geometric midpoint "
-               "halves that width. How many halvings bring it down to log(ratio)? And if the bracket is already that "
-               "narrow?")
+          hint="A probe at the geometric midpoint splits [low, high] into two halves with the same ratio, high to low. "
+               "What is that ratio, against the bracket's? Follow it probe by probe until it is at most `ratio`; and "
+               "what if the bracket starts that narrow?")
 def probes_needed(answer):
     answers = [whole(call(answer, low, high, ratio), "a number of probes (an int)") for low, high, ratio in BRACKETS]
     truth = [_probes(*case) for case in BRACKETS]
@@ -96,13 +104,16 @@ def probes_needed(answer):
         "a bracket already within the ratio needs no probe: 0, not a negative count":
             [math.ceil(math.log2(math.log(high / low) / math.log(ratio))) for low, high, ratio in BRACKETS],
         "that counts the grid points a sweep needs, one per factor of the ratio; a probe halves the bracket, so the "
-        "count is the base-2 logarithm of that": [math.ceil(math.log(high / low) / math.log(ratio)) for low, high, ratio in BRACKETS],
+        "count is the base-2 logarithm of that": [max(0, math.ceil(math.log(high / low) / math.log(ratio)))
+                                                  for low, high, ratio in BRACKETS],
+        "the arithmetic midpoint (low + high)/2 halves the decays, not the ratio; the geometric one, √(low·high), "
+        "splits the bracket into two halves of the same ratio": [_arithmetic_probes(*case) for case in BRACKETS],
     }
     likely = matching(answers, variants, lambda x, y: x == y)
     k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if g != t)
     where = "between {:,} and {:,}, to within ×{}".format(*BRACKETS[k])
     return False, f"{likely} ({where}: expected {truth[k]}, got {answers[k]})" if likely else (
-        f"{where}: expected {truth[k]} probes, got {answers[k]}")
+        f"{where}: expected {truth[k]} probe{'' if truth[k] == 1 else 's'}, got {answers[k]}")
 
 
 EXERCISES = (cliff, probes_needed)

@@ -55,7 +55,7 @@ def saturation(answer):
     cases = ((10_000, 42_000, 30_000), (250_000, 42_000, 30_000), (1e9, 50_000, 10_000), (5_000, 20_000, 80_000))
     answers = [real(call(answer, B, t_inf, k), "decay*, a number") for B, t_inf, k in cases]
     truth = [t_inf * B / (B + k) for B, t_inf, k in cases]
-    if all(close(g, t, 1e-6 * t) for g, t in zip(answers, truth)):
+    if all(close(g, t, max(1e-6 * t, 0.5)) for g, t in zip(answers, truth)):  # a budget rounded to whole steps is right
         return True, "decay*(B) = T∞·B/(B + K): proportional to B when B ≪ K, T∞ when B ≫ K"
     variants = {
         "B and K are swapped in the numerator: decay* = T∞·B/(B + K) grows with B towards T∞":
@@ -65,7 +65,7 @@ def saturation(answer):
         "the law saturates: divide by B + K, not by K": [t_inf * B / k for B, t_inf, k in cases],
     }
     likely = matching(answers, variants, lambda a, b: close(a, b, 1e-6 * max(1.0, abs(b))))
-    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-6 * t))
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, max(1e-6 * t, 0.5)))
     return False, likely or f"B = {cases[k][0]:,}: expected {truth[k]:,.0f}, got {answers[k]:,.0f}"
 
 
@@ -82,7 +82,7 @@ LAWS = ((645.0, 0.39), (100.0, 0.5), (2.0, 0.9), (1000.0, 0.2), (30.0, 0.7))
 def budget_where_decay_fills_it(answer):
     answers = [real(call(answer, a, b), "a budget, a number") for a, b in LAWS]
     truth = [a ** (1 / (1 - b)) for a, b in LAWS]
-    if all(close(g, t, 1e-6 * t) for g, t in zip(answers, truth)):
+    if all(close(g, t, max(1e-6 * t, 0.5)) for g, t in zip(answers, truth)):  # a budget rounded to whole steps is right
         return True, (f"right: a·B^b = B at B = a^(1/(1 − b)); the study's 645·B^0.39 fills its budget at "
                       f"B = {truth[0]:,.0f}, and below that it asks for a decay longer than the run")
     variants = {
@@ -92,9 +92,11 @@ def budget_where_decay_fills_it(answer):
             [a ** (1 / (b - 1)) for a, b in LAWS],
         "a^(1 − b) raises a to the power instead of taking its (1 − b)-th root": [a ** (1 - b) for a, b in LAWS],
         "you returned log B; return the budget itself": [np.log(a) / (1 - b) for a, b in LAWS],
+        "a/(1 − b) divides where the equation asks for a root: B^(1 − b) = a, so B = a^(1/(1 − b))":
+            [a / (1 - b) for a, b in LAWS],
     }
     likely = matching(answers, variants, lambda x, y: close(x, y, 1e-6 * abs(y)))
-    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-6 * t))
+    k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, max(1e-6 * t, 0.5)))
     where = f"a = {LAWS[k][0]}, b = {LAWS[k][1]}"
     return False, f"{likely} ({where}: expected {truth[k]:,.1f}, got {show(answers[k])})" if likely else (
         f"{where}: expected {truth[k]:,.1f}, got {show(answers[k])}")

@@ -66,7 +66,7 @@ def huber_grad(answer):
 # ---------------------------------------------------------------- 10.3: how often a transition is replayed, derived
 
 #: (batch, train_every, capacity) of a replay buffer that is full
-BUFFERS = ((32, 4, 50_000), (32, 4, 1_000), (64, 1, 10_000), (16, 8, 5_000), (128, 2, 100_000))
+BUFFERS = ((32, 4, 50_000), (32, 4, 1_000), (64, 1, 10_000), (16, 8, 5_000), (128, 2, 100_000), (32, 3, 12_000))
 
 
 @exercise("10.3", "how often a stored transition is replayed", signature="replays_per_transition(batch, train_every, capacity)",
@@ -92,6 +92,13 @@ def replays_per_transition(answer):
             [capacity / train_every for _, train_every, capacity in BUFFERS],
         "that is the batch size alone: a training step comes only every train_every steps":
             [batch for batch, _, _ in BUFFERS],
+        "integer division: 32 draws every 3 steps is 10.67 a stored transition, not 10 (use /, not //)":
+            [batch // train_every for batch, train_every, _ in BUFFERS],
+        "that counts the minibatches it appears in at least once; a minibatch draws with replacement, and the "
+        "question counts every draw (twice in one minibatch counts twice)":
+            [capacity / train_every * (1 - (1 - 1 / capacity) ** batch) for batch, train_every, capacity in BUFFERS],
+        "that is train_every/batch, upside down: more draws per step means more replays":
+            [train_every / batch for batch, train_every, _ in BUFFERS],
     }
     likely = matching(answers, variants, lambda x, y: close(x, y, 1e-9 * max(1.0, abs(y))))
     k = next(k for k, (g, t) in enumerate(zip(answers, truth)) if not close(g, t, 1e-9))

@@ -72,11 +72,15 @@ def _random_graphs():
         yield rng.integers(0, n, (n, 2)), rng.normal(size=(n, 2))
     ring = np.array([2.0, -1.0, 0.5, 1.5, -2.0, 0.8])  # action 1 follows the ring too, for 1 less
     yield np.array([[(i + 1) % 6] * 2 for i in range(6)]), np.stack([ring, ring - 1], axis=1)
+    # a graph on which a min over k that stops before k = n − 1 overestimates v*
+    yield np.array([[2, 2], [2, 0], [1, 2]]), np.array([[-0.83, 2.35], [-0.7, -0.45], [-1.07, -0.35]])
+    # state 0 has no predecessor: D_k(0) = −∞ for k ≥ 1, which the max over v and the min over k must skip
+    yield np.array([[1, 1], [1, 1]]), np.array([[0.0, 0.0], [1.0, 1.0]])
 
 
-def _karp_variant(T, R, skip_zero=False):
-    """Karp's formula with an off-by-one, the min over k without k = 0 (on the ring, the same number as walks of
-    n − 1 steps in place of n)."""
+def _karp_variant(T, R, skip_zero=False, stop_early=False):
+    """Karp's formula with an off-by-one: the min over k without k = 0 (on the ring, the same number as walks of
+    n − 1 steps in place of n), or without k = n − 1."""
     n = T.shape[0]
     last = n
     D = np.full((n + 1, n), -np.inf)
@@ -87,7 +91,7 @@ def _karp_variant(T, R, skip_zero=False):
                 D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
     best = -np.inf
     for v in range(n):
-        ks = [k for k in range(1 if skip_zero else 0, last) if np.isfinite(D[k, v])]
+        ks = [k for k in range(1 if skip_zero else 0, last - 1 if stop_early else last) if np.isfinite(D[k, v])]
         if np.isfinite(D[last, v]) and ks:
             best = max(best, min((D[last, v] - D[k, v]) / (last - k) for k in ks))
     return float(best)
@@ -117,7 +121,12 @@ def karp(answer):
         tables = Tables()
         tables.T, tables.R = T, R
         truth = planning.max_mean_cycle(tables)
-        got = real(call(answer, T.copy(), R.copy()), "v*, a number")
+        raw = call(answer, T.copy(), R.copy())
+        if isinstance(raw, (float, np.floating)) and np.isnan(raw):
+            where = "on a graph where state 0 has no predecessor" if T.shape[0] == 2 else f"on a {T.shape[0]}-state graph"
+            return False, (f"{where}: got NaN, a −∞ minus −∞: D_k(v) is −∞ where no k-step walk ends in v, and such "
+                           "entries must be skipped, in the min over k and in the max over v")
+        got = real(raw, "v*, a number")
         if close(got, truth, 1e-9):
             continue
         variants = {"that is the best single reward, not the best cycle's mean: a reward counts only if the walk can "
@@ -125,15 +134,17 @@ def karp(answer):
                     "that is the mean of the best n-step walk, D_n(v)/n, which need not come back to where it started; "
                     "Karp's min over k compares it with every shorter walk": [_best_walk_mean(T, R)],
                     "that is the mean of all the rewards, not the best cycle's": [R.mean()],
-                    "an off-by-one in k: Karp compares the n-step walks D_n with every shorter one, k = 0 (D_0 = 0) "
-                    "included; skip k = 0, or stop at D_(n − 1), and a cycle through all n states, as on this ring, "
-                    "is never closed": [_karp_variant(T, R, skip_zero=True)]}
+                    "an off-by-one in k: Karp compares the n-step walks D_n with every shorter walk, from k = 0 (D_0 = 0) "
+                    "to k = n − 1; if you skip k = 0 or stop at D_(n − 1), a cycle through all n states, as on this "
+                    "ring, is never closed": [_karp_variant(T, R, skip_zero=True)],
+                    "an off-by-one in k: the min over k runs from 0 to n − 1 inclusive; stopping before k = n − 1 "
+                    "leaves out the shortest comparison": [_karp_variant(T, R, stop_early=True)]}
         likely = matching([got], variants, lambda a, b: close(a, b, 1e-9))
         where = "on a ring of 6 states" if T.shape[0] == 6 and (T[:, 0] == (np.arange(6) + 1) % 6).all() else \
-            f"on a random {T.shape[0]}-state graph"
+            "on a graph where state 0 has no predecessor" if T.shape[0] == 2 else f"on a {T.shape[0]}-state graph"
         return False, f"{where}: " + (likely or f"expected v* = {truth:.5f}, got {got:.5f}")
-    return True, ("Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 4 random graphs "
-                  "and on a ring whose one cycle passes through every state")
+    return True, ("Karp's max over v of min over k of (D_n(v) − D_k(v))/(n − k) matches the library on 4 random graphs, "
+                  "a ring whose one cycle passes through every state, and graphs where some walks cannot exist (−∞)")
 
 
 @exercise("11.3", "predict, then observe: value iteration at a tolerance 100 times finer",
