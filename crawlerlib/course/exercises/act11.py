@@ -64,9 +64,10 @@ def value_iteration(answer):
 
 
 def _random_graphs():
-    """Four random graphs, then a ring whose one cycle passes through all n states: on it an off-by-one in k
-    (a min that skips k = 0, or walks of n − 1 steps) gives another number, where on the random graphs,
-    whose best cycles are short, it does not."""
+    """Four random graphs; a ring whose one cycle passes through all n states (on it an off-by-one in k, a min
+    that skips k = 0 or walks of n − 1 steps, gives another number, where on the random graphs, whose best
+    cycles are short, it does not); a graph on which a min that stops before k = n − 1 overestimates; and a
+    graph with a state no walk reaches."""
     rng = np.random.default_rng(11)
     for n in (3, 5, 7, 6):
         yield rng.integers(0, n, (n, 2)), rng.normal(size=(n, 2))
@@ -78,17 +79,23 @@ def _random_graphs():
     yield np.array([[1, 1], [1, 1]]), np.array([[0.0, 0.0], [1.0, 1.0]])
 
 
-def _karp_variant(T, R, skip_zero=False, stop_early=False):
-    """Karp's formula with an off-by-one: the min over k without k = 0 (on the ring, the same number as walks of
-    n − 1 steps in place of n), or without k = n − 1."""
+def _walks(T, R) -> np.ndarray:
+    """D[k, v] for k = 0 … n: the largest total reward of a k-step walk ending in v (−∞ where none does)."""
     n = T.shape[0]
-    last = n
     D = np.full((n + 1, n), -np.inf)
     D[0] = 0.0
     for k in range(1, n + 1):
         for u in range(n):
             for a in range(T.shape[1]):
                 D[k, T[u, a]] = max(D[k, T[u, a]], D[k - 1, u] + R[u, a])
+    return D
+
+
+def _karp_variant(T, R, skip_zero=False, stop_early=False):
+    """Karp's formula with an off-by-one: the min over k without k = 0 (on the ring, the same number as walks of
+    n − 1 steps in place of n), or without k = n − 1."""
+    n = last = T.shape[0]
+    D = _walks(T, R)
     best = -np.inf
     for v in range(n):
         ks = [k for k in range(1 if skip_zero else 0, last - 1 if stop_early else last) if np.isfinite(D[k, v])]
@@ -100,13 +107,7 @@ def _karp_variant(T, R, skip_zero=False, stop_early=False):
 def _best_walk_mean(T, R):
     """max over v of D_n(v)/n: the best n-step walk's mean, which need not repeat."""
     n = T.shape[0]
-    D = np.full(n, 0.0)
-    for _ in range(n):
-        new = np.full(n, -np.inf)
-        for u in range(n):
-            for a in range(T.shape[1]):
-                new[T[u, a]] = max(new[T[u, a]], D[u] + R[u, a])
-        D = new
+    D = _walks(T, R)[n]
     return float(D[np.isfinite(D)].max() / n)
 
 
