@@ -6,7 +6,8 @@ all), which the 5 and 10 seeds a live cell can afford leave undecided; 100 seeds
 
 from __future__ import annotations
 
-from ... import agents, metrics, planning, seeds
+from ... import agents, metrics, planning
+from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

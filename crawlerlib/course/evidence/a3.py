@@ -3,7 +3,8 @@ learned world model used as a simulator), whose median t85 difference is wide on
 
 from __future__ import annotations
 
-from ... import agents, metrics, planning, seeds
+from ... import agents, metrics, planning
+from ..._seeding import seeds
 from ...agents import world_model as wm
 from ...mdp import CrawlerMDP
 from . import declare

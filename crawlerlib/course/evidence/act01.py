@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import agents, metrics, planning, seeds
+from ... import agents, metrics, planning
+from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

@@ -11,7 +11,8 @@ Both are per-seed mean velocities (and peaks), from which the notebook computes 
 
 from __future__ import annotations
 
-from ... import elementary, hpo, seeds
+from ... import elementary, hpo
+from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

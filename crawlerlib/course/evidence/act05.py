@@ -17,7 +17,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ... import agents, elementary, hpo, metrics, seed, seeds
+from ... import agents, elementary, hpo, metrics
+from ..._seeding import seed, seeds
 from ...agents import schedules
 from ...mdp import CrawlerMDP
 from . import declare

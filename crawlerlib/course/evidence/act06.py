@@ -3,7 +3,8 @@ medians is wide on the page's 10 runs each."""
 
 from __future__ import annotations
 
-from ... import hpo, metrics, seeds
+from ... import hpo, metrics
+from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

@@ -3,7 +3,8 @@ more seeds at every decay of the gradient sweep (claim C7.1's cliff is decided b
 
 from __future__ import annotations
 
-from ... import elementary, hpo, seed, seeds
+from ... import elementary, hpo
+from ..._seeding import seed, seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import elementary, hpo, seeds
+from ... import elementary, hpo
+from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

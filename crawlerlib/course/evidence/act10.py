@@ -3,7 +3,8 @@ and the page can afford seven seeds a cell)."""
 
 from __future__ import annotations
 
-from ... import agents, metrics, seeds
+from ... import agents, metrics
+from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ... import seeds
+from ..._seeding import seeds
 from ...agents import q_learning
 from ...mdp import CrawlerMDP
 from ...metrics import max_velocity

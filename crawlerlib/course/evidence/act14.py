@@ -5,7 +5,7 @@ Dyna-Q is bimodal (a share of seeds crawls near v*, the rest stall): ten seeds p
 
 from __future__ import annotations
 
-from ... import seeds
+from ..._seeding import seeds
 from ...agents import dyna_q
 from ...mdp import CrawlerMDP
 from ...metrics import max_velocity, steps_to_fraction
