@@ -228,35 +228,41 @@ recap([
 check = ClaimCheck(act=8, title="Scaling laws")
 
 
-# An optimum on the grid is known only to a grid step (×1.35 here): too coarse for a ±20 % band. The claim check reads it
-# between grid points instead, as the vertex of the parabola through the best decay and its two neighbours (in log
-# decay), on this page's 10 seeds and more the build trains (evidence "scaling_seeds"); 90 % bootstrap over seeds.
-extra = evidence.load("scaling_seeds")
-assert extra["decays"] == decays.tolist()
-log_decays = elementary.log(decays.astype(float))
+# An optimum on the coarse grid is known only to a grid step (×1.35 here): too coarse for a ±20 % band, and ten seeds
+# cannot tell the flat top of the curve at 250k from noise. The claim check reads the optimum from a finer grid the
+# build trains (×1.15 a step, 30k to 200k, evidence "scaling_fine") at seven budgets and on 100 seeds each (200 at
+# 250k), between its grid points: the vertex of the parabola through the best decay and its two neighbours (in log
+# decay); 90 % bootstrap over seeds.
+fine = evidence.load("scaling_fine")
+fine_decays = np.array(fine["decays"])
+fine_budgets = np.array([int(B) for B in fine["mean_v"]])
+fine_v = {int(B): np.array(v) for B, v in fine["mean_v"].items()}  # (fine decays, seeds) by budget
+# the fine grid brackets the optimum: the coarse optimum of every budget that crawls, and the fine one, inside it
+assert all(fine_decays[0] < decays[best[B].index] < fine_decays[-1] for B in fit_budgets)
+assert all(0 < np.argmax(fine_v[B].mean(axis=1)) < len(fine_decays) - 1 for B in fine_budgets)
+log_decays = elementary.log(fine_decays.astype(float))
 rng = np.random.default_rng(seed(3))
 interpolated, interpolated_reps = {}, {}
-for B in budgets:
-    v = np.hstack([sweeps[B].mean_v, np.array(extra["mean_v"][str(B)])])  # (decays, this page's seeds and the build's)
+for B, v in fine_v.items():
     interpolated[B] = float(elementary.exp(stats.parabola_vertex(log_decays, v.mean(axis=1))))
     interpolated_reps[B] = elementary.exp(np.array([stats.parabola_vertex(log_decays, v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1))
                                                     for _ in range(500)]))
-n_seeds = {B: len(SEEDS) + len(extra["mean_v"][str(B)][0]) for B in budgets}
-fine_star = np.array([interpolated[B] for B in fit_budgets])
-fine_reps = np.array([interpolated_reps[B] for B in fit_budgets]).T
-power_fine = hpo.fit_power_law(fit_budgets, fine_star, fine_reps)
-saturation_fine = hpo.fit_saturation(fit_budgets, fine_star, fine_reps)
-SETUP = (f"α = 0.5, γ = 0.95, 20 decays × {n_seeds[budgets[0]]} seeds ({n_seeds[50_000]} at 50k; {len(SEEDS)} on this page, "
-         "the rest from the build) at budgets "
-         + ", ".join(f"{B // 1000}k" for B in budgets) + "; objective mean_v; the optimum interpolated between grid points "
-         "(parabola in log decay through the best decay and its neighbours); fitted on the budgets where something "
-         "crawls; 90 % bootstrap over seeds")
+n_seeds = {B: v.shape[1] for B, v in fine_v.items()}
+fine_star = np.array([interpolated[B] for B in fine_budgets])
+fine_reps = np.array([interpolated_reps[B] for B in fine_budgets]).T
+power_fine = hpo.fit_power_law(fine_budgets, fine_star, fine_reps)
+saturation_fine = hpo.fit_saturation(fine_budgets, fine_star, fine_reps)
+SETUP = (f"α = 0.5, γ = 0.95, {len(fine_decays)} decays from {fine_decays[0]:,} to {fine_decays[-1]:,} (×1.15 a step) × "
+         f"{min(n_seeds.values())} seeds ({max(n_seeds.values())} at {max(n_seeds, key=n_seeds.get) // 1000}k), from the "
+         "build, at budgets " + ", ".join(f"{B // 1000}k" for B in fine_budgets)
+         + f" ({budgets[0] // 1000}k left out: nothing crawls there); objective mean_v; the optimum interpolated "
+         "between grid points (parabola in log decay through the best decay and its neighbours); 90 % bootstrap over seeds")
 check.add("C8.1", "decay* ≈ 645·B^0.39", "645·B^0.39",
           claims.near("exponent b", (power_fine.b, *power_fine.b_ci), 0.39, rel=0.25),
           setup=SETUP, measured=f"{power_fine.a:,.0f}·B^{power_fine.b:.2f} (exponent CI {power_fine.b_ci[0]:.2f}–"
                                 f"{power_fine.b_ci[1]:.2f})",
           quote="The relationship is *sub-linear*: best fit is `decay* ≈ 645 × B^0.39`.",
-          settle="more budgets between 25k and 250k, and more seeds per decay",
+          settle="more seeds near the optimum at the smallest and largest budgets, the two that decide the exponent",
           note="the prefactor trades off against the exponent, so the exponent alone is tested")
 # T∞ "the most exploration the task will benefit from, regardless of how long you train": a saturating optimum stays
 # below its asymptote at every budget, so an optimum above 42,000 (+25 %) at the largest budget refutes it, however
@@ -273,28 +279,28 @@ check.add("C8.2", "T∞ ≈ 42,000, the most exploration the task will benefit f
                 "task will benefit from, regardless of how long you train.",
           settle="more seeds per decay and a budget beyond 250k (T∞ is the fit's asymptote)")
 reported = {10_000: "> 1", 50_000: 0.85, 250_000: 0.34}
-measured = ", ".join(f"{B // 1000}k: {interpolated[B] / B:.2f}" if B in ratios else f"{B // 1000}k: undefined" for B in reported)
+measured = ", ".join(f"{B // 1000}k: {interpolated[B] / B:.2f}" if B in interpolated else f"{B // 1000}k: undefined" for B in reported)
 
 
 def ratio_interval(B):
     return (interpolated[B] / B, *(np.quantile(interpolated_reps[B], [0.05, 0.95]) / B))
 
 
-ratio_parts = [claims.at_least("decay*/B at 10k", ratio_interval(10_000), 1.0) if B == 10_000 else
-               claims.near(f"decay*/B at {B // 1000}k", ratio_interval(B), reported[B], rel=0.2)
-               for B in reported if B in ratios]
-undefined = [f"{B // 1000}k" for B in reported if B not in ratios]
+assert not defined[10_000]  # the fine grid leaves out 10k, where nothing crawls (section 1)
+ratio_parts = [claims.near(f"decay*/B at {B // 1000}k", ratio_interval(B), reported[B], rel=0.2)
+               for B in reported if B in interpolated]
+undefined = [f"{B // 1000}k" for B in reported if B not in interpolated]
 check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", ratio_parts,
           setup=SETUP, measured=measured,
           quote="Tiny budget (B = 10 k): optimal decay is *longer* than budget itself. … Medium budget (B = 50 k): optimal "
                 "decay ≈ 0.85 × budget. … Large budget (B = 250 k): optimal decay ≈ 0.34 × budget.",
-          settle="more seeds per decay near each optimum (30 seeds narrow the 50k interval to ×1.1)",
+          settle="more seeds near the optimum at 250k, where the curve is flat at its top",
           note=f"at {', '.join(undefined)} nothing crawls, so decay* is undefined there" if undefined else "")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C8.1": "inconclusive", "C8.2": "does not hold", "C8.3": "does not hold"})
+check.expect({"C8.1": "does not hold", "C8.2": "does not hold", "C8.3": "partly holds"})
 assert sum(defined.values()) >= 3                                   # enough budgets to fit a law
 assert power.b < 0.8                                                 # sub-linear, as the study says
 assert decay_star[-1] / fit_budgets[-1] < decay_star[0] / fit_budgets[0]  # decay*/B falls with the budget

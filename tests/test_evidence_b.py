@@ -17,7 +17,7 @@ def _page(name):
 
 def test_each_experiment_is_declared_for_its_act():
     names = evidence.names()
-    for name, act in [("band_loops", 7), ("scaling_seeds", 8), ("alpha_seeds", 9), ("dqn_seeds", 10)]:
+    for name, act in [("band_loops", 7), ("scaling_fine", 8), ("alpha_seeds", 9), ("dqn_seeds", 10)]:
         assert name in names
         assert evidence.REGISTRY[name].act == act
 
@@ -27,9 +27,11 @@ def test_the_evidence_trains_what_its_page_trains():
     assert "RECIPE = dict(alpha=0.5, gamma=0.95)" in page7 and "BUDGET = 50_000" in page7
     assert act07.RECIPE == dict(alpha=0.5, gamma=0.95) and act07.BUDGET == 50_000
     page8 = _page("08_scaling_laws.py")
-    assert "decays = np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int))" in page8
-    assert np.array_equal(act08.DECAYS, np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int)))
-    assert "budgets = [10_000, 25_000, 50_000, 100_000, 250_000]" in page8 and set(act08.EXTRA) == set(act08.BUDGETS)
+    assert "RECIPE = dict(alpha=0.5, gamma=0.95)" in page8 and act08.RECIPE == dict(alpha=0.5, gamma=0.95)
+    assert "budgets = [10_000, 25_000, 50_000, 100_000, 250_000]" in page8
+    # the fine grid covers every budget of the page where something crawls (all but 10k), with a seed count for each
+    assert {25_000, 50_000, 100_000, 250_000} <= set(act08.BUDGETS) and set(act08.SEEDS_PER_BUDGET) == set(act08.BUDGETS)
+    assert np.all(np.diff(np.log(act08.FINE_DECAYS)) < np.log(1.16))  # finer than the page's ×1.35
     page9 = _page("09_recipe_twist.py")
     assert "decays = np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int))" in page9 and "BUDGET = 300_000" in page9
     assert np.array_equal(act09.DECAYS, np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int)))

@@ -1,5 +1,5 @@
-"""Act 8's evidence: ten more seeds of the decay gradient at every budget, for an interpolated optimum tight enough
-to test decay*/B (claim C8.3) and the laws fitted to it (C8.1, C8.2)."""
+"""Act 8's evidence: the decay gradient on a fine grid near the optimum, at seven budgets and on many seeds, for
+an optimum tight enough to test decay*/B (claim C8.3) and the laws fitted to it (C8.1, C8.2)."""
 
 from __future__ import annotations
 
@@ -10,22 +10,25 @@ from ..._seeding import seeds
 from ...mdp import CrawlerMDP
 from . import declare
 
-#: the act's recipe, budgets and grid (notebooks/08_scaling_laws.py)
+#: the act's recipe (notebooks/08_scaling_laws.py)
 RECIPE = dict(alpha=0.5, gamma=0.95)
-BUDGETS = (10_000, 25_000, 50_000, 100_000, 250_000)
-DECAYS = np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int))
-#: seeds added to the page's ten, by budget: 60 at 50k, whose optimum's interval straddles C8.3's band on 20 and on 40;
-#: 30 at the other budgets where something crawls, so that C8.1's exponent, fitted to four optima, clears its band's
-#: edge by more than a quarter of its interval (on 20 seeds it came within 0.17 of it, and a fourth seed base flipped it)
-EXTRA = {10_000: 10, 25_000: 30, 50_000: 60, 100_000: 30, 250_000: 30}
+#: the page's five budgets but 10k (where nothing crawls), and one between each pair, so that a law's exponent is
+#: fitted to seven optima rather than four
+BUDGETS = (25_000, 35_000, 50_000, 70_000, 100_000, 150_000, 250_000)
+#: the fine grid, ×1.15 a step: the page's coarse grid (×1.35 a step) puts the optimum between 43k and 113k at
+#: every budget where something crawls, and the page asserts that it stays inside this grid's interior
+FINE_DECAYS = np.unique(elementary.geomspace(30_000, 200_000, 15).astype(int))
+#: seeds a budget, from seed 10 on (the page trains seeds 0 to 9). The curve is flat near its top at 250k (0.29
+#: from 79k to 100k, seed noise ±0.004 on 200 seeds), so that budget gets twice as many as the others; on 40
+#: seeds of the coarse grid, its optimum's interval straddled C8.3's band and a fourth seed base flipped C8.1
+SEEDS_PER_BUDGET = {25_000: 100, 35_000: 100, 50_000: 100, 70_000: 100, 100_000: 100, 150_000: 100, 250_000: 200}
 
 
-@declare("scaling_seeds", act=8, description="the decay gradient at five budgets on more seeds (from seed 10 on)")
-def _scaling_seeds() -> dict:
+@declare("scaling_fine", act=8, description="the decay gradient on a fine grid near the optimum, seven budgets")
+def _scaling_fine() -> dict:
     mdp = CrawlerMDP()
     out = {}
     for budget in BUDGETS:
-        extra = seeds(EXTRA[budget], start=10)  # the page trains seeds 0 to 9
-        result = hpo.sweep(mdp, [dict(budget=budget, eps_decay=int(d), **RECIPE) for d in DECAYS], extra, progress=False)
-        out[str(budget)] = result.mean_v.tolist()
-    return {"decays": DECAYS.tolist(), "mean_v": out}
+        configs = [dict(budget=budget, eps_decay=int(d), **RECIPE) for d in FINE_DECAYS]
+        out[str(budget)] = hpo.sweep(mdp, configs, seeds(SEEDS_PER_BUDGET[budget], start=10), progress=False).mean_v.tolist()
+    return {"decays": FINE_DECAYS.tolist(), "mean_v": out}
