@@ -19,8 +19,8 @@ from . import (
     physics,
     planning,
 )
-from ._seeding import seed, seeds
 from .mdp import CrawlerMDP
+from .seeding import seed, seeds
 
 __version__ = "0.1.0"
 __all__ = ["CrawlerMDP", "seed", "seeds", "agents", "gym_env", "metrics", "physics", "planning", "__version__"]

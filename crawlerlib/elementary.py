@@ -294,9 +294,9 @@ _POWERS_OF_TWO = np.array([math.ldexp(1.0, k) for k in range(-1074, 1024)])
 
 
 @jit_inline
-def _fast_exp(x):
+def fast_exp_scalar(x):
     """fdlibm's exp: x = k ln 2 + r, e^r by its rational approximation, scaled by 2^k (the same bits on
-    every CPU: no platform libm).
+    every CPU: no platform libm). The scalar of :func:`fast_exp`, inlined where a kernel calls it.
     """
     if x != x:
         return x
@@ -489,7 +489,7 @@ def power(x, y):
 @numba.vectorize(["float64(float64)"], cache=CACHE, nopython=True)
 def fast_exp(x):
     """e^x by fdlibm's algorithm: within one unit in the last place, the same bits everywhere."""
-    return _fast_exp(x)
+    return fast_exp_scalar(x)
 
 
 @numba.vectorize(["float64(float64)"], cache=CACHE, nopython=True)

@@ -52,7 +52,7 @@ LONG_EPSILON_GREEDY = Method("ε-greedy, 1M steps, decay scaled", "q_learning", 
 
 
 def run_methods(mdp, methods, seeds, progress: bool = False) -> dict:
-    """Train every method on ``seeds``: ``{label: TabularRuns}``."""
+    """Train every method on ``seeds``: ``{label: Runs}``."""
     return {m.label: m.run(mdp, seeds, progress=progress) for m in methods}
 
 

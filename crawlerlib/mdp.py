@@ -99,13 +99,13 @@ class CrawlerMDP:
         return self.encode(self.n_arm // 2, self.n_hand // 2)
 
     @property
-    def theta(self) -> np.ndarray:
-        """Arm angle of each arm bucket."""
+    def arm_angles(self) -> np.ndarray:
+        """Arm angle θ of each arm bucket (radians)."""
         return physics.arm_angles(self.n_arm)
 
     @property
-    def phi(self) -> np.ndarray:
-        """Hand angle of each hand bucket."""
+    def hand_angles(self) -> np.ndarray:
+        """Hand angle φ of each hand bucket (radians)."""
         return physics.hand_angles(self.n_hand)
 
     def encode(self, i: int, j: int) -> int:
@@ -127,7 +127,7 @@ class CrawlerMDP:
     def angles(self, s) -> tuple:
         """(θ, φ) joint angles of state ``s``."""
         i, j = self.decode(s)
-        return self.theta[i], self.phi[j]
+        return self.arm_angles[i], self.hand_angles[j]
 
     def step(self, s: int, a: int, rng=None) -> tuple[int, float]:
         """One transition: ``(next_state, reward)``, read from the tables.
@@ -155,7 +155,7 @@ class CrawlerMDP:
         ni, nj = i + di, j + dj
         if not (0 <= ni < self.n_arm and 0 <= nj < self.n_hand):
             return s, 0.0
-        th, ph = self.theta, self.phi
+        th, ph = self.arm_angles, self.hand_angles
         return int(ni * self.n_hand + nj), float(physics.displacement(th[i], ph[j], th[ni], ph[nj]))
 
     def __repr__(self) -> str:

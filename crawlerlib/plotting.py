@@ -188,7 +188,7 @@ ACTION_ARROWS = np.array([(0, 1), (0, -1), (1, 0), (-1, 0)], dtype=float)
 
 def policy_arrows(ax, mdp, policy, **kwargs):
     """One arrow per state in the direction its action moves the joints, coloured by action."""
-    i, j = np.divmod(np.arange(mdp.n_states), mdp.n_hand)
+    i, j = mdp.decode(np.arange(mdp.n_states))
     d = ACTION_ARROWS[np.asarray(policy)]
     colors = np.array(ACTION_COLORS)[np.asarray(policy)]
     style = dict(angles="xy", scale_units="xy", scale=1.6, width=0.004) | kwargs
@@ -197,7 +197,7 @@ def policy_arrows(ax, mdp, policy, **kwargs):
 
 def path_on_grid(ax, mdp, states, closed=True, **kwargs):
     """Draw a sequence of states (e.g. a limit cycle) as a path on the state grid."""
-    i, j = np.divmod(np.asarray(states), mdp.n_hand)
+    i, j = mdp.decode(np.asarray(states))
     if closed:
         i, j = np.r_[i, i[:1]], np.r_[j, j[:1]]
     style = dict(color="white", lw=2.5, marker="o", ms=4) | kwargs

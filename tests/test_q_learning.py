@@ -120,7 +120,7 @@ def test_reward_window_of_one_is_plain_q_learning(small_mdp):
 
 @pytest.mark.parametrize("workers", [1, 2, 3])
 def test_segments_of_a_population_are_the_segments_of_its_runs(small_mdp, workers):
-    from crawlerlib import _seeding
+    from crawlerlib import seeding
     from crawlerlib.agents.qlearning import q_learning_segment, q_learning_segments
     from crawlerlib.parallel import new_stop_flag
     from crawlerlib.tables import tables
@@ -129,7 +129,7 @@ def test_segments_of_a_population_are_the_segments_of_its_runs(small_mdp, worker
     n, steps = 5, 700
     hyper = dict(alphas=[0.1, 0.5, 0.9, 0.3, 0.7], gammas=[0.9, 0.95, 0.99, 0.8, 0.5], epsilons=[0.0, 0.1, 0.5, 1.0, 0.2])
     batched = dict(Q=np.zeros((n, *T.shape)), N=np.zeros((n, *T.shape), dtype=np.int64), states=np.full(n, small_mdp.start),
-                   rng=_seeding.kernel_states(_seeding.spawn(7, n)), rewards=np.zeros((n, 2 * steps)))
+                   rng=seeding.kernel_states(seeding.spawn(7, n)), rewards=np.zeros((n, 2 * steps)))
     single = {k: v.copy() for k, v in batched.items()}
     for lo in (0, steps):
         q_learning_segments(T, R, batched["states"], steps, **hyper, rng=batched["rng"], Q=batched["Q"], N=batched["N"],

@@ -1,5 +1,5 @@
 """Learning agents. Every agent trains a population of seeds in one call and returns
-:class:`TabularRuns` (per-step rewards of every run, final tables, visit counts, the model).
+:class:`Runs` (per-step rewards of every run, final tables, visit counts, the model).
 
 * :func:`q_learning`: tabular Q-learning with ε-greedy, Boltzmann, count-bonus or UCB1
   exploration (:mod:`.exploration`) and any ε/α schedule (:mod:`.schedules`); module :mod:`.qlearning`;
@@ -21,7 +21,7 @@ hyperparameters from ``REGISTRY[name].spec``.
 
 from ..parallel import map_processes
 from . import exploration, schedules, spec
-from ._core import TabularRuns
+from ._core import Runs
 from .deep_q import dqn
 from .dyna import dyna_q
 from .policy_gradient import ppo, reinforce
@@ -56,7 +56,7 @@ def get(agent):
 __all__ = [
     "REGISTRY",
     "Schedule",
-    "TabularRuns",
+    "Runs",
     "dqn",
     "dyna_q",
     "exploration",

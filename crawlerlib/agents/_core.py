@@ -74,7 +74,7 @@ def carried_out(a, slip, slip_action, rng):
     return a
 
 
-def floor(mdp, n_actions: int) -> tuple[float, np.ndarray]:
+def slip_settings(mdp, n_actions: int) -> tuple[float, np.ndarray]:
     """``(slip, slip_action)`` of ``mdp``: its probability of slipping (0 unless it has ``slip``)."""
     from ..physics import SLIP_ACTION
 
@@ -93,17 +93,19 @@ def firm_floor_only(mdp, agent: str) -> None:
 
 
 @dataclass(frozen=True)
-class TabularRuns:
-    """A population of training runs.
+class Runs:
+    """A population of training runs, as every agent of :data:`crawlerlib.agents.REGISTRY` returns it.
 
     Attributes
     ----------
     rewards : ndarray (n_runs, budget)
         Reward of every step of every run.
     Q : ndarray (n_runs, n_states, n_actions)
-        Final Q-tables.
+        The final state-action table whose argmax is the learned greedy policy: Q-values for the
+        value-based agents (for DQN, its network's output on every state), the policy's logits for
+        REINFORCE and PPO.
     visits : ndarray of int64 (n_runs, n_states, n_actions)
-        How often each run tried each pair.
+        How often each run tried each pair (zeros for the agents that do not count: DQN, REINFORCE, PPO).
     seeds : ndarray of int64
         The seed of each run, in order.
     values : ndarray (n_runs, n_snapshots, n_states)
@@ -111,7 +113,8 @@ class TabularRuns:
     config : dict
         The hyperparameters of the call.
     model : dict
-        For model-based agents, the learned model of each run (see the agent's docstring).
+        For model-based agents, the learned model of each run; for the world-model agent, its training
+        history (see each agent's docstring).
     """
 
     rewards: np.ndarray
@@ -154,7 +157,7 @@ class Environment:
         if firm_floor is not None:
             slip, slip_action = 0.0, np.arange(n_actions, dtype=np.int64)
         else:
-            slip, slip_action = floor(mdp, n_actions)
+            slip, slip_action = slip_settings(mdp, n_actions)
         return cls(T, R, start, slip, slip_action)
 
 
@@ -225,11 +228,11 @@ class Population:
         model_next = np.repeat(np.arange(n_states)[None, :, None], n_actions, axis=2).repeat(self.n_runs, axis=0)
         return model_next, np.zeros((self.n_runs, n_states, n_actions))
 
-    def result(self, config: dict, model: dict | None = None, values: np.ndarray | None = None) -> TabularRuns:
-        """The :class:`TabularRuns` of this population, once its runs have trained."""
+    def result(self, config: dict, model: dict | None = None, values: np.ndarray | None = None) -> Runs:
+        """The :class:`Runs` of this population, once its runs have trained."""
         if values is None:
             values = np.zeros((self.n_runs, 0, self.T.shape[0]))
-        return TabularRuns(self.rewards, self.Q, self.N, self.seeds, values, config, model or {})
+        return Runs(self.rewards, self.Q, self.N, self.seeds, values, config, model or {})
 
 
 def exploration_schedule(budget: int, hp) -> Schedule:

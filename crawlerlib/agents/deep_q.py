@@ -33,7 +33,7 @@ from ..elementary import power
 from ..parallel import new_stop_flag, run_all
 from ..products import matmul, matmul_nt, matmul_tn
 from ..progress import progress_bar
-from ._core import TabularRuns, exploration_schedule, prepare
+from ._core import Runs, exploration_schedule, prepare
 from ._dqn_kernel import dqn_segment, target_table
 from .schedules import Schedule
 from .spec import Hyperparameters, ScheduleIn, agent, discount, hyperparameter, probability
@@ -58,11 +58,10 @@ def state_features(mdp, kind: str = "angles") -> np.ndarray:
         return np.eye(n_states)
     if kind != "angles":
         raise ValueError(f"features={kind!r} is invalid: expected one of {FEATURES}")
-    n_arm, n_hand = getattr(mdp, "n_arm", None), getattr(mdp, "n_hand", None)
-    if n_arm is None:
-        raise ValueError("features='angles' needs an MDP with n_arm and n_hand (a CrawlerMDP)")
-    i, j = np.divmod(np.arange(n_states), n_hand)
-    return np.column_stack([2 * i / (n_arm - 1) - 1, 2 * j / (n_hand - 1) - 1])
+    if not hasattr(mdp, "decode"):
+        raise ValueError("features='angles' needs an MDP with n_arm, n_hand and decode (a CrawlerMDP)")
+    i, j = mdp.decode(np.arange(n_states))
+    return np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
 
 
 class MLP:
@@ -246,7 +245,7 @@ class DQN(Hyperparameters):
 
 
 @agent(DQN)
-def dqn(mdp, budget: int, seeds, hp: DQN, progress: bool) -> TabularRuns:
+def dqn(mdp, budget: int, seeds, hp: DQN, progress: bool) -> Runs:
     """Train one DQN per seed on ``mdp``; returns per-step rewards and each network's final Q-table.
 
     Every hyperparameter (``hidden`` … ``implementation``) is keyword only, declared in :class:`DQN`.
@@ -282,7 +281,7 @@ def dqn(mdp, budget: int, seeds, hp: DQN, progress: bool) -> TabularRuns:
 
     Returns
     -------
-    TabularRuns
+    Runs
         ``Q`` is every network's Q(φ(s), ·) over all states at the end; ``config['sync_steps']``
         lists the steps at which the target network was synced.
     """
@@ -313,7 +312,7 @@ def dqn(mdp, budget: int, seeds, hp: DQN, progress: bool) -> TabularRuns:
     config = dict(agent="dqn", budget=budget, **hp.as_dict(), schedule=explore,
                   sync_steps=list(range(target_sync, budget + 1, target_sync)))
     visits = np.zeros((n, n_states, n_actions), dtype=np.int64)
-    return TabularRuns(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,
+    return Runs(rewards, q_table, visits, seeds, np.zeros((n, 0, n_states)), config,
                        dict(target=target_params, params=net.params))
 
 

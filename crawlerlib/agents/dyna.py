@@ -26,7 +26,7 @@ from .._numba import jit
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, TabularRuns, carried_out, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, carried_out, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -89,7 +89,7 @@ class DynaQ(EpsilonGreedy):
 
 
 @agent(DynaQ)
-def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> TabularRuns:
+def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> Runs:
     """Train one Dyna-Q (``kappa = 0``) or Dyna-Q+ (``kappa > 0``) agent per seed.
 
     Parameters
@@ -104,7 +104,7 @@ def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> TabularRuns:
 
     Returns
     -------
-    TabularRuns
+    Runs
         ``model`` holds each run's learned ``next`` and ``reward`` tables and ``known`` mask.
     """
     pop = Population.create(prepare(mdp, budget, seeds), hp)

@@ -30,11 +30,11 @@ from scipy import sparse
 from .. import _validate, elementary
 from .._numba import jit
 from ..constraints import Interval, Options
-from ..elementary import _fast_exp, fast_exp, fast_log
+from ..elementary import fast_exp, fast_exp_scalar, fast_log
 from ..products import matmul, matmul_tn
 from ..progress import progress_bar
 from ..rng import seed_states, uniform
-from ._core import TabularRuns, check_memory, prepare
+from ._core import Runs, check_memory, prepare
 from .spec import Hyperparameters, agent, discount, hyperparameter
 
 FEATURES = ("one_hot", "angles")
@@ -47,10 +47,10 @@ def policy_features(mdp, kind: str = "one_hot", bumps: int = 6) -> np.ndarray:
     if kind == "one_hot":
         check_memory(8.0 * n_states * n_states, f"features='one_hot' for {n_states} states (an {n_states} × {n_states} array)")
         return np.eye(n_states)
-    if not hasattr(mdp, "n_arm"):
-        raise ValueError("features='angles' needs an MDP with n_arm and n_hand (a CrawlerMDP)")
+    if not hasattr(mdp, "decode"):
+        raise ValueError("features='angles' needs an MDP with n_arm, n_hand and decode (a CrawlerMDP)")
     bumps = _validate.integer("bumps", bumps, low=2, high=50)
-    i, j = np.divmod(np.arange(n_states), mdp.n_hand)
+    i, j = mdp.decode(np.arange(n_states))
     x, y = i / (mdp.n_arm - 1), j / (mdp.n_hand - 1)
     centres = np.linspace(0, 1, bumps)
     width = 1.0 / (bumps - 1)
@@ -97,7 +97,7 @@ def _softmax_rows(logits):
                     break
         total = 0.0
         for j in range(row.shape[0]):
-            row[j] = _fast_exp(row[j] - top)
+            row[j] = fast_exp_scalar(row[j] - top)
             total += row[j]
         for j in range(row.shape[0]):
             row[j] = row[j] / total
@@ -217,7 +217,7 @@ def _segment(T, R, cumulative, s, horizon, rng, states, actions, rewards):
     return s
 
 
-def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: bool, rates) -> TabularRuns:
+def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: bool, rates) -> Runs:
     """Run every seed on consecutive segments; ``update(theta, w, phi_states, actions, rewards, phi_end)``
     changes the policy weights θ and the value weights w in place after each segment.
 
@@ -242,7 +242,7 @@ def _train(T, R, start, budget, seeds, horizon, phi, update, config, progress: b
             logits[k] = features_times(phi, theta)
     finally:  # on Ctrl-C too: the bar's line is finished before anything else is printed
         bar.close()
-    return TabularRuns(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
+    return Runs(rewards_all, logits, np.zeros(logits.shape, np.int64), seeds, np.zeros((len(seeds), 0, T.shape[0])),
                        config)
 
 
@@ -295,7 +295,7 @@ class PPO(Hyperparameters):
 
 
 @agent(Reinforce)
-def reinforce(mdp, budget: int, seeds, hp: Reinforce, progress: bool) -> TabularRuns:
+def reinforce(mdp, budget: int, seeds, hp: Reinforce, progress: bool) -> Runs:
     """REINFORCE with a learned linear baseline, one run per seed, on consecutive segments of ``horizon`` steps.
 
     The hyperparameters are keyword only (:class:`Reinforce`). ``Q`` of the result holds the final
@@ -315,7 +315,7 @@ def reinforce(mdp, budget: int, seeds, hp: Reinforce, progress: bool) -> Tabular
 
 
 @agent(PPO)
-def ppo(mdp, budget: int, seeds, hp: PPO, progress: bool) -> TabularRuns:
+def ppo(mdp, budget: int, seeds, hp: PPO, progress: bool) -> Runs:
     """PPO with the clipped surrogate and GAE, a linear value function, full-batch steps over each segment.
 
     The hyperparameters are keyword only (:class:`PPO`).

@@ -28,7 +28,7 @@ from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
 from . import _heap
-from ._core import Population, TabularRuns, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -102,7 +102,7 @@ class PrioritizedSweeping(EpsilonGreedy):
 
 
 @agent(PrioritizedSweeping)
-def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progress: bool) -> TabularRuns:
+def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progress: bool) -> Runs:
     """Train one prioritized-sweeping agent per seed.
 
     Parameters
@@ -117,7 +117,7 @@ def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progr
 
     Returns
     -------
-    TabularRuns
+    Runs
         ``model``: per run, the deterministic model the queue replays from (``next`` state and
         ``reward`` of every pair) and the ``known`` mask of pairs tried at least once.
     """

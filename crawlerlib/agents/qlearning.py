@@ -21,7 +21,7 @@ from ..constraints import Interval, Optional, Options
 from ..parallel import CHECK_MASK, new_stop_flag, run_all, run_chunks
 from ..rng import randint
 from . import exploration as _exploration
-from ._core import Population, TabularRuns, carried_out, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, carried_out, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
 from .exploration import COUNT, EPSILON, directed_action, reward_bonus
 from .schedules import Schedule, constant, schedule_value
 from .spec import EpsilonGreedy, ScheduleIn, agent, hyperparameter
@@ -142,7 +142,7 @@ class QLearning(EpsilonGreedy):
 
 
 @agent(QLearning)
-def q_learning(mdp, budget: int, seeds, hp: QLearning, progress: bool) -> TabularRuns:
+def q_learning(mdp, budget: int, seeds, hp: QLearning, progress: bool) -> Runs:
     """Train one tabular Q-learner per seed on ``mdp`` and return every run's rewards.
 
     Parameters
@@ -160,7 +160,7 @@ def q_learning(mdp, budget: int, seeds, hp: QLearning, progress: bool) -> Tabula
 
     Returns
     -------
-    TabularRuns
+    Runs
     """
     pop = Population.create(prepare(mdp, budget, seeds), hp)
     exploration, record_every = hp.exploration, hp.record_every

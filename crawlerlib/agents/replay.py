@@ -30,7 +30,7 @@ from .._numba import jit
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, TabularRuns, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -88,7 +88,7 @@ class ReplayQLearning(EpsilonGreedy):
 
 
 @agent(ReplayQLearning)
-def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bool) -> TabularRuns:
+def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bool) -> Runs:
     """Tabular Q-learning that learns only from replayed minibatches, as the DQN does.
 
     Parameters
@@ -102,7 +102,7 @@ def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bo
 
     Returns
     -------
-    TabularRuns
+    Runs
     """
     buffer, batch, train_every, warmup, target_sync = hp.buffer, hp.batch, hp.train_every, hp.warmup, hp.target_sync
     pop = Population.create(prepare(mdp, budget, seeds, firm_floor="replay_q_learning"), hp)

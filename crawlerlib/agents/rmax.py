@@ -28,7 +28,7 @@ from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import seed_states, uniform
 from ..tables import tables
-from ._core import TabularRuns, carried_out, check_memory, greedy_action, prepare
+from ._core import Runs, carried_out, check_memory, greedy_action, prepare
 from .spec import Hyperparameters, agent, discount, hyperparameter
 
 
@@ -206,7 +206,7 @@ class RMax(Hyperparameters):
 
 
 @agent(RMax)
-def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
+def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> Runs:
     """Train one R-MAX agent per seed (the hyperparameters are keyword only, declared in :class:`RMax`).
 
     Parameters
@@ -230,7 +230,7 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
 
     Returns
     -------
-    TabularRuns
+    Runs
         ``Q`` is the optimistic Q̂ at the end; ``model`` holds each run's ``V``, ``known`` mask,
         ``known_at`` (the step after which each pair was known, −1 if never), the ``states``
         visited, visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward``
@@ -269,18 +269,18 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> TabularRuns:
     Q = np.where(known, reward_mean + gamma * expected_next, v_max)
     config = dict(agent="r_max", budget=budget, **hp.as_dict())
     model = dict(V=V, known=known, known_at=known_at, states=states, counts=N, outcomes=outcomes, reward=reward_mean)
-    return TabularRuns(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
+    return Runs(rewards, Q, N, seeds, np.zeros((n_runs, 0, n_states)), config, model)
 
 
 def _run_of(runs, k) -> int:
     """``k`` checked as the index of one of the R-MAX runs ``runs`` (a negative index is refused)."""
-    if not isinstance(runs, TabularRuns) or runs.config.get("agent") != "r_max" or "outcomes" not in runs.model:
+    if not isinstance(runs, Runs) or runs.config.get("agent") != "r_max" or "outcomes" not in runs.model:
         raise ValueError(f"runs of agent {getattr(runs, 'config', {}).get('agent')!r} is invalid: expected the result "
                          "of agents.r_max, R-MAX runs)")
     return _validate.integer("k", k, low=0, high=len(runs.seeds) - 1)
 
 
-def learned_transitions(runs: TabularRuns, k: int = 0) -> np.ndarray:
+def learned_transitions(runs: Runs, k: int = 0) -> np.ndarray:
     """Run ``k``'s estimated P̂(s' | s, a), shape (n_states, n_actions, n_states); zero rows where unknown."""
     k = _run_of(runs, k)
     outcomes, known = runs.model["outcomes"][k], runs.model["known"][k]
@@ -293,7 +293,7 @@ def learned_transitions(runs: TabularRuns, k: int = 0) -> np.ndarray:
     return P
 
 
-def model_mismatches(runs: TabularRuns, mdp, k: int = 0) -> int:
+def model_mismatches(runs: Runs, mdp, k: int = 0) -> int:
     """Known pairs of run ``k`` whose learned next state or reward differs from ``mdp``'s tables.
 
     For a deterministic ``mdp``: a pair counts if any of its m recorded outcomes differs from
@@ -310,7 +310,7 @@ def model_mismatches(runs: TabularRuns, mdp, k: int = 0) -> int:
     return int(((wrong_next | wrong_reward) & known).sum())
 
 
-def optimistic_model(runs: TabularRuns, k: int = 0):
+def optimistic_model(runs: Runs, k: int = 0):
     """Run ``k``'s optimistic model as deterministic tables (m = 1 only).
 
     Known pairs follow the learned model; every unknown pair leads to an extra absorbing state

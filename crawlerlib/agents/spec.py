@@ -9,7 +9,7 @@ An agent module declares its spec beside its function::
         kappa: float = hyperparameter(0.0, Interval(float, 0))
 
     @agent(DynaQ)
-    def dyna_q(mdp, budget, seeds, hp: DynaQ, progress: bool) -> TabularRuns: ...
+    def dyna_q(mdp, budget, seeds, hp: DynaQ, progress: bool) -> Runs: ...
 
 and :func:`agent` turns the function into the public
 ``dyna_q(mdp, budget, seeds, *, progress=False, **hyperparameters)``: it refuses positional

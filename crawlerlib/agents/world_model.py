@@ -33,7 +33,7 @@ from ..planning import max_mean_cycle, value_iteration
 from ..progress import progress_bar
 from ..rng import randint, seed_states
 from ..tables import tables
-from ._core import TabularRuns, check_memory, prepare, row_max
+from ._core import Runs, check_memory, prepare, row_max
 from ._mlp_kernel import new_workspace, predict_into, regression_steps
 from .deep_q import MLP, Adam, _flat_layout
 from .qlearning import q_learning_segment
@@ -46,8 +46,8 @@ FIT_CHUNK = 256
 
 def _crawler_geometry(mdp) -> None:
     """Refuse an MDP without the crawler's joint grid (an EmpiricalModel, say): the model's inputs are its angles."""
-    if not (hasattr(mdp, "n_arm") and hasattr(mdp, "n_hand")):
-        raise ValueError(f"mdp={mdp!r} is invalid: a world model needs an MDP with n_arm and n_hand (a CrawlerMDP), "
+    if not all(hasattr(mdp, name) for name in ("n_arm", "n_hand", "decode")):
+        raise ValueError(f"mdp={mdp!r} is invalid: a world model needs an MDP with n_arm, n_hand and decode (a CrawlerMDP), "
                          "whose joint angles are the model's inputs")
 
 
@@ -60,7 +60,7 @@ def model_inputs(mdp) -> np.ndarray:
     T, _ = tables(mdp)
     _crawler_geometry(mdp)
     n_states, n_actions = T.shape
-    i, j = np.divmod(np.arange(n_states), mdp.n_hand)
+    i, j = mdp.decode(np.arange(n_states))
     angles = np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
     return np.hstack([np.repeat(angles, n_actions, axis=0), np.tile(np.eye(n_actions), (n_states, 1))])
 
@@ -93,7 +93,7 @@ class WorldModel:
         sizes = (6, *hidden, 3)  # [arm, hand] and the one-hot action in; Δarm, Δhand, r out
         n_params = sum(a * b + b for a, b in zip(sizes[:-1], sizes[1:]))
         check_memory(len(seeds) * n_params * 4 * 4.0, f"hidden={hidden} with {len(seeds)} seeds")  # θ, its gradient, Adam's m, v
-        self.n_arm, self.n_hand = mdp.n_arm, mdp.n_hand
+        self.n_arm, self.n_hand, self.decode = mdp.n_arm, mdp.n_hand, mdp.decode
         self.n_states, self.n_actions = T.shape
         self.inputs = model_inputs(mdp).astype(np.float32)  # single precision: the small products run twice as fast
         rngs = [np.random.default_rng(np.random.SeedSequence([int(s), 3])) for s in seeds]
@@ -121,7 +121,7 @@ class WorldModel:
     def targets(self, pairs, next_states, rewards) -> np.ndarray:
         """(Δarm, Δhand, r) of observed transitions: pairs are rows s · n_actions + a."""
         s = np.asarray(pairs) // self.n_actions
-        (i, j), (i2, j2) = np.divmod(s, self.n_hand), np.divmod(np.asarray(next_states), self.n_hand)
+        (i, j), (i2, j2) = self.decode(s), self.decode(np.asarray(next_states))
         return np.stack([i2 - i, j2 - j, rewards], axis=-1).astype(np.float32)
 
     def fit(self, pairs, targets, counts, steps: int, batch: int, rngs) -> float:
@@ -184,7 +184,7 @@ class WorldModel:
             raise ValueError(f"lr={self.lr!r} is invalid: the world model's training diverged (its predictions are NaN "
                              "or infinite); lower lr")
         s = np.arange(self.n_states * self.n_actions) // self.n_actions
-        i, j = np.divmod(s, self.n_hand)
+        i, j = self.decode(s)
         i2 = np.clip(np.rint(i + out[:, :, 0]), 0, self.n_arm - 1).astype(np.int64)
         j2 = np.clip(np.rint(j + out[:, :, 1]), 0, self.n_hand - 1).astype(np.int64)
         shape = (self.n_models, self.n_states, self.n_actions)
@@ -248,7 +248,7 @@ class ModelBased(Hyperparameters):
 
 
 @agent(ModelBased)
-def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> TabularRuns:
+def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> Runs:
     """Learn the crawler with an MLP world model, one run per seed (the models train together).
 
     The hyperparameters (``use`` … ``trust_seen``) are keyword only, declared in :class:`ModelBased`.
@@ -280,7 +280,7 @@ def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> Tabu
 
     Returns
     -------
-    TabularRuns
+    Runs
         ``model`` holds, per round, the real steps so far (``steps``), the errors of :func:`model_errors`
         per run (``errors``, a list of lists of dicts), the model's own v̂* by Karp on its tables
         (``believed_v``) and the true velocity of its greedy policy (``true_v``), each (n_rounds, n_runs).
@@ -341,4 +341,4 @@ def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> Tabu
         bar.close()
     history["believed_v"], history["true_v"] = np.array(history["believed_v"]), np.array(history["true_v"])
     config = dict(agent=f"world_model_{use}", budget=budget, **hp.as_dict())
-    return TabularRuns(rewards, Q, N, seeds, np.zeros((n, 0, T.shape[0])), config, history)
+    return Runs(rewards, Q, N, seeds, np.zeros((n, 0, T.shape[0])), config, history)

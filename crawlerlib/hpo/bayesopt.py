@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _seeding, _validate, elementary
+from .. import _validate, elementary, seeding
 from ..elementary import fast_cos, fast_log
 from ..progress import progress_bar
 from ._gp_numerics import (
@@ -251,7 +251,7 @@ def bayes_opt(objective, bounds: dict, log=(), n_init: int = 10, n_iter: int = 3
     restarts = _validate.integer("restarts", restarts, low=1, high=100)
     keep_gps = _validate.flag("keep_gps", keep_gps)
     bar = progress_bar(_validate.flag("progress", progress), n_init + n_iter, "Bayesian optimization", "evaluation")
-    design_seed, candidate_stream, fit_stream = _seeding.spawn(seed, 3)  # one stream per use, never shared
+    design_seed, candidate_stream, fit_stream = seeding.spawn(seed, 3)  # one stream per use, never shared
     rng = np.random.default_rng(candidate_stream)
     fit_seeds = fit_stream.generate_state(max(n_iter, 1), dtype=np.uint32)  # the GP fit of iteration it
     d = len(space.names)

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _seeding, _validate, elementary
+from .. import _validate, elementary, seeding
 from ..agents._core import Environment, check_memory
 from ..agents.qlearning import q_learning_segments
 from ..parallel import new_stop_flag, run_all
@@ -98,12 +98,12 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     n_states, n_actions = T.shape
     n = members * subs
     check_memory(n * (budget * 8.0 + T.size * 16.0), f"budget={budget} with members={members} and sub_agents={subs}")
-    tournament, *member_streams = _seeding.spawn(seed, n + 1)  # one stream for PBT's choices, one per learner
+    tournament, *member_streams = seeding.spawn(seed, n + 1)  # one stream for PBT's choices, one per learner
     rng = np.random.default_rng(tournament)
     Q = np.zeros((n, n_states, n_actions))
     N = np.zeros((n, n_states, n_actions), dtype=np.int64)
     state = np.full(n, start, dtype=np.int64)
-    streams = _seeding.kernel_states(member_streams)
+    streams = seeding.kernel_states(member_streams)
     stop = new_stop_flag() if stop is None else stop
     n_segments = budget // interval
     rewards = np.zeros((n, n_segments * interval))

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _seeding, _validate
+from .. import _validate, seeding
 from .._numba import jit
 from ..agents._core import greedy_action
 from ..elementary import fast_cos, fast_log
@@ -104,7 +104,7 @@ def cumulative_regrets(means, strategies=STRATEGIES, horizon: int = 1000, runs: 
               "UCB": _validate.real("c", c, low=0.0), "Thompson": 0.0}
     codes = np.array([STRATEGIES.index(s) for s in strategies], dtype=np.int64)
     values = np.array([params[s] for s in strategies])
-    streams = _seeding.kernel_states(_seeding.spawn(seed, runs))
+    streams = seeding.kernel_states(seeding.spawn(seed, runs))
     rng = np.stack([streams] * len(strategies))  # (strategy, run, state): each strategy advances its own copy
     regret = np.zeros((len(strategies), runs, horizon))
     # a run takes microseconds, so each core gets one compiled call over a contiguous share of the

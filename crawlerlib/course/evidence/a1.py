@@ -7,8 +7,8 @@ all), which the 5 and 10 seeds a live cell can afford leave undecided; 100 seeds
 from __future__ import annotations
 
 from ... import agents, metrics, planning
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 #: the slips compared, the seeds of each learner, and the learners' budgets (those of the appendix's table)

@@ -4,9 +4,9 @@ learned world model used as a simulator), whose median t85 difference is wide on
 from __future__ import annotations
 
 from ... import agents, metrics, planning
-from ..._seeding import seeds
 from ...agents import world_model as wm
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 #: the appendix's loop (notebooks/A3_world_models.py): real steps, and the learned model's settings

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from ... import agents, metrics, planning
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 

@@ -12,8 +12,8 @@ Both are per-seed mean velocities (and peaks), from which the notebook computes 
 from __future__ import annotations
 
 from ... import elementary, hpo
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 RECIPE = dict(alpha=0.5, gamma=0.95)  # the study's first recipe (acts 3 to 8)

@@ -18,9 +18,9 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from ... import agents, elementary, hpo, metrics
-from ..._seeding import seed, seeds
 from ...agents import schedules
 from ...mdp import CrawlerMDP
+from ...seeding import seed, seeds
 from . import declare
 
 BUDGET7 = 100_000

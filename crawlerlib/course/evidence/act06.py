@@ -4,8 +4,8 @@ medians is wide on the page's 10 runs each."""
 from __future__ import annotations
 
 from ... import hpo, metrics
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 #: the act's PBT (notebooks/06_population_based_training.py)

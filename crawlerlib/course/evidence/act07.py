@@ -4,8 +4,8 @@ more seeds at every decay of the gradient sweep (claim C7.1's cliff is decided b
 from __future__ import annotations
 
 from ... import elementary, hpo
-from ..._seeding import seed, seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seed, seeds
 from . import declare
 
 #: the act's recipe and budget (notebooks/07_schedule_cliff.py)

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from ... import elementary, hpo
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 #: the act's recipe (notebooks/08_scaling_laws.py)

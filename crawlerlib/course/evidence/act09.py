@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ... import elementary, hpo
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 #: the act's budget and decay grid (notebooks/09_recipe_twist.py), γ = 0.95 on the α axis

@@ -4,8 +4,8 @@ and the page can afford seven seeds a cell)."""
 from __future__ import annotations
 
 from ... import agents, metrics
-from ..._seeding import seeds
 from ...mdp import CrawlerMDP
+from ...seeding import seeds
 from . import declare
 
 #: the page's DQN (notebooks/10_function_approximation.py, section 2): 100,000 steps, γ = 0.99, 32-32 ReLU, defaults else

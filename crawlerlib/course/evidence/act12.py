@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from ..._seeding import seeds
 from ...agents import q_learning
 from ...mdp import CrawlerMDP
 from ...metrics import max_velocity
+from ...seeding import seeds
 from . import declare
 
 #: the extra seeds (beyond the notebook's 10), from seed 100 on the course's base

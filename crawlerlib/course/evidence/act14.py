@@ -5,11 +5,11 @@ Dyna-Q is bimodal (a share of seeds crawls near v*, the rest stall): ten seeds p
 
 from __future__ import annotations
 
-from ..._seeding import seeds
 from ...agents import dyna_q
 from ...mdp import CrawlerMDP
 from ...metrics import max_velocity, steps_to_fraction
 from ...planning import max_mean_cycle
+from ...seeding import seeds
 from . import declare
 
 #: the extra seeds (beyond the line-up's 10), from seed 100 on the course's base: Dyna's median sits in whichever of its

@@ -1,4 +1,5 @@
-"""The one way the course turns a seed into random streams: ``numpy.random.SeedSequence``.
+"""The one way the course turns a seed into random streams: ``numpy.random.SeedSequence`` (public: the
+evidence, the optimizers and the widgets all spawn their streams here, and so may a student's code).
 
 A seed names a root sequence; every independent stream a computation needs (a tournament's
 generator, each member's or run's generator, each restart of an optimizer) is a *spawned* child
