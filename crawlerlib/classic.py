@@ -286,7 +286,7 @@ def _episodes_per_core(t, low, high, bins, Q, alphas, epsilons, gamma, rngs, ret
     run_all(run, len(Q), stop=stop)
 
 
-def q_learning(task: str, episodes: int, seeds, bins: int = 2, alpha: float = 0.1, epsilon: float = 0.1,
+def q_learning(task: str, episodes: int, seeds, *, bins: int = 2, alpha: float = 0.1, epsilon: float = 0.1,
                gamma: float = 0.99, alpha_decay: float = 1.0, epsilon_decay: float = 1.0, alpha_min: float = 0.0,
                epsilon_min: float = 0.0) -> EpisodeRuns:
     """Tabular Q-learning on the observation cut into ``bins`` bins per dimension, one run per seed.
@@ -384,7 +384,7 @@ def _policy_setup(task, episodes, seeds, lr, gamma, action_repeat):
     return t, episodes, seeds, lr, gamma, repeat, np.array(t.obs_low), np.array(t.obs_high), buffers
 
 
-def reinforce(task: str, episodes: int, seeds, lr: float = 0.01, gamma: float = 0.99, action_repeat: int = 1,
+def reinforce(task: str, episodes: int, seeds, *, lr: float = 0.01, gamma: float = 0.99, action_repeat: int = 1,
               baseline_window: int = 10) -> EpisodeRuns:
     """REINFORCE on a linear softmax policy, one update per episode (the source's version).
 
@@ -412,7 +412,7 @@ def reinforce(task: str, episodes: int, seeds, lr: float = 0.01, gamma: float = 
                                                     action_repeat=repeat, baseline_window=window))
 
 
-def ppo(task: str, episodes: int, seeds, lr: float = 0.01, value_lr: float = 0.05, gamma: float = 0.99,
+def ppo(task: str, episodes: int, seeds, *, lr: float = 0.01, value_lr: float = 0.05, gamma: float = 0.99,
         lam: float = 0.95, clip: float = 0.2, epochs: int = 4, episodes_per_batch: int = 4,
         action_repeat: int = 1) -> EpisodeRuns:
     """PPO on a linear softmax policy and a linear value function over the same features.

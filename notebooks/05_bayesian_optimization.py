@@ -480,12 +480,18 @@ def relative_gain(a, b):
     return stats.bootstrap_interval(index, gain)
 
 
+# one search is one draw, so the search is the unit: each search's share of late choices near the sweep's best decay,
+# on this page's three searches and the build's (evidence "act5_searches_2d"), averaged with a bootstrap over searches
+late_each = [b.params[-10:, 1] for b in [bo2, *repeats2]] + [np.array(d) for d in evidence.load("act5_searches_2d")["late_decays"]]
+near_each = np.array([np.mean((d > sweep_decay / 2) & (d < sweep_decay * 2)) for d in late_each])
 check.add("C5.1", "EI concentrates where the sweep pointed", "yes",
-          claims.at_least("share of EI's last 10 choices within ×2 of the sweep's best decay, three searches pooled",
-                          stats.proportion(late_near), 0.5,
-                          "≥ 50 % (most of them)"),
-          setup="budget 50,000 steps; " + SETUP + f"; 2-D search (α, ε decay), γ = 0.95, run three times on independent "
-                f"streams; the sweep's best decay {sweep_decay:,}",
+          claims.at_least(f"share of a search's last 10 choices within ×2 of the sweep's best decay, mean of {len(near_each)} searches",
+                          mean_ci(near_each), 0.5, "≥ 50 % (most of them, search after search)"),
+          setup="budget 50,000 steps; " + SETUP + f"; 2-D search (α, ε decay), γ = 0.95, run {len(near_each)} times on "
+                f"independent streams (3 on this page, {len(near_each) - 3} by the build), the search as the unit; the sweep's "
+                f"best decay {sweep_decay:,}",
+          measured="search by search: " + ", ".join(f"{r:.0%}" for r in near_each),
+          settle="more searches: where EI ends up differs from one search to the next",
           quote="After about 40 iterations the GP has carved out a smooth posterior surface, and the EI is concentrating "
                 "right where the prior sweep said.")
 check.add("C5.2", "the 7-D BO consistently prefers a rising α", "rising α",

@@ -88,8 +88,9 @@ cliff = stats.first_reaching(decays, crawling, 0.5)  # exercise 7.1's rule: the 
 below, above = mean_v[decays < (cliff or np.inf)], mean_v[(decays >= (cliff or np.inf)) & (decays <= 1.5 * (cliff or 0))]
 
 fig, ax = plt.subplots(figsize=(9, 4.5))
-points = ax.scatter(np.repeat(decays, 5), mean_v.ravel(), c=np.log10(np.repeat(decays, 5)), cmap="viridis", s=14, alpha=0.6)
-ax.plot(decays, mean_v.mean(axis=1), color="k", lw=1, label="mean of 5 seeds")
+n_seeds = mean_v.shape[1]  # seeds a decay
+points = ax.scatter(np.repeat(decays, n_seeds), mean_v.ravel(), c=np.log10(np.repeat(decays, n_seeds)), cmap="viridis", s=14, alpha=0.6)
+ax.plot(decays, mean_v.mean(axis=1), color="k", lw=1, label=f"mean of {n_seeds} seeds")
 if cliff:
     ax.axvline(cliff, color="#d62728", ls="--", label=f"cliff: half the seeds move from decay {cliff:,}")
 ax.axvline(22_000, color="gray", ls=":", label="study: cliff ≈ 22,000")
@@ -144,7 +145,7 @@ if exercises.ready("7.2", probes_needed):
     probes = probes_needed(int(decays[0]), int(decays[-1]), grid_step)
     display(Markdown(
         f"To place the cliff within one grid step (×{grid_step:.3f}) between {decays[0]:,} and {decays[-1]:,}, bisection "
-        f"needs **{probes} probes**, {5 * probes} runs at 5 seeds a probe, against the sweep's {5 * len(decays)}. The "
+        f"needs **{probes} probes**, {n_seeds * probes} runs at {n_seeds} seeds a probe, against the sweep's {n_seeds * len(decays)}. The "
         "catch is that every probe must decide which half holds the cliff from its seeds alone. Just above the cliff "
         f"(decays {cliff:,} to {int(1.5 * cliff):,}) a share **{share_near:.2f}** of the seeds move, so a probe there "
         "can read 'stuck' by chance and send the search into the wrong half, for good. The sweep's many neighbouring "

@@ -399,6 +399,14 @@ dyna_v = {s.label: np.concatenate([s.max_v, more_dyna[s.label]["max_v"]]) for s 
 dyna_t85 = {s.label: metrics.steps_or_never(list(s.t85) + more_dyna[s.label]["t85"], s.budget) for s in (dyna, dyna_plus)}
 n_dyna = len(dyna_v[dyna.label])
 DYNA_SEEDS = f"{n_dyna} seeds (the line-up's {len(dyna.max_v)} and {n_dyna - len(dyna.max_v)} from the build)"
+
+
+def modes(v):
+    """The medians of the crawling mode (seeds at 80 % of v* or more) and of the stalled one."""
+    crawls = v >= 0.8 * v_star
+    return tuple(float(np.median(v[side])) if side.any() else float("nan") for side in (crawls, ~crawls))
+
+
 for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C14.2", dyna_plus, 0.868, 23_323)]:
     check.add(claim_id, f"{s.label}: max_v {reported_v}, t85 {reported_t:,}", f"{reported_v} / {reported_t:,}",
               [claims.near(f"max_v ({len(dyna_v[s.label])} seeds)", dyna_v[s.label], reported_v, rel=0.05),
@@ -407,9 +415,9 @@ for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C1
               measured=f"{np.median(dyna_v[s.label]):.3f} / {int(np.median(dyna_t85[s.label])):,} (medians of {n_dyna})",
               note=f"bimodal: {np.mean(dyna_v[s.label] > 0.8 * v_star):.0%} of {n_dyna} seeds reach 80 % of v*",
               quote=DYNA_QUOTE[claim_id].replace(" | ", ", ") + " (the study's table: budget, max_v, % of DP optimum, t85)",
-              settle="the agent is bimodal (a share of seeds crawls near 0.86, the rest stall near 0.4), so its median lies "
-                     "in whichever mode holds the majority of seeds: deciding it needs the crawling share's interval clear "
-                     "of 50 %, a few hundred seeds")
+              settle=f"the agent is bimodal (a share of seeds crawls near {modes(dyna_v[s.label])[0]:.2f}, the rest stall "
+                     f"near {modes(dyna_v[s.label])[1]:.2f}), so its median lies in whichever mode holds the majority of "
+                     "seeds: deciding it needs the crawling share's interval clear of 50 %, a few hundred seeds")
 rmax_all = np.concatenate([rmax.max_v, rmax_more])
 rmax_t85_all = list(rmax.t85) + [t for r in more_rmax for t in metrics.steps_to_fraction(r.rewards, v_star)]
 # "all three seeds reach 0.901": a failure rate. Three successes in three are the likely outcome (chance ≥ 1/2) only when
@@ -455,13 +463,15 @@ check.add("C14.5c", "(the course's) with the ε schedule scaled to 1M steps, ε-
           course_reading=True)
 gap_closed = stats.bootstrap_groups([dyna_v[dyna.label], eps.max_v],
                                     lambda d, e: (np.median(d) - np.median(e)) / (v_star - np.median(e)))
+gap_if = [(m - np.median(eps.max_v)) / (v_star - np.median(eps.max_v)) for m in modes(dyna_v[dyna.label])]  # crawl, stall
 check.add("C14.6", "Dyna-Q closes 84 % of the gap between ε-greedy and the optimum", "84 %",
           claims.near("(Dyna-Q − ε-greedy) / (v* − ε-greedy), medians", gap_closed, 0.84, tol=0.1),
           setup=SETUP + f"; Dyna-Q on {DYNA_SEEDS} (30k steps), ε-greedy on 10 (100k); the study's 84 % read as ±10 points",
           measured=f"{gap_closed[0]:.0%} [{gap_closed[1]:.0%}, {gap_closed[2]:.0%}]",
           quote="**One: Dyna-Q alone — bare model + planning, no exploration trick — closes 84 % of the gap.**",
-          settle="Dyna-Q's median sits in whichever of its two modes holds most seeds (C14.1): the gap it closes is 80–95 % "
-                 "if most crawl and about half if most stall; deciding it needs the crawling share clear of 50 %")
+          settle=f"Dyna-Q's median sits in whichever of its two modes holds most seeds (C14.1): the gap it closes is "
+                 f"{gap_if[0]:.0%} if most crawl and {gap_if[1]:.0%} if most stall; deciding it needs the crawling share "
+                 "clear of 50 %")
 plus_gain = stats.bootstrap_groups([dyna_v[dyna_plus.label], dyna_v[dyna.label]],
                                    lambda p, d: 100 * (np.median(p) - np.median(d)) / v_star)
 check.add("C14.7", "the staleness bonus of Dyna-Q+ adds half a percentage point", "+0.5 points",

@@ -78,3 +78,14 @@ def test_bad_arguments_raise():
         classic.step("Acrobot-v1", [0.0, 0.0], 1)
     with pytest.raises(ValueError, match="bins"):
         classic.q_learning("Acrobot-v1", 10, [0], bins=40)  # 40⁶ cells: refused before allocating
+
+
+def test_the_learners_hyperparameters_are_keyword_only():
+    # as the crawler's agents: task, episodes and seeds by position, every hyperparameter by name
+    import inspect
+
+    for learner in (classic.q_learning, classic.reinforce, classic.ppo):
+        positional = [p.name for p in inspect.signature(learner).parameters.values() if p.kind is not p.KEYWORD_ONLY]
+        assert positional == ["task", "episodes", "seeds"], learner.__name__
+    with pytest.raises(TypeError):
+        classic.q_learning("Acrobot-v1", 10, [0], 2)  # bins=2 by position binds nothing silently

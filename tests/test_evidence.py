@@ -1,5 +1,6 @@
 """crawlerlib.course.evidence: computed once, read back only by the code and seeds that computed it."""
 
+import inspect
 import json
 
 import pytest
@@ -58,3 +59,17 @@ def test_names_are_declared_once_and_unknown_names_refused(counted):
     with pytest.raises(ValueError, match="identifier"):
         evidence.declare("not a name", 3, "x")
     assert "tiny" in evidence.names()
+
+
+def test_act5_2d_searches_are_the_pages_search_on_their_own_seeds():
+    from pathlib import Path
+
+    from crawlerlib.course.evidence import act05
+
+    page = next((Path(__file__).resolve().parents[1] / "notebooks").glob("05_*.py")).read_text()
+    assert "BUDGET = 50_000" in page and act05.BUDGET2 == 50_000
+    bounds = {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}
+    assert '{"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}' in page and act05.BOUNDS2 == bounds
+    assert "n_init=10, n_iter=30" in page and "n_init=10, n_iter=30" in inspect.getsource(act05.search2)
+    # the page's three searches evaluate seeds 0-2 and 60-65; the build's start at 400
+    assert "seeds(3, start=400 + 3 * k)" in inspect.getsource(act05.search2) and act05.N_EXTRA2 >= 5

@@ -109,15 +109,33 @@ def _train_step(theta, grad, m, v, adam_t, sizes, w_at, b_at, phi, one_hot, bs, 
 
 
 @jit
-def dqn_segment(t_from, t_to, T, R, phi, one_hot, sizes, w_at, b_at, theta, target, grad, m, v, adam_t,
-                target_max, state, memory_s, memory_a, memory_r, memory_next, memory_fill, recent, rewards, epsilons,
-                explore_u, random_a, tie_noise, batch_u, gamma, lr, beta1, beta2, eps, huber, batch, train_every,
-                warmup, target_sync, z, touched, touched_rows, bs, ba, by):
+def dqn_segment(t_from, t_to, world, layout, weights, memory, run, noise, settings, scratch):
     """Steps ``t_from … t_to − 1`` of one network; the random numbers are the block starting at ``t_from``.
 
-    ``state[0]`` is the current state, ``memory_fill`` = (size, position) of the replay ring buffer,
-    ``target_max`` the table max_a Q(·, a; θ⁻). Everything is updated in place.
+    The arguments come in groups (tuples), each unpacked below, so that no two arrays of one dtype
+    can be swapped by position unnoticed among forty:
+
+    * ``world`` = (T, R, phi, one_hot): the tables, the features of every state (unused when one-hot);
+    * ``layout`` = (sizes, w_at, b_at): the layer sizes and where each layer's weights and biases start in θ;
+    * ``weights`` = (θ, θ⁻, gradient, Adam's m, Adam's v, Adam's step count): the flat parameter vectors;
+    * ``memory`` = (states, actions, rewards, next states, fill): the replay ring buffer, ``fill`` = (size, position);
+    * ``run`` = (target_max, state, recent, rewards, epsilons): the table max_a Q(·, a; θ⁻), ``state[0]`` the
+      current state, the recent rewards (the shaping window), every step's reward and ε;
+    * ``noise`` = (explore_u, random_a, tie_noise, batch_u): the block's random numbers;
+    * ``settings`` = (γ, lr, β1, β2, Adam's ε, huber, batch, train_every, warmup, target_sync);
+    * ``scratch`` = (z, touched, touched_rows, bs, ba, by): work arrays.
+
+    Everything is updated in place. Grouped, the loop runs as fast as with its 45 positional arguments
+    (numba passes a tuple as its members; ``scripts/bench.py --only-neural``, DQN lines, best of 3).
     """
+    T, R, phi, one_hot = world
+    sizes, w_at, b_at = layout
+    theta, target, grad, m, v, adam_t = weights
+    memory_s, memory_a, memory_r, memory_next, memory_fill = memory
+    target_max, state, recent, rewards, epsilons = run
+    explore_u, random_a, tie_noise, batch_u = noise
+    gamma, lr, beta1, beta2, eps, huber, batch, train_every, warmup, target_sync = settings
+    z, touched, touched_rows, bs, ba, by = scratch
     n_layers, n_actions = sizes.shape[0] - 1, sizes[-1]
     window, capacity = recent.shape[0], memory_s.shape[0]
     batch_space = new_workspace(sizes, batch, one_hot, theta[:1])

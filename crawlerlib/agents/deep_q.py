@@ -393,27 +393,28 @@ def _train_jitted(net, T, R, start, phi, one_hot, rngs, epsilons, capacity, batc
     rewards = np.empty((n, budget))
     huber = loss == "huber"
     stop = new_stop_flag()
+    # dqn_segment's groups of arguments (see its docstring)
+    world, layout = (T, R, features, one_hot), (sizes, w_at, b_at)
+    settings = (gamma, lr, Adam.BETA1, Adam.BETA2, Adam.EPS, huber, batch, train_every, warmup, target_sync)
 
     def run_one(i):
         rng = rngs[i]
         grad, m, v = (np.zeros(n_params, dtype=dtype) for _ in range(3))
         adam_t, state, fill = np.zeros(1, dtype=np.int64), np.array([start], dtype=np.int64), np.zeros(2, dtype=np.int64)
         memory = (np.zeros(capacity, dtype=np.int64), np.zeros(capacity, dtype=np.int64), np.zeros(capacity),
-                  np.zeros(capacity, dtype=np.int64))
-        z = np.zeros((n_layers + 1, width), dtype=dtype)
-        touched, touched_rows = np.zeros(n_states, dtype=np.int8), np.zeros(batch, dtype=np.int64)
-        bs, ba, by = np.zeros(batch, dtype=np.int64), np.zeros(batch, dtype=np.int64), np.zeros(batch, dtype=dtype)
+                  np.zeros(capacity, dtype=np.int64), fill)
+        scratch = (np.zeros((n_layers + 1, width), dtype=dtype), np.zeros(n_states, dtype=np.int8),
+                   np.zeros(batch, dtype=np.int64), np.zeros(batch, dtype=np.int64), np.zeros(batch, dtype=np.int64),
+                   np.zeros(batch, dtype=dtype))  # z, touched, touched_rows, bs, ba, by
         target_max = np.zeros(n_states, dtype=dtype)
-        recent = np.zeros(reward_window)
+        run = (target_max, state, np.zeros(reward_window), rewards[i], epsilons)
+        weights = (theta[i], target[i], grad, m, v, adam_t)
         target_table(target[i], sizes, w_at, b_at, features, one_hot, target_max)
         for t_from in range(0, budget, BLOCK):
             if stop[0]:
                 return
-            explore_u, random_a, tie_noise, batch_u = _random_block(rng, BLOCK, n_actions, batch, train_every)
-            dqn_segment(t_from, min(t_from + BLOCK, budget), T, R, features, one_hot, sizes, w_at, b_at, theta[i],
-                        target[i], grad, m, v, adam_t, target_max, state, *memory, fill, recent, rewards[i], epsilons,
-                        explore_u, random_a, tie_noise, batch_u, gamma, lr, Adam.BETA1, Adam.BETA2, Adam.EPS, huber, batch,
-                        train_every, warmup, target_sync, z, touched, touched_rows, bs, ba, by)
+            noise = _random_block(rng, BLOCK, n_actions, batch, train_every)  # explore_u, random_a, tie_noise, batch_u
+            dqn_segment(t_from, min(t_from + BLOCK, budget), world, layout, weights, memory, run, noise, settings, scratch)
 
     run_all(run_one, n, progress="DQN" if progress else False, stop=stop)
     params, target_params = [], []

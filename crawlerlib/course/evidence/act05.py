@@ -9,6 +9,8 @@ notebook's budget for the 7-D search (100,000 steps, the budget of the study's 0
   top 10 and the winner from them), and its winner re-evaluated on the act's 20 fresh seeds together with the
   same recipe with α held constant at its start and at its end value.
 * ``act5_sweep_100k``: the α = 0.5 sweep along the ε decay at 100,000 steps on the same 20 fresh seeds.
+* ``act5_searches_2d``: ``N_EXTRA2`` more 2-D searches (α, ε decay) at the notebook's 50,000 steps, the ε decays
+  of each one's last 10 choices (claim C5.1 asks where EI ends up, search by search).
 """
 
 from __future__ import annotations
@@ -28,6 +30,10 @@ N_EXTRA = 5
 BOUNDS7 = {"alpha_start": (0.05, 1.0), "alpha_end": (0.05, 1.0), "alpha_decay": (1_000, 100_000), "gamma": (0.8, 0.995),
            "eps_start": (0.5, 1.0), "eps_end": (0.0, 0.2), "eps_decay": (1_000, 200_000)}
 LOG7 = ("alpha_start", "alpha_end", "alpha_decay", "eps_decay")
+#: the notebook's 2-D search: budget, bounds, and its three searches' seeds (the build's start past them)
+BUDGET2 = 50_000
+BOUNDS2 = {"alpha": (0.05, 1.0), "decay": (1_000, 200_000)}
+N_EXTRA2 = 7
 SWEEP_DECAYS = [int(d) for d in np.unique(elementary.geomspace(5_000, 200_000, 12).astype(int))]
 
 
@@ -81,3 +87,18 @@ def _sweep():
     result = hpo.sweep(mdp, [dict(budget=BUDGET7, alpha=0.5, gamma=0.95, eps_decay=d) for d in SWEEP_DECAYS], check_seeds(),
                        progress=False)
     return {"decays": SWEEP_DECAYS, "max_v": result.max_v.tolist()}
+
+
+def search2(mdp, k: int):
+    """The k-th extra 2-D search: evaluation seeds 400 + 3k …, BO stream seed(400 + k) (disjoint from the notebook's)."""
+    return hpo.bayes_opt(lambda p: max_v(mdp, seeds(3, start=400 + 3 * k), budget=BUDGET2, alpha=p["alpha"], gamma=0.95,
+                                         eps_decay=int(p["decay"])).mean(),
+                         BOUNDS2, log=("alpha", "decay"), n_init=10, n_iter=30, seed=seed(400 + k))
+
+
+@declare("act5_searches_2d", act=5, description=f"{N_EXTRA2} more 2-D Bayesian searches at 50k steps, their last choices")
+def _searches_2d():
+    mdp = CrawlerMDP()
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        searches = list(pool.map(lambda k: search2(mdp, k), range(N_EXTRA2)))
+    return {"late_decays": [b.params[-10:, 1].tolist() for b in searches]}
