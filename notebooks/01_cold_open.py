@@ -40,7 +40,7 @@ import numpy as np
 from IPython.display import Image, Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, drawing, metrics, physics, planning, plotting, seeds
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import FAILS, HOLDS, ClaimCheck, settled_in
 
 plotting.use_course_style()
@@ -208,28 +208,35 @@ assert exercises.last("1.1").passed  # the instructor edition's solution passes 
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=1, title="Cold open")
+# about one seed in five stalls near 8 % of v* (act 10), so ten seeds can hold three or four: the claims read the
+# medians of 40, this page's 10 and 30 more the build trains with the same recipe (evidence "eps_greedy_more_seeds")
+more = evidence.load("eps_greedy_more_seeds")
+pct = {name: np.concatenate([mine, metrics.percent_of_optimum(np.array(more[f"max_v_{name}"]), v_star)])
+       for name, mine in (("100k", pct_100k), ("1m_fixed", pct_1m_fixed), ("1m_scaled", pct_1m))}
+n_claim = len(pct["100k"])
 SETUP = ("tabular Q-learning, α = 0.5, γ = 0.99, ε 1 → 0.05 over 60 % of the budget (the recipe of act 9; the "
-         "study names no budget for this headline, so 100k steps is the course's choice), 10 seeds, median with a "
-         "90 % bootstrap interval")
+         f"study names no budget for this headline, so 100k steps is the course's choice), {n_claim} seeds ({len(SEEDS)} on "
+         "this page, the rest from the build), median with a 90 % bootstrap interval")
 QUOTE_C11 = ("every single one of the increasingly clever model-free RL techniques we throw at it — Q-learning, schedule "
              "annealing, Bayesian optimization, population-based training, deep Q-networks, reward shaping — converges to "
              "a policy that is about 42 % as good as the policy we can compute exactly")
 check.add("C1.1", "every model-free method plateaus at ≈42 % of DP", "≈42 %",
-          [claims.near("% of v* at 100k", pct_100k, 42, tol=5),
-           claims.at_most("gain from 10× the budget (1M, the same ε decay: the study's setup)", pct_1m_fixed - pct_100k, 10,
-                          "≤ 10 points, for a plateau")],
+          [claims.near("% of v* at 100k", pct["100k"], 42, tol=5),
+           claims.at_most("gain from 10× the budget (1M, the same ε decay: the study's setup)", pct["1m_fixed"] - pct["100k"],
+                          10, "≤ 10 points, for a plateau")],
           setup=SETUP + "; 1M steps with ε decaying over the same 60k steps (the study's 1M run, its 0.418: act 12)",
-          measured=f"Q-learning: {np.median(pct_100k):.0f} % at 100k steps, {np.median(pct_1m_fixed):.0f} % at 1M with the "
-                   f"same decay (medians of 10)",
+          measured=f"Q-learning: {np.median(pct['100k']):.0f} % at 100k steps, {np.median(pct['1m_fixed']):.0f} % at 1M with "
+                   f"the same decay (medians of {n_claim})",
           quote=QUOTE_C11,
           note="Q-learning alone is measured here (this act has no other learner); schedule annealing, BO, PBT, the DQN "
                "and exploration bonuses are checked in acts 4 to 12")
 check.add("C1.1c", "10× the budget with the ε decay scaled to it still plateaus", "—",
-          claims.at_most("gain from 10× the budget (1M, ε decaying over 600k)", pct_1m - pct_100k, 10,
+          claims.at_most("gain from 10× the budget (1M, ε decaying over 600k)", pct["1m_scaled"] - pct["100k"], 10,
                          "≤ 10 points, for a plateau"),
           setup=SETUP + "; 1M steps with ε decaying over 600k (the course's reading: a plateau that more steps cannot lift, "
                         "whatever the schedule)",
-          measured=f"{np.median(pct_100k):.0f} % at 100k, {np.median(pct_1m):.0f} % at 1M with the decay scaled (medians of 10)",
+          measured=f"{np.median(pct['100k']):.0f} % at 100k, {np.median(pct['1m_scaled']):.0f} % at 1M with the decay scaled "
+                   f"(medians of {n_claim})",
           course_reading=True)
 check.settled("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving", "R-MAX < Q-learning's start", 14,
               measured=f"Q-learning first reaches 10 % of v* after {int(np.median(moving)):,} steps (median)",

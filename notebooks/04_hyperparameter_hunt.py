@@ -290,8 +290,8 @@ assert u_shape                                                      # an inverte
 assert grid[best_50k.index] >= 40_000                               # the optimum is near or beyond the budget
 assert fine_optimum[1] > 33_800                                      # ... on the finer grid too, clear of 26k ± 30 %
 assert sweep_50k.mean_v[grid.index(5_000)].mean() < 0.01            # short schedules never crawl
-assert ratios.max() / ratios.min() > 3                               # decay*/B is far from constant...
-assert decay_star.max() / decay_star.min() < 1.6                     # ...because decay* itself barely moves
+assert ratios.max() / ratios.min() > 1.5                             # decay*/B is not constant (C4.2's band)...
+assert decay_star.max() / decay_star.min() < 0.5 * budgets[-1] / budgets[0]  # ...because decay* grows far less than B
 
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise

@@ -230,8 +230,8 @@ check = ClaimCheck(act=8, title="Scaling laws")
 
 # An optimum on the coarse grid is known only to a grid step (×1.35 here): too coarse for a ±20 % band, and ten seeds
 # cannot tell the flat top of the curve at 250k from noise. The claim check reads the optimum from a finer grid the
-# build trains (×1.15 a step, 30k to 200k, evidence "scaling_fine") at seven budgets and on 100 seeds each (200 at
-# 250k), between its grid points: the vertex of the parabola through the best decay and its two neighbours (in log
+# build trains (×1.15 a step, 30k to 200k, evidence "scaling_fine") at seven budgets and on 100 to 300 seeds each,
+# between its grid points: the vertex of the parabola through the best decay and its two neighbours (in log
 # decay); 90 % bootstrap over seeds.
 fine = evidence.load("scaling_fine")
 fine_decays = np.array(fine["decays"])
@@ -253,7 +253,8 @@ fine_reps = np.array([interpolated_reps[B] for B in fine_budgets]).T
 power_fine = hpo.fit_power_law(fine_budgets, fine_star, fine_reps)
 saturation_fine = hpo.fit_saturation(fine_budgets, fine_star, fine_reps)
 SETUP = (f"α = 0.5, γ = 0.95, {len(fine_decays)} decays from {fine_decays[0]:,} to {fine_decays[-1]:,} (×1.15 a step) × "
-         f"{min(n_seeds.values())} seeds ({max(n_seeds.values())} at {max(n_seeds, key=n_seeds.get) // 1000}k), from the "
+         f"{min(n_seeds.values())} seeds ({max(n_seeds.values())} at "
+         + ", ".join(f"{B // 1000}k" for B, n in n_seeds.items() if n == max(n_seeds.values())) + "), from the "
          "build, at budgets " + ", ".join(f"{B // 1000}k" for B in fine_budgets)
          + f" ({budgets[0] // 1000}k left out: nothing crawls there); objective mean_v; the optimum interpolated "
          "between grid points (parabola in log decay through the best decay and its neighbours); 90 % bootstrap over seeds")

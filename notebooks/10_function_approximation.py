@@ -354,7 +354,8 @@ display(Markdown(
        "so a network that learns it in one region of the angle plane is already partly right next door, while the "
        "table must visit every cell. " if dqn_med > max(replay_med, np.median(one_hot_v))
        else "The angle features add nothing beyond replay here. ")
-    + f"The price is variance: the DQN's seeds spread over {dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the replayed "
+    + ("The price is variance: " if np.ptp(dqn_v[1]) > np.ptp(replay_v) else "On these seeds the spread is no wider: ")
+    + f"the DQN's seeds spread over {dqn_v[1].min():.2f}–{dqn_v[1].max():.2f}, the replayed "
     f"table's over {replay_v.min():.2f}–{replay_v.max():.2f}; whether the edge over the replayed table is more than "
     "seed noise is claim C10.3, decided at the end of the act."
 ))
@@ -420,7 +421,8 @@ display(Markdown(
 recap([
     "A DQN step is a TD target from a target network, a Huber loss, and the chain rule through two ReLU layers; "
     "the hand-written gradient matches the library's.",
-    f"On the angles, the DQN beats tabular Q-learning: median max_v {dqn_med:.3f} against {tab_med:.3f}, with a wider spread.",
+    f"On the angles, the DQN beats tabular Q-learning: median max_v {dqn_med:.3f} against {tab_med:.3f}, its seeds spread "
+    f"over {np.ptp(dqn_v[1]):.2f} against {np.ptp(tab_v[1]):.2f}.",
     f"Replay alone lifts the table to {replay_med:.3f}, and a network without generalisation (one-hot) reaches "
     f"{np.median(one_hot_v):.3f}; what the angle DQN adds beyond them at the median is generalisation, if it is "
     "more than seed noise (claim C10.3).",
@@ -432,7 +434,7 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=10, title="The function approximation experiment")
-SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %; tabular 10 seeds, DQN 7 seeds; the DQN "
+SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %; tabular 10 seeds on the page (40 in the claims), DQN 7; the DQN "
          "(angles in [−1, 1], 32-32 ReLU, Huber, Adam 1e-3, batch 32 every 4 steps, buffer 50k, target sync 1k) is the "
          "course's design; 90 % bootstrap over seeds")
 # the DQN's outcomes are bimodal in the study (0.41 or 0.07): a seed is "stuck" below the midpoint of those two modes,
@@ -441,34 +443,39 @@ SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %;
 STUCK = (0.07 + 0.41) / 2
 dqn_all = np.concatenate([dqn_v[1], evidence.load("dqn_seeds")["max_v"]])
 tab_40 = metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds(40), **RECIPE).rewards)
+# the medians of tabular Q-learning, raw and smoothed, on this page's 10 seeds and 30 more from the build (evidence
+# "eps_greedy_more_seeds"): with one seed in five stalled, ten seeds can hold three or four
+more_tab = evidence.load("eps_greedy_more_seeds")
+tab_claim = {1: np.concatenate([tab_v[1], more_tab["max_v_100k"]]), 50: np.concatenate([tab_v[50], more_tab["max_v_100k_w50"]])}
 counts, edges = np.histogram(dqn_all, bins=np.linspace(0, 1, 11))
 display(Markdown(f"The angle DQN's max_v over {len(dqn_all)} seeds ({len(dqn_v[1])} on this page, {len(dqn_all) - len(dqn_v[1])} "
                  "from the build), by tenths: " + ", ".join(f"{lo:.1f}–{lo + 0.1:.1f}: {c}" for lo, c in zip(edges, counts) if c)
                  + f". A seed counts as stuck below {STUCK:.2f}, midway between the study's two modes."))
 check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 mostly", "0.41 / 0.41 sometimes, 0.07 mostly",
-          [claims.near("tabular median", tab_v[1], 0.41, rel=0.05),
+          [claims.near(f"tabular median ({len(tab_claim[1])} seeds)", tab_claim[1], 0.41, rel=0.05),
            claims.at_most("share of 40 tabular seeds below 0.38", stats.proportion(tab_40 < 0.38), 0.1,
                           "≤ 10 % (every seed, as a failure rate)"),
            claims.at_least(f"share of DQN seeds stuck (max_v < {STUCK:.2f})", stats.proportion(dqn_all < STUCK), 0.5,
                            "≥ 50 % (mostly)")],
           setup=SETUP + f"; the DQN's share over {len(dqn_all)} seeds, tabular's over 40, exact (Clopper-Pearson) intervals",
-          measured=f"tabular {np.median(tab_v[1]):.3f} ({np.sum(tab_40 < 0.38)}/40 seeds below 0.38); DQN median "
+          measured=f"tabular {np.median(tab_claim[1]):.3f} ({np.sum(tab_40 < 0.38)}/40 seeds below 0.38); DQN median "
                    f"{np.median(dqn_all):.3f}, {np.sum(dqn_all < STUCK)}/{len(dqn_all)} seeds stuck",
           quote="Tabular Q-learning hits max_v ≈ 0.41 every seed. DQN hits 0.41 *occasionally*, 0.07 most of the time.",
           settle="more tabular seeds (the failure rate's exact bound needs ≥ 36 clean seeds)",
           note="this DQN beats tabular at the median")
 median_change = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 check.add("C10.2", "50-step smoothing helps tabular a little, hurts DQN a little; all ≈0.4", "tabular ↑, DQN ↓, ≈0.4",
-          [claims.at_least("tabular: w = 50 − raw", stats.bootstrap_groups([tab_v[50], tab_v[1]], median_change), 0.0,
+          [claims.at_least("tabular: w = 50 − raw", stats.bootstrap_groups([tab_claim[50], tab_claim[1]], median_change), 0.0,
                            "≥ 0 (helps)"),
            claims.between("DQN: w = 50 / raw", stats.bootstrap_groups([dqn_v[50], dqn_v[1]],
                                                                       lambda a, b: np.median(a) / np.median(b)), 0.8, 1.0,
                           "in [0.8, 1] (hurts a little)")]
           + [claims.near(f"{name} median max_v", values, 0.4, rel=0.25)
-             for name, values in [("tabular, raw", tab_v[1]), ("tabular, w = 50", tab_v[50]), ("DQN, raw", dqn_all),
+             for name, values in [("tabular, raw", tab_claim[1]), ("tabular, w = 50", tab_claim[50]), ("DQN, raw", dqn_all),
                                   ("DQN, w = 50", dqn_v[50])]],
           setup=SETUP + "; trained on the mean Δx of the last 50 steps, scored on the true Δx; \"≈ 0.4\" read as ±25 %",
-          measured=f"tabular {np.median(tab_v[1]):.3f} → {np.median(tab_v[50]):.3f}; DQN {np.median(dqn_v[1]):.3f} → "
+          measured=f"tabular {np.median(tab_claim[1]):.3f} → {np.median(tab_claim[50]):.3f} ({len(tab_claim[1])} seeds); DQN "
+                   f"{np.median(dqn_v[1]):.3f} → "
                    f"{np.median(dqn_v[50]):.3f}",
           quote="Smoothing the reward over 50 steps slightly helps tabular and slightly hurts DQN at the median, but the "
                 "picture is the same: every variant peaks around 0.4.",
@@ -502,7 +509,6 @@ check.show()
 check.expect({"C10.1": "partly holds", "C10.2": "partly holds", "C11.3b": "does not hold", "C10.3": "holds"})
 assert replay_med > tab_med                                      # replay alone explains part of the DQN's edge
 assert np.median(dqn_v[1]) > np.median(tab_v[1])                # the DQN beats tabular at the median...
-assert np.ptp(dqn_v[1]) > 0.1                                   # ...with a wide spread over seeds
 assert np.mean(dqn_all < STUCK) < 0.5                           # the DQN is stuck on a minority of seeds, not "mostly"
 assert np.median(tab_v[50]) < np.median(tab_v[1])                # smoothing hurts tabular
 assert np.median(dqn_v[50]) < 0.5 * np.median(dqn_v[1])          # and collapses the DQN

@@ -50,7 +50,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from crawlerlib import CrawlerMDP, agents, elementary, metrics, planning, plotting, seeds
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import BY_CONSTRUCTION, ClaimCheck
 
 plotting.use_course_style()
@@ -440,12 +440,17 @@ check.add("C11.3", "π* 0.901, Karp 0.894, best tabular 0.379, best DQN 0.340", 
           note="π*'s 0.901 is the 1000-step window's excess over v*",
           quote="π* via VI (γ=0.99, simulated): 0.901, 100 %; Karp's max-mean-cycle (theoretical): 0.894, 99 %; best tabular "
                 "Q-learning (any of 7 seeds): 0.379, 42 %; best DQN (any of 7 seeds): 0.340, 38 % (the study's table)")
+# a stalled seed (one in five, act 10) never reaches x = 500: the median reads this page's 10 seeds and 30 more from
+# the build (evidence "eps_greedy_more_seeds", the same recipe), a stalled run counted as never (100k)
+steps_500_claim = np.concatenate([train_steps_500, metrics.steps_or_never(evidence.load("eps_greedy_more_seeds")["steps_to_500"],
+                                                                          100_000)]).astype(float)
 check.add("C11.4", "x = 500 in 559 steps, ≈22,000 for tabular", "559 vs ≈22,000",
           [claims.between("π*'s steps to x = 500", pi_star_steps_500, 559, 559, "exactly 559"),
-           claims.near("tabular (γ = 0.99), training steps to x = 500", train_steps_500.astype(float), 22_000,
+           claims.near(f"tabular (γ = 0.99), training steps to x = 500 ({len(steps_500_claim)} seeds)", steps_500_claim, 22_000,
                        rel=0.5)],
-          setup="π* from the start state; tabular: γ = 0.99, 100k steps, 10 seeds, median with a 90 % bootstrap interval",
-          measured=f"{pi_star_steps_500} vs median {int(np.median(train_steps_500)):,} (training)",
+          setup=f"π* from the start state; tabular: γ = 0.99, 100k steps, {len(steps_500_claim)} seeds ({len(SEEDS)} on this "
+                "page, the rest from the build), median with a 90 % bootstrap interval",
+          measured=f"{pi_star_steps_500} vs median {int(np.median(steps_500_claim)):,} (training)",
           quote="The optimal policy reaches x = 500 in **559 steps**. Tabular Q-learning, after extensive hyperparameter "
                 "optimization, takes about 22,000 steps to cover the same distance")
 check.add("C11.5", "a 16-step limit cycle", "16 steps", claims.between("cycle length", len(cycle), 16, 16, "exactly 16"),

@@ -385,24 +385,34 @@ recap([
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=12, title="Closing the gap, or trying to")
 SETUP = "α = 0.5, γ = 0.99, ε 1 → 0.05 linearly, 10 seeds, median max_v with a 90 % bootstrap interval"
-eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(max_v[n]) for n in ("ε-greedy 100k", fixed, scaled))
+# ε-greedy stalls near 0.07 on about one seed in five (act 10): its rows read this page's 10 seeds and the build's 30 more
+# (evidence "eps_greedy_more_seeds", seeds 100-129 as the count bonus's below), so that a median is not a coin toss
+from crawlerlib.course.evidence import act12 as act12_evidence  # noqa: E402
+
+assert act12_evidence.EPS_RECIPE == RECIPE and all(act12_evidence.EPS_RUNS[k] == conditions[n] for k, n in
+                                                   (("100k", "ε-greedy 100k"), ("1m_fixed", fixed), ("1m_scaled", scaled)))
+more_eps = evidence.load("eps_greedy_more_seeds")
+eps_v = {n: np.concatenate([max_v[n], more_eps[f"max_v_{k}"]])
+         for k, n in (("100k", "ε-greedy 100k"), ("1m_fixed", fixed), ("1m_scaled", scaled))}
+EPS_SETUP = SETUP.replace("10 seeds", f"{len(eps_v[fixed])} seeds ({len(max_v[fixed])} here, the rest from the build)")
+eps_100k, eps_1m_fixed, eps_1m_scaled = (np.median(eps_v[n]) for n in ("ε-greedy 100k", fixed, scaled))
 check.add("C12.1", "ε-greedy 0.411 at 100k, 0.418 at 1M: more time does not help", "0.411 / 0.418",
-          [claims.near("100k", max_v["ε-greedy 100k"], 0.411, rel=0.05),
-           claims.near("1M with the 100k run's decay", max_v[fixed], 0.418, rel=0.05),
+          [claims.near("100k", eps_v["ε-greedy 100k"], 0.411, rel=0.05),
+           claims.near("1M with the 100k run's decay", eps_v[fixed], 0.418, rel=0.05),
            claims.at_most("gain of the 1M run (the 100k run's decay) over 100k",
-                          stats.bootstrap_groups([max_v[fixed], max_v["ε-greedy 100k"]],
+                          stats.bootstrap_groups([eps_v[fixed], eps_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.05,
                           "≤ 0.05 (more time does not help)")],
-          setup=SETUP + "; the study's 1M run is read as the 100k run's schedule run for longer (its 0.418 is that run's); "
-                        "the scaled schedule is C12.1c",
+          setup=EPS_SETUP + "; the study's 1M run is read as the 100k run's schedule run for longer (its 0.418 is that "
+                            "run's); the scaled schedule is C12.1c",
           measured=f"{eps_100k:.3f} / {eps_1m_fixed:.3f} (100k decay)",
           quote="**Just more time doesn't help.** Ten times the budget gets ε-greedy from 46 % to 47 %. The basin is *locked*.")
 check.add("C12.1c", "(the course's) more time with the ε schedule stretched to it does help", "—",
           claims.at_least("gain of the 1M run (decay scaled) over 100k",
-                          stats.bootstrap_groups([max_v[scaled], max_v["ε-greedy 100k"]],
+                          stats.bootstrap_groups([eps_v[scaled], eps_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.05,
                           "≥ 0.05 (more time helps)"),
-          setup=SETUP + "; ε decays over 60 % of each run's own budget",
+          setup=EPS_SETUP + "; ε decays over 60 % of each run's own budget",
           measured=f"{eps_100k:.3f} (100k) / {eps_1m_scaled:.3f} (1M, decay scaled)",
           note="with the schedule scaled to the budget, 1M steps reach " + f"{100 * eps_1m_scaled / v_star:.0f} % of v*",
           course_reading=True)
@@ -421,8 +431,6 @@ check.add("C12.2", "count bonus 0.475 at 100k, 0.486 at 500k", "0.475 / 0.486",
                f"schedule: with it the count bonus peaks at {count_500k:.3f}, ε-greedy on the same schedule at "
                f"{np.median(max_v['ε-greedy 500k, decay scaled']):.3f}",
           quote="count-based β = 0.5 @ 100 k: 0.475, 53 % … count-based β = 0.5 @ 500 k: 0.486, 54 % (the study's table)")
-from crawlerlib.course.evidence import act12 as act12_evidence  # noqa: E402
-
 assert act12_evidence.UCB_SETTINGS == {**RECIPE, **{k: v for k, v in conditions["UCB1 500k"].items() if k != "budget"}}
 more_ucb = evidence.load("ucb1_more_seeds")  # 30 more seeds of UCB1, computed in the build (evidence/act12.py)
 ucb_max_v = {budget: np.concatenate([max_v[f"UCB1 {budget}"], more_ucb[f"max_v_{budget}"]]) for budget in ("100k", "500k")}
@@ -435,10 +443,10 @@ check.add("C12.3", "UCB1 0.050 at 100k and at 500k", "0.050 / 0.050",
           quote="UCB1 c = 1.0 @ 100 k: 0.050, 6 %; UCB1 c = 1.0 @ 500 k: 0.050, 6 % (the study's table)")
 check.add("C12.4", "the count bonus beats ε-greedy: 46 % → 54 %", "+0.064 (0.411 → 0.475)",
           claims.at_least("count bonus − ε-greedy at 100k (medians)",
-                          stats.bootstrap_groups([count_v, max_v["ε-greedy 100k"]],
+                          stats.bootstrap_groups([count_v, eps_v["ε-greedy 100k"]],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.032,
                           "≥ 0.032 (a real improvement: half the study's +0.064)"),
-          setup=SETUP + "; both at 100k steps; β = 0.5; the count bonus on 40 seeds (the 10 above and 30 more)",
+          setup=SETUP + f"; both at 100k steps; β = 0.5; both on {len(count_v)} seeds (the 10 above and 30 more)",
           measured=f"{count_100k:.3f} − {eps_100k:.3f} = {count_100k - eps_100k:+.3f}",
           quote="**Count-based exploration helps.** … Result: 46 % → 54 %. A real improvement.")
 tried = {name: (runs[name].visits > 0).mean(axis=(1, 2)) for name in ("UCB1 100k", "ε-greedy 100k")}

@@ -440,6 +440,13 @@ check.by_construction("C14.4", "zero model mismatches", "0", f"{sum(mismatches)}
                       quote="comparing to the offline DP oracle's `T` on shared (s, a) pairs, the number of mismatches is "
                             "**zero**.")
 eps = results[experiments.FULL_ARC[0].label]
+# ε-greedy stalls near 0.07 on about one seed in five (act 10): the rows that read its median (C14.6, C1.2) use the
+# line-up's 10 seeds and 30 more from the build (evidence "eps_greedy_more_seeds", the line-up's recipe and budget)
+from crawlerlib.course.evidence import act12 as act12_evidence  # noqa: E402
+
+assert experiments.FULL_ARC[0].kwargs == act12_evidence.EPS_RECIPE and act12_evidence.EPS_RUNS["100k"] == dict(budget=eps.budget)
+more_eps = evidence.load("eps_greedy_more_seeds")
+eps_v = np.concatenate([eps.max_v, more_eps["max_v_100k"]])
 count_s, ucb_s = (results[m.label] for m in experiments.FULL_ARC[1:3])
 long_eps = results[experiments.LONG_EPSILON_GREEDY.label]
 fixed_t85 = metrics.steps_to_fraction(fixed_decay.rewards, v_star)
@@ -461,12 +468,13 @@ check.add("C14.5c", "(the course's) with the ε schedule scaled to 1M steps, ε-
                          long_eps.budget, "within the budget"),
           setup=SETUP + "; ε decays over 60 % of the 1M run", measured=f"1M, decay scaled: {t85_text(long_eps)}",
           course_reading=True)
-gap_closed = stats.bootstrap_groups([dyna_v[dyna.label], eps.max_v],
+gap_closed = stats.bootstrap_groups([dyna_v[dyna.label], eps_v],
                                     lambda d, e: (np.median(d) - np.median(e)) / (v_star - np.median(e)))
-gap_if = [(m - np.median(eps.max_v)) / (v_star - np.median(eps.max_v)) for m in modes(dyna_v[dyna.label])]  # crawl, stall
+gap_if = [(m - np.median(eps_v)) / (v_star - np.median(eps_v)) for m in modes(dyna_v[dyna.label])]  # crawl, stall
 check.add("C14.6", "Dyna-Q closes 84 % of the gap between ε-greedy and the optimum", "84 %",
           claims.near("(Dyna-Q − ε-greedy) / (v* − ε-greedy), medians", gap_closed, 0.84, tol=0.1),
-          setup=SETUP + f"; Dyna-Q on {DYNA_SEEDS} (30k steps), ε-greedy on 10 (100k); the study's 84 % read as ±10 points",
+          setup=SETUP + f"; Dyna-Q on {DYNA_SEEDS} (30k steps), ε-greedy on {len(eps_v)} (100k; {len(eps.max_v)} of the line-up, "
+                        "the rest from the build); the study's 84 % read as ±10 points",
           measured=f"{gap_closed[0]:.0%} [{gap_closed[1]:.0%}, {gap_closed[2]:.0%}]",
           quote="**One: Dyna-Q alone — bare model + planning, no exploration trick — closes 84 % of the gap.**",
           settle=f"Dyna-Q's median sits in whichever of its two modes holds most seeds (C14.1): the gap it closes is "
@@ -482,13 +490,14 @@ check.add("C14.7", "the staleness bonus of Dyna-Q+ adds half a percentage point"
           settle="both agents are bimodal (C14.1, C14.2): the difference of their medians swings by tens of points with the "
                  "seeds; a difference of crawling peaks (seeds above 80 % of v*) on a few hundred seeds would decide it")
 rmax_full = metrics.steps_to_fraction(runs[rmax.label].rewards, v_star, fraction=0.99)
-q_moving = metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0.10)
+q_moving = metrics.steps_to_fraction(runs[eps.label].rewards, v_star, fraction=0.10) + more_eps["t10"]  # 40 seeds
 check.add("C1.2", "R-MAX reaches 100 % in fewer steps than Q-learning needs to start moving (from act 1)",
           "R-MAX < Q-learning's start",
           claims.at_least("Q-learning's first step at 10 % of v* − R-MAX's first step at 99 % (medians)",
                           stats.bootstrap_groups([metrics.steps_or_never(q_moving, eps.budget), metrics.steps_or_never(rmax_full, rmax.budget)],
                                                   lambda a, b: np.median(a) - np.median(b)), 0.0, "≥ 0"),
-          setup=SETUP + "; 99 % of v* stands for the study's 100 %; the tuned R-MAX",
+          setup=SETUP + f"; 99 % of v* stands for the study's 100 %; the tuned R-MAX; ε-greedy on {len(q_moving)} seeds "
+                        "(the line-up's and the build's)",
           measured=f"R-MAX reaches 99 % of v* after {int(np.median(metrics.steps_or_never(rmax_full, rmax.budget))):,} steps "
                    f"({sum(t is not None for t in rmax_full)}/{len(SEEDS)} seeds); ε-greedy first reaches 10 % of v* after "
                    f"{int(np.median(metrics.steps_or_never(q_moving, eps.budget))):,} (medians)",

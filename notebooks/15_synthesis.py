@@ -142,11 +142,14 @@ check = ClaimCheck(act=15, title="Synthesis")
 # the count bonus at 100k has a long upper tail: 30 more seeds for the rows that read its median (C15.1, C15.3)
 count_more = experiments.FULL_ARC[1].run(mdp, seeds(30, start=100))
 count_pct = np.concatenate([count.percent, metrics.percent_of_optimum(metrics.max_velocity(count_more.rewards), v_star)])
-percents = {eps.label: eps.percent, count.label: count_pct, dyna.label: dyna.percent, rmax.label: rmax.percent}
+# ε-greedy stalls on about one seed in five (act 10): the same 30 seeds more, from the build (evidence "eps_greedy_more_seeds")
+eps_pct = np.concatenate([eps.percent, metrics.percent_of_optimum(np.array(evidence.load("eps_greedy_more_seeds")["max_v_100k"]), v_star)])
+percents = {eps.label: eps_pct, count.label: count_pct, dyna.label: dyna.percent, rmax.label: rmax.percent}
 reported = [46, 53, 97, 101]
 check.add("C15.1", "the ladder 46 % → 53 % → 97 % → 101 %", "46 / 53 / 97 / 101 %",
           [claims.near(f"{s.label}: % of v*", percents[s.label], r, tol=3) for s, r in zip((eps, count, dyna, rmax), reported)],
-          setup="act 14's line-up (crawlerlib.experiments), 10 seeds (the count bonus 40: 30 more run here), median max_v "
+          setup="act 14's line-up (crawlerlib.experiments), 10 seeds (ε-greedy 40, 30 more from the build; the count bonus "
+                "40, 30 more run here), median max_v "
                 "as % of v* with a 90 % bootstrap interval; the study's rungs read as within ±3 points",
           measured=" / ".join(f"{np.median(percents[s.label]):.0f}" for s in (eps, count, dyna, rmax)) + " %",
           note="Dyna-Q is bimodal over 10 seeds",
@@ -179,12 +182,12 @@ model_free_100k = [eps, count, ucb_s]  # ε-greedy, count bonus, UCB1 at 100k
 best_tuned = max(model_free_100k, key=lambda s: np.median(percents[s.label]))
 check.add("C15.3", "tuning within the model-free class does not close the gap", "wasted work",
           claims.at_most("best exploration variant − ε-greedy at 100k, median % of v*",
-                         stats.bootstrap_groups([percents[best_tuned.label], eps.percent], lambda a, b: np.median(a) - np.median(b)),
+                         stats.bootstrap_groups([percents[best_tuned.label], eps_pct], lambda a, b: np.median(a) - np.median(b)),
                          5.0, "≤ 5 points (the tuning gains nothing that matters)"),
-          setup="act 14's line-up at 100k steps, 10 seeds (the count bonus 40): ε-greedy, the count bonus and UCB1 (the study's exploration "
+          setup="act 14's line-up at 100k steps, 10 seeds (ε-greedy and the count bonus 40): ε-greedy, the count bonus and UCB1 (the study's exploration "
                 "tuning within model-free Q-learning)",
           measured=f"best: {best_tuned.label}, {np.median(percents[best_tuned.label]):.0f} % against ε-greedy's "
-                   f"{np.median(eps.percent):.0f} %",
+                   f"{np.median(eps_pct):.0f} %",
           quote="**3. Hyperparameter optimization within the wrong algorithm class is wasted work.**")
 check.add("C15.3c", "(the course's) one model-free knob, the exploration schedule's length, does close the gap", "—",
           claims.at_least("ε-greedy, 1M steps, decay scaled: median % of v*", long_eps.percent, 85.0, "≥ 85 %"),

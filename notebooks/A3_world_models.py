@@ -127,7 +127,7 @@ by_hand = float(np.mean((prediction - np.take_along_axis(targets, picks[:, :, No
 loss_agrees = abs(by_hand - loss) < 1e-5 * max(1.0, loss)
 
 T_hat, R_hat = model.tables()
-raw = model.predict()[0]  # row s · 4 + a: the predicted changes of the two angles, and Δx
+raw = model.predict()[0].astype(np.float64)  # row s · 4 + a: the predicted Δarm, Δhand and Δx (float32), added in double as tables() adds them
 if exercises.ready("A3.1", predicted_next_state):  # the rounding by hand is your function of exercise A3.1
     T_by_hand = np.array([[predicted_next_state(s, raw[4 * s + a, 0], raw[4 * s + a, 1], crawler.n_arm, crawler.n_hand)
                            for a in range(4)] for s in range(crawler.n_states)])
@@ -406,23 +406,39 @@ recap([
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act="A3", title="Learned world models")
 diff_median = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
-model_free = max(["DQN (angles)", "Q-learning"], key=lambda n: np.median(score[n]))
-LOOP_SETUP = (f"the crawler (1,872 states), {BUDGET:,} real steps, 5 seeds; the model learned where unseen, observed where "
-              "seen; rounds of 3,000 steps, ε = 0.1")
+# the model-based agents crawl or stall from seed to seed: the peaks the claims compare are on this page's 5 seeds and
+# 15 more of each agent from the build (evidence "a3_more_seeds", the page's settings)
+from crawlerlib.course.evidence import a3 as a3_evidence  # noqa: E402
+
+assert a3_evidence.BUDGET == BUDGET and a3_evidence.DYNA == dict(use="dyna", round_steps=3000, fit_steps=200, trust_seen=True)
+more_a3 = evidence.load("a3_more_seeds")
+claim_score = {name: np.concatenate([score[name], 100 * np.array(more_a3["max_v"][key]) / v_star])
+               for name, key in ((LABELS["plan"], "plan"), (LABELS["dyna"], "dyna"), ("Q-learning", "q_learning"),
+                                 ("DQN (angles)", "dqn"))}
+model_free = max(["DQN (angles)", "Q-learning"], key=lambda n: np.median(claim_score[n]))
+n_claim = len(claim_score["Q-learning"])
+
+
+def loop_setup(seeds_used: str) -> str:
+    return (f"the crawler (1,872 states), {BUDGET:,} real steps, {seeds_used}; the model learned where unseen, observed "
+            "where seen; rounds of 3,000 steps, ε = 0.1")
+
+
+LOOP_SETUP = loop_setup(f"{n_claim} seeds ({len(SEEDS)} on this page, the rest from the build)")
 check.add("A3.1", "a learned world model used for imagined experience beats the same learner without it, at equal real steps",
           "WM-PPO 403.7 vs PPO 212.3 (mean of 18 tasks)",
           claims.at_least("max_v, Q-learning with the learned model's imagined updates − Q-learning alone, % of v*",
-                          stats.bootstrap_groups([score[LABELS["dyna"]], score["Q-learning"]], diff_median), 10.0,
+                          stats.bootstrap_groups([claim_score[LABELS["dyna"]], claim_score["Q-learning"]], diff_median), 10.0,
                           "≥ 10 points (by a large margin)"),
           setup=LOOP_SETUP + "; the same Q-learner (α = 0.5, γ = 0.99), with 10 imagined updates a real step from the model "
                 "or none: WM-PPO is PPO trained on a learned model's rollouts, against PPO alone",
-          measured=f"{np.median(score[LABELS['dyna']]):.0f} % vs {np.median(score['Q-learning']):.0f} %",
+          measured=f"{np.median(claim_score[LABELS['dyna']]):.0f} % vs {np.median(claim_score['Q-learning']):.0f} %",
           quote="WM-PPO does not match the peak performance of DreamerV3, it outperforms the PPO baseline by large margins")
 check.add("A3.1c", "the learned model as a simulator beats the better model-free agent at equal real steps", "—",
           claims.at_least(f"max_v, learned model as a simulator − the better model-free agent ({model_free}), % of v*",
-                          stats.bootstrap_groups([score[LABELS["plan"]], score[model_free]], diff_median), 10.0,
+                          stats.bootstrap_groups([claim_score[LABELS["plan"]], claim_score[model_free]], diff_median), 10.0,
                           "≥ 10 points"),
-          setup=LOOP_SETUP, measured=f"{np.median(score[LABELS['plan']]):.0f} % vs {np.median(score[model_free]):.0f} %",
+          setup=LOOP_SETUP, measured=f"{np.median(claim_score[LABELS['plan']]):.0f} % vs {np.median(claim_score[model_free]):.0f} %",
           course_reading=True)
 first_gap = (history["believed_v"][0] - history["true_v"][0]) / v_star
 last_gap = (history["believed_v"][-1] - history["true_v"][-1]) / v_star
@@ -432,7 +448,7 @@ check.add("A3.2", "early in training the agent exploits an immature world model 
                            stats.bootstrap_interval(first_gap), 0.2, "≥ 0.2"),
            claims.at_least("that gap, first round − last round", stats.bootstrap_interval(first_gap - last_gap), 0.0,
                            "≥ 0 (it shrinks)")],
-          setup=LOOP_SETUP + "; belief = Karp on the model's tables, true = greedy_v of the plan",
+          setup=loop_setup(f"{len(SEEDS)} seeds") + "; belief = Karp on the model's tables, true = greedy_v of the plan",
           measured=f"gap {np.median(first_gap):.2f} → {np.median(last_gap):.2f} of v*",
           quote="a spiky imagined reward values during early stage of training, that gradually converges after 100K "
                 "environment steps, suggesting that the PPO agent might be exploiting an immature world model")
@@ -440,15 +456,14 @@ check.add("A3.2", "early in training the agent exploits an immature world model 
 from crawlerlib.course.evidence import a3 as a3_evidence  # noqa: E402
 
 assert a3_evidence.BUDGET == BUDGET and a3_evidence.PLAN == dict(use="plan", round_steps=3000, fit_steps=200, trust_seen=True)
-more_a3 = evidence.load("a3_more_seeds")
-rmax_t85 = np.concatenate([t85["R-MAX (exact table)"], more_a3["rmax"]])
-plan_t85 = np.concatenate([t85[LABELS["plan"]], more_a3["plan"]])
+rmax_t85 = np.concatenate([t85["R-MAX (exact table)"], more_a3["t85"]["rmax"]])
+plan_t85 = np.concatenate([t85[LABELS["plan"]], more_a3["t85"]["plan"]])
 check.add("A3.3", "on the crawler an exact tabular model beats the learned one: R-MAX reaches 85 % of v* sooner",
           "— (not in the sources)",
           claims.at_most(f"t85, R-MAX − learned model as a simulator (steps; 'never' counts as past the budget; "
                          f"{len(rmax_t85)} seeds each)",
                          stats.bootstrap_groups([rmax_t85, plan_t85], diff_median), 0.0, "≤ 0"),
-          setup=LOOP_SETUP.replace("5 seeds", f"{len(rmax_t85)} seeds for this row (the page's 5 and 15 more in the build)")
+          setup=loop_setup(f"{len(rmax_t85)} seeds for this row ({len(SEEDS)} on this page, the rest from the build)")
                 + "; R-MAX m = 1, R_max = 1 (tuned, act 14)",
           measured=f"R-MAX {np.median(rmax_t85):,.0f}, learned model "
                    + (f"{np.median(plan_t85):,.0f}" if np.median(plan_t85) <= BUDGET else "never"),

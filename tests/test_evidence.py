@@ -2,6 +2,7 @@
 
 import inspect
 import json
+from pathlib import Path
 
 import pytest
 
@@ -62,8 +63,6 @@ def test_names_are_declared_once_and_unknown_names_refused(counted):
 
 
 def test_act5_2d_searches_are_the_pages_search_on_their_own_seeds():
-    from pathlib import Path
-
     from crawlerlib.course.evidence import act05
 
     page = next((Path(__file__).resolve().parents[1] / "notebooks").glob("05_*.py")).read_text()
@@ -73,3 +72,26 @@ def test_act5_2d_searches_are_the_pages_search_on_their_own_seeds():
     assert "n_init=10, n_iter=30" in page and "n_init=10, n_iter=30" in inspect.getsource(act05.search2)
     # the page's three searches evaluate seeds 0-2 and 60-65; the build's start at 400
     assert "seeds(3, start=400 + 3 * k)" in inspect.getsource(act05.search2) and act05.N_EXTRA2 >= 5
+
+
+def test_the_eps_greedy_baseline_evidence_trains_the_line_ups_agent_on_disjoint_seeds():
+    from crawlerlib import experiments
+    from crawlerlib.course.evidence import act12
+
+    assert "eps_greedy_more_seeds" in evidence.names() and evidence.REGISTRY["eps_greedy_more_seeds"].act == 12
+    baseline = experiments.FULL_ARC[0]
+    assert act12.EPS_RECIPE == baseline.kwargs == experiments.RECIPE and act12.EPS_RUNS["100k"] == dict(budget=baseline.budget)
+    assert act12.EPS_RUNS["1m_fixed"]["eps_decay"] == 0.6 * baseline.budget  # the 100k run's decay, for 1M steps
+    assert "seeds(EPS_EXTRA, start=100)" in inspect.getsource(act12._eps_greedy) and act12.EPS_EXTRA >= 30
+
+
+def test_a3_evidence_runs_the_appendix_agents():
+    from crawlerlib.course.evidence import a3
+
+    page = next((Path(__file__).resolve().parents[1] / "notebooks").glob("A3_*.py")).read_text()
+    assert "BUDGET = 24_000" in page and a3.BUDGET == 24_000
+    source = inspect.getsource(a3._a3_more_seeds)
+    for agent in ('"plan"', '"rmax"', '"dyna"', '"q_learning"', '"dqn"'):
+        assert agent in source
+    assert a3.DYNA["use"] == "dyna" and {k: v for k, v in a3.DYNA.items() if k != "use"} == {
+        k: v for k, v in a3.PLAN.items() if k != "use"}

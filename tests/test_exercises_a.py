@@ -113,3 +113,15 @@ def test_ratio_prediction_from_saturation_passes():
 def test_ratio_prediction_mistakes_are_named(answer, diagnosis):
     result = exercises.check("4.2", answer)
     assert not result.passed and diagnosis in result.message, result.message
+
+
+def test_ratio_prediction_is_graded_against_the_seed_range_of_the_measurement(monkeypatch):
+    from crawlerlib.course.exercises import act04
+
+    # the 120k winner moves between grid fractions 0.6 and 0.8 with the seeds: a prediction near either passes
+    monkeypatch.setattr(act04, "_measured_ratios", lambda: (1.25, 0.8, (0.6, 0.8)))
+    assert exercises.check("4.2", lambda: 0.54).passed
+    assert "0.60–0.80 over resamples" in exercises.check("4.2", lambda: 0.54).message
+    assert not exercises.check("4.2", lambda: 1.25).passed  # the proportional law, whatever the seeds
+    monkeypatch.setattr(act04, "_measured_ratios", lambda: (1.25, 0.6, (0.6, 0.6)))
+    assert not exercises.check("4.2", lambda: 0.9).passed

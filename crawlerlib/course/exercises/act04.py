@@ -52,15 +52,21 @@ RATIO_TOLERANCE = 0.25
 
 
 def _measured_ratios():
-    """decay*/B at 50k and at 120k steps from the act's scaling sweeps (the evidence the page reads)."""
+    """decay*/B at 50k and at 120k steps from the act's scaling sweeps (the evidence the page reads), and the
+    range of the 120k ratio over resamples of the seeds (5th to 95th percentile of 500 bootstrap winners): on
+    a grid of fractions of the budget, the winner at 120k moves by a grid step from one seed set to another."""
     from ..evidence import load
 
     data = load("act4_scaling")
+    fractions = np.asarray(data["fractions"], dtype=float)
     ratios = {}
     for B in (50_000, 120_000):
         means = np.mean(np.array(data[str(B)]["mean_v"]), axis=1)
-        ratios[B] = float(data["fractions"][int(np.argmax(means))])
-    return ratios[50_000], ratios[120_000]
+        ratios[B] = float(fractions[int(np.argmax(means))])
+    v = np.array(data["120000"]["mean_v"])  # (fractions, seeds)
+    rng = np.random.default_rng(0)
+    winners = fractions[[int(np.argmax(v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1))) for _ in range(500)]]
+    return ratios[50_000], ratios[120_000], tuple(float(q) for q in np.quantile(winners, [0.05, 0.95]))
 
 
 @exercise("4.2", "predict the optimal decay at 120,000 steps", signature="predicted_ratio()",
@@ -72,10 +78,11 @@ def predicted_ratio(answer):
         return False, f"decay*/B is a positive ratio (the optimal decay over the budget); you returned {got:g}"
     if got > 1_000:
         return False, f"you returned {got:,.0f}, a decay in steps: return it as a share of the budget (divide by 120,000)"
-    at_50k, at_120k = _measured_ratios()
-    if abs(got - at_120k) <= RATIO_TOLERANCE:
-        return True, (f"you predicted {got:.2f}, measured {at_120k:.2f} (at 50,000 steps: {at_50k:.2f}): the optimal decay "
-                      "barely moves with the budget, so its share of the budget falls")
+    at_50k, at_120k, (low, high) = _measured_ratios()
+    seed_range = f", {low:.2f}–{high:.2f} over resamples of the seeds" if high > low else ""
+    if low - RATIO_TOLERANCE <= got <= high + RATIO_TOLERANCE:
+        return True, (f"you predicted {got:.2f}, measured {at_120k:.2f}{seed_range} (at 50,000 steps: {at_50k:.2f}): the "
+                      "optimal decay barely moves with the budget, so its share of the budget falls")
     if abs(got - at_50k) <= RATIO_TOLERANCE:
         return False, (f"you predicted {got:.2f}, about the 50,000-step ratio ({at_50k:.2f}): that is the proportional law "
                        f"decay* = k·B. Measured at 120,000: {at_120k:.2f}. The optimum is a number of exploration steps "
