@@ -150,9 +150,9 @@ display(Markdown(
 # ## 2. Does the optimum scale with the budget?
 #
 # We repeat the sweep at 30k, 60k and 120k steps, on a grid of decays proportional to each budget
-# (from 0.1·B to 3·B), and bootstrap the optimum over seeds. Twenty seeds here: with ten, the optimum of a
-# budget often moves by a grid step when the seeds are resampled, and the spread of decay\*/B with it. The
-# build runs these sweeps (800 runs) and the cell reads them back.
+# (from 0.1·B to 3·B), and bootstrap the optimum over seeds. Sixty seeds here: with ten, or even twenty, the
+# optimum of a budget often moves by a grid step when the seeds are resampled, and the spread of decay\*/B with
+# it. The build runs these sweeps (2,400 runs) and the cell reads them back.
 #
 # **Exercise 4.2: predict, then look.** At 50,000 steps the optimal decay came out longer than the budget
 # (section 1). If decay\* were a fixed share of the budget (the study's decay\* ≈ k·B), that share would be

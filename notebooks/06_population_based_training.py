@@ -376,15 +376,16 @@ check.add("C6.2", "Multi-seed has the tightest spread", "Multi-seed",
           note="" if tightest == "multi" else f"{variants[tightest].split(' (')[0]} is tightest by failing consistently"
                                                + ("; Multi-seed has the best median" if top_median == "multi" else ""))
 # a maximum has no interval: "the max any method achieved is ≈ 0.38" is read as a share, that of the runs whose best
-# max_v passes 0.38 + 20 % (the row's tolerance), with its exact binomial interval over all 40 runs
-all_best = np.concatenate(list(best.values()))
+# max_v passes 0.38 + 20 % (the row's tolerance), with its exact binomial interval over this page's 40 runs and the
+# build's 60 more (Baseline and Pure, evidence "pbt_more_runs"): on 40, the share moved from 10 % to 38 % between seed bases
+all_best = np.concatenate(list(best.values()) + [more_pbt["baseline"], more_pbt["pure"]])
 past = stats.proportion(all_best > 0.38 * 1.2)
 check.add("C6.3", "still ≈0.38 at best", "≈0.38",
-          [claims.at_most("share of the 40 runs whose best max_v passes 0.456 (0.38 + 20 %)", past, 0.1,
+          [claims.at_most(f"share of the {len(all_best)} runs whose best max_v passes 0.456 (0.38 + 20 %)", past, 0.1,
                           "≤ 10 % (≈ 0.38 is the ceiling of what the runs reach)"),
            claims.near(f"median of the best variant ({variants[top_median].split(' (')[0]})", best[top_median], 0.38, rel=0.2)],
           setup=SETUP + "; the share with its exact (Clopper-Pearson) 90 % interval",
-          measured=f"best run {best_any:.3f}; {np.sum(all_best > 0.456)}/40 runs past 0.456; medians "
+          measured=f"best run {best_any:.3f}; {np.sum(all_best > 0.456)}/{len(all_best)} runs past 0.456; medians "
                    f"{', '.join(f'{np.median(b):.2f}' for b in best.values())}",
           quote="The max velocity any of these methods has ever achieved is still around **0.38**.",
           settle="more PBT runs (the share's exact interval narrows as 1/√runs)",

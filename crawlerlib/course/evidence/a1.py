@@ -1,7 +1,9 @@
 """Appendix A1's evidence: the drop of R-MAX (m = 1) and Q-learning from a firm floor to a slippery one.
 
 Claim A1.4 compares two medians of bimodal scores (Q-learning either crawls at about half of v* or not at
-all), which the 5 and 10 seeds a live cell can afford leave undecided; 100 seeds each decide it.
+all), which the 5 and 10 seeds a live cell can afford leave undecided. On 100 seeds each the difference of the
+mean drops came out between 10 and 19 points on five seed bases, its interval ±6 points around a band edge at 10:
+400 seeds halve that.
 """
 
 from __future__ import annotations
@@ -12,10 +14,10 @@ from ...seeding import seeds
 from . import declare
 
 #: the slips compared, the seeds of each learner, and the learners' budgets (those of the appendix's table)
-SLIPS, RUNS = (0.0, 0.2), 100
+SLIPS, RUNS = (0.0, 0.2), 400
 
 
-@declare("a1_one_visit_drop", act="A1", description="R-MAX m = 1 and Q-learning at slip 0 and 0.2, 100 seeds each")
+@declare("a1_one_visit_drop", act="A1", description=f"R-MAX m = 1 and Q-learning at slip 0 and 0.2, {RUNS} seeds each")
 def one_visit_drop() -> dict:
     scores = {}
     for p in SLIPS:
