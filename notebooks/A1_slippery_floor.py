@@ -185,7 +185,7 @@ display(Markdown(" ".join(
 # they learn about the move they chose. Q-learning (100,000 steps) and Dyna-Q (n = 50, 30,000 steps)
 # with the recipe of act 9; R-MAX with m = 1, the tuned R_max = 1 (30,000 steps), which trusts one
 # visit per pair, and with m = 3, which averages three. 10 seeds each (5 for R-MAX, whose planning after
-# every new pair makes it the slowest; the claim check reads 400 seeds of R-MAX m = 1 and Q-learning, computed
+# every new pair makes it the slowest; the claim check reads 1,600 seeds of R-MAX m = 1 and Q-learning, computed
 # in the build); every score as a percentage of the *slippery* optimum, the gain at that p.
 
 # %% slideshow={"slide_type": "-"}
@@ -536,7 +536,7 @@ check.add("A1.3c", "a large learning rate makes the return oscillate", "—",
           setup=MAZE_SETUP + swing_setup + "; ε = 0.05",
           measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k),
           course_reading=True)
-one_visit = evidence.load("a1_one_visit_drop")  # 400 seeds a learner and a slip, computed in the build
+one_visit = evidence.load("a1_one_visit_drop")  # 1,600 seeds a learner and a slip, computed in the build
 drop_groups = [np.array(one_visit["scores"][f"{name}|{p}"]) for name in ("R-MAX m = 1", "Q-learning") for p in (0.0, 0.2)]
 mean_drop = {name: np.mean(drop_groups[2 * k]) - np.mean(drop_groups[2 * k + 1]) for k, name in enumerate(("R-MAX m = 1", "Q-learning"))}
 check.add("A1.4", "a one-visit model breaks on a slippery floor: R-MAX m = 1 loses more than Q-learning",
@@ -549,7 +549,7 @@ check.add("A1.4", "a one-visit model breaks on a slippery floor: R-MAX m = 1 los
                 "and a median jumps between them",
           measured=f"R-MAX m = 1 {-mean_drop['R-MAX m = 1']:+.0f}, Q-learning {-mean_drop['Q-learning']:+.0f} points",
           course_reading=True,
-          settle="more seeds than the build's: on five seed bases the extra loss came out between 10 and 19 points on 100 "
+          settle="more seeds than the build's: on five seed bases the extra loss came out between 13 and 18 points on 400 "
                  "seeds, near the band's edge at 10")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()

@@ -2,8 +2,9 @@
 
 Claim A1.4 compares two medians of bimodal scores (Q-learning either crawls at about half of v* or not at
 all), which the 5 and 10 seeds a live cell can afford leave undecided. On 100 seeds each the difference of the
-mean drops came out between 10 and 19 points on five seed bases, its interval ±6 points around a band edge at 10:
-400 seeds halve that.
+mean drops came out between 10 and 19 points on five seed bases, its interval ±6 points around a band edge at 10;
+on 400, between 13 and 18, ±3, still within a quarter width of the edge on two bases of five. 1,600 seeds halve
+that again. They train in chunks of 400, so that no more than 400 runs' rewards (320 MB) are held at once.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from ...seeding import seeds
 from . import declare
 
 #: the slips compared, the seeds of each learner, and the learners' budgets (those of the appendix's table)
-SLIPS, RUNS = (0.0, 0.2), 400
+SLIPS, RUNS, CHUNK = (0.0, 0.2), 1_600, 400
 
 
 @declare("a1_one_visit_drop", act="A1", description=f"R-MAX m = 1 and Q-learning at slip 0 and 0.2, {RUNS} seeds each")
@@ -23,8 +24,10 @@ def one_visit_drop() -> dict:
     for p in SLIPS:
         world = CrawlerMDP(slip=p)
         gain = planning.average_reward(world, tol=1e-9).gain
-        runs = {"R-MAX m = 1": agents.r_max(world, 30_000, seeds=seeds(RUNS), r_max=1.0, m=1),
-                "Q-learning": agents.q_learning(world, 100_000, seeds=seeds(RUNS), alpha=0.5, gamma=0.99)}
-        for name, run in runs.items():
-            scores[f"{name}|{p}"] = (100 * metrics.max_velocity(run.rewards) / gain).tolist()
+        learners = {"R-MAX m = 1": lambda chunk, world=world: agents.r_max(world, 30_000, seeds=chunk, r_max=1.0, m=1),
+                    "Q-learning": lambda chunk, world=world: agents.q_learning(world, 100_000, seeds=chunk, alpha=0.5, gamma=0.99)}
+        for name, learner in learners.items():
+            scores[f"{name}|{p}"] = [score for start in range(0, RUNS, CHUNK)
+                                     for score in (100 * metrics.max_velocity(learner(seeds(CHUNK, start=start)).rewards)
+                                                   / gain).tolist()]
     return {"slips": list(SLIPS), "runs": RUNS, "scores": scores}
