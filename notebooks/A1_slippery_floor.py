@@ -555,7 +555,7 @@ check.save()  # into build/claims/registry.json, which act 15, the README and th
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "holds", "A1.3c": "does not hold", "A1.4": "inconclusive"})
+check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "holds", "A1.3c": "does not hold", "A1.4": "holds"})
 assert same and rvi_agrees  # the jitted maze learner is the plain one
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
