@@ -287,8 +287,8 @@ check.show()
 
 # %% slideshow={"slide_type": "skip"}
 check.expect({"C7.1": "partly holds", "C7.2": "does not hold", "C7.3": "holds", "C7.4": "inconclusive"})
-assert cliff is not None and cliff > 30_000                     # a cliff, well above the study's 22k
-assert np.mean(below) < 0.01 and np.mean(above) > 0.05          # stuck below, crawling above
+assert cliff30 > 30_000 and cliff is not None                   # a cliff, well above the study's 22k
+assert np.mean(below30) < 0.02 and np.mean(above30) > 0.05      # stuck below, crawling above (30 seeds a decay; 0.02: moving)
 assert trajectory.bands[-1][1] / trajectory.bands[-1][0] < (150_000 / 2_000) / 3  # the band contracted
-assert final > cliff * 0.8                                       # ... onto the crawling side
-assert np.median(t_crawl) < 0.5 * cliff                          # directed exploration crawls long before the cliff
+assert final > cliff30 * 0.8                                     # ... onto the crawling side
+assert np.median(t_crawl) < 0.5 * cliff30                        # directed exploration crawls long before the cliff

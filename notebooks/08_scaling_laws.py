@@ -291,11 +291,13 @@ assert not defined[10_000]  # the fine grid leaves out 10k, where nothing crawls
 ratio_parts = [claims.near(f"decay*/B at {B // 1000}k", ratio_interval(B), reported[B], rel=0.2)
                for B in reported if B in interpolated]
 undefined = [f"{B // 1000}k" for B in reported if B not in interpolated]
+open_budgets = [part.label.split(" at ")[-1] for part in ratio_parts if part.verdict == claims.INCONCLUSIVE]
 check.add("C8.3", "decay*/B > 1 at 10k, ≈0.85 at 50k, ≈0.34 at 250k", "> 1 / 0.85 / 0.34", ratio_parts,
           setup=SETUP, measured=measured,
           quote="Tiny budget (B = 10 k): optimal decay is *longer* than budget itself. … Medium budget (B = 50 k): optimal "
                 "decay ≈ 0.85 × budget. … Large budget (B = 250 k): optimal decay ≈ 0.34 × budget.",
-          settle="more seeds near the optimum at 250k, where the curve is flat at its top",
+          settle=(f"more seeds near the optimum at {', '.join(open_budgets)} (where the curve is flat at its top, the "
+                  "interpolated optimum moves most with the seeds)") if open_budgets else "",
           note=f"at {', '.join(undefined)} nothing crawls, so decay* is undefined there" if undefined else "")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()

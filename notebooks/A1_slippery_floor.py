@@ -549,8 +549,8 @@ check.add("A1.4", "a one-visit model breaks on a slippery floor: R-MAX m = 1 los
                 "and a median jumps between them",
           measured=f"R-MAX m = 1 {-mean_drop['R-MAX m = 1']:+.0f}, Q-learning {-mean_drop['Q-learning']:+.0f} points",
           course_reading=True,
-          settle="more seeds than the build's: on five seed bases the extra loss came out between 13 and 18 points on 400 "
-                 "seeds, near the band's edge at 10")
+          settle=f"more seeds than the build's {one_visit['runs']:,}: the extra loss, "
+                 f"{mean_drop['R-MAX m = 1'] - mean_drop['Q-learning']:.1f} points, is near the band's edge at 10")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 

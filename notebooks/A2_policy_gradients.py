@@ -60,7 +60,7 @@ from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, agents, classic, metrics, physics, planning, plotting, seed, seeds, stats
 from crawlerlib.agents import policy_gradient as pg
-from crawlerlib.course import claims, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, recap
 from crawlerlib.course.claims import ClaimCheck
 
 plotting.use_course_style()
@@ -587,13 +587,25 @@ recap([
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act="A2", title="Policy gradients")
 diff_median = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
-best_pg = max(PG_AGENTS, key=lambda n: np.median(score[n]))
+# the policy gradients' peaks spread from nothing to most of v* from seed to seed, so 10 seeds leave the difference's
+# interval too wide to call: the claim reads 40 seeds of every agent, the page's 10 and 30 from the build (evidence/a2.py)
+from crawlerlib.course.evidence import a2 as a2_evidence  # noqa: E402
+
+more_a2 = evidence.load("a2_more_seeds")
+assert (a2_evidence.BUDGET, a2_evidence.STEP_SIZES, seeds(**a2_evidence.TUNING_SEEDS)) == (BUDGET, STEP_SIZES, tuning)
+assert a2_evidence.Q_RECIPE == dict(alpha=0.5, gamma=0.99)  # runs["Q-learning"]'s
+assert all(PG_AGENTS[n] == (getattr(agents, a), f) for n, (a, f) in a2_evidence.PG_AGENTS.items()) and len(PG_AGENTS) == 4
+assert more_a2["best_lr"] == best_lr  # the build's runs use the step sizes this page's sweep picked
+score40 = {name: np.concatenate([score[name], more_a2["max_v"][name]]) for name in score}
+best_pg = max(PG_AGENTS, key=lambda n: np.median(score40[n]))
 check.add("A2.1", "at equal real steps a policy gradient learns the crawler more slowly than Q-learning",
           "— (not in the sources)",
           claims.at_least(f"max_v, Q-learning − the best policy gradient ({best_pg}), % of v*",
-                          stats.bootstrap_groups([score["Q-learning"], score[best_pg]], diff_median), 5.0, "≥ 5 points"),
-          setup="9 × 13 crawler, 50,000 steps, 10 seeds; each policy gradient at the best of 4 step sizes (3 tuning seeds)",
-          measured=f"Q-learning {np.median(score['Q-learning']):.0f} %, {best_pg} {np.median(score[best_pg]):.0f} %",
+                          stats.bootstrap_groups([score40["Q-learning"], score40[best_pg]], diff_median), 5.0, "≥ 5 points"),
+          setup=f"9 × 13 crawler, 50,000 steps, {len(score40[best_pg])} seeds ({len(score[best_pg])} here, the rest from "
+                "the build); each policy gradient at the best of 4 step sizes (3 tuning seeds); the best policy gradient "
+                "by its median",
+          measured=f"Q-learning {np.median(score40['Q-learning']):.0f} %, {best_pg} {np.median(score40[best_pg]):.0f} %",
           course_reading=True)
 decay_gain = {name: stats.bootstrap_groups([greedy[name, "decaying α, ε"], greedy[name, "constant α, ε"]],
                                             lambda a, b: a.mean() - b.mean()) for name in classic.TASKS}

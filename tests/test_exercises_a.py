@@ -125,3 +125,13 @@ def test_ratio_prediction_is_graded_against_the_seed_range_of_the_measurement(mo
     assert not exercises.check("4.2", lambda: 1.25).passed  # the proportional law, whatever the seeds
     monkeypatch.setattr(act04, "_measured_ratios", lambda: (1.25, 0.6, (0.6, 0.6)))
     assert not exercises.check("4.2", lambda: 0.9).passed
+    # a seed set whose 120k range reaches 1.0, within the tolerance of the 50k ratio: the proportional law still fails,
+    # a prediction inside the range still passes
+    monkeypatch.setattr(act04, "_measured_ratios", lambda: (1.25, 0.8, (0.6, 1.0)))
+    for law in (1.25, 1.2, 1.15):
+        result = exercises.check("4.2", lambda law=law: law)
+        assert not result.passed and "proportional law" in result.message, (law, result.message)
+    assert exercises.check("4.2", lambda: 1.0).passed and exercises.check("4.2", lambda: 0.5).passed
+    # and where the seeds cannot tell the budgets apart (the 50k ratio inside the 120k range), the law is no mistake
+    monkeypatch.setattr(act04, "_measured_ratios", lambda: (1.0, 0.8, (0.6, 1.0)))
+    assert exercises.check("4.2", lambda: 1.0).passed

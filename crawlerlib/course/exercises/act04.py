@@ -80,7 +80,12 @@ def predicted_ratio(answer):
         return False, f"you returned {got:,.0f}, a decay in steps: return it as a share of the budget (divide by 120,000)"
     at_50k, at_120k, (low, high) = _measured_ratios()
     seed_range = f", {low:.2f}–{high:.2f} over resamples of the seeds" if high > low else ""
-    if low - RATIO_TOLERANCE <= got <= high + RATIO_TOLERANCE:
+    off_measured = max(low - got, 0.0, got - high)  # distance from the 120k optimum's seed range
+    # the proportional law is the mistake to name whenever the seeds tell it apart (the 50k ratio lies outside the
+    # 120k range) and the prediction sits nearer the 50k ratio than the 120k range: a tolerance wide enough to reach
+    # from the range to the 50k ratio must not let that mistake pass
+    proportional = not low <= at_50k <= high and abs(got - at_50k) < off_measured
+    if off_measured <= RATIO_TOLERANCE and not proportional:
         return True, (f"you predicted {got:.2f}, measured {at_120k:.2f}{seed_range} (at 50,000 steps: {at_50k:.2f}): the "
                       "optimal decay barely moves with the budget, so its share of the budget falls")
     if abs(got - at_50k) <= RATIO_TOLERANCE:
