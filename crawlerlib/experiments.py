@@ -44,7 +44,8 @@ FULL_ARC = (
     Method("Dyna-Q n = 50", "dyna_q", 30_000, RECIPE | dict(n_planning=50), "model-based"),
     Method("Dyna-Q+ n = 50, κ = 1e-3", "dyna_q", 30_000, RECIPE | dict(n_planning=50, kappa=1e-3), "model-based"),
     Method("prioritized sweeping n = 50", "prioritized_sweeping", 30_000, RECIPE | dict(n_planning=50), "model-based"),
-    Method("R-MAX m = 1, K = 20, R_max = 1 (tuned)", "r_max", 10_000, dict(r_max=1.0, m=1, sweeps=20, gamma=0.99), "model-based"),
+    Method("R-MAX m = 1, K = 20, R_max = 1 (tuned)", "r_max", 10_000,
+           dict(optimistic_reward=1.0, m=1, sweeps=20, gamma=0.99), "model-based"),
 )
 
 #: model-free Q-learning given what it needs: ten times act 14's budget, ε decay scaled to it

@@ -260,7 +260,7 @@ check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000",
           note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")
 # "a property of random walks": a directed explorer (act 13's R-MAX, no ε at all) should crawl long before the cliff's
 # number of steps; crawling as the study measures it above the cliff (a trailing mean velocity of 0.08)
-directed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=1.0, m=1, sweeps=20, gamma=0.99)
+directed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), optimistic_reward=1.0, m=1, sweeps=20, gamma=0.99)
 t_crawl = metrics.steps_or_never(metrics.steps_to_fraction(directed.rewards, v_star, fraction=0.08 / v_star), 10_000)
 check.add("C7.3", "the cliff is a property of random walks: directed exploration needs no 22k steps", "directed ≪ cliff",
           claims.at_most("R-MAX's steps to crawl (trailing mean v ≥ 0.08) / the cliff",

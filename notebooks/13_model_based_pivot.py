@@ -254,7 +254,7 @@ if exercises.ready("13.1", optimistic_q) and exercises.ready("13.2", dyna_planni
     lib_dyna = agents.dyna_q(small, 3_000, seeds=seeds(1), n_planning=50, alpha=0.5, gamma=0.99)
     dyna_same = np.array_equal(r_dyna, lib_dyna.rewards[0]) and np.allclose(Q_dyna, lib_dyna.Q[0], rtol=0, atol=1e-12)
     V_rmax, known_rmax, r_rmax = r_max_by_hand(small, 3_000, seed=seed0)
-    lib_rmax = agents.r_max(small, 3_000, seeds=seeds(1), r_max=1.0, m=1, sweeps=20, gamma=0.99)
+    lib_rmax = agents.r_max(small, 3_000, seeds=seeds(1), optimistic_reward=1.0, m=1, sweeps=20, gamma=0.99)
     rmax_same = np.array_equal(r_rmax, lib_rmax.rewards[0]) and np.array_equal(known_rmax, lib_rmax.model["known"][0])
     # pure exploration (ε = 1), so that the actions cannot depend on how equal priorities were ordered
     Q_ps, _ = prioritized_sweeping_by_hand(tiny, 4_000, seed0, n_planning=20, epsilon=1.0)
@@ -294,7 +294,7 @@ R_MAX, M = 1.0, 1  # the tuned R-MAX of this act and act 14: R_max = 1, a pair k
 if exercises.ready("13.1", optimistic_q):
     v_max = optimistic_q(False, 0.0, 0, np.zeros(1), R_MAX, GAMMA)
 else:
-    v_max = float(agents.r_max(mdp, 1, [0], r_max=R_MAX, m=M, gamma=GAMMA).Q[0].max())
+    v_max = float(agents.r_max(mdp, 1, [0], optimistic_reward=R_MAX, m=M, gamma=GAMMA).Q[0].max())
 horizon = np.log(v_star / R_MAX) / np.log(GAMMA)
 display(Markdown(
     f"V_max = {v_max:.0f}; the optimal crawl is worth {v_star / (1 - GAMMA):.1f}; optimism pulls the agent towards "
@@ -311,7 +311,7 @@ display(Markdown(
 # The white line is the agent's last 300 steps.
 
 # %% slideshow={"slide_type": "subslide"}
-run = agents.r_max(mdp, budget=10_000, seeds=seeds(1), r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
+run = agents.r_max(mdp, budget=10_000, seeds=seeds(1), optimistic_reward=1.0, m=1, sweeps=20, gamma=GAMMA)
 known_at, trajectory = run.model["known_at"][0], run.model["states"][0]
 moments = [50, 250, 1000, 2500, 5000, 10_000]
 status_cmap = ListedColormap(["#222222", "#f39c12", "#3498db"])  # unvisited, frontier, fully known
@@ -380,7 +380,7 @@ display(Markdown(
 epsilon = 0.15 * v_star                      # allowed shortfall per step: "within 85 % of optimal"
 H = np.log(R_MAX / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
 discovery_bound = mdp.n_states * mdp.n_actions * M * H
-population = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=1.0, m=1, sweeps=20, gamma=GAMMA)
+population = agents.r_max(mdp, budget=10_000, seeds=seeds(10), optimistic_reward=1.0, m=1, sweeps=20, gamma=GAMMA)
 t85_all = metrics.steps_to_fraction(population.rewards, v_star)
 reached = [t for t in t85_all if t is not None]
 display(Markdown(
@@ -421,7 +421,7 @@ assert exercises.last("13.3").passed  # the instructor edition's prediction is w
 r_top = float(np.max(mdp.R))
 H_guaranteed = np.log(r_top / (epsilon * (1 - GAMMA))) / (1 - GAMMA)
 bound_guaranteed = mdp.n_states * mdp.n_actions * M * H_guaranteed
-guaranteed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), r_max=r_top, m=1, sweeps=20, gamma=GAMMA)
+guaranteed = agents.r_max(mdp, budget=10_000, seeds=seeds(10), optimistic_reward=r_top, m=1, sweeps=20, gamma=GAMMA)
 t85_guaranteed = metrics.steps_to_fraction(guaranteed.rewards, v_star)
 reached_guaranteed = [t for t in t85_guaranteed if t is not None]
 guaranteed_v = metrics.max_velocity(guaranteed.rewards)
@@ -490,5 +490,5 @@ assert agents.model_mismatches(run, mdp) == 0    # what it knows, it knows exact
 # %% [markdown] slideshow={"slide_type": "slide"}
 # ## Exercise
 #
-# Change `r_max=1.0` to `r_max=3.0` (above the largest one-step reward, which act 14 prints). How many pairs does R-MAX end up
+# Change `optimistic_reward=1.0` to `optimistic_reward=3.0` (above the largest one-step reward, which act 14 prints). How many pairs does R-MAX end up
 # knowing after 10,000 steps, and how much later does it start crawling? Why?

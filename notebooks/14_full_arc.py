@@ -265,8 +265,8 @@ display(Markdown(
 # plan.
 
 # %% slideshow={"slide_type": "subslide"}
-r_max_values = [0.25, 0.5, 1.0, 1.5, 2.1, 4.0]
-sweep = {r: agents.r_max(mdp, 10_000, seeds=seeds(5), r_max=r, m=1, sweeps=20, progress=True) for r in r_max_values}
+optimistic_rewards = [0.25, 0.5, 1.0, 1.5, 2.1, 4.0]
+sweep = {r: agents.r_max(mdp, 10_000, seeds=seeds(5), optimistic_reward=r, m=1, sweeps=20, progress=True) for r in optimistic_rewards}
 rows = ["| R_max | max_v: median [min–max] | t85 (seeds reaching) | pairs known (median) |", "| ---: | --- | --- | ---: |"]
 for r, result in sweep.items():
     mv = metrics.max_velocity(result.rewards)

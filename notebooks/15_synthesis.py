@@ -155,7 +155,7 @@ check.add("C15.1", "the ladder 46 % → 53 % → 97 % → 101 %", "46 / 53 / 97 
           note="Dyna-Q is bimodal over 10 seeds",
           quote="the bar chart for max_v looks like a ladder. ε-greedy at 46 %. Count-based at 53 %. … Then a "
                 "30-percentage-point cliff up to Dyna-Q at 97 %. Dyna-Q+ at 97 %. R-MAX at 101 %.")
-sensitive = agents.r_max(mdp, 10_000, seeds=seeds(5), r_max=4.0)
+sensitive = agents.r_max(mdp, 10_000, seeds=seeds(5), optimistic_reward=4.0)
 sensitive_v = metrics.max_velocity(sensitive.rewards)
 rmax_high = np.median(sensitive_v)
 import inspect  # noqa: E402  (what R-MAX's interface asks for)

@@ -192,8 +192,8 @@ display(Markdown(" ".join(
 LEARNERS = {
     "Q-learning": lambda m: agents.q_learning(m, 100_000, seeds=seeds(10), alpha=0.5, gamma=0.99),
     "Dyna-Q n = 50": lambda m: agents.dyna_q(m, 30_000, seeds=seeds(10), n_planning=50, alpha=0.5, gamma=0.99),
-    "R-MAX m = 1": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), r_max=1.0, m=1),
-    "R-MAX m = 3": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), r_max=1.0, m=3),
+    "R-MAX m = 1": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), optimistic_reward=1.0, m=1),
+    "R-MAX m = 3": lambda m: agents.r_max(m, 30_000, seeds=seeds(5), optimistic_reward=1.0, m=3),
 }
 score = {name: {} for name in LEARNERS}
 last_learned = {}  # R-MAX: per seed, the step after which its last pair became known

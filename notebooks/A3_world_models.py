@@ -304,7 +304,7 @@ loop = {"plan": wm.model_based(crawler, BUDGET, SEEDS, use="plan", round_steps=3
 # %% slideshow={"slide_type": "-"}
 loop["dyna"] = wm.model_based(crawler, BUDGET, SEEDS, use="dyna", round_steps=3000, fit_steps=200, trust_seen=True,
                               progress=True)
-baselines = {"R-MAX (exact table)": agents.r_max(crawler, BUDGET, SEEDS, r_max=1.0, m=1),
+baselines = {"R-MAX (exact table)": agents.r_max(crawler, BUDGET, SEEDS, optimistic_reward=1.0, m=1),
              "Q-learning": agents.q_learning(crawler, BUDGET, SEEDS, alpha=0.5, gamma=0.99)}
 
 # %% slideshow={"slide_type": "-"}

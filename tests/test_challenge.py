@@ -426,13 +426,13 @@ def test_the_board_skips_a_torn_line_ranks_each_split_and_puts_failures_last(tmp
 
 def test_a_baseline_row_is_the_library_agent_scored_by_the_same_code(small_mdp):
     grading = challenge.grade_baseline("baseline: R-MAX tuned (R_max = 1)", TINY_SPLIT)
-    runs = agents.r_max(small_mdp, 2000, seeds=[0, 1], r_max=1.0, m=1, sweeps=20, gamma=0.99)
+    runs = agents.r_max(small_mdp, 2000, seeds=[0, 1], optimistic_reward=1.0, m=1, sweeps=20, gamma=0.99)
     v_star = planning.max_mean_cycle(small_mdp)
     assert [s.t85 for s in grading.scores] == metrics.steps_to_fraction(runs.rewards, v_star)
     assert [s.greedy_pct for s in grading.scores] == pytest.approx(100 * metrics.greedy_velocity(small_mdp, runs.Q) / v_star)
     assert grading.row()["kind"] == "baseline"
     guaranteed = challenge.baselines.get("baseline: R-MAX guaranteed (R_max = max R)")
-    assert guaranteed.settings(TINY)["r_max"] == small_mdp.R.max()
+    assert guaranteed.settings(TINY)["optimistic_reward"] == small_mdp.R.max()
     with pytest.raises(ValueError, match="name="):
         challenge.grade_baseline("baseline: SARSA", TINY_SPLIT)
 

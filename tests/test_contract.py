@@ -260,8 +260,8 @@ CASES = [
     agent_case(agents.q_learning, dict(mdp=SMALL, budget=50, seeds=[0])),
     agent_case(agents.dyna_q, dict(mdp=SMALL, budget=50, seeds=[0])),
     agent_case(agents.prioritized_sweeping, dict(mdp=SMALL, budget=50, seeds=[0])),
-    agent_case(agents.r_max, dict(mdp=SMALL, budget=50, seeds=[0]),  # beyond the spec: a value r_max / (1 − γ) overflows
-               r_max=st.sampled_from([1e307, 1e306, 1e300 * 1e8]), m=st.just(HUGE)),
+    agent_case(agents.r_max, dict(mdp=SMALL, budget=50, seeds=[0]),  # beyond the spec: a value R_max / (1 − γ) overflows
+               optimistic_reward=st.sampled_from([1e307, 1e306, 1e300 * 1e8]), m=st.just(HUGE)),
     agent_case(agents.dqn, dict(mdp=SMALL, budget=50, seeds=[0], hidden=(4,), warmup=10)),
     agent_case(agents.replay_q_learning, dict(mdp=SMALL, budget=50, seeds=[0], warmup=10)),
     (claims.near, dict(label="v", measured=0.4, reported=0.41, rel=0.1),

@@ -76,13 +76,25 @@ def test_act5_2d_searches_are_the_pages_search_on_their_own_seeds():
 
 def test_the_eps_greedy_baseline_evidence_trains_the_line_ups_agent_on_disjoint_seeds():
     from crawlerlib import experiments
-    from crawlerlib.course.evidence import act12
+    from crawlerlib.course.evidence import a2, act12
 
     assert "eps_greedy_more_seeds" in evidence.names() and evidence.REGISTRY["eps_greedy_more_seeds"].act == 12
     baseline = experiments.FULL_ARC[0]
-    assert act12.EPS_RECIPE == baseline.kwargs == experiments.RECIPE and act12.EPS_RUNS["100k"] == dict(budget=baseline.budget)
+    assert a2.Q_RECIPE == act12.EPS_RECIPE == baseline.kwargs == experiments.RECIPE  # the course layer's copies of it
+    assert act12.EPS_RUNS["100k"] == dict(budget=baseline.budget)
     assert act12.EPS_RUNS["1m_fixed"]["eps_decay"] == 0.6 * baseline.budget  # the 100k run's decay, for 1M steps
     assert "seeds(EPS_EXTRA, start=100)" in inspect.getsource(act12._eps_greedy) and act12.EPS_EXTRA >= 30
+
+
+def test_a2_evidence_adds_disjoint_seeds_of_every_agent_the_page_compares():
+    from crawlerlib.course.evidence import a2
+
+    assert evidence.REGISTRY["a2_more_seeds"].act == "A2" and a2.EXTRA >= 30
+    page = Path(__file__).parents[1].joinpath("notebooks", "A2_policy_gradients.py").read_text()
+    # the page's sweep and evaluation seeds (500-502 and 0-9) are not the build's (100 on)
+    assert "tuning, evaluation = seeds(3, start=500), seeds(10)" in page and a2.TUNING_SEEDS == dict(n=3, start=500)
+    assert "seeds(EXTRA, start=100)" in inspect.getsource(a2._a2_more_seeds)
+    assert 'more_a2["best_lr"] == best_lr' in page  # the page refuses runs at step sizes its sweep did not pick
 
 
 def test_a3_evidence_runs_the_appendix_agents():

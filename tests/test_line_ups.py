@@ -10,7 +10,7 @@ def test_stored_summaries_come_back_equal_and_only_for_the_same_line_up(tmp_path
     monkeypatch.setenv("CRAWLERLIB_ROOT", str(tmp_path))
     mdp = CrawlerMDP(5, 7)
     methods = (experiments.Method("ε-greedy", "q_learning", 3000, experiments.RECIPE),
-               experiments.Method("R-MAX", "r_max", 1000, dict(r_max=1.0), "model-based"))
+               experiments.Method("R-MAX", "r_max", 1000, dict(optimistic_reward=1.0), "model-based"))
     v_star = planning.max_mean_cycle(mdp)
     summaries = experiments.summarize_methods(mdp, methods, experiments.run_methods(mdp, methods, [0, 1]), v_star)
     key = experiments.fingerprint(mdp, methods, [0, 1])

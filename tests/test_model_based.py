@@ -55,7 +55,7 @@ def test_prioritized_sweeping_heap_survives_overflow(small_mdp):
 
 
 def test_r_max_values_equal_value_iteration_on_its_optimistic_model(small_mdp):
-    runs = agents.r_max(small_mdp, 300, seeds=[0, 1], r_max=1.0, sweeps=100_000, tol=1e-12)
+    runs = agents.r_max(small_mdp, 300, seeds=[0, 1], optimistic_reward=1.0, sweeps=100_000, tol=1e-12)
     for k in range(2):
         vi = planning.value_iteration(agents.optimistic_model(runs, k), gamma=0.99, tol=1e-12)
         assert np.allclose(runs.model["V"][k], vi.V[:-1], atol=1e-8)
@@ -78,7 +78,7 @@ def test_r_max_estimates_stochastic_transitions():
     P[0, 1] = [1.0, 0.0]
     P[1, :] = [0.5, 0.5]
     model = types.SimpleNamespace(P=P, R=np.array([[0.0, 0.1], [0.2, 0.0]]), start=0)
-    runs = agents.r_max(model, 20_000, seeds=range(4), m=400, r_max=5.0)
+    runs = agents.r_max(model, 20_000, seeds=range(4), m=400, optimistic_reward=5.0)
     for k in range(4):
         assert runs.model["known"][k].all()
         assert np.allclose(agents.learned_transitions(runs, k), P, atol=0.1)
@@ -97,7 +97,8 @@ def test_r_max_finds_the_optimum_on_the_crawler(mdp):
     (agents.dyna_q, dict(budget=0), "budget"), (agents.dyna_q, dict(seeds=[]), "seeds"),
     (agents.dyna_q, dict(alpha=2.0), "alpha"), (agents.prioritized_sweeping, dict(n_planning=0), "n_planning"),
     (agents.prioritized_sweeping, dict(theta=-1.0), "theta"), (agents.prioritized_sweeping, dict(gamma=1.0), "gamma"),
-    (agents.r_max, dict(r_max=0.0), "r_max"), (agents.r_max, dict(m=0), "m"), (agents.r_max, dict(sweeps=0), "sweeps"),
+    (agents.r_max, dict(optimistic_reward=0.0), "optimistic_reward"), (agents.r_max, dict(m=0), "m"),
+    (agents.r_max, dict(sweeps=0), "sweeps"),
     (agents.r_max, dict(gamma=1.0), "gamma"), (agents.r_max, dict(budget=-5), "budget"),
 ])
 def test_bad_arguments_raise(small_mdp, agent, kwargs, name):

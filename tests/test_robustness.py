@@ -450,7 +450,7 @@ def test_the_policy_gradients_on_a_large_crawler_keep_their_features_sparse_inst
     (lambda: agents.model_based(planning.empirical_model([0], [0], [1], [0.0], n_states=117, start=0), 1000, [0]), "n_arm"),
     (lambda: agents.dqn(CrawlerMDP(3, 3), 100, [0], dtype=np.int32), "dtype"),
     (lambda: hpo.sweep(CrawlerMDP(3, 3), [dict(budget=1000, seeds=[0, 1])], seeds=[0], progress=False), "seeds"),
-    (lambda: agents.r_max(CrawlerMDP(3, 3), 100, [0], r_max=1e307), "r_max"),
+    (lambda: agents.r_max(CrawlerMDP(3, 3), 100, [0], optimistic_reward=1e307), "optimistic_reward"),
     (lambda: classic.step("Acrobot-v1", [1e15, 0, 0, 0], 1), r"state\[0\]"),
     (lambda: classic.step("Acrobot-v1", [1e300, 0, 0, 0], 1), r"state\[0\]"),
     (lambda: classic.greedy_returns("MountainCar-v0", np.zeros((1, 4, 3)), 2, seed=None), "seed"),

@@ -125,8 +125,10 @@ def dqn_segment(t_from, t_to, world, layout, weights, memory, run, noise, settin
     * ``settings`` = (γ, lr, β1, β2, Adam's ε, huber, batch, train_every, warmup, target_sync);
     * ``scratch`` = (z, touched, touched_rows, bs, ba, by): work arrays.
 
-    Everything is updated in place. Grouped, the loop runs as fast as with its 45 positional arguments
-    (numba passes a tuple as its members; ``scripts/bench.py --only-neural``, DQN lines, best of 3).
+    Everything is updated in place. Numba passes a tuple as its members, so grouping costs little: on the three
+    DQN workloads of ``scripts/bench.py``'s ``NEURAL`` table (best of 3, an AMD EPYC with AVX2), the 45 positional
+    arguments took 0.235, 0.104 and 0.123 s and the groups 0.236, 0.103 and 0.129 s, within the run-to-run noise
+    of a shared machine but for the last (5 % slower).
     """
     T, R, phi, one_hot = world
     sizes, w_at, b_at = layout

@@ -32,20 +32,25 @@ from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
-def dyna_q_run(T, R, start, budget, alpha, gamma, explore, n_planning, kappa, rng, Q, N, rewards,
-               model_next, model_reward, last_tried, seen_pairs, stop, slip, slip_action):
-    """One Dyna-Q(+) run (see the module docstring); writes ``Q``, ``N`` and ``rewards`` (budget,) in place.
+def dyna_q_run(world, settings, learner, model, rng, stop):
+    """One Dyna-Q(+) run (see the module docstring); writes ``learner`` and ``model`` in place.
 
-    Parameters
-    ----------
-    T, R : (n_states, n_actions) next states and rewards;  start : the first state;  budget : real steps
-    alpha, explore : encoded schedules of α and ε (:mod:`.schedules`);  gamma : the discount
-    n_planning, kappa : planning updates per real step, and the Dyna-Q+ bonus (0: plain Dyna-Q)
-    rng : the run's generator state;  Q, N : (n_states, n_actions) values and visit counts
-    model_next, model_reward, last_tried : (n_states, n_actions) the learned model and the step of each
-        pair's last real try;  seen_pairs : (n_states · n_actions,) scratch, the pairs tried in order
-    stop : the stop flag (Ctrl-C);  slip, slip_action : the floor (see :func:`._core.carried_out`)
+    The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
+
+    * ``world`` = (T, R, slip, slip_action): (n_states, n_actions) next states and rewards, and the floor
+      (see :func:`._core.carried_out`);
+    * ``settings`` = (start, budget, alpha, gamma, explore, n_planning, kappa): the first state, real steps,
+      the encoded schedules of α and ε (:mod:`.schedules`) with the discount between them, planning updates per
+      real step and the Dyna-Q+ bonus (0: plain Dyna-Q);
+    * ``learner`` = (Q, N, rewards): (n_states, n_actions) values and visit counts, and (budget,) every reward;
+    * ``model`` = (model_next, model_reward, last_tried, seen_pairs): (n_states, n_actions) the learned model and
+      the step of each pair's last real try; (n_states · n_actions,) scratch, the pairs tried in order;
+    * ``rng``: the run's generator state;  ``stop``: the stop flag (Ctrl-C).
     """
+    T, R, slip, slip_action = world
+    start, budget, alpha, gamma, explore, n_planning, kappa = settings
+    Q, N, rewards = learner
+    model_next, model_reward, last_tried, seen_pairs = model
     n_actions = Q.shape[1]
     n_seen = 0
     s = start
@@ -113,12 +118,11 @@ def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> Runs:
     model_next, model_reward = pop.empty_model()
     last_tried = np.zeros_like(pop.N)
     seen = np.zeros((pop.n_runs, pop.N[0].size), dtype=np.int64)
-    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
+    settings = (pop.start, pop.budget, pop.alpha.as_array(), pop.gamma, explore.as_array(), n_planning, kappa)
 
     def run(k):
-        dyna_q_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, n_planning, kappa, pop.rng[k],
-                   pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], last_tried[k], seen[k], pop.stop,
-                   pop.slip, pop.slip_action)
+        dyna_q_run((pop.T, pop.R, pop.slip, pop.slip_action), settings, (pop.Q[k], pop.N[k], pop.rewards[k]),
+                   (model_next[k], model_reward[k], last_tried[k], seen[k]), pop.rng[k], pop.stop)
 
     run_all(run, pop.n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)
     config = dict(agent="dyna_q+" if kappa > 0 else "dyna_q", budget=pop.budget, **hp.as_dict(), schedule=explore)

@@ -34,21 +34,27 @@ from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
-def prioritized_sweeping_run(T, R, start, budget, alpha, gamma, explore, n_planning, theta, rng, Q, N, rewards,
-                             model_next, model_reward, first_predecessor, next_predecessor, prio, item, queued, stop):
-    """One prioritized-sweeping run (see the module docstring); writes ``Q``, ``N``, ``rewards`` in place.
+def prioritized_sweeping_run(world, settings, learner, model, queue, rng, stop):
+    """One prioritized-sweeping run (see the module docstring); writes ``learner``, ``model`` and ``queue`` in place.
 
-    Parameters
-    ----------
-    T, R : (n_states, n_actions) next states and rewards;  start, budget : the first state, real steps
-    alpha, explore : encoded schedules of α and ε;  gamma : the discount
-    n_planning, theta : queue updates per real step, and the priority threshold θ
-    rng : the run's generator state;  Q, N : (n_states, n_actions);  rewards : (budget,)
-    model_next, model_reward : (n_states, n_actions) the learned deterministic model
-    first_predecessor, next_predecessor : (n_states,) and (n_pairs,) linked lists of each state's
-        predecessor pairs (−1 ends a list);  prio, item, queued : the priority queue (:mod:`._heap`)
-    stop : the stop flag
+    The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
+
+    * ``world`` = (T, R): (n_states, n_actions) next states and rewards (a firm floor);
+    * ``settings`` = (start, budget, alpha, gamma, explore, n_planning, theta): the first state, real steps, the
+      encoded schedules of α and ε with the discount between them, queue updates per real step, and the priority
+      threshold θ;
+    * ``learner`` = (Q, N, rewards): (n_states, n_actions) values and visits, and (budget,) every reward;
+    * ``model`` = (model_next, model_reward, first_predecessor, next_predecessor): the learned deterministic model
+      (n_states, n_actions), and linked lists (n_states,) and (n_pairs,) of each state's predecessor pairs (−1 ends
+      a list);
+    * ``queue`` = (prio, item, queued): the priority queue (:mod:`._heap`);
+    * ``rng``: the run's generator state;  ``stop``: the stop flag.
     """
+    T, R = world
+    start, budget, alpha, gamma, explore, n_planning, theta = settings
+    Q, N, rewards = learner
+    model_next, model_reward, first_predecessor, next_predecessor = model
+    prio, item, queued = queue
     n_actions = Q.shape[1]
     size = 0
     s = start
@@ -127,13 +133,13 @@ def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progr
     n_states = pop.T.shape[0]
     n_pairs = pop.T.size
     model_next, model_reward = pop.empty_model()
-    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
+    settings = (pop.start, pop.budget, pop.alpha.as_array(), pop.gamma, explore.as_array(), n_planning, theta)
 
     def run(k):
         first, nxt = np.full(n_states, -1, dtype=np.int64), np.full(n_pairs, -1, dtype=np.int64)
-        prioritized_sweeping_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, n_planning, theta,
-                                 pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], model_next[k], model_reward[k], first, nxt,
-                                 *_heap.new_heap(n_pairs), pop.stop)
+        prioritized_sweeping_run((pop.T, pop.R), settings, (pop.Q[k], pop.N[k], pop.rewards[k]),
+                                 (model_next[k], model_reward[k], first, nxt), _heap.new_heap(n_pairs),
+                                 pop.rng[k], pop.stop)
 
     run_all(run, pop.n_runs, progress=progress and "prioritized sweeping", stop=pop.stop)
     config = dict(agent="prioritized_sweeping", budget=pop.budget, **hp.as_dict(), schedule=explore)

@@ -36,21 +36,26 @@ from .spec import EpsilonGreedy, agent, hyperparameter
 
 
 @jit
-def replay_q_learning_run(T, R, start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup,
-                          target_sync, rng, Q, Q_target, N, rewards, buf_s, buf_a, buf_r, buf_next, stop):
-    """One run of replayed tabular Q-learning (see the module docstring); writes ``Q``, ``N``, ``rewards``.
+def replay_q_learning_run(world, settings, learner, memory, rng, stop):
+    """One run of replayed tabular Q-learning (see the module docstring); writes ``learner`` and ``memory`` in place.
 
-    Parameters
-    ----------
-    T, R : (n_states, n_actions);  start, budget : the first state, environment steps
-    alpha, explore : encoded schedules of α and ε;  gamma : the discount
-    batch, capacity, train_every, warmup, target_sync : minibatch size, ring-buffer size, steps between
-        replays, transitions stored before the first, steps between target-table copies
-    rng : the run's generator state;  Q, Q_target : (n_states, n_actions) the table and its target copy
-    N : (n_states, n_actions) visits;  rewards : (budget,)
-    buf_s, buf_a, buf_r, buf_next : (capacity,) the ring buffer's states, actions, rewards, next states
-    stop : the stop flag
+    The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
+
+    * ``world`` = (T, R): (n_states, n_actions) next states and rewards (a firm floor);
+    * ``settings`` = (start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup, target_sync): the
+      first state, environment steps, the encoded schedules of α and ε with the discount between them, the
+      minibatch size, ring-buffer size, steps between replays, transitions stored before the first, and steps
+      between target-table copies;
+    * ``learner`` = (Q, Q_target, N, rewards): (n_states, n_actions) the table, its target copy and the visits, and
+      (budget,) every reward;
+    * ``memory`` = (buf_s, buf_a, buf_r, buf_next): (capacity,) the ring buffer's states, actions, rewards and
+      next states;
+    * ``rng``: the run's generator state;  ``stop``: the stop flag.
     """
+    T, R = world
+    start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup, target_sync = settings
+    Q, Q_target, N, rewards = learner
+    buf_s, buf_a, buf_r, buf_next = memory
     s, size, head = start, 0, 0
     for t in range(budget):
         if (t & CHECK_MASK) == 0 and stop[0] != 0:
@@ -109,13 +114,14 @@ def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bo
     explore = exploration_schedule(pop.budget, hp)
     capacity = min(buffer, pop.budget)
     check_memory(pop.n_runs * (capacity * 32.0 + pop.T.size * 8.0), f"buffer={buffer} with {pop.n_runs} seeds")
-    alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
+    settings = (pop.start, pop.budget, pop.alpha.as_array(), pop.gamma, explore.as_array(), batch, capacity,
+                train_every, warmup, target_sync)
 
     def run(k):
-        replay_q_learning_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, batch, capacity,
-                              train_every, warmup, target_sync, pop.rng[k], pop.Q[k], np.zeros_like(pop.Q[k]), pop.N[k],
-                              pop.rewards[k], np.zeros(capacity, np.int64), np.zeros(capacity, np.int64),
-                              np.zeros(capacity), np.zeros(capacity, np.int64), pop.stop)
+        memory = (np.zeros(capacity, np.int64), np.zeros(capacity, np.int64), np.zeros(capacity),
+                  np.zeros(capacity, np.int64))
+        replay_q_learning_run((pop.T, pop.R), settings, (pop.Q[k], np.zeros_like(pop.Q[k]), pop.N[k], pop.rewards[k]),
+                              memory, pop.rng[k], pop.stop)
 
     run_all(run, pop.n_runs, progress=progress and "replayed Q-learning", stop=pop.stop)
     config = dict(agent="replay_q_learning", budget=pop.budget, **hp.as_dict(), schedule=explore, capacity=capacity)

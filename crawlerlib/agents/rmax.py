@@ -122,23 +122,27 @@ def _sample_next(next_states, cum_probs, s, a, rng):
 
 
 @jit
-def r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max, m, n_sweeps, tol, rng, V, N, rewards,
-              outcomes, reward_sum, reward_mean, known, known_at, states, stop, slip, slip_action):
-    """One R-MAX run (see the module docstring); writes the model arrays, ``V``, ``N``, ``rewards`` in place.
+def r_max_run(world, settings, learner, model, rng, stop):
+    """One R-MAX run (see the module docstring); writes ``learner`` and ``model`` in place.
 
-    Parameters
-    ----------
-    next_states, cum_probs : (n_states, n_actions, K) the environment's candidate next states and their
-        cumulative probabilities (K = 1: deterministic);  R : (n_states, n_actions) rewards
-    start, budget : the first state, real steps;  gamma, r_max : the discount and the optimistic reward
-    m, n_sweeps, tol : visits to know a pair, value-iteration sweeps after each new one, their tolerance
-    rng : the run's generator state;  V : (n_states,) values (start at V_max);  N : (n_states, n_actions)
-    rewards, states : (budget,) each step's reward and state
-    outcomes : (n_states, n_actions, m) the first m next states of each pair
-    reward_sum, reward_mean : (n_states, n_actions);  known : bool (n_states, n_actions)
-    known_at : (n_states, n_actions) the step after which each pair was known (−1: never)
-    stop : the stop flag;  slip, slip_action : the floor (see :func:`._core.carried_out`)
+    The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
+
+    * ``world`` = (next_states, cum_probs, R, slip, slip_action): (n_states, n_actions, K) the environment's
+      candidate next states and their cumulative probabilities (K = 1: deterministic), (n_states, n_actions) the
+      rewards, and the floor (see :func:`._core.carried_out`);
+    * ``settings`` = (start, budget, gamma, r_max, m, n_sweeps, tol): the first state, real steps, the discount,
+      the optimistic reward R_max, visits to know a pair, value-iteration sweeps after each new one, their tolerance;
+    * ``learner`` = (V, N, rewards, states): (n_states,) values (start at V_max), (n_states, n_actions) visits, and
+      (budget,) each step's reward and state;
+    * ``model`` = (outcomes, reward_sum, reward_mean, known, known_at): (n_states, n_actions, m) the first m next
+      states of each pair; (n_states, n_actions) the sums and means of their rewards, whether each is known, and
+      the step after which it was known (−1: never);
+    * ``rng``: the run's generator state;  ``stop``: the stop flag.
     """
+    next_states, cum_probs, R, slip, slip_action = world
+    start, budget, gamma, r_max, m, n_sweeps, tol = settings
+    V, N, rewards, states = learner
+    outcomes, reward_sum, reward_mean, known, known_at = model
     n_states, n_actions = R.shape
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))
@@ -198,7 +202,7 @@ def _environment(mdp):
 class RMax(Hyperparameters):
     """R-MAX's hyperparameters (see :func:`r_max`)."""
 
-    r_max: float = hyperparameter(1.0, Interval(float, 0.0, None, closed="right"))
+    optimistic_reward: float = hyperparameter(1.0, Interval(float, 0.0, None, closed="right"))
     m: int = hyperparameter(1, Interval(int, 1))
     sweeps: int = hyperparameter(20, Interval(int, 1))
     gamma: float = discount()
@@ -216,8 +220,9 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> Runs:
     budget : int ≥ 1
         Real environment steps per run.
     seeds : iterable of distinct non-negative ints
-    r_max : float > 0
-        The optimistic reward R_max; unknown pairs are worth R_max / (1 − γ).
+    optimistic_reward : float > 0
+        R_max of Brafman & Tennenholtz: the reward an unknown pair is assumed to pay forever, so it is worth
+        R_max / (1 − γ). (Named for what it does: ``r_max=`` would shadow this function's own name.)
     m : int ≥ 1
         Visits after which a pair is known. m = 1 is exact on a deterministic MDP.
     sweeps : int ≥ 1
@@ -239,12 +244,12 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> Runs:
     next_states, cum_probs, R = _environment(mdp)  # T or a dense P: R-MAX reads its own tables
     setup = prepare(mdp, budget, seeds, read_tables=False)
     start, seeds, stop, slip, slip_action = setup.start, setup.seeds, setup.stop, setup.slip, setup.slip_action
-    r_max_value, m, sweeps, gamma, tol = hp.r_max, hp.m, hp.sweeps, hp.gamma, hp.tol
+    r_max_value, m, sweeps, gamma, tol = hp.optimistic_reward, hp.m, hp.sweeps, hp.gamma, hp.tol
     # V_max = r_max / (1 − γ), and the sums of m values a backup adds, must stay finite floats
     largest = np.finfo(float).max * (1.0 - gamma) / (4.0 * m)
     if r_max_value > largest or np.abs(R).max() > largest:
-        raise ValueError(f"r_max={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
-                         f"r_max / (1 − γ) would overflow a float; expected r_max (and every reward) <= {largest:.3g}")
+        raise ValueError(f"optimistic_reward={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
+                         f"R_max / (1 − γ) would overflow a float; expected optimistic_reward (and every reward) <= {largest:.3g}")
     n_runs, (n_states, n_actions) = len(seeds), R.shape
     setup.check_memory(budget * 16.0 + n_states * n_actions * (40.0 + 8 * m), f"budget={budget} with {n_runs} seeds and m={m}")
     v_max = r_max_value / (1.0 - gamma)
@@ -259,10 +264,11 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> Runs:
     states = np.zeros((n_runs, budget), dtype=np.int64)
     rng = seed_states(seeds)
 
+    world, settings = (next_states, cum_probs, R, slip, slip_action), (start, budget, gamma, r_max_value, m, sweeps, tol)
+
     def run(k):
-        r_max_run(next_states, cum_probs, R, start, budget, gamma, r_max_value, m, sweeps, tol, rng[k], V[k], N[k],
-                  rewards[k], outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k], states[k], stop, slip,
-                  slip_action)
+        r_max_run(world, settings, (V[k], N[k], rewards[k], states[k]),
+                  (outcomes[k], reward_sum[k], reward_mean[k], known[k], known_at[k]), rng[k], stop)
 
     run_all(run, n_runs, progress=progress and "R-MAX", stop=stop)
     expected_next = np.stack([V[k][outcomes[k]].mean(axis=2) for k in range(n_runs)])
@@ -314,7 +320,7 @@ def optimistic_model(runs: Runs, k: int = 0):
     """Run ``k``'s optimistic model as deterministic tables (m = 1 only).
 
     Known pairs follow the learned model; every unknown pair leads to an extra absorbing state
-    (index ``n_states``) that pays ``r_max`` forever, so value iteration on these tables gives
+    (index ``n_states``) that pays ``optimistic_reward`` forever, so value iteration on these tables gives
     exactly the values R-MAX plans with: an unknown pair is worth r_max / (1 − γ).
     Returns an :class:`crawlerlib.planning.EmpiricalModel` with ``start`` set.
     """
@@ -327,7 +333,7 @@ def optimistic_model(runs: Runs, k: int = 0):
     known = runs.model["known"][k]
     n_states, n_actions = known.shape
     T = np.full((n_states + 1, n_actions), n_states, dtype=np.int64)
-    R = np.full((n_states + 1, n_actions), runs.config["r_max"])
+    R = np.full((n_states + 1, n_actions), runs.config["optimistic_reward"])
     T[:n_states][known] = runs.model["outcomes"][k][..., 0][known]
     R[:n_states][known] = runs.model["reward"][k][known]
     counts = np.vstack([runs.model["counts"][k], np.zeros((1, n_actions), dtype=np.int64)])

@@ -41,7 +41,7 @@ class Baseline:
     def settings(self, variant: Variant) -> dict:
         kwargs = dict(self.kwargs)
         if self.r_max_from_rewards:
-            kwargs["r_max"] = float(np.max(variant.mdp.R))
+            kwargs["optimistic_reward"] = float(np.max(variant.mdp.R))
         return kwargs
 
     @property
@@ -56,7 +56,7 @@ class Baseline:
 BASELINES = {b.name: b for b in (
     Baseline("baseline: Q-learning ε-greedy", "q_learning", RECIPE),
     Baseline("baseline: Dyna-Q n = 50", "dyna_q", RECIPE | dict(n_planning=50)),
-    Baseline("baseline: R-MAX tuned (R_max = 1)", "r_max", dict(r_max=1.0, m=1, sweeps=20, gamma=0.99)),
+    Baseline("baseline: R-MAX tuned (R_max = 1)", "r_max", dict(optimistic_reward=1.0, m=1, sweeps=20, gamma=0.99)),
     Baseline("baseline: R-MAX guaranteed (R_max = max R)", "r_max", dict(m=1, sweeps=20, gamma=0.99), True),
 )}
 

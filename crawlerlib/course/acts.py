@@ -128,7 +128,7 @@ ACTS = (
         "Dyna and R-MAX; optimism as exploration; what a PAC bound promises",
         discussion="R-MAX's bound holds for R_max at the largest reward; the course's R-MAX uses a smaller one. "
                    "What does the guarantee then still promise?",
-        then="R-MAX with r_max = 3."),
+        then="R-MAX with optimistic_reward = 3."),
     Act(14, "The full arc", "14_full_arc", ("full_arc.png",),
         "every method at its budget; R-MAX's exact model; what R_max, n and κ do",
         discussion="Dyna-Q is bimodal over seeds. Which summary of ten runs would mislead, and which would not?",

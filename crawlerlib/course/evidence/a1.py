@@ -24,7 +24,7 @@ def one_visit_drop() -> dict:
     for p in SLIPS:
         world = CrawlerMDP(slip=p)
         gain = planning.average_reward(world, tol=1e-9).gain
-        learners = {"R-MAX m = 1": lambda chunk, world=world: agents.r_max(world, 30_000, seeds=chunk, r_max=1.0, m=1),
+        learners = {"R-MAX m = 1": lambda chunk, world=world: agents.r_max(world, 30_000, seeds=chunk, optimistic_reward=1.0, m=1),
                     "Q-learning": lambda chunk, world=world: agents.q_learning(world, 100_000, seeds=chunk, alpha=0.5, gamma=0.99)}
         for name, learner in learners.items():
             scores[f"{name}|{p}"] = [score for start in range(0, RUNS, CHUNK)

@@ -25,7 +25,7 @@ PG_AGENTS = {"REINFORCE, one-hot": ("reinforce", "one_hot"), "REINFORCE, angle b
              "PPO, one-hot": ("ppo", "one_hot"), "PPO, angle bumps": ("ppo", "angles")}
 #: the step-size sweep's tuning seeds, and Q-learning's recipe (act 9's)
 TUNING_SEEDS = dict(n=3, start=500)
-Q_RECIPE = {"alpha": 0.5, "gamma": 0.99}
+Q_RECIPE = {"alpha": 0.5, "gamma": 0.99}  # = crawlerlib.experiments.RECIPE (tests/test_evidence.py)
 #: seeds of each agent besides the page's 10 (seeds 0-9), from seed 100 on the course's base
 EXTRA = 30
 

@@ -30,7 +30,7 @@ def _a3_more_seeds() -> dict:
     v_star = planning.max_mean_cycle(crawler)
     more = seeds(MORE_SEEDS, start=500)
     runs = {"plan": wm.model_based(crawler, BUDGET, more, **PLAN),
-            "rmax": agents.r_max(crawler, BUDGET, more, r_max=1.0, m=1),
+            "rmax": agents.r_max(crawler, BUDGET, more, optimistic_reward=1.0, m=1),
             "dyna": wm.model_based(crawler, BUDGET, more, **DYNA),
             "q_learning": agents.q_learning(crawler, BUDGET, more, alpha=0.5, gamma=0.99),
             "dqn": agents.dqn(crawler, BUDGET, more)}

@@ -3,6 +3,8 @@ more seeds at every decay of the gradient sweep (claim C7.1's cliff is decided b
 
 from __future__ import annotations
 
+import numpy as np
+
 from ... import elementary, hpo
 from ...mdp import CrawlerMDP
 from ...seeding import seed, seeds
@@ -39,8 +41,6 @@ MORE_SEEDS = 25
 
 def sweep_decays():
     """The page's 50-point grid of ε decays (section 1)."""
-    import numpy as np
-
     return np.unique(elementary.geomspace(2_000, 150_000, 50).astype(int))
 
 

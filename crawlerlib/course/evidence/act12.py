@@ -32,7 +32,8 @@ def _():
 #: the ε-greedy baseline's extra seeds, from seed 100 on (the pages train seeds 0 to 9; the count bonus's extra seeds
 #: of acts 12 and 15 are the same 30, so that a difference compares the same seeds)
 EPS_EXTRA = 30
-#: the recipe of act 9 (crawlerlib.experiments.RECIPE), ε 1 → 0.05 over 60 % of the budget unless eps_decay is given
+#: the recipe of act 9, ε 1 → 0.05 over 60 % of the budget unless eps_decay is given (crawlerlib.experiments.RECIPE,
+#: which the course layer may not import: tests/test_evidence.py checks the two are equal)
 EPS_RECIPE = {"alpha": 0.5, "gamma": 0.99}
 #: the baseline's runs, by name: 100k steps (and with act 10's 50-step reward window), and 1M steps with the 100k
 #: run's decay (the study's 1M run) or with the decay scaled to the budget

@@ -84,7 +84,7 @@ def _r_max_outcomes() -> dict:
     v_star = max_mean_cycle(mdp)
     out = {"gait": v_star / (1 - 0.99)}
     for value in (1.0, 4.0):
-        runs = r_max(mdp, 10_000, seeds=CHECK_SEEDS, r_max=value)
+        runs = r_max(mdp, 10_000, seeds=CHECK_SEEDS, optimistic_reward=value)
         t85 = sorted(np.inf if t is None else t for t in steps_to_fraction(runs.rewards, v_star))[1]
         out[value] = (float(np.median(runs.model["known"].sum(axis=(1, 2)))), None if t85 == np.inf else int(t85))
     return out
