@@ -33,6 +33,15 @@ def percentile_interval(replicates, confidence: float = CONFIDENCE, axis=None) -
 MAX_BOOT = 1_000_000
 
 
+def trimmed_mean(values, trim: float, axis: int = -1) -> np.ndarray:
+    """The mean along ``axis`` after cutting ``int(trim · n)`` of the n values from each end: what
+    ``scipy.stats.trim_mean`` computes (tested), without importing ``scipy.stats`` (0.4 s)."""
+    values = np.asarray(values, dtype=float)
+    n = values.shape[axis]
+    cut = int(trim * n)
+    return np.mean(np.take(np.sort(values, axis=axis), np.arange(cut, n - cut), axis=axis), axis=axis)
+
+
 def _checked_n_boot(n_boot) -> int:
     return _validate.integer("n_boot", n_boot, low=1, high=MAX_BOOT)
 

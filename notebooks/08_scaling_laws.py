@@ -55,16 +55,21 @@ SEEDS = seeds(10)
 # ## 1. The gradient at five budgets
 #
 # The same 20 decays, from 1,000 to 400,000 steps, at every budget, with 10 seeds: 5 × 20 × 10 = 1,000 training runs.
+# Each decay is scored by its **trimmed mean** velocity: the mean over the seeds with the best and the worst seed left
+# out. A decay that barely explores now and then lucks into a gait on one seed (a rare run, but it moves at about 0.4,
+# so at the small budgets, on ten seeds, it alone would lift that decay's plain mean above every decay that explores);
+# the trimmed mean is not moved by one run.
 
 # %% slideshow={"slide_type": "subslide"}
 budgets = [10_000, 25_000, 50_000, 100_000, 250_000]
 decays = np.unique(elementary.geomspace(1_000, 400_000, 20).astype(int))
 sweeps = {B: hpo.sweep(mdp, [dict(budget=B, eps_decay=int(d), **RECIPE) for d in decays], SEEDS, progress=True)
           for B in budgets}
-best = {B: hpo.best_config(r, key="eps_decay", metric="mean_v") for B, r in sweeps.items()}
+TRIM = 0.1  # the share of seeds cut from each end: the best and the worst of 10
+best = {B: hpo.best_config(r, key="eps_decay", metric="mean_v", trim=TRIM) for B, r in sweeps.items()}
 defined = {B: best[B].value > 0.02 for B in budgets}  # did anything crawl at this budget? (v* ≈ 0.89)
 
-rows = ["| budget | best mean v | decay* | 90 % interval | decay*/B | optimum defined? |", "| ---: | ---: | ---: | --- | ---: | --- |"]
+rows = ["| budget | best trimmed mean v | decay* | 90 % interval | decay*/B | optimum defined? |", "| ---: | ---: | ---: | --- | ---: | --- |"]
 for B in budgets:
     d = decays[best[B].index]
     rows.append(f"| {B:,} | {best[B].value:.4f} | {d:,} | {best[B].ci[0]:,.0f}–{best[B].ci[1]:,.0f} | {d / B:.2f} | "
@@ -120,7 +125,8 @@ assert exercises.last("8.2").passed  # the instructor edition's solution passes 
 # %% slideshow={"slide_type": "subslide"}
 fit_budgets = np.array([B for B in budgets if defined[B]])
 decay_star = np.array([decays[best[B].index] for B in fit_budgets], dtype=float)
-replicates = np.array([decays[hpo.bootstrap_winners(sweeps[B], n_boot=500, seed=seed(2))] for B in fit_budgets], dtype=float).T
+replicates = np.array([decays[hpo.bootstrap_winners(sweeps[B], n_boot=500, seed=seed(2), trim=TRIM)] for B in fit_budgets],
+                      dtype=float).T
 power = hpo.fit_power_law(fit_budgets, decay_star, replicates)
 saturation = hpo.fit_saturation(fit_budgets, decay_star, replicates)
 display(Markdown(
@@ -173,7 +179,7 @@ fig, ax = plt.subplots(figsize=(8, 5))
 lo = np.array([best[B].ci[0] for B in fit_budgets])
 hi = np.array([best[B].ci[1] for B in fit_budgets])
 ax.errorbar(fit_budgets, decay_star, yerr=[decay_star - lo, hi - decay_star], fmt="o", capsize=4, color="k",
-            label="seed-averaged optimum, 90 % bootstrap interval")
+            label="optimum by the trimmed mean, 90 % bootstrap interval")
 for B in budgets:
     if not defined[B]:
         ax.axvline(B, color="gray", ls=":", lw=1)

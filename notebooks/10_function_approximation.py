@@ -438,10 +438,15 @@ SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %;
          "(angles in [−1, 1], 32-32 ReLU, Huber, Adam 1e-3, batch 32 every 4 steps, buffer 50k, target sync 1k) is the "
          "course's design; 90 % bootstrap over seeds")
 # the DQN's outcomes are bimodal in the study (0.41 or 0.07): a seed is "stuck" below the midpoint of those two modes,
-# 0.24. Seven seeds a cell are too few for a share, so the build trains 14 more (evidence "dqn_seeds"); tabular
-# Q-learning is cheap, and "every seed" is read as a failure rate over 40 seeds with its exact interval
+# 0.24. Seven seeds a cell are too few for a share, so the build trains more of them (evidence "dqn_seeds", and
+# "dqn_one_hot_seeds" for C10.3's one-hot control, act 10's evidence module); tabular Q-learning is cheap, and
+# "every seed" is read as a failure rate over 40 seeds with its exact interval
+from crawlerlib.course.evidence import act10 as act10_evidence  # noqa: E402
+
+assert act10_evidence.SETTINGS == {k: DQN[k] for k in ("budget", "hidden", "gamma")}  # the page's DQN
 STUCK = (0.07 + 0.41) / 2
 dqn_all = np.concatenate([dqn_v[1], evidence.load("dqn_seeds")["max_v"]])
+one_hot_all = np.concatenate([one_hot_v, evidence.load("dqn_one_hot_seeds")["max_v"]])
 tab_40 = metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds(40), **RECIPE).rewards)
 # the medians of tabular Q-learning, raw and smoothed, on this page's 10 seeds and 30 more from the build (evidence
 # "eps_greedy_more_seeds"): with one seed in five stalled, ten seeds can hold three or four
@@ -495,10 +500,11 @@ check.add("C10.3", "(the course's reading) the angle DQN's edge is generalisatio
           [claims.at_least("angle DQN − replayed tabular (medians)",
                            stats.bootstrap_groups([dqn_all, replay_v], median_change), 0.0, "≥ 0"),
            claims.at_least("angle DQN − one-hot DQN (medians)",
-                           stats.bootstrap_groups([dqn_all, one_hot_v], median_change), 0.0, "≥ 0")],
+                           stats.bootstrap_groups([dqn_all, one_hot_all], median_change), 0.0, "≥ 0")],
           setup=SETUP + f"; angle DQN {len(dqn_all)} seeds; controls: tabular Q-learning with the DQN's replay settings "
-                        f"({len(replay_v)} seeds), the same DQN on one-hot states (7 seeds)",
-          measured=f"angle DQN {np.median(dqn_all):.3f}, one-hot DQN {np.median(one_hot_v):.3f}, replayed tabular {replay_med:.3f}, "
+                        f"({len(replay_v)} seeds), the same DQN on one-hot states ({len(one_hot_all)} seeds: "
+                        f"{len(one_hot_v)} here, the rest from the build)",
+          measured=f"angle DQN {np.median(dqn_all):.3f}, one-hot DQN {np.median(one_hot_all):.3f}, replayed tabular {replay_med:.3f}, "
                    f"tabular {tab_med:.3f}",
           course_reading=True, settle="more one-hot DQN and replayed-table seeds",
           note=f"{np.sum(dqn_all < replay_med)} of {len(dqn_all)} angle-DQN seeds end below the replayed table's median")

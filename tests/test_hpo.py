@@ -50,6 +50,39 @@ def test_best_config_uses_the_seed_average_not_the_luckiest_run():
     assert best.ci[0] <= 20 <= best.ci[1]
 
 
+def test_a_trimmed_best_config_is_not_moved_by_one_lucky_run():
+    # act 8's case on base 150000: a decay that barely explores, one seed of ten lucks into a gait at 0.4
+    lone = [0.002] * 9 + [0.4]
+    explores = [0.0, 0.0, 0.01, 0.02, 0.03, 0.03, 0.04, 0.05, 0.05, 0.06]
+    result = _result([lone, explores, [0.001] * 10])
+    assert hpo.best_config(result, key="eps_decay").index == 0  # the plain mean: 0.0418 against 0.029
+    trimmed = hpo.best_config(result, key="eps_decay", trim=0.1)
+    assert trimmed.index == 1 and trimmed.value == pytest.approx(np.mean(sorted(explores)[1:-1]))
+    winners = hpo.bootstrap_winners(result, n_boot=400, seed=1, trim=0.1)
+    same_resamples = hpo.best_config(result, key="eps_decay", n_boot=400, seed=1, trim=0.1)
+    assert np.array_equal(np.bincount(winners, minlength=3) / 400, same_resamples.p_best)
+    assert trimmed.p_best[1] > hpo.best_config(result, key="eps_decay").p_best[1]
+    # trim = 0 is the plain mean, winners and all
+    assert np.array_equal(hpo.bootstrap_winners(result, n_boot=50, seed=2, trim=0.0), hpo.bootstrap_winners(result, n_boot=50, seed=2))
+
+
+@pytest.mark.parametrize("trim, match", [(0.5, "trim=0.5 is invalid"), (-0.1, "trim=-0.1 is invalid"),
+                                         (float("nan"), "trim=nan is invalid"), ("0.1", "trim='0.1' is invalid")])
+def test_trim_is_validated(trim, match):
+    result = _result([[1.0, 2.0], [2.0, 3.0], [0.0, 1.0]])
+    with pytest.raises(ValueError, match=match):
+        hpo.best_config(result, key="eps_decay", trim=trim)
+    with pytest.raises(ValueError, match=match):
+        hpo.bootstrap_winners(result, trim=trim)
+
+
+def test_a_trimmed_mean_needs_every_seeds_value():
+    result = _result([[1.0, np.nan, 2.0], [2.0, 3.0, 1.0], [0.0, 1.0, 1.0]])
+    assert hpo.best_config(result, key="eps_decay").index == 1  # NaN skipped by the plain mean
+    with pytest.raises(ValueError, match="missing values"):
+        hpo.best_config(result, key="eps_decay", trim=0.2)
+
+
 @pytest.mark.parametrize("n_seeds", [3, 8, 10, 17])
 def test_bootstrap_winners_are_the_resample_by_resample_argmax(n_seeds):
     """All resamples in one array give the winners of the plain loop, NaN (a run that never got there) included."""

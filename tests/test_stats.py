@@ -3,6 +3,8 @@ of a share, and intervals on a grid and of a ratio."""
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from crawlerlib import stats
 from crawlerlib.course import claims
@@ -100,3 +102,15 @@ def test_parabola_vertex_reads_the_optimum_between_grid_points():
         stats.parabola_vertex(x, [0, 1])
     with pytest.raises(ValueError, match="values is invalid"):
         stats.parabola_vertex(x, [np.nan] * 5)
+
+
+@given(st.integers(1, 30), st.sampled_from([0.0, 0.05, 0.1, 0.2, 0.25, 0.49]), st.integers(0, 2**32 - 1))
+def test_the_trimmed_mean_is_scipy_stats_trim_mean(n, trim, seed_):
+    from scipy import stats as scipy_stats
+
+    values = np.random.default_rng(seed_).standard_normal((4, n, 3))
+    for axis in (0, 1, 2):
+        assert np.allclose(stats.trimmed_mean(values, trim, axis=axis), scipy_stats.trim_mean(values, trim, axis=axis),
+                           rtol=0, atol=1e-12)
+    outlier = np.r_[np.zeros(9), 1e6]  # one run in ten, however large, does not move a 10 % trimmed mean
+    assert stats.trimmed_mean(outlier, 0.1) == 0.0

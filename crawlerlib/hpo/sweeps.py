@@ -182,15 +182,34 @@ class Optimum:
     p_best: np.ndarray
 
 
-def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0) -> np.ndarray:
-    """Index of the best configuration in each of ``n_boot`` resamples of the seeds (with replacement)."""
+def _trimmed(trim, values: np.ndarray, metric: str) -> float:
+    """``trim`` checked: the share of seeds cut from each end before averaging, in [0, 0.5)."""
+    trim = _validate.real("trim", trim, low=0.0, high=0.5, high_open=True)
+    if trim > 0 and np.isnan(values).any():
+        raise ValueError(f"trim={trim} is invalid for this sweep: its {metric} has missing values (NaN), and a trimmed "
+                         "mean needs every seed's; use trim=0")
+    return trim
+
+
+def _seed_average(values: np.ndarray, trim: float, axis: int) -> np.ndarray:
+    """The mean over seeds (NaN skipped), or with ``trim`` > 0 the trimmed mean (:func:`.stats.trimmed_mean`)."""
+    return np.nanmean(values, axis=axis) if trim == 0 else stats.trimmed_mean(values, trim, axis=axis)
+
+
+def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0,
+                      trim: float = 0.0) -> np.ndarray:
+    """Index of the best configuration in each of ``n_boot`` resamples of the seeds (with replacement), by the
+    mean over a resample's seeds (``trim`` > 0: the trimmed mean, see :func:`best_config`)."""
     if not isinstance(result, SweepResult):
         raise ValueError(f"result={result!r} is invalid: expected a SweepResult (from hpo.sweep)")
     values = result.values(metric)
+    trim = _trimmed(trim, values, metric)
     n_boot = _validate.positive_int("n_boot", n_boot)
-    _validate.memory(values.size * n_boot * 8.0, f"n_boot={n_boot}")  # every configuration's seeds, per resample
+    _validate.memory(values.size * n_boot * 8.0 * (2 if trim else 1), f"n_boot={n_boot}")  # every seed, per resample
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     picks = stats.resample(rng, values.shape[1], n_boot)
+    if trim:
+        return np.argmax(_seed_average(values[:, picks], trim, axis=2), axis=0)
     # all resamples at once: means[c, b] is configuration c's mean over resample b's seeds, each summed along
     # a contiguous last axis as the resample-by-resample loop summed it (the same floats, tested)
     with warnings.catch_warnings():
@@ -202,17 +221,24 @@ def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int =
 
 
 def best_config(result: SweepResult, key: str, metric: str = "mean_v", n_boot: int = 1000, seed: int = 0,
-                confidence: float = stats.CONFIDENCE) -> Optimum:
+                confidence: float = stats.CONFIDENCE, trim: float = 0.0) -> Optimum:
     """The configuration with the best mean over seeds, not the single luckiest run, and how sure
-    we are: seeds are resampled with replacement and the argmax recomputed ``n_boot`` times."""
+    we are: seeds are resampled with replacement and the argmax recomputed ``n_boot`` times.
+
+    ``trim`` in [0, 0.5) cuts that share of the seeds from each end of every configuration's values before
+    averaging (a trimmed mean; 0.1 of 10 seeds drops the best and the worst). On few seeds, a metric with a rare,
+    large outlier (one run in hundreds that lucks into a gait) can make a configuration best by its plain mean
+    alone; the trimmed mean is not moved by one such run."""
     if not isinstance(result, SweepResult):
         raise ValueError(f"result={result!r} is invalid: expected a SweepResult (from hpo.sweep)")
     if not isinstance(key, str) or any(key not in config for config in result.configs):
         raise ValueError(f"key={key!r} is invalid: expected a configuration key, one of {sorted(result.configs[0])}")
     confidence = _validate.real("confidence", confidence, low=0.0, high=1.0, low_open=True, high_open=True)
-    means = np.nanmean(result.values(metric), axis=1)
+    values = result.values(metric)
+    trim = _trimmed(trim, values, metric)
+    means = _seed_average(values, trim, axis=1)
     index = int(np.nanargmax(means))
-    winners = bootstrap_winners(result, metric, n_boot, seed)
+    winners = bootstrap_winners(result, metric, n_boot, seed, trim)
     keys = result.column(key).astype(float)
     lo, hi = stats.percentile_interval(keys[winners], confidence)
     p_best = np.bincount(winners, minlength=len(result.configs)) / n_boot

@@ -14,7 +14,7 @@ from . import declare
 RECIPE = dict(alpha=0.5, gamma=0.95)
 BUDGET = 50_000
 #: loop runs besides the notebook's own: each on its own sampling stream and its own five training seeds
-LOOPS = 6
+LOOPS = 39  # 40 runs with the page's: on 7, the median's interval of C7.4 straddled its band's edge at 1.25 on three of four seed bases
 
 
 def _loop(k: int):
