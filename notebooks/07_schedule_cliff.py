@@ -254,7 +254,9 @@ check.add("C7.2", "the evolutionary loop converges to ≈30k", "≈30,000",
           setup=SETUP + f"; {len(centres)} runs of the loop (this page's and {len(loops['centres'])} from the build, each "
                         "with its own sampling stream and 5 training seeds): 10 decays per generation, keep 3, "
                         "5 generations; 90 % bootstrap over runs",
-          measured=f"centres {', '.join(f'{c / 1000:.0f}k' for c in np.sort(centres))}",
+          measured=f"median centre {np.median(centres) / 1000:.0f}k; the {len(centres)} runs' centres from "
+                   f"{centres.min() / 1000:.0f}k to {centres.max() / 1000:.0f}k, the middle half "
+                   f"{np.quantile(centres, 0.25) / 1000:.0f}k–{np.quantile(centres, 0.75) / 1000:.0f}k",
           quote="converging in five generations to a soft plateau around decay ≈ 30 k",
           settle="more runs of the loop",
           note=f"it converges on the crawling side of the cliff (at {cliff:,})" if final > 0.8 * cliff else "")

@@ -1,5 +1,6 @@
 """Acts 6-10's evidence (group b): declared once, for the right act, with the settings of the page that reads it."""
 
+import inspect
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,8 @@ def _page(name):
 
 def test_each_experiment_is_declared_for_its_act():
     names = evidence.names()
-    for name, act in [("band_loops", 7), ("scaling_fine", 8), ("alpha_seeds", 9), ("dqn_seeds", 10)]:
+    for name, act in [("band_loops", 7), ("scaling_fine", 8), ("alpha_seeds", 9), ("dqn_seeds", 10),
+                      ("dqn_one_hot_seeds", 10)]:
         assert name in names
         assert evidence.REGISTRY[name].act == act
 
@@ -37,7 +39,11 @@ def test_the_evidence_trains_what_its_page_trains():
     assert np.array_equal(act09.DECAYS, np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int)))
     page10 = _page("10_function_approximation.py")
     assert "DQN = dict(mdp=mdp, budget=BUDGET, seeds=seeds(7), hidden=(32, 32), gamma=0.99" in page10
-    assert act10.BUDGET == 100_000
+    assert act10.BUDGET == 100_000 and act10.SETTINGS == dict(budget=100_000, hidden=(32, 32), gamma=0.99)
+    # both DQNs' extra seeds start after the page's seven, and the one-hot control is the page's one-hot DQN
+    assert 'agents.dqn(**DQN, features="one_hot")' in page10 and act10.EXTRA >= 23
+    assert 'seeds(EXTRA, start=7)' in inspect.getsource(act10._more_seeds)
+    assert 'evidence.load("dqn_one_hot_seeds")' in page10
 
 
 def test_the_evidence_seeds_are_disjoint_from_the_pages():
