@@ -283,7 +283,8 @@ check.add("C7.4", "the optimum is at decay ≈ the training budget", "decay* ≈
                         "over runs",
           measured=f"median centre {np.median(centres):,.0f} = {np.median(centres) / BUDGET:.2f} × budget",
           quote="The convergence is clean. The optimum is at decay ≈ training budget.",
-          settle="more runs of the loop, or a finer reading of \"≈\" (the centres sit near 1.25 × budget, the band's edge)")
+          settle=f"more runs of the loop than {len(centres)}, or a finer reading of \"≈\": the median centre, "
+                 f"{np.median(centres) / BUDGET:.2f} × budget, sits near the band's edge at 1.25")
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 
