@@ -36,7 +36,10 @@ MAX_BOOT = 1_000_000
 def trimmed_mean(values, trim: float, axis: int = -1) -> np.ndarray:
     """The mean along ``axis`` after cutting ``int(trim · n)`` of the n values from each end: what
     ``scipy.stats.trim_mean`` computes (tested), without importing ``scipy.stats`` (0.4 s)."""
+    trim = _validate.real("trim", trim, low=0.0, high=0.5, high_open=True)
     values = np.asarray(values, dtype=float)
+    if values.ndim == 0 or values.shape[axis] == 0:
+        raise ValueError(f"values of shape {values.shape} is invalid: expected at least one value along axis {axis}")
     n = values.shape[axis]
     cut = int(trim * n)
     return np.mean(np.take(np.sort(values, axis=axis), np.arange(cut, n - cut), axis=axis), axis=axis)

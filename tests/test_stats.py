@@ -114,3 +114,12 @@ def test_the_trimmed_mean_is_scipy_stats_trim_mean(n, trim, seed_):
                            rtol=0, atol=1e-12)
     outlier = np.r_[np.zeros(9), 1e6]  # one run in ten, however large, does not move a 10 % trimmed mean
     assert stats.trimmed_mean(outlier, 0.1) == 0.0
+
+
+@pytest.mark.parametrize("values, trim, match", [([1.0, 2.0, 3.0], 0.7, "trim=0.7 is invalid"),
+                                                 ([1.0, 2.0], float("nan"), "trim=nan is invalid"),
+                                                 ([1.0, 2.0], True, "trim=True is invalid"),
+                                                 ([], 0.1, "at least one value"), (3.0, 0.1, "at least one value")])
+def test_a_trimmed_mean_refuses_what_it_cannot_average(values, trim, match):
+    with pytest.raises(ValueError, match=match):
+        stats.trimmed_mean(values, trim)
