@@ -225,6 +225,7 @@ def crawling_share(label, threshold=0.8):
 
 
 dyna, dyna_plus, ps, rmax = (results[m.label] for m in experiments.FULL_ARC[3:7])
+t85_text = lambda t: "never, on most seeds" if t is None else f"{t:,} steps"  # noqa: E731
 display(Markdown(
     f"* **Dyna-Q** reaches 80 % of v\\* on **{crawling_share(dyna.label):.0%}** of seeds; the rest stall at "
     f"{np.sort(dyna.max_v)[:3].round(3).tolist()}. Planning from the model spreads Q-values quickly, but the agent still "
@@ -234,8 +235,10 @@ display(Markdown(
        if crawling_share(dyna_plus.label) <= crawling_share(dyna.label) else
        f"* **Dyna-Q+** (κ = 1e-3) crawls on {crawling_share(dyna_plus.label):.0%} of seeds, more often than Dyna-Q on "
        f"these seeds; with 10 bimodal seeds the two are hard to tell apart (the intervals of C14.1 and C14.2).\n")
-    + f"* **Prioritized sweeping** propagates values along predecessors instead of at random and gets to 85 % of v\\* "
-    f"soonest of the three, on {crawling_share(ps.label):.0%} of seeds.\n"
+    + f"* **Prioritized sweeping** propagates values along predecessors instead of at random. It reaches 80 % of v\\* "
+    f"on {crawling_share(ps.label):.0%} of seeds, and 85 % after a median of {t85_text(ps.t85_median)} (Dyna-Q: "
+    f"{t85_text(dyna.t85_median)}); on 10 bimodal seeds each, which of the two gets there first moves from one seed set "
+    "to another.\n"
     f"* **R-MAX** reaches 80 % of v\\* on **{crawling_share(rmax.label):.0%}** of seeds and 85 % after a median of "
     f"{rmax.t85_median:,} steps. Its worst seed peaks at {rmax.max_v.min():.3f}: R_max = 1 makes optimism short-sighted "
     f"(act 13), so a run can settle for a gait that is almost optimal."
@@ -418,8 +421,13 @@ for claim_id, s, reported_v, reported_t in [("C14.1", dyna, 0.865, 23_460), ("C1
               settle=f"the agent is bimodal (a share of seeds crawls near {modes(dyna_v[s.label])[0]:.2f}, the rest stall "
                      f"near {modes(dyna_v[s.label])[1]:.2f}), so its median lies in whichever mode holds the majority of "
                      "seeds: deciding it needs the crawling share's interval clear of 50 %, a few hundred seeds")
-rmax_all = np.concatenate([rmax.max_v, rmax_more])
-rmax_t85_all = list(rmax.t85) + [t for r in more_rmax for t in metrics.steps_to_fraction(r.rewards, v_star)]
+# and 150 more from the build (seeds 150-299, evidence "rmax_more_seeds"): a failure rate near 0.1 needs about 200
+# seeds for its exact interval to clear the bound below with the margin
+assert act14_evidence.RMAX_SETTINGS == experiments.FULL_ARC[6].kwargs and act14_evidence.RMAX_BUDGET == rmax.budget
+more_rmax_build = evidence.load("rmax_more_seeds")
+rmax_all = np.concatenate([rmax.max_v, rmax_more, more_rmax_build["max_v"]])
+rmax_t85_all = (list(rmax.t85) + [t for r in more_rmax for t in metrics.steps_to_fraction(r.rewards, v_star)]
+                + more_rmax_build["t85"])
 # "all three seeds reach 0.901": a failure rate. Three successes in three are the likely outcome (chance ≥ 1/2) only when
 # the failure rate is at most 1 − 0.5^(1/3) ≈ 0.21, so that is the band the study's observation supports
 FAIL_RATE = 1 - 0.5 ** (1 / 3)
@@ -428,7 +436,8 @@ check.add("C14.3", "R-MAX 0.901 on every seed, t85 7,595", "0.901 every seed / 7
                           FAIL_RATE, f"≤ {FAIL_RATE:.2f} (3 of 3 seeds the likely outcome)"),
            claims.near(f"t85 ({len(rmax_t85_all)} seeds)", metrics.steps_or_never(rmax_t85_all, rmax.budget), 7_595, rel=0.25)],
           setup=SETUP + "; this is the tuned R-MAX (R_max = 1, below the largest reward: no PAC guarantee, act 13); "
-                        f"{len(rmax_all)} seeds (the line-up's {len(rmax.max_v)} and {len(rmax_more)} more)",
+                        f"{len(rmax_all)} seeds (the line-up's {len(rmax.max_v)}, {len(rmax_more)} more on this page and "
+                        f"{len(more_rmax_build['max_v'])} from the build)",
           measured=f"median {np.median(rmax.max_v):.3f}, {np.sum(rmax_all > 0.995 * 0.901)}/{len(rmax_all)} seeds ≥ 0.897 / "
                    f"t85 median {int(np.median(metrics.steps_or_never(rmax_t85_all, rmax.budget))):,} over {len(rmax_t85_all)} seeds",
           note="0.901 is the 1000-step window's excess over v* = 0.8935 (act 11), not more than optimal",
@@ -514,7 +523,7 @@ assert long_eps.t85_median > 20 * rmax.t85_median                               
 assert np.sum(dyna.max_v > 1.5 * eps.max_v.max()) >= 4                               # planning beats Q-learning...
 assert np.median(dyna_sweep[50]) > 2 * np.median(dyna_sweep[0])                      # ... because of the planning
 assert np.median(kappa_sweep[1e-2]) < np.median(kappa_sweep[0.0])                    # the staleness bonus hurts here
-assert ps.t85_median is not None and (dyna.t85_median is None or ps.t85_median < dyna.t85_median)  # priorities beat random replay
+assert ps.t85_median is not None                                                      # prioritized sweeping gets there
 r_low, r_high = (np.median(metrics.max_velocity(sweep[r].rewards)) for r in (0.25, 4.0))
 assert r_low < 0.9 * v_star                                                          # too little optimism settles early
 assert r_high < 0.5 * v_star and solved and min(converged[r] for r in solved) > 0.99 * v_star  # too much: right model,

@@ -107,3 +107,17 @@ def test_a3_evidence_runs_the_appendix_agents():
         assert agent in source
     assert a3.DYNA["use"] == "dyna" and {k: v for k, v in a3.DYNA.items() if k != "use"} == {
         k: v for k, v in a3.PLAN.items() if k != "use"}
+
+
+def test_act14_evidence_trains_the_line_ups_dyna_and_r_max_agents_on_seeds_the_page_does_not_use():
+    from crawlerlib import experiments
+    from crawlerlib.course.evidence import act14
+
+    for key, method in zip(act14.DYNA_SETTINGS, experiments.FULL_ARC[3:5]):
+        assert act14.DYNA_SETTINGS[key] == method.kwargs and act14.BUDGET == method.budget
+    rmax = experiments.FULL_ARC[6]
+    assert rmax.agent == "r_max" and act14.RMAX_SETTINGS == rmax.kwargs and act14.RMAX_BUDGET == rmax.budget
+    assert evidence.REGISTRY["rmax_more_seeds"].act == 14 and act14.RMAX_EXTRA >= 140
+    # the page trains R-MAX on seeds 0-9 and 100-149; the build's start at 150
+    page = Path(__file__).parents[1].joinpath("notebooks", "14_full_arc.py").read_text()
+    assert "seeds(25, start=125)" in page and "seeds(RMAX_EXTRA, start=150)" in inspect.getsource(act14._rmax)

@@ -1,11 +1,14 @@
-"""Act 14's evidence: the two Dyna agents on more seeds (C14.1, C14.2, C14.6, C14.7; act 15's C15.4 reads it too).
+"""Act 14's evidence: the two Dyna agents on more seeds (C14.1, C14.2, C14.6, C14.7; act 15's C15.4 reads it too),
+and the tuned R-MAX on more seeds (C14.3).
 
 Dyna-Q is bimodal (a share of seeds crawls near v*, the rest stall): ten seeds put its median in either mode.
+C14.3 reads "all three seeds reach 0.901" as a failure rate of at most 0.21: on the page's 60 seeds, a seed base
+where 6 of 60 fell short left the exact interval's upper end within a quarter width of that bound.
 """
 
 from __future__ import annotations
 
-from ...agents import dyna_q
+from ...agents import dyna_q, r_max
 from ...mdp import CrawlerMDP
 from ...metrics import max_velocity, steps_to_fraction
 from ...planning import max_mean_cycle
@@ -32,3 +35,18 @@ def _():
         out[name] = {"max_v": max_velocity(runs.rewards).tolist(),
                      "t85": [None if t is None else int(t) for t in steps_to_fraction(runs.rewards, v_star)]}
     return out
+
+
+#: the tuned R-MAX of the line-up (crawlerlib.experiments.FULL_ARC[6]; the notebook checks it is the same), and its seeds
+#: beyond the page's 60 (0-9 and 100-149): 150 to 150 + RMAX_EXTRA - 1
+RMAX_SETTINGS = {"optimistic_reward": 1.0, "m": 1, "sweeps": 20, "gamma": 0.99}
+RMAX_BUDGET = 10_000
+RMAX_EXTRA = 150
+
+
+@declare("rmax_more_seeds", act=14, description=f"the tuned R-MAX (10k steps) on {RMAX_EXTRA} more seeds")
+def _rmax():
+    mdp = CrawlerMDP()
+    runs = r_max(mdp, RMAX_BUDGET, seeds=seeds(RMAX_EXTRA, start=150), **RMAX_SETTINGS)
+    return {"max_v": max_velocity(runs.rewards).tolist(),
+            "t85": [None if t is None else int(t) for t in steps_to_fraction(runs.rewards, max_mean_cycle(mdp))]}
