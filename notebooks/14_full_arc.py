@@ -225,7 +225,7 @@ def crawling_share(label, threshold=0.8):
 
 
 dyna, dyna_plus, ps, rmax = (results[m.label] for m in experiments.FULL_ARC[3:7])
-t85_text = lambda t: "never, on most seeds" if t is None else f"{t:,} steps"  # noqa: E731
+median_steps = lambda t: "never, on most seeds" if t is None else f"{t:,} steps"  # noqa: E731
 display(Markdown(
     f"* **Dyna-Q** reaches 80 % of v\\* on **{crawling_share(dyna.label):.0%}** of seeds; the rest stall at "
     f"{np.sort(dyna.max_v)[:3].round(3).tolist()}. Planning from the model spreads Q-values quickly, but the agent still "
@@ -236,8 +236,8 @@ display(Markdown(
        f"* **Dyna-Q+** (κ = 1e-3) crawls on {crawling_share(dyna_plus.label):.0%} of seeds, more often than Dyna-Q on "
        f"these seeds; with 10 bimodal seeds the two are hard to tell apart (the intervals of C14.1 and C14.2).\n")
     + f"* **Prioritized sweeping** propagates values along predecessors instead of at random. It reaches 80 % of v\\* "
-    f"on {crawling_share(ps.label):.0%} of seeds, and 85 % after a median of {t85_text(ps.t85_median)} (Dyna-Q: "
-    f"{t85_text(dyna.t85_median)}); on 10 bimodal seeds each, which of the two gets there first moves from one seed set "
+    f"on {crawling_share(ps.label):.0%} of seeds, and 85 % after a median of {median_steps(ps.t85_median)} (Dyna-Q: "
+    f"{median_steps(dyna.t85_median)}); on 10 bimodal seeds each, which of the two gets there first moves from one seed set "
     "to another.\n"
     f"* **R-MAX** reaches 80 % of v\\* on **{crawling_share(rmax.label):.0%}** of seeds and 85 % after a median of "
     f"{rmax.t85_median:,} steps. Its worst seed peaks at {rmax.max_v.min():.3f}: R_max = 1 makes optimism short-sighted "
