@@ -56,9 +56,9 @@ SEEDS = seeds(10)
 #
 # The same 20 decays, from 1,000 to 400,000 steps, at every budget, with 10 seeds: 5 × 20 × 10 = 1,000 training runs.
 # Each decay is scored by its **trimmed mean** velocity: the mean over the seeds with the best and the worst seed left
-# out. A decay that barely explores now and then lucks into a gait on one seed (a rare run, but it moves at about 0.4,
-# so at the small budgets, on ten seeds, it alone would lift that decay's plain mean above every decay that explores);
-# the trimmed mean is not moved by one run.
+# out. A decay that barely explores now and then lucks into a gait on one seed: a rare run, but a crawling one, and at
+# the small budgets, on ten seeds, it alone can lift that decay's plain mean above every decay that explores. The
+# trimmed mean is not moved by one run.
 
 # %% slideshow={"slide_type": "subslide"}
 budgets = [10_000, 25_000, 50_000, 100_000, 250_000]

@@ -434,9 +434,6 @@ recap([
 
 # %% slideshow={"slide_type": "subslide"}
 check = ClaimCheck(act=10, title="The function approximation experiment")
-SETUP = ("100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %; tabular 10 seeds on the page (40 in the claims), DQN 7; the DQN "
-         "(angles in [−1, 1], 32-32 ReLU, Huber, Adam 1e-3, batch 32 every 4 steps, buffer 50k, target sync 1k) is the "
-         "course's design; 90 % bootstrap over seeds")
 # the DQN's outcomes are bimodal in the study (0.41 or 0.07): a seed is "stuck" below the midpoint of those two modes,
 # 0.24. Seven seeds a cell are too few for a share, so the build trains more of them (evidence "dqn_seeds", and
 # "dqn_one_hot_seeds" for C10.3's one-hot control, act 10's evidence module); tabular Q-learning is cheap, and
@@ -452,6 +449,10 @@ tab_40 = metrics.max_velocity(agents.q_learning(mdp, budget=BUDGET, seeds=seeds(
 # "eps_greedy_more_seeds"): with one seed in five stalled, ten seeds can hold three or four
 more_tab = evidence.load("eps_greedy_more_seeds")
 tab_claim = {1: np.concatenate([tab_v[1], more_tab["max_v_100k"]]), 50: np.concatenate([tab_v[50], more_tab["max_v_100k_w50"]])}
+SETUP = (f"100,000 steps, α = 0.5 (tabular), γ = 0.99, ε 1 → 0.05 over 60 %; tabular {len(tab_v[1])} seeds on the page "
+         f"({len(tab_claim[1])} in the claims), DQN {len(dqn_v[1])} ({len(dqn_all)}); the DQN (angles in [−1, 1], 32-32 ReLU, "
+         "Huber, Adam 1e-3, batch 32 every 4 steps, buffer 50k, target sync 1k) is the course's design; 90 % bootstrap "
+         "over seeds")
 counts, edges = np.histogram(dqn_all, bins=np.linspace(0, 1, 11))
 display(Markdown(f"The angle DQN's max_v over {len(dqn_all)} seeds ({len(dqn_v[1])} on this page, {len(dqn_all) - len(dqn_v[1])} "
                  "from the build), by tenths: " + ", ".join(f"{lo:.1f}–{lo + 0.1:.1f}: {c}" for lo, c in zip(edges, counts) if c)
@@ -462,7 +463,7 @@ check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 m
                           "≤ 10 % (every seed, as a failure rate)"),
            claims.at_least(f"share of DQN seeds stuck (max_v < {STUCK:.2f})", stats.proportion(dqn_all < STUCK), 0.5,
                            "≥ 50 % (mostly)")],
-          setup=SETUP + f"; the DQN's share over {len(dqn_all)} seeds, tabular's over 40, exact (Clopper-Pearson) intervals",
+          setup=SETUP + f"; the DQN's share over {len(dqn_all)} seeds, tabular's over {len(tab_40)}, exact (Clopper-Pearson) intervals",
           measured=f"tabular {np.median(tab_claim[1]):.3f} ({np.sum(tab_40 < 0.38)}/40 seeds below 0.38); DQN median "
                    f"{np.median(dqn_all):.3f}, {np.sum(dqn_all < STUCK)}/{len(dqn_all)} seeds stuck",
           quote="Tabular Q-learning hits max_v ≈ 0.41 every seed. DQN hits 0.41 *occasionally*, 0.07 most of the time.",

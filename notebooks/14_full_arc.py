@@ -226,6 +226,12 @@ def crawling_share(label, threshold=0.8):
 
 dyna, dyna_plus, ps, rmax = (results[m.label] for m in experiments.FULL_ARC[3:7])
 median_steps = lambda t: "never, on most seeds" if t is None else f"{t:,} steps"  # noqa: E731
+# which of prioritized sweeping and Dyna-Q reaches 85 % first: the 90 % bootstrap interval of the difference of their
+# median t85 (a run that never gets there counted as one step after the budget)
+first_gap = stats.bootstrap_groups([metrics.steps_or_never(ps.t85, ps.budget), metrics.steps_or_never(dyna.t85, dyna.budget)],
+                                   lambda a, b: np.median(a) - np.median(b))
+order = ("prioritized sweeping first" if first_gap[2] < 0 else "Dyna-Q first" if first_gap[1] > 0 else
+         "either first: the seeds do not settle which")
 display(Markdown(
     f"* **Dyna-Q** reaches 80 % of v\\* on **{crawling_share(dyna.label):.0%}** of seeds; the rest stall at "
     f"{np.sort(dyna.max_v)[:3].round(3).tolist()}. Planning from the model spreads Q-values quickly, but the agent still "
@@ -237,8 +243,8 @@ display(Markdown(
        f"these seeds; with 10 bimodal seeds the two are hard to tell apart (the intervals of C14.1 and C14.2).\n")
     + f"* **Prioritized sweeping** propagates values along predecessors instead of at random. It reaches 80 % of v\\* "
     f"on {crawling_share(ps.label):.0%} of seeds, and 85 % after a median of {median_steps(ps.t85_median)} (Dyna-Q: "
-    f"{median_steps(dyna.t85_median)}); on 10 bimodal seeds each, which of the two gets there first moves from one seed set "
-    "to another.\n"
+    f"{median_steps(dyna.t85_median)}); the 90 % interval of the difference, {first_gap[1]:+,.0f} to {first_gap[2]:+,.0f} "
+    f"steps on {len(ps.t85)} seeds each, puts {order}.\n"
     f"* **R-MAX** reaches 80 % of v\\* on **{crawling_share(rmax.label):.0%}** of seeds and 85 % after a median of "
     f"{rmax.t85_median:,} steps. Its worst seed peaks at {rmax.max_v.min():.3f}: R_max = 1 makes optimism short-sighted "
     f"(act 13), so a run can settle for a gait that is almost optimal."

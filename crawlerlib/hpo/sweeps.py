@@ -208,13 +208,11 @@ def bootstrap_winners(result: SweepResult, metric: str = "mean_v", n_boot: int =
     _validate.memory(values.size * n_boot * 8.0 * (2 if trim else 1), f"n_boot={n_boot}")  # every seed, per resample
     rng = np.random.default_rng(_validate.integer("seed", seed, low=0))
     picks = stats.resample(rng, values.shape[1], n_boot)
-    if trim:
-        return np.argmax(_seed_average(values[:, picks], trim, axis=2), axis=0)
     # all resamples at once: means[c, b] is configuration c's mean over resample b's seeds, each summed along
     # a contiguous last axis as the resample-by-resample loop summed it (the same floats, tested)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a configuration all NaN in a resample: NaN, skipped below
-        means = np.nanmean(values[:, picks], axis=2)
+        means = _seed_average(values[:, picks], trim, axis=2)
     if np.isnan(means).all(axis=0).any():
         raise ValueError(f"result's {metric} is invalid: a resample of the seeds has no value for any configuration")
     return np.nanargmax(means, axis=0)

@@ -55,6 +55,7 @@ def _measured_ratios():
     """decay*/B at 50k and at 120k steps from the act's scaling sweeps (the evidence the page reads), and the
     range of the 120k ratio over resamples of the seeds (5th to 95th percentile of 500 bootstrap winners): on
     a grid of fractions of the budget, the winner at 120k moves by a grid step from one seed set to another."""
+    from ...hpo import SweepResult, bootstrap_winners
     from ..evidence import load
 
     data = load("act4_scaling")
@@ -64,8 +65,10 @@ def _measured_ratios():
         means = np.mean(np.array(data[str(B)]["mean_v"]), axis=1)
         ratios[B] = float(fractions[int(np.argmax(means))])
     v = np.array(data["120000"]["mean_v"])  # (fractions, seeds)
-    rng = np.random.default_rng(0)
-    winners = fractions[[int(np.argmax(v[:, rng.integers(0, v.shape[1], v.shape[1])].mean(axis=1))) for _ in range(500)]]
+    no_value = np.full(v.shape, np.nan)
+    sweep = SweepResult([dict(eps_decay=f) for f in fractions], np.arange(v.shape[1]), np.array(data["120000"]["max_v"]),
+                        v, no_value, no_value)
+    winners = fractions[bootstrap_winners(sweep, "mean_v", n_boot=500, seed=0)]
     return ratios[50_000], ratios[120_000], tuple(float(q) for q in np.quantile(winners, [0.05, 0.95]))
 
 
