@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -62,3 +63,21 @@ def results_dir(*parts: str) -> Path:
     path = (project_root() / "build" if seed_base() == 0 else _outputs()).joinpath(*parts)
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+@contextmanager
+def locked(folder: Path):
+    """Hold an exclusive lock on ``folder/.lock`` for the ``with`` block: several processes that each read, change
+    and replace a file of ``folder`` (the claim registry, the notebook timings) then do it one after the other.
+    Where ``fcntl`` does not exist (Windows) it does nothing: the course runs one notebook at a time there."""
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    with open(Path(folder) / ".lock", "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)

@@ -11,7 +11,10 @@ of the session writes
   speed just before its first cell, and the CPU time the host stole during its cells; see ``machine.py``).
 * ``build/executed/platform.json``: what the machine was (CPU and SIMD level, the BLAS library and its
   kernel, the libraries' versions; ``machine.describe``), which ``website.py check`` prints beside any
-  result that differs from the committed one.
+  result that differs from the committed one, and how many notebooks ran side by side (``notebook_jobs``).
+
+Under pytest-xdist (``notebooks.py run --jobs N``) each worker writes the notebooks it ran and merges
+its timings into the three JSON files under a lock.
 
 ``scripts/notebooks.py run`` passes it to pytest. A notebook any of whose cells failed is still
 written, with the error output. nbval offers no hook for a cell's outputs: they are read from the
@@ -22,6 +25,7 @@ item it executed (``IPyNbCell.test_outputs``) into that item's cell of the noteb
 from __future__ import annotations
 
 import json
+import os
 import time
 
 import machine  # beside this plugin
@@ -29,7 +33,7 @@ import nbformat
 import pytest
 from nbval.plugin import IPyNbCell, IPyNbFile
 
-from crawlerlib.paths import results_dir
+from crawlerlib.paths import locked, results_dir
 
 # IPyNbFile -> {"cells": [(cell, seconds), ...] in execution order, and the machine's readings around
 # them: "probe" (Q-learning's speed before the first cell), "start" and "end" (CPU ticks)}
@@ -80,9 +84,11 @@ def pytest_sessionfinish(session):
                        for i, (c, s) in enumerate(entry)]
         (steal0, total0), (steal1, total1) = record["start"], record["end"]
         readings[stem] = {"probe": record["probe"], "steal_ticks": steal1 - steal0, "ticks": total1 - total0}
-    (out / "platform.json").write_text(json.dumps(machine.describe(), indent=2))
-    # a run of some notebooks keeps the others' earlier timings
-    for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
-        path = out / name
-        old = json.loads(path.read_text()) if path.exists() else {}
-        path.write_text(json.dumps(dict(sorted((old | new).items())), indent=2))
+    platform = machine.describe() | {"notebook_jobs": int(os.environ.get("CRAWLERLIB_NOTEBOOK_JOBS", "1"))}
+    with locked(out):
+        (out / "platform.json").write_text(json.dumps(platform, indent=2))
+        # a run of some notebooks keeps the others' earlier timings
+        for name, new in (("timings.json", timings), ("cell_timings.json", cells), ("machine.json", readings)):
+            path = out / name
+            old = json.loads(path.read_text()) if path.exists() else {}
+            path.write_text(json.dumps(dict(sorted((old | new).items())), indent=2))

@@ -21,12 +21,12 @@ ruff check --quiet .
 lint-imports --no-cache >build/lint-imports.txt 2>&1 || { cat build/lint-imports.txt; exit 1; }
 echo ">> numba kernels compiled once into the cache, two processes side by side (scripts/compile_kernels.py)"
 python scripts/compile_kernels.py
-echo ">> unit and property tests (one pytest worker per core; a test file stays on one worker)"
-python -m pytest tests -q -p no:cacheprovider -n auto --dist loadfile
+echo ">> unit and property tests (one pytest worker per core; a test file stays on one worker, the longest first)"
+python -m pytest tests -q -p no:cacheprovider -n auto --dist loadfile --no-loadscope-reorder
 echo ">> evidence too long for a live cell (build/evidence/, read back by the notebooks)"
 python scripts/evidence.py run
-echo ">> notebooks (nbval; executed once, kept in build/executed/ with cell timings)"
-python scripts/notebooks.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
+echo ">> notebooks (nbval, two at a time; executed once, kept in build/executed/ with cell timings)"
+python scripts/notebooks.py run --jobs 2 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> the student edition (solutions stripped) executes, and every check reports 'not yet'"
 python scripts/student.py run 2>&1 | { grep -v "Kernel is running over TCP" || true; }
 echo ">> generated files (README.md results, INSTRUCTORS.md) match this run"

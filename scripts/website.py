@@ -122,7 +122,10 @@ def instructors_guide(with_timings: bool) -> str:
     timings = json.loads(path.read_text()) if with_timings and path.exists() else {}
     lines = ["# The instructor's guide", "", GUIDE_INTRO]
     if with_timings:
-        lines += ["Times are those the build measured on its machine (2 cores) for each cell, in this build.", ""]
+        platform = EXECUTED / "platform.json"
+        jobs = json.loads(platform.read_text()).get("notebook_jobs", 1) if platform.exists() else 1
+        shared = f", with {jobs} notebooks running side by side (so slower than in class)" if jobs > 1 else ""
+        lines += [f"Times are those the build measured on its machine (2 cores) for each cell, in this build{shared}.", ""]
     else:
         lines += ["The cell times are on the course site's copy of this guide, measured by each build "
                   "(`bash scripts/build.sh`), and printed by `bash scripts/bench.sh`.", ""]

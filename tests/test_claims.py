@@ -157,6 +157,38 @@ def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
         claims.settled_in(0)
 
 
+SAVER = """
+import os, sys
+from crawlerlib.course.claims import registry
+print("ready", flush=True)
+sys.stdin.readline()
+for round in range(40):
+    registry.save_act(int(sys.argv[1]), "act", [{"claim_id": f"C{sys.argv[1]}.{round}"}])
+"""
+
+
+def test_acts_saving_at_once_lose_none_of_each_other_s_rows(tmp_path):
+    """Notebooks run side by side (``notebooks.py run --jobs 2``) each read, change and replace the registry:
+    without the lock, one act's save overwrote another's written a moment before."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "CRAWLERLIB_ROOT": str(tmp_path), "CRAWLERLIB_SEED_BASE": "0"}
+    savers = [subprocess.Popen([sys.executable, "-c", SAVER, str(act)], env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               text=True) for act in range(1, 5)]
+    for saver in savers:
+        assert saver.stdout.readline().strip() == "ready"
+    for saver in savers:
+        saver.stdin.write("go\n")
+        saver.stdin.flush()
+    assert [saver.wait(60) for saver in savers] == [0] * 4
+    registry = claims.load_registry(tmp_path / "build" / "claims" / "registry.json")
+    assert sorted(registry) == ["1", "2", "3", "4"]
+    assert [registry[str(act)]["claims"] for act in range(1, 5)] == [[{"claim_id": f"C{act}.39"}] for act in range(1, 5)]
+    assert not list((tmp_path / "build" / "claims").glob("*.tmp"))
+
+
 def test_a_second_seed_set_moves_seeds_and_outputs(tmp_path, monkeypatch):
     from crawlerlib import paths, seeds
 
@@ -191,12 +223,12 @@ def test_the_course_run_is_strict_and_a_run_on_another_seed_set_is_not(monkeypat
     from helpers import load_script
 
     notebooks = load_script("notebooks")
-    monkeypatch.setattr(notebooks, "run", lambda names: 0)
+    monkeypatch.setattr(notebooks, "run", lambda names, jobs: 0)
     for base, strict in ((0, True), (10_000, False)):
         # setenv first, so that monkeypatch restores both afterwards (_run sets them in os.environ itself)
         monkeypatch.setenv(claims.STRICT, "0")
         monkeypatch.setenv("CRAWLERLIB_SEED_BASE", "0")
-        notebooks._run(type("Args", (), {"seed_base": base, "names": []})())
+        notebooks._run(type("Args", (), {"seed_base": base, "names": [], "jobs": 2})())
         assert claims.strict() is strict
 
 

@@ -3,6 +3,7 @@ that refuses a typo before doing anything."""
 
 import subprocess
 import sys
+from pathlib import Path
 
 import jupytext
 import pytest
@@ -40,3 +41,21 @@ def test_a_seed_base_must_be_a_positive_integer():
     done = subprocess.run([sys.executable, str(SCRIPTS / "notebooks.py"), "run", "--seed-base", "0"],
                           capture_output=True, text=True)
     assert done.returncode == 2 and "positive integer" in done.stderr
+
+
+@pytest.mark.parametrize("jobs", ["0", "two", "-1"])
+def test_a_number_of_notebook_jobs_must_be_a_whole_number_from_1(jobs):
+    done = subprocess.run([sys.executable, str(SCRIPTS / "notebooks.py"), "run", "--jobs", jobs], capture_output=True, text=True)
+    assert done.returncode == 2 and "number of jobs from 1 to 64" in done.stderr
+
+
+def test_the_notebooks_that_read_the_others_come_last_and_the_rest_longest_first(tmp_path, monkeypatch):
+    notebooks = load_script("notebooks")
+    timed = tmp_path / "build" / "executed"
+    timed.mkdir(parents=True)
+    (timed / "timings.json").write_text('{"A1_slippery_floor": 90, "07_schedule_cliff": 35, "15_synthesis": 6}')
+    monkeypatch.setattr(notebooks, "ROOT", tmp_path)
+    paths = [Path(f"{name}.ipynb") for name in ("01_cold_open", "07_schedule_cliff", "15_synthesis", "A1_slippery_floor")]
+    assert [[p.stem for p in group] for group in notebooks._groups(paths, 2)] == [
+        ["A1_slippery_floor", "07_schedule_cliff", "01_cold_open"], ["15_synthesis"]]
+    assert notebooks._groups(paths, 1) == [paths]

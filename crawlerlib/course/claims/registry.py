@@ -4,8 +4,9 @@ notebook last recorded them, read by the synthesis act, the README and the site.
 from __future__ import annotations
 
 import json
+import os
 
-from ...paths import results_dir
+from ...paths import locked, results_dir
 from ..acts import ACT_NUMBERS
 from .rule import SETTLED
 
@@ -24,14 +25,16 @@ def load_registry(path=None) -> dict:
 
 def save_act(act, title: str, rows: list[dict]):
     """Write one act's rows (dicts of :class:`~crawlerlib.course.claims.table.Claim`) into the registry,
-    replacing its earlier rows; returns the registry's path."""
-    registry = load_registry()
-    registry[str(act)] = {"act": act, "title": title, "claims": rows}
+    replacing its earlier rows; returns the registry's path. Acts that save at the same time (notebooks run
+    side by side) take turns, so none loses another's rows."""
     path = registry_path()
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(dict(sorted(registry.items(), key=lambda kv: _act_order(kv[0]))), indent=2,
-                              ensure_ascii=False))
-    tmp.replace(path)
+    with locked(path.parent):
+        registry = load_registry()
+        registry[str(act)] = {"act": act, "title": title, "claims": rows}
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(dict(sorted(registry.items(), key=lambda kv: _act_order(kv[0]))), indent=2,
+                                  ensure_ascii=False))
+        tmp.replace(path)
     return path
 
 
