@@ -276,15 +276,19 @@ check.add("C7.3", "the cliff is a property of random walks: directed exploration
                 "walks on this task*. A directed exploration strategy that knew where to look wouldn't need 22 k steps "
                 "of coin-flipping to stumble onto the cycle.",
           settle="more R-MAX seeds")
+optimum_at_budget = claims.near(f"the loop's final band centre / budget, median of {len(centres)} runs",
+                                tuple(x / BUDGET for x in stats.bootstrap_interval(centres, np.median)), 1.0, rel=0.25)
+loops_needed = optimum_at_budget.samples_to_decide(len(centres))  # if the median stayed put, its interval narrowing as 1/√runs
 check.add("C7.4", "the optimum is at decay ≈ the training budget", "decay* ≈ budget",
-          claims.near(f"the loop's final band centre / budget, median of {len(centres)} runs",
-                      tuple(x / BUDGET for x in stats.bootstrap_interval(centres, np.median)), 1.0, rel=0.25),
+          optimum_at_budget,
           setup=SETUP + "; the optimum as the study finds it, by the evolutionary loop (C7.2's runs); 90 % bootstrap "
                         "over runs",
           measured=f"median centre {np.median(centres):,.0f} = {np.median(centres) / BUDGET:.2f} × budget",
           quote="The convergence is clean. The optimum is at decay ≈ training budget.",
-          settle=f"more runs of the loop than {len(centres)}, or a finer reading of \"≈\": the median centre, "
-                 f"{np.median(centres) / BUDGET:.2f} × budget, sits near the band's edge at 1.25")
+          settle=(f"the median centre, {np.median(centres) / BUDGET:.2f} × budget, sits near the band's edge at 1.25 (margin "
+                  f"{optimum_at_budget.margin_text()}, where a part decides at {claims.MARGIN:g} w): "
+                  + (f"about {loops_needed:,} runs of the loop in place of {len(centres)} would decide it if the median stayed "
+                     "where it is, or a finer reading of \"≈\"" if loops_needed else "no number of runs decides it there")))
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 

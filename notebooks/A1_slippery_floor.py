@@ -506,21 +506,26 @@ check.add("A1.1", "a γ of 0.9 collects fewer flags than 0.99 (2 against 3)", "2
                 "γ = 0.99 will yield a trajectory that captures all 3 flags")
 swing_gap = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
 swing_setup = f"; 1,500 episodes, γ = 0.99, {MAZE_RUNS} seeds; spread = std over the last 300 episodes"
+return_swing = claims.at_least("late-return spread, ε 0.5 − ε 0.05",
+                               stats.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                               0.1, "≥ 0.1 (a tenth of a flag's reward)")
+# what deciding the return part would take, if its estimate stayed put and its interval narrowed as 1/√seeds
+return_seeds = return_swing.samples_to_decide(MAZE_RUNS)
+steps_swing = claims.at_least("late spread of the steps to the goal, ε 0.5 − ε 0.05",
+                              stats.bootstrap_groups([step_swing["ε 0.5, α 0.1"], step_swing["ε 0.05, α 0.1"]], swing_gap),
+                              1.0, "≥ 1 step")
 check.add("A1.2", "a large ε makes Q-learning oscillate, in its return and in its steps to the goal", "large oscillation",
-          [claims.at_least("late-return spread, ε 0.5 − ε 0.05",
-                           stats.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
-                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
-           claims.at_least("late spread of the steps to the goal, ε 0.5 − ε 0.05",
-                           stats.bootstrap_groups([step_swing["ε 0.5, α 0.1"], step_swing["ε 0.05, α 0.1"]], swing_gap),
-                           1.0, "≥ 1 step")],
+          [return_swing, steps_swing],
           setup=MAZE_SETUP + swing_setup + "; α = 0.1",
           measured=", ".join(f"{k}: {np.median(v):.2f} (return), {np.median(step_swing[k]):.1f} (steps)"
                              for k, v in late_swing.items() if "α 0.1" in k),
           quote="When ε is set too large, Q-learning has difficulty reaching convergence and there is a large oscillation "
                 "in average reward, and number of steps taken to reach the goal.",
-          settle="the return part sits at its band's edge (a gap of a tenth of a flag's reward): about sixteen times the "
-                 "seeds (6,400 runs a setting) would narrow its interval four times and decide it; the steps part is "
-                 "decided")
+          settle=(f"the return part's estimate, {return_swing.estimate:.3f}, is near its band's edge at 0.1 (a tenth of a flag's "
+                  f"reward): margin {return_swing.margin_text()}, where a part decides at {claims.MARGIN:g} w; "
+                  + (f"about {return_seeds:,} seeds a setting in place of {MAZE_RUNS} would decide it, if the estimate "
+                     "stayed where it is" if return_seeds else "it sits on the edge, so no number of seeds decides it")
+                  + f"; the steps part {steps_swing.verdict} ({steps_swing.margin_text()})"))
 check.add("A1.3", "a large learning rate makes the number of steps to the goal vary more", "larger variance in the number of steps",
           claims.at_least("late spread of the steps to the goal, α 0.6 − α 0.1",
                           stats.bootstrap_groups([step_swing["ε 0.05, α 0.6"], step_swing["ε 0.05, α 0.1"]], swing_gap),

@@ -157,6 +157,36 @@ def test_bad_arguments_raise_value_error(tmp_path, monkeypatch):
         claims.settled_in(0)
 
 
+finite = st.floats(-100, 100, allow_nan=False)
+
+
+@given(estimate=finite, below=st.floats(0.01, 10), above=st.floats(0.01, 10), edge=finite, n=st.integers(1, 1000),
+       upper=st.booleans())
+def test_the_samples_a_part_needs_narrow_its_interval_just_enough_to_decide(estimate, below, above, edge, n, upper):
+    """An interval narrowed as 1/√samples around the same estimate clears the edge by MARGIN at the number
+    samples_to_decide gives, and not at one sample fewer."""
+    bound = claims.at_most if upper else claims.at_least
+
+    def part(scale):
+        return bound("x", (estimate, estimate - below * scale, estimate + above * scale), edge)
+
+    needed = part(1.0).samples_to_decide(n)
+    if estimate == edge:
+        assert needed is None
+        return
+    assert needed >= n and part(math.sqrt(n / needed)).margin >= claims.MARGIN * (1 - 1e-9)
+    if needed > n:
+        assert part(1.0).margin < claims.MARGIN and part(math.sqrt(n / (needed - 1))).margin < claims.MARGIN * (1 + 1e-9)
+
+
+def test_samples_to_decide_refuses_a_sample_size_that_is_not_a_positive_integer():
+    part = claims.at_least("x", (1.0, 0.5, 1.5), 0.9)
+    for bad in (0, -3, 2.5, "10", None):
+        with pytest.raises(ValueError, match="n="):
+            part.samples_to_decide(bad)
+    assert claims.at_least("x", 1.0, 0.9).samples_to_decide(7) == 7  # an exact number decides already
+
+
 SAVER = """
 import os, sys
 from crawlerlib.course.claims import registry

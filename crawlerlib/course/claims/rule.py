@@ -110,6 +110,25 @@ class Part:
         outside = self.high < self.band_low or self.low > self.band_high
         return (inside or outside) and self.margin < MARGIN
 
+    def samples_to_decide(self, n: int) -> int | None:
+        """About how many samples (seeds, runs) in place of ``n`` would let this part decide, if its estimate stayed
+        where it is and its interval narrowed as 1/√n, keeping its shape: ``n`` itself when it decides already,
+        None when the estimate lies on an edge (no number of samples then decides). For a settle text's "what it
+        would take"; an estimate moves with more samples, so it is a guide, not a promise."""
+        n = _validate.integer("n", n, low=1)
+        if self.margin >= MARGIN:
+            return n
+        width = self.high - self.low
+        needed = []
+        for edge in (e for e in (self.band_low, self.band_high) if math.isfinite(e)):
+            distance = abs(self.estimate - edge)
+            if distance == 0:
+                return None
+            # the share of the interval on the edge's side of the estimate keeps its size relative to the width
+            facing = (self.estimate - self.low if edge < self.estimate else self.high - self.estimate) / width
+            needed.append(distance / (facing + MARGIN))  # the widest interval that clears this edge by MARGIN
+        return max(n, math.ceil(n * (width / min(needed)) ** 2))
+
     def measured(self) -> str:
         """The estimate, with its interval unless it is exact."""
         return f"{fmt(self.estimate)}" + ("" if self.low == self.high else f" [{fmt(self.low)}, {fmt(self.high)}]")
