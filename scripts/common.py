@@ -33,6 +33,16 @@ def notebook_sources() -> list[Path]:
     return [ROOT / "notebooks" / f"{name}.py" for name in NOTEBOOKS]
 
 
+def longest_first(paths: list[Path]) -> list[Path]:
+    """``paths`` with the notebooks that took longest on the last run (``build/executed/timings.json``) first, so that
+    workers running them side by side finish together; in the given order when no run has been timed."""
+    import json
+
+    timings = ROOT / "build" / "executed" / "timings.json"
+    seconds = json.loads(timings.read_text()) if timings.exists() else {}
+    return sorted(paths, key=lambda p: -seconds.get(p.stem, 0.0))
+
+
 def install_kernel() -> None:
     """Register the course's kernel (this environment's Python, with :data:`KERNEL_ENV`) in this environment."""
     env = [word for name, value in KERNEL_ENV.items() for word in ("--env", name, value)]

@@ -20,14 +20,13 @@ says so. The notebooks that read what the others wrote (:data:`LAST`) run after 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
 
 import jupytext
 import nbformat
-from common import KERNEL, ROOT, Command, main, notebook_sources
+from common import KERNEL, ROOT, Command, longest_first, main, notebook_sources
 
 from crawlerlib.course.claims import STRICT
 
@@ -51,20 +50,12 @@ LAST = ("15_synthesis",)
 JOBS_VARIABLE = "CRAWLERLIB_NOTEBOOK_JOBS"
 
 
-def _longest_first(paths: list[Path]) -> list[Path]:
-    """``paths`` with the notebooks that took longest on the last run first (so that two workers finish together);
-    in the course's order when no run has been timed."""
-    timings = ROOT / "build" / "executed" / "timings.json"
-    seconds = json.loads(timings.read_text()) if timings.exists() else {}
-    return sorted(paths, key=lambda p: -seconds.get(p.stem, 0.0))
-
-
 def _groups(paths: list[Path], jobs: int) -> list[list[Path]]:
     """The notebooks in the order they run: one group in the course's order with one job; with several, the
     notebooks of :data:`LAST` in a group after the others, which go longest first."""
     if jobs == 1:
         return [paths]
-    return [group for group in ([p for p in _longest_first(paths) if p.stem not in LAST], [p for p in paths if p.stem in LAST])
+    return [group for group in ([p for p in longest_first(paths) if p.stem not in LAST], [p for p in paths if p.stem in LAST])
             if group]
 
 

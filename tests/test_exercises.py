@@ -668,7 +668,7 @@ def test_the_student_edition_holds_no_solution_and_no_instructor_cell(tmp_path):
     assert len(texts) >= 18
 
 
-def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_used_later():
+def test_the_student_run_executes_the_page_as_far_as_an_answer_reaches():
     import nbformat
 
     student = _student_module()
@@ -681,16 +681,32 @@ def test_the_student_run_executes_whole_notebooks_exactly_where_an_exercise_is_u
             nb.cells.append(cell)
         return nb
 
+    def run(*cells):
+        reduced, through = student.runnable(notebook(*cells))
+        return [c.source for c in reduced.cells], through
+
     setup = ("import numpy as np", [])
     exercise = ("def my_step(x):\n    ...", ["exercise"])
     check = ('exercises.check("3.1", my_step)', ["check"])
     heavy = ("train_for_an_hour()", [])
-    reduced, whole = student.runnable(notebook(setup, exercise, check, heavy))
-    assert not whole and [c.source for c in reduced.cells] == [setup[0], exercise[0], check[0]]
-    _, whole = student.runnable(notebook(setup, exercise, check, ("loop(my_step)", [])))
-    assert whole
-    wholes = {p.stem for p in NOTEBOOKS if student.runnable(student.student_notebook(p))[1]}
-    assert {"03_first_contact", "11_reckoning"} <= wholes
+    assert run(setup, exercise, check, heavy) == ([setup[0], exercise[0], check[0]], 0)
+    uses = ("curve = loop(my_step)", [])
+    assert run(setup, exercise, check, uses) == ([setup[0], exercise[0], check[0], uses[0]], 4)
+    # what a cell that used the answer computed reaches the cells that read it, and a module it calls stays clean
+    plot = ("np.plot(curve)", [])
+    later = ("late = np.mean(np.arange(3))", [])
+    assert run(setup, exercise, uses, plot, heavy, later, check) == (
+        [setup[0], exercise[0], uses[0], plot[0], check[0]], 4)
+    # a comprehension's or a lambda's own variables are not the page's
+    assert run(setup, exercise, ("xs = [my_step(k) for k in range(3)]", []), ("ks = [k for k in range(9)]", []),
+               ("f = lambda xs: xs", []), check)[1] == 3
+    assert run(setup, exercise, ("xs = [my_step(k) for k in range(3)]", []), ("total = sum(xs)", []), check)[1] == 4
+    # a cell changed in place (an item set, a method called) by one that used the answer is reached too
+    assert run(setup, exercise, ("rows = []", []), ("rows.append(my_step(1))", []), ("print(rows)", []), check)[1] == 5
+    assert run(setup, exercise, ("%timeit my_step(1)", []), check)[1] == 3  # a magic line runs code too
+    assert run(("%matplotlib inline\nimport numpy as np", []), exercise, check, heavy)[1] == 0
+    reaching = {p.stem: student.runnable(student.student_notebook(p))[1] for p in NOTEBOOKS}
+    assert reaching["03_first_contact"] > 0 and reaching["11_reckoning"] > 0  # their algorithm runs on the answer
 
 
 def test_a_word_answer_is_read_without_regard_to_case_or_spaces():

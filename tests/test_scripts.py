@@ -54,7 +54,7 @@ def test_the_notebooks_that_read_the_others_come_last_and_the_rest_longest_first
     timed = tmp_path / "build" / "executed"
     timed.mkdir(parents=True)
     (timed / "timings.json").write_text('{"A1_slippery_floor": 90, "07_schedule_cliff": 35, "15_synthesis": 6}')
-    monkeypatch.setattr(notebooks, "ROOT", tmp_path)
+    monkeypatch.setattr(sys.modules["common"], "ROOT", tmp_path)
     paths = [Path(f"{name}.ipynb") for name in ("01_cold_open", "07_schedule_cliff", "15_synthesis", "A1_slippery_floor")]
     assert [[p.stem for p in group] for group in notebooks._groups(paths, 2)] == [
         ["A1_slippery_floor", "07_schedule_cliff", "01_cold_open"], ["15_synthesis"]]
