@@ -171,8 +171,8 @@ def test_the_samples_a_part_needs_narrow_its_interval_just_enough_to_decide(esti
         return bound("x", (estimate, estimate - below * scale, estimate + above * scale), edge)
 
     needed = part(1.0).samples_to_decide(n)
-    if estimate == edge:
-        assert needed is None
+    if needed is None:  # on the edge, or so near that no budget would do
+        assert estimate == edge or (below + above) / abs(estimate - edge) > math.sqrt(claims.rule.BEYOND_ANY_BUDGET / n) / 10
         return
     assert needed >= n and part(math.sqrt(n / needed)).margin >= claims.MARGIN * (1 - 1e-9)
     if needed > n:

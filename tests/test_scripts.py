@@ -43,10 +43,16 @@ def test_a_seed_base_must_be_a_positive_integer():
     assert done.returncode == 2 and "positive integer" in done.stderr
 
 
-@pytest.mark.parametrize("jobs", ["0", "two", "-1"])
-def test_a_number_of_notebook_jobs_must_be_a_whole_number_from_1(jobs):
-    done = subprocess.run([sys.executable, str(SCRIPTS / "notebooks.py"), "run", "--jobs", jobs], capture_output=True, text=True)
-    assert done.returncode == 2 and "number of jobs from 1 to 64" in done.stderr
+def test_a_number_of_notebook_jobs_must_be_a_whole_number_from_1():
+    import argparse
+
+    notebooks = load_script("notebooks")
+    for bad in ("0", "two", "-1", "65", "1.5", ""):
+        with pytest.raises(argparse.ArgumentTypeError, match="number of jobs from 1 to 64"):
+            notebooks._jobs(bad)
+    assert notebooks._jobs("2") == 2
+    done = subprocess.run([sys.executable, str(SCRIPTS / "notebooks.py"), "run", "--jobs", "0"], capture_output=True, text=True)
+    assert done.returncode == 2 and "number of jobs from 1 to 64" in done.stderr  # a usage error, before anything runs
 
 
 def test_the_notebooks_that_read_the_others_come_last_and_the_rest_longest_first(tmp_path, monkeypatch):

@@ -46,6 +46,9 @@ VERDICTS = {
 #: rows, the audit of issue 27 found verdicts a quarter-width shift flips, and verdicts a new seed set flipped).
 MARGIN = 0.25
 
+#: a number of samples no course could draw: :meth:`Part.samples_to_decide` says None beyond it
+BEYOND_ANY_BUDGET = 10**12
+
 #: how the verdicts of a claim's parts combine into the claim's (what :func:`combine` computes)
 RULE = ("A part holds if its whole interval lies inside its band, and does not hold if its whole interval lies "
         f"outside, in each case by at least {MARGIN:g} of the interval's width from the band's nearest edge; otherwise "
@@ -113,7 +116,8 @@ class Part:
     def samples_to_decide(self, n: int) -> int | None:
         """About how many samples (seeds, runs) in place of ``n`` would let this part decide, if its estimate stayed
         where it is and its interval narrowed as 1/√n, keeping its shape: ``n`` itself when it decides already,
-        None when the estimate lies on an edge (no number of samples then decides). For a settle text's "what it
+        None when the estimate lies on an edge (no number of samples then decides) or so near one that it would take
+        more than :data:`BEYOND_ANY_BUDGET`. For a settle text's "what it
         would take"; an estimate moves with more samples, so it is a guide, not a promise."""
         n = _validate.integer("n", n, low=1)
         if self.margin >= MARGIN:
@@ -127,7 +131,10 @@ class Part:
             # the share of the interval on the edge's side of the estimate keeps its size relative to the width
             facing = (self.estimate - self.low if edge < self.estimate else self.high - self.estimate) / width
             needed.append(distance / (facing + MARGIN))  # the widest interval that clears this edge by MARGIN
-        return max(n, math.ceil(n * (width / min(needed)) ** 2))
+        narrowing = width / min(needed)  # how many times narrower the interval must be
+        if narrowing > math.sqrt(BEYOND_ANY_BUDGET / n):
+            return None
+        return max(n, math.ceil(n * narrowing**2))
 
     def measured(self) -> str:
         """The estimate, with its interval unless it is exact."""
