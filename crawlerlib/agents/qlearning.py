@@ -28,18 +28,28 @@ from .spec import EpsilonGreedy, ScheduleIn, agent, hyperparameter
 
 
 @jit
-def q_learning_run(T, R, start, budget, alpha, gamma, explore, strategy, c, rng, Q, N, rewards, values, every,
-                   recent, stop, slip, slip_action):
-    """One agent's training run; writes ``Q``, visit counts ``N`` and per-step ``rewards``, and
-    returns the state it ends in (so a run can be continued in segments, as PBT does).
+def q_learning_run(world, settings, learner, start, budget, rng, stop):
+    """One agent's training run; writes ``learner`` in place and returns the state it ends in (so a run can be
+    continued in segments, as PBT does).
 
-    ``alpha`` and ``explore`` are encoded schedules; if ``every`` > 0 the state values
-    max_a Q(s, a) are copied into ``values`` every ``every`` steps. If ``recent`` holds w > 1
-    slots, the update learns from the mean reward of the last w steps (reward shaping). The
-    run returns early when ``stop[0]`` is set (Ctrl-C; see :mod:`crawlerlib.parallel`). On a slippery
-    floor (``slip`` > 0) the move carried out may differ from the one chosen; the agent learns
-    about the one it chose.
+    The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
+
+    * ``world`` = (T, R, slip, slip_action): (n_states, n_actions) next states and rewards; the chance that a move
+      slips, and (n_actions,) the move a slip carries out instead (a firm floor: slip 0). The agent learns about the
+      move it chose;
+    * ``settings`` = (alpha, gamma, explore, strategy, c): the encoded schedules of α and of the exploration level
+      (ε, or τ for Boltzmann) with the discount between them, the exploration strategy's code and its constant
+      (the count bonus's β, UCB1's c);
+    * ``learner`` = (Q, N, rewards, values, every, recent): (n_states, n_actions) the table and the visits,
+      (budget,) every reward; if ``every`` > 0 the state values max_a Q(s, a) are copied into ``values`` every
+      ``every`` steps; if ``recent`` holds w > 1 slots, the update learns from the mean reward of the last w steps
+      (reward shaping);
+    * ``start``, ``budget``: the first state and the environment steps; ``rng``: the run's generator state;
+      ``stop``: the stop flag, which ends the run early when set (Ctrl-C; see :mod:`crawlerlib.parallel`).
     """
+    T, R, slip, slip_action = world
+    alpha, gamma, explore, strategy, c = settings
+    Q, N, rewards, values, every, recent = learner
     window, recent_sum = recent.shape[0], 0.0
     scores = np.empty((1, Q.shape[1]))  # scratch row for UCB1's argmax
     s = start
@@ -82,11 +92,10 @@ def q_learning_segment(T, R, state: int, steps: int, *, alpha: float, gamma: flo
     ``rng`` is the run's generator row, ``Q`` and ``N`` its tables (updated in place), ``rewards``
     its (steps,) slice of the reward trace. Returns the state the run ends in.
     """
-    empty = np.zeros((0, T.shape[0]))
-    return int(q_learning_run(T, R, state, steps, constant(alpha).as_array(), gamma, constant(epsilon).as_array(),
-                              EPSILON, 0.0, rng, Q, N, rewards, empty, 0, np.zeros(1),
-                              new_stop_flag() if stop is None else stop, slip,
-                              np.arange(T.shape[1], dtype=np.int64) if slip_action is None else slip_action))
+    world = (T, R, slip, np.arange(T.shape[1], dtype=np.int64) if slip_action is None else slip_action)
+    settings = (constant(alpha).as_array(), gamma, constant(epsilon).as_array(), EPSILON, 0.0)
+    learner = (Q, N, rewards, np.zeros((0, T.shape[0])), 0, np.zeros(1))
+    return int(q_learning_run(world, settings, learner, state, steps, rng, new_stop_flag() if stop is None else stop))
 
 
 @jit
@@ -95,8 +104,8 @@ def _segments_of(runs, T, R, states, steps, alphas, gammas, explores, rng, Q, N,
     the population's (n, steps) slices; ``alphas``, ``explores`` one encoded constant schedule per run)."""
     empty, recent = np.zeros((0, T.shape[0])), np.zeros(1)
     for j in runs:
-        states[j] = q_learning_run(T, R, states[j], steps, alphas[j], gammas[j], explores[j], EPSILON, 0.0, rng[j],
-                                   Q[j], N[j], rewards[j], empty, 0, recent, stop, slip, slip_action)
+        states[j] = q_learning_run((T, R, slip, slip_action), (alphas[j], gammas[j], explores[j], EPSILON, 0.0),
+                                   (Q[j], N[j], rewards[j], empty, 0, recent), states[j], steps, rng[j], stop)
 
 
 def q_learning_segments(T, R, states, steps: int, *, alphas, gammas, epsilons, rng, Q, N, rewards, stop, workers=None):
@@ -177,10 +186,11 @@ def q_learning(mdp, budget: int, seeds, hp: QLearning, progress: bool) -> Runs:
     values = np.zeros((pop.n_runs, n_snapshots, pop.T.shape[0]))
     alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
 
+    world, settings = (pop.T, pop.R, pop.slip, pop.slip_action), (alpha_a, pop.gamma, explore_a, strategy, constant_c)
+
     def run(k):
-        q_learning_run(pop.T, pop.R, pop.start, pop.budget, alpha_a, pop.gamma, explore_a, strategy, constant_c,
-                       pop.rng[k], pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(hp.reward_window),
-                       pop.stop, pop.slip, pop.slip_action)
+        learner = (pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(hp.reward_window))
+        q_learning_run(world, settings, learner, pop.start, pop.budget, pop.rng[k], pop.stop)
 
     run_all(run, pop.n_runs, progress=progress and "Q-learning", stop=pop.stop)
     config = dict(agent="q_learning", budget=pop.budget, **hp.as_dict(), schedule=explore, constant=constant_c, slip=pop.slip)
