@@ -118,6 +118,10 @@ def _bindings(source: str) -> tuple[set, set, set] | None:
     return set(first_bound) - imported - local, read, imported
 
 
+#: the module whose state the answers change: a check cell records its result there, which exercises.last reads
+ANSWER_STATE = {"exercises"}
+
+
 def runnable(nb):
     """The cells of a student notebook that must run to test it, and how many of its code cells run in full.
 
@@ -131,17 +135,23 @@ def runnable(nb):
     code = [c for c in nb.cells if c.cell_type == "code"]
     is_exercise = [bool({"exercise", "check"} & set(c.metadata.get("tags", []))) for c in code]
     found = [_bindings(c.source) for c in code]
-    modules = set().union(*(names[2] for names in found if names))  # a module a cell calls is not changed by it
+    # a module a cell calls is not changed by it, but for the course's exercises module: a check records each
+    # answer's result there (exercises.last), so what reads it later is reached
+    modules = set().union(*(names[2] for names in found if names)) - ANSWER_STATE
     reached = _exercise_names(nb)
     last = -1
     for index, names in enumerate(found):
-        if is_exercise[index]:
+        if names is None:  # a cell that does not parse could touch anything: the page runs to the end
+            last = len(code) - 1
+            break
+        if is_exercise[index]:  # always run; what a check cell binds (a result it keeps) reaches the cells that read it
+            reached |= names[0] - modules if "check" in code[index].metadata.get("tags", []) else set()
             continue
-        if names is None or names[1] & reached:  # reads what an answer reaches (or cannot be read): it is reached too
-            reached |= set() if names is None else names[0] - modules
+        if names[1] & reached:  # reads what an answer reaches: it is reached too
+            reached |= names[0] - modules
             last = index
     keep = code[: last + 1] + [c for c, exercise in zip(code[last + 1:], is_exercise[last + 1:]) if exercise]
-    if last < 0:
+    if last < 0 and code and not is_exercise[0]:
         keep = [code[0]] + keep
     reduced = nbformat.v4.new_notebook(metadata=nb.metadata)
     reduced.cells = keep

@@ -705,6 +705,11 @@ def test_the_student_run_executes_the_page_as_far_as_an_answer_reaches():
     assert run(setup, exercise, ("rows = []", []), ("rows.append(my_step(1))", []), ("print(rows)", []), check)[1] == 5
     assert run(setup, exercise, ("%timeit my_step(1)", []), check)[1] == 3  # a magic line runs code too
     assert run(("%matplotlib inline\nimport numpy as np", []), exercise, check, heavy)[1] == 0
+    # a check's kept result, and the exercises module where every check records one, reach later cells
+    assert run(setup, exercise, ("result = exercises.check('3.1', my_step)", ["check"]), heavy, ("print(result)", []))[1] == 5
+    assert run(setup, exercise, check, heavy, ('assert exercises.last("3.1").passed', []))[1] == 5
+    assert run(setup, exercise, check, ("def broken(:", []))[1] == 4  # a cell that does not parse: the page runs to the end
+    assert run(exercise, check) == ([exercise[0], check[0]], 0)  # an exercise as the first cell runs once
     reaching = {p.stem: student.runnable(student.student_notebook(p))[1] for p in NOTEBOOKS}
     assert reaching["03_first_contact"] > 0 and reaching["11_reckoning"] > 0  # their algorithm runs on the answer
 
