@@ -285,7 +285,8 @@ check.add("C7.4", "the optimum is at decay ≈ the training budget", "decay* ≈
                         "over runs",
           measured=f"median centre {np.median(centres):,.0f} = {np.median(centres) / BUDGET:.2f} × budget",
           quote="The convergence is clean. The optimum is at decay ≈ training budget.",
-          settle=(f"the median centre, {np.median(centres) / BUDGET:.2f} × budget, sits near the band's edge at 1.25 (margin "
+          settle=(f"the median centre, {np.median(centres) / BUDGET:.2f} × budget, sits near the band's edge at "
+                  f"{optimum_at_budget.nearest_edge:g} (margin "
                   f"{optimum_at_budget.margin_text()}, where a part decides at {claims.MARGIN:g} w): "
                   + (f"about {loops_needed:,} runs of the loop in place of {len(centres)} would decide it if the median stayed "
                      "where it is, or a finer reading of \"≈\"" if loops_needed else "no number of runs decides it there")))

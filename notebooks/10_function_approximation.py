@@ -457,14 +457,15 @@ counts, edges = np.histogram(dqn_all, bins=np.linspace(0, 1, 11))
 display(Markdown(f"The angle DQN's max_v over {len(dqn_all)} seeds ({len(dqn_v[1])} on this page, {len(dqn_all) - len(dqn_v[1])} "
                  "from the build), by tenths: " + ", ".join(f"{lo:.1f}–{lo + 0.1:.1f}: {c}" for lo, c in zip(edges, counts) if c)
                  + f". A seed counts as stuck below {STUCK:.2f}, midway between the study's two modes."))
+REACHES = 0.38  # a tabular seed "hits ≈ 0.41" when its max_v is at least this
 check.add("C10.1", "tabular ≈0.41 every seed; DQN ≈0.41 sometimes, ≈0.07 mostly", "0.41 / 0.41 sometimes, 0.07 mostly",
           [claims.near(f"tabular median ({len(tab_claim[1])} seeds)", tab_claim[1], 0.41, rel=0.05),
-           claims.at_most("share of 40 tabular seeds below 0.38", stats.proportion(tab_40 < 0.38), 0.1,
+           claims.at_most(f"share of {len(tab_40)} tabular seeds below {REACHES:.2f}", stats.proportion(tab_40 < REACHES), 0.1,
                           "≤ 10 % (every seed, as a failure rate)"),
            claims.at_least(f"share of DQN seeds stuck (max_v < {STUCK:.2f})", stats.proportion(dqn_all < STUCK), 0.5,
                            "≥ 50 % (mostly)")],
           setup=SETUP + f"; the DQN's share over {len(dqn_all)} seeds, tabular's over {len(tab_40)}, exact (Clopper-Pearson) intervals",
-          measured=f"tabular {np.median(tab_claim[1]):.3f} ({np.sum(tab_40 < 0.38)}/40 seeds below 0.38); DQN median "
+          measured=f"tabular {np.median(tab_claim[1]):.3f} ({np.sum(tab_40 < REACHES)}/{len(tab_40)} seeds below {REACHES:.2f}); DQN median "
                    f"{np.median(dqn_all):.3f}, {np.sum(dqn_all < STUCK)}/{len(dqn_all)} seeds stuck",
           quote="Tabular Q-learning hits max_v ≈ 0.41 every seed. DQN hits 0.41 *occasionally*, 0.07 most of the time.",
           settle="more tabular seeds (the failure rate's exact bound needs ≥ 36 clean seeds)",

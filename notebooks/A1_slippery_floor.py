@@ -521,7 +521,8 @@ check.add("A1.2", "a large ε makes Q-learning oscillate, in its return and in i
                              for k, v in late_swing.items() if "α 0.1" in k),
           quote="When ε is set too large, Q-learning has difficulty reaching convergence and there is a large oscillation "
                 "in average reward, and number of steps taken to reach the goal.",
-          settle=(f"the return part's estimate, {return_swing.estimate:.3f}, is near its band's edge at 0.1 (a tenth of a flag's "
+          settle=(f"the return part's estimate, {return_swing.estimate:.3f}, is near its band's edge at "
+                  f"{return_swing.nearest_edge:g} (a tenth of a flag's "
                   f"reward): margin {return_swing.margin_text()}, where a part decides at {claims.MARGIN:g} w; "
                   + (f"about {return_seeds:,} seeds a setting in place of {MAZE_RUNS} would decide it, if the estimate "
                      "stayed where it is" if return_seeds else "it sits on the edge, so no number of seeds decides it")

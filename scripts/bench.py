@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import machine  # beside this script
+from common import notebook_jobs
 
 from crawlerlib import CrawlerMDP, agents, metrics, planning
 
@@ -177,8 +178,7 @@ def report_cells(path: Path, probe_now: float | None = None) -> None:
     for name, total in {**acts, **appendices}.items():
         print(f"  {name:<34} {total:6.1f} s   slowest cell {max(c['seconds'] for c in cells[name]):5.1f} s")
     print(f"  {'all acts':<34} {sum(acts.values()):6.1f} s")
-    platform = path.with_name("platform.json")
-    jobs = json.loads(platform.read_text()).get("notebook_jobs", 1) if platform.exists() else 1
+    jobs = notebook_jobs(path.parent)
     if jobs > 1:
         print(f"  (measured with {jobs} notebooks side by side, as the test command runs them: slower than a class's one "
               "at a time; `bash scripts/bench.sh --notebooks` times them one at a time)")

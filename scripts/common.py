@@ -43,6 +43,15 @@ def longest_first(paths: list[Path]) -> list[Path]:
     return sorted(paths, key=lambda p: -seconds.get(p.stem, 0.0))
 
 
+def notebook_jobs(executed: Path = ROOT / "build" / "executed") -> int:
+    """How many notebooks the run that wrote ``executed`` ran side by side (``notebook_jobs`` of its ``platform.json``;
+    1 when it does not say): its cell timings come from a shared machine when more than one."""
+    import json
+
+    platform = executed / "platform.json"
+    return json.loads(platform.read_text()).get("notebook_jobs", 1) if platform.exists() else 1
+
+
 def install_kernel() -> None:
     """Register the course's kernel (this environment's Python, with :data:`KERNEL_ENV`) in this environment."""
     env = [word for name, value in KERNEL_ENV.items() for word in ("--env", name, value)]

@@ -26,7 +26,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-from common import ROOT, Command, main
+from common import ROOT, Command, main, notebook_jobs
 
 from crawlerlib import paths, stats
 from crawlerlib.course import ACT_NUMBERS, ACTS, claims, exercises
@@ -122,8 +122,7 @@ def instructors_guide(with_timings: bool) -> str:
     timings = json.loads(path.read_text()) if with_timings and path.exists() else {}
     lines = ["# The instructor's guide", "", GUIDE_INTRO]
     if with_timings:
-        platform = EXECUTED / "platform.json"
-        jobs = json.loads(platform.read_text()).get("notebook_jobs", 1) if platform.exists() else 1
+        jobs = notebook_jobs(EXECUTED)
         shared = f", with {jobs} notebooks running side by side (so slower than in class)" if jobs > 1 else ""
         lines += [f"Times are those the build measured on its machine (2 cores) for each cell, in this build{shared}.", ""]
     else:

@@ -185,6 +185,8 @@ def test_samples_to_decide_refuses_a_sample_size_that_is_not_a_positive_integer(
         with pytest.raises(ValueError, match="n="):
             part.samples_to_decide(bad)
     assert claims.at_least("x", 1.0, 0.9).samples_to_decide(7) == 7  # an exact number decides already
+    assert claims.near("x", (1.2, 1.1, 1.3), 1.0, rel=0.25).nearest_edge == 1.25
+    assert claims.at_least("x", (0.13, 0.09, 0.16), 0.1).nearest_edge == 0.1
 
 
 SAVER = """

@@ -88,11 +88,21 @@ class Part:
     criterion: str
 
     @property
+    def edges(self) -> list:
+        """The band's finite edges."""
+        return [e for e in (self.band_low, self.band_high) if math.isfinite(e)]
+
+    @property
+    def nearest_edge(self) -> float | None:
+        """The finite band edge nearest the estimate (None for a band with none): what a settle text names."""
+        return min(self.edges, key=lambda e: abs(self.estimate - e), default=None)
+
+    @property
     def margin(self) -> float:
         """How far the interval lies from the band's nearest finite edge, in widths of the interval: positive when
         it lies wholly on one side of every edge (inside the band or outside it), negative when it straddles one.
         An exact number (no interval) is decided wherever it lies: ∞, as is a band with no finite edge."""
-        edges = [e for e in (self.band_low, self.band_high) if math.isfinite(e)]
+        edges = self.edges
         width = self.high - self.low
         if not edges or width == 0:
             return math.inf
@@ -124,7 +134,7 @@ class Part:
             return n
         width = self.high - self.low
         needed = []
-        for edge in (e for e in (self.band_low, self.band_high) if math.isfinite(e)):
+        for edge in self.edges:
             distance = abs(self.estimate - edge)
             if distance == 0:
                 return None
