@@ -124,6 +124,12 @@ class CrawlerMDP:
             raise ValueError(f"s={s!r} is invalid: expected integer states in [0, {self.n_states - 1}]")
         return s // self.n_hand, s % self.n_hand
 
+    def grid_positions(self) -> np.ndarray:
+        """(n_states, 2): each state's arm and hand buckets scaled to [−1, 1], the input by which the
+        networks of :mod:`crawlerlib.agents` (the DQN's ``features="angles"``, the world model) see a state."""
+        i, j = self.decode(np.arange(self.n_states))
+        return np.column_stack([2 * i / (self.n_arm - 1) - 1, 2 * j / (self.n_hand - 1) - 1])
+
     def angles(self, s) -> tuple:
         """(θ, φ) joint angles of state ``s``."""
         i, j = self.decode(s)

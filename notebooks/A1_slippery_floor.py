@@ -66,6 +66,11 @@ v_star = planning.max_mean_cycle(firm)
 # `CrawlerMDP(slip=p)` keeps the tables `T` and `R` of the moves themselves and adds, for every
 # pair, its two outcomes: the commanded move with probability 1 − p, and the slipped move with
 # probability p. Its expected reward is (1 − p)·R(s, a) + p·R(s, ã), with ã the next move of the cycle.
+# These outcome tables are the course's one model of a slippery floor: the planners below sum over
+# them, and the learners that walk on a slippery floor (Q-learning, Dyna-Q, R-MAX) sample their steps
+# from them (one uniform number u per step; the move slips when u < p), so a planner and a learner
+# cannot disagree about what the floor does. The learners whose model keeps one outcome per pair refuse
+# a slippery floor instead.
 
 # %% slideshow={"slide_type": "subslide"}
 slippery = CrawlerMDP(slip=0.1)

@@ -123,20 +123,21 @@ def test_segments_of_a_population_are_the_segments_of_its_runs(small_mdp, worker
     from crawlerlib import seeding
     from crawlerlib.agents.qlearning import q_learning_segment, q_learning_segments
     from crawlerlib.parallel import new_stop_flag
-    from crawlerlib.tables import tables
+    from crawlerlib.planning.stochastic import sampled_outcomes
 
-    T, R = tables(small_mdp)
+    world = sampled_outcomes(small_mdp)
+    T = small_mdp.T
     n, steps = 5, 700
     hyper = dict(alphas=[0.1, 0.5, 0.9, 0.3, 0.7], gammas=[0.9, 0.95, 0.99, 0.8, 0.5], epsilons=[0.0, 0.1, 0.5, 1.0, 0.2])
     batched = dict(Q=np.zeros((n, *T.shape)), N=np.zeros((n, *T.shape), dtype=np.int64), states=np.full(n, small_mdp.start),
                    rng=seeding.kernel_states(seeding.spawn(7, n)), rewards=np.zeros((n, 2 * steps)))
     single = {k: v.copy() for k, v in batched.items()}
     for lo in (0, steps):
-        q_learning_segments(T, R, batched["states"], steps, **hyper, rng=batched["rng"], Q=batched["Q"], N=batched["N"],
+        q_learning_segments(world, batched["states"], steps, **hyper, rng=batched["rng"], Q=batched["Q"], N=batched["N"],
                             rewards=batched["rewards"][:, lo:lo + steps], stop=new_stop_flag(), workers=workers)
         for j in range(n):
             single["states"][j] = q_learning_segment(
-                T, R, int(single["states"][j]), steps, alpha=hyper["alphas"][j], gamma=hyper["gammas"][j],
+                world, int(single["states"][j]), steps, alpha=hyper["alphas"][j], gamma=hyper["gammas"][j],
                 epsilon=hyper["epsilons"][j], rng=single["rng"][j], Q=single["Q"][j], N=single["N"][j],
                 rewards=single["rewards"][j, lo:lo + steps])
     for key in batched:

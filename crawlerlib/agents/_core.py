@@ -16,6 +16,7 @@ import numpy as np
 from .. import _validate
 from .._numba import jit_inline
 from ..parallel import new_stop_flag
+from ..planning.stochastic import is_stochastic, sampled_outcomes
 from ..rng import randint, seed_states, uniform
 from ..tables import start_state, tables
 from .schedules import Schedule, linear
@@ -65,31 +66,31 @@ def explores(rng, epsilon):
 
 
 @jit_inline
-def carried_out(a, slip, slip_action, rng):
-    """The move the robot actually makes: the commanded ``a``, or with probability ``slip`` the
-    next move of the cycle (``slip_action[a]``). No random number is drawn on a firm floor, so a
-    run with ``slip = 0`` is exactly the deterministic run."""
-    if slip > 0.0 and uniform(rng) < slip:
-        return slip_action[a]
-    return a
-
-
-def slip_settings(mdp, n_actions: int) -> tuple[float, np.ndarray]:
-    """``(slip, slip_action)`` of ``mdp``: its probability of slipping (0 unless it has ``slip``)."""
-    from ..physics import SLIP_ACTION
-
-    slip = getattr(mdp, "slip", 0.0)
-    slip = _validate.real("mdp.slip", slip, low=0.0, high=1.0, high_open=True)
-    if slip > 0 and n_actions != len(SLIP_ACTION):
-        raise ValueError(f"mdp.slip={slip} is invalid for {n_actions} actions: the slip cycle needs the crawler's 4")
-    return slip, (SLIP_ACTION.copy() if slip > 0 else np.arange(n_actions, dtype=np.int64))
+def sampled_outcome(probabilities, s, a, rng):
+    """Which outcome k of the pair (s, a) happens, by the probabilities of the MDP's outcome tables
+    (:func:`crawlerlib.planning.stochastic.outcome_tables`): 0, with no random number drawn, when a pair has
+    one outcome (K = 1, a firm floor, so a deterministic run is the run without the tables' dice); else one
+    uniform u, found among the probabilities summed from the last outcome down. On a slippery crawler
+    (outcome 1, of probability ``slip``, is the slip) the move slips exactly when u < slip."""
+    n_outcomes = probabilities.shape[2]
+    if n_outcomes == 1:
+        return 0
+    u = uniform(rng)
+    below = 0.0
+    for k in range(n_outcomes - 1, 0, -1):
+        below += probabilities[s, a, k]
+        if u < below:
+            return k
+    return 0
 
 
 def firm_floor_only(mdp, agent: str) -> None:
-    """Refuse a slippery MDP in an agent whose model assumes one outcome per pair."""
-    if getattr(mdp, "slip", 0.0):
-        raise ValueError(f"mdp.slip={mdp.slip} is invalid for {agent}: its model stores one outcome per pair, "
-                         "so it needs a deterministic MDP (use q_learning, dyna_q or r_max with m > 1)")
+    """Refuse a stochastic MDP in an agent whose model assumes one outcome per pair."""
+    if is_stochastic(mdp):
+        what = f"mdp.slip={mdp.slip}" if getattr(mdp, "slip", 0.0) else "mdp (its outcome tables)"
+        raise ValueError(f"{what} is invalid for {agent}: its moves can slip (more than one outcome per pair), "
+                         "and its model stores one outcome per pair, so it needs a deterministic MDP "
+                         "(use q_learning, dyna_q or r_max with m > 1)")
 
 
 @dataclass(frozen=True)
@@ -136,29 +137,29 @@ check_memory = _validate.memory
 
 @dataclass(frozen=True)
 class Environment:
-    """An MDP as the learners read it: its checked tables (``T`` is None for a learner that reads its
-    own, R-MAX), its start state and its floor (``slip``, and the move a slip makes, ``slip_action``)."""
+    """An MDP as the learners read it: its checked tables (``T`` is None and ``R`` the expected rewards for a
+    learner that reads only the outcome tables, R-MAX), its start state, and its ``outcomes``, the one stochastic model
+    (``(successors, probabilities, rewards)``, each (n_states, n_actions, K), as
+    :func:`crawlerlib.planning.stochastic.sampled_outcomes` gives them: K = 1 on a firm floor) from which every
+    kernel samples its steps with :func:`sampled_outcome`. ``slip`` is the floor's slip probability, recorded
+    in the runs' configs."""
 
     T: np.ndarray | None
     R: np.ndarray
     start: int
+    outcomes: tuple
     slip: float
-    slip_action: np.ndarray
 
     @classmethod
     def of(cls, mdp, *, firm_floor: str | None = None, read_tables: bool = True) -> Environment:
-        """``mdp`` checked; ``firm_floor`` names the learner that refuses a slippery one (its model keeps one
-        outcome per pair), ``read_tables=False`` leaves ``T`` to a learner that reads ``mdp`` itself."""
+        """``mdp`` checked; ``firm_floor`` names the learner that refuses a stochastic one (its model keeps one
+        outcome per pair), ``read_tables=False`` leaves ``T`` out for a learner that reads only the outcomes."""
         if firm_floor is not None:
             firm_floor_only(mdp, firm_floor)
-        T, R = tables(mdp) if read_tables else (None, np.asarray(getattr(mdp, "R", None)))
-        start = start_state(mdp, None)
-        n_actions = R.shape[1] if R.ndim == 2 else 0
-        if firm_floor is not None:
-            slip, slip_action = 0.0, np.arange(n_actions, dtype=np.int64)
-        else:
-            slip, slip_action = slip_settings(mdp, n_actions)
-        return cls(T, R, start, slip, slip_action)
+        outcomes = sampled_outcomes(mdp)
+        successors, probabilities, rewards = outcomes
+        T, R = tables(mdp) if read_tables else (None, (probabilities * rewards).sum(axis=2))  # (expected rewards)
+        return cls(T, R, start_state(mdp, None), outcomes, float(getattr(mdp, "slip", 0.0)))
 
 
 @dataclass(frozen=True)
@@ -190,7 +191,8 @@ def prepare(mdp, budget: int, seeds, *, firm_floor: str | None = None, read_tabl
 
 @dataclass
 class Population:
-    """What every tabular agent sets up: its :class:`Setup`, and one row per run of the Q-table, visit
+    """What every tabular agent sets up: its :class:`Setup` (``outcomes``: the world its kernels step in,
+    see :class:`Environment`), and one row per run of the Q-table, visit
     counts, reward trace and random generator."""
 
     T: np.ndarray
@@ -205,8 +207,8 @@ class Population:
     rewards: np.ndarray
     rng: np.ndarray
     stop: np.ndarray
+    outcomes: tuple
     slip: float = 0.0
-    slip_action: np.ndarray = None
 
     @classmethod
     def create(cls, setup: Setup, hp, extra_bytes_per_step: int = 0) -> Population:
@@ -216,7 +218,7 @@ class Population:
         shape = (n,) + T.shape
         return cls(T, setup.R, setup.start, setup.budget, setup.seeds, hp.alpha, hp.gamma, np.zeros(shape),
                    np.zeros(shape, dtype=np.int64), np.empty((n, setup.budget)), seed_states(setup.seeds), setup.stop,
-                   setup.slip, setup.slip_action)
+                   setup.outcomes, setup.slip)
 
     @property
     def n_runs(self) -> int:

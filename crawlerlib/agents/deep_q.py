@@ -58,10 +58,9 @@ def state_features(mdp, kind: str = "angles") -> np.ndarray:
         return np.eye(n_states)
     if kind != "angles":
         raise ValueError(f"features={kind!r} is invalid: expected one of {FEATURES}")
-    if not hasattr(mdp, "decode"):
-        raise ValueError("features='angles' needs an MDP with n_arm, n_hand and decode (a CrawlerMDP)")
-    i, j = mdp.decode(np.arange(n_states))
-    return np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
+    if not hasattr(mdp, "grid_positions"):
+        raise ValueError("features='angles' needs an MDP with the crawler's joint grid (grid_positions: a CrawlerMDP)")
+    return mdp.grid_positions()
 
 
 class MLP:

@@ -26,7 +26,7 @@ from .._numba import jit
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, Runs, carried_out, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, exploration_schedule, explores, greedy_action, prepare, row_max, sampled_outcome
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -37,8 +37,8 @@ def dyna_q_run(world, settings, learner, model, rng, stop):
 
     The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
 
-    * ``world`` = (T, R, slip, slip_action): (n_states, n_actions) next states and rewards, and the floor
-      (see :func:`._core.carried_out`);
+    * ``world`` = (successors, probabilities, rewards): the MDP's outcome tables, each (n_states, n_actions, K),
+      from which each real step samples its outcome (:func:`._core.sampled_outcome`);
     * ``settings`` = (start, budget, alpha, gamma, explore, n_planning, kappa): the first state, real steps,
       the encoded schedules of α and ε (:mod:`.schedules`) with the discount between them, planning updates per
       real step and the Dyna-Q+ bonus (0: plain Dyna-Q);
@@ -47,7 +47,7 @@ def dyna_q_run(world, settings, learner, model, rng, stop):
       the step of each pair's last real try; (n_states · n_actions,) scratch, the pairs tried in order;
     * ``rng``: the run's generator state;  ``stop``: the stop flag (Ctrl-C).
     """
-    T, R, slip, slip_action = world
+    successors, probabilities, outcome_rewards = world
     start, budget, alpha, gamma, explore, n_planning, kappa = settings
     Q, N, rewards = learner
     model_next, model_reward, last_tried, seen_pairs = model
@@ -58,8 +58,8 @@ def dyna_q_run(world, settings, learner, model, rng, stop):
         if stop[0] != 0:  # one load a step: cheap beside the n planning updates
             return
         a = randint(rng, n_actions) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
-        move = carried_out(a, slip, slip_action, rng)  # on a slippery floor the model keeps the latest outcome
-        s_next, r = T[s, move], R[s, move]
+        k = sampled_outcome(probabilities, s, a, rng)  # on a slippery floor the model keeps the latest outcome
+        s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
         step_size = schedule_value(alpha, t)
         Q[s, a] += step_size * (r + gamma * row_max(Q, s_next) - Q[s, a])
         if N[s, a] == 0:
@@ -121,7 +121,7 @@ def dyna_q(mdp, budget: int, seeds, hp: DynaQ, progress: bool) -> Runs:
     settings = (pop.start, pop.budget, pop.alpha.as_array(), pop.gamma, explore.as_array(), n_planning, kappa)
 
     def run(k):
-        dyna_q_run((pop.T, pop.R, pop.slip, pop.slip_action), settings, (pop.Q[k], pop.N[k], pop.rewards[k]),
+        dyna_q_run(pop.outcomes, settings, (pop.Q[k], pop.N[k], pop.rewards[k]),
                    (model_next[k], model_reward[k], last_tried[k], seen[k]), pop.rng[k], pop.stop)
 
     run_all(run, pop.n_runs, progress=progress and ("Dyna-Q+" if kappa > 0 else "Dyna-Q"), stop=pop.stop)

@@ -28,7 +28,7 @@ from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
 from . import _heap
-from ._core import Population, Runs, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, exploration_schedule, explores, greedy_action, prepare, row_max, sampled_outcome
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -39,7 +39,8 @@ def prioritized_sweeping_run(world, settings, learner, model, queue, rng, stop):
 
     The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
 
-    * ``world`` = (T, R): (n_states, n_actions) next states and rewards (a firm floor);
+    * ``world`` = (successors, probabilities, rewards): the MDP's outcome tables, each (n_states, n_actions, K)
+      (a firm floor: K = 1), from which each step samples its outcome (:func:`._core.sampled_outcome`);
     * ``settings`` = (start, budget, alpha, gamma, explore, n_planning, theta): the first state, real steps, the
       encoded schedules of α and ε with the discount between them, queue updates per real step, and the priority
       threshold θ;
@@ -50,7 +51,7 @@ def prioritized_sweeping_run(world, settings, learner, model, queue, rng, stop):
     * ``queue`` = (prio, item, queued): the priority queue (:mod:`._heap`);
     * ``rng``: the run's generator state;  ``stop``: the stop flag.
     """
-    T, R = world
+    successors, probabilities, outcome_rewards = world
     start, budget, alpha, gamma, explore, n_planning, theta = settings
     Q, N, rewards = learner
     model_next, model_reward, first_predecessor, next_predecessor = model
@@ -62,7 +63,8 @@ def prioritized_sweeping_run(world, settings, learner, model, queue, rng, stop):
         if stop[0] != 0:
             return
         a = randint(rng, n_actions) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
-        s_next, r = T[s, a], R[s, a]
+        k = sampled_outcome(probabilities, s, a, rng)
+        s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
         pair = s * n_actions + a
         if N[s, a] == 0:  # a new edge of the model: remember it as a predecessor of s_next
             next_predecessor[pair] = first_predecessor[s_next]
@@ -137,7 +139,7 @@ def prioritized_sweeping(mdp, budget: int, seeds, hp: PrioritizedSweeping, progr
 
     def run(k):
         first, nxt = np.full(n_states, -1, dtype=np.int64), np.full(n_pairs, -1, dtype=np.int64)
-        prioritized_sweeping_run((pop.T, pop.R), settings, (pop.Q[k], pop.N[k], pop.rewards[k]),
+        prioritized_sweeping_run(pop.outcomes, settings, (pop.Q[k], pop.N[k], pop.rewards[k]),
                                  (model_next[k], model_reward[k], first, nxt), _heap.new_heap(n_pairs),
                                  pop.rng[k], pop.stop)
 

@@ -5,7 +5,7 @@ The loop, for every run of the population::
     s ← start
     for t = 0 … budget−1:
         a  ← ε-greedy in Q[s]  (or Boltzmann, UCB1; see .exploration)
-        s', r ← T[s, a], R[s, a]
+        s', r ← an outcome of (s, a): T[s, a], R[s, a] on a firm floor
         Q[s, a] ← Q[s, a] + α_t · (r + bonus + γ · max_a' Q[s', a'] − Q[s, a])
         s ← s'
 """
@@ -21,7 +21,7 @@ from ..constraints import Interval, Optional, Options
 from ..parallel import CHECK_MASK, new_stop_flag, run_all, run_chunks
 from ..rng import randint
 from . import exploration as _exploration
-from ._core import Population, Runs, carried_out, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max, sampled_outcome
 from .exploration import COUNT, EPSILON, directed_action, reward_bonus
 from .schedules import Schedule, constant, schedule_value
 from .spec import EpsilonGreedy, ScheduleIn, agent, hyperparameter
@@ -34,9 +34,9 @@ def q_learning_run(world, settings, learner, start, budget, rng, stop):
 
     The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
 
-    * ``world`` = (T, R, slip, slip_action): (n_states, n_actions) next states and rewards; the chance that a move
-      slips, and (n_actions,) the move a slip carries out instead (a firm floor: slip 0). The agent learns about the
-      move it chose;
+    * ``world`` = (successors, probabilities, rewards): the MDP's outcome tables, each (n_states, n_actions, K), from
+      which each step samples its outcome (:func:`._core.sampled_outcome`; K = 1 on a firm floor). The agent learns
+      about the move it chose, whatever the floor made of it;
     * ``settings`` = (alpha, gamma, explore, strategy, c): the encoded schedules of α and of the exploration level
       (ε, or τ for Boltzmann) with the discount between them, the exploration strategy's code and its constant
       (the count bonus's β, UCB1's c);
@@ -47,7 +47,8 @@ def q_learning_run(world, settings, learner, start, budget, rng, stop):
     * ``start``, ``budget``: the first state and the environment steps; ``rng``: the run's generator state;
       ``stop``: the stop flag, which ends the run early when set (Ctrl-C; see :mod:`crawlerlib.parallel`).
     """
-    T, R, slip, slip_action = world
+    successors, probabilities, outcome_rewards = world
+    one_outcome = successors.shape[2] == 1
     alpha, gamma, explore, strategy, c = settings
     Q, N, rewards, values, every, recent = learner
     window, recent_sum = recent.shape[0], 0.0
@@ -62,11 +63,11 @@ def q_learning_run(world, settings, learner, start, budget, rng, stop):
             a = randint(rng, Q.shape[1]) if explores(rng, level) else greedy_action(Q, s, rng)  # random ties
         else:
             a = directed_action(Q, N, s, t, strategy, level, c, rng, scores)  # Boltzmann, UCB1
-        if slip == 0.0:  # the firm floor's lookup on a branch of its own: the kernel runs twice as fast
-            s_next, r = T[s, a], R[s, a]
+        if one_outcome:  # the firm floor's lookup on a branch of its own: the kernel runs twice as fast
+            s_next, r = successors[s, a, 0], outcome_rewards[s, a, 0]
         else:
-            move = carried_out(a, slip, slip_action, rng)
-            s_next, r = T[s, move], R[s, move]
+            k = sampled_outcome(probabilities, s, a, rng)
+            s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
         N[s, a] += 1
         learned = r
         if window > 1:  # shaped reward: the mean Δx of the last `window` steps
@@ -84,31 +85,32 @@ def q_learning_run(world, settings, learner, start, budget, rng, stop):
     return s
 
 
-def q_learning_segment(T, R, state: int, steps: int, *, alpha: float, gamma: float, epsilon: float, rng, Q, N,
-                       rewards, stop=None, slip: float = 0.0, slip_action=None) -> int:
+def q_learning_segment(world, state: int, steps: int, *, alpha: float, gamma: float, epsilon: float, rng, Q, N,
+                       rewards, stop=None) -> int:
     """Continue one ε-greedy Q-learning run for ``steps`` steps with constant α, γ and ε.
 
     For PBT, which trains members in segments and changes their hyperparameters in between:
-    ``rng`` is the run's generator row, ``Q`` and ``N`` its tables (updated in place), ``rewards``
-    its (steps,) slice of the reward trace. Returns the state the run ends in.
+    ``world`` is the MDP's outcome tables (an agent's ``Environment.outcomes``, or
+    :func:`crawlerlib.planning.stochastic.sampled_outcomes` of the MDP), ``rng`` the run's generator row,
+    ``Q`` and ``N`` its tables (updated in place), ``rewards`` its (steps,) slice of the reward trace.
+    Returns the state the run ends in.
     """
-    world = (T, R, slip, np.arange(T.shape[1], dtype=np.int64) if slip_action is None else slip_action)
     settings = (constant(alpha).as_array(), gamma, constant(epsilon).as_array(), EPSILON, 0.0)
-    learner = (Q, N, rewards, np.zeros((0, T.shape[0])), 0, np.zeros(1))
+    learner = (Q, N, rewards, np.zeros((0, Q.shape[0])), 0, np.zeros(1))
     return int(q_learning_run(world, settings, learner, state, steps, rng, new_stop_flag() if stop is None else stop))
 
 
 @jit
-def _segments_of(runs, T, R, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop, slip, slip_action):
+def _segments_of(runs, world, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop):
     """:func:`q_learning_segment` for each run index in ``runs``, in one compiled loop (``rewards`` are
     the population's (n, steps) slices; ``alphas``, ``explores`` one encoded constant schedule per run)."""
-    empty, recent = np.zeros((0, T.shape[0])), np.zeros(1)
+    empty, recent = np.zeros((0, Q.shape[1])), np.zeros(1)
     for j in runs:
-        states[j] = q_learning_run((T, R, slip, slip_action), (alphas[j], gammas[j], explores[j], EPSILON, 0.0),
+        states[j] = q_learning_run(world, (alphas[j], gammas[j], explores[j], EPSILON, 0.0),
                                    (Q[j], N[j], rewards[j], empty, 0, recent), states[j], steps, rng[j], stop)
 
 
-def q_learning_segments(T, R, states, steps: int, *, alphas, gammas, epsilons, rng, Q, N, rewards, stop, workers=None):
+def q_learning_segments(world, states, steps: int, *, alphas, gammas, epsilons, rng, Q, N, rewards, stop, workers=None):
     """Continue every run of a population for ``steps`` steps, run j with constant α_j, γ_j, ε_j.
 
     The same as calling :func:`q_learning_segment` for each run (the same numbers), but the runs
@@ -119,9 +121,8 @@ def q_learning_segments(T, R, states, steps: int, *, alphas, gammas, epsilons, r
     alphas = np.array([constant(a).as_array() for a in alphas])
     explores = np.array([constant(e).as_array() for e in epsilons])
     gammas = np.asarray(gammas, dtype=np.float64)
-    slip_action = np.arange(T.shape[1], dtype=np.int64)
-    run_chunks(lambda runs: _segments_of(runs, T, R, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop,
-                                         0.0, slip_action), len(states), workers=workers, stop=stop)
+    run_chunks(lambda runs: _segments_of(runs, world, states, steps, alphas, gammas, explores, rng, Q, N, rewards, stop),
+               len(states), workers=workers, stop=stop)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -186,7 +187,7 @@ def q_learning(mdp, budget: int, seeds, hp: QLearning, progress: bool) -> Runs:
     values = np.zeros((pop.n_runs, n_snapshots, pop.T.shape[0]))
     alpha_a, explore_a = pop.alpha.as_array(), explore.as_array()
 
-    world, settings = (pop.T, pop.R, pop.slip, pop.slip_action), (alpha_a, pop.gamma, explore_a, strategy, constant_c)
+    world, settings = pop.outcomes, (alpha_a, pop.gamma, explore_a, strategy, constant_c)
 
     def run(k):
         learner = (pop.Q[k], pop.N[k], pop.rewards[k], values[k], record_every, np.zeros(hp.reward_window))

@@ -30,7 +30,7 @@ from .._numba import jit
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
 from ..rng import randint
-from ._core import Population, Runs, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max
+from ._core import Population, Runs, check_memory, exploration_schedule, explores, greedy_action, prepare, row_max, sampled_outcome
 from .schedules import schedule_value
 from .spec import EpsilonGreedy, agent, hyperparameter
 
@@ -41,7 +41,8 @@ def replay_q_learning_run(world, settings, learner, memory, rng, stop):
 
     The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
 
-    * ``world`` = (T, R): (n_states, n_actions) next states and rewards (a firm floor);
+    * ``world`` = (successors, probabilities, rewards): the MDP's outcome tables, each (n_states, n_actions, K)
+      (a firm floor: K = 1), from which each step samples its outcome (:func:`._core.sampled_outcome`);
     * ``settings`` = (start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup, target_sync): the
       first state, environment steps, the encoded schedules of α and ε with the discount between them, the
       minibatch size, ring-buffer size, steps between replays, transitions stored before the first, and steps
@@ -52,7 +53,7 @@ def replay_q_learning_run(world, settings, learner, memory, rng, stop):
       next states;
     * ``rng``: the run's generator state;  ``stop``: the stop flag.
     """
-    T, R = world
+    successors, probabilities, outcome_rewards = world
     start, budget, alpha, gamma, explore, batch, capacity, train_every, warmup, target_sync = settings
     Q, Q_target, N, rewards = learner
     buf_s, buf_a, buf_r, buf_next = memory
@@ -61,7 +62,8 @@ def replay_q_learning_run(world, settings, learner, memory, rng, stop):
         if (t & CHECK_MASK) == 0 and stop[0] != 0:
             return
         a = randint(rng, Q.shape[1]) if explores(rng, schedule_value(explore, t)) else greedy_action(Q, s, rng)
-        s_next, r = T[s, a], R[s, a]
+        k = sampled_outcome(probabilities, s, a, rng)
+        s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
         N[s, a] += 1
         rewards[t] = r
         buf_s[head], buf_a[head], buf_r[head], buf_next[head] = s, a, r, s_next
@@ -120,7 +122,7 @@ def replay_q_learning(mdp, budget: int, seeds, hp: ReplayQLearning, progress: bo
     def run(k):
         memory = (np.zeros(capacity, np.int64), np.zeros(capacity, np.int64), np.zeros(capacity),
                   np.zeros(capacity, np.int64))
-        replay_q_learning_run((pop.T, pop.R), settings, (pop.Q[k], np.zeros_like(pop.Q[k]), pop.N[k], pop.rewards[k]),
+        replay_q_learning_run(pop.outcomes, settings, (pop.Q[k], np.zeros_like(pop.Q[k]), pop.N[k], pop.rewards[k]),
                               memory, pop.rng[k], pop.stop)
 
     run_all(run, pop.n_runs, progress=progress and "replayed Q-learning", stop=pop.stop)

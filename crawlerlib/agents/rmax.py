@@ -26,9 +26,9 @@ from .. import _validate
 from .._numba import jit, jit_inline
 from ..constraints import Interval
 from ..parallel import CHECK_MASK, run_all
-from ..rng import seed_states, uniform
+from ..rng import seed_states
 from ..tables import tables
-from ._core import Runs, carried_out, check_memory, greedy_action, prepare
+from ._core import Runs, check_memory, greedy_action, prepare, sampled_outcome
 from .spec import Hyperparameters, agent, discount, hyperparameter
 
 
@@ -108,28 +108,13 @@ def _insert_sorted(values, size, x):
 
 
 @jit
-def _sample_next(next_states, cum_probs, s, a, rng):
-    """The environment's next state of (s, a): its only candidate on a deterministic MDP, else the candidate
-    ``next_states[s, a, k]`` picked by one uniform against the cumulative probabilities ``cum_probs[s, a]``.
-    """
-    if next_states.shape[2] == 1:
-        return next_states[s, a, 0]
-    u = uniform(rng)
-    for k in range(next_states.shape[2]):
-        if u < cum_probs[s, a, k]:
-            return next_states[s, a, k]
-    return next_states[s, a, next_states.shape[2] - 1]
-
-
-@jit
 def r_max_run(world, settings, learner, model, rng, stop):
     """One R-MAX run (see the module docstring); writes ``learner`` and ``model`` in place.
 
     The arguments come in groups (tuples), so that two same-dtype arrays cannot be swapped by position unnoticed:
 
-    * ``world`` = (next_states, cum_probs, R, slip, slip_action): (n_states, n_actions, K) the environment's
-      candidate next states and their cumulative probabilities (K = 1: deterministic), (n_states, n_actions) the
-      rewards, and the floor (see :func:`._core.carried_out`);
+    * ``world`` = (successors, probabilities, rewards): the MDP's outcome tables, each (n_states, n_actions, K),
+      from which each step samples its outcome (:func:`._core.sampled_outcome`; K = 1: deterministic);
     * ``settings`` = (start, budget, gamma, r_max, m, n_sweeps, tol): the first state, real steps, the discount,
       the optimistic reward R_max, visits to know a pair, value-iteration sweeps after each new one, their tolerance;
     * ``learner`` = (V, N, rewards, states): (n_states,) values (start at V_max), (n_states, n_actions) visits, and
@@ -139,11 +124,11 @@ def r_max_run(world, settings, learner, model, rng, stop):
       the step after which it was known (−1: never);
     * ``rng``: the run's generator state;  ``stop``: the stop flag.
     """
-    next_states, cum_probs, R, slip, slip_action = world
+    successors, probabilities, outcome_rewards = world
     start, budget, gamma, r_max, m, n_sweeps, tol = settings
     V, N, rewards, states = learner
     outcomes, reward_sum, reward_mean, known, known_at = model
-    n_states, n_actions = R.shape
+    n_states, n_actions = successors.shape[0], successors.shape[1]
     v_max = r_max / (1.0 - gamma)
     scores = np.empty((1, n_actions))
     active, n_active = np.empty(n_states, dtype=np.int64), 0  # the states with a known pair, in increasing order
@@ -158,8 +143,8 @@ def r_max_run(world, settings, learner, model, rng, stop):
         for a in range(n_actions):
             scores[0, a] = _q_hat(V, known, outcomes, reward_mean, m, gamma, v_max, s, a)
         a = greedy_action(scores, 0, rng)  # the agents' tie rule: uniform among the best
-        move = carried_out(a, slip, slip_action, rng)  # a slippery floor: the move may not be the one chosen
-        s_next, r = _sample_next(next_states, cum_probs, s, move, rng), R[s, move]
+        k = sampled_outcome(probabilities, s, a, rng)  # a slippery floor: the move may not be the one chosen
+        s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
         if not known[s, a]:
             outcomes[s, a, N[s, a]] = s_next
             reward_sum[s, a] += r
@@ -179,23 +164,6 @@ def r_max_run(world, settings, learner, model, rng, stop):
         rewards[t] = r
         states[t] = s
         s = s_next
-
-
-def _environment(mdp):
-    """(next_states, cum_probs, R) with next-state candidates per pair; deterministic MDPs have one."""
-    R = np.ascontiguousarray(getattr(mdp, "R", None), dtype=np.float64)
-    if R.ndim != 2 or not np.isfinite(R).all():
-        raise ValueError(f"mdp.R of shape {R.shape} is invalid: expected a finite (n_states, n_actions) table")
-    P = getattr(mdp, "P", None)
-    if P is None:
-        T, R = tables(mdp)  # checks shapes and that every next state is a state
-        return T[:, :, None].copy(), np.ones(T.shape + (1,)), R
-    P = np.asarray(P, dtype=np.float64)
-    n_states, n_actions = R.shape
-    if P.shape != (n_states, n_actions, n_states) or (P < 0).any() or not np.allclose(P.sum(axis=2), 1.0):
-        raise ValueError(f"mdp.P of shape {P.shape} is invalid: expected (n_states, n_actions, n_states) probabilities")
-    next_states = np.broadcast_to(np.arange(n_states), P.shape).copy()
-    return next_states, np.cumsum(P, axis=2), R
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -241,16 +209,15 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> Runs:
         visited, visit ``counts``, the first ``m`` ``outcomes`` of every pair, and ``reward``
         (mean of those m rewards). See :func:`learned_transitions` and :func:`model_mismatches`.
     """
-    next_states, cum_probs, R = _environment(mdp)  # T or a dense P: R-MAX reads its own tables
-    setup = prepare(mdp, budget, seeds, read_tables=False)
-    start, seeds, stop, slip, slip_action = setup.start, setup.seeds, setup.stop, setup.slip, setup.slip_action
+    setup = prepare(mdp, budget, seeds, read_tables=False)  # T, or outcome tables, or a dense P
+    start, seeds, stop, world = setup.start, setup.seeds, setup.stop, setup.outcomes
     r_max_value, m, sweeps, gamma, tol = hp.optimistic_reward, hp.m, hp.sweeps, hp.gamma, hp.tol
     # V_max = r_max / (1 − γ), and the sums of m values a backup adds, must stay finite floats
     largest = np.finfo(float).max * (1.0 - gamma) / (4.0 * m)
-    if r_max_value > largest or np.abs(R).max() > largest:
+    if r_max_value > largest or np.abs(world[2]).max() > largest:
         raise ValueError(f"optimistic_reward={r_max_value!r} is invalid with gamma={gamma} and m={m}: the optimistic value "
                          f"R_max / (1 − γ) would overflow a float; expected optimistic_reward (and every reward) <= {largest:.3g}")
-    n_runs, (n_states, n_actions) = len(seeds), R.shape
+    n_runs, (n_states, n_actions) = len(seeds), setup.R.shape
     setup.check_memory(budget * 16.0 + n_states * n_actions * (40.0 + 8 * m), f"budget={budget} with {n_runs} seeds and m={m}")
     v_max = r_max_value / (1.0 - gamma)
     V = np.full((n_runs, n_states), v_max)
@@ -264,7 +231,7 @@ def r_max(mdp, budget: int, seeds, hp: RMax, progress: bool) -> Runs:
     states = np.zeros((n_runs, budget), dtype=np.int64)
     rng = seed_states(seeds)
 
-    world, settings = (next_states, cum_probs, R, slip, slip_action), (start, budget, gamma, r_max_value, m, sweeps, tol)
+    settings = (start, budget, gamma, r_max_value, m, sweeps, tol)
 
     def run(k):
         r_max_run(world, settings, (V[k], N[k], rewards[k], states[k]),

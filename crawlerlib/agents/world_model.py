@@ -46,8 +46,9 @@ FIT_CHUNK = 256
 
 def _crawler_geometry(mdp) -> None:
     """Refuse an MDP without the crawler's joint grid (an EmpiricalModel, say): the model's inputs are its angles."""
-    if not all(hasattr(mdp, name) for name in ("n_arm", "n_hand", "decode")):
-        raise ValueError(f"mdp={mdp!r} is invalid: a world model needs an MDP with n_arm, n_hand and decode (a CrawlerMDP), "
+    if not all(hasattr(mdp, name) for name in ("n_arm", "n_hand", "decode", "grid_positions")):
+        raise ValueError(f"mdp={mdp!r} is invalid: a world model needs an MDP with n_arm, n_hand, decode and grid_positions "
+                         "(a CrawlerMDP), "
                          "whose joint angles are the model's inputs")
 
 
@@ -60,9 +61,7 @@ def model_inputs(mdp) -> np.ndarray:
     T, _ = tables(mdp)
     _crawler_geometry(mdp)
     n_states, n_actions = T.shape
-    i, j = mdp.decode(np.arange(n_states))
-    angles = np.column_stack([2 * i / (mdp.n_arm - 1) - 1, 2 * j / (mdp.n_hand - 1) - 1])
-    return np.hstack([np.repeat(angles, n_actions, axis=0), np.tile(np.eye(n_actions), (n_states, 1))])
+    return np.hstack([np.repeat(mdp.grid_positions(), n_actions, axis=0), np.tile(np.eye(n_actions), (n_states, 1))])
 
 
 def training_pairs(seen) -> tuple[np.ndarray, np.ndarray]:
@@ -308,7 +307,7 @@ def model_based(mdp, budget: int, seeds, hp: ModelBased, progress: bool) -> Runs
     try:
         for lo, hi in zip(bounds[:-1], bounds[1:]):
             def segment(k, lo=lo, hi=hi):  # on a worker thread, so that Ctrl-C raises the stop flag the segment polls
-                states[k] = q_learning_segment(T, R, int(states[k]), hi - lo, alpha=learn_alpha, gamma=gamma, epsilon=epsilon,
+                states[k] = q_learning_segment(setup.outcomes, int(states[k]), hi - lo, alpha=learn_alpha, gamma=gamma, epsilon=epsilon,
                                                rng=rngs[k], Q=Q[k], N=N[k], rewards=rewards[k, lo:hi], stop=stop)
 
             run_all(segment, n, stop=stop)

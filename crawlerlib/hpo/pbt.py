@@ -83,7 +83,7 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
     if not isinstance(variant, str) or variant not in VARIANTS:
         raise ValueError(f"variant={variant!r} is invalid: expected one of {VARIANTS}")
     environment = Environment.of(mdp, firm_floor="pbt")  # the agents' preparation (PBT's seeds are its own)
-    T, R, start = environment.T, environment.R, environment.start
+    T, start = environment.T, environment.start
     members = _validate.integer("members", members, low=4, high=10_000)
     long_factor = _validate.integer("long_factor", long_factor, low=1, high=1000)
     budget = _validate.positive_int("budget", budget) * (long_factor if variant == "long" else 1)
@@ -118,7 +118,7 @@ def pbt(mdp, variant: str = "pure", members: int = 16, budget: int = 100_000, in
         lo = k * interval
 
         learner_hyper = [hyper[j // subs] for j in range(n)]  # a member's sub-agents share its hyperparameters
-        q_learning_segments(T, R, state, interval, alphas=[h["alpha"] for h in learner_hyper],
+        q_learning_segments(environment.outcomes, state, interval, alphas=[h["alpha"] for h in learner_hyper],
                             gammas=[h["gamma"] for h in learner_hyper], epsilons=[h["epsilon"] for h in learner_hyper],
                             rng=streams, Q=Q, N=N, rewards=rewards[:, lo:lo + interval], stop=stop, workers=workers)
         result.velocity[:, k] = rewards[:, lo:lo + interval].mean(axis=1).reshape(members, subs).mean(axis=1)

@@ -26,48 +26,89 @@ from ..mdp import CrawlerMDP
 from ..tables import policy_array, tables
 from . import linear
 
+#: the attribute names of an MDP's outcome tables
+OUTCOME_TABLES = ("successors", "probabilities", "outcome_rewards")
+
 
 def outcome_tables(mdp) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(successors, probabilities, rewards)``, each (n_states, n_actions, K), of ``mdp``.
+    """``(successors, probabilities, rewards)``, each (n_states, n_actions, K), of ``mdp``: the one
+    stochastic model that the planners and the agents read.
 
-    Checked before any solver starts: K ≥ 1 outcomes per pair, integer next states that are states,
-    probabilities ≥ 0 that sum to 1, finite rewards.
+    ``mdp`` gives them as outcome tables (``successors``, ``probabilities``, ``outcome_rewards``, as
+    :class:`~crawlerlib.mdp.CrawlerMDP` does), as a dense ``P`` of shape (n_states, n_actions, n_states)
+    beside ``R`` (outcome k is the next state k, with the pair's reward), or as ``T`` and ``R`` alone
+    (K = 1). Checked before any solver or learner starts: K ≥ 1 outcomes per pair, integer next states that
+    are states, probabilities ≥ 0 that sum to 1, finite rewards.
     """
-    if all(hasattr(mdp, name) for name in ("successors", "probabilities", "outcome_rewards")):
+    if all(hasattr(mdp, name) for name in OUTCOME_TABLES):
         T, _ = tables(mdp)
-        nxt, prob, rew = (np.asarray(getattr(mdp, name)) for name in ("successors", "probabilities", "outcome_rewards"))
-        if not (nxt.shape == prob.shape == rew.shape) or nxt.ndim != 3 or nxt.shape[:2] != T.shape or nxt.shape[2] < 1:
-            raise ValueError(f"mdp's outcome tables of shapes {nxt.shape}, {prob.shape}, {rew.shape} are invalid: "
-                             f"expected (n_states, n_actions, K) with (n_states, n_actions) = {T.shape} and K >= 1")
-        if nxt.dtype == np.bool_ or not np.issubdtype(nxt.dtype, np.integer):  # 1.7 is not a state
-            raise ValueError(f"mdp.successors of dtype {nxt.dtype} is invalid: expected integer next states")
-        for name, table in (("probabilities", prob), ("outcome_rewards", rew)):
-            if not np.issubdtype(table.dtype, np.number) or np.issubdtype(table.dtype, np.complexfloating):
-                raise ValueError(f"mdp.{name} of dtype {table.dtype} is invalid: expected real numbers")
-        nxt, prob, rew = nxt.astype(np.int64), prob.astype(np.float64), rew.astype(np.float64)
-        if nxt.min() < 0 or nxt.max() >= T.shape[0]:
-            raise ValueError(f"mdp.successors is invalid: next states must lie in [0, {T.shape[0] - 1}]")
-        if not np.isfinite(prob).all() or (prob < 0).any() or not np.allclose(prob.sum(axis=2), 1.0):
-            raise ValueError("mdp.probabilities is invalid: each pair's probabilities must be >= 0 and sum to 1")
-        if not np.isfinite(rew).all():
-            raise ValueError("mdp.outcome_rewards is invalid: every reward must be a finite number (found NaN or infinity)")
-        return nxt, prob, rew
-    T, R = tables(mdp)
-    return T[:, :, None], np.ones(T.shape + (1,)), R[:, :, None]
+        nxt, prob, rew = (np.asarray(getattr(mdp, name)) for name in OUTCOME_TABLES)
+        names, shape = ("successors", "probabilities", "outcome_rewards"), T.shape
+    elif getattr(mdp, "P", None) is not None:
+        R = np.asarray(getattr(mdp, "R", None))
+        if R.ndim != 2 or R.shape[0] < 1 or R.shape[1] < 1:
+            raise ValueError(f"mdp.R of shape {R.shape} is invalid: expected (n_states, n_actions) rewards beside mdp.P")
+        prob, shape = np.asarray(mdp.P), R.shape
+        if prob.shape != shape + (shape[0],):
+            raise ValueError(f"mdp.P of shape {prob.shape} is invalid: expected (n_states, n_actions, n_states) = "
+                             f"{shape + (shape[0],)} probabilities")
+        nxt = np.broadcast_to(np.arange(shape[0]), prob.shape)
+        rew = np.broadcast_to(R[:, :, None], prob.shape) if np.issubdtype(R.dtype, np.number) else R
+        names = ("successors", "P", "R")
+    else:
+        T, R = tables(mdp)
+        if getattr(mdp, "slip", 0.0) != 0.0:  # a slip with no tables to say where it goes
+            raise ValueError(f"mdp.slip={mdp.slip!r} is invalid without outcome tables: give the model "
+                             f"{', '.join(OUTCOME_TABLES)} (as CrawlerMDP does), or a dense P")
+        return T[:, :, None], np.ones(T.shape + (1,)), R[:, :, None]
+    if not (nxt.shape == prob.shape == rew.shape) or nxt.ndim != 3 or nxt.shape[:2] != shape or nxt.shape[2] < 1:
+        raise ValueError(f"mdp's outcome tables of shapes {nxt.shape}, {prob.shape}, {rew.shape} are invalid: "
+                         f"expected (n_states, n_actions, K) with (n_states, n_actions) = {shape} and K >= 1")
+    if nxt.dtype == np.bool_ or not np.issubdtype(nxt.dtype, np.integer):  # 1.7 is not a state
+        raise ValueError(f"mdp.successors of dtype {nxt.dtype} is invalid: expected integer next states")
+    for name, table in ((names[1], prob), (names[2], rew)):
+        if not np.issubdtype(table.dtype, np.number) or np.issubdtype(table.dtype, np.complexfloating):
+            raise ValueError(f"mdp.{name} of dtype {table.dtype} is invalid: expected real numbers")
+    nxt, prob, rew = (np.ascontiguousarray(table, dtype=dtype)
+                      for table, dtype in ((nxt, np.int64), (prob, np.float64), (rew, np.float64)))
+    if nxt.min() < 0 or nxt.max() >= shape[0]:
+        raise ValueError(f"mdp.successors is invalid: next states must lie in [0, {shape[0] - 1}]")
+    if not np.isfinite(prob).all() or (prob < 0).any() or not np.allclose(prob.sum(axis=2), 1.0):
+        raise ValueError(f"mdp.{names[1]} is invalid: each pair's probabilities must be >= 0 and sum to 1")
+    if not np.isfinite(rew).all():
+        raise ValueError(f"mdp.{names[2]} is invalid: every reward must be a finite number (found NaN or infinity)")
+    return nxt, prob, rew
 
 
 def is_stochastic(mdp) -> bool:
     """Whether a pair of ``mdp`` can have two different outcomes: a crawler with ``slip`` > 0, or outcome
-    tables in which two outcomes of positive probability differ in next state or reward."""
+    tables (or a dense ``P``) in which two outcomes of positive probability differ in next state or reward."""
     if isinstance(mdp, CrawlerMDP):
         return mdp.slip > 0
     if getattr(mdp, "slip", 0.0) != 0.0:
         return _validate.real("mdp.slip", mdp.slip, low=0.0, high=1.0, high_open=True) > 0
-    if not all(hasattr(mdp, name) for name in ("successors", "probabilities", "outcome_rewards")):
+    if not all(hasattr(mdp, name) for name in OUTCOME_TABLES) and getattr(mdp, "P", None) is None:
         return False
     nxt, prob, rew = outcome_tables(mdp)
-    differs = (nxt != nxt[:, :, :1]) | (rew != rew[:, :, :1])
+    likeliest = prob.argmax(axis=2)[:, :, None]  # an outcome of positive probability, to compare the others with
+    differs = (nxt != np.take_along_axis(nxt, likeliest, axis=2)) | (rew != np.take_along_axis(rew, likeliest, axis=2))
     return bool((differs & (prob > 0)).any())
+
+
+def sampled_outcomes(mdp) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`outcome_tables` as a learner samples them: one outcome per pair (K = 1, so no random number
+    is drawn for a step) when ``mdp`` is not :func:`is_stochastic`; then the tables are ``T`` and ``R``."""
+    if not is_stochastic(mdp):
+        T, R = tables(mdp) if getattr(mdp, "P", None) is None else _one_outcome(mdp)
+        return T[:, :, None], np.ones(T.shape + (1,)), R[:, :, None]
+    return outcome_tables(mdp)
+
+
+def _one_outcome(mdp) -> tuple[np.ndarray, np.ndarray]:
+    """``(T, R)`` of a deterministic MDP given by a dense ``P``: each pair's likeliest next state."""
+    nxt, prob, rew = outcome_tables(mdp)
+    k = prob.argmax(axis=2)[:, :, None]
+    return np.take_along_axis(nxt, k, axis=2)[:, :, 0], np.take_along_axis(rew, k, axis=2)[:, :, 0]
 
 
 def deterministic_tables(mdp, planner: str) -> tuple[np.ndarray, np.ndarray]:
