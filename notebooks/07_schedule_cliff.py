@@ -294,7 +294,7 @@ check.save()  # into build/claims/registry.json, which act 15, the README and th
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"C7.1": "partly holds", "C7.2": "does not hold", "C7.3": "holds", "C7.4": "inconclusive"})
+check.expect({"C7.1": "partly holds", "C7.2": "does not hold", "C7.3": "holds", "C7.4": "holds"})
 assert cliff30 > 30_000 and cliff is not None                   # a cliff, well above the study's 22k
 assert np.mean(below30) < 0.02 and np.mean(above30) > 0.05      # stuck below, crawling above (30 seeds a decay; 0.02: moving)
 assert trajectory.bands[-1][1] / trajectory.bands[-1][0] < (150_000 / 2_000) / 3  # the band contracted

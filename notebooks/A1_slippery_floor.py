@@ -44,14 +44,15 @@
 
 # %% slideshow={"slide_type": "skip"}
 # %matplotlib inline
+import inspect
+
 import matplotlib.pyplot as plt
-import numba
 import numpy as np
 from IPython.display import Markdown, display
 from tqdm.auto import tqdm
 
 from crawlerlib import CrawlerMDP, agents, metrics, physics, planning, plotting, seed, seeds, stats
-from crawlerlib.course import claims, evidence, exercises, recap
+from crawlerlib.course import claims, evidence, exercises, flag_maze, recap
 from crawlerlib.course.claims import ClaimCheck
 from crawlerlib.rng import randint, seed_states, uniform
 
@@ -316,59 +317,13 @@ display(Markdown(
 # right, down, left; with probability 0.1 a move slips to the next one clockwise (up → right, as its
 # example says); a move into an obstacle or the border bounces back. It gives neither the layout nor
 # the rewards, so **this layout and these rewards are the course's design**: +1 for each flag the
-# first time it is reached, +10 on reaching the goal, which ends the episode.
+# first time it is reached, +10 on reaching the goal, which ends the episode. The maze lives in
+# `crawlerlib.course.flag_maze` (the build trains thousands of seeds on it, section 4's claim); a state
+# is a (cell, flags collected) pair, and `flag_maze.move` is the whole rule of one move:
 
 # %% slideshow={"slide_type": "subslide"}
-LAYOUT = ["S..#F",
-          ".#F..",
-          "....#",
-          "F#..G"]
-MOVES = [(-1, 0), (0, 1), (1, 0), (0, -1)]  # up, right, down, left; a slip takes the next one
-cells = [(r, c) for r in range(4) for c in range(5)]
-flags = [(r, c) for r, c in cells if LAYOUT[r][c] == "F"]
-start_cell = next((r, c) for r, c in cells if LAYOUT[r][c] == "S")
-goal_cell = next((r, c) for r, c in cells if LAYOUT[r][c] == "G")
-n_maze = len(cells) * 2 ** len(flags) + 1  # (cell, flags collected), and one absorbing state after the goal
-END = n_maze - 1
-
-
-def maze_index(cell, got):
-    return (cell[0] * 5 + cell[1]) * 2 ** len(flags) + got
-
-
-def maze_move(cell, got, action):
-    """(next cell, flags collected after, reward) of moving ``action`` from ``cell`` having collected ``got``."""
-    r, c = cell[0] + MOVES[action][0], cell[1] + MOVES[action][1]
-    if not (0 <= r < 4 and 0 <= c < 5) or LAYOUT[r][c] == "#":
-        r, c = cell  # bounce back
-    reward = 0.0
-    if (r, c) in flags and not got >> flags.index((r, c)) & 1:
-        got, reward = got | 1 << flags.index((r, c)), 1.0
-    if (r, c) == goal_cell:
-        reward += 10.0
-    return (r, c), got, reward
-
-
-class FlagMaze:
-    """The maze as outcome tables: 2 outcomes per pair (the move, or the clockwise slip)."""
-
-    def __init__(self, slip=0.1):
-        self.successors = np.full((n_maze, 4, 2), END)
-        self.outcome_rewards = np.zeros((n_maze, 4, 2))
-        self.probabilities = np.broadcast_to([1 - slip, slip], (n_maze, 4, 2)).copy()
-        for cell in cells:
-            for got in range(2 ** len(flags)):
-                s = maze_index(cell, got)
-                for a in range(4):
-                    for k, move in enumerate((a, (a + 1) % 4)):
-                        if cell == goal_cell or LAYOUT[cell[0]][cell[1]] == "#":
-                            continue  # the goal and the walls lead to the end state, paying nothing
-                        nxt_cell, nxt_got, reward = maze_move(cell, got, move)
-                        self.successors[s, a, k] = END if nxt_cell == goal_cell else maze_index(nxt_cell, nxt_got)
-                        self.outcome_rewards[s, a, k] = reward
-        self.T, self.R = self.successors[:, :, 0], self.outcome_rewards[:, :, 0]
-        self.start = maze_index(start_cell, 0)
-        self.flag_count = np.array([bin(i % 2 ** len(flags)).count("1") for i in range(n_maze)])
+display(Markdown(f"```python\n{inspect.getsource(flag_maze.move)}```"))
+END = flag_maze.END
 
 
 def episodes(maze, policy, n, rng):
@@ -386,33 +341,33 @@ def episodes(maze, policy, n, rng):
     return np.array(out)
 
 
-maze = FlagMaze(slip=0.1)
+maze = flag_maze.FlagMaze(slip=0.1)
 rng = np.random.default_rng(seed(3))
 plans = {g: planning.expected_value_iteration(maze, gamma=g, tol=1e-10) for g in (0.9, 0.99)}
 outcome = {g: episodes(maze, plans[g].policy, 2000, rng) for g in plans}
 display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | steps to the goal (mean) |", "| ---: | ---: | ---: |"]
                            + [f"| {g} | {o[:, 0].mean():.2f} | {o[:, 1].mean():.1f} |" for g, o in outcome.items()])
-                 + "\n\n```\n" + "\n".join(LAYOUT) + "\n```\nS start, G goal, F flag, # obstacle."))
+                 + "\n\n```\n" + "\n".join(flag_maze.LAYOUT) + "\n```\nS start, G goal, F flag, # obstacle."))
 
 # %% [markdown] slideshow={"slide_type": "subslide"}
 # **Q-learning in the maze, and what ε and α do.** An episodic Q-learner on the same maze: ε-greedy
 # with random ties, 1,500 episodes, γ = 0.99. We measure how much an episode still swings at the end
 # of training: the standard deviation over the last 300 episodes of its return and of its number of
 # steps to the goal (the source's two measures), for a small and a large ε and a small and a large
-# learning rate, over 400 seeds. The learner is written
-# twice: in plain Python, as it reads in a textbook, and jitted with numba (the same steps, the tie
-# among the best moves picked by a loop instead of an array), which makes the 1,800,000 episodes of 400
-# seeds affordable; both draw from the course's seeded generator, and they are checked to give the
-# same returns, bit for bit, before the fast one is used.
+# learning rate, over 400 seeds here (and thousands more in the build, for the claims). The learner is
+# written twice: in plain Python below, as it reads in a textbook, and jitted with numba in
+# `flag_maze.q_learning_episodes` (the same steps, the tie among the best moves picked by a loop instead
+# of an array), which makes the 1,800,000 episodes of 400 seeds affordable; both draw from the course's
+# seeded generator, and they are checked to give the same returns, bit for bit, before the fast one is used.
 
 # %% slideshow={"slide_type": "subslide"}
 def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
     """Episodic ε-greedy Q-learning on the maze; the return and the number of steps of every episode.
     ``rng`` is a generator row of ``crawlerlib.rng.seed_states``."""
-    Q, returns, lengths = np.zeros((n_maze, 4)), np.zeros(episodes_n), np.zeros(episodes_n)
+    Q, returns, lengths = np.zeros((flag_maze.N_STATES, 4)), np.zeros(episodes_n), np.zeros(episodes_n)
     for e in range(episodes_n):
         s, total, steps = maze.start, 0.0, 0
-        while s != END and steps < 200:
+        while s != END and steps < flag_maze.MAX_STEPS:
             if uniform(rng) < epsilon:
                 a = randint(rng, 4)
             else:
@@ -427,50 +382,16 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
     return returns, lengths
 
 
-@numba.njit
-def maze_q_learning_jit(successors, outcome_rewards, slip, start, end, episodes_n, alpha, epsilon, gamma, rng):
-    """``maze_q_learning`` on the maze's arrays (numba compiles loops over arrays), the same draws in the same order."""
-    Q, returns, lengths = np.zeros((successors.shape[0], 4)), np.zeros(episodes_n), np.zeros(episodes_n)
-    for e in range(episodes_n):
-        s, total, steps = start, 0.0, 0
-        while s != end and steps < 200:
-            if uniform(rng) < epsilon:
-                a = randint(rng, 4)
-            else:  # the j-th of the tied best moves, j drawn as above, without building the array of them
-                top, ties = Q[s].max(), 0
-                for b in range(4):
-                    ties += Q[s, b] == top
-                j, a = randint(rng, ties), 0
-                while Q[s, a] != top or j > 0:
-                    j -= Q[s, a] == top
-                    a += 1
-            k = 1 if uniform(rng) < slip[s, a] else 0
-            s_next, r = successors[s, a, k], outcome_rewards[s, a, k]
-            td_error = r + (0.0 if s_next == end else gamma * Q[s_next].max()) - Q[s, a]
-            Q[s, a] += alpha * td_error
-            s, total, steps = s_next, total + r, steps + 1
-        returns[e], lengths[e] = total, steps
-    return returns, lengths
-
-
 MAZE_RUNS = 400
-
-
-def train_maze(episodes_n, alpha, epsilon, seed_value):
-    rng = seed_states([seed_value])[0]
-    return maze_q_learning_jit(maze.successors, maze.outcome_rewards, np.ascontiguousarray(maze.probabilities[:, :, 1]),
-                               maze.start, END, episodes_n, alpha, epsilon, 0.99, rng)
-
-
-same = all(np.array_equal(plain, fast) for plain, fast in zip(maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0]),
-                                                              train_maze(60, 0.6, 0.5, seed(5))))
-SETTINGS = {"ε 0.05, α 0.1": (0.1, 0.05), "ε 0.5, α 0.1": (0.1, 0.5), "ε 0.05, α 0.6": (0.6, 0.05)}
+world_maze = (maze.successors, maze.probabilities, maze.outcome_rewards, maze.start, END)
+plain = maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0])
+fast = flag_maze.q_learning_episodes(world_maze, (60, 0.6, 0.5, 0.99), seed_states([seed(5)])[0])
+same = all(np.array_equal(p, f) for p, f in zip(plain, fast))
+SETTINGS = flag_maze.SETTINGS  # name: (α, ε): a small and a large ε, a small and a large α
 MAZE_SEEDS = seeds(MAZE_RUNS)
 late_swing, step_swing = {}, {}  # per seed: the std of the last 300 episodes' returns, and of their steps
 for name, (alpha, eps) in tqdm(SETTINGS.items(), desc=f"{MAZE_RUNS} seeds a setting", leave=False):
-    runs_maze = [train_maze(1500, alpha, eps, k) for k in MAZE_SEEDS]
-    late_swing[name] = np.array([returns[-300:].std() for returns, _ in runs_maze])
-    step_swing[name] = np.array([lengths[-300:].std() for _, lengths in runs_maze])
+    late_swing[name], step_swing[name] = flag_maze.late_spreads(maze, MAZE_SEEDS, alpha=alpha, epsilon=eps)
 display(Markdown(f"Plain Python and jitted, 60 episodes from the same seed: "
                  f"{'the same returns and steps' if same else 'DIFFERENT returns'}. Standard deviation over the last 300 "
                  f"episodes (median of {MAZE_RUNS} seeds), of the return: "
@@ -509,43 +430,49 @@ check.add("A1.1", "a γ of 0.9 collects fewer flags than 0.99 (2 against 3)", "2
           measured=f"{outcome[0.9][:, 0].mean():.2f} vs {outcome[0.99][:, 0].mean():.2f} flags",
           quote="we used γ = 0.9, and the corresponding trajectory captured 2 flags … choosing a less aggressive discount "
                 "γ = 0.99 will yield a trajectory that captures all 3 flags")
+maze_more = evidence.load("a1_maze_spreads")  # the same settings on seeds after the page's, computed in the build
+late_all = {k: np.concatenate([v, maze_more["returns"][k]]) for k, v in late_swing.items()}
+step_all = {k: np.concatenate([v, maze_more["steps"][k]]) for k, v in step_swing.items()}
+maze_runs = MAZE_RUNS + maze_more["seeds"]
 swing_gap = lambda a, b: np.median(a) - np.median(b)  # noqa: E731
-swing_setup = f"; 1,500 episodes, γ = 0.99, {MAZE_RUNS} seeds; spread = std over the last 300 episodes"
+swing_setup = (f"; {flag_maze.EPISODES:,} episodes, γ = {flag_maze.GAMMA}, {maze_runs:,} seeds a setting (this page's "
+               f"{MAZE_RUNS} and {maze_more['seeds']:,} more from the build); spread = std over the last {flag_maze.LAST} "
+               "episodes")
 return_swing = claims.at_least("late-return spread, ε 0.5 − ε 0.05",
-                               stats.bootstrap_groups([late_swing["ε 0.5, α 0.1"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                               stats.bootstrap_groups([late_all["ε 0.5, α 0.1"], late_all["ε 0.05, α 0.1"]], swing_gap),
                                0.1, "≥ 0.1 (a tenth of a flag's reward)")
 # what deciding the return part would take, if its estimate stayed put and its interval narrowed as 1/√seeds
-return_seeds = return_swing.samples_to_decide(MAZE_RUNS)
+return_seeds = return_swing.samples_to_decide(maze_runs)
 steps_swing = claims.at_least("late spread of the steps to the goal, ε 0.5 − ε 0.05",
-                              stats.bootstrap_groups([step_swing["ε 0.5, α 0.1"], step_swing["ε 0.05, α 0.1"]], swing_gap),
+                              stats.bootstrap_groups([step_all["ε 0.5, α 0.1"], step_all["ε 0.05, α 0.1"]], swing_gap),
                               1.0, "≥ 1 step")
 check.add("A1.2", "a large ε makes Q-learning oscillate, in its return and in its steps to the goal", "large oscillation",
           [return_swing, steps_swing],
           setup=MAZE_SETUP + swing_setup + "; α = 0.1",
-          measured=", ".join(f"{k}: {np.median(v):.2f} (return), {np.median(step_swing[k]):.1f} (steps)"
-                             for k, v in late_swing.items() if "α 0.1" in k),
+          measured=", ".join(f"{k}: {np.median(v):.2f} (return), {np.median(step_all[k]):.1f} (steps)"
+                             for k, v in late_all.items() if "α 0.1" in k),
           quote="When ε is set too large, Q-learning has difficulty reaching convergence and there is a large oscillation "
                 "in average reward, and number of steps taken to reach the goal.",
           settle=(f"the return part's estimate, {return_swing.estimate:.3f}, is near its band's edge at "
                   f"{return_swing.nearest_edge:g} (a tenth of a flag's "
                   f"reward): margin {return_swing.margin_text()}, where a part decides at {claims.MARGIN:g} w; "
-                  + (f"about {return_seeds:,} seeds a setting in place of {MAZE_RUNS} would decide it, if the estimate "
+                  + (f"about {return_seeds:,} seeds a setting in place of {maze_runs:,} would decide it, if the estimate "
                      "stayed where it is" if return_seeds else "it sits on the edge, so no number of seeds decides it")
                   + f"; the steps part {steps_swing.verdict} ({steps_swing.margin_text()})"))
 check.add("A1.3", "a large learning rate makes the number of steps to the goal vary more", "larger variance in the number of steps",
           claims.at_least("late spread of the steps to the goal, α 0.6 − α 0.1",
-                          stats.bootstrap_groups([step_swing["ε 0.05, α 0.6"], step_swing["ε 0.05, α 0.1"]], swing_gap),
+                          stats.bootstrap_groups([step_all["ε 0.05, α 0.6"], step_all["ε 0.05, α 0.1"]], swing_gap),
                           0.0, "≥ 0 (larger, by any amount: the study gives none)"),
           setup=MAZE_SETUP + swing_setup + "; ε = 0.05",
-          measured=", ".join(f"{k}: {np.median(v):.1f}" for k, v in step_swing.items() if "ε 0.05" in k),
+          measured=", ".join(f"{k}: {np.median(v):.1f}" for k, v in step_all.items() if "ε 0.05" in k),
           quote="In general, when learning rate increases, there is a larger variance in the number of steps taken to reach "
                 "the goal.")
 check.add("A1.3c", "a large learning rate makes the return oscillate", "—",
           claims.at_least("late-return spread, α 0.6 − α 0.1",
-                          stats.bootstrap_groups([late_swing["ε 0.05, α 0.6"], late_swing["ε 0.05, α 0.1"]], swing_gap),
+                          stats.bootstrap_groups([late_all["ε 0.05, α 0.6"], late_all["ε 0.05, α 0.1"]], swing_gap),
                           0.1, "≥ 0.1 (a tenth of a flag's reward)"),
           setup=MAZE_SETUP + swing_setup + "; ε = 0.05",
-          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_swing.items() if "ε 0.05" in k),
+          measured=", ".join(f"{k}: {np.median(v):.2f}" for k, v in late_all.items() if "ε 0.05" in k),
           course_reading=True)
 one_visit = evidence.load("a1_one_visit_drop")  # 1,600 seeds a learner and a slip, computed in the build
 drop_groups = [np.array(one_visit["scores"][f"{name}|{p}"]) for name in ("R-MAX m = 1", "Q-learning") for p in (0.0, 0.2)]
@@ -566,7 +493,7 @@ check.save()  # into build/claims/registry.json, which act 15, the README and th
 check.show()
 
 # %% slideshow={"slide_type": "skip"}
-check.expect({"A1.1": "holds", "A1.2": "inconclusive", "A1.3": "holds", "A1.3c": "does not hold", "A1.4": "holds"})
+check.expect({"A1.1": "holds", "A1.2": "holds", "A1.3": "holds", "A1.3c": "does not hold", "A1.4": "holds"})
 assert same and rvi_agrees  # the jitted maze learner is the plain one
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip

@@ -17,11 +17,16 @@ its hyperparameters are keyword only, declared once with their defaults and allo
 :data:`REGISTRY` maps each name to its function: the command line, :func:`crawlerlib.hpo.sweep`
 and the course's line-ups (:mod:`crawlerlib.experiments`) all look agents up there, and read the
 hyperparameters from ``REGISTRY[name].spec``.
+
+The MDP has one model, its outcome tables (:func:`crawlerlib.planning.stochastic.outcome_tables`, the
+tables the planners read too): the tabular kernels sample each step's outcome from them with
+:func:`sampled_outcome`, which draws nothing on a firm floor; the networks and policy gradients, which
+need a firm floor, read its one outcome per pair as ``T`` and ``R``.
 """
 
 from ..parallel import map_processes
 from . import exploration, schedules, spec
-from ._core import Runs
+from ._core import Runs, sampled_outcome
 from .deep_q import dqn
 from .dyna import dyna_q
 from .policy_gradient import ppo, reinforce
@@ -72,6 +77,7 @@ __all__ = [
     "replay_q_learning",
     "r_max",
     "reinforce",
+    "sampled_outcome",
     "schedules",
     "spec",
 ]

@@ -7,6 +7,7 @@ import numpy as np
 
 from ... import elementary, hpo
 from ...mdp import CrawlerMDP
+from ...parallel import run_all
 from ...seeding import seed, seeds
 from . import declare
 
@@ -14,14 +15,16 @@ from . import declare
 RECIPE = dict(alpha=0.5, gamma=0.95)
 BUDGET = 50_000
 #: loop runs besides the notebook's own: each on its own sampling stream and its own five training seeds
-LOOPS = 39  # 40 runs with the page's: on 7, the median's interval of C7.4 straddled its band's edge at 1.25 on three of four seed bases
+#: 40 runs with the page's left C7.4's median centre / budget (1.18–1.20 on five seed bases) within a quarter width of
+#: its band's edge at 1.25 on four of them; 160 narrow its interval by 2, enough for a median of up to about 1.21
+LOOPS = 159
 
 
-def _loop(k: int):
+def _loop(k: int, mdp: CrawlerMDP):
     training = seeds(5, start=100 + 5 * k)
 
     def score(values):
-        result = hpo.sweep(CrawlerMDP(), [dict(budget=BUDGET, eps_decay=int(v), **RECIPE) for v in values],
+        result = hpo.sweep(mdp, [dict(budget=BUDGET, eps_decay=int(v), **RECIPE) for v in values],
                            seeds=training, progress=False)
         return result.mean_v.mean(axis=1)
 
@@ -30,7 +33,12 @@ def _loop(k: int):
 
 @declare("band_loops", act=7, description=f"{LOOPS} more runs of the evolutionary band loop, 5 generations each")
 def _band_loops() -> dict:
-    runs = [_loop(k) for k in range(LOOPS)]
+    mdp, runs = CrawlerMDP(), [None] * LOOPS
+
+    def one(k):  # each loop has its own streams: two at a time (a loop's 5 seeds leave a core idle) change no number
+        runs[k] = _loop(k, mdp)
+
+    run_all(one, LOOPS)
     return {"centres": [float(r.centre[-1]) for r in runs],
             "bands": [[float(r.bands[-1][0]), float(r.bands[-1][1])] for r in runs]}
 
