@@ -289,7 +289,8 @@ check.add("C7.4", "the optimum is at decay ≈ the training budget", "decay* ≈
                   f"{optimum_at_budget.nearest_edge:g} (margin "
                   f"{optimum_at_budget.margin_text()}, where a part decides at {claims.MARGIN:g} w): "
                   + (f"about {loops_needed:,} runs of the loop in place of {len(centres)} would decide it if the median stayed "
-                     "where it is, or a finer reading of \"≈\"" if loops_needed else "no number of runs decides it there")))
+                     "where it is, or a finer reading of \"≈\"" if loops_needed else "no number of runs decides it there"))
+          if loops_needed != len(centres) else "")  # (a part that decides needs nothing more)
 check.save()  # into build/claims/registry.json, which act 15, the README and the site read
 check.show()
 

@@ -458,7 +458,8 @@ check.add("A1.2", "a large ε makes Q-learning oscillate, in its return and in i
                   f"reward): margin {return_swing.margin_text()}, where a part decides at {claims.MARGIN:g} w; "
                   + (f"about {return_seeds:,} seeds a setting in place of {maze_runs:,} would decide it, if the estimate "
                      "stayed where it is" if return_seeds else "it sits on the edge, so no number of seeds decides it")
-                  + f"; the steps part {steps_swing.verdict} ({steps_swing.margin_text()})"))
+                  + f"; the steps part {steps_swing.verdict} ({steps_swing.margin_text()})")
+          if return_seeds != maze_runs else "")  # (a part that decides needs nothing more)
 check.add("A1.3", "a large learning rate makes the number of steps to the goal vary more", "larger variance in the number of steps",
           claims.at_least("late spread of the steps to the goal, α 0.6 − α 0.1",
                           stats.bootstrap_groups([step_all["ε 0.05, α 0.6"], step_all["ε 0.05, α 0.1"]], swing_gap),
