@@ -248,7 +248,7 @@ def interpolated_optimum(v, rng, n_boot=500):
 
 
 boot_rng = np.random.default_rng(seed(3))
-# where the optimum lies near a band edge (α = 0.3 and 0.5) the build trains ten more seeds (evidence "alpha_seeds")
+# an optimum is a flat top read on a grid: the build trains every α on more seeds than a live cell can (evidence "alpha_seeds")
 more = evidence.load("alpha_seeds")
 assert more["decays"] == decays.tolist()
 alpha_values = {a: np.hstack([alpha_axis[a][0].mean_v] + ([np.array(more["mean_v"][str(a)])] if str(a) in more["mean_v"] else []))
@@ -260,7 +260,8 @@ check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k
           setup=SETUP + "; γ = 0.95", measured=" / ".join(f"{alpha_optimum[a][0] / 1000:.0f}k" for a in alphas),
           quote="| α | optimal decay | … | 0.05 | 232,000 | 0.15 | 112,000 | 0.30 | 77,000 | 0.50 | 31,000 | 0.80 | 31,000 |",
           settle="a finer decay grid near each optimum, or more seeds (the 14-point grid is ×1.5 a step)",
-          note=f"α = 0.3 and 0.5 on {alpha_values[0.3].shape[1]} seeds (the others on {len(SEEDS)}): the build adds seeds there")
+          note=f"every α on {alpha_values[0.3].shape[1]} seeds: the page's {len(SEEDS)} and "
+               f"{alpha_values[0.3].shape[1] - len(SEEDS)} from the build")
 low = max(gammas[:3], key=lambda g: learned[gammas.index(g)])
 C92_QUOTE = ("Below γ = 0.95 the agent essentially *can't learn this task* — the credit-assignment horizon is too short for "
              "reward to propagate back to the actions that caused it.")

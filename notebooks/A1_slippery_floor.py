@@ -318,7 +318,7 @@ display(Markdown(
 # example says); a move into an obstacle or the border bounces back. It gives neither the layout nor
 # the rewards, so **this layout and these rewards are the course's design**: +1 for each flag the
 # first time it is reached, +10 on reaching the goal, which ends the episode. The maze lives in
-# `crawlerlib.course.flag_maze` (the build trains thousands of seeds on it, section 4's claim); a state
+# `crawlerlib.course.flag_maze` (the build trains thousands of seeds on it for the claims below); a state
 # is a (cell, flags collected) pair, and `flag_maze.move` is the whole rule of one move:
 
 # %% slideshow={"slide_type": "subslide"}

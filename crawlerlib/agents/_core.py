@@ -140,8 +140,8 @@ class Environment:
     """An MDP as the learners read it: its checked tables (``T`` is None and ``R`` the expected rewards for a
     learner that reads only the outcome tables, R-MAX), its start state, and its ``outcomes``, the one stochastic model
     (``(successors, probabilities, rewards)``, each (n_states, n_actions, K), as
-    :func:`crawlerlib.planning.stochastic.sampled_outcomes` gives them: K = 1 on a firm floor) from which every
-    kernel samples its steps with :func:`sampled_outcome`. ``slip`` is the floor's slip probability, recorded
+    :func:`crawlerlib.planning.stochastic.sampled_outcomes` gives them: K = 1 on a firm floor) from which the
+    tabular kernels sample their steps with :func:`sampled_outcome`. ``slip`` is the floor's slip probability, recorded
     in the runs' configs."""
 
     T: np.ndarray | None

@@ -1,4 +1,4 @@
-"""Act 9's evidence: more seeds on the α axis where the optimum lies near claim C9.1's band edges (α = 0.3, 0.5)."""
+"""Act 9's evidence: more seeds on the α axis, whose five optima claim C9.1 compares with the study's."""
 
 from __future__ import annotations
 
@@ -12,12 +12,15 @@ from . import declare
 #: the act's budget and decay grid (notebooks/09_recipe_twist.py), γ = 0.95 on the α axis
 BUDGET = 300_000
 DECAYS = np.unique(elementary.geomspace(5_000, 900_000, 14).astype(int))
-#: the α values whose optima sit near C9.1's band edges, and the seeds added to the page's ten
-ALPHAS = (0.3, 0.5)
-EXTRA = 10
+#: the α values, and the seeds added to the page's ten. On ten more seeds at α = 0.3 and 0.5 only, the α = 0.15
+#: optimum read 198k [180k, 205k] on seed base 0 and 142k [142.2k, 142.6k] on base 250000, against a band edge at
+#: 168k: an optimum on a flat top sits on a grid point in every bootstrap draw, so ten seeds left its interval falsely
+#: narrow. Forty seeds at every α
+ALPHAS = (0.05, 0.15, 0.3, 0.5, 0.8)
+EXTRA = 30
 
 
-@declare("alpha_seeds", act=9, description=f"the α axis at α = 0.3 and 0.5 on {EXTRA} more seeds (10 to {9 + EXTRA})")
+@declare("alpha_seeds", act=9, description=f"the α axis at every α on {EXTRA} more seeds (10 to {9 + EXTRA})")
 def _alpha_seeds() -> dict:
     mdp = CrawlerMDP()
     out = {}
