@@ -440,15 +440,17 @@ check.add("A3.1c", "the learned model as a simulator beats the better model-free
                           "≥ 10 points"),
           setup=LOOP_SETUP, measured=f"{np.median(claim_score[LABELS['plan']]):.0f} % vs {np.median(claim_score[model_free]):.0f} %",
           course_reading=True)
-first_gap = (history["believed_v"][0] - history["true_v"][0]) / v_star
-last_gap = (history["believed_v"][-1] - history["true_v"][-1]) / v_star
+# the page's 5 seeds and the build's 15 (the same runs as A3.3's, whose history the build keeps)
+first_gap = np.concatenate([(history["believed_v"][0] - history["true_v"][0]) / v_star, more_a3["gap"]["first"]])
+last_gap = np.concatenate([(history["believed_v"][-1] - history["true_v"][-1]) / v_star, more_a3["gap"]["last"]])
 check.add("A3.2", "early in training the agent exploits an immature world model (imagined rewards spiky, settling later)",
           "spiky until ~100K steps",
           [claims.at_least("after the first round: the model's belief − its plan's true velocity (fraction of v*)",
                            stats.bootstrap_interval(first_gap), 0.2, "≥ 0.2"),
            claims.at_least("that gap, first round − last round", stats.bootstrap_interval(first_gap - last_gap), 0.0,
                            "≥ 0 (it shrinks)")],
-          setup=loop_setup(f"{len(SEEDS)} seeds") + "; belief = Karp on the model's tables, true = greedy_v of the plan",
+          setup=loop_setup(f"{len(first_gap)} seeds ({len(SEEDS)} on this page, the rest from the build)")
+                + "; belief = Karp on the model's tables, true = greedy_v of the plan",
           measured=f"gap {np.median(first_gap):.2f} → {np.median(last_gap):.2f} of v*",
           quote="a spiky imagined reward values during early stage of training, that gradually converges after 100K "
                 "environment steps, suggesting that the PPO agent might be exploiting an immature world model")
