@@ -1,6 +1,7 @@
 """Appendix A1's flag maze: its outcome tables, its planner's optimum, and the jitted episodic learner."""
 
 import numpy as np
+import pytest
 
 from crawlerlib import planning
 from crawlerlib.course import flag_maze
@@ -44,3 +45,15 @@ def test_late_spreads_are_each_seed_s_own_run_whatever_the_threads():
         assert returns[i] == r[-50:].std() and steps[i] == n[-50:].std()
         assert (n <= flag_maze.MAX_STEPS).all() and (r <= 13.0).all() and (r[n < flag_maze.MAX_STEPS] >= 10.0).all()
     assert len(set(returns)) > 1  # different seeds, different runs
+
+
+@pytest.mark.parametrize("kwargs, name", [(dict(alpha=0.0), "alpha="), (dict(alpha=float("nan")), "alpha="),
+                                          (dict(epsilon=1.5), "epsilon="), (dict(gamma=1.0), "gamma="),
+                                          (dict(episodes=0), "episodes="), (dict(last=301, episodes=300), "last="),
+                                          (dict(seeds=[1, 1]), "seeds"), (dict(maze="maze"), "maze=")])
+def test_late_spreads_refuses_a_bad_argument_by_name(kwargs, name):
+    call = dict(maze=flag_maze.FlagMaze(), seeds=[0], alpha=0.1, epsilon=0.1) | kwargs
+    with pytest.raises(ValueError, match=name):
+        flag_maze.late_spreads(call.pop("maze"), call.pop("seeds"), **call)
+    with pytest.raises(ValueError, match="slip="):
+        flag_maze.FlagMaze(slip=1.0)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _validate
 from .._numba import jit
 from ..agents import sampled_outcome
 from ..parallel import run_all
@@ -66,6 +67,7 @@ class FlagMaze:
     pair, the move or its clockwise slip, of probabilities 1 − ``slip`` and ``slip``."""
 
     def __init__(self, slip: float = 0.1):
+        slip = _validate.real("slip", slip, low=0.0, high=1.0, high_open=True)
         self.successors = np.full((N_STATES, 4, 2), END)
         self.outcome_rewards = np.zeros((N_STATES, 4, 2))
         self.probabilities = np.broadcast_to([1 - slip, slip], (N_STATES, 4, 2)).copy()
@@ -124,7 +126,19 @@ def q_learning_episodes(world, settings, rng):
 def late_spreads(maze: FlagMaze, seeds, *, alpha: float, epsilon: float, episodes: int = EPISODES,
                  gamma: float = GAMMA, last: int = LAST) -> tuple[np.ndarray, np.ndarray]:
     """Per seed, the standard deviation over the last ``last`` episodes of the return and of the number of
-    steps: how much an episode still swings at the end of training (the source's two measures)."""
+    steps: how much an episode still swings at the end of training (the source's two measures).
+
+    Checked before any run starts: ``maze`` a :class:`FlagMaze`, ``seeds`` distinct non-negative integers,
+    α in (0, 1], ε in [0, 1], γ in [0, 1), 1 ≤ ``last`` ≤ ``episodes`` ≤ 10⁶.
+    """
+    if not isinstance(maze, FlagMaze):
+        raise ValueError(f"maze={maze!r} is invalid: expected a FlagMaze")
+    seeds = _validate.seeds(seeds)
+    alpha = _validate.real("alpha", alpha, low=0.0, high=1.0, low_open=True)
+    epsilon = _validate.real("epsilon", epsilon, low=0.0, high=1.0)
+    gamma = _validate.real("gamma", gamma, low=0.0, high=1.0, high_open=True)
+    episodes = _validate.integer("episodes", episodes, low=1, high=10**6)
+    last = _validate.integer("last", last, low=1, high=episodes)
     world = (maze.successors, maze.probabilities, maze.outcome_rewards, maze.start, END)
     settings = (episodes, alpha, epsilon, gamma)
     rngs = seed_states(seeds)
