@@ -250,9 +250,8 @@ def interpolated_optimum(v, rng, n_boot=500):
 boot_rng = np.random.default_rng(seed(3))
 # an optimum is a flat top read on a grid: the build trains every α on more seeds than a live cell can (evidence "alpha_seeds")
 more = evidence.load("alpha_seeds")
-assert more["decays"] == decays.tolist()
-alpha_values = {a: np.hstack([alpha_axis[a][0].mean_v] + ([np.array(more["mean_v"][str(a)])] if str(a) in more["mean_v"] else []))
-                for a in alphas}
+assert more["decays"] == decays.tolist() and set(more["mean_v"]) == {str(a) for a in alphas}  # every α, the page's grid
+alpha_values = {a: np.hstack([alpha_axis[a][0].mean_v, np.array(more["mean_v"][str(a)])]) for a in alphas}
 alpha_optimum = {a: interpolated_optimum(alpha_values[a], boot_rng) for a in alphas}
 reported_alpha = {0.05: 232_000, 0.15: 112_000, 0.3: 77_000, 0.5: 31_000, 0.8: 31_000}
 check.add("C9.1", "α → decay*: 0.05→232k, 0.15→112k, 0.3→77k, 0.5→31k, 0.8→31k", "232k / 112k / 77k / 31k / 31k",

@@ -357,7 +357,7 @@ display(Markdown("\n".join(["| γ | flags collected (mean of 2,000 episodes) | s
 # learning rate, over 400 seeds here (and thousands more in the build, for the claims). The learner is
 # written twice: in plain Python below, as it reads in a textbook, and jitted with numba in
 # `flag_maze.q_learning_episodes` (the same steps, the tie among the best moves picked by a loop instead
-# of an array), which makes the 1,800,000 episodes of 400 seeds affordable; both draw from the course's
+# of an array), which makes thousands of seeds of 1,500 episodes affordable; both draw from the course's
 # seeded generator, and they are checked to give the same returns, bit for bit, before the fast one is used.
 
 # %% slideshow={"slide_type": "subslide"}
@@ -383,9 +383,8 @@ def maze_q_learning(maze, episodes_n, alpha, epsilon, gamma, rng):
 
 
 MAZE_RUNS = 400
-world_maze = (maze.successors, maze.probabilities, maze.outcome_rewards, maze.start, END)
 plain = maze_q_learning(maze, 60, 0.6, 0.5, 0.99, seed_states([seed(5)])[0])
-fast = flag_maze.q_learning_episodes(world_maze, (60, 0.6, 0.5, 0.99), seed_states([seed(5)])[0])
+fast = flag_maze.q_learning_episodes(maze.world, (60, 0.6, 0.5, 0.99), seed_states([seed(5)])[0])
 same = all(np.array_equal(p, f) for p, f in zip(plain, fast))
 SETTINGS = flag_maze.SETTINGS  # name: (α, ε): a small and a large ε, a small and a large α
 MAZE_SEEDS = seeds(MAZE_RUNS)
@@ -496,6 +495,7 @@ check.show()
 # %% slideshow={"slide_type": "skip"}
 check.expect({"A1.1": "holds", "A1.2": "holds", "A1.3": "holds", "A1.3c": "does not hold", "A1.4": "holds"})
 assert same and rvi_agrees  # the jitted maze learner is the plain one
+assert (flag_maze.EPISODES, flag_maze.GAMMA, flag_maze.LAST, MAZE_RUNS) == (1500, 0.99, 300, 400)  # section 4's prose names them
 assert stochastic_rows and karp_agrees
 assert all(gains[a].gain > gains[b].gain for a, b in zip(SLIPS, SLIPS[1:]))   # the optimum falls with the slip
 assert probes[0.0].deterministic_fraction == 1.0 and probes[0.1].deterministic_fraction < 0.5

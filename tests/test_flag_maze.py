@@ -39,7 +39,7 @@ def test_a_far_sighted_plan_on_a_firm_floor_collects_every_flag():
 def test_late_spreads_are_each_seed_s_own_run_whatever_the_threads():
     maze, seeds = flag_maze.FlagMaze(), [3, 1, 4, 1_000]
     returns, steps = flag_maze.late_spreads(maze, seeds, alpha=0.5, epsilon=0.3, episodes=200, last=50)
-    world = (maze.successors, maze.probabilities, maze.outcome_rewards, maze.start, flag_maze.END)
+    world = maze.world
     for i, rng in enumerate(seed_states(seeds)):
         r, n = flag_maze.q_learning_episodes(world, (200, 0.5, 0.3, 0.99), rng)
         assert returns[i] == r[-50:].std() and steps[i] == n[-50:].std()

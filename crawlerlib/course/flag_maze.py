@@ -85,6 +85,11 @@ class FlagMaze:
         self.start = state_index(START_CELL, 0)
         self.flag_count = np.array([bin(i % 2 ** len(FLAGS)).count("1") for i in range(N_STATES)])
 
+    @property
+    def world(self) -> tuple:
+        """The ``world`` argument of :func:`q_learning_episodes`: the outcome tables, the start, the end state."""
+        return self.successors, self.probabilities, self.outcome_rewards, self.start, END
+
 
 @jit
 def q_learning_episodes(world, settings, rng):
@@ -139,7 +144,7 @@ def late_spreads(maze: FlagMaze, seeds, *, alpha: float, epsilon: float, episode
     gamma = _validate.real("gamma", gamma, low=0.0, high=1.0, high_open=True)
     episodes = _validate.integer("episodes", episodes, low=1, high=10**6)
     last = _validate.integer("last", last, low=1, high=episodes)
-    world = (maze.successors, maze.probabilities, maze.outcome_rewards, maze.start, END)
+    world = maze.world
     settings = (episodes, alpha, epsilon, gamma)
     rngs = seed_states(seeds)
     returns_spread, steps_spread = np.empty(len(rngs)), np.empty(len(rngs))

@@ -90,8 +90,8 @@ def is_stochastic(mdp) -> bool:
     if not all(hasattr(mdp, name) for name in OUTCOME_TABLES) and getattr(mdp, "P", None) is None:
         return False
     nxt, prob, rew = outcome_tables(mdp)
-    likeliest = prob.argmax(axis=2)[:, :, None]  # an outcome of positive probability, to compare the others with
-    differs = (nxt != np.take_along_axis(nxt, likeliest, axis=2)) | (rew != np.take_along_axis(rew, likeliest, axis=2))
+    T, R = _likeliest(nxt, prob, rew)  # an outcome of positive probability, to compare the others with
+    differs = (nxt != T[:, :, None]) | (rew != R[:, :, None])
     return bool((differs & (prob > 0)).any())
 
 
@@ -99,14 +99,13 @@ def sampled_outcomes(mdp) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`outcome_tables` as a learner samples them: one outcome per pair (K = 1, so no random number
     is drawn for a step) when ``mdp`` is not :func:`is_stochastic`; then the tables are ``T`` and ``R``."""
     if not is_stochastic(mdp):
-        T, R = tables(mdp) if getattr(mdp, "P", None) is None else _one_outcome(mdp)
+        T, R = tables(mdp) if getattr(mdp, "P", None) is None else _likeliest(*outcome_tables(mdp))
         return T[:, :, None], np.ones(T.shape + (1,)), R[:, :, None]
     return outcome_tables(mdp)
 
 
-def _one_outcome(mdp) -> tuple[np.ndarray, np.ndarray]:
-    """``(T, R)`` of a deterministic MDP given by a dense ``P``: each pair's likeliest next state."""
-    nxt, prob, rew = outcome_tables(mdp)
+def _likeliest(nxt, prob, rew) -> tuple[np.ndarray, np.ndarray]:
+    """``(T, R)`` of each pair's likeliest outcome (of a deterministic MDP: its one outcome)."""
     k = prob.argmax(axis=2)[:, :, None]
     return np.take_along_axis(nxt, k, axis=2)[:, :, 0], np.take_along_axis(rew, k, axis=2)[:, :, 0]
 
